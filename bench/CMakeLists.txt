@@ -15,3 +15,8 @@ endforeach()
 if(TARGET fit_bench)
   target_link_libraries(fit_bench PRIVATE polyvol::fit)
 endif()
+
+# Per-area link setup (bench/cmake/<area>.cmake, owned by that area).
+foreach(area vulkan render)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/${area}.cmake OPTIONAL)
+endforeach()

@@ -11,6 +11,17 @@ if(POLYVOL_FIT)
   add_subdirectory(fit)
 endif()
 
+# Each area below owns its folder (and its CMakeLists.txt); an area not yet present is skipped.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shadergen/CMakeLists.txt)
+  add_subdirectory(shadergen)   # media::shadergen + polyvol-shadergen (issue 4)
+endif()
+if(POLYVOL_VULKAN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/CMakeLists.txt)
+  add_subdirectory(vulkan)      # headless context, embedded SPIR-V, the volume renderer (issues 4, 5)
+endif()
+if(POLYVOL_VULKAN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)      # demo scenes, CPU reference renderer, polyvol-render (issue 5)
+endif()
+
 if(POLYVOL_TOOLS)
   add_subdirectory(tools)
 endif()

@@ -9,10 +9,18 @@ foreach(src IN LISTS polyvol_test_sources)
   if(name STREQUAL "fit_test" AND NOT TARGET polyvol::fit)
     continue()  # built only with POLYVOL_FIT (Ceres)
   endif()
+  if(name MATCHES "^(gpu|vulkan|render)_" AND NOT POLYVOL_VULKAN)
+    continue()  # built only with POLYVOL_VULKAN
+  endif()
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE polyvol::media polyvol::io GTest::gtest_main polyvol_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+# Per-area link setup for the tests of each area (tests/cmake/<area>.cmake, owned by that area).
+foreach(area shadergen vulkan render)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/${area}.cmake OPTIONAL)
 endforeach()
 
 if(TARGET ceres_jet_test)
