@@ -74,13 +74,13 @@ const MediumLut& table_for(SpotFalloff mode) {
   return tiny;
 }
 
-double worst_error(SpotFalloff mode, double power, int panels, int n, std::uint64_t seed) {
+double worst_error(SpotFalloff mode, double power, int nodes, int n, std::uint64_t seed) {
   double worst = 0.0;
   int lit = 0;
   for (SpotCase c : cases(n, seed, medium().sigma_t().g)) {
     c.spot.falloff = mode;
     c.spot.power = power;
-    c.spot.panels = panels;
+    c.spot.nodes = nodes;
     const Rgb got = inscatter_spot(table_for(mode), c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
     const Rgb want = compute_spot_inscatter_reference(medium(), c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
     for (int ch = 0; ch < 3; ++ch) {
@@ -98,53 +98,74 @@ double worst_error(SpotFalloff mode, double power, int panels, int n, std::uint6
 }
 
 TEST(Spot, FixedFalloffWithinBoundAndAgreesWithCustomN1) {
-  const double e = worst_error(SpotFalloff::fixed, 1.0, 4, 1500, 1);
+  const double e = worst_error(SpotFalloff::fixed, 1.0, 21, 1500, 1);
   std::printf("spot fixed falloff: worst relative error %.3g\n", e);
   EXPECT_LE(e, 1e-4);
-  // Fixed (three table layers) and custom with N = 1 (quadrature, 64 panels) are two evaluations
-  // of the same integral: they agree within fixed's bound.
+  // Fixed (three table layers) and custom with N = 1 (Gauss–Legendre in z, 64 nodes) are two
+  // evaluations of the same integral: they agree within fixed's bound.
   for (SpotCase c : cases(300, 5, medium().sigma_t().g)) {
     c.spot.falloff = SpotFalloff::fixed;
     const Rgb a = inscatter_spot(table_for(SpotFalloff::fixed), c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
     c.spot.falloff = SpotFalloff::custom;
     c.spot.power = 1.0;
-    c.spot.panels = 64;
+    c.spot.nodes = 64;
     const Rgb b = inscatter_spot(table_for(SpotFalloff::fixed), c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
     for (int ch = 0; ch < 3; ++ch) {
       if (b[ch] > 0.0) {
-        EXPECT_LT(rel_err(a[ch], b[ch]), 1.1e-4);  // fixed ≤ 1e-4 of truth; custom (64 panels) ≤ 1e-5
+        EXPECT_LT(rel_err(a[ch], b[ch]), 1.1e-4);  // fixed ≤ 1e-4 of truth; custom (64 nodes) ≤ 1e-10
       }
     }
   }
 }
 
 TEST(Spot, NoFalloffWithinBound) {
-  const double e = worst_error(SpotFalloff::none, 0.0, 4, 1000, 2);
+  const double e = worst_error(SpotFalloff::none, 0.0, 21, 1000, 2);
   std::printf("spot without falloff: worst relative error %.3g\n", e);
   EXPECT_LE(e, 1e-4);
 }
 
 // Custom falloff, N = 0…8 and non-integer N, on this (deliberately harsh) test set — rays
-// passing within 1e-3…1 L of the light, so clipped segments can subtend nearly π in ξ and
-// contain the forward phase peak and a narrow f^N lobe.  Measured: the default 4 Boole panels
-// (17 evaluations) reach ≤ 2.7e-2 (N = 8), 32 panels (129 evaluations) ≤ 1.1e-4 (N = 4); N = 0
-// and 2 reach ≤ 5e-8 at 32 panels.  The issue's goal (1e-6 at 17 evaluations) is NOT met on
-// this set (issue note).  The bars are those measured worst cases with ~1.5× margin (first
-// measurement of this new test, not a loosened bar), and the convergence check proves the
-// rule refines by > 10× from 4 to 32 panels for every N.
+// passing within 1e-3…1 L of the light, so clipped segments can subtend nearly π in ξ (up to 6.5
+// in z = asinh((t − t0)/h)), contain the forward phase peak and a narrow f^N lobe.
+// Bar: the issue's 1e-6 at the default 21 nodes (measured ≤ 5.4e-7).  At 17 nodes (the issue
+// asked for ≤ 17 evaluations) the measured worst case is 7.5e-6: the goal needs 21 (issue note).
+// Gauss–Legendre's error for an integrand analytic inside the Bernstein ellipse E_ρ falls like
+// ρ^{−2n}: the convergence check asserts that going from 9 to 21 nodes gains ≥ 100× for every N
+// (for ρ ≥ 1.25, the strip |Im z| < π/2 around intervals ≤ 8 long, ρ^{−24} < 5e-3), which a
+// rule with an algebraic error (a kink, a missed singularity) would not.
 TEST(Spot, CustomFalloffWithinBound) {
-  double worst4 = 0.0, worst32 = 0.0;
+  double worst = 0.0;
   for (double n : {0.0, 1.0, 2.0, 2.5, 4.0, 8.0}) {
     const std::uint64_t seed = 10 + std::uint64_t(n * 2);
-    const double e4 = worst_error(SpotFalloff::custom, n, 4, 300, seed);
-    const double e32 = worst_error(SpotFalloff::custom, n, 32, 300, seed);
-    std::printf("spot custom falloff N = %g: worst relative error %.3g (4 panels), %.3g (32 panels)\n", n, e4, e32);
-    EXPECT_LT(e32, 0.1 * e4) << n;
-    worst4 = std::max(worst4, e4);
-    worst32 = std::max(worst32, e32);
+    const double e9 = worst_error(SpotFalloff::custom, n, 9, 300, seed);
+    const double e17 = worst_error(SpotFalloff::custom, n, 17, 300, seed);
+    const double e21 = worst_error(SpotFalloff::custom, n, 21, 300, seed);
+    std::printf("spot custom falloff N = %g: worst relative error %.3g (9 nodes), %.3g (17), %.3g (21)\n", n, e9,
+                e17, e21);
+    EXPECT_LT(e21, 0.01 * e9) << n;
+    worst = std::max(worst, e21);
   }
-  EXPECT_LE(worst4, 4e-2);
-  EXPECT_LE(worst32, 1.6e-4);
+  EXPECT_LE(worst, 1e-6);
+}
+
+// A ray to infinity (t_b = ∞) through a wide cone in a thin medium: the interval is cut where the
+// extinction or sech z has decayed, with panels of ≤ 8 in z; still within the bound.
+TEST(Spot, CustomFalloffInfiniteRay) {
+  const Medium m({{PhaseFunction::henyey_greenstein(-0.37), Rgb(1e-4, 2e-4, 3e-4)}}, Rgb(0.0));
+  const MediumLut tiny = MediumLut::build(m, LutOptions{16, 16, LutPrecision::f32, false, 0, {}});
+  SpotLight s;
+  s.position = glm::dvec3(0.3, -0.2, 5.0);
+  s.axis = glm::normalize(glm::dvec3(0.1, 0.05, 1.0));
+  s.cos_outer = std::cos(1.2);
+  s.falloff = SpotFalloff::custom;
+  s.min_distance = 1e-6;
+  for (double n : {0.0, 3.0}) {
+    s.power = n;
+    const glm::dvec3 dir = glm::normalize(glm::dvec3(0.02, 0.01, 1.0));
+    const Rgb got = inscatter_spot(tiny, s, glm::dvec3(0.0), dir, 0.0, HUGE_VAL);
+    const Rgb want = compute_spot_inscatter_reference(m, s, glm::dvec3(0.0), dir, 0.0, 1e9);
+    for (int c = 0; c < 3; ++c) EXPECT_LT(rel_err(got[c], want[c]), 1e-6) << n << " " << c;
+  }
 }
 
 TEST(Spot, FalloffKernel) {
@@ -170,12 +191,12 @@ TEST(Spot, RejectsBadParameters) {
   s.power = -1.0;
   EXPECT_THROW(s.validate(), ValidationError);
   s.power = 2.0;
-  s.panels = 0;
+  s.nodes = 0;
   try {
     s.validate();
     ADD_FAILURE();
   } catch (const ValidationError& e) {
-    EXPECT_EQ(e.field(), "spot.panels");
+    EXPECT_EQ(e.field(), "spot.nodes");
   }
 }
 

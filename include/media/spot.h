@@ -8,18 +8,19 @@
 //   none   (f = 1):      the point-light lookups at the clipped ends;
 //   fixed  (N = 1):      three tails G, G_sin, G_cos (table layers 0, 1, 2):
 //                        ∫ f … = [(a·v) G_sin + (a·ŵ) G_cos − cos θ_o G] / (1 − cos θ_o),
-//                        with the same exact conditioning check as point lights (a direct
-//                        Gauss–Legendre path where the combination cancels);
-//   custom (any N ≥ 0):  composite Boole (5-point closed Newton–Cotes) over the clipped interval
-//                        of σ_s p(−sin ξ) f(ξ) e^{−u(y(ξ) − y_a)} dξ, in the variable
-//                        σ = ln(1 + q/w), q = y/(1 + y) = (1 + sin ξ)/2-like (the table's forward
-//                        warp: it spreads the nodes over the forward phase peak, where equal steps
-//                        in ξ under-resolve it), `panels` panels, 4·panels + 1 evaluations (17 at
-//                        the default 4).  The integrand is smooth and bounded in σ (the 1/r²
-//                        singularity is gone); Boole's error is −(2/945)(σ_b − σ_a) h⁶ g⁽⁶⁾(η),
-//                        h = (σ_b − σ_a)/(4·panels).  Where the exponent changes by more than 2
-//                        per panel the panel count is raised (17 evaluations hold for segments of
-//                        optical thickness u·Δy ≤ 8).  Measured in tests/spot_test.cpp.
+//                        with the same exact conditioning check as point lights (the custom
+//                        rule with N = 1 where the combination cancels);
+//   custom (any N ≥ 0):  Gauss–Legendre with `nodes` nodes (the quality knob; 21 by default) in
+//                        z = asinh((t − t0)/h), where the integrand is analytic in the strip
+//                        |Im z| < π/2 whatever the phase function or optical depth
+//                        (kernels/spot_inscatter.h has the derivation and the error bound).
+//                        Measured in tests/spot_test.cpp: ≤ 5.4e-7 relative at 21 nodes for
+//                        N = 0…8, ≤ 7.5e-6 at 17.
+//
+// Why not Newton–Cotes (DESIGN.md §4.4 asked for composite Simpson/Boole in ξ): on the same test
+// set Boole with 17 evaluations reaches only 2.9e-2 in ξ and 7.9e-3 in z; its error h⁶ g⁽⁶⁾ needs
+// the integrand to be nearly a low-degree polynomial per panel, which the extinction near ξ → π/2
+// (in ξ) and the phase peak (in both) are not.  Gauss–Legendre in z converges geometrically.
 #ifndef MEDIA_SPOT_H
 #define MEDIA_SPOT_H
 
@@ -28,6 +29,7 @@
 
 #include "kernels/cone.h"
 #include "kernels/spot_falloff.h"
+#include "kernels/spot_inscatter.h"
 #include "point_lut.h"
 #include "quadrature.h"
 
@@ -43,7 +45,7 @@ struct SpotLight {
   double min_distance = 1e-3;
   SpotFalloff falloff = SpotFalloff::fixed;
   double power = 1.0;  // N for SpotFalloff::custom, ≥ 0
-  int panels = 4;      // Boole panels for SpotFalloff::custom (quality knob), ≥ 1
+  int nodes = 21;      // Gauss–Legendre nodes for SpotFalloff::custom (quality knob), 1…64
 
   void validate() const {
     require_finite("spot.position.x", position.x);
@@ -56,7 +58,7 @@ struct SpotLight {
     }
     require_positive("spot.min_distance", min_distance);
     require_nonnegative("spot.power", power);
-    if (panels < 1) fail("spot.panels", double(panels), "must be >= 1");
+    if (nodes < 1 || nodes > 64) fail("spot.nodes", double(nodes), "must lie in [1, 64]");
     for (int c = 0; c < 3; ++c) require_nonnegative("spot.intensity", intensity[c]);
   }
 };
@@ -97,17 +99,39 @@ inline SpotFrame spot_frame(const SpotLight& s, glm::dvec3 o, glm::dvec3 v) {
   return f;
 }
 
-inline double xi_of_t(double t, double t0, double h) { return std::atan2(t - t0, h); }
 
-// Σ_i σ_s,i,c p_i(−sin ξ) f(ξ) e^{−u (y(ξ) − y(ξ_a))}: the custom-falloff integrand.
-inline double spot_integrand(const Medium& m, int c, const SpotLight& s, const SpotFrame& fr, double u,
-                             double xi, double xi_a, double n) {
-  // ξ lies in the clipped interval, so the point is inside the cone up to rounding.
-  const double cphi = fr.av * std::sin(xi) + fr.aw * std::cos(xi);
-  const double f = kernels::spot_falloff_inside(cphi, s.cos_outer, n);
-  double sp = 0.0;
-  for (const PhaseTerm& t : m.terms()) sp += t.sigma_s[c] * t.phase.evaluate(-std::sin(xi), m.mode());
-  return sp * f * std::exp(-u * y_difference(xi, xi_a));
+// Gauss–Legendre rules with 1…64 nodes on [−1, 1], built once (thread-safe static init).
+inline const quad::GaussLegendreRule& spot_gl_rule(int n) {
+  static const std::vector<quad::GaussLegendreRule> rules = [] {
+    std::vector<quad::GaussLegendreRule> r(65);
+    for (int k = 1; k <= 64; ++k) r[std::size_t(k)] = quad::gauss_legendre(k);
+    return r;
+  }();
+  return rules[std::size_t(n)];
+}
+
+// ∫_{z_a}^{z_b} Σ_i σ_s,i,c p_i(−tanh z) W(z) dz for channel c (kernels/spot_inscatter.h), for the
+// clipped segment δ ∈ [δ_a, δ_b] (δ = t − t0), u = σ_t,c h, falloff exponent n.
+inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, double cos_outer, double n,
+                                   int nodes, double da, double db, bool b_inf, double u) {
+  double za, zb;
+  const int panels = kernels::spot_custom_interval(da, db, b_inf, fr.h, u, za, zb);
+  const double e_za = std::exp(za);
+  const quad::GaussLegendreRule& rule = spot_gl_rule(nodes);
+  const double half = 0.5 * (zb - za) / panels;
+  double sum = 0.0;
+  for (int p = 0; p < panels; ++p) {
+    const double mid = za + (2 * p + 1) * half;
+    for (std::size_t k = 0; k < rule.x.size(); ++k) {
+      double mu;
+      const double w = kernels::spot_custom_weight(mid + half * rule.x[k], e_za, u, fr.av, fr.aw, cos_outer, n, mu);
+      if (w == 0.0) continue;
+      double sp = 0.0;
+      for (const PhaseTerm& t : m.terms()) sp += t.sigma_s[c] * t.phase.evaluate(mu, m.mode());
+      sum += rule.w[k] * half * sp * w;
+    }
+  }
+  return sum;
 }
 
 }  // namespace detail
@@ -180,40 +204,15 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
   const double rb = b_inf ? HUGE_VAL : std::sqrt(h * h + db * db);
   const double ya = kernels::point_y(da, ra, h);
   const double yb = b_inf ? HUGE_VAL : kernels::point_y(db, rb, h);
-  const double xi_a = detail::xi_of_t(c0, fr.t0, h);
-  const double xi_b = b_inf ? 0.5 * MEDIA_PI : detail::xi_of_t(c1, fr.t0, h);
   const Rgb st = m.sigma_t();
   Rgb out(0.0);
 
   if (s.falloff == SpotFalloff::custom) {
-    // Boole in σ = ln(1 + q/w), q = y/(1 + y) — the table's forward warp (w = the medium's
-    // forward-peak width), which spreads the nodes evenly over the forward phase peak; in σ,
-    //   dξ/dσ = 2(q + w)/(q² + (1 − q)²),  sin ξ = (2q − 1)/(q² + (1 − q)²),
-    //   cos ξ = 2q(1 − q)/(q² + (1 − q)²)   (no trigonometry per node).
-    const double w = lut.peak_width();
-    auto sigma_of_y = [w](double y) { return std::log1p(y / (1.0 + y) / w); };
     for (int c = 0; c < 3; ++c) {
-      const double u = st[c] * h;
       const double ea = std::exp(-st[c] * (c0 + ra));
-      // An optically long segment is cut where e^{−u Δy} < 1e-12 of its start, and each panel's
-      // exponent change is kept ≤ 2.
-      double y_end = yb;
-      if (u > 0.0 && (b_inf || u * (yb - ya) > 27.6)) y_end = ya + 27.6 / u;
-      const int panels = std::max(s.panels, int(std::ceil(u * (y_end - ya) / 2.0)));
-      const double s_a = sigma_of_y(ya), s_b = std::isinf(y_end) ? std::log1p(1.0 / w) : sigma_of_y(y_end);
-      auto g = [&](double sg) {
-        const double q = std::min(w * std::expm1(sg), 1.0);
-        const double p = 1.0 - q, den = q * q + p * p;
-        const double sin_xi = (2.0 * q - 1.0) / den, cos_xi = 2.0 * q * p / den;
-        const double y = p > 0.0 ? q / p : HUGE_VAL;
-        const double cphi = fr.av * sin_xi + fr.aw * cos_xi;
-        const double f = kernels::spot_falloff_inside(cphi, s.cos_outer, s.power);
-        if (f == 0.0 || !std::isfinite(y)) return 0.0;
-        double sp = 0.0;
-        for (const PhaseTerm& t : m.terms()) sp += t.sigma_s[c] * t.phase.evaluate(-sin_xi, m.mode());
-        return sp * f * std::exp(-u * (y - ya)) * 2.0 * (q + w) / den;
-      };
-      out[c] = s.intensity[c] * ea * quad::boole(g, s_a, s_b, panels) / h;
+      if (ea == 0.0 || s.intensity[c] == 0.0) continue;
+      const double integral = detail::spot_custom_integral(m, c, fr, s.cos_outer, s.power, s.nodes, da, db, b_inf, st[c] * h);
+      out[c] = s.intensity[c] * ea * integral / h;
     }
     return out;
   }
@@ -251,11 +250,9 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
     const double diff = val[0] - val[1];
     double l;
     if (!(diff > 0.0) || mag[0] + mag[1] > 4.0 * lut.conditioning_limit() * diff) {
-      // Ill-conditioned (grazing the cone edge, or a short segment): direct composite
-      // Gauss–Legendre of the exact integrand with N = 1.
+      // Ill-conditioned (grazing the cone edge, or a short segment): the custom rule with N = 1.
       const double ea = std::exp(-st[c] * (c0 + ra));
-      auto g = [&](double xi) { return detail::spot_integrand(m, c, s, fr, u, xi, xi_a, 1.0); };
-      l = ea * detail::composite_gauss_legendre8(g, xi_a, xi_b, 8);
+      l = ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, s.nodes, da, db, b_inf, u);
     } else {
       l = diff;
     }

@@ -1,0 +1,82 @@
+// Spotlight in-scatter with an arbitrary falloff exponent (DESIGN.md §4.4, "custom"): the
+// integrand in the variable where it is analytic in a strip of fixed width, and the interval.
+//
+// On a ray x(t) = o + t v, a light at P passes at distance h from the ray at t = t0; with
+// δ = t − t0 the light–point distance is r = √(h² + δ²).  Substitute
+//     z = asinh(δ/h)      (the inverse Gudermannian of ξ = atan(δ/h): z = ln(tan ξ + sec ξ))
+// so that δ = h sinh z, r = h cosh z, dt = h cosh z dz, t + r = t0 + h e^z and
+//     sin ξ = tanh z,  cos ξ = sech z,  μ = −tanh z,
+//     cos φ = (a·v) tanh z + (a·ŵ) sech z          (a the spot axis, ŵ the unit vector P → x(t0)).
+// The in-scatter of a spotlight of intensity I over the clipped segment [t_a, t_b] becomes
+//     L = I e^{−σ_t (t_a + r_a)} / h · ∫_{z_a}^{z_b} Σ_i σ_s,i p_i(−tanh z) · W(z) dz,
+//     W(z) = f(cos φ)^N · e^{−u (e^z − e^{z_a})} · sech z,         u = σ_t h,
+// f = (cos φ − cos θ_o)/(1 − cos θ_o).  Why z: in t the integrand has the 1/r² peak of width h;
+// in ξ = atan(δ/h) the far part of a long ray (δ ≫ h) is squeezed into ξ → π/2, where the
+// exponential then changes on a scale of ~2u in ξ (the cause of the old Boole rule's 3e-2 errors);
+// in z every factor varies on an O(1) scale: the HG forward peak (1 − μ ≈ 2e^{2z}) is a logistic
+// step of width ½, the extinction e^{−u e^z} decays smoothly, sech z ≈ 2e^{−|z|}.  Every singularity
+// of the integrand lies on Im z = ±π/2 (the poles of tanh/sech and of the HG phase, at
+// tanh z = −(1 + g²)/(2g)), so Gauss–Legendre converges geometrically, at a rate set by the
+// interval length: the error is ≤ (64/15) M ρ^{−2n}/(ρ² − 1) for n nodes (Trefethen, ATAP Thm 19.3),
+// ρ the largest Bernstein ellipse of [z_a, z_b] that avoids those poles and M the integrand's
+// maximum on it.  Intervals are kept ≤ 8 long in z (more panels beyond), and cut where the
+// extinction has fallen below e^{−27.6} ≈ 1e-12 of its start.
+//
+// Measured (tests/spot_test.cpp, N = 0…8 and non-integer N, rays passing 1e-3…1 L from the light):
+// 21 nodes ≤ 5.4e-7 relative, 17 nodes ≤ 7.5e-6.  Non-integer N has an (z − z_a)^N endpoint
+// singularity at a cone edge and converges algebraically there (still ≤ 6e-7 at 21 nodes for 2.5).
+//
+// Use: spot_custom_interval() once per channel, then for each Gauss–Legendre node z_k (weights
+// w_k, on [z_a, z_b]) accumulate w_k · Σσ_s,i p_i(μ_k) · spot_custom_weight(z_k, …) and multiply
+// by I e^{−σ_t (t_a + r_a)}/h.  The caller supplies the phase sum (in C++ from the Medium, in GLSL
+// from the generated medium functions), so this file needs no medium.
+#ifndef MEDIA_KERNELS_SPOT_INSCATTER_H
+#define MEDIA_KERNELS_SPOT_INSCATTER_H
+
+#include "prelude.h"
+#include "spot_falloff.h"
+
+MEDIA_BEGIN_KERNELS
+
+// asinh(x) for any finite x without overflow of x² (|x| up to 1e30 in float); odd and exact at 0.
+MEDIA_KERNEL Real spot_asinh(Real x) {
+  Real ax = abs(x);
+  Real r = ax > Real(1e4) ? log(ax) + Real(0.69314718055994530942) + Real(0.25) / (ax * ax)
+                          : media_log1p(ax + ax * ax / (Real(1) + sqrt(Real(1) + ax * ax)));
+  return x < Real(0) ? -r : r;
+}
+
+// The z-interval of the clipped segment, δ_a = t_a − t0 and δ_b = t_b − t0 (δ_b may be +inf:
+// pass b_infinite = true), h > 0 the (clamped) ray–light distance, u = σ_t h ≥ 0.  The far end
+// is cut where u (e^z − e^{z_a}) reaches 27.6 (the rest is < 1e-12 of the start's weight) and
+// at z_a + 40 (sech z < 1e-17 relative: the whole tail of an optically empty infinite ray).
+// Returns the number of Gauss–Legendre panels to use, each at most 8 long in z.
+MEDIA_KERNEL int spot_custom_interval(Real delta_a, Real delta_b, bool b_infinite, Real h, Real u,
+                                      MEDIA_OUT(Real) z_a, MEDIA_OUT(Real) z_b) {
+  z_a = spot_asinh(delta_a / h);
+  Real z_cap = z_a + Real(40);
+  if (u > Real(0)) z_cap = min(z_cap, log(exp(min(z_a, Real(60))) + Real(27.6) / u));
+  z_b = b_infinite ? z_cap : min(spot_asinh(delta_b / h), z_cap);
+  z_b = max(z_b, z_a);
+  return max(1, int(ceil((z_b - z_a) / Real(8))));
+}
+
+// W(z) of the header comment and the phase argument μ = −tanh z.  e_za = e^{z_a}.  sech and tanh
+// come from e^{−|z|}, which cannot overflow (cosh and tanh would, in float, beyond |z| ≈ 44).
+MEDIA_KERNEL Real spot_custom_weight(Real z, Real e_za, Real u, Real a_dot_v, Real a_dot_w, Real cos_outer,
+                                     Real n, MEDIA_OUT(Real) mu) {
+  Real e = exp(-abs(z));
+  Real e2 = e * e;
+  Real sech = Real(2) * e / (Real(1) + e2);
+  Real th = (Real(1) - e2) / (Real(1) + e2);
+  if (z < Real(0)) th = -th;
+  mu = -th;
+  Real cos_phi = a_dot_v * th + a_dot_w * sech;
+  Real f = spot_falloff_inside(cos_phi, cos_outer, n);
+  // u (e^z − e^{z_a}) ≥ 0 on the interval; z ≤ z_a + 40 keeps e^z finite in float for z_a ≤ 48.
+  return f * exp(-u * (exp(z) - e_za)) * sech;
+}
+
+MEDIA_END_KERNELS
+
+#endif  // MEDIA_KERNELS_SPOT_INSCATTER_H
