@@ -98,7 +98,7 @@ double worst_error(SpotFalloff mode, double power, int nodes, int n, std::uint64
 }
 
 TEST(Spot, FixedFalloffWithinBoundAndAgreesWithCustomN1) {
-  const double e = worst_error(SpotFalloff::fixed, 1.0, 21, 1500, 1);
+  const double e = worst_error(SpotFalloff::fixed, 1.0, 17, 1500, 1);
   std::printf("spot fixed falloff: worst relative error %.3g\n", e);
   EXPECT_LE(e, 1e-4);
   // Fixed (three table layers) and custom with N = 1 (Gauss–Legendre in z, 64 nodes) are two
@@ -119,7 +119,7 @@ TEST(Spot, FixedFalloffWithinBoundAndAgreesWithCustomN1) {
 }
 
 TEST(Spot, NoFalloffWithinBound) {
-  const double e = worst_error(SpotFalloff::none, 0.0, 21, 1000, 2);
+  const double e = worst_error(SpotFalloff::none, 0.0, 17, 1000, 2);
   std::printf("spot without falloff: worst relative error %.3g\n", e);
   EXPECT_LE(e, 1e-4);
 }
@@ -127,23 +127,22 @@ TEST(Spot, NoFalloffWithinBound) {
 // Custom falloff, N = 0…8 and non-integer N, on this (deliberately harsh) test set — rays
 // passing within 1e-3…1 L of the light, so clipped segments can subtend nearly π in ξ (up to 6.5
 // in z = asinh((t − t0)/h)), contain the forward phase peak and a narrow f^N lobe.
-// Bar: the issue's 1e-6 at the default 21 nodes (measured ≤ 5.4e-7).  At 17 nodes (the issue
-// asked for ≤ 17 evaluations) the measured worst case is 7.5e-6: the goal needs 21 (issue note).
+// Bar: the issue's 1e-6 at the default 17 nodes (measured ≤ 3.3e-7, N = 2.5 the worst).
 // Gauss–Legendre's error for an integrand analytic inside the Bernstein ellipse E_ρ falls like
-// ρ^{−2n}: the convergence check asserts that going from 9 to 21 nodes gains ≥ 100× for every N
-// (for ρ ≥ 1.25, the strip |Im z| < π/2 around intervals ≤ 8 long, ρ^{−24} < 5e-3), which a
-// rule with an algebraic error (a kink, a missed singularity) would not.
+// ρ^{−2n}: the convergence check asserts that going from 9 to 17 nodes gains ≥ 100× for every N
+// (ρ ≥ 1.4 gives ρ^{−16} < 5e-3), which a rule with an algebraic error (a kink, a missed
+// singularity) would not.
 TEST(Spot, CustomFalloffWithinBound) {
   double worst = 0.0;
   for (double n : {0.0, 1.0, 2.0, 2.5, 4.0, 8.0}) {
     const std::uint64_t seed = 10 + std::uint64_t(n * 2);
     const double e9 = worst_error(SpotFalloff::custom, n, 9, 300, seed);
+    const double e13 = worst_error(SpotFalloff::custom, n, 13, 300, seed);
     const double e17 = worst_error(SpotFalloff::custom, n, 17, 300, seed);
-    const double e21 = worst_error(SpotFalloff::custom, n, 21, 300, seed);
-    std::printf("spot custom falloff N = %g: worst relative error %.3g (9 nodes), %.3g (17), %.3g (21)\n", n, e9,
-                e17, e21);
-    EXPECT_LT(e21, 0.01 * e9) << n;
-    worst = std::max(worst, e21);
+    std::printf("spot custom falloff N = %g: worst relative error %.3g (9 nodes), %.3g (13), %.3g (17)\n", n, e9,
+                e13, e17);
+    EXPECT_LT(e17, 0.01 * e9) << n;
+    worst = std::max(worst, e17);
   }
   EXPECT_LE(worst, 1e-6);
 }

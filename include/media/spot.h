@@ -10,12 +10,13 @@
 //                        ∫ f … = [(a·v) G_sin + (a·ŵ) G_cos − cos θ_o G] / (1 − cos θ_o),
 //                        with the same exact conditioning check as point lights (the custom
 //                        rule with N = 1 where the combination cancels);
-//   custom (any N ≥ 0):  Gauss–Legendre with `nodes` nodes (the quality knob; 21 by default) in
+//   custom (any N ≥ 0):  Gauss–Legendre with `nodes` nodes (the quality knob; 17 by default) in
 //                        z = asinh((t − t0)/h), where the integrand is analytic in the strip
-//                        |Im z| < π/2 whatever the phase function or optical depth
+//                        |Im z| < π/2 whatever the phase function or optical depth, with the
+//                        nodes spaced in s = 1.5 asinh(z/1.5) to compress the long tails
 //                        (kernels/spot_inscatter.h has the derivation and the error bound).
-//                        Measured in tests/spot_test.cpp: ≤ 5.4e-7 relative at 21 nodes for
-//                        N = 0…8, ≤ 7.5e-6 at 17.
+//                        Measured in tests/spot_test.cpp: ≤ 3.3e-7 relative at 17 nodes for
+//                        N = 0…8.
 //
 // Why not Newton–Cotes (DESIGN.md §4.4 asked for composite Simpson/Boole in ξ): on the same test
 // set Boole with 17 evaluations reaches only 2.9e-2 in ξ and 7.9e-3 in z; its error h⁶ g⁽⁶⁾ needs
@@ -45,7 +46,7 @@ struct SpotLight {
   double min_distance = 1e-3;
   SpotFalloff falloff = SpotFalloff::fixed;
   double power = 1.0;  // N for SpotFalloff::custom, ≥ 0
-  int nodes = 21;      // Gauss–Legendre nodes for SpotFalloff::custom (quality knob), 1…64
+  int nodes = 17;      // Gauss–Legendre nodes for SpotFalloff::custom (quality knob), 1…64
 
   void validate() const {
     require_finite("spot.position.x", position.x);
@@ -110,18 +111,18 @@ inline const quad::GaussLegendreRule& spot_gl_rule(int n) {
   return rules[std::size_t(n)];
 }
 
-// ∫_{z_a}^{z_b} Σ_i σ_s,i,c p_i(−tanh z) W(z) dz for channel c (kernels/spot_inscatter.h), for the
+// ∫_{z_a}^{z_b} Σ_i σ_s,i,c p_i(−tanh z) W(z) dz for channel c (kernels/spot_inscatter.h: nodes in
+// s = c asinh(z/c)), for the
 // clipped segment δ ∈ [δ_a, δ_b] (δ = t − t0), u = σ_t,c h, falloff exponent n.
 inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, double cos_outer, double n,
                                    int nodes, double da, double db, bool b_inf, double u) {
-  double za, zb;
-  const int panels = kernels::spot_custom_interval(da, db, b_inf, fr.h, u, za, zb);
-  const double e_za = std::exp(za);
+  double sa, sb, e_za;
+  const int panels = kernels::spot_custom_interval(da, db, b_inf, fr.h, u, sa, sb, e_za);
   const quad::GaussLegendreRule& rule = spot_gl_rule(nodes);
-  const double half = 0.5 * (zb - za) / panels;
+  const double half = 0.5 * (sb - sa) / panels;
   double sum = 0.0;
   for (int p = 0; p < panels; ++p) {
-    const double mid = za + (2 * p + 1) * half;
+    const double mid = sa + (2 * p + 1) * half;
     for (std::size_t k = 0; k < rule.x.size(); ++k) {
       double mu;
       const double w = kernels::spot_custom_weight(mid + half * rule.x[k], e_za, u, fr.av, fr.aw, cos_outer, n, mu);

@@ -18,16 +18,23 @@
 // of the integrand lies on Im z = ±π/2 (the poles of tanh/sech and of the HG phase, at
 // tanh z = −(1 + g²)/(2g)), so Gauss–Legendre converges geometrically, at a rate set by the
 // interval length: the error is ≤ (64/15) M ρ^{−2n}/(ρ² − 1) for n nodes (Trefethen, ATAP Thm 19.3),
-// ρ the largest Bernstein ellipse of [z_a, z_b] that avoids those poles and M the integrand's
-// maximum on it.  Intervals are kept ≤ 8 long in z (more panels beyond), and cut where the
-// extinction has fallen below e^{−27.6} ≈ 1e-12 of its start.
+// ρ the largest Bernstein ellipse of the interval that avoids those poles and M the integrand's
+// maximum on it.  A ray passing close to the light has a long z-interval (6.5 on the test set)
+// whose tails carry the smooth sech z ≈ 2e^{−|z|} decay: the nodes are placed in
+//     s = c asinh(z/c),  c = 3/2      (z = c sinh(s/c), dz/ds = cosh(s/c)),
+// which is the identity near the light (|z| ≲ c, where the phase peak, the falloff lobe and the
+// 1/r² maximum sit) and compresses the tails logarithmically, so the ellipse grows; c = 3/2 was
+// chosen by measurement (c = 1 … 1.5 all meet 1e-6 at 17 nodes; c → ∞ is plain z).  Intervals
+// are kept ≤ 8 long in s (more panels beyond), and cut where the extinction has fallen below
+// e^{−27.6} ≈ 1e-12 of its start.
 //
 // Measured (tests/spot_test.cpp, N = 0…8 and non-integer N, rays passing 1e-3…1 L from the light):
-// 21 nodes ≤ 5.4e-7 relative, 17 nodes ≤ 7.5e-6.  Non-integer N has an (z − z_a)^N endpoint
-// singularity at a cone edge and converges algebraically there (still ≤ 6e-7 at 21 nodes for 2.5).
+// 17 nodes ≤ 3.3e-7 relative (plain z: 7.5e-6; ξ: 1.2e-4 with Gauss–Legendre, 2.9e-2 with Boole).
+// Non-integer N has an (s − s_a)^N endpoint singularity at a cone edge and converges
+// algebraically there; it is the worst case (N = 2.5).
 //
-// Use: spot_custom_interval() once per channel, then for each Gauss–Legendre node z_k (weights
-// w_k, on [z_a, z_b]) accumulate w_k · Σσ_s,i p_i(μ_k) · spot_custom_weight(z_k, …) and multiply
+// Use: spot_custom_interval() once per channel, then for each Gauss–Legendre node s_k (weights
+// w_k, on [s_a, s_b]) accumulate w_k · Σσ_s,i p_i(μ_k) · spot_custom_weight(s_k, …) and multiply
 // by I e^{−σ_t (t_a + r_a)}/h.  The caller supplies the phase sum (in C++ from the Medium, in GLSL
 // from the generated medium functions), so this file needs no medium.
 #ifndef MEDIA_KERNELS_SPOT_INSCATTER_H
@@ -46,25 +53,33 @@ MEDIA_KERNEL Real spot_asinh(Real x) {
   return x < Real(0) ? -r : r;
 }
 
-// The z-interval of the clipped segment, δ_a = t_a − t0 and δ_b = t_b − t0 (δ_b may be +inf:
+#define MEDIA_SPOT_S_SCALE 1.5
+
+// The s-interval of the clipped segment, δ_a = t_a − t0 and δ_b = t_b − t0 (δ_b may be +inf:
 // pass b_infinite = true), h > 0 the (clamped) ray–light distance, u = σ_t h ≥ 0.  The far end
 // is cut where u (e^z − e^{z_a}) reaches 27.6 (the rest is < 1e-12 of the start's weight) and
 // at z_a + 40 (sech z < 1e-17 relative: the whole tail of an optically empty infinite ray).
-// Returns the number of Gauss–Legendre panels to use, each at most 8 long in z.
+// e_za = e^{z_a}.  Returns the number of Gauss–Legendre panels to use, each at most 8 long in s.
 MEDIA_KERNEL int spot_custom_interval(Real delta_a, Real delta_b, bool b_infinite, Real h, Real u,
-                                      MEDIA_OUT(Real) z_a, MEDIA_OUT(Real) z_b) {
-  z_a = spot_asinh(delta_a / h);
+                                      MEDIA_OUT(Real) s_a, MEDIA_OUT(Real) s_b, MEDIA_OUT(Real) e_za) {
+  Real z_a = spot_asinh(delta_a / h);
   Real z_cap = z_a + Real(40);
   if (u > Real(0)) z_cap = min(z_cap, log(exp(min(z_a, Real(60))) + Real(27.6) / u));
-  z_b = b_infinite ? z_cap : min(spot_asinh(delta_b / h), z_cap);
+  Real z_b = b_infinite ? z_cap : min(spot_asinh(delta_b / h), z_cap);
   z_b = max(z_b, z_a);
-  return max(1, int(ceil((z_b - z_a) / Real(8))));
+  e_za = exp(z_a);
+  s_a = Real(MEDIA_SPOT_S_SCALE) * spot_asinh(z_a / Real(MEDIA_SPOT_S_SCALE));
+  s_b = Real(MEDIA_SPOT_S_SCALE) * spot_asinh(z_b / Real(MEDIA_SPOT_S_SCALE));
+  return max(1, int(ceil((s_b - s_a) / Real(8))));
 }
 
-// W(z) of the header comment and the phase argument μ = −tanh z.  e_za = e^{z_a}.  sech and tanh
-// come from e^{−|z|}, which cannot overflow (cosh and tanh would, in float, beyond |z| ≈ 44).
-MEDIA_KERNEL Real spot_custom_weight(Real z, Real e_za, Real u, Real a_dot_v, Real a_dot_w, Real cos_outer,
+// The integrand in s, W(z(s)) dz/ds, and the phase argument μ = −tanh z.  sech and tanh come
+// from e^{−|z|}, which cannot overflow (cosh and tanh would, in float, beyond |z| ≈ 44).
+MEDIA_KERNEL Real spot_custom_weight(Real s, Real e_za, Real u, Real a_dot_v, Real a_dot_w, Real cos_outer,
                                      Real n, MEDIA_OUT(Real) mu) {
+  Real q = exp(s / Real(MEDIA_SPOT_S_SCALE));
+  Real z = Real(0.5 * MEDIA_SPOT_S_SCALE) * (q - Real(1) / q);  // c sinh(s/c)
+  Real dz_ds = Real(0.5) * (q + Real(1) / q);                    // cosh(s/c)
   Real e = exp(-abs(z));
   Real e2 = e * e;
   Real sech = Real(2) * e / (Real(1) + e2);
@@ -74,7 +89,8 @@ MEDIA_KERNEL Real spot_custom_weight(Real z, Real e_za, Real u, Real a_dot_v, Re
   Real cos_phi = a_dot_v * th + a_dot_w * sech;
   Real f = spot_falloff_inside(cos_phi, cos_outer, n);
   // u (e^z − e^{z_a}) ≥ 0 on the interval; z ≤ z_a + 40 keeps e^z finite in float for z_a ≤ 48.
-  return f * exp(-u * (exp(z) - e_za)) * sech;
+  // (c sinh(s/c) near s = 0 loses only absolute accuracy ~1e-7, harmless for the integrand.)
+  return f * exp(-u * (exp(z) - e_za)) * sech * dz_ds;
 }
 
 MEDIA_END_KERNELS
