@@ -1,0 +1,156 @@
+// polyvol-shadergen: write the self-contained GLSL header of a medium (media/shadergen.h): the
+// kernels, the medium's constants, its generated functions and the point/spot table binding.
+#include <CLI/CLI.hpp>
+
+#include <charconv>
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <utility>
+
+#include "media/medium_json.h"
+#include "media/point_lut.h"
+#include "media/presets.h"
+#include "media/shadergen.h"
+#include "../io/atomic_write.h"
+
+namespace {
+
+// A user-facing failure: main prints "polyvol-shadergen: <message>" on one line.
+struct Failure {
+  std::string message;
+  int exit_code = 1;
+};
+
+std::string one_line(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return s;
+}
+
+int report(const Failure& f) {
+  std::fflush(stdout);
+  std::fprintf(stderr, "polyvol-shadergen: %s\n", one_line(f.message).c_str());
+  return f.exit_code;
+}
+
+std::string preset_list() {
+  std::string s;
+  for (const std::string& n : media::presets::names()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+media::Medium resolve_medium(const std::string& spec) {
+  if (auto p = media::presets::by_name(spec)) return *p;
+  auto m = media::load_medium(spec);
+  if (m) return m.value();
+  if (m.error().code == media::ErrorCode::io_open) {
+    throw Failure{"unknown medium '" + spec + "': not a preset (" + preset_list() + ") and " + m.error().message};
+  }
+  throw Failure{m.error().message};
+}
+
+int parse_side(std::string_view s) {
+  int v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || p != s.data() + s.size()) return -1;
+  return v;
+}
+
+std::pair<int, int> parse_size(const std::string& s) {
+  const std::size_t x = s.find('x');
+  const int nx = x == std::string::npos ? -1 : parse_side(std::string_view(s).substr(0, x));
+  const int nz = x == std::string::npos ? -1 : parse_side(std::string_view(s).substr(x + 1));
+  if (nx < 0 || nz < 0) throw Failure{"--lut-size '" + s + "': must be NXxNZ with two integers, e.g. 2048x512", 2};
+  if (nx < 8 || nz < 8) throw Failure{"--lut-size '" + s + "': each side must be >= 8", 2};
+  return {nx, nz};
+}
+
+struct Args {
+  std::string medium, out, prefix = "medium", lut_size, lut_tables = "all";
+  int set = 0, binding = 0;
+  bool no_lut = false, no_kernels = false, emit_version = false;
+};
+
+int run(const Args& a) {
+  if (a.medium.empty()) throw Failure{"--medium is required (a preset: " + preset_list() + "; or a JSON file)", 2};
+  if (a.out.empty()) throw Failure{"--out is required", 2};
+  media::LutOptions lut_options;
+  if (!a.lut_size.empty()) std::tie(lut_options.nx, lut_options.nz) = parse_size(a.lut_size);
+  if (a.lut_tables == "point") {
+    lut_options.spot_layers = false;
+  } else if (a.lut_tables == "spot-fixed" || a.lut_tables == "all") {
+    lut_options.spot_layers = true;
+  } else {
+    throw Failure{"--lut-tables '" + a.lut_tables + "': must be point, spot-fixed or all", 2};
+  }
+  const media::Medium medium = resolve_medium(a.medium);
+  media::shadergen::Options o;
+  o.prefix = a.prefix;
+  o.set = a.set;
+  o.binding = a.binding;
+  o.include_lut = !a.no_lut;
+  o.include_kernels = !a.no_kernels;
+  o.emit_version = a.emit_version;
+  if (o.include_lut) o.lut = media::shadergen::LutInfo::for_medium(medium, lut_options);
+  const std::string glsl = media::shadergen::generate_glsl(medium, o);  // throws ValidationError
+  auto written = media::io::write_file_atomic(a.out, glsl);
+  if (!written) throw Failure{written.error().message};
+  std::string table = "no table";
+  if (o.lut) {
+    table = "table " + std::to_string(o.lut->nx) + "x" + std::to_string(o.lut->nz) + " (" +
+            std::to_string(o.lut->layers) + " layer" + (o.lut->layers == 1 ? "" : "s") + ") at set " +
+            std::to_string(o.set) + ", binding " + std::to_string(o.binding);
+  }
+  std::printf("polyvol-shadergen: wrote %s: medium %s, prefix %s, %zu term%s, %s, %zu bytes\n", a.out.c_str(),
+              medium.name().empty() ? a.medium.c_str() : medium.name().c_str(), o.prefix.c_str(),
+              medium.terms().size(), medium.terms().size() == 1 ? "" : "s", table.c_str(), glsl.size());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "polyvol-shadergen: write the self-contained GLSL header of a medium: polyvol's kernels (the same "
+      "source the C++ tests check, include/media/kernels/, flattened), the medium's constants, generated "
+      "medium functions (phase, transmittance, directional in-scatter) and the sampler2DArray binding of "
+      "its point/spotlight table with the constants its lookups need."};
+  app.footer(
+      "Examples:\n"
+      "  polyvol-shadergen --medium fog --out fog.glsl\n"
+      "  polyvol-shadergen --medium my_medium.json --out m.glsl --prefix haze --set 1 --binding 3\n"
+      "  polyvol-shadergen --medium clear-air --out air.glsl --no-lut\n"
+      "The header needs no GL_GOOGLE_include_directive: #include it (with that extension) or paste it after\n"
+      "'#version 450'.  Every name begins with PREFIX_, so several media can share one shader.  The table\n"
+      "options must match the table the engine uploads (polyvol-bake --size/--tables; layout: docs/shadergen.md).\n"
+      "Exit status: 0 success, 1 failure (I/O, invalid medium or options), 2 bad usage.");
+  Args a;
+  app.add_option("--medium", a.medium, "a preset (" + preset_list() + ") or a medium JSON file");
+  app.add_option("--out", a.out, "the GLSL file to write, replaced atomically");
+  app.add_option("--set", a.set, "descriptor set of the table's sampler2DArray")->capture_default_str();
+  app.add_option("--binding", a.binding, "binding of the table's sampler2DArray")->capture_default_str();
+  app.add_option("--prefix", a.prefix, "prefix of every generated name (a GLSL identifier)")->capture_default_str();
+  app.add_flag("--no-lut", a.no_lut, "omit the table binding and its lookups (directional lights only)");
+  app.add_option("--lut-size", a.lut_size, "size NXxNZ of the table the engine binds (default 2048x512)");
+  app.add_option("--lut-tables", a.lut_tables, "point: 1 table layer; spot-fixed or all: 3 (as polyvol-bake --tables)")
+      ->capture_default_str();
+  app.add_flag("--no-kernels", a.no_kernels, "omit the kernels (the shader includes media/kernels/all.h itself)");
+  app.add_flag("--emit-version", a.emit_version, "begin with '#version 450' (a complete shader prologue)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    return report(Failure{e.what(), 2});
+  }
+  try {
+    return run(a);
+  } catch (const Failure& f) {
+    return report(f);
+  } catch (const std::exception& e) {  // ValidationError from the generator, bad_alloc, …
+    return report(Failure{e.what()});
+  }
+}
