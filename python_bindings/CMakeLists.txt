@@ -1,2 +1,73 @@
-# The pybind11 module `polyvol` arrives with the Python-bindings issue (#8).
-# Nothing is built here yet; the folder is part of the fixed top-level layout.
+# `import polyvol` (issue 8): the pybind11 extension polyvol._polyvol plus the pure-Python package.
+#
+# Build layout: ${PROJECT_BINARY_DIR}/python/polyvol/ holds _polyvol<EXT_SUFFIX> and copies of
+# polyvol/*.py, so `PYTHONPATH=build/python python3 -c "import polyvol"` works from the build tree.
+# Install: the same package under ${CMAKE_INSTALL_PREFIX}/${POLYVOL_PYTHON_INSTALL_DIR}.
+#
+# FindPython must run before pybind11's config so that pybind11 adopts the same interpreter
+# (configure with -DPython_EXECUTABLE=/usr/bin/python3 on Debian, whose numpy lives there).
+find_package(Python 3 COMPONENTS Interpreter Development.Module NumPy REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+
+# Default install dir: the interpreter's platlib relative to the prefix.  Debian's default scheme
+# (posix_local) spells it "local/lib/python3.X/dist-packages" relative to /usr; relative to
+# CMAKE_INSTALL_PREFIX (= /usr/local by default) that is lib/python3.X/dist-packages.
+execute_process(
+  COMMAND ${Python_EXECUTABLE} -c
+    "import sysconfig; p = sysconfig.get_path('platlib', vars={'platbase': '@', 'base': '@'}); p = p[2:] if p.startswith('@/') else 'lib/python3/dist-packages'; print(p[6:] if p.startswith('local/') else p)"
+  OUTPUT_VARIABLE polyvol_default_pydir OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE polyvol_pydir_rc)
+if(NOT polyvol_pydir_rc EQUAL 0 OR polyvol_default_pydir STREQUAL "")
+  set(polyvol_default_pydir lib/python3/dist-packages)
+endif()
+set(POLYVOL_PYTHON_INSTALL_DIR "${polyvol_default_pydir}" CACHE STRING
+    "Install directory of the polyvol Python package, relative to CMAKE_INSTALL_PREFIX")
+
+set(polyvol_py_out ${PROJECT_BINARY_DIR}/python/polyvol)
+
+pybind11_add_module(polyvol_python MODULE
+  src/module.cpp
+  src/bind_phase.cpp
+  src/bind_medium.cpp
+  src/bind_inscatter.cpp
+  src/bind_lut.cpp
+  src/bind_mie.cpp
+  src/bind_fit.cpp)
+target_link_libraries(polyvol_python PRIVATE polyvol::media polyvol::io polyvol::lut polyvol::mie
+                      Python::NumPy polyvol_warnings)
+if(TARGET polyvol::fit)
+  target_link_libraries(polyvol_python PRIVATE polyvol::fit)
+  target_compile_definitions(polyvol_python PRIVATE POLYVOL_HAVE_FIT=1)
+endif()
+# pybind11 headers trip -Wshadow/-Wconversion; they are system headers for us.
+target_compile_options(polyvol_python PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-shadow -Wno-conversion>)
+set_target_properties(polyvol_python PROPERTIES
+  OUTPUT_NAME _polyvol
+  LIBRARY_OUTPUT_DIRECTORY ${polyvol_py_out}
+  LIBRARY_OUTPUT_DIRECTORY_RELEASE ${polyvol_py_out}
+  LIBRARY_OUTPUT_DIRECTORY_DEBUG ${polyvol_py_out}
+  LIBRARY_OUTPUT_DIRECTORY_RELWITHDEBINFO ${polyvol_py_out})
+
+# The pure-Python package, copied at build time (re-copied when a file changes).
+file(GLOB polyvol_py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/polyvol/*.py)
+set(polyvol_py_copied)
+foreach(src IN LISTS polyvol_py_sources)
+  get_filename_component(name ${src} NAME)
+  add_custom_command(OUTPUT ${polyvol_py_out}/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${src} ${polyvol_py_out}/${name}
+                     DEPENDS ${src} COMMENT "polyvol python: ${name}" VERBATIM)
+  list(APPEND polyvol_py_copied ${polyvol_py_out}/${name})
+endforeach()
+add_custom_target(polyvol_python_files ALL DEPENDS ${polyvol_py_copied})
+add_dependencies(polyvol_python polyvol_python_files)
+
+install(TARGETS polyvol_python LIBRARY DESTINATION ${POLYVOL_PYTHON_INSTALL_DIR}/polyvol COMPONENT python)
+install(FILES ${polyvol_py_sources} DESTINATION ${POLYVOL_PYTHON_INSTALL_DIR}/polyvol COMPONENT python)
+
+if(POLYVOL_TESTS)
+  add_test(NAME python_bindings
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_bindings PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 600)
+endif()

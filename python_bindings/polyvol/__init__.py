@@ -1,0 +1,34 @@
+"""polyvol — physically based single scattering in homogeneous media (Python bindings).
+
+Everything is vectorised over numpy arrays with numpy broadcasting; results are float64.
+Conventions (DESIGN.md §3): μ = cos θ between the direction the light travels and the direction
+towards the eye (μ = +1 forward); phase functions are normalised, ∫ p dΩ = 1 [1/sr]; coefficients
+are in 1/length of the caller's world unit; colours are linear RGB, last axis of length 3.
+
+Submodules: ``polyvol.phase`` (phase functions, samplers), ``polyvol.lut`` (point/spot tables and
+their files), ``polyvol.mie`` (Lorenz–Mie), ``polyvol.fit`` (phase fitting), ``polyvol.plot``
+(matplotlib figures, imported on demand), ``polyvol.presets``.
+
+Bad arguments raise :class:`ValidationError` (a ``ValueError``; ``.field``/``.value``) with the
+C++ message, ``TypeError`` for wrong kinds of arguments, and ``OSError`` for I/O failures.
+"""
+
+from . import _polyvol
+from ._polyvol import Medium, PhaseTerm, ValidationError, presets
+from . import phase, lut, mie, fit
+from ._inscatter import inscatter_directional, inscatter_point, inscatter_spot
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Medium", "PhaseTerm", "ValidationError", "presets", "phase", "lut", "mie", "fit",
+    "inscatter_directional", "inscatter_point", "inscatter_spot", "__version__",
+]
+
+
+def __getattr__(name):
+    # polyvol.plot needs matplotlib; import it only when asked for.
+    if name == "plot":
+        import importlib
+        return importlib.import_module(".plot", __name__)
+    raise AttributeError(f"module 'polyvol' has no attribute {name!r}")
