@@ -15,6 +15,8 @@ option(POLYVOL_TOOLS  "Build the command-line tools"        ${POLYVOL_TOP_LEVEL}
 option(POLYVOL_FIT    "Build the Ceres-based phase fitting" ${POLYVOL_TOP_LEVEL})
 option(POLYVOL_VULKAN "Build the Vulkan layer"              ${POLYVOL_TOP_LEVEL})
 option(POLYVOL_PYTHON "Build the Python bindings"           ${POLYVOL_TOP_LEVEL})
+option(POLYVOL_FUZZ   "Build the libFuzzer targets (clang)"  OFF)
+set(POLYVOL_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined (empty: none)")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,6 +31,9 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+
+# Sanitizer flags for every target of a checking build tree (cmake/Sanitizers.cmake).
+include(cmake/Sanitizers.cmake OPTIONAL)
 
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
@@ -70,6 +75,9 @@ if(POLYVOL_BENCH)
 endif()
 if(POLYVOL_PYTHON)
   add_subdirectory(python_bindings)
+endif()
+if(POLYVOL_FUZZ AND EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/CMakeLists.txt)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- install + export + package config -------------------------------------------------------
