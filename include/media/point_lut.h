@@ -30,7 +30,9 @@
 #include "color.h"
 #include "errors.h"
 #include "half.h"
+#include "kernels/point_inscatter.h"
 #include "kernels/point_light.h"
+#include "kernels/transmittance.h"
 #include "medium.h"
 #include "quadrature.h"
 
@@ -357,72 +359,56 @@ double composite_gauss_legendre8(F&& f, double a, double b, int panels) {
   return total;
 }
 
-// Direct composite Gauss–Legendre (8 panels × 8 points) in ξ of
-// Σ_i σ_s,i p_i(−sin ξ) e^{−u (y(ξ) − y_a)} over [ξ_a, ξ_b] for channel c, times E_a: used where
-// the two-lookup difference is ill-conditioned (see the header).
-inline double point_direct(const Medium& m, int c, double u, double xi_a, double xi_b, double e_a) {
-  auto f = [&](double xi) {
-    double sp = 0.0;
-    for (const PhaseTerm& t : m.terms()) sp += t.sigma_s[c] * t.phase.evaluate(-std::sin(xi), m.mode());
-    return sp * std::exp(-u * y_difference(xi, xi_a));
-  };
-  return e_a * composite_gauss_legendre8(f, xi_a, xi_b, 8);
-}
-
 }  // namespace detail
 
 inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::dvec3 o, glm::dvec3 v,
                            double t_a, double t_b) {
+  // The per-segment math is the shader-shared kernels/point_inscatter.h; only the lookups (and
+  // the medium's Σσ_s,i p_i for the direct path) are supplied here.
   const Medium& m = lut.medium();
-  double t0, h;
-  kernels::point_light_geometry(o, v, light.position, t0, h);
-  h = std::max(h, light.min_distance);
-  const double da = t_a - t0, db = t_b - t0;
-  const double ra = std::sqrt(h * h + da * da);
-  const double ya = kernels::point_y(da, ra, h);
   const bool b_inf = std::isinf(t_b);
-  const double rb = b_inf ? HUGE_VAL : std::sqrt(h * h + db * db);
-  const double yb = b_inf ? HUGE_VAL : kernels::point_y(db, rb, h);
+  double h, ya, yb, pa, pb, dy;
+  kernels::point_segment_geometry(o, v, light.position, light.min_distance, t_a, b_inf ? 0.0 : t_b, b_inf, h,
+                                  ya, yb, pa, pb, dy);
   const double wp = lut.peak_width(), wb = lut.back_peak_width();
   const double xa = kernels::point_lut_x_from_y(ya, wp, wb);
   const double xb = b_inf ? 1.0 : kernels::point_lut_x_from_y(yb, wp, wb);
   const Rgb st = m.sigma_t();
   const int nt = lut.channels();
   // Per-term lookup results: on the stack for up to 16 terms (no allocation per ray).
-  double ra_s[16], rb_s[16];
-  std::vector<double> ra_h, rb_h;
-  double* ra_v = ra_s;
-  double* rb_v = rb_s;
+  double r_s[16];
+  std::vector<double> r_h;
+  double* r_v = r_s;
   if (nt > 16) {
-    ra_h.resize(static_cast<std::size_t>(nt));
-    rb_h.resize(static_cast<std::size_t>(nt));
-    ra_v = ra_h.data();
-    rb_v = rb_h.data();
+    r_h.resize(static_cast<std::size_t>(nt));
+    r_v = r_h.data();
   }
+  auto weighted = [&](int c) {
+    double sum = 0.0;
+    for (int i = 0; i < nt; ++i) sum += m.terms()[std::size_t(i)].sigma_s[c] * r_v[std::size_t(i)];
+    return sum;
+  };
+  auto sigma_s_phase = [&m](int c, double mu) {
+    double sp = 0.0;
+    for (const PhaseTerm& t : m.terms()) sp += t.sigma_s[c] * t.phase.evaluate(mu, m.mode());
+    return sp;
+  };
   Rgb out(0.0);
   for (int c = 0; c < 3; ++c) {
     const double u = st[c] * h;
-    const double ea = std::exp(-st[c] * (t_a + ra));
-    const double eb = b_inf ? 0.0 : std::exp(-st[c] * (t_b + rb));
-    lut.lookup(lut_layer_one, xa, kernels::point_lut_z_from_uy(u, ya, wp), ra_v);
-    const double fa = kernels::point_lut_envelope(u, ya, wp);
-    double first = 0.0, second = 0.0;
-    for (int i = 0; i < nt; ++i) first += m.terms()[std::size_t(i)].sigma_s[c] * ra_v[std::size_t(i)];
-    first *= ea * fa;
-    if (!b_inf && eb > 0.0) {
-      lut.lookup(lut_layer_one, xb, kernels::point_lut_z_from_uy(u, yb, wp), rb_v);
-      const double fb = kernels::point_lut_envelope(u, yb, wp);
-      for (int i = 0; i < nt; ++i) second += m.terms()[std::size_t(i)].sigma_s[c] * rb_v[std::size_t(i)];
-      second *= eb * fb;
+    const double ea = kernels::transmittance(st[c], pa);
+    const double eb = b_inf ? 0.0 : kernels::transmittance(st[c], pb);
+    lut.lookup(lut_layer_one, xa, kernels::point_lut_z_from_uy(u, ya, wp), r_v);
+    const double first = kernels::point_endpoint_term(ea, u, ya, wp, weighted(c));
+    double second = 0.0;
+    if (eb > 0.0) {
+      lut.lookup(lut_layer_one, xb, kernels::point_lut_z_from_uy(u, yb, wp), r_v);
+      second = kernels::point_endpoint_term(eb, u, yb, wp, weighted(c));
     }
-    const double diff = first - second;
     double l;
-    if (!(diff > 0.0) || first > lut.conditioning_limit() * diff) {
-      const double xi_a = 2.0 * std::atan(ya) - 0.5 * MEDIA_PI;
-      const double xi_b = b_inf ? 0.5 * MEDIA_PI : 2.0 * std::atan(yb) - 0.5 * MEDIA_PI;
-      l = detail::point_direct(m, c, u, xi_a, xi_b, ea);
-    } else {
-      l = diff;
+    if (!kernels::point_combine(first, second, lut.conditioning_limit(), l)) {
+      l = kernels::point_direct_segment(sigma_s_phase, c, u, kernels::point_xi_from_y(ya),
+                                        kernels::point_xi_width(ya, yb, dy, b_inf), ea, 8);
     }
     out[c] = light.intensity[c] * l / h;
   }

@@ -69,6 +69,11 @@ struct SpotLight {
 Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir,
                                      double t_a, double t_b);
 
+// The custom-falloff in-scatter over a segment [c0, c1] already clipped to the cone (the table is
+// not needed: the quadrature reads only the medium).
+Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double c0,
+                                  double c1);
+
 // The spotlight in-scatter through the table (fixed needs a 3-layer table).
 Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double t_a,
                    double t_b);
@@ -84,11 +89,7 @@ struct SpotFrame {
 // ŵ: the unit vector from the light to the ray's closest point (any unit vector ⊥ v when the ray
 // passes through the light).
 inline glm::dvec3 spot_w_hat(const SpotLight& s, glm::dvec3 o, glm::dvec3 v) {
-  double t0, h;
-  kernels::point_light_geometry(o, v, s.position, t0, h);
-  const glm::dvec3 w = o + t0 * v - s.position;
-  if (h > 0.0) return w / h;
-  return glm::normalize(std::abs(v.x) < 0.9 ? glm::cross(v, glm::dvec3(1, 0, 0)) : glm::cross(v, glm::dvec3(0, 1, 0)));
+  return kernels::spot_w_hat(o, v, s.position);
 }
 
 inline SpotFrame spot_frame(const SpotLight& s, glm::dvec3 o, glm::dvec3 v) {
@@ -115,11 +116,11 @@ inline const quad::GaussLegendreRule& spot_gl_rule(int n) {
 // s = c asinh(z/c)), for the
 // clipped segment δ ∈ [δ_a, δ_b] (δ = t − t0), u = σ_t,c h, falloff exponent n.
 inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, double cos_outer, double n,
-                                   int nodes, double da, double db, bool b_inf, double u) {
-  double sa, sb, e_za;
-  const int panels = kernels::spot_custom_interval(da, db, b_inf, fr.h, u, sa, sb, e_za);
+                                   int nodes, double da, double db, double dt, bool b_inf, double u) {
+  double sa, width, e_za;
+  const int panels = kernels::spot_custom_interval(da, db, dt, b_inf, fr.h, u, sa, width, e_za);
   const quad::GaussLegendreRule& rule = spot_gl_rule(nodes);
-  const double half = 0.5 * (sb - sa) / panels;
+  const double half = 0.5 * width / panels;
   double sum = 0.0;
   for (int p = 0; p < panels; ++p) {
     const double mid = sa + (2 * p + 1) * half;
@@ -182,6 +183,25 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
   return out;
 }
 
+inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double c0,
+                                         double c1) {
+  const detail::SpotFrame fr = detail::spot_frame(s, o, v);
+  const double h = fr.h;
+  const double da = c0 - fr.t0, db = c1 - fr.t0;
+  const bool b_inf = std::isinf(c1);
+  const double ra = std::sqrt(h * h + da * da);
+  const Rgb st = m.sigma_t();
+  Rgb out(0.0);
+  for (int c = 0; c < 3; ++c) {
+    const double ea = std::exp(-st[c] * (c0 + ra));
+    if (ea == 0.0 || s.intensity[c] == 0.0) continue;
+    const double integral =
+        detail::spot_custom_integral(m, c, fr, s.cos_outer, s.power, s.nodes, da, db, c1 - c0, b_inf, st[c] * h);
+    out[c] = s.intensity[c] * ea * integral / h;
+  }
+  return out;
+}
+
 inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double t_a,
                           double t_b) {
   s.validate();
@@ -208,15 +228,7 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
   const Rgb st = m.sigma_t();
   Rgb out(0.0);
 
-  if (s.falloff == SpotFalloff::custom) {
-    for (int c = 0; c < 3; ++c) {
-      const double ea = std::exp(-st[c] * (c0 + ra));
-      if (ea == 0.0 || s.intensity[c] == 0.0) continue;
-      const double integral = detail::spot_custom_integral(m, c, fr, s.cos_outer, s.power, s.nodes, da, db, b_inf, st[c] * h);
-      out[c] = s.intensity[c] * ea * integral / h;
-    }
-    return out;
-  }
+  if (s.falloff == SpotFalloff::custom) return inscatter_spot_custom_clipped(m, s, o, v, c0, c1);
 
   // Fixed falloff: three tails per endpoint.
   if (lut.layers() < 3) fail("lut.layers", double(lut.layers()), "the fixed spotlight falloff needs a 3-layer table");
@@ -253,7 +265,7 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
     if (!(diff > 0.0) || mag[0] + mag[1] > 4.0 * lut.conditioning_limit() * diff) {
       // Ill-conditioned (grazing the cone edge, or a short segment): the custom rule with N = 1.
       const double ea = std::exp(-st[c] * (c0 + ra));
-      l = ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, s.nodes, da, db, b_inf, u);
+      l = ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, s.nodes, da, db, c1 - c0, b_inf, u);
     } else {
       l = diff;
     }

@@ -15,11 +15,18 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "media/errors.h"
 
 namespace media::vk {
+
+// "VK_ERROR_DEVICE_LOST" etc. (the enumerant's name; "VkResult(<n>)" for unknown values).
+std::string to_string(VkResult r);
+// Error{ErrorCode::vulkan, "<call> failed: <VkResult name>"}.
+Error vulkan_error(std::string_view call, VkResult r);
 
 struct HeadlessOptions {
   bool validation = true;           // enable VK_LAYER_KHRONOS_validation + debug messenger
@@ -44,7 +51,17 @@ class HeadlessDevice {
   uint32_t queue_family() const { return queue_family_; }
   const VkPhysicalDeviceProperties& properties() const { return props_; }
   bool maintenance4_enabled() const { return maintenance4_; }
+  // The feature chain the device was created with (VkPhysicalDeviceFeatures2 → Vulkan13Features):
+  // depthClamp, dualSrcBlend, independentBlend, dynamicRendering, synchronization2 and
+  // maintenance4 are enabled whenever the device offers them.  Pass it to
+  // media::vk::ContextCreateInfo::enabled_features.
+  const VkPhysicalDeviceFeatures2& enabled_features() const { return enabled2_; }
   std::string device_name() const { return props_.deviceName; }
+  // VkPhysicalDeviceLimits::subTexelPrecisionBits: the fixed-point bits of sub-texel position
+  // the device's bilinear filter weights are guaranteed (≥ 4 by the spec; docs/gpu.md).
+  uint32_t subtexel_precision_bits() const { return props_.limits.subTexelPrecisionBits; }
+  // Every physical device's name and Vulkan version, as seen by the instance (for messages).
+  const std::vector<std::string>& available_devices() const { return available_; }
 
   // Validation messages (warning or error severity) received so far; thread-safe.
   std::vector<std::string> validation_messages() const;
@@ -71,6 +88,9 @@ class HeadlessDevice {
   VkCommandPool pool_ = VK_NULL_HANDLE;
   VkPhysicalDeviceProperties props_{};
   bool maintenance4_ = false;
+  VkPhysicalDeviceFeatures2 enabled2_{};
+  VkPhysicalDeviceVulkan13Features enabled13_{};
+  std::vector<std::string> available_;
   struct Log;
   std::unique_ptr<Log> log_;
 };

@@ -7,6 +7,9 @@
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) buffer Data { float v[]; } data;
 
+// The point-light direct path's medium hook (kernels/point_inscatter.h): Σ_i σ_s,i,c p_i(μ).
+float media_point_sigma_s_phase(int channel, float mu) { return (0.1 + 0.01 * float(channel)) * phase_hg(mu, 0.37); }
+
 void main() {
   uint i = gl_GlobalInvocationID.x;
   float mu = data.v[i];
@@ -38,8 +41,23 @@ void main() {
   acc += t0p + hp + point_y(mu, 2.0, 1.5) + point_lut_x_from_y(mu, 0.02, 0.5);
   acc += point_lut_z_from_uy(0.3, mu, 0.02) + point_lut_u_from_zy(0.5, mu, 0.02);
   acc += point_lut_envelope(0.3, mu, 0.02) + lut_uv_from_unit(mu, 512.0) + lut_unit_from_uv(mu, 512.0);
+  {
+    float hq, yqa, yqb, pqa, pqb, dyq, lq;
+    point_segment_geometry(vec3(0.0), vec3(1.0, 0.0, 0.0), vec3(mu, 1.0, 2.0), 1e-3, 0.0, 5.0, false, hq, yqa, yqb,
+                           pqa, pqb, dyq);
+    float sa = point_endpoint_term(transmittance(0.1, pqa), 0.1 * hq, yqa, 0.02, 0.3);
+    float sb = point_endpoint_term(transmittance(0.1, pqb), 0.1 * hq, yqb, 0.02, 0.2);
+    if (!point_combine(sa, sb, 2.0, lq))
+      lq = point_direct_segment(0, 0.1 * hq, point_xi_from_y(yqa), point_xi_width(yqa, yqb, dyq, false), 1.0, 8);
+    acc += lq;
+  }
   acc += attenuation(MEDIA_ATTENUATION_INVERSE_POLYNOMIAL, mu + 1.0, 1.0, 0.1, 0.01, 0.0);
   acc += attenuation_polynomial(mu, 0.1, 0.02, 0.003) + attenuation_inverse_square(mu + 2.0);
   acc += spot_falloff(mu, 0.8, 2.5) + spot_falloff_inside(mu, 0.8, 0.0);
+  {
+    float sa, sw, eza, smu;
+    int np = spot_custom_interval(-0.3, 2.0, 2.3, false, 0.5, 0.01, sa, sw, eza);
+    acc += float(np) + spot_custom_weight(sa + 0.5 * sw, eza, 0.01, 0.3, 0.9, 0.8, 2.5, smu) + smu + spot_asinh(mu);
+  }
   data.v[i] = acc;
 }

@@ -6,7 +6,9 @@
 #include "phase_sampling.h"
 #include "transmittance.h"
 #include "point_light.h"
+#include "point_inscatter.h"
 #include "cone.h"
 #include "spot_falloff.h"
+#include "spot_inscatter.h"
 #include "attenuation.h"
 #endif

@@ -24,10 +24,15 @@ MEDIA_KERNEL Real phase_rayleigh(Real mu) {
   return Real(3.0 / (16.0 * MEDIA_PI)) * (Real(1) + mu * mu);
 }
 
-// The HG denominator base 1 + g² − 2gμ, written as (1 − g)² + 2g(1 − μ) so that the forward peak
-// (μ → 1, g → 1) keeps full relative precision: the naive form loses log10(1/(1−g)²) digits.
+// The HG denominator base 1 + g² − 2gμ, written as (1 − |g|)² + 2|g|(1 − sgn(g) μ): a sum of two
+// non-negative terms, so the peak (μ → sgn g, |g| → 1) keeps full relative precision.  The naive
+// form loses log10(1/(1 − |g|)²) digits there, and so does (1 − g)² + 2g(1 − μ) for g < 0: its
+// two terms cancel at the backward peak (in float, g = −0.9999 at μ = −1 gave b = 0 and p = Inf).
+// sgn(0) is taken as +1 so the form stays smooth in g at 0 (ceres::Jet derivatives).
 MEDIA_KERNEL Real hg_base(Real mu, Real g) {
-  return (Real(1) - g) * (Real(1) - g) + Real(2) * g * (Real(1) - mu);
+  Real s = g < Real(0) ? Real(-1) : Real(1);
+  Real ag = s * g;
+  return (Real(1) - ag) * (Real(1) - ag) + Real(2) * ag * (Real(1) - s * mu);
 }
 
 // Henyey–Greenstein 1941: p = (1 − g²) / (4π (1 + g² − 2gμ)^{3/2}).  Mean cosine g.

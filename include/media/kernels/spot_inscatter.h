@@ -34,7 +34,7 @@
 // algebraically there; it is the worst case (N = 2.5).
 //
 // Use: spot_custom_interval() once per channel, then for each Gauss–Legendre node s_k (weights
-// w_k, on [s_a, s_b]) accumulate w_k · Σσ_s,i p_i(μ_k) · spot_custom_weight(s_k, …) and multiply
+// w_k, on [s_a, s_a + width]) accumulate w_k · Σσ_s,i p_i(μ_k) · spot_custom_weight(s_k, …) and multiply
 // by I e^{−σ_t (t_a + r_a)}/h.  The caller supplies the phase sum (in C++ from the Medium, in GLSL
 // from the generated medium functions), so this file needs no medium.
 #ifndef MEDIA_KERNELS_SPOT_INSCATTER_H
@@ -55,22 +55,56 @@ MEDIA_KERNEL Real spot_asinh(Real x) {
 
 #define MEDIA_SPOT_S_SCALE 1.5
 
+// ŵ, the unit vector from the light P to the ray's closest point, as cross(v, cross(v, P − o))/h
+// rather than (o + t0 v − P)/h: the latter, in fp32 for a ray passing close to a distant light
+// (κ = |P − o|/h ≫ 1), carries an error of ~4εκ ALONG v (so a·ŵ mixes in a·v), while the cross
+// products keep ŵ ⊥ v to rounding and leave only the rotation about v that the inputs' own
+// rounding implies.  Any unit vector ⊥ v for a ray through the light.
+MEDIA_KERNEL MEDIA_VEC3 spot_w_hat(MEDIA_VEC3 o, MEDIA_VEC3 v, MEDIA_VEC3 light) {
+  MEDIA_VEC3 c = cross(v, light - o);
+  MEDIA_VEC3 w = cross(c, v);  // (P − o) − ((P − o)·v) v = P − x(t0) for unit v
+  Real wl = length(w);
+  if (wl > Real(0)) return -w / wl;
+  MEDIA_VEC3 e = abs(v.x) < Real(0.9) ? MEDIA_VEC3(Real(1), Real(0), Real(0)) : MEDIA_VEC3(Real(0), Real(1), Real(0));
+  return normalize(cross(v, e));
+}
+
 // The s-interval of the clipped segment, δ_a = t_a − t0 and δ_b = t_b − t0 (δ_b may be +inf:
-// pass b_infinite = true), h > 0 the (clamped) ray–light distance, u = σ_t h ≥ 0.  The far end
-// is cut where u (e^z − e^{z_a}) reaches 27.6 (the rest is < 1e-12 of the start's weight) and
-// at z_a + 40 (sech z < 1e-17 relative: the whole tail of an optically empty infinite ray).
-// e_za = e^{z_a}.  Returns the number of Gauss–Legendre panels to use, each at most 8 long in s.
-MEDIA_KERNEL int spot_custom_interval(Real delta_a, Real delta_b, bool b_infinite, Real h, Real u,
-                                      MEDIA_OUT(Real) s_a, MEDIA_OUT(Real) s_b, MEDIA_OUT(Real) e_za) {
+// pass b_infinite = true), Δt = t_b − t_a as the caller has it (exact for fp32 inputs), h > 0 the
+// (clamped) ray–light distance, u = σ_t h ≥ 0.  The far end is cut where u (e^z − e^{z_a}) reaches
+// 27.6 (the rest is < 1e-12 of the start's weight) and at z_a + 40 (sech z < 1e-17 relative: the
+// whole tail of an optically empty infinite ray).  Returns s_a and the WIDTH s_b − s_a, formed
+// without subtracting the rounded ends (in fp32 those carry ε|s| each, which on a short segment
+// far from the ray's closest approach is most of the width):
+//   z_b − z_a = asinh((δ_b r_a − δ_a r_b)/h²), δ_b r_a − δ_a r_b = h² Δt (δ_a + δ_b)/(δ_b r_a + δ_a r_b)
+//   when δ_a, δ_b have the same sign (and directly otherwise: the terms then add);
+//   asinh X − asinh Y = asinh(X√(1 + Y²) − Y√(1 + X²)), rationalised the same way, X − Y = Δz/c.
+// e_za = e^{z_a}.  The return value is the number of Gauss–Legendre panels, each ≤ 8 long in s.
+MEDIA_KERNEL Real spot_asinh_difference(Real x, Real y, Real x_minus_y) {
+  Real px = sqrt(Real(1) + x * x), py = sqrt(Real(1) + y * y);
+  Real q = x * py - y * px;
+  if (x * y > Real(0)) q = x_minus_y * (x + y) / (x * py + y * px);
+  return spot_asinh(q);
+}
+
+MEDIA_KERNEL int spot_custom_interval(Real delta_a, Real delta_b, Real dt, bool b_infinite, Real h, Real u,
+                                      MEDIA_OUT(Real) s_a, MEDIA_OUT(Real) width, MEDIA_OUT(Real) e_za) {
   Real z_a = spot_asinh(delta_a / h);
-  Real z_cap = z_a + Real(40);
-  if (u > Real(0)) z_cap = min(z_cap, log(exp(min(z_a, Real(60))) + Real(27.6) / u));
-  Real z_b = b_infinite ? z_cap : min(spot_asinh(delta_b / h), z_cap);
-  z_b = max(z_b, z_a);
+  Real cap = Real(40);
+  if (u > Real(0)) cap = min(cap, log(exp(min(z_a, Real(60))) + Real(27.6) / u) - z_a);
+  Real dz = cap;
+  if (!b_infinite) {
+    Real ra = sqrt(h * h + delta_a * delta_a), rb = sqrt(h * h + delta_b * delta_b);
+    Real q = (delta_b * ra - delta_a * rb) / (h * h);
+    if (delta_a * delta_b > Real(0)) q = dt * (delta_a + delta_b) / (delta_b * ra + delta_a * rb);
+    dz = min(spot_asinh(q), cap);
+  }
+  dz = max(dz, Real(0));
   e_za = exp(z_a);
-  s_a = Real(MEDIA_SPOT_S_SCALE) * spot_asinh(z_a / Real(MEDIA_SPOT_S_SCALE));
-  s_b = Real(MEDIA_SPOT_S_SCALE) * spot_asinh(z_b / Real(MEDIA_SPOT_S_SCALE));
-  return max(1, int(ceil((s_b - s_a) / Real(8))));
+  Real c = Real(MEDIA_SPOT_S_SCALE);
+  s_a = c * spot_asinh(z_a / c);
+  width = c * spot_asinh_difference((z_a + dz) / c, z_a / c, dz / c);
+  return max(1, int(ceil(width / Real(8))));
 }
 
 // The integrand in s, W(z(s)) dz/ds, and the phase argument μ = −tanh z.  sech and tanh come

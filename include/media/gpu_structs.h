@@ -1,0 +1,144 @@
+// GPU-visible structs, one declaration for C++ and GLSL (DESIGN.md §5, STYLE.md practice 6).
+//
+// The same text compiles as C++ (namespace media::gpu, glm members, static_assert'ed layout) and
+// as GLSL (#include after media/kernels/prelude.h, GL_GOOGLE_include_directive), where the
+// structs are used as members of std140 uniform blocks or std430 storage blocks:
+//   layout(std140, binding = 2) uniform MediumBlock { GpuMedium medium; };
+// Layout rule that makes both agree without padding tricks: every member is a 16-byte vec4 or
+// ivec4 (or an array of them), so std140 and std430 offsets and array strides are all multiples
+// of 16 and identical to the C++ layout of alignas(16) structs of glm::vec4/ivec4.  Scalars are
+// packed into the components of those vectors and each field's comment says which.
+//
+// What is here (minimal; the renderer of issue 5 extends it):
+//   GpuMedium            coefficients, phase terms, and the medium-only point/spot table's
+//                        constants (peak widths, size, channel count): what a point-light or
+//                        spotlight LUT lookup needs;
+//   GpuPointLight, GpuSpotLight, GpuDirectionalLight;
+//   phase_term_evaluate  Σ-free evaluation of one phase term from its GPU encoding (a kernel in
+//                        the C++/GLSL common subset, so C++ tests check it equals the C++
+//                        PhaseFunction::evaluate).
+// The C++ builders (from Medium, MediumLut, PointLight) are in src/vulkan/compute.h.
+#ifndef MEDIA_GPU_STRUCTS_H
+#define MEDIA_GPU_STRUCTS_H
+
+#include "kernels/phase.h"
+
+// Most phase terms a GpuMedium holds.
+#define MEDIA_GPU_MAX_TERMS 8
+
+// Phase-term type ids (GpuMedium::term_sigma_s[i].w, as a float holding a small integer).
+#define MEDIA_GPU_PHASE_ISOTROPIC 0
+#define MEDIA_GPU_PHASE_RAYLEIGH 1
+#define MEDIA_GPU_PHASE_HG 2                 // params.x = g
+#define MEDIA_GPU_PHASE_CORNETTE_SHANKS 3    // params.x = g
+#define MEDIA_GPU_PHASE_DRAINE 4             // params.x = g, params.y = α
+#define MEDIA_GPU_PHASE_MIE_HAZY 5
+#define MEDIA_GPU_PHASE_MIE_MURKY 6
+#define MEDIA_GPU_PHASE_HG_DRAINE_MIX 7      // Jendersie–d'Eon with its four parameters fitted on
+                                             // the host in double: params = (g_HG, g_D, α, w_D)
+#define MEDIA_GPU_PHASE_GAMEWORKS_ISOTROPIC 8
+#define MEDIA_GPU_PHASE_GAMEWORKS_RAYLEIGH 9
+#define MEDIA_GPU_PHASE_GAMEWORKS_HG 10      // params.x = g
+#define MEDIA_GPU_PHASE_GAMEWORKS_MIE_HAZY 11
+#define MEDIA_GPU_PHASE_GAMEWORKS_MIE_MURKY 12
+
+// Spotlight falloff modes (GpuSpotLight::falloff.x).
+#define MEDIA_GPU_FALLOFF_NONE 0
+#define MEDIA_GPU_FALLOFF_FIXED 1
+#define MEDIA_GPU_FALLOFF_CUSTOM 2
+
+// GpuMedium::lut_layout.w flags.
+#define MEDIA_GPU_LUT_MANUAL_BILINEAR 1      // filter with texelFetch + fp32 weights (docs/gpu.md)
+
+#ifdef __cplusplus
+#include <cstddef>
+#include <glm/vec4.hpp>
+#define MEDIA_GPU_BEGIN namespace media { namespace gpu {
+#define MEDIA_GPU_END } }
+#define MEDIA_GPU_STRUCT(name) struct alignas(16) name
+#define MEDIA_GPU_VEC4 glm::vec4
+#define MEDIA_GPU_IVEC4 glm::ivec4
+#else
+#define MEDIA_GPU_BEGIN
+#define MEDIA_GPU_END
+#define MEDIA_GPU_STRUCT(name) struct name
+#define MEDIA_GPU_VEC4 vec4
+#define MEDIA_GPU_IVEC4 ivec4
+#endif
+
+MEDIA_GPU_BEGIN
+
+// A homogeneous medium and the layout of its medium-only table (media/point_lut.h) as a
+// sampler2DArray: table layer L (0: w = 1, 1: sin ξ, 2: cos ξ), phase term i lives in array layer
+// L·lut_layout.z + i/4, component i%4 (RGBA32F or RGBA16F texels; unused components 0).
+MEDIA_GPU_STRUCT(GpuMedium) {
+  MEDIA_GPU_VEC4 sigma_t;                            // rgb: σ_t = σ_s + σ_a [1/length]; a: 0
+  MEDIA_GPU_VEC4 lut_shape;                          // x: w, y: w_b (peak widths), z: nx, w: nz
+  MEDIA_GPU_IVEC4 lut_layout;                        // x: terms, y: table layers (1 or 3),
+                                                     // z: array layers per table layer (terms+3)/4,
+                                                     // w: flags (MEDIA_GPU_LUT_*)
+  MEDIA_GPU_VEC4 term_sigma_s[MEDIA_GPU_MAX_TERMS];  // rgb: σ_s,i [1/length]; a: type id
+  MEDIA_GPU_VEC4 term_params[MEDIA_GPU_MAX_TERMS];   // per type, see MEDIA_GPU_PHASE_*
+};
+
+// A point light of radiant intensity I (per channel), h clamped to ≥ min_distance.
+MEDIA_GPU_STRUCT(GpuPointLight) {
+  MEDIA_GPU_VEC4 position;   // xyz: world position; w: min_distance
+  MEDIA_GPU_VEC4 intensity;  // rgb: I; a: 0
+};
+
+// A spotlight: a point light restricted to the cone of half-angle θ around `axis`.
+MEDIA_GPU_STRUCT(GpuSpotLight) {
+  MEDIA_GPU_VEC4 position;   // xyz: apex; w: min_distance
+  MEDIA_GPU_VEC4 axis;       // xyz: unit axis; w: cos θ
+  MEDIA_GPU_VEC4 intensity;  // rgb: I on the axis; a: sin θ (both given: kernels/cone.h trap 6)
+  MEDIA_GPU_VEC4 falloff;    // x: MEDIA_GPU_FALLOFF_*, y: exponent N (custom), z: panels (custom),
+                             // w: 0
+};
+
+// A directional light travelling along `direction` with irradiance E.
+MEDIA_GPU_STRUCT(GpuDirectionalLight) {
+  MEDIA_GPU_VEC4 direction;   // xyz: unit direction the light travels, l; w: 0
+  MEDIA_GPU_VEC4 irradiance;  // rgb: E; a: 1 for light-path extinction from the entry plane
+                              // (kernels/transmittance.h inscatter_directional_extinct), else 0
+};
+
+MEDIA_GPU_END
+
+#ifdef __cplusplus
+namespace media::gpu {
+static_assert(sizeof(GpuMedium) == 48 + 32 * MEDIA_GPU_MAX_TERMS);
+static_assert(offsetof(GpuMedium, lut_shape) == 16 && offsetof(GpuMedium, lut_layout) == 32);
+static_assert(offsetof(GpuMedium, term_sigma_s) == 48);
+static_assert(offsetof(GpuMedium, term_params) == 48 + 16 * MEDIA_GPU_MAX_TERMS);
+static_assert(sizeof(GpuPointLight) == 32 && offsetof(GpuPointLight, intensity) == 16);
+static_assert(sizeof(GpuSpotLight) == 64 && offsetof(GpuSpotLight, axis) == 16 &&
+              offsetof(GpuSpotLight, intensity) == 32 && offsetof(GpuSpotLight, falloff) == 48);
+static_assert(sizeof(GpuDirectionalLight) == 32 && offsetof(GpuDirectionalLight, irradiance) == 16);
+}  // namespace media::gpu
+#endif
+
+MEDIA_BEGIN_KERNELS
+
+// One phase term p_i(μ) from its GPU encoding (type id, params); 0 for an unknown id.
+MEDIA_KERNEL Real phase_term_evaluate(int type, Real p0, Real p1, Real p2, Real p3, Real mu) {
+  Real p = Real(0);
+  if (type == MEDIA_GPU_PHASE_ISOTROPIC) p = phase_isotropic(mu);
+  if (type == MEDIA_GPU_PHASE_RAYLEIGH) p = phase_rayleigh(mu);
+  if (type == MEDIA_GPU_PHASE_HG) p = phase_hg(mu, p0);
+  if (type == MEDIA_GPU_PHASE_CORNETTE_SHANKS) p = phase_cornette_shanks(mu, p0);
+  if (type == MEDIA_GPU_PHASE_DRAINE) p = phase_draine(mu, p0, p1);
+  if (type == MEDIA_GPU_PHASE_MIE_HAZY) p = phase_mie_hazy(mu);
+  if (type == MEDIA_GPU_PHASE_MIE_MURKY) p = phase_mie_murky(mu);
+  if (type == MEDIA_GPU_PHASE_HG_DRAINE_MIX) p = (Real(1) - p3) * phase_hg(mu, p0) + p3 * phase_draine(mu, p1, p2);
+  if (type == MEDIA_GPU_PHASE_GAMEWORKS_ISOTROPIC) p = phase_gameworks_isotropic(mu);
+  if (type == MEDIA_GPU_PHASE_GAMEWORKS_RAYLEIGH) p = phase_gameworks_rayleigh(mu);
+  if (type == MEDIA_GPU_PHASE_GAMEWORKS_HG) p = phase_gameworks_hg(mu, p0);
+  if (type == MEDIA_GPU_PHASE_GAMEWORKS_MIE_HAZY) p = phase_gameworks_mie_hazy(mu);
+  if (type == MEDIA_GPU_PHASE_GAMEWORKS_MIE_MURKY) p = phase_gameworks_mie_murky(mu);
+  return p;
+}
+
+MEDIA_END_KERNELS
+
+#endif  // MEDIA_GPU_STRUCTS_H

@@ -1,0 +1,164 @@
+// Point-light in-scatter from the medium-only tail table: the per-segment combination shared by
+// the C++ inscatter_point (media/point_lut.h) and shaders (DESIGN.md §4.3; the table and its
+// maps are in kernels/point_light.h).
+//
+// For the ray x(t) = o + t v and a light at P (closest approach t0, distance h from the line,
+// clamped to h ≥ min_distance), the in-scatter of channel c over [t_a, t_b] is
+//   L_c = (I_c/h) [S_a − S_b],   S_e = E_e F(u, y_e) Σ_i σ_s,i,c R_i(x_e, z_e),
+//   E_e = e^{−σ_t,c (t_e + r_e)},  u = σ_t,c h,  x_e = x(y_e),  z_e = z(u, y_e).
+// E carries the exponents combined analytically (e^{−σ_t t0} e^{−u y} = e^{−σ_t (t + r)}): no
+// overflow for t0 < 0, no difference of two large G values.  The caller does the table lookups
+// (CPU: MediumLut::lookup; GPU: a sampler2DArray, hardware or manual bilinear) and passes the
+// σ_s-weighted sum Σ_i σ_s,i,c R_i to point_endpoint_term.
+//
+// Conditioning: the difference S_a − S_b amplifies the table's relative error by
+// κ = S_a/(S_a − S_b).  Where κ > limit (2 in polyvol) — a short segment carrying a small part
+// of the tail, then optically thin across (S_b ≥ S_a/2), so its integrand is smooth — the segment
+// is integrated directly by point_direct_segment: composite Gauss–Legendre (panels × 8 points) in
+// ξ of Σ_i σ_s,i,c p_i(−sin ξ) e^{−u (y(ξ) − y_a)}, times E_a.
+//
+// The direct path needs Σ_i σ_s,i,c p_i(μ), which depends on the medium:
+//   - C++: point_direct_segment takes it as a callable sigma_s_phase(int channel, Real mu);
+//   - GLSL: the including shader defines
+//       float media_point_sigma_s_phase(int channel, float mu);   // channel 0, 1, 2 = r, g, b
+//     anywhere in the shader (this file declares its prototype); the medium is a shader-side
+//     constant (a uniform block or specialisation constants).  A shader that never calls
+//     point_direct_segment need not define it (glslang drops unreachable functions).
+// Only the signature line differs between the two; the body below is one source.
+//
+// Float precision (GLSL): e^{−σ_t (t + r)} carries the absolute rounding of its argument,
+// ≈ ε σ_t (t + r) relative, plus the exp's own 3 + 2|x| ulp (Vulkan's bound); everything else is
+// a few ulp times κ ≤ 2 (tests/gpu_point_test.cpp measures it).
+#ifndef MEDIA_KERNELS_POINT_INSCATTER_H
+#define MEDIA_KERNELS_POINT_INSCATTER_H
+
+#include "prelude.h"
+#include "point_light.h"
+
+MEDIA_BEGIN_KERNELS
+
+// Per-ray geometry of the segment [t_a, t_b] (t_b = ∞ when b_inf; then y_b, path_b, dy are 0 and
+// unused).  h is clamped to ≥ min_distance; y_e = (δ_e + r_e)/h (kernels::point_y),
+// path_e = t_e + r_e (the light's path length to the eye via x(t_e)), and dy = y_b − y_a formed
+// without cancellation: since r_b − r_a = (δ_b − δ_a)(δ_a + δ_b)/(r_a + r_b),
+//   y_b − y_a = (t_b − t_a)(1 + (δ_a + δ_b)/(r_a + r_b))/h = (t_b − t_a)(y_a + y_b)/(r_a + r_b),
+// a product of positive terms (the subtraction y_b − y_a loses everything for a short segment far
+// from the light, exactly where the direct path below is used).
+MEDIA_KERNEL void point_segment_geometry(MEDIA_VEC3 o, MEDIA_VEC3 v, MEDIA_VEC3 light, Real min_distance,
+                                         Real t_a, Real t_b, bool b_inf, MEDIA_OUT(Real) h,
+                                         MEDIA_OUT(Real) y_a, MEDIA_OUT(Real) y_b,
+                                         MEDIA_OUT(Real) path_a, MEDIA_OUT(Real) path_b, MEDIA_OUT(Real) dy) {
+  Real t0 = Real(0);
+  point_light_geometry(o, v, light, t0, h);
+  h = max(h, min_distance);
+  Real da = t_a - t0;
+  Real ra = sqrt(h * h + da * da);
+  y_a = point_y(da, ra, h);
+  path_a = t_a + ra;
+  y_b = Real(0);
+  path_b = Real(0);
+  dy = Real(0);
+  if (!b_inf) {
+    Real db = t_b - t0;
+    Real rb = sqrt(h * h + db * db);
+    y_b = point_y(db, rb, h);
+    path_b = t_b + rb;
+    dy = (t_b - t_a) * ((y_a + y_b) / (ra + rb));
+  }
+}
+
+// The segment's width ξ_b − ξ_a in ξ = 2 atan y − π/2, without cancellation:
+// 2 atan(dy/(1 + y_a y_b)) (the atan subtraction formula), and for t_b = ∞ (ξ_b = π/2)
+// π − 2 atan y_a = 2 atan(1/y_a).  The direct path needs the width to full RELATIVE precision,
+// and Vulkan allows GLSL's atan 4096 ulp: below 1/8 the argument goes through the odd series
+// z − z³/3 + … + z⁹/9 instead (truncation z¹¹/11 < 2.3e-11 relative).
+MEDIA_KERNEL Real point_atan_small(Real z) {
+  Real z2 = z * z;
+  Real series = z * (Real(1) - z2 * (Real(1.0 / 3.0) - z2 * (Real(0.2) - z2 * (Real(1.0 / 7.0) - z2 * Real(1.0 / 9.0)))));
+  return abs(z) < Real(0.125) ? series : atan(z);
+}
+MEDIA_KERNEL Real point_xi_width(Real y_a, Real y_b, Real dy, bool b_inf) {
+  Real w_inf = y_a >= Real(1) ? Real(2) * point_atan_small(Real(1) / y_a) : Real(MEDIA_PI) - Real(2) * atan(y_a);
+  return b_inf ? w_inf : Real(2) * point_atan_small(dy / (Real(1) + y_a * y_b));
+}
+
+// ξ = 2 atan y − π/2 ∈ [−π/2, π/2) for finite y ≥ 0.
+MEDIA_KERNEL Real point_xi_from_y(Real y) { return Real(2) * atan(y) - Real(0.5 * MEDIA_PI); }
+
+// One endpoint's term S = E F(u, y) Σ_i σ_s,i R_i, given E = e^{−σ_t path} and the weighted sum.
+MEDIA_KERNEL Real point_endpoint_term(Real e, Real u, Real y, Real w, Real weighted_r) {
+  return weighted_r * (e * point_lut_envelope(u, y, w));
+}
+
+// l = S_a − S_b when it is positive and κ = S_a/(S_a − S_b) ≤ kappa_limit; returns false (l = 0)
+// when the direct path must be used instead.
+MEDIA_KERNEL bool point_combine(Real s_a, Real s_b, Real kappa_limit, MEDIA_OUT(Real) l) {
+  Real diff = s_a - s_b;
+  bool ok = diff > Real(0) && !(s_a > kappa_limit * diff);
+  l = ok ? diff : Real(0);
+  return ok;
+}
+
+// y(ξ_a + φ) − y(ξ_a) with y = tan A, A = π/4 + ξ/2, as sin(φ/2)/(cos(A_a + φ/2) cos A_a): no
+// cancellation, and φ ≥ 0 enters as the offset itself (not as a difference of two ξ).  Valid for
+// ξ_a, ξ_a + φ ∈ [−π/2, π/2) (the cosines stay positive; guarded against 0).
+MEDIA_KERNEL Real point_y_offset(Real xi_a, Real phi) {
+  Real a0 = Real(0.25 * MEDIA_PI) + Real(0.5) * xi_a;
+  Real c = max(cos(a0 + Real(0.5) * phi) * cos(a0), Real(1e-30));
+  return sin(Real(0.5) * phi) / c;
+}
+
+// The 8-point Gauss–Legendre rule on a panel of half-width hw: node offset hw·x_k from the panel's
+// centre and weight hw·w_k, k ∈ [0, 8), nodes ascending.
+MEDIA_KERNEL Real gauss_legendre8_node(Real hw, int k) {
+  int j = k < 4 ? 3 - k : k - 4;
+  Real x = Real(0.18343464249564980494);
+  if (j == 1) x = Real(0.52553240991632898582);
+  if (j == 2) x = Real(0.79666647741362673959);
+  if (j == 3) x = Real(0.96028985649753623168);
+  return k < 4 ? -hw * x : hw * x;
+}
+MEDIA_KERNEL Real gauss_legendre8_weight(Real hw, int k) {
+  int j = k < 4 ? 3 - k : k - 4;
+  Real w = Real(0.36268378337836198297);
+  if (j == 1) w = Real(0.31370664587788728734);
+  if (j == 2) w = Real(0.22238103445337447054);
+  if (j == 3) w = Real(0.10122853629037625915);
+  return hw * w;
+}
+
+// E_a ∫_0^{Δξ} Σ_i σ_s,i,c p_i(−sin(ξ_a + φ)) e^{−u (y(ξ_a + φ) − y(ξ_a))} dφ by composite 8-point
+// Gauss–Legendre over `panels` equal panels (polyvol uses 8), for ξ_a ∈ [−π/2, π/2) and the width
+// Δξ = point_xi_width(…) ≥ 0.  The integration runs over the offset φ from ξ_a, so a short
+// segment keeps full relative precision in fp32 (ξ_b − ξ_a would cancel).  Used where κ > limit:
+// the segment is then optically thin across, the integrand smooth and bounded, and the rule's
+// error far below the table's.
+#ifdef __cplusplus
+#define MEDIA_POINT_SIGMA_S_PHASE(c, mu) sigma_s_phase(c, mu)
+template <typename Real, typename SigmaSPhase>
+inline Real point_direct_segment(SigmaSPhase&& sigma_s_phase, int channel, Real u, Real xi_a, Real width, Real e_a,
+                                 int panels)
+#else
+#define MEDIA_POINT_SIGMA_S_PHASE(c, mu) media_point_sigma_s_phase(c, mu)
+float media_point_sigma_s_phase(int channel, float mu);
+float point_direct_segment(int channel, float u, float xi_a, float width, float e_a, int panels)
+#endif
+{
+  Real panel = width / Real(panels);
+  Real half_width = Real(0.5) * panel;
+  Real total = Real(0);
+  for (int j = 0; j < panels; ++j) {
+    Real mid = (Real(j) + Real(0.5)) * panel;
+    for (int k = 0; k < 8; ++k) {
+      Real phi = mid + gauss_legendre8_node(half_width, k);
+      Real f = MEDIA_POINT_SIGMA_S_PHASE(channel, -sin(xi_a + phi)) * exp(-u * point_y_offset(xi_a, phi));
+      total += gauss_legendre8_weight(half_width, k) * f;
+    }
+  }
+  return e_a * total;
+}
+#undef MEDIA_POINT_SIGMA_S_PHASE
+
+MEDIA_END_KERNELS
+
+#endif  // MEDIA_KERNELS_POINT_INSCATTER_H

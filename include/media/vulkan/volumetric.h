@@ -1,0 +1,197 @@
+// polyvol's Vulkan layer: polygonal light volumes recorded into the caller's command buffers
+// (DESIGN.md §5).  This is the only public header family that includes Vulkan.
+//
+// An engine keeps its device, queues, memory and frame graph.  A VolumetricContext is created on
+// the caller's device and owns only its own pipelines, LUT images and internal buffers (the
+// accumulation target, its depth-stencil, the light-volume vertex/index buffers).  No global
+// state: several contexts may coexist, on one device or several.
+//
+// Per frame, on one command buffer the caller has begun (outside any render pass):
+//   ctx.begin_accumulation(cmd, scene_depth, viewer, medium);
+//   for each light: ctx.render_volume(cmd, shadow_map, light, volume);
+//   ctx.end_accumulation(cmd);
+//   ctx.apply_lighting(cmd, target, post);        // C = L_in + C_scene · T (dual-source blend)
+// The caller's images stay in the layouts it declares (SceneDepth::layout, ShadowMap::layout,
+// ColorTarget::layout); the context inserts the barriers its own passes need against
+// VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT on the caller's images and returns them in the declared
+// layout.
+//
+// Light-volume accounting: each fragment of a light's volume mesh adds (back face) or subtracts
+// (front face) L_s(eye → fragment); fragments behind the scene surface instead count in the
+// stencil (back +1, front −1), and a full-screen pass adds L_s(eye → scene) where the count is
+// non-zero (the scene point is inside the lit volume).  A camera inside a volume needs no special
+// case.  Directional lights close their volume with a far-plane pass.
+//
+// How the accounting is made exact.  Every L_s(eye → t) is the CUMULATIVE in-scatter from the
+// eye along the pixel's ray (directional: the closed form; omni: the medium-only table's tail
+// lookups; spot: the ray clipped exactly to the cone first), so a closed volume crossed at
+// t_1 < t_2 < … sums to the integral over the lit segments.  The mesh is rasterised with DEPTH
+// CLAMP (VkPhysicalDeviceFeatures::depthClamp, required): triangles are then not clipped at the
+// viewer's near or far plane (only at w = 0 and the side planes), so the mesh stays closed on
+// screen — a camera inside a volume, and volumes reaching past the far plane, need no special
+// case.  t is taken from the interpolated eye-relative position (not from the clamped depth).
+// Directional lights: the original's far-plane pass closed volumes cut open by the far plane;
+// with depth clamp nothing is cut open, and a volume face beyond the far plane gets the clamped
+// depth 1 (0 reversed), fails the strict depth test against the scene (the far plane itself for
+// sky pixels) and is counted in the stencil, whose pass adds L_s(eye → scene) — the far-plane
+// pass IS the stencil pass.  So every light type takes the same path.
+// The scene depth is treated as a surface everywhere (sky = the far plane): T and L_in both
+// stop there.
+//
+// Conventions: a perspective viewer (eye at a finite point); Vulkan depth [0, 1], standard or
+// reversed-Z viewers and shadow maps; framebuffer y down; shadow maps per kernels/shadow_volume.h
+// (the lit region's exact definition, shared with the CPU reference), cube faces per
+// media/vulkan/shadow_faces.h.
+//
+// Frames in flight: the context keeps frames_in_flight sets of per-frame uniforms and
+// descriptor sets; begin_accumulation reuses those of the frame frames_in_flight calls earlier,
+// so the caller must have waited for that frame's work (the usual per-frame fence).
+//
+// Errors: creation and the per-frame calls return Result (ErrorCode::vulkan / invalid_data /
+// unsupported) naming the failing call or field; nothing is thrown across this boundary.
+#ifndef MEDIA_VULKAN_VOLUMETRIC_H
+#define MEDIA_VULKAN_VOLUMETRIC_H
+
+#include <vulkan/vulkan.h>
+
+#include <glm/glm.hpp>
+#include <memory>
+
+#include "media/attenuation.h"
+#include "media/errors.h"
+#include "media/point_lut.h"
+#include "media/spot.h"
+#include "media/vulkan/shadow_faces.h"
+
+namespace media::vk {
+
+struct ContextCreateInfo {
+  VkPhysicalDevice physical_device = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  uint32_t queue_family = 0;
+  VkQueue upload_queue = VK_NULL_HANDLE;  // used only by create_medium() for LUT uploads
+  VkExtent2D max_extent{0, 0};            // largest viewport the context will render
+  // The features the caller enabled at vkCreateDevice: a VkPhysicalDeviceFeatures2 whose pNext
+  // chain holds (at least) VkPhysicalDeviceVulkan13Features.  Required: depthClamp, dualSrcBlend
+  // (apply_lighting), Vulkan 1.3 dynamicRendering and synchronization2.  create() checks each and
+  // names the missing one (e.g. "enabled_features.depthClamp"); a device cannot be queried for
+  // its enabled features, hence this pointer (read during create() only).
+  const VkPhysicalDeviceFeatures2* enabled_features = nullptr;
+  uint32_t frames_in_flight = 2;          // see "Frames in flight" above; >= 1
+  uint32_t max_lights_per_frame = 16;     // render_volume calls between begin/end; >= 1
+};
+
+// The viewer of a frame (perspective).  Depth is Vulkan's [0, 1]; with reversed_z the near plane
+// maps to 1.  extent must equal the scene depth's size and be within max_extent.
+struct Viewer {
+  glm::mat4 view_proj{1.0f};  // world → clip, as used for the scene depth
+  glm::vec3 eye{0.0f};        // world-space eye position
+  VkExtent2D extent{0, 0};    // viewport size in pixels (the scene depth's size)
+  bool reversed_z = false;
+};
+
+// The caller's scene depth (sampled: VK_IMAGE_USAGE_SAMPLED_BIT, depth aspect).
+struct SceneDepth {
+  VkImage image = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;  // depth aspect, 2D
+  VkImageLayout layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  VkFormat format = VK_FORMAT_D32_SFLOAT;
+};
+
+// A light's shadow map (depth, sampled).
+enum class ShadowMapKind { simple, dual_paraboloid, cube };
+struct ShadowMap {
+  ShadowMapKind kind = ShadowMapKind::simple;
+  VkImage image = VK_NULL_HANDLE;
+  // simple: a 2D view; cube: a 2D-ARRAY view of the 6 faces (layer f = face f of
+  // shadow_faces.h; not a CUBE view: the mesh fetches texels by index).  Depth aspect only.
+  // render_volume records a compute dispatch (outside any render pass) before its draws.
+  // dual_paraboloid: not supported (its volume is not polygonal; kernels/shadow_volume.h).
+  VkImageView view = VK_NULL_HANDLE;
+  // A layout a compute shader may sample in (the mesh vertices are built by a compute pass):
+  // SHADER_READ_ONLY_OPTIMAL,
+  // DEPTH_STENCIL_READ_ONLY_OPTIMAL, DEPTH_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or GENERAL.
+  VkImageLayout layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  VkExtent2D extent{0, 0};            // texels per face, >= 2 per axis
+  // simple: world → light clip space (orthographic for directional, perspective for spot).
+  // cube: world → light view (the light at the origin); the faces are
+  // cube_face_view_proj(f, light_view_proj, near_plane, far_plane, reversed_z).
+  glm::mat4 light_view_proj{1.0f};
+  float near_plane = 0.1f, far_plane = 100.0f;  // cube only
+  bool reversed_z = false;
+};
+
+enum class LightType { directional, spot, omni };
+struct Light {
+  LightType type = LightType::spot;
+  glm::vec3 position{0.0f};           // spot, omni
+  glm::vec3 direction{0.0f, -1.0f, 0.0f};  // directional: the direction light travels; spot: the axis
+  glm::vec3 intensity{1.0f};          // directional: irradiance E; spot/omni: intensity I
+  float cos_outer = 0.9f;             // spot: cos θ_o in [1e-4, 1)
+  // spot: none, fixed (linear in cos φ; a 3-layer table), custom (exponent `power`), each as
+  // media::inscatter_spot computes it (media/spot.h, kernels/spot_inscatter.h).
+  SpotFalloff falloff = SpotFalloff::fixed;
+  float power = 1.0f;                 // spot, custom falloff exponent N >= 0
+  int nodes = 17;                     // spot: Gauss–Legendre nodes of the custom rule (and of fixed's
+                                      // fallback), 1…64; SpotLight::nodes (quality knob)
+  Attenuation attenuation = Attenuation::inverse_square();  // spot, omni: inverse_square only
+  float min_distance = 1e-3f;         // clamp of the ray–light distance h
+};
+// Light types and shadow maps: directional and spot take a simple map, omni a cube map.
+
+struct VolumeDesc {
+  int mesh_resolution = 0;  // vertices per shadow-map side; 0 = one per texel (the only value yet)
+  // Added to the FORWARD shadow depth ζ (kernels/shadow_volume.h: z, or 1 − z for reversed-Z)
+  // before the mesh is built: > 0 moves occluders away from the light.
+  float depth_bias = 0.0f;
+};
+
+// The caller's colour target: composited in place with C = L_in + C_scene · T.
+struct ColorTarget {
+  VkImage image = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+  VkImageLayout layout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  VkFormat format = VK_FORMAT_R16G16B16A16_SFLOAT;
+};
+struct PostDesc {
+  float exposure = 1.0f;  // multiplies L_in before compositing
+};
+// ColorTarget::layout: COLOR_ATTACHMENT_OPTIMAL, ATTACHMENT_OPTIMAL or GENERAL (not changed).
+
+// A medium uploaded to the device: its LUT as a sampled image plus constants.
+class DeviceMedium;
+
+class VolumetricContext {
+ public:
+  static Result<std::unique_ptr<VolumetricContext>> create(const ContextCreateInfo& info);
+  ~VolumetricContext();
+
+  // Uploads `lut` (and its medium's constants) once; the handle stays valid until destroyed
+  // with the context or by destroy_medium.
+  Result<std::shared_ptr<DeviceMedium>> create_medium(const MediumLut& lut);
+
+  // Copies the scene depth into the context's depth attachment, clears the accumulation target
+  // and the stencil, writes the frame's constants.  The scene depth must stay valid (and in its
+  // layout) until apply_lighting has been recorded and executed.
+  Result<bool> begin_accumulation(VkCommandBuffer cmd, const SceneDepth& depth, const Viewer& viewer,
+                                  const std::shared_ptr<DeviceMedium>& medium);
+  Result<bool> render_volume(VkCommandBuffer cmd, const ShadowMap& shadow, const Light& light,
+                             const VolumeDesc& volume = {});
+  Result<bool> end_accumulation(VkCommandBuffer cmd);
+  Result<bool> apply_lighting(VkCommandBuffer cmd, const ColorTarget& target, const PostDesc& post = {});
+
+  // The accumulated in-scatter (RGBA32F, linear; alpha unused) after end_accumulation, in
+  // SHADER_READ_ONLY_OPTIMAL: for read-back in tests and tools.
+  VkImage accumulation_image() const;
+  VkImageView accumulation_view() const;
+
+  class Impl;
+
+ private:
+  explicit VolumetricContext(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace media::vk
+
+#endif  // MEDIA_VULKAN_VOLUMETRIC_H

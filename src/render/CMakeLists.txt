@@ -1,0 +1,27 @@
+# polyvol_render_lib — demo scenes, the Vulkan scene renderer (shadow maps, lit scene, the volume
+# layer, the ray-marching baseline), the CPU reference renderer, metrics and image output; and
+# the polyvol-render CLI (issue 5).  Not installed: a tool and test library.
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
+
+add_library(polyvol_render_lib STATIC
+  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/png_write.cpp)
+target_include_directories(polyvol_render_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/io ${PROJECT_SOURCE_DIR}/lut)
+target_link_libraries(polyvol_render_lib
+  PUBLIC polyvol::media polyvol::io polyvol::lut polyvol::vk_headless polyvol::vulkan
+  PRIVATE OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json polyvol_warnings)
+target_include_directories(polyvol_render_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+polyvol_embed_spirv(polyvol_render_lib render_shaders.h
+  SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow.vert
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/scene.vert
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/scene.frag
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/raymarch.comp
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/readback.comp
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+
+add_executable(polyvol-render render_main.cpp)
+target_link_libraries(polyvol-render PRIVATE polyvol_render_lib CLI11::CLI11 nlohmann_json::nlohmann_json polyvol_warnings)
+install(TARGETS polyvol-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

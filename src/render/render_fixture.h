@@ -1,0 +1,124 @@
+// Shared set-up of the render tests (tests/render_*_test.cpp): one validated HeadlessDevice, one
+// medium table (cached on disk between the per-test processes) and one SceneRenderer per
+// process, and the GPU-vs-reference comparison.  Header-only; test code, not part of the tool.
+#ifndef POLYVOL_SRC_RENDER_RENDER_FIXTURE_H
+#define POLYVOL_SRC_RENDER_RENDER_FIXTURE_H
+
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "headless.h"
+#include "lut_file.h"
+#include "media/presets.h"
+#include "metrics.h"
+#include "reference.h"
+#include "scene_renderer.h"
+
+namespace media::render::fixture {
+
+// The test medium: radiation fog of 120 m visibility (σ_t = 0.0326/m), 10 µm droplets — forward
+// peaked (Jendersie–d'Eon), optical depths 0.1–3 across the scenes.  Table 512 × 128 (fp32):
+// its interpolation error (~1e-3 relative, README) is 40× below the 1 % bar.
+inline Medium test_medium() { return presets::fog(120.0, 10.0); }
+
+inline const MediumLut& test_lut() {
+  static const MediumLut lut = [] {
+#ifdef POLYVOL_RENDER_TEST_CACHE
+    const std::string path = std::string(POLYVOL_RENDER_TEST_CACHE) + "/render_test_fog120_512x128.exr";
+    if (auto loaded = load_lut(path); loaded) return std::move(loaded).value().lut;
+#endif
+    LutOptions o;
+    o.nx = 512;
+    o.nz = 128;
+    MediumLut built = MediumLut::build(test_medium(), o);
+#ifdef POLYVOL_RENDER_TEST_CACHE
+    (void)save_lut(built, path, LutFileInfo{});  // atomic; a concurrent writer is harmless
+#endif
+    return built;
+  }();
+  return lut;
+}
+
+inline vk::HeadlessDevice& device() {
+  static std::unique_ptr<vk::HeadlessDevice> dev = [] {
+    auto r = vk::HeadlessDevice::create();
+    if (!r) throw std::runtime_error(r.error().message);
+    return std::move(r).value();
+  }();
+  return *dev;
+}
+
+inline constexpr VkExtent2D kMaxExtent{256, 256};
+
+inline SceneRenderer& renderer() {
+  static std::unique_ptr<SceneRenderer> r = [] {
+    auto c = SceneRenderer::create(device(), test_lut(), kMaxExtent);
+    if (!c) throw std::runtime_error(c.error().message);
+    return std::move(c).value();
+  }();
+  return *r;
+}
+
+struct Comparison {
+  FrameResult frame;
+  ImageRgb reference;
+  ImageError error;
+  ReferenceStats stats;
+  // Pixels whose GPU in-scatter exceeds the UNSHADOWED in-scatter of the whole view segment
+  // (an upper bound: the integrand is ≥ 0 and the lit set a subset) by more than 1 % + 1e-6·peak
+  // — non-physical values the image metrics could average away.
+  int over_bound = 0;
+  std::string over_bound_first;  // the worst one, described
+};
+
+inline Comparison render_and_compare(const Scene& scene, const LightSetup& light, const RenderSettings& s) {
+  auto f = renderer().render(scene, light, s);
+  if (!f) throw std::runtime_error(f.error().message);
+  Comparison c;
+  c.frame = std::move(f).value();
+  c.reference = render_reference(test_lut().medium(), c.frame.light, c.frame.shadows, c.frame.view, 0, &c.stats);
+  c.error = compare_images(c.frame.inscatter, c.reference);
+  const ReferenceView& v = c.frame.view;
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(v.view_proj));
+  double worst = 0.0;
+  for (int y = 0; y < v.height; ++y) {
+    for (int x = 0; x < v.width; ++x) {
+      glm::dvec3 dir;
+      double len;
+      pixel_ray(v, inv, x, y, dir, len);
+      const Rgb full = reference_segment(test_lut().medium(), c.frame.light, v.eye, dir, 0.0, len);
+      for (int ch = 0; ch < 3; ++ch) {
+        const double g = c.frame.inscatter.at(x, y, ch), excess = g - (1.01 * full[ch] + 1e-6 * c.error.peak);
+        if (excess > 0.0) {
+          ++c.over_bound;
+          if (excess > worst) {
+            worst = excess;
+            char buf[200];
+            std::snprintf(buf, sizeof buf, "pixel (%d, %d) channel %d: gpu %.6g, reference %.6g, unshadowed bound %.6g",
+                          x, y, ch, g, double(c.reference.at(x, y, ch)), full[ch]);
+            c.over_bound_first = buf;
+          }
+        }
+      }
+    }
+  }
+  return c;
+}
+
+inline std::string describe(const Comparison& c) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "PSNR %.2f dB, relative RMSE %.3e, peak %.4g, max |err| %.3g at (%d, %d) (gpu %.4g, ref %.4g); "
+                "reference %.2f s, %llu lit intervals",
+                c.error.psnr_db, c.error.relative_rmse, c.error.peak, c.error.max_abs, c.error.max_x, c.error.max_y,
+                double(c.frame.inscatter.at(c.error.max_x, c.error.max_y, 1)),
+                double(c.reference.at(c.error.max_x, c.error.max_y, 1)), c.stats.seconds,
+                static_cast<unsigned long long>(c.stats.lit_intervals));
+  return buf;
+}
+
+}  // namespace media::render::fixture
+
+#endif  // POLYVOL_SRC_RENDER_RENDER_FIXTURE_H

@@ -1,0 +1,268 @@
+// polyvol-render: renders a demo scene with the Vulkan volume layer on a headless device and
+// writes the no-scatter, in-scatter and composite images (tonemapped PNG + linear OpenEXR) and a
+// JSON report with per-pass GPU times; optionally the CPU reference (PSNR / relative RMSE) and
+// the ray-marching baseline.  Every input is validated before anything is rendered; on bad input
+// it prints one line to stderr, writes nothing and exits non-zero.
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <string>
+
+#include "atomic_write.h"
+#include "headless.h"
+#include "image.h"
+#include "lut_file.h"
+#include "media/medium_json.h"
+#include "media/presets.h"
+#include "metrics.h"
+#include "reference.h"
+#include "scene_renderer.h"
+#include "scenes.h"
+
+namespace {
+
+using media::render::ImageRgb;
+using Clock = std::chrono::steady_clock;
+
+struct Failure {
+  int code;
+  std::string message;
+};
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+bool parse_size(const std::string& s, int& w, int& h, int lo, int hi) {
+  static const std::regex re(R"(^([0-9]{1,5})x([0-9]{1,5})$)");
+  std::smatch m;
+  if (!std::regex_match(s, m, re)) return false;
+  w = std::stoi(m[1]);
+  h = std::stoi(m[2]);
+  return w >= lo && w <= hi && h >= lo && h <= hi;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json error_json(const media::render::ImageError& e) {
+  return {{"psnr_db", number_or_null(e.psnr_db)},
+          {"relative_rmse", number_or_null(e.relative_rmse)},
+          {"peak", e.peak},
+          {"max_abs_error", e.max_abs},
+          {"max_abs_error_pixel", {e.max_x, e.max_y}}};
+}
+
+struct Options {
+  std::string scene = "dusty-room", light = "spot", medium = "fog", size = "640x360", out;
+  std::string lut_size = "512x128";
+  bool reference = false, json = false, reversed_z = false, validation = false;
+  int raymarch = 0, shadow_size = 0, threads = 0;
+  double exposure = 0.0, bias = 0.0;
+};
+
+int run(const Options& o) {
+  // ---- validate everything first ----------------------------------------------------------------
+  auto scene_opt = media::render::make_scene(o.scene);
+  if (!scene_opt) throw Failure{2, "unknown scene '" + o.scene + "' (one of: dusty-room, street, forest)"};
+  media::render::Scene scene = std::move(*scene_opt);
+  auto kind = media::render::light_kind_from_string(o.light);
+  if (!kind) throw Failure{2, "unknown light '" + o.light + "' (one of: directional, spot, omni)"};
+  media::Medium medium;
+  if (auto p = media::presets::by_name(o.medium)) {
+    medium = *p;
+  } else if (o.medium.ends_with(".json") || std::filesystem::is_regular_file(o.medium)) {
+    auto r = media::load_medium(o.medium);
+    if (!r) throw Failure{2, "medium: " + r.error().message};
+    medium = r.value();
+  } else {
+    std::string names;
+    for (const std::string& n : media::presets::names()) names += (names.empty() ? "" : ", ") + n;
+    throw Failure{2, "unknown medium '" + o.medium + "' (a preset: " + names + "; or a medium .json file)"};
+  }
+  int width = 0, height = 0, lut_nx = 0, lut_nz = 0;
+  if (!parse_size(o.size, width, height, 1, 8192)) {
+    throw Failure{2, "bad --size '" + o.size + "' (expected WxH, each in 1..8192)"};
+  }
+  if (!parse_size(o.lut_size, lut_nx, lut_nz, 8, 8192)) {
+    throw Failure{2, "bad --lut-size '" + o.lut_size + "' (expected NXxNZ, each in 8..8192)"};
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (o.out.empty()) throw Failure{2, "--out DIR is required"};
+  if (fs::exists(o.out, ec) && !fs::is_directory(o.out, ec)) throw Failure{2, "--out '" + o.out + "' is not a directory"};
+  if (!fs::exists(o.out, ec)) {
+    fs::create_directories(o.out, ec);
+    if (ec) throw Failure{2, "cannot create output directory '" + o.out + "': " + ec.message()};
+  }
+  if (::access(o.out.c_str(), W_OK | X_OK) != 0) throw Failure{2, "output directory '" + o.out + "' is not writable"};
+
+  // ---- render -----------------------------------------------------------------------------------
+  nlohmann::json report;
+  const auto t_bake = Clock::now();
+  media::LutOptions lo;
+  lo.nx = lut_nx;
+  lo.nz = lut_nz;
+  lo.threads = o.threads;
+  const media::MediumLut lut = media::MediumLut::build(medium, lo);
+  const double bake_s = seconds_since(t_bake);
+
+  media::vk::HeadlessOptions ho;
+  ho.validation = o.validation;
+  auto dev_r = media::vk::HeadlessDevice::create(ho);
+  if (!dev_r) throw Failure{1, dev_r.error().message};
+  auto dev = std::move(dev_r).value();
+  auto renderer_r = media::render::SceneRenderer::create(*dev, lut, {uint32_t(width), uint32_t(height)});
+  if (!renderer_r) throw Failure{1, renderer_r.error().message};
+  auto renderer = std::move(renderer_r).value();
+  media::render::RenderSettings rs;
+  rs.width = width;
+  rs.height = height;
+  rs.light = *kind;
+  rs.reversed_z = o.reversed_z;
+  rs.raymarch_samples = o.raymarch;
+  rs.shadow_size = o.shadow_size;
+  rs.volume_bias = o.bias;
+  const auto t_render = Clock::now();
+  auto frame_r = renderer->render(scene, rs);
+  if (!frame_r) throw Failure{1, frame_r.error().message};
+  const media::render::FrameResult frame = std::move(frame_r).value();
+  const double render_s = seconds_since(t_render);
+  const double exposure = o.exposure > 0.0 ? o.exposure : scene.exposure;
+
+  std::optional<ImageRgb> reference;
+  media::render::ReferenceStats ref_stats;
+  if (o.reference) {
+    reference = media::render::render_reference(medium, frame.light, frame.shadows, frame.view, o.threads, &ref_stats);
+  }
+
+  // ---- report -----------------------------------------------------------------------------------
+  report["scene"] = scene.name;
+  report["light"] = o.light;
+  report["medium"] = medium.name().empty() ? o.medium : medium.name();
+  report["size"] = {width, height};
+  report["device"] = dev->device_name();
+  report["settings"] = {{"reversed_z", o.reversed_z},
+                        {"shadow_size", frame.light.shadow_size},
+                        {"shadow_faces", frame.shadows.faces.size()},
+                        {"volume_bias", o.bias},
+                        {"mesh_resolution", 0},
+                        {"lut_size", {lut_nx, lut_nz}},
+                        {"triangles", scene.mesh.triangle_count()},
+                        {"exposure", exposure},
+                        {"tonemap", "PNG: ACES filmic fit (Narkowicz 2015) of exposure * linear, then the sRGB OETF; "
+                                    "EXR: linear float RGB"},
+                        {"validation", o.validation}};
+  nlohmann::json gpu = nlohmann::json::object();
+  for (const auto& p : frame.gpu_ms) gpu[p.pass] = p.ms;
+  report["gpu_ms"] = gpu.empty() ? nlohmann::json(nullptr) : gpu;
+  nlohmann::json wall = nlohmann::json::object();
+  double wall_total = 0.0;
+  for (const auto& p : frame.wall_ms) {
+    wall[p.pass] = p.ms;
+    wall_total += p.ms;
+  }
+  wall["total"] = wall_total;
+  report["wall_ms"] = wall;
+  report["timing_note"] = "gpu_ms: timestamp queries per pass; wall_ms: submit-to-fence wall time of each pass's own "
+                          "submission (on a CPU device such as lavapipe, which defers rasterisation past the "
+                          "timestamps, only wall_ms is meaningful per pass)";
+  report["cpu_s"] = {{"lut_bake", bake_s}, {"gpu_frame_wall", render_s}};
+  if (reference) {
+    nlohmann::json r = error_json(media::render::compare_images(frame.inscatter, *reference));
+    r["seconds"] = ref_stats.seconds;
+    r["threads"] = ref_stats.threads;
+    r["lit_intervals"] = ref_stats.lit_intervals;
+    r["metric"] = "inscatter vs CPU reference; PSNR peak = the reference's max channel value; "
+                  "relative RMSE = |a - r|_2 / |r|_2 over all pixels and channels";
+    report["reference"] = r;
+  }
+  if (o.raymarch > 0) {
+    nlohmann::json r;
+    r["samples"] = o.raymarch;
+    for (const auto& p : frame.gpu_ms) {
+      if (p.pass == "raymarch") r["gpu_ms"] = p.ms;
+    }
+    for (const auto& p : frame.wall_ms) {
+      if (p.pass == "raymarch") r["wall_ms"] = p.ms;
+    }
+    r["against"] = reference ? "reference" : "volume";
+    r["error"] = error_json(media::render::compare_images(frame.raymarch, reference ? *reference : frame.inscatter));
+    report["raymarch"] = r;
+  }
+  if (o.validation) report["validation_messages"] = dev->validation_messages();
+
+  // ---- files (each atomic; report.json last) -------------------------------------------------------
+  const fs::path dir(o.out);
+  std::vector<std::string> files;
+  auto check = [&](const media::Result<bool>& r) {
+    if (!r) throw Failure{1, r.error().message};
+  };
+  auto image = [&](const std::string& stem, const ImageRgb& img) {
+    check(media::render::write_png((dir / (stem + ".png")).string(), img, exposure));
+    check(media::render::write_exr((dir / (stem + ".exr")).string(), img));
+    files.push_back(stem + ".png");
+    files.push_back(stem + ".exr");
+  };
+  image("noscatter", frame.noscatter);
+  image("inscatter", frame.inscatter);
+  image("final", frame.final_image);
+  if (reference) image("reference", *reference);
+  if (o.raymarch > 0) image("raymarch", frame.raymarch);
+  files.push_back("report.json");
+  report["files"] = files;
+  const std::string text = report.dump(2) + "\n";
+  check(media::io::write_file_atomic((dir / "report.json").string(), text));
+  if (o.json) std::cout << text;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"polyvol-render: render a demo scene's light shafts with polygonal light volumes (Vulkan, headless) "
+               "and write PNG/EXR images and a JSON report."};
+  Options o;
+  app.add_option("--scene", o.scene, "dusty-room | street | forest")->capture_default_str();
+  app.add_option("--light", o.light, "directional | spot | omni")->capture_default_str();
+  app.add_option("--medium", o.medium, "a preset name (polyvol-media lists them) or a medium JSON file")
+      ->capture_default_str();
+  app.add_option("--size", o.size, "image size WxH")->capture_default_str();
+  app.add_option("--out", o.out, "output directory (created if missing)")->required();
+  app.add_flag("--reference", o.reference, "also render the CPU reference and report PSNR / relative RMSE");
+  app.add_option("--raymarch", o.raymarch, "also run the ray-marching baseline with N samples per pixel")
+      ->check(CLI::Range(1, 65536));
+  app.add_flag("--json", o.json, "print report.json to stdout");
+  app.add_flag("--reversed-z", o.reversed_z, "reversed-Z camera depth");
+  app.add_option("--shadow-size", o.shadow_size, "shadow-map texels per side (default: the scene's)")
+      ->check(CLI::Range(2, 4096));
+  app.add_option("--lut-size", o.lut_size, "medium table size NXxNZ")->capture_default_str();
+  app.add_option("--exposure", o.exposure, "PNG exposure (default: the scene's)")->check(CLI::PositiveNumber);
+  app.add_option("--bias", o.bias, "light-volume depth bias (forward light-depth units)")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--threads", o.threads, "CPU threads for the table bake and the reference (0: all)")
+      ->check(CLI::Range(0, 1024));
+  app.add_flag("--validation", o.validation, "enable the Vulkan validation layers and report their messages");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "polyvol-render: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    return run(o);
+  } catch (const Failure& f) {
+    std::cerr << "polyvol-render: " << f.message << "\n";
+    return f.code;
+  } catch (const std::exception& e) {
+    std::cerr << "polyvol-render: " << e.what() << "\n";
+    return 1;
+  }
+}

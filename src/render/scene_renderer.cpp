@@ -1,0 +1,803 @@
+// The Vulkan scene renderer (see scene_renderer.h).  Plain Vulkan 1.3 (dynamic rendering,
+// synchronization2); buffers and compute pipelines from src/vulkan/compute.h.
+#include "scene_renderer.h"
+
+#include <array>
+#include <cstring>
+#include <chrono>
+#include <functional>
+
+#include "compute.h"
+#include "media/half.h"
+#include "render_shaders.h"
+#include "render_structs.h"
+
+namespace media::render {
+
+namespace {
+
+#define PV_CHECK(call)                                           \
+  do {                                                           \
+    if (VkResult pv_r = (call); pv_r != VK_SUCCESS) return vk::vulkan_error(#call, pv_r); \
+  } while (0)
+
+// Owned Vulkan objects of one frame (destroyed in reverse order of creation).
+struct Garbage {
+  VkDevice device = VK_NULL_HANDLE;
+  std::vector<std::function<void()>> items;
+  ~Garbage() {
+    if (device != VK_NULL_HANDLE) vkDeviceWaitIdle(device);
+    for (auto it = items.rbegin(); it != items.rend(); ++it) (*it)();
+  }
+};
+
+struct Image {
+  VkImage image = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+};
+
+Result<Image> create_image(vk::HeadlessDevice& dev, Garbage& g, VkFormat format, uint32_t w, uint32_t h,
+                           uint32_t layers, VkImageUsageFlags usage, bool cube) {
+  VkImageCreateInfo ci{};
+  ci.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
+  ci.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
+  ci.imageType = VK_IMAGE_TYPE_2D;
+  ci.format = format;
+  ci.extent = {w, h, 1};
+  ci.mipLevels = 1;
+  ci.arrayLayers = layers;
+  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+  ci.usage = usage;
+  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  Image img;
+  PV_CHECK(vkCreateImage(dev.device(), &ci, nullptr, &img.image));
+  VkDevice d = dev.device();
+  VkImage handle = img.image;
+  g.items.push_back([d, handle] { vkDestroyImage(d, handle, nullptr); });
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(d, img.image, &req);
+  VkMemoryAllocateInfo ai{};
+  ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = dev.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  if (ai.memoryTypeIndex == UINT32_MAX) ai.memoryTypeIndex = dev.find_memory_type(req.memoryTypeBits, 0);
+  PV_CHECK(vkAllocateMemory(d, &ai, nullptr, &img.memory));
+  VkDeviceMemory mem = img.memory;
+  g.items.push_back([d, mem] { vkFreeMemory(d, mem, nullptr); });
+  PV_CHECK(vkBindImageMemory(d, img.image, img.memory, 0));
+  return img;
+}
+
+Result<VkImageView> create_view(vk::HeadlessDevice& dev, Garbage& g, VkImage image, VkImageViewType type,
+                                VkFormat format, VkImageAspectFlags aspect, uint32_t base_layer, uint32_t layers) {
+  VkImageViewCreateInfo ci{};
+  ci.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
+  ci.image = image;
+  ci.viewType = type;
+  ci.format = format;
+  ci.subresourceRange = {aspect, 0, 1, base_layer, layers};
+  VkImageView view;
+  PV_CHECK(vkCreateImageView(dev.device(), &ci, nullptr, &view));
+  VkDevice d = dev.device();
+  g.items.push_back([d, view] { vkDestroyImageView(d, view, nullptr); });
+  return view;
+}
+
+Result<VkShaderModule> create_module(VkDevice d, Garbage& g, std::span<const uint32_t> spirv) {
+  VkShaderModuleCreateInfo ci{};
+  ci.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+  ci.codeSize = spirv.size_bytes();
+  ci.pCode = spirv.data();
+  VkShaderModule m;
+  PV_CHECK(vkCreateShaderModule(d, &ci, nullptr, &m));
+  g.items.push_back([d, m] { vkDestroyShaderModule(d, m, nullptr); });
+  return m;
+}
+
+void barrier(VkCommandBuffer cb, VkImage image, VkImageAspectFlags aspect, uint32_t layers, VkImageLayout from,
+             VkImageLayout to, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+             VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
+  VkImageMemoryBarrier2 b{};
+  b.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2;
+  b.srcStageMask = src_stage;
+  b.srcAccessMask = src_access;
+  b.dstStageMask = dst_stage;
+  b.dstAccessMask = dst_access;
+  b.oldLayout = from;
+  b.newLayout = to;
+  b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {aspect, 0, 1, 0, layers};
+  VkDependencyInfo di{};
+  di.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO;
+  di.imageMemoryBarrierCount = 1;
+  di.pImageMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cb, &di);
+}
+
+void memory_barrier(VkCommandBuffer cb, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
+  VkMemoryBarrier2 b{};
+  b.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2;
+  b.srcStageMask = src_stage;
+  b.srcAccessMask = src_access;
+  b.dstStageMask = dst_stage;
+  b.dstAccessMask = dst_access;
+  VkDependencyInfo di{};
+  di.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO;
+  di.memoryBarrierCount = 1;
+  di.pMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cb, &di);
+}
+
+void copy_image_to_buffer(VkCommandBuffer cb, VkImage image, VkImageAspectFlags aspect, uint32_t w, uint32_t h,
+                          uint32_t layers, VkBuffer buffer) {
+  VkBufferImageCopy r{};
+  r.imageSubresource = {aspect, 0, 0, layers};
+  r.imageExtent = {w, h, 1};
+  vkCmdCopyImageToBuffer(cb, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &r);
+}
+
+struct GraphicsPipelineDesc {
+  std::span<const uint32_t> vert, frag;  // frag may be empty (depth only)
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  bool color = false;
+  bool reversed_z = false;
+  bool full_vertex = false;  // position + normal + albedo, else position only
+};
+
+Result<VkPipeline> create_graphics_pipeline(VkDevice d, Garbage& g, const GraphicsPipelineDesc& desc) {
+  Result<VkShaderModule> vm = create_module(d, g, desc.vert);
+  if (!vm) return vm.error();
+  VkPipelineShaderStageCreateInfo stages[2]{};
+  stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = vm.value();
+  stages[0].pName = "main";
+  uint32_t stage_count = 1;
+  if (!desc.frag.empty()) {
+    Result<VkShaderModule> fm = create_module(d, g, desc.frag);
+    if (!fm) return fm.error();
+    stages[1] = stages[0];
+    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[1].module = fm.value();
+    stage_count = 2;
+  }
+  VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+  VkVertexInputAttributeDescription attrs[3] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                                                {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
+                                                {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 24}};
+  VkPipelineVertexInputStateCreateInfo vi{};
+  vi.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
+  vi.vertexBindingDescriptionCount = 1;
+  vi.pVertexBindingDescriptions = &vb;
+  vi.vertexAttributeDescriptionCount = desc.full_vertex ? 3 : 1;
+  vi.pVertexAttributeDescriptions = attrs;
+  VkPipelineInputAssemblyStateCreateInfo ia{};
+  ia.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
+  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkPipelineViewportStateCreateInfo vp{};
+  vp.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
+  vp.viewportCount = 1;
+  vp.scissorCount = 1;
+  VkPipelineRasterizationStateCreateInfo rs{};
+  rs.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
+  rs.polygonMode = VK_POLYGON_MODE_FILL;
+  rs.cullMode = VK_CULL_MODE_NONE;  // thin, single-sided geometry casts shadows from both sides
+  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  rs.lineWidth = 1.0f;
+  VkPipelineMultisampleStateCreateInfo ms{};
+  ms.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
+  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+  VkPipelineDepthStencilStateCreateInfo ds{};
+  ds.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
+  ds.depthTestEnable = VK_TRUE;
+  ds.depthWriteEnable = VK_TRUE;
+  ds.depthCompareOp = desc.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS;
+  VkPipelineColorBlendAttachmentState cba{};
+  cba.colorWriteMask = 0xF;
+  VkPipelineColorBlendStateCreateInfo cb{};
+  cb.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
+  cb.attachmentCount = desc.color ? 1 : 0;
+  cb.pAttachments = &cba;
+  VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dy{};
+  dy.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
+  dy.dynamicStateCount = 2;
+  dy.pDynamicStates = dyn;
+  const VkFormat color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  VkPipelineRenderingCreateInfo ri{};
+  ri.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO;
+  ri.colorAttachmentCount = desc.color ? 1 : 0;
+  ri.pColorAttachmentFormats = &color_format;
+  ri.depthAttachmentFormat = VK_FORMAT_D32_SFLOAT;
+  VkGraphicsPipelineCreateInfo ci{};
+  ci.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
+  ci.pNext = &ri;
+  ci.stageCount = stage_count;
+  ci.pStages = stages;
+  ci.pVertexInputState = &vi;
+  ci.pInputAssemblyState = &ia;
+  ci.pViewportState = &vp;
+  ci.pRasterizationState = &rs;
+  ci.pMultisampleState = &ms;
+  ci.pDepthStencilState = &ds;
+  ci.pColorBlendState = &cb;
+  ci.pDynamicState = &dy;
+  ci.layout = desc.layout;
+  VkPipeline p;
+  PV_CHECK(vkCreateGraphicsPipelines(d, VK_NULL_HANDLE, 1, &ci, nullptr, &p));
+  g.items.push_back([d, p] { vkDestroyPipeline(d, p, nullptr); });
+  return p;
+}
+
+void set_viewport(VkCommandBuffer cb, uint32_t w, uint32_t h) {
+  VkViewport v{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
+  VkRect2D s{{0, 0}, {w, h}};
+  vkCmdSetViewport(cb, 0, 1, &v);
+  vkCmdSetScissor(cb, 0, 1, &s);
+}
+
+// Writes a combined image sampler into binding `binding` of `set`.
+void write_sampler(VkDevice d, VkDescriptorSet set, uint32_t binding, VkSampler sampler, VkImageView view) {
+  VkDescriptorImageInfo ii{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkWriteDescriptorSet w{};
+  w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+  w.dstSet = set;
+  w.dstBinding = binding;
+  w.descriptorCount = 1;
+  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  w.pImageInfo = &ii;
+  vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
+}
+
+ImageRgb rgb_from_rgba16f(const std::vector<std::uint16_t>& h, int w, int ht) {
+  ImageRgb img(w, ht);
+  for (std::size_t p = 0; p < std::size_t(w) * std::size_t(ht); ++p) {
+    for (std::size_t c = 0; c < 3; ++c) img.rgb[3 * p + c] = half_bits_to_float(h[4 * p + c]);
+  }
+  return img;
+}
+
+ImageRgb rgb_from_rgba32f(const std::vector<float>& f, int w, int ht) {
+  ImageRgb img(w, ht);
+  for (std::size_t p = 0; p < std::size_t(w) * std::size_t(ht); ++p) {
+    for (std::size_t c = 0; c < 3; ++c) img.rgb[3 * p + c] = f[4 * p + c];
+  }
+  return img;
+}
+
+}  // namespace
+
+struct SceneRenderer::Impl {
+  vk::HeadlessDevice* dev = nullptr;
+  Medium medium;
+  std::unique_ptr<vk::VolumetricContext> ctx;
+  std::shared_ptr<vk::DeviceMedium> device_medium;
+  gpu::GpuMedium gpu_medium{};
+  VkExtent2D max_extent{0, 0};
+};
+
+SceneRenderer::SceneRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SceneRenderer::~SceneRenderer() = default;
+
+Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice& device, const MediumLut& lut,
+                                                             VkExtent2D max_extent) {
+  auto impl = std::make_unique<Impl>();
+  impl->dev = &device;
+  impl->medium = lut.medium();
+  impl->max_extent = max_extent;
+  vk::ContextCreateInfo ci;
+  ci.physical_device = device.physical_device();
+  ci.device = device.device();
+  ci.queue_family = device.queue_family();
+  ci.upload_queue = device.queue();
+  ci.max_extent = max_extent;
+  ci.enabled_features = &device.enabled_features();
+  auto ctx = vk::VolumetricContext::create(ci);
+  if (!ctx) return ctx.error();
+  impl->ctx = std::move(ctx).value();
+  auto dm = impl->ctx->create_medium(lut);
+  if (!dm) return dm.error();
+  impl->device_medium = std::move(dm).value();
+  auto gm = vk::make_gpu_medium(lut.medium(), &lut);
+  if (!gm) return gm.error();
+  impl->gpu_medium = gm.value();
+  return std::unique_ptr<SceneRenderer>(new SceneRenderer(std::move(impl)));
+}
+
+Result<FrameResult> SceneRenderer::render(const Scene& scene, const RenderSettings& s) {
+  return render(scene, scene.light(s.light), s);
+}
+
+Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& light_in, const RenderSettings& s) {
+  Impl& im = *impl_;
+  vk::HeadlessDevice& dev = *im.dev;
+  const VkDevice d = dev.device();
+  if (s.width < 1 || s.height < 1 || uint32_t(s.width) > im.max_extent.width ||
+      uint32_t(s.height) > im.max_extent.height) {
+    return Error{ErrorCode::invalid_data, "render: size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                                              " exceeds the renderer's maximum extent"};
+  }
+  if (scene.mesh.indices.empty()) return Error{ErrorCode::invalid_data, "render: the scene has no triangles"};
+  LightSetup light = light_in;
+  if (s.shadow_size > 0) light.shadow_size = s.shadow_size;
+  if (light.shadow_size < 2) return Error{ErrorCode::invalid_data, "render: shadow_size must be >= 2"};
+  const uint32_t W = uint32_t(s.width), H = uint32_t(s.height), N = uint32_t(light.shadow_size);
+  const ShadowProjection proj = shadow_projection(scene, light, s.shadow_reversed_z);
+  const uint32_t faces = uint32_t(proj.faces.size());
+  const double aspect = double(W) / double(H);
+  const glm::mat4 view_proj = glm::mat4(scene.camera.view_proj(aspect, s.reversed_z));
+
+  Garbage g;
+  g.device = d;
+
+  // ---- resources --------------------------------------------------------------------------------
+  auto vbuf = vk::Buffer::create_from(dev, std::span<const Vertex>(scene.mesh.vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  if (!vbuf) return vbuf.error();
+  auto ibuf = vk::Buffer::create_from(dev, std::span<const std::uint32_t>(scene.mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  if (!ibuf) return ibuf.error();
+
+  gpu::RenderLight rl{};
+  const int kind = light.kind == LightKind::directional ? RENDER_LIGHT_DIRECTIONAL
+                                                         : (light.kind == LightKind::spot ? RENDER_LIGHT_SPOT : RENDER_LIGHT_OMNI);
+  const double spot_n = light.falloff == SpotFalloff::none ? 0.0 : (light.falloff == SpotFalloff::fixed ? 1.0 : light.power);
+  rl.position = glm::vec4(glm::vec3(light.position), float(kind));
+  rl.direction = glm::vec4(glm::normalize(glm::vec3(light.direction)), float(light.cos_outer));
+  rl.intensity = glm::vec4(glm::vec3(light.intensity), float(spot_n));
+  rl.shadow = glm::vec4(float(N), float(N), 0.0f, s.shadow_reversed_z ? 1.0f : 0.0f);
+  rl.info = glm::vec4(float(faces), float(light.min_distance), float(s.surface_offset), 0.0f);
+  rl.ambient = glm::vec4(glm::vec3(scene.ambient), 0.0f);
+  rl.sigma_t = glm::vec4(glm::vec3(im.medium.sigma_t()), 0.0f);
+  for (uint32_t f = 0; f < faces; ++f) rl.face_view_proj[f] = glm::mat4(proj.faces[f]);
+  auto light_ubo = vk::Buffer::create_from(dev, std::span<const gpu::RenderLight>(&rl, 1), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  if (!light_ubo) return light_ubo.error();
+
+  const VkImageUsageFlags depth_usage =
+      VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  auto shadow = create_image(dev, g, VK_FORMAT_D32_SFLOAT, N, N, faces, depth_usage, proj.cube);
+  if (!shadow) return shadow.error();
+  const VkImage shadow_img = shadow.value().image;
+  std::vector<VkImageView> face_views;
+  for (uint32_t f = 0; f < faces; ++f) {
+    auto v = create_view(dev, g, shadow_img, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, f, 1);
+    if (!v) return v.error();
+    face_views.push_back(v.value());
+  }
+  auto shadow_array_view = create_view(dev, g, shadow_img, VK_IMAGE_VIEW_TYPE_2D_ARRAY, VK_FORMAT_D32_SFLOAT,
+                                       VK_IMAGE_ASPECT_DEPTH_BIT, 0, faces);
+  if (!shadow_array_view) return shadow_array_view.error();
+  // The context takes a 2D view (simple) or a 2D-array view of the six faces (cube).
+  auto shadow_ctx_view = create_view(dev, g, shadow_img, proj.cube ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
+                                     VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, 0, faces);
+  if (!shadow_ctx_view) return shadow_ctx_view.error();
+
+  auto color = create_image(dev, g, VK_FORMAT_R16G16B16A16_SFLOAT, W, H, 1,
+                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                                VK_IMAGE_USAGE_SAMPLED_BIT,
+                            false);
+  if (!color) return color.error();
+  auto color_view = create_view(dev, g, color.value().image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                VK_IMAGE_ASPECT_COLOR_BIT, 0, 1);
+  if (!color_view) return color_view.error();
+  auto depth = create_image(dev, g, VK_FORMAT_D32_SFLOAT, W, H, 1, depth_usage, false);
+  if (!depth) return depth.error();
+  auto depth_view = create_view(dev, g, depth.value().image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_D32_SFLOAT,
+                                VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1);
+  if (!depth_view) return depth_view.error();
+
+  VkSampler sampler;
+  {
+    VkSamplerCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO;
+    ci.magFilter = ci.minFilter = VK_FILTER_NEAREST;
+    ci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    ci.addressModeU = ci.addressModeV = ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    PV_CHECK(vkCreateSampler(d, &ci, nullptr, &sampler));
+    g.items.push_back([d, sampler] { vkDestroySampler(d, sampler, nullptr); });
+  }
+
+  // Read-back buffers.
+  const VkDeviceSize pixels = VkDeviceSize(W) * H;
+  auto rb_noscatter = vk::Buffer::create(dev, pixels * 8);
+  auto rb_final = vk::Buffer::create(dev, pixels * 8);
+  auto rb_accum = vk::Buffer::create(dev, pixels * 16);
+  auto rb_depth = vk::Buffer::create(dev, pixels * 4);
+  auto rb_shadow = vk::Buffer::create(dev, VkDeviceSize(N) * N * faces * 4);
+  for (auto* b : {&rb_noscatter, &rb_final, &rb_accum, &rb_depth, &rb_shadow}) {
+    if (!*b) return b->error();
+  }
+
+  // ---- pipelines ----------------------------------------------------------------------------------
+  VkPipelineLayout shadow_layout, scene_layout;
+  VkDescriptorSetLayout scene_set_layout;
+  VkDescriptorPool pool;
+  VkDescriptorSet scene_set;
+  {
+    VkPushConstantRange pc{VK_SHADER_STAGE_VERTEX_BIT, 0, 64};
+    VkPipelineLayoutCreateInfo li{};
+    li.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+    li.pushConstantRangeCount = 1;
+    li.pPushConstantRanges = &pc;
+    PV_CHECK(vkCreatePipelineLayout(d, &li, nullptr, &shadow_layout));
+    g.items.push_back([d, shadow_layout] { vkDestroyPipelineLayout(d, shadow_layout, nullptr); });
+
+    VkDescriptorSetLayoutBinding b[2]{};
+    b[0] = {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+    b[1] = {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+    VkDescriptorSetLayoutCreateInfo sl{};
+    sl.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+    sl.bindingCount = 2;
+    sl.pBindings = b;
+    PV_CHECK(vkCreateDescriptorSetLayout(d, &sl, nullptr, &scene_set_layout));
+    g.items.push_back([d, scene_set_layout] { vkDestroyDescriptorSetLayout(d, scene_set_layout, nullptr); });
+    VkPushConstantRange spc{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 80};
+    VkPipelineLayoutCreateInfo sli{};
+    sli.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+    sli.setLayoutCount = 1;
+    sli.pSetLayouts = &scene_set_layout;
+    sli.pushConstantRangeCount = 1;
+    sli.pPushConstantRanges = &spc;
+    PV_CHECK(vkCreatePipelineLayout(d, &sli, nullptr, &scene_layout));
+    g.items.push_back([d, scene_layout] { vkDestroyPipelineLayout(d, scene_layout, nullptr); });
+
+    VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
+    VkDescriptorPoolCreateInfo pi{};
+    pi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+    pi.maxSets = 1;
+    pi.poolSizeCount = 2;
+    pi.pPoolSizes = sizes;
+    PV_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &pool));
+    g.items.push_back([d, pool] { vkDestroyDescriptorPool(d, pool, nullptr); });
+    VkDescriptorSetAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+    ai.descriptorPool = pool;
+    ai.descriptorSetCount = 1;
+    ai.pSetLayouts = &scene_set_layout;
+    PV_CHECK(vkAllocateDescriptorSets(d, &ai, &scene_set));
+    VkDescriptorBufferInfo bi{light_ubo.value().handle(), 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet w{};
+    w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    w.dstSet = scene_set;
+    w.dstBinding = 0;
+    w.descriptorCount = 1;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    w.pBufferInfo = &bi;
+    vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
+    write_sampler(d, scene_set, 1, sampler, shadow_array_view.value());
+  }
+  GraphicsPipelineDesc sd;
+  sd.vert = shadow_vert_spirv;
+  sd.layout = shadow_layout;
+  sd.reversed_z = s.shadow_reversed_z;
+  auto shadow_pipe = create_graphics_pipeline(d, g, sd);
+  if (!shadow_pipe) return shadow_pipe.error();
+  GraphicsPipelineDesc cd;
+  cd.vert = scene_vert_spirv;
+  cd.frag = scene_frag_spirv;
+  cd.layout = scene_layout;
+  cd.color = true;
+  cd.full_vertex = true;
+  cd.reversed_z = s.reversed_z;
+  auto scene_pipe = create_graphics_pipeline(d, g, cd);
+  if (!scene_pipe) return scene_pipe.error();
+
+  auto readback = vk::ComputePipeline::create(
+      dev, readback_comp_spirv, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, 16);
+  if (!readback) return readback.error();
+  vk::ComputePipeline rb_pipe = std::move(readback).value();
+  write_sampler(d, rb_pipe.descriptor_set(), 0, sampler, im.ctx->accumulation_view());
+  if (auto r = rb_pipe.bind(1, rb_accum.value()); !r) return r.error();
+
+  const bool march = s.raymarch_samples > 0;
+  vk::ComputePipeline rm_pipe;
+  vk::Buffer rb_march, medium_ubo, frame_ubo;
+  if (march) {
+    auto p = vk::ComputePipeline::create(
+        dev, raymarch_comp_spirv,
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+         VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    if (!p) return p.error();
+    rm_pipe = std::move(p).value();
+    gpu::RaymarchFrame fr{};
+    fr.inv_view_proj = glm::inverse(view_proj);
+    fr.eye = glm::vec4(glm::vec3(scene.camera.eye), 0.0f);
+    fr.extent = glm::ivec4(int(W), int(H), s.raymarch_samples, 0);
+    auto mu = vk::Buffer::create_from(dev, std::span<const gpu::GpuMedium>(&im.gpu_medium, 1), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    auto fu = vk::Buffer::create_from(dev, std::span<const gpu::RaymarchFrame>(&fr, 1), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    auto out = vk::Buffer::create(dev, pixels * 16);
+    if (!mu) return mu.error();
+    if (!fu) return fu.error();
+    if (!out) return out.error();
+    medium_ubo = std::move(mu).value();
+    frame_ubo = std::move(fu).value();
+    rb_march = std::move(out).value();
+    for (auto r : {rm_pipe.bind(0, light_ubo.value()), rm_pipe.bind(2, medium_ubo), rm_pipe.bind(3, frame_ubo),
+                   rm_pipe.bind(5, rb_march)}) {
+      if (!r) return r.error();
+    }
+    write_sampler(d, rm_pipe.descriptor_set(), 1, sampler, shadow_array_view.value());
+    write_sampler(d, rm_pipe.descriptor_set(), 4, sampler, depth_view.value());
+  }
+
+  // Timestamps (when the queue supports them).
+  uint32_t ts_bits = 0;
+  {
+    uint32_t n = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(dev.physical_device(), &n, nullptr);
+    std::vector<VkQueueFamilyProperties> qf(n);
+    vkGetPhysicalDeviceQueueFamilyProperties(dev.physical_device(), &n, qf.data());
+    if (dev.queue_family() < n) ts_bits = qf[dev.queue_family()].timestampValidBits;
+  }
+  constexpr uint32_t kQueries = 9;
+  VkQueryPool qpool = VK_NULL_HANDLE;
+  if (ts_bits > 0) {
+    VkQueryPoolCreateInfo qi{};
+    qi.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = kQueries;
+    PV_CHECK(vkCreateQueryPool(d, &qi, nullptr, &qpool));
+    g.items.push_back([d, qpool] { vkDestroyQueryPool(d, qpool, nullptr); });
+  }
+  auto stamp = [&](VkCommandBuffer cb, uint32_t i) {
+    if (qpool != VK_NULL_HANDLE) vkCmdWriteTimestamp2(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, qpool, i);
+  };
+
+  // ---- the frame ----------------------------------------------------------------------------------
+  vk::Viewer viewer;
+  viewer.view_proj = view_proj;
+  viewer.eye = glm::vec3(scene.camera.eye);
+  viewer.extent = {W, H};
+  viewer.reversed_z = s.reversed_z;
+  vk::SceneDepth sdepth;
+  sdepth.image = depth.value().image;
+  sdepth.view = depth_view.value();
+  vk::ShadowMap smap;
+  smap.kind = proj.cube ? vk::ShadowMapKind::cube : vk::ShadowMapKind::simple;
+  smap.image = shadow_img;
+  smap.view = shadow_ctx_view.value();
+  smap.extent = {N, N};
+  smap.light_view_proj = glm::mat4(proj.cube ? proj.light_view : proj.faces[0]);
+  smap.near_plane = float(proj.near_plane);
+  smap.far_plane = float(proj.far_plane);
+  smap.reversed_z = s.shadow_reversed_z;
+  vk::Light vl;
+  vl.type = light.kind == LightKind::directional ? vk::LightType::directional
+                                                 : (light.kind == LightKind::spot ? vk::LightType::spot : vk::LightType::omni);
+  vl.position = glm::vec3(light.position);
+  vl.direction = glm::normalize(glm::vec3(light.direction));
+  vl.intensity = glm::vec3(light.intensity);
+  vl.cos_outer = float(light.cos_outer);
+  vl.falloff = light.falloff;
+  vl.power = float(light.power);
+  vl.min_distance = float(light.min_distance);
+  vk::VolumeDesc vd;
+  vd.mesh_resolution = s.mesh_resolution;
+  vd.depth_bias = float(s.volume_bias);
+  vk::ColorTarget target;
+  target.image = color.value().image;
+  target.view = color_view.value();
+
+  const VkImage color_img = color.value().image, depth_img = depth.value().image;
+  const float depth_clear_shadow = s.shadow_reversed_z ? 0.0f : 1.0f;
+  const float depth_clear_camera = s.reversed_z ? 0.0f : 1.0f;
+  Result<bool> layer_result = true;
+  // One submission per pass (so that a CPU device such as lavapipe, which defers rasterisation,
+  // still gets honest per-pass wall times next to the timestamp queries).
+  int stage = 0;
+  const VkDeviceSize zero = 0;
+  auto record = [&](VkCommandBuffer cb) {
+   if (stage == 0) {
+    if (qpool != VK_NULL_HANDLE) vkCmdResetQueryPool(cb, qpool, 0, kQueries);
+    stamp(cb, 0);
+    // 1. Shadow faces.
+    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, faces, VK_IMAGE_LAYOUT_UNDEFINED,
+            VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+            VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    for (uint32_t f = 0; f < faces; ++f) {
+      VkRenderingAttachmentInfo da{};
+      da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+      da.imageView = face_views[f];
+      da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+      da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+      da.clearValue.depthStencil = {depth_clear_shadow, 0};
+      VkRenderingInfo ri{};
+      ri.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
+      ri.renderArea = {{0, 0}, {N, N}};
+      ri.layerCount = 1;
+      ri.pDepthAttachment = &da;
+      vkCmdBeginRendering(cb, &ri);
+      vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipe.value());
+      set_viewport(cb, N, N);
+      const VkBuffer vb = vbuf.value().handle();
+      vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
+      vkCmdBindIndexBuffer(cb, ibuf.value().handle(), 0, VK_INDEX_TYPE_UINT32);
+      const glm::mat4 m = glm::mat4(proj.faces[f]);
+      vkCmdPushConstants(cb, shadow_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, 64, &m);
+      vkCmdDrawIndexed(cb, uint32_t(scene.mesh.indices.size()), 1, 0, 0, 0);
+      vkCmdEndRendering(cb);
+    }
+    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, faces, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_MEMORY_READ_BIT);
+    stamp(cb, 1);
+   }
+   if (stage == 1) {
+    // 2. The lit scene.
+    barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_UNDEFINED,
+            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, 1, VK_IMAGE_LAYOUT_UNDEFINED,
+            VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+            VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    {
+      VkRenderingAttachmentInfo ca{};
+      ca.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+      ca.imageView = color_view.value();
+      ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+      ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+      ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+      VkRenderingAttachmentInfo da{};
+      da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+      da.imageView = depth_view.value();
+      da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+      da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+      da.clearValue.depthStencil = {depth_clear_camera, 0};
+      VkRenderingInfo ri{};
+      ri.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
+      ri.renderArea = {{0, 0}, {W, H}};
+      ri.layerCount = 1;
+      ri.colorAttachmentCount = 1;
+      ri.pColorAttachments = &ca;
+      ri.pDepthAttachment = &da;
+      vkCmdBeginRendering(cb, &ri);
+      vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, scene_pipe.value());
+      vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, scene_layout, 0, 1, &scene_set, 0, nullptr);
+      set_viewport(cb, W, H);
+      const VkBuffer vb = vbuf.value().handle();
+      vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
+      vkCmdBindIndexBuffer(cb, ibuf.value().handle(), 0, VK_INDEX_TYPE_UINT32);
+      struct {
+        glm::mat4 vp;
+        glm::vec4 eye;
+      } push{view_proj, glm::vec4(glm::vec3(scene.camera.eye), 1.0f)};
+      vkCmdPushConstants(cb, scene_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 80, &push);
+      vkCmdDrawIndexed(cb, uint32_t(scene.mesh.indices.size()), 1, 0, 0, 0);
+      vkCmdEndRendering(cb);
+    }
+    stamp(cb, 2);
+    // Read back the no-scatter colour, the scene depth and the shadow faces.
+    barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, 1, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, faces, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT,
+            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    copy_image_to_buffer(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, W, H, 1, rb_noscatter.value().handle());
+    copy_image_to_buffer(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, W, H, 1, rb_depth.value().handle());
+    copy_image_to_buffer(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, N, N, faces, rb_shadow.value().handle());
+    barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
+    barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, faces, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+    stamp(cb, 3);
+   }
+   if (stage == 2) {
+    // 3. The volume layer.
+    if (layer_result) layer_result = im.ctx->begin_accumulation(cb, sdepth, viewer, im.device_medium);
+    if (layer_result) layer_result = im.ctx->render_volume(cb, smap, vl, vd);
+    if (layer_result) layer_result = im.ctx->end_accumulation(cb);
+    stamp(cb, 4);
+    memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT);
+    const glm::ivec4 ext(int(W), int(H), 0, 0);
+    if (layer_result) rb_pipe.record(cb, (W + 7) / 8, (H + 7) / 8, 1, &ext, 16);
+    memory_barrier(cb, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT,
+                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT);
+    stamp(cb, 5);
+   }
+   if (stage == 3) {
+    if (layer_result) layer_result = im.ctx->apply_lighting(cb, target, vk::PostDesc{});
+    stamp(cb, 6);
+    barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    copy_image_to_buffer(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, W, H, 1, rb_final.value().handle());
+    stamp(cb, 7);
+   }
+   if (stage == 4) {
+    // 4. The ray-marching baseline.
+    if (march) {
+      rm_pipe.record(cb, (W + 7) / 8, (H + 7) / 8, 1);
+    }
+    stamp(cb, 8);
+   }
+    memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                   VK_ACCESS_2_HOST_READ_BIT);
+  };
+  static const char* const stage_names[5] = {"shadow_maps", "scene+readback", "volume_accumulation+readback",
+                                                 "apply_lighting+readback", "raymarch"};
+  std::vector<PassTime> wall;
+  for (stage = 0; stage < (march ? 5 : 4); ++stage) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (auto r = dev.submit_and_wait(record); !r) return r.error();
+    if (!layer_result) return layer_result.error();
+    wall.push_back({stage_names[stage], std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
+  }
+
+  // ---- read back ----------------------------------------------------------------------------------
+  FrameResult out;
+  out.light = light;
+  out.wall_ms = wall;
+  {
+    auto h = rb_noscatter.value().download_vector<std::uint16_t>(pixels * 4);
+    if (!h) return h.error();
+    out.noscatter = rgb_from_rgba16f(h.value(), s.width, s.height);
+    auto f = rb_final.value().download_vector<std::uint16_t>(pixels * 4);
+    if (!f) return f.error();
+    out.final_image = rgb_from_rgba16f(f.value(), s.width, s.height);
+    auto a = rb_accum.value().download_vector<float>(pixels * 4);
+    if (!a) return a.error();
+    out.inscatter = rgb_from_rgba32f(a.value(), s.width, s.height);
+    if (march) {
+      auto m = rb_march.download_vector<float>(pixels * 4);
+      if (!m) return m.error();
+      out.raymarch = rgb_from_rgba32f(m.value(), s.width, s.height);
+    }
+    auto dd = rb_depth.value().download_vector<float>(pixels);
+    if (!dd) return dd.error();
+    out.view.depth = std::move(dd).value();
+    auto sd_ = rb_shadow.value().download_vector<float>(std::size_t(N) * N * faces);
+    if (!sd_) return sd_.error();
+    out.shadows.reversed_z = s.shadow_reversed_z;
+    out.shadows.bias = double(float(s.volume_bias));
+    for (uint32_t f2 = 0; f2 < faces; ++f2) {
+      ShadowFace sf;
+      sf.view_proj = glm::mat4(proj.faces[f2]);
+      sf.width = sf.height = int(N);
+      sf.depth.assign(sd_.value().begin() + std::ptrdiff_t(f2) * N * N,
+                      sd_.value().begin() + std::ptrdiff_t(f2 + 1) * N * N);
+      out.shadows.faces.push_back(std::move(sf));
+    }
+  }
+  out.view.view_proj = view_proj;
+  out.view.eye = glm::dvec3(glm::vec3(scene.camera.eye));
+  out.view.width = s.width;
+  out.view.height = s.height;
+  out.view.reversed_z = s.reversed_z;
+  if (qpool != VK_NULL_HANDLE) {
+    std::array<std::uint64_t, kQueries> ts{};
+    const uint32_t used = march ? 9 : 8;  // query 8 is written only with the baseline
+    if (vkGetQueryPoolResults(d, qpool, 0, used, sizeof(ts), ts.data(), sizeof(std::uint64_t),
+                              VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) == VK_SUCCESS) {
+      const double period_ms = double(dev.properties().limits.timestampPeriod) * 1e-6;
+      const std::uint64_t mask = ts_bits >= 64 ? ~0ull : ((1ull << ts_bits) - 1);
+      auto span_ms = [&](uint32_t a, uint32_t b) { return double((ts[b] - ts[a]) & mask) * period_ms; };
+      out.gpu_ms = {{"shadow_maps", span_ms(0, 1)},      {"scene", span_ms(1, 2)},
+                    {"readback_copies", span_ms(2, 3)},  {"volume_accumulation", span_ms(3, 4)},
+                    {"accumulation_readback", span_ms(4, 5)}, {"apply_lighting", span_ms(5, 6)},
+                    {"final_copy", span_ms(6, 7)}};
+      if (march) out.gpu_ms.push_back({"raymarch", span_ms(7, 8)});
+    }
+  }
+  return out;
+}
+
+}  // namespace media::render

@@ -1,0 +1,82 @@
+// The Vulkan scene renderer of polyvol-render and the render tests (issue 5): on a
+// HeadlessDevice it renders, in one command buffer,
+//   1. the light's shadow map(s): depth-only, D32_SFLOAT, sampled (1 face, or the 6 layers of a
+//      cube-compatible image for omni lights, faces per media/vulkan/shadow_faces.h);
+//   2. the lit scene from the camera into an RGBA16F colour image and a D32_SFLOAT depth
+//      (standard or reversed-Z): diffuse shading with the shadow-volume lit test;
+//   3. the volume layer: VolumetricContext::begin_accumulation, render_volume, end_accumulation,
+//      apply_lighting (in place on the colour image);
+//   4. optionally the ray-marching baseline (a compute pass, shaders/raymarch.comp),
+// with a timestamp query between passes, and reads back the no-scatter colour, the in-scatter
+// accumulation, the composite, the scene depth and the shadow map(s).
+#ifndef POLYVOL_SRC_RENDER_SCENE_RENDERER_H
+#define POLYVOL_SRC_RENDER_SCENE_RENDERER_H
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "headless.h"
+#include "image.h"
+#include "media/point_lut.h"
+#include "media/vulkan/volumetric.h"
+#include "reference.h"
+#include "scenes.h"
+
+namespace media::render {
+
+struct RenderSettings {
+  int width = 640, height = 360;
+  LightKind light = LightKind::spot;
+  bool reversed_z = false;         // the camera's depth convention
+  bool shadow_reversed_z = false;  // the shadow maps' depth convention
+  double volume_bias = 0.0;        // VolumeDesc::depth_bias (forward light-depth units)
+  int mesh_resolution = 0;         // VolumeDesc::mesh_resolution (0: one vertex per texel)
+  double surface_offset = 0.03;    // normal offset of the surfaces' shadow test [world units]
+  int raymarch_samples = 0;        // > 0: run the ray-marching baseline with N samples
+  int shadow_size = 0;             // > 0: overrides the light's shadow_size
+};
+
+struct PassTime {
+  std::string pass;
+  double ms = 0.0;
+};
+
+struct FrameResult {
+  ImageRgb noscatter;    // the lit scene before apply_lighting
+  ImageRgb inscatter;    // the accumulation (L_in, linear)
+  ImageRgb final_image;  // after apply_lighting: L_in + C_scene · T
+  ImageRgb raymarch;     // the baseline's in-scatter (empty unless raymarch_samples > 0)
+  ReferenceView view;    // camera + read-back scene depth (what the reference needs)
+  ShadowSet shadows;     // read-back shadow faces with the matrices used
+  LightSetup light;      // the light as rendered
+  std::vector<PassTime> gpu_ms;   // per pass, from timestamp queries (empty if unsupported)
+  std::vector<PassTime> wall_ms;  // per pass, CPU wall time of its submission (submit to fence):
+                                  // on lavapipe, which defers rasterisation past the timestamp
+                                  // writes, only these are meaningful per pass
+};
+
+class SceneRenderer {
+ public:
+  // The device must support what VolumetricContext needs (dynamic rendering, synchronization2,
+  // dual-source blending).  The table is uploaded once.
+  static Result<std::unique_ptr<SceneRenderer>> create(vk::HeadlessDevice& device, const MediumLut& lut,
+                                                       VkExtent2D max_extent);
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  Result<FrameResult> render(const Scene& scene, const RenderSettings& settings);
+  // The same with the light given explicitly (e.g. a test moving the light or the camera).
+  Result<FrameResult> render(const Scene& scene, const LightSetup& light, const RenderSettings& settings);
+
+  struct Impl;
+
+ private:
+  explicit SceneRenderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace media::render
+
+#endif  // POLYVOL_SRC_RENDER_SCENE_RENDERER_H

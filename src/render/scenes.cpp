@@ -1,0 +1,398 @@
+// The three demo scenes (see scenes.h).  All geometry is procedural and deterministic.
+#include "scenes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "media/vulkan/shadow_faces.h"
+
+namespace media::render {
+
+namespace {
+
+glm::vec3 f3(glm::dvec3 v) { return glm::vec3(v); }
+
+constexpr double kPi = 3.14159265358979323846;
+double deg(double d) { return d * kPi / 180.0; }
+
+// A small deterministic generator (SplitMix64), so scenes are identical on every platform.
+struct SplitMix {
+  std::uint64_t s;
+  double next() {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return double(z >> 11) * (1.0 / 9007199254740992.0);
+  }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * next(); }
+};
+
+}  // namespace
+
+void TriangleMesh::add_quad(glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm::dvec3 d, glm::dvec3 albedo) {
+  const glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+  const auto base = std::uint32_t(vertices.size());
+  for (const glm::dvec3& p : {a, b, c, d}) vertices.push_back({f3(p), f3(n), f3(albedo)});
+  for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) indices.push_back(base + i);
+}
+
+void TriangleMesh::add_box(glm::dvec3 lo, glm::dvec3 hi, glm::dvec3 albedo) {
+  const double x0 = lo.x, y0 = lo.y, z0 = lo.z, x1 = hi.x, y1 = hi.y, z1 = hi.z;
+  add_quad({x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}, albedo);  // +z
+  add_quad({x1, y0, z0}, {x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, albedo);  // −z
+  add_quad({x1, y0, z1}, {x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, albedo);  // +x
+  add_quad({x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}, albedo);  // −x
+  add_quad({x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}, {x0, y1, z0}, albedo);  // +y
+  add_quad({x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}, albedo);  // −y
+}
+
+void TriangleMesh::add_prism(double x, double z, double r, double y0, double y1, int n, glm::dvec3 albedo) {
+  auto at = [&](int i, double y) {
+    const double a = 2.0 * kPi * i / n;
+    return glm::dvec3(x + r * std::cos(a), y, z - r * std::sin(a));
+  };
+  for (int i = 0; i < n; ++i) add_quad(at(i, y0), at(i + 1, y0), at(i + 1, y1), at(i, y1), albedo);
+  // Caps as fans (normals ±y).
+  const auto cap = [&](double y, bool top) {
+    const auto base = std::uint32_t(vertices.size());
+    const glm::dvec3 nrm(0.0, top ? 1.0 : -1.0, 0.0);
+    for (int i = 0; i < n; ++i) vertices.push_back({f3(at(i, y)), f3(nrm), f3(albedo)});
+    for (int i = 1; i + 1 < n; ++i) {
+      const std::uint32_t a = base, b = base + std::uint32_t(i), c = base + std::uint32_t(i + 1);
+      if (top) {
+        indices.insert(indices.end(), {a, b, c});
+      } else {
+        indices.insert(indices.end(), {a, c, b});
+      }
+    }
+  };
+  cap(y1, true);
+  cap(y0, false);
+}
+
+void TriangleMesh::bounds(glm::dvec3& lo, glm::dvec3& hi) const {
+  lo = glm::dvec3(HUGE_VAL);
+  hi = glm::dvec3(-HUGE_VAL);
+  for (const Vertex& v : vertices) {
+    lo = glm::min(lo, glm::dvec3(v.position));
+    hi = glm::max(hi, glm::dvec3(v.position));
+  }
+}
+
+std::string_view to_string(LightKind k) {
+  switch (k) {
+    case LightKind::directional: return "directional";
+    case LightKind::spot: return "spot";
+    case LightKind::omni: return "omni";
+  }
+  return "unknown";
+}
+
+std::optional<LightKind> light_kind_from_string(std::string_view s) {
+  if (s == "directional") return LightKind::directional;
+  if (s == "spot") return LightKind::spot;
+  if (s == "omni") return LightKind::omni;
+  return std::nullopt;
+}
+
+glm::dmat4 look_at(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up) {
+  const glm::dvec3 f = glm::normalize(target - eye);
+  glm::dvec3 s = glm::cross(f, up);
+  if (glm::length(s) < 1e-9) s = glm::cross(f, std::abs(f.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1));
+  s = glm::normalize(s);
+  const glm::dvec3 u = glm::cross(s, f);
+  glm::dmat4 m(1.0);
+  m[0][0] = s.x; m[1][0] = s.y; m[2][0] = s.z;
+  m[0][1] = u.x; m[1][1] = u.y; m[2][1] = u.z;
+  m[0][2] = -f.x; m[1][2] = -f.y; m[2][2] = -f.z;
+  m[3][0] = -glm::dot(s, eye);
+  m[3][1] = -glm::dot(u, eye);
+  m[3][2] = glm::dot(f, eye);
+  return m;
+}
+
+// View space looks down −z; clip y is flipped so that +y view is the top row (Vulkan y down).
+// Standard: z_ndc = f(z_v) with n ↦ 0, f ↦ 1; reversed: n ↦ 1, f ↦ 0.
+glm::dmat4 perspective(double fov_y, double aspect, double n, double f, bool reversed_z) {
+  const double t = 1.0 / std::tan(0.5 * fov_y);
+  glm::dmat4 m(0.0);
+  m[0][0] = t / aspect;
+  m[1][1] = -t;
+  m[2][3] = -1.0;
+  if (!reversed_z) {
+    m[2][2] = f / (n - f);
+    m[3][2] = n * f / (n - f);
+  } else {
+    m[2][2] = n / (f - n);
+    m[3][2] = n * f / (f - n);
+  }
+  return m;
+}
+
+glm::dmat4 orthographic(double l, double r, double b, double t, double n, double f, bool reversed_z) {
+  glm::dmat4 m(1.0);
+  m[0][0] = 2.0 / (r - l);
+  m[1][1] = -2.0 / (t - b);
+  m[3][0] = -(r + l) / (r - l);
+  m[3][1] = (t + b) / (t - b);
+  if (!reversed_z) {
+    m[2][2] = -1.0 / (f - n);
+    m[3][2] = -n / (f - n);
+  } else {
+    m[2][2] = 1.0 / (f - n);
+    m[3][2] = f / (f - n);
+  }
+  return m;
+}
+
+namespace {
+
+Scene dusty_room() {
+  Scene s;
+  s.name = "dusty-room";
+  TriangleMesh& m = s.mesh;
+  const glm::dvec3 wall(0.62, 0.55, 0.46), floor_c(0.45, 0.40, 0.34), wood(0.50, 0.33, 0.18), roof(0.40, 0.38, 0.36);
+  const double x0 = -5, x1 = 5, y1 = 4, z0 = -12, z1 = 0;
+  m.add_quad({x0, 0, z1}, {x1, 0, z1}, {x1, 0, z0}, {x0, 0, z0}, floor_c);      // floor (+y)
+  m.add_quad({x0, 0, z0}, {x1, 0, z0}, {x1, y1, z0}, {x0, y1, z0}, wall);      // back wall (+z)
+  m.add_quad({x1, 0, z1}, {x0, 0, z1}, {x0, y1, z1}, {x1, y1, z1}, wall);      // front wall (−z)
+  m.add_quad({x0, 0, z1}, {x0, 0, z0}, {x0, y1, z0}, {x0, y1, z1}, wall);      // left wall (+x)
+  m.add_quad({x1, 0, z0}, {x1, 0, z1}, {x1, y1, z1}, {x1, y1, z0}, wall);      // right wall (−x)
+  // Roof (−y) with a hole x ∈ [−1.6, 1.6], z ∈ [−7.5, −4.5], crossed by three beams.
+  const double hx0 = -1.6, hx1 = 1.6, hz0 = -7.5, hz1 = -4.5;
+  auto roof_quad = [&](double a0, double a1, double b0, double b1) {
+    m.add_quad({a0, y1, b0}, {a1, y1, b0}, {a1, y1, b1}, {a0, y1, b1}, roof);
+  };
+  roof_quad(x0, x1, z0, hz0);
+  roof_quad(x0, x1, hz1, z1);
+  roof_quad(x0, hx0, hz0, hz1);
+  roof_quad(hx1, x1, hz0, hz1);
+  for (double bz : {-6.75, -6.0, -5.25}) m.add_box({hx0 - 0.2, y1 - 0.25, bz - 0.09}, {hx1 + 0.2, y1, bz + 0.09}, wood);
+  m.add_box({-1.6, y1 - 0.25, hz0}, {1.6, y1, hz0 + 0.05}, wood);  // lintel
+  // Furniture: crates, a table, a pillar.
+  m.add_box({0.3, 0.0, -7.0}, {1.2, 0.9, -6.1}, wood);
+  m.add_box({0.5, 0.9, -6.8}, {1.0, 1.4, -6.3}, wood);
+  m.add_box({-3.2, 0.0, -10.2}, {-2.0, 1.2, -9.0}, wood);
+  m.add_box({2.6, 0.0, -9.6}, {3.4, 2.2, -8.8}, wall);
+  m.add_box({-1.8, 0.75, -3.8}, {-0.4, 0.85, -2.8}, wood);  // table top
+  for (double lx : {-1.75, -0.5}) {
+    for (double lz : {-3.75, -2.9}) m.add_box({lx, 0.0, lz}, {lx + 0.05, 0.75, lz + 0.05}, wood);
+  }
+
+  s.camera.eye = {-3.6, 1.6, -0.6};
+  s.camera.target = {0.6, 2.4, -7.0};
+  s.camera.fov_y = deg(68.0);
+  s.camera.near_plane = 0.05;
+  s.camera.far_plane = 40.0;
+  s.ambient = Rgb(0.035, 0.033, 0.03);
+  s.exposure = 2.0;
+
+  // Sun above and behind the hole, travelling towards the camera (forward scattering).
+  s.directional.kind = LightKind::directional;
+  s.directional.direction = glm::normalize(glm::dvec3(-0.35, -0.75, 0.6));
+  s.directional.intensity = Rgb(3.2, 3.0, 2.6);
+  s.directional.shadow_size = 256;
+  // Spotlight above the roof aimed through the hole.
+  s.spot.kind = LightKind::spot;
+  // Behind the hole as seen from the camera, so the shafts scatter towards it (small angles, the
+  // fog's forward peak).
+  s.spot.position = {3.0, 9.5, -11.5};
+  s.spot.direction = glm::normalize(glm::dvec3(0.0, 4.0, -6.0) - s.spot.position);  // through the hole
+  s.spot.cos_outer = std::cos(deg(24.0));
+  s.spot.intensity = Rgb(420.0, 400.0, 360.0);
+  s.spot.falloff = SpotFalloff::fixed;
+  s.spot.shadow_size = 256;
+  s.spot.near_plane = 0.5;
+  s.spot.far_plane = 30.0;
+  // A bare bulb above the hole.
+  s.omni.kind = LightKind::omni;
+  s.omni.position = {0.3, 6.0, -6.4};
+  s.omni.intensity = Rgb(160.0, 140.0, 110.0);
+  s.omni.shadow_size = 128;
+  s.omni.near_plane = 0.1;
+  s.omni.far_plane = 30.0;
+  return s;
+}
+
+Scene street() {
+  Scene s;
+  s.name = "street";
+  TriangleMesh& m = s.mesh;
+  const glm::dvec3 asphalt(0.18, 0.18, 0.19), brick(0.42, 0.24, 0.18), stone(0.50, 0.48, 0.45), iron(0.12, 0.12, 0.13);
+  m.add_quad({-9, 0, 4}, {9, 0, 4}, {9, 0, -40}, {-9, 0, -40}, asphalt);
+  m.add_box({-9.0, 0.0, -40.0}, {-4.5, 13.0, 4.0}, stone);  // left block
+  m.add_box({4.5, 0.0, -40.0}, {9.0, 11.0, -16.0}, brick);  // right block, far
+  m.add_box({4.5, 0.0, -16.0}, {9.0, 14.0, 4.0}, brick);    // right block, near (fire escape)
+  m.add_box({-9.0, 0.0, -42.0}, {9.0, 16.0, -40.0}, stone); // end of the street
+  // Fire escape on the near right block: two gratings of thin bars along z with cross bars,
+  // a railing and a ladder.
+  for (double y : {4.0, 7.2}) {
+    const double gx0 = 2.9, gx1 = 4.5, gz0 = -13.5, gz1 = -7.5;
+    for (int i = 0; i < 12; ++i) {
+      const double x = gx0 + (gx1 - gx0) * (i + 0.5) / 12.0;
+      m.add_box({x - 0.022, y - 0.04, gz0}, {x + 0.022, y, gz1}, iron);
+    }
+    for (int j = 0; j <= 8; ++j) {
+      const double z = gz0 + (gz1 - gz0) * j / 8.0;
+      m.add_box({gx0, y - 0.09, z - 0.025}, {gx1, y - 0.04, z + 0.025}, iron);
+    }
+    m.add_box({gx0, y + 0.95, gz0}, {gx0 + 0.05, y + 1.0, gz1}, iron);  // rail
+    for (int j = 0; j <= 6; ++j) {
+      const double z = gz0 + (gz1 - gz0) * j / 6.0;
+      m.add_box({gx0, y, z - 0.02}, {gx0 + 0.04, y + 0.95, z + 0.02}, iron);
+    }
+  }
+  for (int k = 0; k < 10; ++k) {  // ladder rungs between the gratings
+    const double y = 4.3 + 0.3 * k;
+    m.add_box({3.1, y, -7.9}, {3.9, y + 0.03, -7.85}, iron);
+  }
+  // A lamp post and parked boxes (cars) for occluders at street level.
+  m.add_box({-4.0, 0.0, -20.2}, {-3.85, 5.5, -20.05}, iron);
+  m.add_box({-4.0, 0.0, -26.0}, {-2.2, 1.4, -22.0}, Rgb(0.25, 0.3, 0.4));
+  m.add_box({2.0, 0.0, -21.0}, {3.8, 1.3, -17.0}, Rgb(0.4, 0.2, 0.2));
+
+  s.camera.eye = {-2.2, 1.7, 3.0};
+  s.camera.target = {2.6, 4.2, -12.0};
+  s.camera.fov_y = deg(60.0);
+  s.camera.near_plane = 0.05;
+  s.camera.far_plane = 80.0;
+  s.ambient = Rgb(0.02, 0.022, 0.03);
+  s.exposure = 2.0;
+
+  s.directional.kind = LightKind::directional;
+  s.directional.direction = glm::normalize(glm::dvec3(-0.45, -0.8, 0.4));
+  s.directional.intensity = Rgb(1.6, 1.7, 2.0);
+  s.directional.shadow_size = 256;
+  s.spot.kind = LightKind::spot;
+  s.spot.position = {3.9, 10.5, -11.0};
+  s.spot.direction = glm::normalize(glm::dvec3(-0.55, -1.0, 0.25));
+  s.spot.cos_outer = std::cos(deg(32.0));
+  s.spot.intensity = Rgb(500.0, 430.0, 330.0);
+  s.spot.falloff = SpotFalloff::fixed;
+  s.spot.shadow_size = 256;
+  s.spot.near_plane = 0.3;
+  s.spot.far_plane = 40.0;
+  s.omni.kind = LightKind::omni;
+  s.omni.position = {3.5, 8.6, -10.2};
+  s.omni.intensity = Rgb(260.0, 200.0, 130.0);
+  s.omni.shadow_size = 128;
+  s.omni.near_plane = 0.1;
+  s.omni.far_plane = 60.0;
+  return s;
+}
+
+Scene forest() {
+  Scene s;
+  s.name = "forest";
+  TriangleMesh& m = s.mesh;
+  const glm::dvec3 ground(0.22, 0.25, 0.14), bark(0.28, 0.22, 0.17);
+  m.add_quad({-30, 0, 6}, {30, 0, 6}, {30, 0, -60}, {-30, 0, -60}, ground);
+  SplitMix rng{0x5EEDF0E57ull};
+  int placed = 0;
+  while (placed < 40) {
+    const double x = rng.uniform(-18.0, 18.0), z = rng.uniform(-48.0, -2.0);
+    const double r = rng.uniform(0.1, 0.28);
+    if (std::abs(x) < 1.2 && z > -6.0) continue;  // keep the camera's foreground clear
+    m.add_prism(x, z, r, 0.0, rng.uniform(10.0, 16.0), 6, bark);
+    if (rng.next() < 0.5) {  // a low branch: a thin slanted box is a plain box here
+      const double y = rng.uniform(2.0, 5.0);
+      m.add_box({x, y, z - 0.04}, {x + rng.uniform(0.8, 2.0), y + 0.06, z + 0.04}, bark);
+    }
+    ++placed;
+  }
+  s.camera.eye = {0.0, 1.7, 3.0};
+  s.camera.target = {-2.0, 3.2, -30.0};
+  s.camera.fov_y = deg(62.0);
+  s.camera.near_plane = 0.05;
+  s.camera.far_plane = 120.0;
+  s.ambient = Rgb(0.03, 0.035, 0.04);
+  s.exposure = 1.5;
+
+  // A low sun (elevation ~11 degrees) ahead of the camera, shining towards it through the trunks.
+  s.directional.kind = LightKind::directional;
+  s.directional.direction = glm::normalize(glm::dvec3(0.15, -0.2, 1.0));
+  s.directional.intensity = Rgb(3.0, 2.6, 2.0);
+  s.directional.shadow_size = 256;
+  s.spot.kind = LightKind::spot;
+  s.spot.position = {-4.0, 14.0, -30.0};
+  s.spot.direction = glm::normalize(glm::dvec3(0.3, -1.0, 0.75));
+  s.spot.cos_outer = std::cos(deg(28.0));
+  s.spot.intensity = Rgb(1500.0, 1500.0, 1600.0);
+  s.spot.falloff = SpotFalloff::fixed;
+  s.spot.shadow_size = 256;
+  s.spot.near_plane = 0.5;
+  s.spot.far_plane = 60.0;
+  s.omni.kind = LightKind::omni;
+  s.omni.position = {-1.5, 1.4, -13.0};
+  s.omni.intensity = Rgb(120.0, 90.0, 50.0);
+  s.omni.shadow_size = 128;
+  s.omni.near_plane = 0.1;
+  s.omni.far_plane = 80.0;
+  return s;
+}
+
+}  // namespace
+
+ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, bool reversed_z) {
+  ShadowProjection p;
+  switch (light.kind) {
+    case LightKind::directional: {
+      glm::dvec3 lo, hi;
+      scene.mesh.bounds(lo, hi);
+      const glm::dvec3 centre = 0.5 * (lo + hi);
+      const double radius = 0.5 * glm::length(hi - lo) + 1.0;
+      const glm::dvec3 l = glm::normalize(light.direction);
+      const glm::dvec3 up = std::abs(l.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+      const glm::dmat4 view = look_at(centre - l * (radius + 1.0), centre, up);
+      glm::dvec3 vlo(HUGE_VAL), vhi(-HUGE_VAL);
+      for (int i = 0; i < 8; ++i) {
+        const glm::dvec3 corner((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
+        const glm::dvec3 v = glm::dvec3(view * glm::dvec4(corner, 1.0));
+        vlo = glm::min(vlo, v);
+        vhi = glm::max(vhi, v);
+      }
+      const double pad = 0.25;
+      p.near_plane = -vhi.z - pad;
+      p.far_plane = -vlo.z + pad;
+      p.faces.push_back(orthographic(vlo.x - pad, vhi.x + pad, vlo.y - pad, vhi.y + pad, p.near_plane, p.far_plane,
+                                     reversed_z) * view);
+      return p;
+    }
+    case LightKind::spot: {
+      const glm::dvec3 a = glm::normalize(light.direction);
+      const glm::dvec3 up = std::abs(a.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+      const double sin_o = std::sqrt(std::max(0.0, 1.0 - light.cos_outer * light.cos_outer));
+      const double half = std::atan(1.05 * sin_o / light.cos_outer);
+      p.near_plane = light.near_plane;
+      p.far_plane = light.far_plane;
+      p.faces.push_back(perspective(2.0 * half, 1.0, light.near_plane, light.far_plane, reversed_z) *
+                        look_at(light.position, light.position + a, up));
+      return p;
+    }
+    case LightKind::omni: {
+      p.cube = true;
+      p.near_plane = light.near_plane;
+      p.far_plane = light.far_plane;
+      p.light_view = glm::dmat4(1.0);
+      p.light_view[3] = glm::dvec4(-light.position, 1.0);
+      for (int f = 0; f < 6; ++f) {
+        p.faces.push_back(media::vk::cube_face_projection(f, light.near_plane, light.far_plane, reversed_z) * p.light_view);
+      }
+      return p;
+    }
+  }
+  return p;
+}
+
+std::vector<std::string> scene_names() { return {"dusty-room", "street", "forest"}; }
+
+std::optional<Scene> make_scene(std::string_view name) {
+  if (name == "dusty-room") return dusty_room();
+  if (name == "street") return street();
+  if (name == "forest") return forest();
+  return std::nullopt;
+}
+
+}  // namespace media::render

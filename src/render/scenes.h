@@ -1,0 +1,131 @@
+// Procedural demo scenes for polyvol-render (issue 5): triangle meshes with a diffuse albedo per
+// vertex, a camera and one default light per light type, in the spirit of the GDC 2016 GameWorks
+// Volumetric Lighting talk (Fallout 4): light shafts through a hole in a roof, a fire-escape
+// grating in front of a street lamp, a low sun through a forest of thin trunks.
+//
+// Units are metres (the media presets' unit); y is up.  Every scene is closed under its shadow
+// projections: the directional light's orthographic box contains the whole mesh, the spotlight's
+// perspective frustum contains its cone, the omni light's six cube faces cover every direction.
+// Triangle counts stay in the hundreds (lavapipe rasterises ~70 ns per triangle; the light
+// volume mesh, not the scene, dominates).
+#ifndef POLYVOL_SRC_RENDER_SCENES_H
+#define POLYVOL_SRC_RENDER_SCENES_H
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "media/color.h"
+#include "media/spot.h"
+
+namespace media::render {
+
+// GPU vertex layout (three vec3 attributes, tightly packed).
+struct Vertex {
+  glm::vec3 position;
+  glm::vec3 normal;
+  glm::vec3 albedo;
+};
+static_assert(sizeof(Vertex) == 36, "Vertex is three packed vec3");
+
+struct TriangleMesh {
+  std::vector<Vertex> vertices;
+  std::vector<std::uint32_t> indices;  // counter-clockwise seen from the normal's side
+
+  std::size_t triangle_count() const { return indices.size() / 3; }
+  // A planar quad a, b, c, d (counter-clockwise seen from the front), flat normal.
+  void add_quad(glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm::dvec3 d, glm::dvec3 albedo);
+  // An axis-aligned box [lo, hi] (12 triangles, outward normals).
+  void add_box(glm::dvec3 lo, glm::dvec3 hi, glm::dvec3 albedo);
+  // A vertical n-sided prism of radius r from y0 to y1 around (x, z) (2n side triangles + caps).
+  void add_prism(double x, double z, double r, double y0, double y1, int n, glm::dvec3 albedo);
+  // World-space bounds of the vertices.
+  void bounds(glm::dvec3& lo, glm::dvec3& hi) const;
+};
+
+enum class LightKind { directional, spot, omni };
+std::string_view to_string(LightKind k);
+std::optional<LightKind> light_kind_from_string(std::string_view s);
+
+// Projection conventions (Vulkan): clip z/w ∈ [0, 1] (reversed: the near plane at 1), framebuffer
+// y down (NDC y = −1 is the top row), right-handed view space looking down −z.
+glm::dmat4 look_at(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up);
+glm::dmat4 perspective(double fov_y, double aspect, double near_plane, double far_plane, bool reversed_z);
+glm::dmat4 orthographic(double left, double right, double bottom, double top, double near_plane,
+                        double far_plane, bool reversed_z);
+
+struct Camera {
+  glm::dvec3 eye{0.0};
+  glm::dvec3 target{0.0, 0.0, -1.0};
+  glm::dvec3 up{0.0, 1.0, 0.0};
+  double fov_y = 1.0;  // radians
+  double near_plane = 0.05, far_plane = 200.0;
+
+  glm::dmat4 view() const { return look_at(eye, target, up); }
+  glm::dmat4 view_proj(double aspect, bool reversed_z) const {
+    return perspective(fov_y, aspect, near_plane, far_plane, reversed_z) * view();
+  }
+};
+
+// One light with what its shadow map needs.  directional: `direction` is the direction light
+// travels, `intensity` the irradiance E; spot: `direction` is the unit axis, `intensity` the
+// intensity I; omni: `intensity` the intensity I.  Spot and omni use the inverse-square law.
+struct LightSetup {
+  LightKind kind = LightKind::spot;
+  glm::dvec3 position{0.0};
+  glm::dvec3 direction{0.0, -1.0, 0.0};
+  Rgb intensity{1.0};
+  double cos_outer = 0.9;                      // spot
+  SpotFalloff falloff = SpotFalloff::fixed;    // spot
+  double power = 1.0;                          // spot, custom falloff
+  int shadow_size = 256;                       // texels per side (per cube face for omni)
+  double near_plane = 0.1, far_plane = 100.0;  // spot / omni shadow depth range
+  double min_distance = 1e-3;                  // ray–light distance clamp (spot, omni)
+};
+
+struct Scene {
+  std::string name;
+  TriangleMesh mesh;
+  Camera camera;
+  Rgb ambient{0.02};  // ambient irradiance/π scale: radiance = albedo · ambient where unlit
+  LightSetup directional, spot, omni;
+  double exposure = 1.0;  // a good default exposure for the scene's tonemapped images
+
+  const LightSetup& light(LightKind k) const {
+    return k == LightKind::directional ? directional : (k == LightKind::spot ? spot : omni);
+  }
+  LightSetup& light(LightKind k) {
+    return k == LightKind::directional ? directional : (k == LightKind::spot ? spot : omni);
+  }
+};
+
+// The light's shadow projection(s), world → light clip (Vulkan depth, y-down texel rows):
+//   directional  one orthographic box around the whole mesh, looking along the light;
+//   spot         one square perspective frustum around the cone (half-angle atan(1.05 tan θ_o)),
+//                near/far from the LightSetup;
+//   omni         six 90° cube faces in the Vulkan cube-map convention (layer order +X −X +Y −Y
+//                +Z −Z; face coordinates (s_c, t_c, m_a) of the spec's cube-map face selection
+//                table, NDC x = s_c/m_a, y = t_c/m_a), around light_view = translation by
+//                −position (axes aligned with the world); the stored depth is the perspective
+//                depth of the face-axis distance m_a with near/far:
+//                standard z = f (m_a − n)/((f − n) m_a), reversed 1 − z.
+struct ShadowProjection {
+  bool cube = false;
+  std::vector<glm::dmat4> faces;  // world → light clip, 1 or 6
+  glm::dmat4 light_view{1.0};     // cube: world → light view (light at the origin)
+  double near_plane = 0.0, far_plane = 1.0;
+};
+// (The cube faces are media::vk::cube_face_view_proj, include/media/vulkan/shadow_faces.h: one
+// definition shared with the volume renderer.)
+ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, bool reversed_z);
+
+std::vector<std::string> scene_names();  // dusty-room, street, forest
+std::optional<Scene> make_scene(std::string_view name);
+
+}  // namespace media::render
+
+#endif  // POLYVOL_SRC_RENDER_SCENES_H

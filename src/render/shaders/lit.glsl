@@ -1,0 +1,47 @@
+// The lit test of media/kernels/shadow_volume.h over the faces of `light` (a RenderLight block
+// named `light` and a sampler2DArray `shadow_faces` must be declared before including this).
+#include "media/kernels/shadow_volume.h"
+
+bool face_lit(int f, vec3 x) {
+  vec4 c = light.face_view_proj[f] * vec4(x, 1.0);
+  if (!shadow_volume_in_square(c.x, c.y, c.w)) return false;
+  bool reversed = light.shadow.w != 0.0;
+  float nx = light.shadow.x, ny = light.shadow.y;
+  float zeta = shadow_volume_forward_depth(c.z / c.w, reversed);
+  float s = shadow_volume_uv_from_ndc(c.x / c.w), t = shadow_volume_uv_from_ndc(c.y / c.w);
+  int i0, j0, di, dj;
+  float a, b, w0, w1, w2;
+  shadow_volume_cell(s, nx, i0, a);
+  shadow_volume_cell(t, ny, j0, b);
+  shadow_volume_triangle(a, b, di, dj, w0, w1, w2);
+  float bias = light.shadow.z;
+  float d0 = shadow_volume_texel_depth(texelFetch(shadow_faces, ivec3(i0, j0, f), 0).r, bias, reversed);
+  float d1 = shadow_volume_texel_depth(texelFetch(shadow_faces, ivec3(i0 + di, j0 + dj, f), 0).r, bias, reversed);
+  float d2 = shadow_volume_texel_depth(texelFetch(shadow_faces, ivec3(i0 + 1, j0 + 1, f), 0).r, bias, reversed);
+  return shadow_volume_below(zeta, shadow_volume_depth(d0, d1, d2, w0, w1, w2));
+}
+
+bool point_lit(vec3 x) {
+  int n = int(light.info.x);
+  for (int f = 0; f < n; ++f) {
+    if (face_lit(f, x)) return true;
+  }
+  return false;
+}
+
+// The light's irradiance direction and value at x (no shadow): `to_light` unit, returns E·(1/r²
+// falloff etc.) per channel, before the cosine.
+vec3 light_irradiance(vec3 x, out vec3 to_light) {
+  int kind = int(light.position.w);
+  if (kind == RENDER_LIGHT_DIRECTIONAL) {
+    to_light = -light.direction.xyz;
+    return light.intensity.rgb;
+  }
+  vec3 d = light.position.xyz - x;
+  float r2 = max(dot(d, d), light.info.y * light.info.y);
+  float r = sqrt(r2);
+  to_light = d / r;
+  vec3 e = light.intensity.rgb / r2 * exp(-light.sigma_t.rgb * r);
+  if (kind == RENDER_LIGHT_SPOT) e *= spot_falloff(dot(-to_light, light.direction.xyz), light.direction.w, light.intensity.w);
+  return e;
+}

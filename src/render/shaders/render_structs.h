@@ -1,0 +1,47 @@
+// GPU structs of the scene renderer (src/render), one declaration for C++ and GLSL in the style
+// of media/gpu_structs.h: every member a vec4/ivec4/mat4, so std140 = std430 = the C++ layout.
+#ifndef POLYVOL_RENDER_STRUCTS_H
+#define POLYVOL_RENDER_STRUCTS_H
+
+#include "media/gpu_structs.h"
+
+#define RENDER_LIGHT_DIRECTIONAL 0
+#define RENDER_LIGHT_SPOT 1
+#define RENDER_LIGHT_OMNI 2
+
+#ifdef __cplusplus
+#include <glm/mat4x4.hpp>
+#define RENDER_MAT4 glm::mat4
+#else
+#define RENDER_MAT4 mat4
+#endif
+
+MEDIA_GPU_BEGIN
+
+// The light of a frame with its shadow faces (lit test: media/kernels/shadow_volume.h).
+MEDIA_GPU_STRUCT(RenderLight) {
+  MEDIA_GPU_VEC4 position;   // xyz: position (spot, omni); w: RENDER_LIGHT_*
+  MEDIA_GPU_VEC4 direction;  // xyz: direction light travels (directional) / unit axis (spot); w: cos θ_o
+  MEDIA_GPU_VEC4 intensity;  // rgb: E (directional) or I; w: spot falloff exponent N (0: hard cone)
+  MEDIA_GPU_VEC4 shadow;     // x: n_x, y: n_y (per face), z: depth bias (forward units), w: 1 = reversed-Z
+  MEDIA_GPU_VEC4 info;       // x: face count, y: min_distance, z: surface normal offset, w: unused
+  MEDIA_GPU_VEC4 ambient;    // rgb: ambient radiance factor (times albedo)
+  MEDIA_GPU_VEC4 sigma_t;    // rgb: the medium's σ_t (light-path extinction of spot/omni surface light)
+  RENDER_MAT4 face_view_proj[6];  // world → light clip per face
+};
+
+// The ray-marching baseline's per-frame constants.
+MEDIA_GPU_STRUCT(RaymarchFrame) {
+  RENDER_MAT4 inv_view_proj;  // NDC → world
+  MEDIA_GPU_VEC4 eye;         // xyz: eye; w: unused
+  MEDIA_GPU_IVEC4 extent;     // x: width, y: height, z: samples N, w: unused
+};
+
+MEDIA_GPU_END
+
+#ifdef __cplusplus
+static_assert(sizeof(media::gpu::RenderLight) == 7 * 16 + 6 * 64);
+static_assert(sizeof(media::gpu::RaymarchFrame) == 64 + 32);
+#endif
+
+#endif  // POLYVOL_RENDER_STRUCTS_H

@@ -1,0 +1,32 @@
+# polyvol::vulkan — the volume renderer (issue 5): polygonal light volumes recorded into the
+# caller's command buffers (include/media/vulkan/volumetric.h).  Included from
+# src/vulkan/CMakeLists.txt (which found Vulkan and included cmake/EmbedSpirv.cmake).
+add_library(polyvol_vulkan STATIC volumetric.cpp volume_mesh.cpp)
+add_library(polyvol::vulkan ALIAS polyvol_vulkan)
+target_link_libraries(polyvol_vulkan PUBLIC Vulkan::Vulkan polyvol::media PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
+set_target_properties(polyvol_vulkan PROPERTIES EXPORT_NAME vulkan POSITION_INDEPENDENT_CODE ON)
+set(polyvol_volume_shader_dir ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+polyvol_embed_spirv(polyvol_vulkan polyvol_volume_shaders.h
+  SHADERS ${polyvol_volume_shader_dir}/fullscreen.vert
+          ${polyvol_volume_shader_dir}/depth_copy.frag
+          ${polyvol_volume_shader_dir}/volume_mesh.vert
+          ${polyvol_volume_shader_dir}/volume_vertices.comp
+          ${polyvol_volume_shader_dir}/volume_vertices_cube.comp
+          ${polyvol_volume_shader_dir}/volume_face.frag
+          ${polyvol_volume_shader_dir}/volume_resolve.frag
+          ${polyvol_volume_shader_dir}/apply_lighting.frag
+  INCLUDE_DIRS ${polyvol_volume_shader_dir})
+
+# kernels/shadow_volume.h must stay valid GLSL: compile a tiny shader that includes it.
+if(POLYVOL_TESTS)
+  add_test(NAME vulkan_shadow_volume_glsl_compile
+           COMMAND ${GLSLC} --target-env=vulkan1.2 -I ${PROJECT_SOURCE_DIR}/include
+                   ${polyvol_volume_shader_dir}/shadow_volume_compile.comp
+                   -o ${CMAKE_CURRENT_BINARY_DIR}/shadow_volume_compile.spv)
+endif()
+
+# Installed and exported with the other polyvol:: targets (the export set is global; the
+# package config must find_dependency(Vulkan) for this target — see docs/renderer.md).
+install(TARGETS polyvol_vulkan EXPORT polyvolTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,204 @@
+// L_s(eye → t) for the light of set 1 (media/vulkan/volumetric.h): directional closed form,
+// omni via the medium-only table, spot via exact cone clipping + the table's G / G_sin / G_cos
+// layers.  Include after volume_common.glsl.
+layout(std140, set = 1, binding = 0) uniform LightUbo { VolumeLightBlock light; };
+
+// Σ_i σ_s,i,c p_i(μ) (needed by the direct path of kernels/point_inscatter.h).
+float media_point_sigma_s_phase(int c, float mu) {
+  float s = 0.0;
+  for (int i = 0; i < medium.lut_layout.x; ++i) {
+    vec4 p = medium.term_params[i];
+    s += medium.term_sigma_s[i][c] * phase_term_evaluate(int(medium.term_sigma_s[i].w), p.x, p.y, p.z, p.w, mu);
+  }
+  return s;
+}
+
+#include "media/kernels/transmittance.h"
+#include "media/kernels/point_inscatter.h"
+#include "media/kernels/cone.h"
+#include "media/kernels/spot_falloff.h"
+#include "media/kernels/spot_inscatter.h"
+
+// MediumLut::conditioning_limit(): the κ above which a segment is integrated directly.
+#define MEDIA_VOLUME_KAPPA_LIMIT 2.0
+
+// MediumLut::sample: bilinear with clamp-to-edge, texel centres at (i + 0.5)/n, fp32 weights.
+vec4 lut_bilinear(int array_layer, float x, float z) {
+  float nx = medium.lut_shape.z, nz = medium.lut_shape.w;
+  float fs = clamp(lut_uv_from_unit(x, nx) * nx - 0.5, 0.0, nx - 1.0);
+  float ft = clamp(lut_uv_from_unit(z, nz) * nz - 0.5, 0.0, nz - 1.0);
+  int i0 = min(int(fs), int(nx) - 2), j0 = min(int(ft), int(nz) - 2);
+  float a = fs - float(i0), b = ft - float(j0);
+  vec4 v00 = texelFetch(lut_tex, ivec3(i0, j0, array_layer), 0);
+  vec4 v10 = texelFetch(lut_tex, ivec3(i0 + 1, j0, array_layer), 0);
+  vec4 v01 = texelFetch(lut_tex, ivec3(i0, j0 + 1, array_layer), 0);
+  vec4 v11 = texelFetch(lut_tex, ivec3(i0 + 1, j0 + 1, array_layer), 0);
+  return (1.0 - b) * ((1.0 - a) * v00 + a * v10) + b * ((1.0 - a) * v01 + a * v11);
+}
+
+// σ_s weights of channel c for the terms 4g … 4g + 3.
+vec4 term_weights(int g, int c) {
+  vec4 w = vec4(0.0);
+  for (int k = 0; k < 4; ++k) {
+    int i = 4 * g + k;
+    if (i < medium.lut_layout.x) w[k] = medium.term_sigma_s[i][c];
+  }
+  return w;
+}
+
+// Σ_i σ_s,i,c R_i(x, z) of table layer L (and Σ σ_s |R_i| in abs_sum).
+float weighted_tail(int table_layer, float x, float z, int c, out float abs_sum) {
+  float s = 0.0;
+  abs_sum = 0.0;
+  int groups = medium.lut_layout.z;
+  for (int g = 0; g < groups; ++g) {
+    vec4 r = lut_bilinear(table_layer * groups + g, x, z);
+    vec4 w = term_weights(g, c);
+    s += dot(r, w);
+    abs_sum += dot(abs(r), w);
+  }
+  return s;
+}
+
+// Point light (no falloff) over [t_a, t_b], t_b finite: media::inscatter_point on the GPU (the
+// per-segment combination is kernels/point_inscatter.h, shared with the C++ path).
+vec3 point_segment(vec3 v, float t_a, float t_b) {
+  if (!(t_b > t_a)) return vec3(0.0);
+  float h, ya, yb, pa, pb, dy;
+  point_segment_geometry(vec3(0.0), v, light.position.xyz, light.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
+  float w = medium.lut_shape.x, wb = medium.lut_shape.y;
+  float xa = point_lut_x_from_y(ya, w, wb), xb = point_lut_x_from_y(yb, w, wb);
+  vec3 out_l;
+  for (int c = 0; c < 3; ++c) {
+    float st = medium.sigma_t[c];
+    float u = st * h;
+    float dummy;
+    float ea = transmittance(st, pa), eb = transmittance(st, pb);
+    float sa = point_endpoint_term(ea, u, ya, w, weighted_tail(0, xa, point_lut_z_from_uy(u, ya, w), c, dummy));
+    float sb = eb > 0.0 ? point_endpoint_term(eb, u, yb, w, weighted_tail(0, xb, point_lut_z_from_uy(u, yb, w), c, dummy)) : 0.0;
+    float l;
+    if (!point_combine(sa, sb, MEDIA_VOLUME_KAPPA_LIMIT, l)) {
+      l = point_direct_segment(c, u, point_xi_from_y(ya), point_xi_width(ya, yb, dy, false), ea, 8);
+    }
+    out_l[c] = light.intensity[c] * l / h;
+  }
+  return out_l;
+}
+
+// The spot frame of media/spot.h (detail::spot_frame): a·v and a·ŵ, ŵ the unit vector from the
+// light to the ray's closest point (any unit vector ⊥ v for a ray through the light).
+void spot_frame(vec3 v, out float av, out float aw) {
+  vec3 w_hat = spot_w_hat(vec3(0.0), v, light.position.xyz);
+  av = dot(light.axis.xyz, v);
+  aw = dot(light.axis.xyz, w_hat);
+}
+
+// Gauss–Legendre node k ∈ [0, nodes) on [−1, 1] and its weight, from the light block
+// (media::quad::gauss_legendre(nodes), written by the host).
+vec2 spot_gl_node(int k) {
+  vec4 q = light.gl_rule[k / 2];
+  return (k & 1) == 0 ? q.xy : q.zw;
+}
+
+// media/spot.h detail::spot_custom_integral: ∫ Σ_i σ_s,i,c p_i(−tanh z) W(z) dz over the clipped
+// segment (δ = t − t0), by Gauss–Legendre in s (kernels/spot_inscatter.h), falloff exponent n.
+float spot_custom_integral(int c, float av, float aw, float co, float n, float da, float db, float dt, float h,
+                           float u) {
+  float sa, width, e_za;
+  int panels = spot_custom_interval(da, db, dt, false, h, u, sa, width, e_za);
+  int nodes = light.params.w;
+  float half_width = 0.5 * width / float(panels);
+  float sum = 0.0;
+  for (int p = 0; p < panels; ++p) {
+    float mid = sa + float(2 * p + 1) * half_width;
+    for (int k = 0; k < nodes; ++k) {
+      vec2 xw = spot_gl_node(k);
+      float mu;
+      float wt = spot_custom_weight(mid + half_width * xw.x, e_za, u, av, aw, co, n, mu);
+      if (wt == 0.0) continue;
+      sum += xw.y * half_width * media_point_sigma_s_phase(c, mu) * wt;
+    }
+  }
+  return sum;
+}
+
+// Spotlight, custom falloff N over the clipped [t_a, t_b]: media::inscatter_spot (custom).
+vec3 spot_custom_segment(vec3 v, float t_a, float t_b) {
+  if (!(t_b > t_a)) return vec3(0.0);
+  float h, ya, yb, pa, pb, dy;
+  point_segment_geometry(vec3(0.0), v, light.position.xyz, light.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
+  float t0 = dot(light.position.xyz, v);
+  float av, aw;
+  spot_frame(v, av, aw);
+  vec3 out_l = vec3(0.0);
+  for (int c = 0; c < 3; ++c) {
+    float st = medium.sigma_t[c];
+    float ea = transmittance(st, pa);
+    if (ea == 0.0) continue;
+    out_l[c] = light.intensity[c] * ea *
+               spot_custom_integral(c, av, aw, light.axis.w, light.spot.x, t_a - t0, t_b - t0, t_b - t_a, h, st * h) / h;
+  }
+  return out_l;
+}
+
+// Spotlight, fixed falloff (N = 1) over the clipped [t_a, t_b]: media::inscatter_spot's three
+// tails per endpoint, with its conditioning test (4·κ_limit) and its fallback (the custom rule
+// with N = 1).
+vec3 spot_fixed_segment(vec3 v, float t_a, float t_b) {
+  if (!(t_b > t_a)) return vec3(0.0);
+  float h, ya, yb, pa, pb, dy;
+  point_segment_geometry(vec3(0.0), v, light.position.xyz, light.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
+  float t0 = dot(light.position.xyz, v);
+  float av, aw;
+  spot_frame(v, av, aw);
+  float co = light.axis.w, inv = 1.0 / (1.0 - co);
+  float w = medium.lut_shape.x, wb = medium.lut_shape.y;
+  float xs[2] = float[2](point_lut_x_from_y(ya, w, wb), point_lut_x_from_y(yb, w, wb));
+  float ys[2] = float[2](ya, yb);
+  float ps[2] = float[2](pa, pb);
+  vec3 out_l;
+  for (int c = 0; c < 3; ++c) {
+    float st = medium.sigma_t[c];
+    float u = st * h;
+    float val[2] = float[2](0.0, 0.0), mag[2] = float[2](0.0, 0.0);
+    for (int e = 0; e < 2; ++e) {
+      float ee = transmittance(st, ps[e]);
+      if (ee == 0.0) continue;
+      float z = point_lut_z_from_uy(u, ys[e], w);
+      float a1, as, ac;
+      float r1 = weighted_tail(0, xs[e], z, c, a1);
+      float rs = weighted_tail(1, xs[e], z, c, as);
+      float rc = weighted_tail(2, xs[e], z, c, ac);
+      float fe = ee * point_lut_envelope(u, ys[e], w) * inv;
+      val[e] = fe * (av * rs + aw * rc - co * r1);
+      mag[e] = fe * (abs(av) * as + abs(aw) * ac + co * a1);
+    }
+    float diff = val[0] - val[1];
+    float l = diff;
+    if (!(diff > 0.0) || mag[0] + mag[1] > 4.0 * MEDIA_VOLUME_KAPPA_LIMIT * diff) {
+      l = transmittance(st, pa) * spot_custom_integral(c, av, aw, co, 1.0, t_a - t0, t_b - t0, t_b - t_a, h, u);
+    }
+    out_l[c] = light.intensity[c] * l / h;
+  }
+  return out_l;
+}
+
+// L_s(eye → t) along the unit pixel ray v.
+vec3 light_inscatter(vec3 v, float t) {
+  int type = light.params.x;
+  if (type == MEDIA_VOLUME_LIGHT_DIRECTIONAL) {
+    vec3 l;
+    float mu = -dot(v, light.axis.xyz);  // μ = −v·l (DESIGN.md §4.2)
+    for (int c = 0; c < 3; ++c) l[c] = inscatter_directional(media_point_sigma_s_phase(c, mu), medium.sigma_t[c], t);
+    return light.intensity.rgb * l;
+  }
+  if (type == MEDIA_VOLUME_LIGHT_OMNI) return point_segment(v, 0.0, t);
+  float c0, c1;
+  if (!clip_segment_to_cone_cs(vec3(0.0), v, 0.0, t, light.position.xyz, light.axis.xyz, light.axis.w,
+                               light.intensity.a, c0, c1)) {
+    return vec3(0.0);
+  }
+  if (light.params.y == MEDIA_GPU_FALLOFF_NONE) return point_segment(v, c0, c1);
+  if (light.params.y == MEDIA_GPU_FALLOFF_CUSTOM) return spot_custom_segment(v, c0, c1);
+  return spot_fixed_segment(v, c0, c1);
+}

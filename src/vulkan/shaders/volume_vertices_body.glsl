@@ -1,0 +1,51 @@
+// The light-volume mesh's vertices of a light's shadow faces (kernels/shadow_volume.h), computed
+// once per render_volume before the mesh is drawn: vertex id = layer·(n_x + 2)(n_y + 2) +
+// j·(n_x + 2) + i per face, layer 0 the displaced grid (depth ζ̂ of texel (clamp(i − 1),
+// clamp(j − 1))), layer 1 the near plane ζ = 0 (walls and near cap); output the eye-relative
+// world position (homogeneous divide done), faces one after another.
+//
+// Why a compute pass and not texelFetch in the vertex shader: Mesa 22.3's lavapipe returns wrong
+// texels (mostly 0) for texture reads in the vertex stage (observed with texelFetch and textureLod,
+// for the shadow map and for the scene depth alike; fragment and compute reads of the same views
+// are correct) — and reading each texel once here is cheaper anyway (each vertex is shared by
+// up to six triangles).  VOLUME_CUBE: the shadow map is a 2D-array view of the 6 cube faces.
+#include "media/kernels/prelude.h"
+#include "media/gpu_structs.h"
+#include "media/vulkan/volume_structs.h"
+#include "media/kernels/shadow_volume.h"
+layout(local_size_x = 64) in;
+layout(std140, set = 1, binding = 0) uniform LightUbo { VolumeLightBlock light; };
+#ifdef VOLUME_CUBE
+layout(set = 1, binding = 1) uniform sampler2DArray shadow_faces;
+#else
+layout(set = 1, binding = 1) uniform sampler2D shadow_map;
+#endif
+layout(std430, set = 1, binding = 2) writeonly buffer Vertices { vec4 rel_position[]; } vertices;
+
+void main() {
+  int nx = int(light.shadow.x), ny = int(light.shadow.y);
+  int row = nx + 2;
+  int per_layer = row * (ny + 2);
+  int id = int(gl_GlobalInvocationID.x);
+  if (id >= 2 * per_layer * light.params.z) return;
+  int face = id / (2 * per_layer);
+  int rem = id - face * 2 * per_layer;
+  int layer = rem / per_layer;
+  rem -= layer * per_layer;
+  int j = rem / row, i = rem - j * row;
+  bool reversed = light.shadow.w != 0.0;
+  float zeta = 0.0;
+  if (layer == 0) {
+    ivec2 texel = ivec2(shadow_volume_vertex_texel(i, nx), shadow_volume_vertex_texel(j, ny));
+#ifdef VOLUME_CUBE
+    float d = texelFetch(shadow_faces, ivec3(texel, face), 0).r;
+#else
+    float d = texelFetch(shadow_map, texel, 0).r;
+#endif
+    zeta = shadow_volume_texel_depth(d, light.shadow.z, reversed);
+  }
+  vec4 ndc = vec4(shadow_volume_vertex_ndc(float(i), float(nx)), shadow_volume_vertex_ndc(float(j), float(ny)),
+                  shadow_volume_forward_depth(zeta, reversed), 1.0);
+  vec4 h = light.ndc_to_rel[face] * ndc;
+  vertices.rel_position[id] = vec4(h.xyz / h.w, 1.0);
+}

@@ -1,0 +1,41 @@
+// Light-volume mesh topology (see volume_mesh.h).
+#include "volume_mesh.h"
+
+namespace media::vk {
+
+std::vector<uint32_t> volume_mesh_indices(uint32_t nx, uint32_t ny) {
+  const uint32_t row = nx + 2, per_layer = row * (ny + 2);
+  auto top = [&](uint32_t i, uint32_t j) { return j * row + i; };
+  auto bot = [&](uint32_t i, uint32_t j) { return per_layer + j * row + i; };
+  std::vector<uint32_t> idx;
+  idx.reserve(6u * (nx + 1) * (ny + 1) + 18u * (nx + ny + 2));
+  // Displaced grid, each cell split along its main diagonal (i, j)–(i+1, j+1); normals +ζ.
+  for (uint32_t j = 0; j <= ny; ++j) {
+    for (uint32_t i = 0; i <= nx; ++i) {
+      const uint32_t a = top(i, j), b = top(i + 1, j), c = top(i + 1, j + 1), d = top(i, j + 1);
+      idx.insert(idx.end(), {a, b, c, a, c, d});
+    }
+  }
+  // The border loop, counter-clockwise seen from +ζ, starting at the corner (0, 0).
+  std::vector<std::pair<uint32_t, uint32_t>> loop;
+  for (uint32_t i = 0; i <= nx + 1; ++i) loop.emplace_back(i, 0);
+  for (uint32_t j = 1; j <= ny + 1; ++j) loop.emplace_back(nx + 1, j);
+  for (uint32_t i = nx + 1; i-- > 0;) loop.emplace_back(i, ny + 1);
+  for (uint32_t j = ny + 1; --j > 0;) loop.emplace_back(0, j);
+  const std::size_t n = loop.size();
+  // Side walls (outward: to the right of the loop's direction).
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto p = loop[k], q = loop[(k + 1) % n];
+    const uint32_t bk = bot(p.first, p.second), bq = bot(q.first, q.second);
+    const uint32_t tk = top(p.first, p.second), tq = top(q.first, q.second);
+    idx.insert(idx.end(), {bk, bq, tq, bk, tq, tk});
+  }
+  // Near cap ζ = 0 (normals −ζ): a fan from loop[0] over every other loop edge.
+  const uint32_t c = bot(loop[0].first, loop[0].second);
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    idx.insert(idx.end(), {c, bot(loop[k + 1].first, loop[k + 1].second), bot(loop[k].first, loop[k].second)});
+  }
+  return idx;
+}
+
+}  // namespace media::vk

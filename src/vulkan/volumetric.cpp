@@ -1,0 +1,1145 @@
+// VolumetricContext: resources, pipelines and the per-frame passes (media/vulkan/volumetric.h).
+#include "media/vulkan/volumetric.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
+
+#include "media/gpu_structs.h"
+#include "media/kernels/phase.h"
+#include "media/quadrature.h"
+#include "media/vulkan/volume_structs.h"
+#include "polyvol_volume_shaders.h"
+#include "volume_mesh.h"
+
+namespace media::vk {
+
+namespace {
+
+Error vk_fail(const std::string& call, VkResult r) {
+  return Error{ErrorCode::vulkan, call + " failed: VkResult " + std::to_string(int(r))};
+}
+Error invalid(const std::string& field, const std::string& why) {
+  return Error{ErrorCode::invalid_data, field + ": " + why};
+}
+Error unsupported(const std::string& field, const std::string& why) {
+  return Error{ErrorCode::unsupported, field + ": " + why};
+}
+
+#define PV_CHECK(call)                                \
+  do {                                                \
+    VkResult pv_r = (call);                           \
+    if (pv_r != VK_SUCCESS) return vk_fail(#call, pv_r); \
+  } while (0)
+
+template <class T>
+T vk_struct(VkStructureType type) {
+  T t{};
+  t.sType = type;
+  return t;
+}
+
+VkDeviceSize align_up(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
+
+uint32_t find_memory(VkPhysicalDevice pd, uint32_t bits, VkMemoryPropertyFlags flags) {
+  VkPhysicalDeviceMemoryProperties mp;
+  vkGetPhysicalDeviceMemoryProperties(pd, &mp);
+  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i) {
+    if ((bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & flags) == flags) return i;
+  }
+  return UINT32_MAX;
+}
+
+struct BufferMem {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  void* mapped = nullptr;
+  VkDeviceSize size = 0;
+};
+
+Result<BufferMem> make_host_buffer(VkPhysicalDevice pd, VkDevice dev, VkDeviceSize size, VkBufferUsageFlags usage) {
+  BufferMem b;
+  b.size = size;
+  auto bi = vk_struct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
+  bi.size = size;
+  bi.usage = usage;
+  PV_CHECK(vkCreateBuffer(dev, &bi, nullptr, &b.buffer));
+  VkMemoryRequirements mr;
+  vkGetBufferMemoryRequirements(dev, b.buffer, &mr);
+  auto ai = vk_struct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
+  ai.allocationSize = mr.size;
+  ai.memoryTypeIndex =
+      find_memory(pd, mr.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  if (ai.memoryTypeIndex == UINT32_MAX) {
+    vkDestroyBuffer(dev, b.buffer, nullptr);
+    return Error{ErrorCode::unsupported, "no host-visible coherent memory type"};
+  }
+  if (VkResult r = vkAllocateMemory(dev, &ai, nullptr, &b.memory); r != VK_SUCCESS) {
+    vkDestroyBuffer(dev, b.buffer, nullptr);
+    return vk_fail("vkAllocateMemory", r);
+  }
+  vkBindBufferMemory(dev, b.buffer, b.memory, 0);
+  PV_CHECK(vkMapMemory(dev, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+  return b;
+}
+
+void destroy_buffer(VkDevice dev, BufferMem& b) {
+  if (b.buffer) vkDestroyBuffer(dev, b.buffer, nullptr);
+  if (b.memory) vkFreeMemory(dev, b.memory, nullptr);
+  b = BufferMem{};
+}
+
+struct ImageMem {
+  VkImage image = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+};
+
+Result<ImageMem> make_image(VkPhysicalDevice pd, VkDevice dev, VkFormat format, VkExtent2D extent, uint32_t layers,
+                            VkImageUsageFlags usage, VkImageAspectFlags aspect) {
+  ImageMem m;
+  auto ii = vk_struct<VkImageCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO);
+  ii.imageType = VK_IMAGE_TYPE_2D;
+  ii.format = format;
+  ii.extent = {extent.width, extent.height, 1};
+  ii.mipLevels = 1;
+  ii.arrayLayers = layers;
+  ii.samples = VK_SAMPLE_COUNT_1_BIT;
+  ii.tiling = VK_IMAGE_TILING_OPTIMAL;
+  ii.usage = usage;
+  ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  PV_CHECK(vkCreateImage(dev, &ii, nullptr, &m.image));
+  VkMemoryRequirements mr;
+  vkGetImageMemoryRequirements(dev, m.image, &mr);
+  auto ai = vk_struct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
+  ai.allocationSize = mr.size;
+  ai.memoryTypeIndex = find_memory(pd, mr.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  if (ai.memoryTypeIndex == UINT32_MAX) ai.memoryTypeIndex = find_memory(pd, mr.memoryTypeBits, 0);
+  PV_CHECK(vkAllocateMemory(dev, &ai, nullptr, &m.memory));
+  vkBindImageMemory(dev, m.image, m.memory, 0);
+  auto vi = vk_struct<VkImageViewCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO);
+  vi.image = m.image;
+  vi.viewType = layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+  vi.format = format;
+  vi.subresourceRange = {aspect, 0, 1, 0, layers};
+  PV_CHECK(vkCreateImageView(dev, &vi, nullptr, &m.view));
+  return m;
+}
+
+void destroy_image(VkDevice dev, ImageMem& m) {
+  if (m.view) vkDestroyImageView(dev, m.view, nullptr);
+  if (m.image) vkDestroyImage(dev, m.image, nullptr);
+  if (m.memory) vkFreeMemory(dev, m.memory, nullptr);
+  m = ImageMem{};
+}
+
+void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
+                   VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
+                   VkAccessFlags2 dst_access, uint32_t layers = VK_REMAINING_ARRAY_LAYERS) {
+  auto b = vk_struct<VkImageMemoryBarrier2>(VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2);
+  b.srcStageMask = src_stage;
+  b.srcAccessMask = src_access;
+  b.dstStageMask = dst_stage;
+  b.dstAccessMask = dst_access;
+  b.oldLayout = from;
+  b.newLayout = to;
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {aspect, 0, 1, 0, layers};
+  auto di = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
+  di.imageMemoryBarrierCount = 1;
+  di.pImageMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cmd, &di);
+}
+
+bool sampleable_layout(VkImageLayout l) {
+  return l == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL || l == VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL ||
+         l == VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL || l == VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL ||
+         l == VK_IMAGE_LAYOUT_GENERAL || l == VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_STENCIL_ATTACHMENT_OPTIMAL;
+}
+
+glm::mat4 to_float(const glm::dmat4& m) { return glm::mat4(m); }
+
+int gpu_phase_type(const PhaseFunction& p, PhaseMode mode, glm::vec4& params, bool& ok) {
+  params = glm::vec4(0.0f);
+  ok = true;
+  const bool gw = mode == PhaseMode::gameworks;
+  switch (p.type) {
+    case PhaseType::isotropic: return gw ? MEDIA_GPU_PHASE_GAMEWORKS_ISOTROPIC : MEDIA_GPU_PHASE_ISOTROPIC;
+    case PhaseType::rayleigh: return gw ? MEDIA_GPU_PHASE_GAMEWORKS_RAYLEIGH : MEDIA_GPU_PHASE_RAYLEIGH;
+    case PhaseType::henyey_greenstein:
+      params.x = float(p.g);
+      return gw ? MEDIA_GPU_PHASE_GAMEWORKS_HG : MEDIA_GPU_PHASE_HG;
+    case PhaseType::mie_hazy: return gw ? MEDIA_GPU_PHASE_GAMEWORKS_MIE_HAZY : MEDIA_GPU_PHASE_MIE_HAZY;
+    case PhaseType::mie_murky: return gw ? MEDIA_GPU_PHASE_GAMEWORKS_MIE_MURKY : MEDIA_GPU_PHASE_MIE_MURKY;
+    case PhaseType::cornette_shanks: params.x = float(p.g); return MEDIA_GPU_PHASE_CORNETTE_SHANKS;
+    case PhaseType::draine:
+      params.x = float(p.g);
+      params.y = float(p.alpha);
+      return MEDIA_GPU_PHASE_DRAINE;
+    case PhaseType::jendersie_deon: {
+      double ghg, gd, a, wd;
+      kernels::jendersie_deon_params(p.diameter_um, ghg, gd, a, wd);
+      params = glm::vec4(float(ghg), float(gd), float(a), float(wd));
+      return MEDIA_GPU_PHASE_HG_DRAINE_MIX;
+    }
+    default: ok = false; return 0;
+  }
+}
+
+constexpr VkFormat accum_format = VK_FORMAT_R32G32B32A32_SFLOAT;
+
+}  // namespace
+
+// ---- DeviceMedium -------------------------------------------------------------------------------
+
+class DeviceMedium {
+ public:
+  VkDevice device = VK_NULL_HANDLE;
+  Medium medium;
+  int table_layers = 1;
+  ImageMem lut;
+  BufferMem ubo;
+  ~DeviceMedium() {
+    destroy_image(device, lut);
+    destroy_buffer(device, ubo);
+  }
+};
+
+// ---- Impl ---------------------------------------------------------------------------------------
+
+// The light-volume vertices of one frame: chunks of device memory, reused from the start when
+// the slot comes round again (its previous frame has completed by then: "Frames in flight").
+struct VertexArena {
+  std::vector<BufferMem> chunks;
+  std::size_t chunk = 0;
+  VkDeviceSize used = 0;
+};
+
+struct FrameSlot {
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  VkDeviceSize ubo_offset = 0;
+  std::shared_ptr<DeviceMedium> medium;  // kept alive while the slot may be in flight
+  VertexArena vertices;
+};
+
+struct IndexMesh {
+  BufferMem buffer;
+  uint32_t count = 0;
+};
+
+class VolumetricContext::Impl {
+ public:
+  ContextCreateInfo info;
+  VkPhysicalDeviceProperties props{};
+  VkFormat ds_format = VK_FORMAT_UNDEFINED;
+  VkSampler nearest = VK_NULL_HANDLE;
+  VkDescriptorSetLayout frame_layout = VK_NULL_HANDLE, light_layout = VK_NULL_HANDLE, apply_layout = VK_NULL_HANDLE;
+  VkPipelineLayout volume_pl = VK_NULL_HANDLE, apply_pl = VK_NULL_HANDLE;
+  VkPipeline copy_pipe = VK_NULL_HANDLE, mesh_pipe = VK_NULL_HANDLE, resolve_pipe = VK_NULL_HANDLE,
+             vertices_pipe = VK_NULL_HANDLE, vertices_cube_pipe = VK_NULL_HANDLE;
+  std::map<VkFormat, VkPipeline> apply_pipes;
+  ImageMem accum, ds;
+  BufferMem ubo;
+  VkDeviceSize frame_stride = 0, light_stride = 0, slot_stride = 0;
+  std::vector<FrameSlot> slots;
+  std::map<std::pair<uint32_t, uint32_t>, IndexMesh> meshes;
+  VkCommandPool upload_pool = VK_NULL_HANDLE;
+
+  // Frame state.
+  uint64_t frame_counter = 0;
+  bool in_frame = false, ended = false;
+  uint32_t slot = 0, lights_this_frame = 0;
+  VkDescriptorSet frame_set = VK_NULL_HANDLE;
+  Viewer viewer;
+  std::shared_ptr<DeviceMedium> medium;
+
+  VkDevice dev() const { return info.device; }
+  ~Impl();
+  Result<bool> init();
+  Result<VkPipeline> make_pipeline(std::span<const uint32_t> vs, std::span<const uint32_t> fs, VkPipelineLayout layout,
+                                   int kind, VkFormat color_format);
+  Result<VkPipeline> make_compute_pipeline(std::span<const uint32_t> cs);
+  Result<VkDescriptorSet> alloc_set(VkDescriptorSetLayout layout);
+  Result<VkDescriptorBufferInfo> alloc_vertices(VkDeviceSize size);
+  Result<IndexMesh*> mesh(uint32_t nx, uint32_t ny);
+  void begin_rendering(VkCommandBuffer cmd, bool clear);
+  void set_viewport(VkCommandBuffer cmd);
+};
+
+VolumetricContext::Impl::~Impl() {
+  VkDevice d = dev();
+  if (!d) return;
+  for (auto& [k, m] : meshes) destroy_buffer(d, m.buffer);
+  for (auto& s : slots) {
+    if (s.pool) vkDestroyDescriptorPool(d, s.pool, nullptr);
+    for (auto& c : s.vertices.chunks) destroy_buffer(d, c);
+  }
+  for (auto& [f, p] : apply_pipes) vkDestroyPipeline(d, p, nullptr);
+  for (VkPipeline p : {copy_pipe, mesh_pipe, resolve_pipe, vertices_pipe, vertices_cube_pipe}) if (p) vkDestroyPipeline(d, p, nullptr);
+  if (volume_pl) vkDestroyPipelineLayout(d, volume_pl, nullptr);
+  if (apply_pl) vkDestroyPipelineLayout(d, apply_pl, nullptr);
+  for (VkDescriptorSetLayout l : {frame_layout, light_layout, apply_layout}) if (l) vkDestroyDescriptorSetLayout(d, l, nullptr);
+  if (nearest) vkDestroySampler(d, nearest, nullptr);
+  if (upload_pool) vkDestroyCommandPool(d, upload_pool, nullptr);
+  destroy_image(d, accum);
+  destroy_image(d, ds);
+  destroy_buffer(d, ubo);
+}
+
+// kind: 0 depth copy, 1 volume mesh, 2 stencil resolve, 3 apply (dual-source)
+Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32_t> vs, std::span<const uint32_t> fs,
+                                                          VkPipelineLayout layout, int kind, VkFormat color_format) {
+  VkShaderModule mods[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+  std::span<const uint32_t> code[2] = {vs, fs};
+  for (int i = 0; i < 2; ++i) {
+    auto mi = vk_struct<VkShaderModuleCreateInfo>(VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
+    mi.codeSize = code[i].size_bytes();
+    mi.pCode = code[i].data();
+    if (VkResult r = vkCreateShaderModule(dev(), &mi, nullptr, &mods[i]); r != VK_SUCCESS) {
+      if (mods[0]) vkDestroyShaderModule(dev(), mods[0], nullptr);
+      return vk_fail("vkCreateShaderModule", r);
+    }
+  }
+  VkPipelineShaderStageCreateInfo st[2]{};
+  for (int i = 0; i < 2; ++i) {
+    st[i].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    st[i].stage = i == 0 ? VK_SHADER_STAGE_VERTEX_BIT : VK_SHADER_STAGE_FRAGMENT_BIT;
+    st[i].module = mods[i];
+    st[i].pName = "main";
+  }
+  auto vi = vk_struct<VkPipelineVertexInputStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO);
+  auto ia = vk_struct<VkPipelineInputAssemblyStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO);
+  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  auto vp = vk_struct<VkPipelineViewportStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO);
+  vp.viewportCount = 1;
+  vp.scissorCount = 1;
+  auto rs = vk_struct<VkPipelineRasterizationStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO);
+  rs.depthClampEnable = kind == 1 ? VK_TRUE : VK_FALSE;
+  rs.polygonMode = VK_POLYGON_MODE_FILL;
+  rs.cullMode = VK_CULL_MODE_NONE;
+  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  rs.lineWidth = 1.0f;
+  auto ms = vk_struct<VkPipelineMultisampleStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO);
+  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+  auto ds_state = vk_struct<VkPipelineDepthStencilStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO);
+  VkStencilOpState keep{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_ALWAYS, 0xff, 0xff, 0};
+  ds_state.front = ds_state.back = keep;
+  std::vector<VkDynamicState> dyn = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  if (kind == 0) {
+    ds_state.depthTestEnable = VK_TRUE;
+    ds_state.depthWriteEnable = VK_TRUE;
+    ds_state.depthCompareOp = VK_COMPARE_OP_ALWAYS;
+  } else if (kind == 1) {
+    ds_state.depthTestEnable = VK_TRUE;
+    ds_state.depthWriteEnable = VK_FALSE;
+    ds_state.stencilTestEnable = VK_TRUE;
+    ds_state.front.depthFailOp = VK_STENCIL_OP_DECREMENT_AND_WRAP;
+    ds_state.back.depthFailOp = VK_STENCIL_OP_INCREMENT_AND_WRAP;
+    dyn.push_back(VK_DYNAMIC_STATE_DEPTH_COMPARE_OP);
+    dyn.push_back(VK_DYNAMIC_STATE_FRONT_FACE);
+  } else if (kind == 2) {
+    // Signed resolve: drawn twice, with the stencil reference 1 (+L) and 255 (= −1, −L).  A count
+    // of −1 arises where a front face within depth rounding of the scene fails the depth test
+    // while its back face passes (+L at ≈ the scene): subtracting L(eye → scene) there restores
+    // the exact sum; adding it (a non-zero test) would double it.
+    ds_state.stencilTestEnable = VK_TRUE;
+    VkStencilOpState reset{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_ZERO, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL, 0xff, 0xff, 1};
+    ds_state.front = ds_state.back = reset;
+    dyn.push_back(VK_DYNAMIC_STATE_STENCIL_REFERENCE);
+  }
+  VkPipelineColorBlendAttachmentState att{};
+  att.colorWriteMask = kind == 0 ? 0u
+                                 : (VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                                    VK_COLOR_COMPONENT_A_BIT);
+  if (kind == 1 || kind == 2) {
+    att.blendEnable = VK_TRUE;
+    att.srcColorBlendFactor = att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
+    att.srcAlphaBlendFactor = att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    att.colorBlendOp = att.alphaBlendOp = VK_BLEND_OP_ADD;
+  } else if (kind == 3) {
+    att.blendEnable = VK_TRUE;
+    att.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
+    att.dstColorBlendFactor = VK_BLEND_FACTOR_SRC1_COLOR;
+    att.colorBlendOp = VK_BLEND_OP_ADD;
+    att.srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+    att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    att.alphaBlendOp = VK_BLEND_OP_ADD;
+  }
+  auto cb = vk_struct<VkPipelineColorBlendStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO);
+  cb.attachmentCount = 1;
+  cb.pAttachments = &att;
+  auto dy = vk_struct<VkPipelineDynamicStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO);
+  dy.dynamicStateCount = uint32_t(dyn.size());
+  dy.pDynamicStates = dyn.data();
+  auto ri = vk_struct<VkPipelineRenderingCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO);
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachmentFormats = &color_format;
+  if (kind != 3) {
+    ri.depthAttachmentFormat = ds_format;
+    ri.stencilAttachmentFormat = ds_format;
+  }
+  auto gi = vk_struct<VkGraphicsPipelineCreateInfo>(VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO);
+  gi.pNext = &ri;
+  gi.stageCount = 2;
+  gi.pStages = st;
+  gi.pVertexInputState = &vi;
+  gi.pInputAssemblyState = &ia;
+  gi.pViewportState = &vp;
+  gi.pRasterizationState = &rs;
+  gi.pMultisampleState = &ms;
+  gi.pDepthStencilState = &ds_state;
+  gi.pColorBlendState = &cb;
+  gi.pDynamicState = &dy;
+  gi.layout = layout;
+  VkPipeline p = VK_NULL_HANDLE;
+  VkResult r = vkCreateGraphicsPipelines(dev(), VK_NULL_HANDLE, 1, &gi, nullptr, &p);
+  vkDestroyShaderModule(dev(), mods[0], nullptr);
+  vkDestroyShaderModule(dev(), mods[1], nullptr);
+  if (r != VK_SUCCESS) return vk_fail("vkCreateGraphicsPipelines", r);
+  return p;
+}
+
+Result<VkPipeline> VolumetricContext::Impl::make_compute_pipeline(std::span<const uint32_t> cs) {
+  auto mi = vk_struct<VkShaderModuleCreateInfo>(VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
+  mi.codeSize = cs.size_bytes();
+  mi.pCode = cs.data();
+  VkShaderModule mod = VK_NULL_HANDLE;
+  PV_CHECK(vkCreateShaderModule(dev(), &mi, nullptr, &mod));
+  auto ci = vk_struct<VkComputePipelineCreateInfo>(VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO);
+  ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  ci.stage.module = mod;
+  ci.stage.pName = "main";
+  ci.layout = volume_pl;
+  VkPipeline p = VK_NULL_HANDLE;
+  VkResult r = vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &ci, nullptr, &p);
+  vkDestroyShaderModule(dev(), mod, nullptr);
+  if (r != VK_SUCCESS) return vk_fail("vkCreateComputePipelines", r);
+  return p;
+}
+
+Result<bool> VolumetricContext::Impl::init() {
+  VkDevice d = dev();
+  vkGetPhysicalDeviceProperties(info.physical_device, &props);
+  for (VkFormat f : {VK_FORMAT_D32_SFLOAT_S8_UINT, VK_FORMAT_D24_UNORM_S8_UINT}) {
+    VkFormatProperties fp;
+    vkGetPhysicalDeviceFormatProperties(info.physical_device, f, &fp);
+    if (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT) {
+      ds_format = f;
+      break;
+    }
+  }
+  if (ds_format == VK_FORMAT_UNDEFINED) return unsupported("depth-stencil format", "neither D32S8 nor D24S8 is offered");
+
+  auto si = vk_struct<VkSamplerCreateInfo>(VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO);
+  si.magFilter = si.minFilter = VK_FILTER_NEAREST;
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  PV_CHECK(vkCreateSampler(d, &si, nullptr, &nearest));
+
+  auto layout = [&](std::vector<VkDescriptorType> types, VkShaderStageFlags stages, VkDescriptorSetLayout* out) {
+    std::vector<VkDescriptorSetLayoutBinding> b(types.size());
+    for (uint32_t i = 0; i < types.size(); ++i) b[i] = {i, types[i], 1, stages, nullptr};
+    auto li = vk_struct<VkDescriptorSetLayoutCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
+    li.bindingCount = uint32_t(b.size());
+    li.pBindings = b.data();
+    return vkCreateDescriptorSetLayout(d, &li, nullptr, out);
+  };
+  const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  const VkDescriptorType ubo_t = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, img_t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                         ssbo_t = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  // Every binding of every set is written before the set is bound: Mesa 22.3's lavapipe reads
+  // each combined-image-sampler of a bound set at bind time and crashes on an unwritten one
+  // (docs/renderer.md, "lavapipe").
+  PV_CHECK(layout({ubo_t, ubo_t, img_t, img_t}, vf, &frame_layout));
+  // Light set: block, shadow map, the mesh's vertices (written by the compute pass), and the
+  // mesh's index buffer read as a storage buffer (volume_mesh.vert fetches its triangle's three
+  // vertices for the exact ray–plane intersection of volume_face.frag).
+  PV_CHECK(layout({ubo_t, img_t, ssbo_t, ssbo_t}, vf | VK_SHADER_STAGE_COMPUTE_BIT, &light_layout));
+  PV_CHECK(layout({img_t}, vf, &apply_layout));
+  VkPushConstantRange pc{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 16};
+  VkDescriptorSetLayout vl[2] = {frame_layout, light_layout};
+  auto pli = vk_struct<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
+  pli.setLayoutCount = 2;
+  pli.pSetLayouts = vl;
+  pli.pushConstantRangeCount = 1;
+  pli.pPushConstantRanges = &pc;
+  PV_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &volume_pl));
+  VkDescriptorSetLayout al[2] = {frame_layout, apply_layout};
+  pli.pSetLayouts = al;
+  pli.pushConstantRangeCount = 0;
+  PV_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &apply_pl));
+
+  auto mk = [&](std::span<const uint32_t> vs, std::span<const uint32_t> fs, int kind, VkPipeline* out) -> Result<bool> {
+    Result<VkPipeline> p = make_pipeline(vs, fs, volume_pl, kind, accum_format);
+    if (!p) return p.error();
+    *out = p.value();
+    return true;
+  };
+  if (auto r = mk(fullscreen_vert_spirv, depth_copy_frag_spirv, 0, &copy_pipe); !r) return r;
+  if (auto r = mk(volume_mesh_vert_spirv, volume_face_frag_spirv, 1, &mesh_pipe); !r) return r;
+  for (auto [cs, out] : {std::pair{volume_vertices_comp_spirv, &vertices_pipe},
+                         std::pair{volume_vertices_cube_comp_spirv, &vertices_cube_pipe}}) {
+    Result<VkPipeline> p = make_compute_pipeline(cs);
+    if (!p) return p.error();
+    *out = p.value();
+  }
+  if (auto r = mk(fullscreen_vert_spirv, volume_resolve_frag_spirv, 2, &resolve_pipe); !r) return r;
+
+  // Accumulation target and depth-stencil at max_extent.
+  {
+    Result<ImageMem> a = make_image(info.physical_device, d, accum_format, info.max_extent, 1,
+                                    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                                        VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                                    VK_IMAGE_ASPECT_COLOR_BIT);
+    if (!a) return a.error();
+    accum = a.value();
+    Result<ImageMem> z = make_image(info.physical_device, d, ds_format, info.max_extent, 1,
+                                    VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                                    VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT);
+    if (!z) return z.error();
+    ds = z.value();
+  }
+  // Per-frame uniforms and descriptor pools.
+  const VkDeviceSize al_ubo = std::max<VkDeviceSize>(props.limits.minUniformBufferOffsetAlignment, 16);
+  frame_stride = align_up(sizeof(gpu::VolumeFrameBlock), al_ubo);
+  light_stride = align_up(sizeof(gpu::VolumeLightBlock), al_ubo);
+  slot_stride = frame_stride + light_stride * info.max_lights_per_frame;
+  {
+    Result<BufferMem> b = make_host_buffer(info.physical_device, d, slot_stride * info.frames_in_flight,
+                                           VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    if (!b) return b.error();
+    ubo = b.value();
+  }
+  slots.resize(info.frames_in_flight);
+  for (uint32_t i = 0; i < info.frames_in_flight; ++i) {
+    const uint32_t n = info.max_lights_per_frame;
+    VkDescriptorPoolSize sizes[3] = {{ubo_t, 2 + n}, {img_t, n + 3}, {ssbo_t, 2 * n}};
+    auto pi = vk_struct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
+    pi.maxSets = n + 2;
+    pi.poolSizeCount = 3;
+    pi.pPoolSizes = sizes;
+    PV_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &slots[i].pool));
+    slots[i].ubo_offset = slot_stride * i;
+  }
+  auto cpi = vk_struct<VkCommandPoolCreateInfo>(VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO);
+  cpi.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+  cpi.queueFamilyIndex = info.queue_family;
+  PV_CHECK(vkCreateCommandPool(d, &cpi, nullptr, &upload_pool));
+  return true;
+}
+
+Result<VkDescriptorSet> VolumetricContext::Impl::alloc_set(VkDescriptorSetLayout layout) {
+  auto ai = vk_struct<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
+  ai.descriptorPool = slots[slot].pool;
+  ai.descriptorSetCount = 1;
+  ai.pSetLayouts = &layout;
+  VkDescriptorSet s = VK_NULL_HANDLE;
+  PV_CHECK(vkAllocateDescriptorSets(dev(), &ai, &s));
+  return s;
+}
+
+// A region of the frame's vertex arena, aligned for a storage-buffer descriptor.
+Result<VkDescriptorBufferInfo> VolumetricContext::Impl::alloc_vertices(VkDeviceSize size) {
+  VertexArena& a = slots[slot].vertices;
+  const VkDeviceSize al = std::max<VkDeviceSize>(props.limits.minStorageBufferOffsetAlignment, 16);
+  while (a.chunk < a.chunks.size() && align_up(a.used, al) + size > a.chunks[a.chunk].size) {
+    ++a.chunk;
+    a.used = 0;
+  }
+  if (a.chunk == a.chunks.size()) {
+    const VkDeviceSize chunk_size = std::max<VkDeviceSize>(size, VkDeviceSize(4) << 20);
+    BufferMem b;
+    b.size = chunk_size;
+    auto bi = vk_struct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
+    bi.size = chunk_size;
+    bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    PV_CHECK(vkCreateBuffer(dev(), &bi, nullptr, &b.buffer));
+    VkMemoryRequirements mr;
+    vkGetBufferMemoryRequirements(dev(), b.buffer, &mr);
+    auto ai = vk_struct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
+    ai.allocationSize = mr.size;
+    ai.memoryTypeIndex = find_memory(info.physical_device, mr.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    if (ai.memoryTypeIndex == UINT32_MAX) ai.memoryTypeIndex = find_memory(info.physical_device, mr.memoryTypeBits, 0);
+    if (VkResult r = vkAllocateMemory(dev(), &ai, nullptr, &b.memory); r != VK_SUCCESS) {
+      vkDestroyBuffer(dev(), b.buffer, nullptr);
+      return vk_fail("vkAllocateMemory (light-volume vertices)", r);
+    }
+    vkBindBufferMemory(dev(), b.buffer, b.memory, 0);
+    a.chunks.push_back(b);
+    a.used = 0;
+  }
+  const VkDeviceSize off = align_up(a.used, al);
+  a.used = off + size;
+  return VkDescriptorBufferInfo{a.chunks[a.chunk].buffer, off, size};
+}
+
+Result<IndexMesh*> VolumetricContext::Impl::mesh(uint32_t nx, uint32_t ny) {
+  auto key = std::make_pair(nx, ny);
+  auto it = meshes.find(key);
+  if (it != meshes.end()) return &it->second;
+  std::vector<uint32_t> idx = volume_mesh_indices(nx, ny);
+  Result<BufferMem> b = make_host_buffer(info.physical_device, dev(), idx.size() * sizeof(uint32_t),
+                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  if (!b) return b.error();
+  IndexMesh m;
+  m.buffer = b.value();
+  m.count = uint32_t(idx.size());
+  std::memcpy(m.buffer.mapped, idx.data(), idx.size() * sizeof(uint32_t));
+  return &(meshes[key] = m);
+}
+
+void VolumetricContext::Impl::set_viewport(VkCommandBuffer cmd) {
+  VkViewport v{0.0f, 0.0f, float(viewer.extent.width), float(viewer.extent.height), 0.0f, 1.0f};
+  VkRect2D sc{{0, 0}, viewer.extent};
+  vkCmdSetViewport(cmd, 0, 1, &v);
+  vkCmdSetScissor(cmd, 0, 1, &sc);
+}
+
+void VolumetricContext::Impl::begin_rendering(VkCommandBuffer cmd, bool clear) {
+  auto ca = vk_struct<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
+  ca.imageView = accum.view;
+  ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  ca.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
+  ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  auto da = vk_struct<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
+  da.imageView = ds.view;
+  da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  da.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_DONT_CARE : VK_ATTACHMENT_LOAD_OP_LOAD;
+  da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  VkRenderingAttachmentInfo sa = da;
+  sa.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
+  auto ri = vk_struct<VkRenderingInfo>(VK_STRUCTURE_TYPE_RENDERING_INFO);
+  ri.renderArea = {{0, 0}, viewer.extent};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &ca;
+  ri.pDepthAttachment = &da;
+  ri.pStencilAttachment = &sa;
+  vkCmdBeginRendering(cmd, &ri);
+  set_viewport(cmd);
+}
+
+// ---- VolumetricContext --------------------------------------------------------------------------
+
+VolumetricContext::VolumetricContext(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+VolumetricContext::~VolumetricContext() = default;
+VkImage VolumetricContext::accumulation_image() const { return impl_->accum.image; }
+VkImageView VolumetricContext::accumulation_view() const { return impl_->accum.view; }
+
+Result<std::unique_ptr<VolumetricContext>> VolumetricContext::create(const ContextCreateInfo& info) {
+  if (!info.physical_device) return invalid("info.physical_device", "is VK_NULL_HANDLE");
+  if (!info.device) return invalid("info.device", "is VK_NULL_HANDLE");
+  if (info.max_extent.width == 0 || info.max_extent.height == 0) return invalid("info.max_extent", "must be non-zero");
+  if (info.frames_in_flight < 1) return invalid("info.frames_in_flight", "must be >= 1");
+  if (info.max_lights_per_frame < 1) return invalid("info.max_lights_per_frame", "must be >= 1");
+  if (!info.enabled_features) {
+    return invalid("info.enabled_features", "must point to the VkPhysicalDeviceFeatures2 chain used at vkCreateDevice");
+  }
+  if (!info.enabled_features->features.depthClamp) {
+    return unsupported("enabled_features.depthClamp", "must be enabled (the volume mesh relies on depth clamp)");
+  }
+  if (!info.enabled_features->features.dualSrcBlend) {
+    return unsupported("enabled_features.dualSrcBlend", "must be enabled (apply_lighting)");
+  }
+  const VkPhysicalDeviceVulkan13Features* f13 = nullptr;
+  for (auto* p = static_cast<const VkBaseInStructure*>(info.enabled_features->pNext); p; p = p->pNext) {
+    if (p->sType == VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES) {
+      f13 = reinterpret_cast<const VkPhysicalDeviceVulkan13Features*>(p);
+    }
+  }
+  if (!f13) return invalid("info.enabled_features.pNext", "must hold VkPhysicalDeviceVulkan13Features");
+  if (!f13->dynamicRendering) return unsupported("enabled_features.dynamicRendering", "must be enabled");
+  if (!f13->synchronization2) return unsupported("enabled_features.synchronization2", "must be enabled");
+  auto impl = std::make_unique<Impl>();
+  impl->info = info;
+  impl->info.enabled_features = nullptr;
+  if (Result<bool> r = impl->init(); !r) return r.error();
+  return std::unique_ptr<VolumetricContext>(new VolumetricContext(std::move(impl)));
+}
+
+Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const MediumLut& lut) {
+  Impl& m = *impl_;
+  if (!m.info.upload_queue) return invalid("info.upload_queue", "is VK_NULL_HANDLE (create_medium needs it)");
+  const Medium& med = lut.medium();
+  const int nt = lut.channels();
+  if (nt > MEDIA_GPU_MAX_TERMS) {
+    return unsupported("lut.medium.terms", std::to_string(nt) + " terms (at most " +
+                                               std::to_string(MEDIA_GPU_MAX_TERMS) + " on the GPU)");
+  }
+  auto dm = std::make_shared<DeviceMedium>();
+  dm->device = m.dev();
+  dm->medium = med;
+  dm->table_layers = lut.layers();
+  gpu::GpuMedium g{};
+  const Rgb st = med.sigma_t();
+  g.sigma_t = glm::vec4(float(st[0]), float(st[1]), float(st[2]), 0.0f);
+  g.lut_shape = glm::vec4(float(lut.peak_width()), float(lut.back_peak_width()), float(lut.nx()), float(lut.nz()));
+  const int groups = (nt + 3) / 4;
+  g.lut_layout = glm::ivec4(nt, lut.layers(), groups, MEDIA_GPU_LUT_MANUAL_BILINEAR);
+  for (int i = 0; i < nt; ++i) {
+    const PhaseTerm& t = med.terms()[std::size_t(i)];
+    glm::vec4 params;
+    bool ok;
+    const int type = gpu_phase_type(t.phase, med.mode(), params, ok);
+    if (!ok) return unsupported("lut.medium.terms[" + std::to_string(i) + "].phase", "this phase type has no GPU form");
+    g.term_sigma_s[i] = glm::vec4(float(t.sigma_s[0]), float(t.sigma_s[1]), float(t.sigma_s[2]), float(type));
+    g.term_params[i] = params;
+  }
+  Result<BufferMem> ub = make_host_buffer(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  if (!ub) return ub.error();
+  dm->ubo = ub.value();
+  std::memcpy(dm->ubo.mapped, &g, sizeof(g));
+
+  // The table as RGBA32F array layers: layer L·groups + i/4, component i%4 = term i.
+  const uint32_t nx = uint32_t(lut.nx()), nz = uint32_t(lut.nz()), layers = uint32_t(lut.layers() * groups);
+  std::vector<float> texels(std::size_t(layers) * nz * nx * 4, 0.0f);
+  for (int L = 0; L < lut.layers(); ++L)
+    for (uint32_t iz = 0; iz < nz; ++iz)
+      for (uint32_t ix = 0; ix < nx; ++ix)
+        for (int c = 0; c < nt; ++c) {
+          const std::size_t layer = std::size_t(L * groups + c / 4);
+          texels[((layer * nz + iz) * nx + ix) * 4 + std::size_t(c % 4)] = lut.texel(L, int(ix), int(iz), c);
+        }
+  Result<ImageMem> im = make_image(m.info.physical_device, m.dev(), VK_FORMAT_R32G32B32A32_SFLOAT, {nx, nz}, layers,
+                                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+  if (!im) return im.error();
+  dm->lut = im.value();
+  if (layers == 1) {  // a 2D-array view even for one layer (the shader's sampler2DArray)
+    vkDestroyImageView(m.dev(), dm->lut.view, nullptr);
+    auto vi = vk_struct<VkImageViewCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO);
+    vi.image = dm->lut.image;
+    vi.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    vi.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    PV_CHECK(vkCreateImageView(m.dev(), &vi, nullptr, &dm->lut.view));
+  }
+  Result<BufferMem> staging = make_host_buffer(m.info.physical_device, m.dev(), texels.size() * sizeof(float),
+                                               VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  if (!staging) return staging.error();
+  BufferMem sb = staging.value();
+  std::memcpy(sb.mapped, texels.data(), texels.size() * sizeof(float));
+  auto cai = vk_struct<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
+  cai.commandPool = m.upload_pool;
+  cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  cai.commandBufferCount = 1;
+  VkCommandBuffer cmd;
+  if (VkResult r = vkAllocateCommandBuffers(m.dev(), &cai, &cmd); r != VK_SUCCESS) {
+    destroy_buffer(m.dev(), sb);
+    return vk_fail("vkAllocateCommandBuffers", r);
+  }
+  auto bi = vk_struct<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  vkBeginCommandBuffer(cmd, &bi);
+  image_barrier(cmd, dm->lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
+  region.imageExtent = {nx, nz, 1};
+  vkCmdCopyBufferToImage(cmd, sb.buffer, dm->lut.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  image_barrier(cmd, dm->lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  vkEndCommandBuffer(cmd);
+  auto fi = vk_struct<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
+  VkFence fence;
+  vkCreateFence(m.dev(), &fi, nullptr, &fence);
+  auto sub = vk_struct<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO);
+  sub.commandBufferCount = 1;
+  sub.pCommandBuffers = &cmd;
+  VkResult r = vkQueueSubmit(m.info.upload_queue, 1, &sub, fence);
+  if (r == VK_SUCCESS) r = vkWaitForFences(m.dev(), 1, &fence, VK_TRUE, UINT64_MAX);
+  vkDestroyFence(m.dev(), fence, nullptr);
+  vkFreeCommandBuffers(m.dev(), m.upload_pool, 1, &cmd);
+  destroy_buffer(m.dev(), sb);
+  if (r != VK_SUCCESS) return vk_fail("vkQueueSubmit/vkWaitForFences (LUT upload)", r);
+  return dm;
+}
+
+Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const SceneDepth& depth, const Viewer& viewer,
+                                                   const std::shared_ptr<DeviceMedium>& medium) {
+  Impl& m = *impl_;
+  if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
+  if (m.in_frame) return invalid("begin_accumulation", "called twice without end_accumulation");
+  if (!medium) return invalid("medium", "is null");
+  if (!depth.image || !depth.view) return invalid("scene_depth.view", "is VK_NULL_HANDLE");
+  if (!sampleable_layout(depth.layout)) return invalid("scene_depth.layout", "must be a layout the shader can sample");
+  if (viewer.extent.width == 0 || viewer.extent.height == 0 || viewer.extent.width > m.info.max_extent.width ||
+      viewer.extent.height > m.info.max_extent.height) {
+    return invalid("viewer.extent", std::to_string(viewer.extent.width) + "x" + std::to_string(viewer.extent.height) +
+                                        " must be non-zero and within max_extent");
+  }
+  const glm::dmat4 vp(viewer.view_proj);
+  const double det = glm::determinant(vp);
+  if (!std::isfinite(det) || det == 0.0) return invalid("viewer.view_proj", "is singular or not finite");
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(viewer.eye[i])) return invalid("viewer.eye", "must be finite");
+  }
+
+  m.slot = uint32_t(m.frame_counter % m.info.frames_in_flight);
+  ++m.frame_counter;
+  FrameSlot& slot = m.slots[m.slot];
+  PV_CHECK(vkResetDescriptorPool(m.dev(), slot.pool, 0));
+  slot.medium = medium;
+  slot.vertices.chunk = 0;
+  slot.vertices.used = 0;
+  m.medium = medium;
+  m.viewer = viewer;
+  m.lights_this_frame = 0;
+
+  // Frame constants (double on the host).
+  const glm::dvec3 eye(viewer.eye);
+  const double W = viewer.extent.width, H = viewer.extent.height;
+  glm::dmat4 vinv(1.0);  // pixel (p_x, p_y, z, 1) → NDC
+  vinv[0][0] = 2.0 / W;
+  vinv[1][1] = 2.0 / H;
+  vinv[3][0] = -1.0;
+  vinv[3][1] = -1.0;
+  const glm::dmat4 mm = glm::inverse(vp) * vinv;
+  gpu::VolumeFrameBlock fb{};
+  fb.rel_to_clip = to_float(vp * glm::translate(glm::dmat4(1.0), eye));
+  glm::dvec3 a[4];
+  for (int k = 0; k < 4; ++k) {
+    a[k] = glm::dvec3(mm[k]) - eye * mm[k][3];
+    fb.dist_a[k] = glm::vec4(glm::vec3(a[k]), 0.0f);
+  }
+  fb.dist_w = glm::vec4(float(mm[0][3]), float(mm[1][3]), float(mm[2][3]), float(mm[3][3]));
+  const double zmid = 0.5;
+  const double wc = mm[0][3] * 0.5 * W + mm[1][3] * 0.5 * H + mm[2][3] * zmid + mm[3][3];
+  const double sgn = wc < 0.0 ? -1.0 : 1.0;
+  fb.ray_dir[0] = glm::vec4(glm::vec3(sgn * (a[3] + zmid * a[2])), 0.0f);
+  fb.ray_dir[1] = glm::vec4(glm::vec3(sgn * a[0]), 0.0f);
+  fb.ray_dir[2] = glm::vec4(glm::vec3(sgn * a[1]), 0.0f);
+  fb.viewport = glm::vec4(float(W), float(H), viewer.reversed_z ? 1.0f : 0.0f, 0.0f);
+  fb.post = glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+  auto* base = static_cast<char*>(m.ubo.mapped) + slot.ubo_offset;
+  std::memcpy(base, &fb, sizeof(fb));
+
+  Result<VkDescriptorSet> set = m.alloc_set(m.frame_layout);
+  if (!set) return set.error();
+  m.frame_set = set.value();
+  VkDescriptorBufferInfo bfr{m.ubo.buffer, slot.ubo_offset, sizeof(gpu::VolumeFrameBlock)};
+  VkDescriptorBufferInfo bmed{medium->ubo.buffer, 0, sizeof(gpu::GpuMedium)};
+  VkDescriptorImageInfo ilut{m.nearest, medium->lut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkDescriptorImageInfo idep{m.nearest, depth.view, depth.layout};
+  VkWriteDescriptorSet w[4]{};
+  for (uint32_t i = 0; i < 4; ++i) {
+    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    w[i].dstSet = m.frame_set;
+    w[i].dstBinding = i;
+    w[i].descriptorCount = 1;
+    w[i].descriptorType = i < 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  }
+  w[0].pBufferInfo = &bfr;
+  w[1].pBufferInfo = &bmed;
+  w[2].pImageInfo = &ilut;
+  w[3].pImageInfo = &idep;
+  vkUpdateDescriptorSets(m.dev(), 4, w, 0, nullptr);
+
+  // Barriers: the caller's depth (no layout change), our attachments (contents discarded).
+  image_barrier(cmd, depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, depth.layout, depth.layout,
+                VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  image_barrier(cmd, m.accum.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  image_barrier(cmd, m.ds.image, VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  m.begin_rendering(cmd, true);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.copy_pipe);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.volume_pl, 0, 1, &m.frame_set, 0, nullptr);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
+  m.in_frame = true;
+  m.ended = false;
+  return true;
+}
+
+Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowMap& shadow, const Light& light,
+                                              const VolumeDesc& volume) {
+  Impl& m = *impl_;
+  if (!m.in_frame) return invalid("render_volume", "called outside begin_accumulation/end_accumulation");
+  if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
+  if (m.lights_this_frame >= m.info.max_lights_per_frame) {
+    return invalid("render_volume", "more than info.max_lights_per_frame lights in one frame");
+  }
+  if (!shadow.image || !shadow.view) return invalid("shadow_map.view", "is VK_NULL_HANDLE");
+  if (!sampleable_layout(shadow.layout)) return invalid("shadow_map.layout", "must be a layout the shader can sample");
+  if (shadow.extent.width < 2 || shadow.extent.height < 2) {
+    return invalid("shadow_map.extent", std::to_string(shadow.extent.width) + "x" +
+                                            std::to_string(shadow.extent.height) + ": at least 2x2 texels");
+  }
+  if (shadow.kind == ShadowMapKind::dual_paraboloid) {
+    return unsupported("shadow_map.kind", "dual_paraboloid (not polygonal; use a cube map for omni lights)");
+  }
+  if ((light.type == LightType::omni) != (shadow.kind == ShadowMapKind::cube)) {
+    return invalid("shadow_map.kind", "omni lights take a cube map, directional and spot lights a simple one");
+  }
+  if (volume.mesh_resolution != 0 && uint32_t(volume.mesh_resolution) != shadow.extent.width) {
+    return unsupported("volume.mesh_resolution", "only 0 (one vertex per texel) is implemented");
+  }
+  if (!std::isfinite(volume.depth_bias)) return invalid("volume.depth_bias", "must be finite");
+  for (int c = 0; c < 3; ++c) {
+    if (!(light.intensity[c] >= 0.0f) || !std::isfinite(light.intensity[c])) {
+      return invalid("light.intensity", "must be finite and >= 0");
+    }
+  }
+  const Medium& med = m.medium->medium;
+  const glm::dvec3 eye(m.viewer.eye);
+  gpu::VolumeLightBlock lb{};
+  int faces = 1;
+  glm::dmat4 face_proj[6];
+  if (light.type == LightType::directional) {
+    const glm::dvec3 l(light.direction);
+    if (!(glm::length(l) > 0.0)) return invalid("light.direction", "must be non-zero");
+    const glm::dvec3 ln = glm::normalize(l);
+    lb.params = glm::ivec4(MEDIA_VOLUME_LIGHT_DIRECTIONAL, 0, 1, 0);
+    lb.axis = glm::vec4(glm::vec3(ln), 0.0f);
+    face_proj[0] = glm::dmat4(shadow.light_view_proj);
+    // μ = −v·l varies per pixel: the GPU evaluates σ_s p(μ) from the medium's terms.
+  } else {
+    if (light.attenuation.kind != AttenuationKind::inverse_square) {
+      return unsupported("light.attenuation", "only inverse_square has a medium-only table path");
+    }
+    if (!(light.min_distance > 0.0f)) return invalid("light.min_distance", "must be > 0");
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(light.position[i])) return invalid("light.position", "must be finite");
+    }
+    const glm::dvec3 rel = glm::dvec3(light.position) - eye;
+    lb.position = glm::vec4(glm::vec3(rel), light.min_distance);
+    if (light.type == LightType::spot) {
+      if (!(light.cos_outer >= 1e-4f && light.cos_outer < 1.0f)) {
+        return invalid("light.cos_outer", std::to_string(light.cos_outer) + " must lie in [1e-4, 1)");
+      }
+      if (!(glm::length(light.direction) > 0.0f)) return invalid("light.direction", "must be non-zero");
+      if (light.falloff == SpotFalloff::custom && !(light.power >= 0.0f && std::isfinite(light.power))) {
+        return invalid("light.power", "must be finite and >= 0");
+      }
+      if (light.falloff != SpotFalloff::none && (light.nodes < 1 || light.nodes > MEDIA_VOLUME_MAX_NODES)) {
+        return invalid("light.nodes", std::to_string(light.nodes) + " must lie in [1, 64]");
+      }
+      if (light.falloff == SpotFalloff::fixed && m.medium->table_layers < 3) {
+        return invalid("light.falloff", "fixed needs a 3-layer table (LutOptions::spot_layers)");
+      }
+      const glm::dvec3 ax = glm::normalize(glm::dvec3(light.direction));
+      const double co = light.cos_outer;
+      lb.axis = glm::vec4(glm::vec3(ax), float(co));
+      lb.intensity.a = float(std::sqrt((1.0 - co) * (1.0 + co)));
+      const int falloff = light.falloff == SpotFalloff::none    ? MEDIA_GPU_FALLOFF_NONE
+                          : light.falloff == SpotFalloff::fixed ? MEDIA_GPU_FALLOFF_FIXED
+                                                                : MEDIA_GPU_FALLOFF_CUSTOM;
+      lb.params = glm::ivec4(MEDIA_VOLUME_LIGHT_SPOT, falloff, 1, light.nodes);
+      lb.spot = glm::vec4(light.falloff == SpotFalloff::custom ? light.power : 1.0f, 0.0f, 0.0f, 0.0f);
+      // The Gauss–Legendre rule of media/spot.h's custom path (and of fixed's fallback).
+      const quad::GaussLegendreRule rule = quad::gauss_legendre(light.nodes);
+      for (int k = 0; k < light.nodes; ++k) {
+        lb.gl_rule[k / 2][2 * (k % 2)] = float(rule.x[std::size_t(k)]);
+        lb.gl_rule[k / 2][2 * (k % 2) + 1] = float(rule.w[std::size_t(k)]);
+      }
+      face_proj[0] = glm::dmat4(shadow.light_view_proj);
+    } else {
+      if (!(shadow.near_plane > 0.0f && shadow.far_plane > shadow.near_plane)) {
+        return invalid("shadow_map.near_plane", "need 0 < near_plane < far_plane");
+      }
+      faces = 6;
+      lb.params = glm::ivec4(MEDIA_VOLUME_LIGHT_OMNI, 0, 6, 0);
+      for (int f = 0; f < 6; ++f) {
+        face_proj[f] = cube_face_view_proj(f, glm::dmat4(shadow.light_view_proj), shadow.near_plane, shadow.far_plane,
+                                           shadow.reversed_z);
+      }
+    }
+  }
+  lb.intensity = glm::vec4(light.intensity, lb.intensity.a);
+  lb.shadow = glm::vec4(float(shadow.extent.width), float(shadow.extent.height), volume.depth_bias,
+                        shadow.reversed_z ? 1.0f : 0.0f);
+  const glm::dmat4 vp(m.viewer.view_proj);
+  const glm::dmat4 to_rel = glm::translate(glm::dmat4(1.0), -eye);
+  VkFrontFace front[6];
+  for (int f = 0; f < faces; ++f) {
+    const double det = glm::determinant(face_proj[f]);
+    if (!std::isfinite(det) || det == 0.0) return invalid("shadow_map.light_view_proj", "is singular or not finite");
+    const glm::dmat4 inv = glm::inverse(face_proj[f]);
+    lb.ndc_to_rel[f] = to_float(to_rel * inv);
+    double s = glm::determinant(vp * inv) > 0.0 ? 1.0 : -1.0;
+    if (shadow.reversed_z) s = -s;
+    if (m.viewer.reversed_z) s = -s;
+    front[f] = s > 0.0 ? VK_FRONT_FACE_COUNTER_CLOCKWISE : VK_FRONT_FACE_CLOCKWISE;
+  }
+  (void)med;
+
+  FrameSlot& slot = m.slots[m.slot];
+  const VkDeviceSize off = slot.ubo_offset + m.frame_stride + m.light_stride * m.lights_this_frame;
+  std::memcpy(static_cast<char*>(m.ubo.mapped) + off, &lb, sizeof(lb));
+  const uint32_t vertex_count =
+      uint32_t(faces) * 2u * (shadow.extent.width + 2u) * (shadow.extent.height + 2u);
+  Result<VkDescriptorBufferInfo> verts = m.alloc_vertices(VkDeviceSize(vertex_count) * 16u);
+  if (!verts) return verts.error();
+  Result<VkDescriptorSet> set = m.alloc_set(m.light_layout);
+  if (!set) return set.error();
+  VkDescriptorSet ls = set.value();
+  VkDescriptorBufferInfo bl{m.ubo.buffer, off, sizeof(gpu::VolumeLightBlock)};
+  VkDescriptorImageInfo ish{m.nearest, shadow.view, shadow.layout};
+  Result<IndexMesh*> mesh = m.mesh(shadow.extent.width, shadow.extent.height);
+  if (!mesh) return mesh.error();
+  VkDescriptorBufferInfo bidx{mesh.value()->buffer.buffer, 0, VkDeviceSize(mesh.value()->count) * sizeof(uint32_t)};
+  VkWriteDescriptorSet w[4]{};
+  for (uint32_t i = 0; i < 4; ++i) {
+    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    w[i].dstSet = ls;
+    w[i].dstBinding = i;
+    w[i].descriptorCount = 1;
+  }
+  w[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+  w[0].pBufferInfo = &bl;
+  w[1].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  w[1].pImageInfo = &ish;
+  w[2].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  w[2].pBufferInfo = &verts.value();
+  w[3].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  w[3].pBufferInfo = &bidx;
+  vkUpdateDescriptorSets(m.dev(), 4, w, 0, nullptr);
+  ++m.lights_this_frame;
+
+  // The mesh's vertices: the shadow map (caller's writes → our compute reads) → the arena.
+  image_barrier(cmd, shadow.image, VK_IMAGE_ASPECT_DEPTH_BIT, shadow.layout, shadow.layout,
+                VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  VkDescriptorSet sets[2] = {m.frame_set, ls};
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
+                    shadow.kind == ShadowMapKind::cube ? m.vertices_cube_pipe : m.vertices_pipe);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.volume_pl, 0, 2, sets, 0, nullptr);
+  vkCmdDispatch(cmd, (vertex_count + 63u) / 64u, 1, 1);
+  auto vb = vk_struct<VkBufferMemoryBarrier2>(VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2);
+  vb.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  vb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  vb.dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT;
+  vb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
+  vb.srcQueueFamilyIndex = vb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  vb.buffer = verts.value().buffer;
+  vb.offset = verts.value().offset;
+  vb.size = verts.value().range;
+  // Our attachments: the previous passes' writes before this light's mesh and resolve.
+  auto mb = vk_struct<VkMemoryBarrier2>(VK_STRUCTURE_TYPE_MEMORY_BARRIER_2);
+  mb.srcStageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+  mb.srcAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  mb.dstStageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                    VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+  mb.dstAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  auto di = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
+  di.memoryBarrierCount = 1;
+  di.pMemoryBarriers = &mb;
+  di.bufferMemoryBarrierCount = 1;
+  di.pBufferMemoryBarriers = &vb;
+  vkCmdPipelineBarrier2(cmd, &di);
+
+  m.begin_rendering(cmd, false);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.volume_pl, 0, 2, sets, 0, nullptr);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.mesh_pipe);
+  vkCmdSetDepthCompareOp(cmd, m.viewer.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS);
+  // Non-indexed: vertex k of the draw is corner k % 3 of triangle k / 3 (volume_mesh.vert reads
+  // the index buffer itself, so each triangle's provoking vertex can carry its exact plane).
+  for (int f = 0; f < faces; ++f) {
+    glm::ivec4 push(f, 0, 0, 0);
+    vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+    vkCmdSetFrontFace(cmd, front[f]);
+    vkCmdDraw(cmd, mesh.value()->count, 1, 0, 0);
+  }
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.resolve_pipe);
+  for (int sign : {1, -1}) {
+    const glm::ivec4 push(0, sign, 0, 0);
+    vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, sign > 0 ? 1u : 255u);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+  }
+  vkCmdEndRendering(cmd);
+  return true;
+}
+
+Result<bool> VolumetricContext::end_accumulation(VkCommandBuffer cmd) {
+  Impl& m = *impl_;
+  if (!m.in_frame) return invalid("end_accumulation", "called without begin_accumulation");
+  if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
+  image_barrier(cmd, m.accum.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
+  m.in_frame = false;
+  m.ended = true;
+  return true;
+}
+
+Result<bool> VolumetricContext::apply_lighting(VkCommandBuffer cmd, const ColorTarget& target, const PostDesc& post) {
+  Impl& m = *impl_;
+  if (!m.ended) return invalid("apply_lighting", "needs end_accumulation first");
+  if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
+  if (!target.image || !target.view) return invalid("target.view", "is VK_NULL_HANDLE");
+  if (target.layout != VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL && target.layout != VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL &&
+      target.layout != VK_IMAGE_LAYOUT_GENERAL) {
+    return invalid("target.layout", "must be COLOR_ATTACHMENT_OPTIMAL, ATTACHMENT_OPTIMAL or GENERAL");
+  }
+  if (!(post.exposure >= 0.0f) || !std::isfinite(post.exposure)) return invalid("post.exposure", "must be finite and >= 0");
+  VkFormatProperties fp;
+  vkGetPhysicalDeviceFormatProperties(m.info.physical_device, target.format, &fp);
+  if (!(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT)) {
+    return unsupported("target.format", "is not a blendable colour-attachment format");
+  }
+  auto it = m.apply_pipes.find(target.format);
+  if (it == m.apply_pipes.end()) {
+    Result<VkPipeline> p = m.make_pipeline(fullscreen_vert_spirv, apply_lighting_frag_spirv, m.apply_pl, 3, target.format);
+    if (!p) return p.error();
+    it = m.apply_pipes.emplace(target.format, p.value()).first;
+  }
+  // exposure: the frame block's post.x (written here: the UBO is read when this executes).
+  const float exposure = post.exposure;
+  std::memcpy(static_cast<char*>(m.ubo.mapped) + m.slots[m.slot].ubo_offset + offsetof(gpu::VolumeFrameBlock, post),
+              &exposure, sizeof(float));
+  Result<VkDescriptorSet> set = m.alloc_set(m.apply_layout);
+  if (!set) return set.error();
+  VkDescriptorImageInfo ia{m.nearest, m.accum.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  auto w = vk_struct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
+  w.dstSet = set.value();
+  w.dstBinding = 0;
+  w.descriptorCount = 1;
+  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  w.pImageInfo = &ia;
+  vkUpdateDescriptorSets(m.dev(), 1, &w, 0, nullptr);
+  image_barrier(cmd, target.image, VK_IMAGE_ASPECT_COLOR_BIT, target.layout, target.layout,
+                VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT | VK_ACCESS_2_MEMORY_READ_BIT,
+                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  auto ca = vk_struct<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
+  ca.imageView = target.view;
+  ca.imageLayout = target.layout;
+  ca.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+  ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  auto ri = vk_struct<VkRenderingInfo>(VK_STRUCTURE_TYPE_RENDERING_INFO);
+  ri.renderArea = {{0, 0}, m.viewer.extent};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &ca;
+  vkCmdBeginRendering(cmd, &ri);
+  m.set_viewport(cmd);
+  VkDescriptorSet sets[2] = {m.frame_set, set.value()};
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, it->second);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.apply_pl, 0, 2, sets, 0, nullptr);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
+  m.ended = false;
+  return true;
+}
+
+}  // namespace media::vk

@@ -1,0 +1,39 @@
+# Link setup of the GPU-vs-CPU tests (tests/gpu_*_test.cpp; built only with POLYVOL_VULKAN).
+# Each test gets polyvol::vk_headless, tests/gpu/ (gpu_test_util.h) on its include path, and its
+# compute shaders from tests/gpu/ embedded as SPIR-V (cmake/EmbedSpirv.cmake).
+if(NOT TARGET polyvol::vk_headless)
+  return()
+endif()
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
+
+set(polyvol_gpu_test_shaders
+  gpu_phase_test       phase.comp
+  gpu_directional_test directional.comp
+  gpu_cone_test        cone.comp
+  gpu_point_test       point.comp
+  gpu_device_test      phase.comp)
+list(LENGTH polyvol_gpu_test_shaders n)
+math(EXPR n "${n} / 2 - 1")
+foreach(i RANGE ${n})
+  math(EXPR a "2 * ${i}")
+  math(EXPR b "2 * ${i} + 1")
+  list(GET polyvol_gpu_test_shaders ${a} test)
+  list(GET polyvol_gpu_test_shaders ${b} shader)
+  if(TARGET ${test})
+    polyvol_embed_spirv(${test} ${test}_shaders.h SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/${shader})
+  endif()
+endforeach()
+
+foreach(test IN ITEMS gpu_device_test gpu_phase_test gpu_directional_test gpu_cone_test gpu_point_test)
+  if(TARGET ${test})
+    target_link_libraries(${test} PRIVATE polyvol::vk_headless)
+    target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
+  endif()
+endforeach()
+
+# The spotlight custom-falloff GPU test (tests/gpu_spot_test.cpp).
+if(TARGET gpu_spot_test)
+  polyvol_embed_spirv(gpu_spot_test gpu_spot_test_shaders.h SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/spot.comp)
+  target_link_libraries(gpu_spot_test PRIVATE polyvol::vk_headless)
+  target_include_directories(gpu_spot_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
+endif()

@@ -1,0 +1,144 @@
+// Hard cases of the light-volume accounting against the CPU reference (bars as in
+// render_gpu_test.cpp: PSNR ≥ 40 dB, relative RMSE ≤ 1 %, validation silent): the camera inside
+// a spot cone and inside an omni light's volume, looking straight into the sun and at a light
+// from behind, a shadow map full of far-plane texels, reversed-Z camera and shadow maps, and the
+// ray-marching baseline converging to the reference.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "render_fixture.h"
+
+namespace mr = media::render;
+namespace fx = media::render::fixture;
+
+namespace {
+
+constexpr int kWidth = 96, kHeight = 64;
+
+mr::RenderSettings settings(mr::LightKind k) {
+  mr::RenderSettings s;
+  s.width = kWidth;
+  s.height = kHeight;
+  s.light = k;
+  return s;
+}
+
+void expect_match(const char* what, const mr::Scene& scene, const mr::LightSetup& light, const mr::RenderSettings& s) {
+  fx::device().clear_validation_messages();
+  const fx::Comparison c = fx::render_and_compare(scene, light, s);
+  std::printf("%s: %s\n", what, fx::describe(c).c_str());
+  EXPECT_GT(c.error.peak, 0.0) << what << ": no in-scatter in the reference";
+  EXPECT_GE(c.error.psnr_db, 40.0) << what << ": " << fx::describe(c);
+  EXPECT_LE(c.error.relative_rmse, 0.01) << what << ": " << fx::describe(c);
+  EXPECT_EQ(c.over_bound, 0) << what << ": values above the unshadowed in-scatter, worst " << c.over_bound_first;
+  const auto msgs = fx::device().validation_messages();
+  EXPECT_TRUE(msgs.empty()) << what << ": " << msgs.size() << " validation messages, first: " << msgs[0];
+}
+
+TEST(RenderCases, CameraInsideTheSpotCone) {
+  mr::Scene scene = *mr::make_scene("dusty-room");
+  const mr::LightSetup& l = scene.spot;
+  // Halfway between the light and the hole, on the axis, looking down the beam at the floor.
+  scene.camera.eye = l.position + 0.3 * 6.0 * l.direction + glm::dvec3(0.05, 0.0, 0.03);
+  scene.camera.target = scene.camera.eye + l.direction + glm::dvec3(0.2, 0.0, 0.1);
+  expect_match("camera inside the spot cone", scene, l, settings(mr::LightKind::spot));
+}
+
+TEST(RenderCases, CameraInsideTheOmniVolume) {
+  // The street camera is lit by the lamp (inside its volume) — make sure, then look around it.
+  mr::Scene scene = *mr::make_scene("street");
+  scene.camera.eye = {2.0, 2.5, -9.0};
+  scene.camera.target = {3.6, 4.3, -11.0};
+  expect_match("camera inside the omni volume", scene, scene.omni, settings(mr::LightKind::omni));
+}
+
+TEST(RenderCases, LookingStraightAtTheSun) {
+  mr::Scene scene = *mr::make_scene("forest");
+  scene.camera.target = scene.camera.eye - 10.0 * glm::normalize(scene.directional.direction);
+  expect_match("looking into the sun", scene, scene.directional, settings(mr::LightKind::directional));
+}
+
+TEST(RenderCases, DirectionalThroughTheRoofHoleAtASilhouettePixel) {
+  // The dusty room's sun as first designed (direction (−0.22, −0.85, 0.48)), 128 × 72: pixel
+  // (65, 20) sees the side of a roof beam (unlit, t = 6.006) with the lit volume continuing
+  // behind it through the hole — a regression case for the volume's depth/stencil accounting.
+  mr::Scene scene = *mr::make_scene("dusty-room");
+  mr::LightSetup l = scene.directional;
+  l.direction = glm::normalize(glm::dvec3(-0.22, -0.85, 0.48));
+  mr::RenderSettings s = settings(mr::LightKind::directional);
+  s.width = 128;
+  s.height = 72;
+  expect_match("dusty-room sun, beam silhouette", scene, l, s);
+}
+
+TEST(RenderCases, LookingAtTheSpotFromBehind) {
+  // Behind the spotlight (open forest, above the trunks), looking along its axis: the eye is
+  // outside the cone, behind the apex, and sees the whole beam in front of it.
+  mr::Scene scene = *mr::make_scene("forest");
+  const mr::LightSetup& l = scene.spot;
+  scene.camera.eye = l.position - 3.0 * l.direction + glm::dvec3(0.0, 0.5, 0.0);
+  scene.camera.target = l.position + 6.0 * l.direction;
+  expect_match("spot from behind", scene, l, settings(mr::LightKind::spot));
+}
+
+TEST(RenderCases, LookingAtTheOmniLightFromBehindAnOccluder) {
+  mr::Scene scene = *mr::make_scene("street");
+  scene.camera.eye = {3.6, 2.0, -16.0};  // under the grating, looking up at the lamp through it
+  scene.camera.target = scene.omni.position;
+  expect_match("omni through the grating", scene, scene.omni, settings(mr::LightKind::omni));
+}
+
+TEST(RenderCases, ShadowMapFullOfFarPlaneTexels) {
+  // A spotlight aimed at the open sky: nothing in its frustum, every texel holds the far plane,
+  // the volume is the whole frustum up to the far plane.
+  mr::Scene scene = *mr::make_scene("forest");
+  mr::LightSetup l = scene.spot;
+  l.position = {0.0, 30.0, -20.0};
+  l.direction = glm::normalize(glm::dvec3(0.1, 1.0, 0.3));
+  l.far_plane = 40.0;
+  scene.camera.eye = {0.0, 25.0, 5.0};
+  scene.camera.target = {0.0, 45.0, -20.0};
+  auto f = fx::renderer().render(scene, l, settings(mr::LightKind::spot));
+  ASSERT_TRUE(f) << f.error().message;
+  for (float d : f.value().shadows.faces[0].depth) ASSERT_EQ(d, 1.0f);
+  expect_match("all-far spot shadow map", scene, l, settings(mr::LightKind::spot));
+}
+
+TEST(RenderCases, ReversedZCameraAndShadowMaps) {
+  const mr::Scene scene = *mr::make_scene("street");
+  for (mr::LightKind k : {mr::LightKind::directional, mr::LightKind::spot, mr::LightKind::omni}) {
+    mr::RenderSettings s = settings(k);
+    s.reversed_z = true;
+    s.shadow_reversed_z = true;
+    expect_match(k == mr::LightKind::directional ? "reversed-Z directional"
+                                                 : (k == mr::LightKind::spot ? "reversed-Z spot" : "reversed-Z omni"),
+                 scene, scene.light(k), s);
+  }
+}
+
+TEST(RenderCases, RayMarchingBaselineConvergesToTheReference) {
+  // Midpoint rule with N samples: O(1/N) at every lit/unlit jump.  Error must fall with N and be
+  // small at N = 512 (the baseline must be correct up to its sampling error).
+  const mr::Scene scene = *mr::make_scene("dusty-room");
+  double prev = 1e9;
+  for (int n : {16, 128, 1024}) {
+    mr::RenderSettings s = settings(mr::LightKind::spot);
+    s.raymarch_samples = n;
+    fx::device().clear_validation_messages();
+    auto f = fx::renderer().render(scene, scene.spot, s);
+    ASSERT_TRUE(f) << f.error().message;
+    const mr::FrameResult& fr = f.value();
+    const mr::ImageRgb ref = mr::render_reference(fx::test_lut().medium(), fr.light, fr.shadows, fr.view);
+    const mr::ImageError e = mr::compare_images(fr.raymarch, ref);
+    std::printf("ray march N = %d: PSNR %.2f dB, relative RMSE %.3e\n", n, e.psnr_db, e.relative_rmse);
+    EXPECT_LT(e.relative_rmse, prev);
+    prev = e.relative_rmse;
+    if (n == 1024) {
+      EXPECT_LT(e.relative_rmse, 0.01);
+    }
+    EXPECT_TRUE(fx::device().validation_messages().empty());
+  }
+}
+
+}  // namespace

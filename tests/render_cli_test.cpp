@@ -1,0 +1,134 @@
+// polyvol-render end to end: a good run writes every file with a complete report; bad inputs
+// exit non-zero with exactly one line on stderr, nothing on stdout and no file in --out.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "image.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+CliRun run_cli(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / ("polyvol_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string o = (dir / "stdout").string(), e = (dir / "stderr").string();
+  const std::string cmd = std::string(POLYVOL_RENDER_EXE) + " " + args + " >" + o + " 2>" + e;
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  r.out = slurp(o);
+  r.err = slurp(e);
+  fs::remove_all(dir);
+  return r;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("polyvol_render_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(RenderCli, GoodRunWritesEveryFileAndTheReport) {
+  const fs::path d = fresh_dir("good");
+  const CliRun r = run_cli("--scene street --light omni --medium fog --size 64x36 --lut-size 128x32 --reference "
+                    "--raymarch 32 --validation --json --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"noscatter.png", "inscatter.png", "final.png", "inscatter.exr", "final.exr", "noscatter.exr",
+                        "reference.png", "reference.exr", "raymarch.png", "raymarch.exr", "report.json"}) {
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+    EXPECT_GT(fs::file_size(d / f), 0u) << f;
+  }
+  for (const auto& e : fs::directory_iterator(d)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "left over: " << e.path();
+  }
+  std::ifstream jf(d / "report.json");
+  const nlohmann::json j = nlohmann::json::parse(jf);
+  EXPECT_EQ(nlohmann::json::parse(r.out), j);  // --json prints the same report
+  EXPECT_EQ(j["scene"], "street");
+  EXPECT_EQ(j["light"], "omni");
+  EXPECT_EQ(j["size"][0], 64);
+  EXPECT_TRUE(j["gpu_ms"].is_object());
+  EXPECT_TRUE(j["gpu_ms"].contains("volume_accumulation"));
+  EXPECT_TRUE(j["reference"]["psnr_db"].is_number());
+  EXPECT_TRUE(j["reference"]["relative_rmse"].is_number());
+  EXPECT_TRUE(j["raymarch"]["error"]["relative_rmse"].is_number());
+  EXPECT_TRUE(j["validation_messages"].empty());
+  const auto img = media::render::read_exr((d / "inscatter.exr").string());
+  ASSERT_TRUE(img) << img.error().message;
+  EXPECT_EQ(img.value().width, 64);
+  EXPECT_EQ(img.value().height, 36);
+  fs::remove_all(d);
+}
+
+TEST(RenderCli, BadInputsFailWithOneLineAndNoFiles) {
+  const fs::path d = fresh_dir("bad");
+  const std::string out = " --out " + d.string();
+  const std::array<std::string, 9> bad = {
+      "--scene kitchen --light spot" + out,
+      "--scene street --light laser" + out,
+      "--scene street --light spot --medium soup" + out,
+      "--scene street --light spot --medium /nonexistent/medium.json" + out,
+      "--scene street --light spot --size 0x0" + out,
+      "--scene street --light spot --size 640by360" + out,
+      "--scene street --light spot --raymarch 0" + out,
+      "--scene street --light spot --out /proc/polyvol_cannot_create_this",
+      "--scene street --light spot --frobnicate" + out,
+  };
+  for (const std::string& a : bad) {
+    const CliRun r = run_cli(a);
+    EXPECT_NE(r.code, 0) << a;
+    EXPECT_EQ(count_lines(r.err), 1) << a << "\nstderr: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << a << "\nstdout: " << r.out;
+    EXPECT_TRUE(!fs::exists(d) || fs::is_empty(d)) << a;
+  }
+  // An --out that is a file, and a read-only directory.
+  fs::create_directories(d);
+  std::ofstream(d / "file") << "x";
+  const CliRun r1 = run_cli("--scene street --light spot --out " + (d / "file").string());
+  EXPECT_NE(r1.code, 0);
+  EXPECT_EQ(count_lines(r1.err), 1) << r1.err;
+  const fs::path ro = d / "ro";
+  fs::create_directories(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+  if (::access(ro.c_str(), W_OK) != 0) {  // (root ignores permissions: then skip this part)
+    const CliRun r2 = run_cli("--scene street --light spot --out " + ro.string());
+    EXPECT_NE(r2.code, 0);
+    EXPECT_EQ(count_lines(r2.err), 1) << r2.err;
+    EXPECT_TRUE(fs::is_empty(ro));
+  }
+  fs::permissions(ro, fs::perms::owner_all);
+  fs::remove_all(d);
+}
+
+TEST(RenderCli, HelpExitsZero) {
+  const CliRun r = run_cli("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--scene"), std::string::npos);
+}
+
+}  // namespace
