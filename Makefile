@@ -15,11 +15,15 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-# The main job: the media presets table, then a CPU preview of a point light, a spotlight and
-# a dim sun in fog through the point/spot table (build/demo/preview.png).
+# The main job: the media presets table, then the default scene (dusty-room, a spotlight in fog)
+# rendered with the Vulkan polygonal light volumes (lavapipe when there is no GPU) into
+# build/demo/render/ (noscatter, inscatter, final .png/.exr, report.json), and the CPU preview.
 demo: build
 	$(BUILD)/bin/polyvol-media
 	mkdir -p $(BUILD)/demo
+	$(BUILD)/bin/polyvol-render --scene dusty-room --light spot --medium fog --size 640x360 --out $(BUILD)/demo/render
+	@echo "polyvol-render: images in $(BUILD)/demo/render (noscatter.png, inscatter.png, final.png, *.exr)"
+	@cat $(BUILD)/demo/render/report.json
 	$(BUILD)/bin/polyvol-preview --medium fog --out $(BUILD)/demo/preview.png
 
 test: build
