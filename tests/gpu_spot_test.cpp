@@ -303,5 +303,168 @@ TEST(GpuSpot, CustomFalloffMatchesCpp) {
   EXPECT_NO_VALIDATION_MESSAGES();
 }
 
+// ---- fixed falloff --------------------------------------------------------------------------------
+//
+// The table path of the fixed falloff (three tails per end, spot_fixed_endpoint/_combine) through
+// a 3-layer 256 × 64 table uploaded as a texture with manual bilinear filtering, against the same
+// lookups and kernels in double.  Per end e (as gpu_point_test.cpp, ε = 2^-24): the end's factor
+// fe and exponent to (36 + 8τ_e)ε of the end's magnitude M_e (exp's (3 + 2τ) ulp, the argument's
+// rounding, envelope, products, the σ_s-weighted sums); the lookup coordinates x, z to 32ε
+// absolute (three log1p of Vulkan's log over denominators ≥ 1), i.e. 32ε(n − 1) texels, times
+// D_e = fe Σ_w |c_w| Σ_i σ_s,i max |ΔR_w,i| (c_w = a·v, a·ŵ, cos θ_o; ΔR the differences between
+// the four texels around the lookup); the difference of the ends then amplifies by 1/(value_a −
+// value_b): bound = Σ_e (M_e (36 + 8τ_e)ε + D_e 32ε(n − 1))/|L| + geometry (measured as in the
+// custom test, on the table path) + 30ε.  Only rays that both sides take on the table path with
+// a margin (amplification ≤ half the limit) are compared: elsewhere the path choice may differ
+// and the direct path is the custom rule with N = 1, tested above.
+struct FixedSide {
+  double value = 0, mag[2] = {0, 0}, d[2] = {0, 0}, tau[2] = {0, 0};
+  bool table = false;
+};
+
+FixedSide fixed_table_path(const MediumLut& lut, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double c0, double c1,
+                           int c) {
+  FixedSide out;
+  const Medium& m = lut.medium();
+  const detail::SpotFrame fr = detail::spot_frame(s, o, v);
+  const double h = fr.h, st = m.sigma_t()[c], u = st * h;
+  const double wp = lut.peak_width(), wb = lut.back_peak_width(), inv = 1.0 / (1.0 - s.cos_outer);
+  const int nt = lut.channels();
+  double val[2] = {0, 0};
+  for (int e = 0; e < 2; ++e) {
+    const double t = e == 0 ? c0 : c1, dl = t - fr.t0, r = std::sqrt(h * h + dl * dl);
+    const double y = kernels::point_y(dl, r, h), x = kernels::point_lut_x_from_y(y, wp, wb);
+    out.tau[e] = st * (t + r);
+    const double ee = std::exp(-out.tau[e]);
+    if (ee == 0.0) continue;
+    const double z = kernels::point_lut_z_from_uy(u, y, wp);
+    double sw[3] = {0, 0, 0}, aw[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
+    std::vector<double> rr(static_cast<std::size_t>(nt));
+    const int ix = std::min(int(std::clamp(x, 0.0, 1.0) * (lut.nx() - 1)), lut.nx() - 2);
+    const int iz = std::min(int(std::clamp(z, 0.0, 1.0) * (lut.nz() - 1)), lut.nz() - 2);
+    for (int w = 0; w < 3; ++w) {
+      lut.lookup(w, x, z, rr.data());
+      for (int i = 0; i < nt; ++i) {
+        const double sg = m.terms()[std::size_t(i)].sigma_s[c];
+        sw[w] += sg * rr[std::size_t(i)];
+        aw[w] += sg * std::abs(rr[std::size_t(i)]);
+        double jump = 0.0;
+        const double t00 = lut.texel(w, ix, iz, i);
+        for (int di = 0; di < 2; ++di)
+          for (int dj = 0; dj < 2; ++dj) jump = std::max(jump, std::abs(lut.texel(w, ix + di, iz + dj, i) - t00));
+        dw[w] += sg * jump;
+      }
+    }
+    const double fe = ee * kernels::point_lut_envelope(u, y, wp) * inv;
+    val[e] = kernels::spot_fixed_endpoint(fe, fr.av, fr.aw, s.cos_outer, sw[0], sw[1], sw[2], aw[0], aw[1], aw[2],
+                                          out.mag[e]);
+    out.d[e] = fe * (s.cos_outer * dw[0] + std::abs(fr.av) * dw[1] + std::abs(fr.aw) * dw[2]);
+  }
+  double l;
+  out.table = kernels::spot_fixed_combine(val[0], out.mag[0], val[1], out.mag[1], 1.0, l);  // half the limit 2
+  out.value = s.intensity[c] * (val[0] - val[1]) / h;
+  return out;
+}
+
+TEST(GpuSpot, FixedFalloffTablePathMatchesCpp) {
+  POLYVOL_REQUIRE_DEVICE();
+  vk::HeadlessDevice& dev = gpu_test::device();
+  const Medium m = test_medium();
+  const MediumLut lut = MediumLut::build(m, LutOptions{256, 64, LutPrecision::f32, true, 0, {}});
+  const std::size_t n = 100000;
+  std::vector<Case> cases = make_cases(n, m);
+  std::vector<RayIn> rays(n);
+  std::vector<gpu::GpuSpotLight> lights(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Case& c = cases[i];
+    c.spot.falloff = SpotFalloff::fixed;
+    c.spot.power = 1.0;
+    rays[i] = RayIn{{f32(c.o.x), f32(c.o.y), f32(c.o.z), f32(c.c0)}, {f32(c.v.x), f32(c.v.y), f32(c.v.z), f32(c.c1)}};
+    gpu::GpuSpotLight& l = lights[i];
+    l.position = glm::vec4(glm::vec3(c.spot.position), f32(c.spot.min_distance));
+    l.axis = glm::vec4(glm::vec3(c.spot.axis), f32(c.spot.cos_outer));
+    l.intensity = glm::vec4(glm::vec3(c.spot.intensity), f32(std::sqrt(1 - c.spot.cos_outer * c.spot.cos_outer)));
+    l.falloff = glm::vec4(float(MEDIA_GPU_FALLOFF_FIXED), 1.0f, 0.0f, 0.0f);
+  }
+  auto gm = vk::make_gpu_medium(m, &lut, MEDIA_GPU_LUT_MANUAL_BILINEAR);
+  POLYVOL_ASSERT_OK(gm);
+  auto img = vk::upload_medium_lut(dev, lut);
+  POLYVOL_ASSERT_OK(img);
+  auto in = vk::Buffer::create_from(dev, std::span<const RayIn>(rays));
+  POLYVOL_ASSERT_OK(in);
+  auto out = vk::Buffer::create(dev, n * 16);
+  POLYVOL_ASSERT_OK(out);
+  auto ubo = vk::Buffer::create(dev, sizeof(gpu::GpuMedium), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  POLYVOL_ASSERT_OK(ubo);
+  const gpu::GpuMedium gmv = gm.value();
+  POLYVOL_ASSERT_OK(const_cast<vk::Buffer&>(ubo.value()).upload(&gmv, sizeof(gmv)));
+  auto lb = vk::Buffer::create_from(dev, std::span<const gpu::GpuSpotLight>(lights));
+  POLYVOL_ASSERT_OK(lb);
+  auto pipe = vk::ComputePipeline::create(dev, spot_fixed_comp_spirv,
+                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                           VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                           VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                                          4);
+  POLYVOL_ASSERT_OK(pipe);
+  vk::ComputePipeline p = std::move(pipe).value();
+  POLYVOL_ASSERT_OK(p.bind(0, in.value()));
+  POLYVOL_ASSERT_OK(p.bind(1, out.value()));
+  POLYVOL_ASSERT_OK(p.bind(2, ubo.value()));
+  POLYVOL_ASSERT_OK(p.bind(3, lb.value()));
+  POLYVOL_ASSERT_OK(p.bind(4, img.value()));
+  POLYVOL_ASSERT_OK(p.dispatch_with(uint32_t(n), uint32_t((n + 63) / 64)));
+  auto gv = out.value().download_vector<float>(n * 4);
+  POLYVOL_ASSERT_OK(gv);
+  const std::vector<float> gpu = std::move(gv).value();
+
+  const double q = 32 * eps_f * (std::max(lut.nx(), lut.nz()) - 1);
+  const double fmin2 = std::ldexp(1.0, -125);
+  double max_err = 0, max_ratio = 0;
+  std::size_t compared = 0, fails = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Case& cs = cases[i];
+    if (gpu[4 * i + 3] != 1.0f) continue;  // the GPU took the direct path for some channel
+    for (int c = 0; c < 3; ++c) {
+      const FixedSide f = fixed_table_path(lut, cs.spot, cs.o, cs.v, cs.c0, cs.c1, c);
+      if (!f.table || !(f.value > fmin2)) continue;
+      const double got = gpu[4 * i + std::size_t(c)];
+      ASSERT_TRUE(std::isfinite(got)) << i;
+      double geo = 0.0;
+      const double pr = 8 * eps_f * glm::length(cs.spot.position - cs.o);
+      const glm::dvec3 w_hat = detail::spot_w_hat(cs.spot, cs.o, cs.v);
+      for (const glm::dvec3& dv : {cs.v, w_hat, glm::cross(cs.v, w_hat)}) {
+        for (double sign : {-1.0, 1.0}) {
+          SpotLight sp = cs.spot;
+          sp.position += sign * pr * dv;
+          const FixedSide g = fixed_table_path(lut, sp, cs.o, cs.v, cs.c0, cs.c1, c);
+          geo = std::max(geo, std::abs(g.value - f.value) / f.value);
+        }
+      }
+      const double scale = cs.spot.intensity[c] / detail::spot_frame(cs.spot, cs.o, cs.v).h;
+      double num = 0.0;
+      for (int e = 0; e < 2; ++e) num += f.mag[e] * (36 + 8 * f.tau[e]) * eps_f + f.d[e] * q;
+      const double b = scale * num / f.value + geo + 30 * eps_f;
+      const double e = gpu_test::rel(got, f.value);
+      ++compared;
+      max_err = std::max(max_err, e);
+      max_ratio = std::max(max_ratio, e / b);
+      if (!(e <= b)) {
+        ++fails;
+        if (fails < 10) std::printf("[gpu] spot fixed ray %zu channel %d: rel err %.3g over the bound %.3g\n", i, c, e, b);
+      }
+    }
+  }
+  std::printf("[gpu] spot fixed falloff, table path (256x64, manual bilinear): %zu of %zu channel evaluations compared; "
+              "max rel err vs C++ on the same table %.3g, max err/bound %.3f\n",
+              compared, 3 * n, max_err, max_ratio);
+  // The table path is exercised.  It is taken on only ~8 % of these random cones (5°…80°): the
+  // three-tail combination (a·v) G_sin + (a·ŵ) G_cos − cos θ_o G cancels by ~cos θ_o/(1 − cos θ_o)
+  // and more near the cone's edge, so media::inscatter_spot integrates the rest directly (measured
+  // and reported in the issue note).
+  EXPECT_GT(compared, std::size_t(10000));
+  EXPECT_EQ(fails, 0u);
+  EXPECT_NO_VALIDATION_MESSAGES();
+}
+
 }  // namespace
 }  // namespace media

@@ -250,24 +250,21 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
       lut.lookup(lut_layer_one, x, z, r1.data());
       lut.lookup(lut_layer_sin, x, z, rs.data());
       lut.lookup(lut_layer_cos, x, z, rc.data());
-      const double fe = ee * kernels::point_lut_envelope(u, y, wp) * inv;
+      double s1 = 0, ss = 0, sc = 0, a1 = 0, as = 0, ac = 0;
       for (int i = 0; i < nt; ++i) {
         const double sg = m.terms()[std::size_t(i)].sigma_s[c];
         const std::size_t k = std::size_t(i);
-        val[e] += sg * (fr.av * rs[k] + fr.aw * rc[k] - s.cos_outer * r1[k]);
-        mag[e] += sg * (std::abs(fr.av * rs[k]) + std::abs(fr.aw * rc[k]) + s.cos_outer * r1[k]);
+        s1 += sg * r1[k], ss += sg * rs[k], sc += sg * rc[k];
+        a1 += sg * std::abs(r1[k]), as += sg * std::abs(rs[k]), ac += sg * std::abs(rc[k]);
       }
-      val[e] *= fe;
-      mag[e] *= fe;
+      const double fe = ee * kernels::point_lut_envelope(u, y, wp) * inv;
+      val[e] = kernels::spot_fixed_endpoint(fe, fr.av, fr.aw, s.cos_outer, s1, ss, sc, a1, as, ac, mag[e]);
     }
-    const double diff = val[0] - val[1];
     double l;
-    if (!(diff > 0.0) || mag[0] + mag[1] > 4.0 * lut.conditioning_limit() * diff) {
+    if (!kernels::spot_fixed_combine(val[0], mag[0], val[1], mag[1], lut.conditioning_limit(), l)) {
       // Ill-conditioned (grazing the cone edge, or a short segment): the custom rule with N = 1.
       const double ea = std::exp(-st[c] * (c0 + ra));
       l = ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, s.nodes, da, db, c1 - c0, b_inf, u);
-    } else {
-      l = diff;
     }
     out[c] = s.intensity[c] * l / h;
   }

@@ -33,7 +33,9 @@ endforeach()
 
 # The spotlight custom-falloff GPU test (tests/gpu_spot_test.cpp).
 if(TARGET gpu_spot_test)
-  polyvol_embed_spirv(gpu_spot_test gpu_spot_test_shaders.h SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/spot.comp)
+  polyvol_embed_spirv(gpu_spot_test gpu_spot_test_shaders.h
+    SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/spot.comp ${CMAKE_CURRENT_SOURCE_DIR}/gpu/spot_fixed.comp
+    INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
   target_link_libraries(gpu_spot_test PRIVATE polyvol::vk_headless)
   target_include_directories(gpu_spot_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
 endif()

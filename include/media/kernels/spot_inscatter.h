@@ -127,6 +127,30 @@ MEDIA_KERNEL Real spot_custom_weight(Real s, Real e_za, Real u, Real a_dot_v, Re
   return f * exp(-u * (exp(z) - e_za)) * sech * dz_ds;
 }
 
+// The fixed falloff (N = 1, linear in cos φ) from the three table tails at one segment end
+// (DESIGN.md §4.4): with S_w = Σ_i σ_s,i R_w,i the σ_s-weighted scaled tails of table layers
+// w = 1, sin ξ, cos ξ at that end and A_w = Σ_i σ_s,i |R_w,i| their magnitudes, and fe the end's
+// e^{−σ_t(t + r)} · envelope / (1 − cos θ_o),
+//   value     = fe ((a·v) S_sin + (a·ŵ) S_cos − cos θ_o S_1),
+//   magnitude = fe (|a·v| A_sin + |a·ŵ| A_cos + cos θ_o A_1)   (the sum the value cancels from).
+MEDIA_KERNEL Real spot_fixed_endpoint(Real fe, Real a_dot_v, Real a_dot_w, Real cos_outer, Real s_one, Real s_sin,
+                                      Real s_cos, Real a_one, Real a_sin, Real a_cos, MEDIA_OUT(Real) magnitude) {
+  magnitude = fe * (abs(a_dot_v) * a_sin + abs(a_dot_w) * a_cos + cos_outer * a_one);
+  return fe * (a_dot_v * s_sin + a_dot_w * s_cos - cos_outer * s_one);
+}
+
+// The segment's fixed-falloff integral value_a − value_b, accepted (true) when it is positive and
+// the table error cannot be amplified more than kappa_limit-fold by the cancellation: the tail
+// values carry relative errors ≤ the table bound on magnitudes, so the difference's relative
+// error is ≤ (magnitude_a + magnitude_b)/(value_a − value_b) × that bound; 4·kappa_limit because
+// the magnitudes also absorb the sign changes of the sin/cos weights.  Otherwise (false) the
+// caller integrates directly (the custom rule with N = 1).
+MEDIA_KERNEL bool spot_fixed_combine(Real value_a, Real magnitude_a, Real value_b, Real magnitude_b, Real kappa_limit,
+                                     MEDIA_OUT(Real) l) {
+  l = value_a - value_b;
+  return l > Real(0) && !(magnitude_a + magnitude_b > Real(4) * kappa_limit * l);
+}
+
 MEDIA_END_KERNELS
 
 #endif  // MEDIA_KERNELS_SPOT_INSCATTER_H

@@ -170,12 +170,12 @@ vec3 spot_fixed_segment(vec3 v, float t_a, float t_b) {
       float rs = weighted_tail(1, xs[e], z, c, as);
       float rc = weighted_tail(2, xs[e], z, c, ac);
       float fe = ee * point_lut_envelope(u, ys[e], w) * inv;
-      val[e] = fe * (av * rs + aw * rc - co * r1);
-      mag[e] = fe * (abs(av) * as + abs(aw) * ac + co * a1);
+      float m_e;
+      val[e] = spot_fixed_endpoint(fe, av, aw, co, r1, rs, rc, a1, as, ac, m_e);
+      mag[e] = m_e;
     }
-    float diff = val[0] - val[1];
-    float l = diff;
-    if (!(diff > 0.0) || mag[0] + mag[1] > 4.0 * MEDIA_VOLUME_KAPPA_LIMIT * diff) {
+    float l;
+    if (!spot_fixed_combine(val[0], mag[0], val[1], mag[1], MEDIA_VOLUME_KAPPA_LIMIT, l)) {
       l = transmittance(st, pa) * spot_custom_integral(c, av, aw, co, 1.0, t_a - t0, t_b - t0, t_b - t_a, h, u);
     }
     out_l[c] = light.intensity[c] * l / h;
