@@ -7,12 +7,12 @@ find_package(CLI11 CONFIG REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
 
 add_library(polyvol_render_lib STATIC
-  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp
+  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp bench.cpp
   ${PROJECT_SOURCE_DIR}/src/io/png_write.cpp)
 target_include_directories(polyvol_render_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/io ${PROJECT_SOURCE_DIR}/lut)
 target_link_libraries(polyvol_render_lib
-  PUBLIC polyvol::media polyvol::io polyvol::lut polyvol::vk_headless polyvol::vulkan
-  PRIVATE OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json polyvol_warnings)
+  PUBLIC polyvol::media polyvol::io polyvol::lut polyvol::vk_headless polyvol::vulkan nlohmann_json::nlohmann_json
+  PRIVATE OpenEXR::OpenEXR PNG::PNG polyvol_warnings)
 target_include_directories(polyvol_render_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 polyvol_embed_spirv(polyvol_render_lib render_shaders.h
   SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow.vert

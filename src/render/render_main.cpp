@@ -18,6 +18,7 @@
 #include <string>
 
 #include "atomic_write.h"
+#include "bench.h"
 #include "headless.h"
 #include "image.h"
 #include "lut_file.h"
@@ -65,7 +66,141 @@ struct Options {
   bool reference = false, json = false, reversed_z = false, validation = false;
   int raymarch = 0, shadow_size = 0, threads = 0;
   double exposure = 0.0, bias = 0.0;
+  // --bench
+  bool bench = false;
+  std::string preset = "all", bench_json, parts = "table,equal-error,emitters,temporal", emitters = "16,64";
+  bool scene_given = false, size_given = false;
+  int sweep_max = 4096, frames = 8, repeat = 1;
 };
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s + ",") {
+    if (c == ',') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+media::Medium medium_from(const std::string& name);
+
+// polyvol-render --bench: see src/render/bench.h.  Prints the Markdown tables; --json FILE writes
+// the full result.
+int run_bench(const Options& o) {
+  namespace bench = media::render::bench;
+  bench::BenchOptions bo;
+  if (o.preset != "all") {
+    auto p = bench::preset_by_name(o.preset);
+    if (!p) {
+      std::string names;
+      for (const auto& k : bench::known_presets()) names += (names.empty() ? "" : ", ") + k.name;
+      throw Failure{2, "unknown --preset '" + o.preset + "' (available now: " + names + ", or all)"};
+    }
+    bo.presets = {*p};
+  }
+  if (o.scene_given) {
+    if (!media::render::make_scene(o.scene)) throw Failure{2, "unknown scene '" + o.scene + "' (one of: dusty-room, street, forest)"};
+    bo.scenes = {o.scene};
+    bo.emitter_scene = o.scene;
+    bo.temporal_scene = o.scene;
+  }
+  auto kind = media::render::light_kind_from_string(o.light);
+  if (!kind) throw Failure{2, "unknown light '" + o.light + "' (one of: directional, spot, omni)"};
+  bo.light = *kind;
+  const std::string size = o.size_given ? o.size : "960x540";
+  if (!parse_size(size, bo.width, bo.height, 1, 8192)) throw Failure{2, "bad --size '" + size + "' (expected WxH, each in 1..8192)"};
+  int lut_nx = 0, lut_nz = 0;
+  if (!parse_size(o.lut_size, lut_nx, lut_nz, 8, 8192)) throw Failure{2, "bad --lut-size '" + o.lut_size + "' (expected NXxNZ, each in 8..8192)"};
+  bo.table = bo.equal_error = bo.emitters = bo.temporal = false;
+  for (const std::string& p : split_list(o.parts)) {
+    if (p == "table") bo.table = true;
+    else if (p == "equal-error") bo.equal_error = true;
+    else if (p == "emitters") bo.emitters = true;
+    else if (p == "temporal") bo.temporal = true;
+    else throw Failure{2, "bad --parts entry '" + p + "' (table, equal-error, emitters, temporal)"};
+  }
+  bo.emitter_counts.clear();
+  for (const std::string& c : split_list(o.emitters)) {
+    int n = 0;
+    try {
+      n = std::stoi(c);
+    } catch (...) {
+      n = 0;
+    }
+    int k = 1;
+    while (k * k < n) ++k;
+    if (n < 1 || n > 256 || k * k != n) throw Failure{2, "bad --emitters entry '" + c + "' (perfect squares 1..256)"};
+    bo.emitter_counts.push_back(n);
+  }
+  bo.sweep_max = o.sweep_max;
+  bo.temporal_frames = o.frames;
+  bo.repeat = o.repeat;
+  bo.threads = o.threads;
+  if (!o.bench_json.empty()) {
+    const std::filesystem::path jp(o.bench_json);
+    const auto parent = jp.parent_path().empty() ? std::filesystem::path(".") : jp.parent_path();
+    if (!std::filesystem::is_directory(parent) || ::access(parent.c_str(), W_OK | X_OK) != 0) {
+      throw Failure{2, "--json '" + o.bench_json + "': its directory is not writable"};
+    }
+  }
+  const media::Medium medium = medium_from(o.medium);
+
+  const auto t_bake = Clock::now();
+  media::LutOptions lo;
+  lo.nx = lut_nx;
+  lo.nz = lut_nz;
+  lo.threads = o.threads;
+  const media::MediumLut lut = media::MediumLut::build(medium, lo);
+  const double bake_s = seconds_since(t_bake);
+  media::vk::HeadlessOptions ho;
+  ho.validation = o.validation;
+  auto dev_r = media::vk::HeadlessDevice::create(ho);
+  if (!dev_r) throw Failure{1, dev_r.error().message};
+  auto dev = std::move(dev_r).value();
+  uint32_t max_lights = 1;
+  for (int n : bo.emitter_counts) max_lights = std::max(max_lights, uint32_t(n));
+  const VkExtent2D extent{uint32_t(bo.width), uint32_t(bo.height)};
+  auto factory = [&](const media::vk::RenderSettings& q) {
+    return media::render::SceneRenderer::create(*dev, lut, extent, max_lights, q);
+  };
+  bo.device = dev->device_name();
+  bo.cpu_device = dev->properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  bo.log = [](const std::string& s) { std::cerr << "polyvol-render --bench: " << s << "\n"; };
+  const auto t0 = Clock::now();
+  nlohmann::json r = bench::run_bench(factory, medium, bo);
+  r["medium"] = medium.name().empty() ? o.medium : medium.name();
+  r["lut_size"] = {lut_nx, lut_nz};
+  r["lut_bake_s"] = bake_s;
+  r["bench_s"] = seconds_since(t0);
+  if (o.validation) r["validation_messages"] = dev->validation_messages();
+  r["command"] = "polyvol-render --bench --preset " + o.preset + " --size " + size +
+                 (o.scene_given ? " --scene " + o.scene : std::string()) + " --light " + o.light + " --medium " +
+                 o.medium + " --lut-size " + o.lut_size + " --parts " + o.parts + " --emitters " + o.emitters +
+                 " --sweep-max " + std::to_string(o.sweep_max) + " --frames " + std::to_string(o.frames) +
+                 " --repeat " + std::to_string(o.repeat);
+  std::cout << bench::markdown(r);
+  if (!o.bench_json.empty()) {
+    if (auto w = media::io::write_file_atomic(o.bench_json, r.dump(2) + "\n"); !w) throw Failure{1, w.error().message};
+  }
+  return 0;
+}
+
+media::Medium medium_from(const std::string& name) {
+  if (auto p = media::presets::by_name(name)) return *p;
+  if (name.ends_with(".json") || std::filesystem::is_regular_file(name)) {
+    auto r = media::load_medium(name);
+    if (!r) throw Failure{2, "medium: " + r.error().message};
+    return r.value();
+  }
+  std::string names;
+  for (const std::string& n : media::presets::names()) names += (names.empty() ? "" : ", ") + n;
+  throw Failure{2, "unknown medium '" + name + "' (a preset: " + names + "; or a medium .json file)"};
+}
 
 int run(const Options& o) {
   // ---- validate everything first ----------------------------------------------------------------
@@ -74,18 +209,7 @@ int run(const Options& o) {
   media::render::Scene scene = std::move(*scene_opt);
   auto kind = media::render::light_kind_from_string(o.light);
   if (!kind) throw Failure{2, "unknown light '" + o.light + "' (one of: directional, spot, omni)"};
-  media::Medium medium;
-  if (auto p = media::presets::by_name(o.medium)) {
-    medium = *p;
-  } else if (o.medium.ends_with(".json") || std::filesystem::is_regular_file(o.medium)) {
-    auto r = media::load_medium(o.medium);
-    if (!r) throw Failure{2, "medium: " + r.error().message};
-    medium = r.value();
-  } else {
-    std::string names;
-    for (const std::string& n : media::presets::names()) names += (names.empty() ? "" : ", ") + n;
-    throw Failure{2, "unknown medium '" + o.medium + "' (a preset: " + names + "; or a medium .json file)"};
-  }
+  const media::Medium medium = medium_from(o.medium);
   int width = 0, height = 0, lut_nx = 0, lut_nz = 0;
   if (!parse_size(o.size, width, height, 1, 8192)) {
     throw Failure{2, "bad --size '" + o.size + "' (expected WxH, each in 1..8192)"};
@@ -229,16 +353,31 @@ int main(int argc, char** argv) {
   CLI::App app{"polyvol-render: render a demo scene's light shafts with polygonal light volumes (Vulkan, headless) "
                "and write PNG/EXR images and a JSON report."};
   Options o;
-  app.add_option("--scene", o.scene, "dusty-room | street | forest")->capture_default_str();
+  app.add_option("--scene", o.scene, "dusty-room | street | forest (--bench: only this scene; default all)")
+      ->capture_default_str();
   app.add_option("--light", o.light, "directional | spot | omni")->capture_default_str();
   app.add_option("--medium", o.medium, "a preset name (polyvol-media lists them) or a medium JSON file")
       ->capture_default_str();
-  app.add_option("--size", o.size, "image size WxH")->capture_default_str();
-  app.add_option("--out", o.out, "output directory (created if missing)")->required();
+  app.add_option("--size", o.size, "image size WxH (--bench: default 960x540)")->capture_default_str();
+  app.add_option("--out", o.out, "output directory (created if missing; required unless --bench)");
   app.add_flag("--reference", o.reference, "also render the CPU reference and report PSNR / relative RMSE");
   app.add_option("--raymarch", o.raymarch, "also run the ray-marching baseline with N samples per pixel")
       ->check(CLI::Range(1, 65536));
-  app.add_flag("--json", o.json, "print report.json to stdout");
+  app.add_flag("--bench", o.bench,
+               "issue-6 measurements: per preset x scene times and error, ray march at equal error, emitter "
+               "scaling, temporal sequences; prints Markdown tables (src/render/bench.h)");
+  app.add_option("--preset", o.preset, "--bench: quality preset NAME or all")->capture_default_str();
+  app.add_option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal")
+      ->capture_default_str();
+  app.add_option("--emitters", o.emitters, "--bench: narrow-spotlight counts (perfect squares)")->capture_default_str();
+  app.add_option("--sweep-max", o.sweep_max, "--bench: largest ray-march N of the equal-error sweep")
+      ->check(CLI::Range(8, 65536))
+      ->capture_default_str();
+  app.add_option("--frames", o.frames, "--bench: frames of the temporal sequences")->check(CLI::Range(2, 256))->capture_default_str();
+  app.add_option("--repeat", o.repeat, "--bench: timed renders per measurement (min)")->check(CLI::Range(1, 100))->capture_default_str();
+  // --json: a flag for a render (print report.json), a FILE with --bench (written there).
+  app.add_option("--json", o.bench_json, "print report.json to stdout; with --bench: write the JSON result to FILE")
+      ->expected(0, 1);
   app.add_flag("--reversed-z", o.reversed_z, "reversed-Z camera depth");
   app.add_option("--shadow-size", o.shadow_size, "shadow-map texels per side (default: the scene's)")
       ->check(CLI::Range(2, 4096));
@@ -250,6 +389,10 @@ int main(int argc, char** argv) {
   app.add_flag("--validation", o.validation, "enable the Vulkan validation layers and report their messages");
   try {
     app.parse(argc, argv);
+    o.json = app.count("--json") > 0;
+    o.scene_given = app.count("--scene") > 0;
+    o.size_given = app.count("--size") > 0;
+    if (!o.bench && o.out.empty()) throw CLI::RequiredError("--out");
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
@@ -257,7 +400,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return run(o);
+    return o.bench ? run_bench(o) : run(o);
   } catch (const Failure& f) {
     std::cerr << "polyvol-render: " << f.message << "\n";
     return f.code;

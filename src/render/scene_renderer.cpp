@@ -2,6 +2,7 @@
 // synchronization2); buffers and compute pipelines from src/vulkan/compute.h.
 #include "scene_renderer.h"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <chrono>
@@ -279,13 +280,16 @@ struct SceneRenderer::Impl {
   std::shared_ptr<vk::DeviceMedium> device_medium;
   gpu::GpuMedium gpu_medium{};
   VkExtent2D max_extent{0, 0};
+  bool has_previous = false;
+  vk::Viewer previous;  // the last frame's viewer (FrameOptions::previous of the temporal filter)
 };
 
 SceneRenderer::SceneRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 SceneRenderer::~SceneRenderer() = default;
 
 Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice& device, const MediumLut& lut,
-                                                             VkExtent2D max_extent) {
+                                                             VkExtent2D max_extent, uint32_t max_lights,
+                                                             const vk::RenderSettings& quality) {
   auto impl = std::make_unique<Impl>();
   impl->dev = &device;
   impl->medium = lut.medium();
@@ -297,6 +301,8 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice&
   ci.upload_queue = device.queue();
   ci.max_extent = max_extent;
   ci.enabled_features = &device.enabled_features();
+  ci.max_lights_per_frame = std::max<uint32_t>(1, max_lights);
+  ci.settings = quality;
   auto ctx = vk::VolumetricContext::create(ci);
   if (!ctx) return ctx.error();
   impl->ctx = std::move(ctx).value();
@@ -314,6 +320,11 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const RenderSettin
 }
 
 Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& light_in, const RenderSettings& s) {
+  return render(scene, std::vector<LightSetup>{light_in}, s);
+}
+
+Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<LightSetup>& lights_in,
+                                          const RenderSettings& s) {
   Impl& im = *impl_;
   vk::HeadlessDevice& dev = *im.dev;
   const VkDevice d = dev.device();
@@ -323,14 +334,26 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
                                               " exceeds the renderer's maximum extent"};
   }
   if (scene.mesh.indices.empty()) return Error{ErrorCode::invalid_data, "render: the scene has no triangles"};
-  LightSetup light = light_in;
-  if (s.shadow_size > 0) light.shadow_size = s.shadow_size;
-  if (light.shadow_size < 2) return Error{ErrorCode::invalid_data, "render: shadow_size must be >= 2"};
+  if (lights_in.empty()) return Error{ErrorCode::invalid_data, "render: no light"};
+  if (s.raymarch_samples > 0 && lights_in.size() != 1) {
+    return Error{ErrorCode::invalid_data, "render: the ray-marching baseline takes exactly one light"};
+  }
+  std::vector<LightSetup> lights = lights_in;
+  for (LightSetup& l : lights) {
+    if (s.shadow_size > 0) l.shadow_size = s.shadow_size;
+    if (l.shadow_size < 2) return Error{ErrorCode::invalid_data, "render: shadow_size must be >= 2"};
+  }
+  const LightSetup& light = lights[0];
   const uint32_t W = uint32_t(s.width), H = uint32_t(s.height), N = uint32_t(light.shadow_size);
-  const ShadowProjection proj = shadow_projection(scene, light, s.shadow_reversed_z);
+  std::vector<ShadowProjection> projs;
+  for (const LightSetup& l : lights) projs.push_back(shadow_projection(scene, l, s.shadow_reversed_z));
+  const ShadowProjection& proj = projs[0];
   const uint32_t faces = uint32_t(proj.faces.size());
   const double aspect = double(W) / double(H);
-  const glm::mat4 view_proj = glm::mat4(scene.camera.view_proj(aspect, s.reversed_z));
+  glm::dmat4 jitter(1.0);
+  jitter[3][0] = 2.0 * s.jitter_px.x / double(W);
+  jitter[3][1] = 2.0 * s.jitter_px.y / double(H);
+  const glm::mat4 view_proj = glm::mat4(jitter * scene.camera.view_proj(aspect, s.reversed_z));
 
   Garbage g;
   g.device = d;
@@ -358,22 +381,42 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
 
   const VkImageUsageFlags depth_usage =
       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  auto shadow = create_image(dev, g, VK_FORMAT_D32_SFLOAT, N, N, faces, depth_usage, proj.cube);
-  if (!shadow) return shadow.error();
-  const VkImage shadow_img = shadow.value().image;
-  std::vector<VkImageView> face_views;
-  for (uint32_t f = 0; f < faces; ++f) {
-    auto v = create_view(dev, g, shadow_img, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, f, 1);
-    if (!v) return v.error();
-    face_views.push_back(v.value());
+  // One shadow map per light (each with its own size and face count).
+  struct LightShadow {
+    VkImage image = VK_NULL_HANDLE;
+    uint32_t n = 0, faces = 0;
+    std::vector<VkImageView> face_views;
+    VkImageView array_view = VK_NULL_HANDLE;  // 2D array of the faces (scene shading, ray march)
+    VkImageView ctx_view = VK_NULL_HANDLE;    // 2D (simple) or 2D array (cube): for the context
+    vk::Buffer readback;
+  };
+  std::vector<LightShadow> ls(lights.size());
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    LightShadow& L = ls[i];
+    L.n = uint32_t(lights[i].shadow_size);
+    L.faces = uint32_t(projs[i].faces.size());
+    auto shadow = create_image(dev, g, VK_FORMAT_D32_SFLOAT, L.n, L.n, L.faces, depth_usage, projs[i].cube);
+    if (!shadow) return shadow.error();
+    L.image = shadow.value().image;
+    for (uint32_t f = 0; f < L.faces; ++f) {
+      auto v = create_view(dev, g, L.image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, f, 1);
+      if (!v) return v.error();
+      L.face_views.push_back(v.value());
+    }
+    auto av = create_view(dev, g, L.image, VK_IMAGE_VIEW_TYPE_2D_ARRAY, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, 0,
+                          L.faces);
+    if (!av) return av.error();
+    L.array_view = av.value();
+    // The context takes a 2D view (simple) or a 2D-array view of the six faces (cube).
+    auto cv = create_view(dev, g, L.image, projs[i].cube ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
+                          VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, 0, L.faces);
+    if (!cv) return cv.error();
+    L.ctx_view = cv.value();
+    auto rb = vk::Buffer::create(dev, VkDeviceSize(L.n) * L.n * L.faces * 4);
+    if (!rb) return rb.error();
+    L.readback = std::move(rb).value();
   }
-  auto shadow_array_view = create_view(dev, g, shadow_img, VK_IMAGE_VIEW_TYPE_2D_ARRAY, VK_FORMAT_D32_SFLOAT,
-                                       VK_IMAGE_ASPECT_DEPTH_BIT, 0, faces);
-  if (!shadow_array_view) return shadow_array_view.error();
-  // The context takes a 2D view (simple) or a 2D-array view of the six faces (cube).
-  auto shadow_ctx_view = create_view(dev, g, shadow_img, proj.cube ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
-                                     VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, 0, faces);
-  if (!shadow_ctx_view) return shadow_ctx_view.error();
+  const VkImageView shadow_array_view_0 = ls[0].array_view;
 
   auto color = create_image(dev, g, VK_FORMAT_R16G16B16A16_SFLOAT, W, H, 1,
                             VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
@@ -406,8 +449,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
   auto rb_final = vk::Buffer::create(dev, pixels * 8);
   auto rb_accum = vk::Buffer::create(dev, pixels * 16);
   auto rb_depth = vk::Buffer::create(dev, pixels * 4);
-  auto rb_shadow = vk::Buffer::create(dev, VkDeviceSize(N) * N * faces * 4);
-  for (auto* b : {&rb_noscatter, &rb_final, &rb_accum, &rb_depth, &rb_shadow}) {
+  for (auto* b : {&rb_noscatter, &rb_final, &rb_accum, &rb_depth}) {
     if (!*b) return b->error();
   }
 
@@ -467,7 +509,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
     w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     w.pBufferInfo = &bi;
     vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
-    write_sampler(d, scene_set, 1, sampler, shadow_array_view.value());
+    write_sampler(d, scene_set, 1, sampler, shadow_array_view_0);
   }
   GraphicsPipelineDesc sd;
   sd.vert = shadow_vert_spirv;
@@ -519,7 +561,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
                    rm_pipe.bind(5, rb_march)}) {
       if (!r) return r.error();
     }
-    write_sampler(d, rm_pipe.descriptor_set(), 1, sampler, shadow_array_view.value());
+    write_sampler(d, rm_pipe.descriptor_set(), 1, sampler, shadow_array_view_0);
     write_sampler(d, rm_pipe.descriptor_set(), 4, sampler, depth_view.value());
   }
 
@@ -555,25 +597,31 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
   vk::SceneDepth sdepth;
   sdepth.image = depth.value().image;
   sdepth.view = depth_view.value();
-  vk::ShadowMap smap;
-  smap.kind = proj.cube ? vk::ShadowMapKind::cube : vk::ShadowMapKind::simple;
-  smap.image = shadow_img;
-  smap.view = shadow_ctx_view.value();
-  smap.extent = {N, N};
-  smap.light_view_proj = glm::mat4(proj.cube ? proj.light_view : proj.faces[0]);
-  smap.near_plane = float(proj.near_plane);
-  smap.far_plane = float(proj.far_plane);
-  smap.reversed_z = s.shadow_reversed_z;
-  vk::Light vl;
-  vl.type = light.kind == LightKind::directional ? vk::LightType::directional
-                                                 : (light.kind == LightKind::spot ? vk::LightType::spot : vk::LightType::omni);
-  vl.position = glm::vec3(light.position);
-  vl.direction = glm::normalize(glm::vec3(light.direction));
-  vl.intensity = glm::vec3(light.intensity);
-  vl.cos_outer = float(light.cos_outer);
-  vl.falloff = light.falloff;
-  vl.power = float(light.power);
-  vl.min_distance = float(light.min_distance);
+  std::vector<vk::ShadowMap> smaps(lights.size());
+  std::vector<vk::Light> vls(lights.size());
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const ShadowProjection& pj = projs[i];
+    const LightSetup& li = lights[i];
+    vk::ShadowMap& smap = smaps[i];
+    smap.kind = pj.cube ? vk::ShadowMapKind::cube : vk::ShadowMapKind::simple;
+    smap.image = ls[i].image;
+    smap.view = ls[i].ctx_view;
+    smap.extent = {ls[i].n, ls[i].n};
+    smap.light_view_proj = glm::mat4(pj.cube ? pj.light_view : pj.faces[0]);
+    smap.near_plane = float(pj.near_plane);
+    smap.far_plane = float(pj.far_plane);
+    smap.reversed_z = s.shadow_reversed_z;
+    vk::Light& vl = vls[i];
+    vl.type = li.kind == LightKind::directional ? vk::LightType::directional
+                                                : (li.kind == LightKind::spot ? vk::LightType::spot : vk::LightType::omni);
+    vl.position = glm::vec3(li.position);
+    vl.direction = glm::normalize(glm::vec3(li.direction));
+    vl.intensity = glm::vec3(li.intensity);
+    vl.cos_outer = float(li.cos_outer);
+    vl.falloff = li.falloff;
+    vl.power = float(li.power);
+    vl.min_distance = float(li.min_distance);
+  }
   vk::VolumeDesc vd;
   vd.mesh_resolution = s.mesh_resolution;
   vd.depth_bias = float(s.volume_bias);
@@ -593,39 +641,43 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
    if (stage == 0) {
     if (qpool != VK_NULL_HANDLE) vkCmdResetQueryPool(cb, qpool, 0, kQueries);
     stamp(cb, 0);
-    // 1. Shadow faces.
-    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, faces, VK_IMAGE_LAYOUT_UNDEFINED,
+    // 1. Shadow faces (every light's).
+    for (std::size_t li = 0; li < ls.size(); ++li) {
+    const VkImage shadow_img = ls[li].image;
+    const uint32_t nf = ls[li].faces, nl = ls[li].n;
+    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, nf, VK_IMAGE_LAYOUT_UNDEFINED,
             VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
             VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
             VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-    for (uint32_t f = 0; f < faces; ++f) {
+    for (uint32_t f = 0; f < nf; ++f) {
       VkRenderingAttachmentInfo da{};
       da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
-      da.imageView = face_views[f];
+      da.imageView = ls[li].face_views[f];
       da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
       da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
       da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
       da.clearValue.depthStencil = {depth_clear_shadow, 0};
       VkRenderingInfo ri{};
       ri.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
-      ri.renderArea = {{0, 0}, {N, N}};
+      ri.renderArea = {{0, 0}, {nl, nl}};
       ri.layerCount = 1;
       ri.pDepthAttachment = &da;
       vkCmdBeginRendering(cb, &ri);
       vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipe.value());
-      set_viewport(cb, N, N);
+      set_viewport(cb, nl, nl);
       const VkBuffer vb = vbuf.value().handle();
       vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
       vkCmdBindIndexBuffer(cb, ibuf.value().handle(), 0, VK_INDEX_TYPE_UINT32);
-      const glm::mat4 m = glm::mat4(proj.faces[f]);
+      const glm::mat4 m = glm::mat4(projs[li].faces[f]);
       vkCmdPushConstants(cb, shadow_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, 64, &m);
       vkCmdDrawIndexed(cb, uint32_t(scene.mesh.indices.size()), 1, 0, 0, 0);
       vkCmdEndRendering(cb);
     }
-    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, faces, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, nf, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
             VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
             VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_MEMORY_READ_BIT);
+    }
     stamp(cb, 1);
    }
    if (stage == 1) {
@@ -682,27 +734,38 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
     barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, 1, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
             VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, faces, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT,
-            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    for (const LightShadow& L : ls) {
+      barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, L.faces, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+              VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT,
+              VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    }
     copy_image_to_buffer(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, W, H, 1, rb_noscatter.value().handle());
     copy_image_to_buffer(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, W, H, 1, rb_depth.value().handle());
-    copy_image_to_buffer(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, N, N, faces, rb_shadow.value().handle());
+    for (const LightShadow& L : ls) {
+      copy_image_to_buffer(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, L.n, L.n, L.faces, L.readback.handle());
+    }
     barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
             VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
             VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
     barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
             VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
-    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, faces, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+    for (const LightShadow& L : ls) {
+      barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, L.faces, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+              VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+              VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+    }
     stamp(cb, 3);
    }
    if (stage == 2) {
     // 3. The volume layer.
-    if (layer_result) layer_result = im.ctx->begin_accumulation(cb, sdepth, viewer, im.device_medium);
-    if (layer_result) layer_result = im.ctx->render_volume(cb, smap, vl, vd);
+    vk::FrameOptions fo;
+    fo.previous = im.has_previous ? &im.previous : nullptr;
+    fo.reset_history = s.reset_history;
+    if (layer_result) layer_result = im.ctx->begin_accumulation(cb, sdepth, viewer, im.device_medium, fo);
+    for (std::size_t li = 0; li < ls.size() && layer_result; ++li) {
+      layer_result = im.ctx->render_volume(cb, smaps[li], vls[li], vd);
+    }
     if (layer_result) layer_result = im.ctx->end_accumulation(cb);
     stamp(cb, 4);
     memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
@@ -736,6 +799,10 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
                                                  "apply_lighting+readback", "raymarch"};
   std::vector<PassTime> wall;
   for (stage = 0; stage < (march ? 5 : 4); ++stage) {
+    if (!s.volume && (stage == 2 || stage == 3)) {
+      wall.push_back({stage_names[stage], 0.0});
+      continue;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     if (auto r = dev.submit_and_wait(record); !r) return r.error();
     if (!layer_result) return layer_result.error();
@@ -744,18 +811,25 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
 
   // ---- read back ----------------------------------------------------------------------------------
   FrameResult out;
+  if (s.volume) {
+    im.previous = viewer;
+    im.has_previous = true;
+  }
   out.light = light;
+  out.lights = lights;
   out.wall_ms = wall;
   {
     auto h = rb_noscatter.value().download_vector<std::uint16_t>(pixels * 4);
     if (!h) return h.error();
     out.noscatter = rgb_from_rgba16f(h.value(), s.width, s.height);
-    auto f = rb_final.value().download_vector<std::uint16_t>(pixels * 4);
-    if (!f) return f.error();
-    out.final_image = rgb_from_rgba16f(f.value(), s.width, s.height);
-    auto a = rb_accum.value().download_vector<float>(pixels * 4);
-    if (!a) return a.error();
-    out.inscatter = rgb_from_rgba32f(a.value(), s.width, s.height);
+    if (s.volume) {
+      auto f = rb_final.value().download_vector<std::uint16_t>(pixels * 4);
+      if (!f) return f.error();
+      out.final_image = rgb_from_rgba16f(f.value(), s.width, s.height);
+      auto a = rb_accum.value().download_vector<float>(pixels * 4);
+      if (!a) return a.error();
+      out.inscatter = rgb_from_rgba32f(a.value(), s.width, s.height);
+    }
     if (march) {
       auto m = rb_march.download_vector<float>(pixels * 4);
       if (!m) return m.error();
@@ -764,18 +838,24 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
     auto dd = rb_depth.value().download_vector<float>(pixels);
     if (!dd) return dd.error();
     out.view.depth = std::move(dd).value();
-    auto sd_ = rb_shadow.value().download_vector<float>(std::size_t(N) * N * faces);
-    if (!sd_) return sd_.error();
-    out.shadows.reversed_z = s.shadow_reversed_z;
-    out.shadows.bias = double(float(s.volume_bias));
-    for (uint32_t f2 = 0; f2 < faces; ++f2) {
-      ShadowFace sf;
-      sf.view_proj = glm::mat4(proj.faces[f2]);
-      sf.width = sf.height = int(N);
-      sf.depth.assign(sd_.value().begin() + std::ptrdiff_t(f2) * N * N,
-                      sd_.value().begin() + std::ptrdiff_t(f2 + 1) * N * N);
-      out.shadows.faces.push_back(std::move(sf));
+    for (std::size_t li = 0; li < ls.size(); ++li) {
+      const uint32_t n = ls[li].n, nf = ls[li].faces;
+      auto sd_ = ls[li].readback.download_vector<float>(std::size_t(n) * n * nf);
+      if (!sd_) return sd_.error();
+      ShadowSet set;
+      set.reversed_z = s.shadow_reversed_z;
+      set.bias = double(float(s.volume_bias));
+      for (uint32_t f2 = 0; f2 < nf; ++f2) {
+        ShadowFace sf;
+        sf.view_proj = glm::mat4(projs[li].faces[f2]);
+        sf.width = sf.height = int(n);
+        sf.depth.assign(sd_.value().begin() + std::ptrdiff_t(f2) * n * n,
+                        sd_.value().begin() + std::ptrdiff_t(f2 + 1) * n * n);
+        set.faces.push_back(std::move(sf));
+      }
+      out.light_shadows.push_back(std::move(set));
     }
+    out.shadows = out.light_shadows[0];
   }
   out.view.view_proj = view_proj;
   out.view.eye = glm::dvec3(glm::vec3(scene.camera.eye));

@@ -35,6 +35,14 @@ struct RenderSettings {
   double surface_offset = 0.03;    // normal offset of the surfaces' shadow test [world units]
   int raymarch_samples = 0;        // > 0: run the ray-marching baseline with N samples
   int shadow_size = 0;             // > 0: overrides the light's shadow_size
+  bool volume = true;              // false: skip the volume layer (begin/render/end_accumulation,
+                                   // apply_lighting); inscatter and final_image stay empty (e.g. a
+                                   // ray-march-only run of the equal-error search, bench.h)
+  bool reset_history = false;      // FrameOptions::reset_history (the temporal filter's history;
+                                   // the previous frame's viewer is passed automatically)
+  glm::dvec2 jitter_px{0.0, 0.0};  // sub-pixel camera jitter (pixels, +x right, +y down), applied
+                                   // as an NDC translation after the projection; the read-back
+                                   // ReferenceView carries the jittered matrix
 };
 
 struct PassTime {
@@ -49,7 +57,9 @@ struct FrameResult {
   ImageRgb raymarch;     // the baseline's in-scatter (empty unless raymarch_samples > 0)
   ReferenceView view;    // camera + read-back scene depth (what the reference needs)
   ShadowSet shadows;     // read-back shadow faces with the matrices used
-  LightSetup light;      // the light as rendered
+  LightSetup light;      // the light as rendered (the first one of a multi-light frame)
+  std::vector<LightSetup> lights;   // every light as rendered (lights[0] == light)
+  std::vector<ShadowSet> light_shadows;  // their shadow faces (light_shadows[0] == shadows)
   std::vector<PassTime> gpu_ms;   // per pass, from timestamp queries (empty if unsupported)
   std::vector<PassTime> wall_ms;  // per pass, CPU wall time of its submission (submit to fence):
                                   // on lavapipe, which defers rasterisation past the timestamp
@@ -60,8 +70,11 @@ class SceneRenderer {
  public:
   // The device must support what VolumetricContext needs (dynamic rendering, synchronization2,
   // dual-source blending).  The table is uploaded once.
+  // max_lights: ContextCreateInfo::max_lights_per_frame (the most lights one frame may carry);
+  // quality: ContextCreateInfo::settings (the library's quality knobs, media::vk::quality_preset).
   static Result<std::unique_ptr<SceneRenderer>> create(vk::HeadlessDevice& device, const MediumLut& lut,
-                                                       VkExtent2D max_extent);
+                                                       VkExtent2D max_extent, uint32_t max_lights = 64,
+                                                       const vk::RenderSettings& quality = {});
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
@@ -69,6 +82,11 @@ class SceneRenderer {
   Result<FrameResult> render(const Scene& scene, const RenderSettings& settings);
   // The same with the light given explicitly (e.g. a test moving the light or the camera).
   Result<FrameResult> render(const Scene& scene, const LightSetup& light, const RenderSettings& settings);
+  // Several lights in one frame (issue 6, emitter scaling): one shadow map per light, then
+  // begin_accumulation, render_volume once per light, end_accumulation, apply_lighting.  The lit
+  // scene's surface lighting uses lights[0] only (the in-scatter, which is what is measured, has
+  // every light).  The ray-marching baseline needs exactly one light.
+  Result<FrameResult> render(const Scene& scene, const std::vector<LightSetup>& lights, const RenderSettings& settings);
 
   struct Impl;
 

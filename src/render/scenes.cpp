@@ -388,6 +388,42 @@ ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, 
 
 std::vector<std::string> scene_names() { return {"dusty-room", "street", "forest"}; }
 
+std::vector<LightSetup> spot_grid(const LightSetup& big, int count, bool split_shadow) {
+  int k = 1;
+  while (k * k < count) ++k;
+  if (count < 1 || k * k != count) return {};
+  const glm::dvec3 a = glm::normalize(big.direction);
+  const glm::dvec3 up = std::abs(a.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+  const glm::dvec3 u = glm::normalize(glm::cross(a, up)), w = glm::cross(u, a);
+  const double sin_o = std::sqrt(std::max(0.0, 1.0 - big.cos_outer * big.cos_outer));
+  const double T = 1.05 * sin_o / big.cos_outer;  // the shadow frustum's half-side at unit distance
+  const double cell = 2.0 * T / k;
+  std::vector<LightSetup> out;
+  for (int j = 0; j < k; ++j) {
+    for (int i = 0; i < k; ++i) {
+      const double cx = -T + (i + 0.5) * cell, cy = -T + (j + 0.5) * cell;
+      const glm::dvec3 d = glm::normalize(a + cx * u + cy * w);
+      double cos_min = 1.0;
+      for (int c = 0; c < 4; ++c) {
+        const double px = cx + ((c & 1) ? 0.5 : -0.5) * cell, py = cy + ((c & 2) ? 0.5 : -0.5) * cell;
+        cos_min = std::min(cos_min, glm::dot(d, glm::normalize(a + px * u + py * w)));
+      }
+      LightSetup l = big;
+      l.direction = d;
+      l.cos_outer = cos_min;
+      if (split_shadow) l.shadow_size = std::max(8, big.shadow_size / k);
+      out.push_back(l);
+    }
+  }
+  return out;
+}
+
+double coverage_ratio(const LightSetup& big, const std::vector<LightSetup>& grid) {
+  double sum = 0.0;
+  for (const LightSetup& l : grid) sum += 1.0 - l.cos_outer;  // solid angle 2π(1 − cos θ)
+  return sum / (1.0 - big.cos_outer);
+}
+
 std::optional<Scene> make_scene(std::string_view name) {
   if (name == "dusty-room") return dusty_room();
   if (name == "street") return street();

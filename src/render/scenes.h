@@ -124,6 +124,21 @@ struct ShadowProjection {
 ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, bool reversed_z);
 
 std::vector<std::string> scene_names();  // dusty-room, street, forest
+
+// Emitter-scaling variants (issue 6): `count` = k² narrow spotlights that together cover what the
+// scene's one spotlight `big` covers.  All sit at big's position; the big light's shadow frustum
+// square (half-side tan θ_s = 1.05 tan θ_o in the plane at unit distance along the axis, which
+// circumscribes its cone) is cut into k × k cells, and light (i, j) is aimed at cell (i, j)'s
+// centre with the smallest cone containing the cell (half-angle = the largest angle to its four
+// corners).  So the union of the narrow volumes is the big frustum's square pyramid (⊇ the big
+// cone) and the screen pixels they cover are those of the big light, up to the overlap of the
+// circular cones on the square cells (`coverage_ratio` below).  Same intensity, falloff, near/far.
+// split_shadow: each light gets max(8, big.shadow_size / k) texels per side (the same texel
+// density on the floor as the big light, i.e. the same total light-volume mesh size); otherwise
+// each keeps big.shadow_size (k² times the mesh).  `count` must be a perfect square >= 1.
+std::vector<LightSetup> spot_grid(const LightSetup& big, int count, bool split_shadow);
+// Σ solid angle of the narrow cones / solid angle of the big cone (≥ 1: the overlap factor).
+double coverage_ratio(const LightSetup& big, const std::vector<LightSetup>& grid);
 std::optional<Scene> make_scene(std::string_view name);
 
 }  // namespace media::render

@@ -102,7 +102,8 @@ struct ImageMem {
 };
 
 Result<ImageMem> make_image(VkPhysicalDevice pd, VkDevice dev, VkFormat format, VkExtent2D extent, uint32_t layers,
-                            VkImageUsageFlags usage, VkImageAspectFlags aspect) {
+                            VkImageUsageFlags usage, VkImageAspectFlags aspect,
+                            VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT) {
   ImageMem m;
   auto ii = vk_struct<VkImageCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO);
   ii.imageType = VK_IMAGE_TYPE_2D;
@@ -110,7 +111,7 @@ Result<ImageMem> make_image(VkPhysicalDevice pd, VkDevice dev, VkFormat format, 
   ii.extent = {extent.width, extent.height, 1};
   ii.mipLevels = 1;
   ii.arrayLayers = layers;
-  ii.samples = VK_SAMPLE_COUNT_1_BIT;
+  ii.samples = samples;
   ii.tiling = VK_IMAGE_TILING_OPTIMAL;
   ii.usage = usage;
   ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
@@ -194,6 +195,30 @@ int gpu_phase_type(const PhaseFunction& p, PhaseMode mode, glm::vec4& params, bo
 }
 
 constexpr VkFormat accum_format = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr VkFormat depth_lo_format = VK_FORMAT_R32_SFLOAT;
+
+double radical_inverse(uint32_t i, uint32_t base) {
+  double f = 1.0, r = 0.0;
+  for (; i > 0; i /= base) {
+    f /= base;
+    r += f * double(i % base);
+  }
+  return r;
+}
+
+// The s × s sub-pixel cells in the order a Halton(2, 3) sequence first visits them.
+std::vector<glm::ivec2> jitter_cells(int s) {
+  std::vector<glm::ivec2> cells;
+  std::vector<bool> seen(std::size_t(s * s), false);
+  for (uint32_t i = 1; int(cells.size()) < s * s && i < 100000; ++i) {
+    const int x = std::min(s - 1, int(radical_inverse(i, 2) * s)), y = std::min(s - 1, int(radical_inverse(i, 3) * s));
+    if (!seen[std::size_t(y * s + x)]) {
+      seen[std::size_t(y * s + x)] = true;
+      cells.emplace_back(x, y);
+    }
+  }
+  return cells;
+}
 
 }  // namespace
 
@@ -252,6 +277,25 @@ class VolumetricContext::Impl {
   std::map<std::pair<uint32_t, uint32_t>, IndexMesh> meshes;
   VkCommandPool upload_pool = VK_NULL_HANDLE;
 
+  // Quality knobs (RenderSettings).  `internal`: the volume passes render into the internal
+  // targets (accum_ms / ds_ms at ceil(W/s) × ceil(H/s), `samples` each) and end_accumulation
+  // resolves / upsamples / filters into `accum`; otherwise they render into accum / ds directly.
+  RenderSettings settings;
+  bool internal = false;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+  ImageMem depth_lo, accum_ms, ds_ms, lo_res, history[2];
+  VkDescriptorSetLayout post_layout = VK_NULL_HANDLE;
+  VkPipelineLayout post_pl = VK_NULL_HANDLE;
+  VkPipeline down_pipe = VK_NULL_HANDLE, resolve_ms_pipe = VK_NULL_HANDLE, upsample_pipe = VK_NULL_HANDLE;
+  std::vector<VkPipeline> copy_ms_pipes;  // one per sample (static sample masks)
+  std::vector<glm::ivec2> cells;          // jitter sequence (temporal)
+  uint32_t jitter_index = 0, history_cur = 0;
+  bool have_history = false, history_ready[2] = {false, false}, history_valid = false;
+  glm::ivec2 cell{0};
+  Viewer previous;
+  VkExtent2D lo_extent{0, 0};  // this frame's internal extent
+  VkDescriptorSet full_set = VK_NULL_HANDLE;  // frame set of the full-res block (end / apply)
+
   // Frame state.
   uint64_t frame_counter = 0;
   bool in_frame = false, ended = false;
@@ -264,13 +308,18 @@ class VolumetricContext::Impl {
   ~Impl();
   Result<bool> init();
   Result<VkPipeline> make_pipeline(std::span<const uint32_t> vs, std::span<const uint32_t> fs, VkPipelineLayout layout,
-                                   int kind, VkFormat color_format);
+                                   int kind, VkFormat color_format, VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT,
+                                   uint32_t sample_mask = ~0u, uint32_t color_count = 1);
   Result<VkPipeline> make_compute_pipeline(std::span<const uint32_t> cs);
   Result<VkDescriptorSet> alloc_set(VkDescriptorSetLayout layout);
   Result<VkDescriptorBufferInfo> alloc_vertices(VkDeviceSize size);
   Result<IndexMesh*> mesh(uint32_t nx, uint32_t ny);
   void begin_rendering(VkCommandBuffer cmd, bool clear);
   void set_viewport(VkCommandBuffer cmd);
+  void set_viewport(VkCommandBuffer cmd, float w, float h, VkExtent2D scissor);
+  void begin_color(VkCommandBuffer cmd, std::initializer_list<VkImageView> views, VkExtent2D extent);
+  Result<bool> init_knobs();
+  Result<VkDescriptorSet> post_set(VkImageView b0, VkImageView b1, VkImageView b2, VkImageView b3);
 };
 
 VolumetricContext::Impl::~Impl() {
@@ -282,7 +331,12 @@ VolumetricContext::Impl::~Impl() {
     for (auto& c : s.vertices.chunks) destroy_buffer(d, c);
   }
   for (auto& [f, p] : apply_pipes) vkDestroyPipeline(d, p, nullptr);
-  for (VkPipeline p : {copy_pipe, mesh_pipe, resolve_pipe, vertices_pipe, vertices_cube_pipe}) if (p) vkDestroyPipeline(d, p, nullptr);
+  for (VkPipeline p : {copy_pipe, mesh_pipe, resolve_pipe, vertices_pipe, vertices_cube_pipe, down_pipe, resolve_ms_pipe,
+                       upsample_pipe}) if (p) vkDestroyPipeline(d, p, nullptr);
+  for (VkPipeline p : copy_ms_pipes) if (p) vkDestroyPipeline(d, p, nullptr);
+  if (post_pl) vkDestroyPipelineLayout(d, post_pl, nullptr);
+  if (post_layout) vkDestroyDescriptorSetLayout(d, post_layout, nullptr);
+  for (ImageMem* im : {&depth_lo, &accum_ms, &ds_ms, &lo_res, &history[0], &history[1]}) destroy_image(d, *im);
   if (volume_pl) vkDestroyPipelineLayout(d, volume_pl, nullptr);
   if (apply_pl) vkDestroyPipelineLayout(d, apply_pl, nullptr);
   for (VkDescriptorSetLayout l : {frame_layout, light_layout, apply_layout}) if (l) vkDestroyDescriptorSetLayout(d, l, nullptr);
@@ -293,9 +347,12 @@ VolumetricContext::Impl::~Impl() {
   destroy_buffer(d, ubo);
 }
 
-// kind: 0 depth copy, 1 volume mesh, 2 stencil resolve, 3 apply (dual-source)
+// kind: 0 depth copy, 1 volume mesh, 2 stencil resolve, 3 apply (dual-source); colour-only
+// full-screen passes without blending: 4 depth downsample, 5 MSAA resolve, 6 upsample/temporal.
 Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32_t> vs, std::span<const uint32_t> fs,
-                                                          VkPipelineLayout layout, int kind, VkFormat color_format) {
+                                                          VkPipelineLayout layout, int kind, VkFormat color_format,
+                                                          VkSampleCountFlagBits raster_samples, uint32_t sample_mask,
+                                                          uint32_t color_count) {
   VkShaderModule mods[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   std::span<const uint32_t> code[2] = {vs, fs};
   for (int i = 0; i < 2; ++i) {
@@ -327,7 +384,9 @@ Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32
   rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
   rs.lineWidth = 1.0f;
   auto ms = vk_struct<VkPipelineMultisampleStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO);
-  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+  ms.rasterizationSamples = raster_samples;
+  const VkSampleMask mask = sample_mask;
+  if (sample_mask != ~0u) ms.pSampleMask = &mask;
   auto ds_state = vk_struct<VkPipelineDepthStencilStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO);
   VkStencilOpState keep{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_ALWAYS, 0xff, 0xff, 0};
   ds_state.front = ds_state.back = keep;
@@ -372,16 +431,18 @@ Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32
     att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
     att.alphaBlendOp = VK_BLEND_OP_ADD;
   }
+  const VkPipelineColorBlendAttachmentState atts[2] = {att, att};
+  const VkFormat formats[2] = {color_format, color_format};
   auto cb = vk_struct<VkPipelineColorBlendStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO);
-  cb.attachmentCount = 1;
-  cb.pAttachments = &att;
+  cb.attachmentCount = color_count;
+  cb.pAttachments = atts;
   auto dy = vk_struct<VkPipelineDynamicStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO);
   dy.dynamicStateCount = uint32_t(dyn.size());
   dy.pDynamicStates = dyn.data();
   auto ri = vk_struct<VkPipelineRenderingCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO);
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachmentFormats = &color_format;
-  if (kind != 3) {
+  ri.colorAttachmentCount = color_count;
+  ri.pColorAttachmentFormats = formats;
+  if (kind <= 2) {
     ri.depthAttachmentFormat = ds_format;
     ri.stencilAttachmentFormat = ds_format;
   }
@@ -437,6 +498,21 @@ Result<bool> VolumetricContext::Impl::init() {
     }
   }
   if (ds_format == VK_FORMAT_UNDEFINED) return unsupported("depth-stencil format", "neither D32S8 nor D24S8 is offered");
+  if (samples != VK_SAMPLE_COUNT_1_BIT) {
+    VkImageFormatProperties ip{};
+    VkResult r = vkGetPhysicalDeviceImageFormatProperties(info.physical_device, ds_format, VK_IMAGE_TYPE_2D,
+                                                          VK_IMAGE_TILING_OPTIMAL,
+                                                          VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, 0, &ip);
+    if (r != VK_SUCCESS || !(ip.sampleCounts & VkSampleCountFlags(samples))) {
+      return unsupported("settings.msaa_samples", "not offered for the depth-stencil format");
+    }
+    if (!(props.limits.standardSampleLocations) && samples == VK_SAMPLE_COUNT_4_BIT) {
+      return unsupported("settings.msaa_samples", "the device has no standard sample locations");
+    }
+    if (samples != VK_SAMPLE_COUNT_4_BIT) {
+      return unsupported("settings.msaa_samples", "only 4 samples (standard locations) are implemented besides 1");
+    }
+  }
 
   auto si = vk_struct<VkSamplerCreateInfo>(VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO);
   si.magFilter = si.minFilter = VK_FILTER_NEAREST;
@@ -458,7 +534,8 @@ Result<bool> VolumetricContext::Impl::init() {
   // Every binding of every set is written before the set is bound: Mesa 22.3's lavapipe reads
   // each combined-image-sampler of a bound set at bind time and crashes on an unwritten one
   // (docs/renderer.md, "lavapipe").
-  PV_CHECK(layout({ubo_t, ubo_t, img_t, img_t}, vf, &frame_layout));
+  // Frame set: block, medium, scene depth (at the pass's resolution), the caller's full-res depth.
+  PV_CHECK(layout({ubo_t, ubo_t, img_t, img_t, img_t}, vf, &frame_layout));
   // Light set: block, shadow map, the mesh's vertices (written by the compute pass), and the
   // mesh's index buffer read as a storage buffer (volume_mesh.vert fetches its triangle's three
   // vertices for the exact ray–plane intersection of volume_face.frag).
@@ -478,7 +555,7 @@ Result<bool> VolumetricContext::Impl::init() {
   PV_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &apply_pl));
 
   auto mk = [&](std::span<const uint32_t> vs, std::span<const uint32_t> fs, int kind, VkPipeline* out) -> Result<bool> {
-    Result<VkPipeline> p = make_pipeline(vs, fs, volume_pl, kind, accum_format);
+    Result<VkPipeline> p = make_pipeline(vs, fs, volume_pl, kind, accum_format, samples);
     if (!p) return p.error();
     *out = p.value();
     return true;
@@ -511,7 +588,7 @@ Result<bool> VolumetricContext::Impl::init() {
   const VkDeviceSize al_ubo = std::max<VkDeviceSize>(props.limits.minUniformBufferOffsetAlignment, 16);
   frame_stride = align_up(sizeof(gpu::VolumeFrameBlock), al_ubo);
   light_stride = align_up(sizeof(gpu::VolumeLightBlock), al_ubo);
-  slot_stride = frame_stride + light_stride * info.max_lights_per_frame;
+  slot_stride = 2 * frame_stride + light_stride * info.max_lights_per_frame;  // full-res + internal block
   {
     Result<BufferMem> b = make_host_buffer(info.physical_device, d, slot_stride * info.frames_in_flight,
                                            VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
@@ -521,9 +598,9 @@ Result<bool> VolumetricContext::Impl::init() {
   slots.resize(info.frames_in_flight);
   for (uint32_t i = 0; i < info.frames_in_flight; ++i) {
     const uint32_t n = info.max_lights_per_frame;
-    VkDescriptorPoolSize sizes[3] = {{ubo_t, 2 + n}, {img_t, n + 3}, {ssbo_t, 2 * n}};
+    VkDescriptorPoolSize sizes[3] = {{ubo_t, 4 + n}, {img_t, n + 20}, {ssbo_t, 2 * n}};
     auto pi = vk_struct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
-    pi.maxSets = n + 2;
+    pi.maxSets = n + 8;
     pi.poolSizeCount = 3;
     pi.pPoolSizes = sizes;
     PV_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &slots[i].pool));
@@ -533,7 +610,101 @@ Result<bool> VolumetricContext::Impl::init() {
   cpi.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
   cpi.queueFamilyIndex = info.queue_family;
   PV_CHECK(vkCreateCommandPool(d, &cpi, nullptr, &upload_pool));
+  if (internal) return init_knobs();
   return true;
+}
+
+// The internal targets and passes of the quality knobs (RenderSettings).
+Result<bool> VolumetricContext::Impl::init_knobs() {
+  VkDevice d = dev();
+  const uint32_t s = uint32_t(settings.internal_scale);
+  const VkExtent2D lo{(info.max_extent.width + s - 1) / s, (info.max_extent.height + s - 1) / s};
+  const VkImageUsageFlags ca = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+  auto img = [&](ImageMem& out, VkFormat f, VkExtent2D e, VkImageUsageFlags u, VkImageAspectFlags a,
+                 VkSampleCountFlagBits n) -> Result<bool> {
+    Result<ImageMem> r = make_image(info.physical_device, d, f, e, 1, u, a, n);
+    if (!r) return r.error();
+    out = r.value();
+    return true;
+  };
+  const bool ms = samples != VK_SAMPLE_COUNT_1_BIT;
+  if (auto r = img(depth_lo, depth_lo_format, lo, ca, VK_IMAGE_ASPECT_COLOR_BIT, VK_SAMPLE_COUNT_1_BIT); !r) return r;
+  const VkImageUsageFlags src = ms ? 0u : VkImageUsageFlags(VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+  if (auto r = img(accum_ms, accum_format, lo, ca | src, VK_IMAGE_ASPECT_COLOR_BIT,
+                   samples); !r) return r;
+  if (auto r = img(ds_ms, ds_format, lo, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                   VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT, samples); !r) return r;
+  if (ms) {
+    if (auto r = img(lo_res, accum_format, lo, ca | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_IMAGE_ASPECT_COLOR_BIT,
+                     VK_SAMPLE_COUNT_1_BIT); !r) return r;
+  }
+  if (settings.temporal) {
+    for (ImageMem& h : history) {
+      if (auto r = img(h, accum_format, info.max_extent, ca, VK_IMAGE_ASPECT_COLOR_BIT, VK_SAMPLE_COUNT_1_BIT); !r) return r;
+    }
+    cells = jitter_cells(int(s));
+  }
+  // Post set: 0 the internal accumulation (1 sample), 1 its depth, 2 the history, 3 the MSAA target.
+  {
+    std::vector<VkDescriptorSetLayoutBinding> b(4);
+    for (uint32_t i = 0; i < 4; ++i) {
+      b[i] = {i, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+    }
+    auto li = vk_struct<VkDescriptorSetLayoutCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
+    li.bindingCount = 4;
+    li.pBindings = b.data();
+    PV_CHECK(vkCreateDescriptorSetLayout(d, &li, nullptr, &post_layout));
+    VkDescriptorSetLayout pl[2] = {frame_layout, post_layout};
+    auto pli = vk_struct<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
+    pli.setLayoutCount = 2;
+    pli.pSetLayouts = pl;
+    PV_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &post_pl));
+  }
+  auto pipe = [&](std::span<const uint32_t> fs, VkPipelineLayout l, int kind, VkFormat f, VkSampleCountFlagBits n,
+                  uint32_t mask, uint32_t count, VkPipeline* out) -> Result<bool> {
+    Result<VkPipeline> p = make_pipeline(fullscreen_vert_spirv, fs, l, kind, f, n, mask, count);
+    if (!p) return p.error();
+    *out = p.value();
+    return true;
+  };
+  if (auto r = pipe(depth_downsample_frag_spirv, volume_pl, 4, depth_lo_format, VK_SAMPLE_COUNT_1_BIT, ~0u, 1, &down_pipe);
+      !r) return r;
+  if (ms) {
+    copy_ms_pipes.assign(std::size_t(samples), VK_NULL_HANDLE);
+    for (uint32_t k = 0; k < uint32_t(samples); ++k) {
+      if (auto r = pipe(depth_copy_ms_frag_spirv, volume_pl, 0, accum_format, samples, 1u << k, 1, &copy_ms_pipes[k]); !r) {
+        return r;
+      }
+    }
+    if (auto r = pipe(msaa_resolve_frag_spirv, post_pl, 5, accum_format, VK_SAMPLE_COUNT_1_BIT, ~0u, 1, &resolve_ms_pipe);
+        !r) return r;
+  }
+  if (auto r = pipe(settings.temporal ? std::span<const uint32_t>(temporal_frag_spirv)
+                                      : std::span<const uint32_t>(upsample_frag_spirv),
+                    post_pl, 6, accum_format, VK_SAMPLE_COUNT_1_BIT, ~0u, settings.temporal ? 2u : 1u, &upsample_pipe);
+      !r) return r;
+  return true;
+}
+
+Result<VkDescriptorSet> VolumetricContext::Impl::post_set(VkImageView b0, VkImageView b1, VkImageView b2,
+                                                          VkImageView b3) {
+  Result<VkDescriptorSet> set = alloc_set(post_layout);
+  if (!set) return set.error();
+  VkDescriptorImageInfo ii[4] = {{nearest, b0, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+                                 {nearest, b1, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+                                 {nearest, b2, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+                                 {nearest, b3, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+  VkWriteDescriptorSet w[4]{};
+  for (uint32_t i = 0; i < 4; ++i) {
+    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    w[i].dstSet = set.value();
+    w[i].dstBinding = i;
+    w[i].descriptorCount = 1;
+    w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    w[i].pImageInfo = &ii[i];
+  }
+  vkUpdateDescriptorSets(dev(), 4, w, 0, nullptr);
+  return set.value();
 }
 
 Result<VkDescriptorSet> VolumetricContext::Impl::alloc_set(VkDescriptorSetLayout layout) {
@@ -596,28 +767,60 @@ Result<IndexMesh*> VolumetricContext::Impl::mesh(uint32_t nx, uint32_t ny) {
   return &(meshes[key] = m);
 }
 
-void VolumetricContext::Impl::set_viewport(VkCommandBuffer cmd) {
-  VkViewport v{0.0f, 0.0f, float(viewer.extent.width), float(viewer.extent.height), 0.0f, 1.0f};
-  VkRect2D sc{{0, 0}, viewer.extent};
+void VolumetricContext::Impl::set_viewport(VkCommandBuffer cmd, float w, float h, VkExtent2D scissor) {
+  VkViewport v{0.0f, 0.0f, w, h, 0.0f, 1.0f};
+  VkRect2D sc{{0, 0}, scissor};
   vkCmdSetViewport(cmd, 0, 1, &v);
   vkCmdSetScissor(cmd, 0, 1, &sc);
 }
 
+// The volume passes' viewport: the full viewer extent, or W/s × H/s (fractional for sizes not
+// divisible by s: low-res pixel P then covers full-res [sP, sP + s) exactly).
+void VolumetricContext::Impl::set_viewport(VkCommandBuffer cmd) {
+  if (!internal) {
+    set_viewport(cmd, float(viewer.extent.width), float(viewer.extent.height), viewer.extent);
+    return;
+  }
+  const float s = float(settings.internal_scale);
+  set_viewport(cmd, float(viewer.extent.width) / s, float(viewer.extent.height) / s, lo_extent);
+}
+
+void VolumetricContext::Impl::begin_color(VkCommandBuffer cmd, std::initializer_list<VkImageView> views,
+                                          VkExtent2D extent) {
+  VkRenderingAttachmentInfo ca[2]{};
+  uint32_t n = 0;
+  for (VkImageView v : views) {
+    ca[n] = vk_struct<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
+    ca[n].imageView = v;
+    ca[n].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    ca[n].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    ca[n].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    ++n;
+  }
+  auto ri = vk_struct<VkRenderingInfo>(VK_STRUCTURE_TYPE_RENDERING_INFO);
+  ri.renderArea = {{0, 0}, extent};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = n;
+  ri.pColorAttachments = ca;
+  vkCmdBeginRendering(cmd, &ri);
+  set_viewport(cmd, float(extent.width), float(extent.height), extent);
+}
+
 void VolumetricContext::Impl::begin_rendering(VkCommandBuffer cmd, bool clear) {
   auto ca = vk_struct<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
-  ca.imageView = accum.view;
+  ca.imageView = internal ? accum_ms.view : accum.view;
   ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
   ca.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
   ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   auto da = vk_struct<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
-  da.imageView = ds.view;
+  da.imageView = internal ? ds_ms.view : ds.view;
   da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
   da.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_DONT_CARE : VK_ATTACHMENT_LOAD_OP_LOAD;
   da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   VkRenderingAttachmentInfo sa = da;
   sa.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
   auto ri = vk_struct<VkRenderingInfo>(VK_STRUCTURE_TYPE_RENDERING_INFO);
-  ri.renderArea = {{0, 0}, viewer.extent};
+  ri.renderArea = {{0, 0}, internal ? lo_extent : viewer.extent};
   ri.layerCount = 1;
   ri.colorAttachmentCount = 1;
   ri.pColorAttachments = &ca;
@@ -633,6 +836,14 @@ VolumetricContext::VolumetricContext(std::unique_ptr<Impl> impl) : impl_(std::mo
 VolumetricContext::~VolumetricContext() = default;
 VkImage VolumetricContext::accumulation_image() const { return impl_->accum.image; }
 VkImageView VolumetricContext::accumulation_view() const { return impl_->accum.view; }
+VkImage VolumetricContext::internal_image() const {
+  if (!impl_->internal) return impl_->accum.image;
+  return impl_->samples != VK_SAMPLE_COUNT_1_BIT ? impl_->lo_res.image : impl_->accum_ms.image;
+}
+VkExtent2D VolumetricContext::internal_extent() const {
+  return impl_->internal ? impl_->lo_extent : impl_->viewer.extent;
+}
+const RenderSettings& VolumetricContext::settings() const { return impl_->settings; }
 
 Result<std::unique_ptr<VolumetricContext>> VolumetricContext::create(const ContextCreateInfo& info) {
   if (!info.physical_device) return invalid("info.physical_device", "is VK_NULL_HANDLE");
@@ -658,9 +869,43 @@ Result<std::unique_ptr<VolumetricContext>> VolumetricContext::create(const Conte
   if (!f13) return invalid("info.enabled_features.pNext", "must hold VkPhysicalDeviceVulkan13Features");
   if (!f13->dynamicRendering) return unsupported("enabled_features.dynamicRendering", "must be enabled");
   if (!f13->synchronization2) return unsupported("enabled_features.synchronization2", "must be enabled");
+  const RenderSettings& rs = info.settings;
+  if (rs.internal_scale != 1 && rs.internal_scale != 2 && rs.internal_scale != 4) {
+    return invalid("settings.internal_scale", std::to_string(rs.internal_scale) + " (1, 2 or 4)");
+  }
+  if (int(rs.depth_downsample) < 0 || int(rs.depth_downsample) > 3) return invalid("settings.depth_downsample", "unknown");
+  if (int(rs.upsample) < 0 || int(rs.upsample) > 2) return invalid("settings.upsample", "unknown");
+  if (!(rs.bilateral_sigma > 0.0f) || !std::isfinite(rs.bilateral_sigma)) {
+    return invalid("settings.bilateral_sigma", "must be finite and > 0");
+  }
+  if (!(rs.temporal_blend > 0.0f && rs.temporal_blend <= 1.0f)) return invalid("settings.temporal_blend", "must lie in (0, 1]");
+  if (!(rs.temporal_depth_tolerance > 0.0f) || !std::isfinite(rs.temporal_depth_tolerance)) {
+    return invalid("settings.temporal_depth_tolerance", "must be finite and > 0");
+  }
+  if (rs.mesh_divisor < 1) return invalid("settings.mesh_divisor", "must be >= 1");
+  if (!(rs.temporal_clip_margin >= 0.0f) || !std::isfinite(rs.temporal_clip_margin)) {
+    return invalid("settings.temporal_clip_margin", "must be finite and >= 0");
+  }
+  if (rs.msaa_samples != 1 && rs.msaa_samples != 2 && rs.msaa_samples != 4 && rs.msaa_samples != 8) {
+    return invalid("settings.msaa_samples", std::to_string(rs.msaa_samples) + " (1, 2, 4 or 8)");
+  }
   auto impl = std::make_unique<Impl>();
   impl->info = info;
   impl->info.enabled_features = nullptr;
+  impl->settings = rs;
+  impl->internal = rs.internal_scale > 1 || rs.msaa_samples > 1 || rs.temporal;
+  impl->samples = VkSampleCountFlagBits(rs.msaa_samples);
+  if (rs.msaa_samples > 1) {
+    // The device must offer the count for RGBA32F (attachment + sampled: the custom resolve
+    // reads it) and for the depth-stencil format (checked in init once that format is chosen).
+    VkImageFormatProperties ip{};
+    VkResult r = vkGetPhysicalDeviceImageFormatProperties(
+        info.physical_device, accum_format, VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL,
+        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, 0, &ip);
+    if (r != VK_SUCCESS || !(ip.sampleCounts & VkSampleCountFlags(rs.msaa_samples))) {
+      return unsupported("settings.msaa_samples", std::to_string(rs.msaa_samples) + " samples not offered for RGBA32F");
+    }
+  }
   if (Result<bool> r = impl->init(); !r) return r.error();
   return std::unique_ptr<VolumetricContext>(new VolumetricContext(std::move(impl)));
 }
@@ -764,40 +1009,8 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
   return dm;
 }
 
-Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const SceneDepth& depth, const Viewer& viewer,
-                                                   const std::shared_ptr<DeviceMedium>& medium) {
-  Impl& m = *impl_;
-  if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
-  if (m.in_frame) return invalid("begin_accumulation", "called twice without end_accumulation");
-  if (!medium) return invalid("medium", "is null");
-  if (!depth.image || !depth.view) return invalid("scene_depth.view", "is VK_NULL_HANDLE");
-  if (!sampleable_layout(depth.layout)) return invalid("scene_depth.layout", "must be a layout the shader can sample");
-  if (viewer.extent.width == 0 || viewer.extent.height == 0 || viewer.extent.width > m.info.max_extent.width ||
-      viewer.extent.height > m.info.max_extent.height) {
-    return invalid("viewer.extent", std::to_string(viewer.extent.width) + "x" + std::to_string(viewer.extent.height) +
-                                        " must be non-zero and within max_extent");
-  }
-  const glm::dmat4 vp(viewer.view_proj);
-  const double det = glm::determinant(vp);
-  if (!std::isfinite(det) || det == 0.0) return invalid("viewer.view_proj", "is singular or not finite");
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(viewer.eye[i])) return invalid("viewer.eye", "must be finite");
-  }
-
-  m.slot = uint32_t(m.frame_counter % m.info.frames_in_flight);
-  ++m.frame_counter;
-  FrameSlot& slot = m.slots[m.slot];
-  PV_CHECK(vkResetDescriptorPool(m.dev(), slot.pool, 0));
-  slot.medium = medium;
-  slot.vertices.chunk = 0;
-  slot.vertices.used = 0;
-  m.medium = medium;
-  m.viewer = viewer;
-  m.lights_this_frame = 0;
-
-  // Frame constants (double on the host).
-  const glm::dvec3 eye(viewer.eye);
-  const double W = viewer.extent.width, H = viewer.extent.height;
+// The frame block of a viewer projection `vp` over a W × H pixel grid (pixel → NDC 2p/W − 1).
+static gpu::VolumeFrameBlock frame_block(const glm::dmat4& vp, glm::dvec3 eye, double W, double H, bool reversed) {
   glm::dmat4 vinv(1.0);  // pixel (p_x, p_y, z, 1) → NDC
   vinv[0][0] = 2.0 / W;
   vinv[1][1] = 2.0 / H;
@@ -818,50 +1031,186 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
   fb.ray_dir[0] = glm::vec4(glm::vec3(sgn * (a[3] + zmid * a[2])), 0.0f);
   fb.ray_dir[1] = glm::vec4(glm::vec3(sgn * a[0]), 0.0f);
   fb.ray_dir[2] = glm::vec4(glm::vec3(sgn * a[1]), 0.0f);
-  fb.viewport = glm::vec4(float(W), float(H), viewer.reversed_z ? 1.0f : 0.0f, 0.0f);
+  fb.viewport = glm::vec4(float(W), float(H), reversed ? 1.0f : 0.0f, 0.0f);
   fb.post = glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+  fb.internal = glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+  return fb;
+}
+
+static bool valid_viewer_matrix(const Viewer& v) {
+  const double det = glm::determinant(glm::dmat4(v.view_proj));
+  return std::isfinite(det) && det != 0.0;
+}
+
+Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const SceneDepth& depth, const Viewer& viewer,
+                                                   const std::shared_ptr<DeviceMedium>& medium,
+                                                   const FrameOptions& options) {
+  Impl& m = *impl_;
+  if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
+  if (m.in_frame) return invalid("begin_accumulation", "called twice without end_accumulation");
+  if (!medium) return invalid("medium", "is null");
+  if (!depth.image || !depth.view) return invalid("scene_depth.view", "is VK_NULL_HANDLE");
+  if (!sampleable_layout(depth.layout)) return invalid("scene_depth.layout", "must be a layout the shader can sample");
+  if (viewer.extent.width == 0 || viewer.extent.height == 0 || viewer.extent.width > m.info.max_extent.width ||
+      viewer.extent.height > m.info.max_extent.height) {
+    return invalid("viewer.extent", std::to_string(viewer.extent.width) + "x" + std::to_string(viewer.extent.height) +
+                                        " must be non-zero and within max_extent");
+  }
+  const glm::dmat4 vp(viewer.view_proj);
+  if (!valid_viewer_matrix(viewer)) return invalid("viewer.view_proj", "is singular or not finite");
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(viewer.eye[i])) return invalid("viewer.eye", "must be finite");
+  }
+  const bool use_prev = m.settings.temporal && options.previous && !options.reset_history;
+  if (use_prev) {
+    const Viewer& pv = *options.previous;
+    if (!valid_viewer_matrix(pv)) return invalid("options.previous.view_proj", "is singular or not finite");
+    if (pv.extent.width == 0 || pv.extent.height == 0 || pv.extent.width > m.info.max_extent.width ||
+        pv.extent.height > m.info.max_extent.height) {
+      return invalid("options.previous.extent", "must be non-zero and within max_extent");
+    }
+  }
+
+  m.slot = uint32_t(m.frame_counter % m.info.frames_in_flight);
+  ++m.frame_counter;
+  FrameSlot& slot = m.slots[m.slot];
+  PV_CHECK(vkResetDescriptorPool(m.dev(), slot.pool, 0));
+  slot.medium = medium;
+  slot.vertices.chunk = 0;
+  slot.vertices.used = 0;
+  m.medium = medium;
+  m.viewer = viewer;
+  m.lights_this_frame = 0;
+
+  // Frame constants (double on the host): the full-res block at the slot's start, the internal
+  // (jittered, low-res) block after it.
+  const glm::dvec3 eye(viewer.eye);
+  const double W = viewer.extent.width, H = viewer.extent.height;
+  const int s = m.settings.internal_scale;
+  gpu::VolumeFrameBlock fb = frame_block(vp, eye, W, H, viewer.reversed_z);
   auto* base = static_cast<char*>(m.ubo.mapped) + slot.ubo_offset;
+  if (m.internal) {
+    m.lo_extent = {(viewer.extent.width + uint32_t(s) - 1) / uint32_t(s),
+                   (viewer.extent.height + uint32_t(s) - 1) / uint32_t(s)};
+    // The sub-pixel cell this frame's low-res samples take: the jitter sequence (temporal) or the
+    // cell at the block centre (s/2, rounded down-right).  Low-res sample P is then the ray of
+    // full-res pixel centre sP + k + 0.5, i.e. the unjittered low-res position P + 0.5 + o.
+    m.cell = m.settings.temporal ? m.cells[m.jitter_index % m.cells.size()] : glm::ivec2(s / 2);
+    if (m.settings.temporal) ++m.jitter_index;
+    const glm::dvec2 o = (glm::dvec2(m.cell) + 0.5) / double(s) - 0.5;
+    const double Wl = W / s, Hl = H / s;
+    glm::dmat4 jit(1.0);  // NDC shift −2o/(W/s): jittered raster position = unjittered − o
+    jit[3][0] = -2.0 * o.x / Wl;
+    jit[3][1] = -2.0 * o.y / Hl;
+    gpu::VolumeFrameBlock lb = frame_block(jit * vp, eye, Wl, Hl, viewer.reversed_z);
+    const int flags = (m.settings.temporal ? MEDIA_VOLUME_FLAG_TEMPORAL : 0);
+    m.history_valid = use_prev && m.have_history;
+    for (gpu::VolumeFrameBlock* b : {&fb, &lb}) {
+      b->internal = glm::vec4(float(s), m.settings.bilateral_sigma, float(o.x), float(o.y));
+      b->knobs = glm::ivec4(m.settings.temporal ? MEDIA_VOLUME_DOWNSAMPLE_NEAREST : int(m.settings.depth_downsample),
+                            int(m.settings.upsample), int(m.samples), flags | (m.history_valid ? MEDIA_VOLUME_FLAG_HISTORY : 0));
+      b->cell = glm::ivec4(m.cell.x, m.cell.y, int(viewer.extent.width), int(viewer.extent.height));
+      b->temporal = glm::vec4(m.settings.temporal_blend, m.settings.temporal_depth_tolerance, 0.0f, 0.0f);
+      b->post.y = m.settings.temporal_clip_margin;
+    }
+    if (m.history_valid) {
+      const Viewer& pv = *options.previous;
+      glm::dmat4 vinv(1.0);
+      vinv[0][0] = 2.0 / W;
+      vinv[1][1] = 2.0 / H;
+      vinv[3][0] = -1.0;
+      vinv[3][1] = -1.0;
+      const glm::dmat4 pvp(pv.view_proj);
+      fb.reproject = to_float(pvp * glm::inverse(vp) * vinv);
+      const glm::dmat4 pinv = glm::inverse(pvp);
+      fb.prev_w = glm::vec4(float(pinv[0][3]), float(pinv[1][3]), float(pinv[2][3]), float(pinv[3][3]));
+      fb.temporal.z = float(pv.extent.width);
+      fb.temporal.w = float(pv.extent.height);
+    }
+    std::memcpy(base + m.frame_stride, &lb, sizeof(lb));
+  }
   std::memcpy(base, &fb, sizeof(fb));
 
-  Result<VkDescriptorSet> set = m.alloc_set(m.frame_layout);
-  if (!set) return set.error();
-  m.frame_set = set.value();
-  VkDescriptorBufferInfo bfr{m.ubo.buffer, slot.ubo_offset, sizeof(gpu::VolumeFrameBlock)};
-  VkDescriptorBufferInfo bmed{medium->ubo.buffer, 0, sizeof(gpu::GpuMedium)};
-  VkDescriptorImageInfo ilut{m.nearest, medium->lut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkDescriptorImageInfo idep{m.nearest, depth.view, depth.layout};
-  VkWriteDescriptorSet w[4]{};
-  for (uint32_t i = 0; i < 4; ++i) {
-    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w[i].dstSet = m.frame_set;
-    w[i].dstBinding = i;
-    w[i].descriptorCount = 1;
-    w[i].descriptorType = i < 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  // Frame sets: full-res (binding 3 = the caller's depth) and, with the knobs, internal
+  // (binding 3 = the downsampled depth).  Binding 4 is the caller's depth in both.
+  auto frame_set = [&](VkDeviceSize off, VkImageView depth_view, VkImageLayout depth_layout) -> Result<VkDescriptorSet> {
+    Result<VkDescriptorSet> set = m.alloc_set(m.frame_layout);
+    if (!set) return set.error();
+    VkDescriptorBufferInfo bfr{m.ubo.buffer, slot.ubo_offset + off, sizeof(gpu::VolumeFrameBlock)};
+    VkDescriptorBufferInfo bmed{medium->ubo.buffer, 0, sizeof(gpu::GpuMedium)};
+    VkDescriptorImageInfo ilut{m.nearest, medium->lut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkDescriptorImageInfo idep{m.nearest, depth_view, depth_layout};
+    VkDescriptorImageInfo ifull{m.nearest, depth.view, depth.layout};
+    VkWriteDescriptorSet w[5]{};
+    for (uint32_t i = 0; i < 5; ++i) {
+      w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      w[i].dstSet = set.value();
+      w[i].dstBinding = i;
+      w[i].descriptorCount = 1;
+      w[i].descriptorType = i < 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    }
+    w[0].pBufferInfo = &bfr;
+    w[1].pBufferInfo = &bmed;
+    w[2].pImageInfo = &ilut;
+    w[3].pImageInfo = &idep;
+    w[4].pImageInfo = &ifull;
+    vkUpdateDescriptorSets(m.dev(), 5, w, 0, nullptr);
+    return set.value();
+  };
+  Result<VkDescriptorSet> fs = frame_set(0, depth.view, depth.layout);
+  if (!fs) return fs.error();
+  m.full_set = m.frame_set = fs.value();
+  if (m.internal) {
+    Result<VkDescriptorSet> ls = frame_set(m.frame_stride, m.depth_lo.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    if (!ls) return ls.error();
+    m.frame_set = ls.value();
   }
-  w[0].pBufferInfo = &bfr;
-  w[1].pBufferInfo = &bmed;
-  w[2].pImageInfo = &ilut;
-  w[3].pImageInfo = &idep;
-  vkUpdateDescriptorSets(m.dev(), 4, w, 0, nullptr);
 
   // Barriers: the caller's depth (no layout change), our attachments (contents discarded).
   image_barrier(cmd, depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, depth.layout, depth.layout,
                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  image_barrier(cmd, m.accum.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+  const VkImage color = m.internal ? m.accum_ms.image : m.accum.image;
+  const VkImage ds = m.internal ? m.ds_ms.image : m.ds.image;
+  if (m.internal) {  // the downsampled depth, then readable by the depth copy and the passes
+    image_barrier(cmd, m.depth_lo.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    m.begin_color(cmd, {m.depth_lo.view}, m.lo_extent);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.down_pipe);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.volume_pl, 0, 1, &m.frame_set, 0, nullptr);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRendering(cmd);
+    image_barrier(cmd, m.depth_lo.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  }
+  image_barrier(cmd, color, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                 VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                 VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  image_barrier(cmd, m.ds.image, VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+  image_barrier(cmd, ds, VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                 VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                 VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
   m.begin_rendering(cmd, true);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.copy_pipe);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.volume_pl, 0, 1, &m.frame_set, 0, nullptr);
-  vkCmdDraw(cmd, 3, 1, 0, 0);
+  if (m.copy_ms_pipes.empty()) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.copy_pipe);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+  } else {  // one draw per sample: each sample's depth is the full-res depth under it
+    for (uint32_t k = 0; k < m.copy_ms_pipes.size(); ++k) {
+      const glm::ivec4 push(int(k), 0, 0, 0);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.copy_ms_pipes[k]);
+      vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push),
+                         &push);
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+    }
+  }
   vkCmdEndRendering(cmd);
   m.in_frame = true;
   m.ended = false;
@@ -888,9 +1237,24 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   if ((light.type == LightType::omni) != (shadow.kind == ShadowMapKind::cube)) {
     return invalid("shadow_map.kind", "omni lights take a cube map, directional and spot lights a simple one");
   }
-  if (volume.mesh_resolution != 0 && uint32_t(volume.mesh_resolution) != shadow.extent.width) {
-    return unsupported("volume.mesh_resolution", "only 0 (one vertex per texel) is implemented");
+  // Mesh grid: one vertex per texel, or a coarser grid (VolumeDesc::mesh_resolution, or the
+  // settings' mesh_divisor) whose vertices carry the max forward depth of their footprint.
+  uint32_t mesh_x = shadow.extent.width, mesh_y = shadow.extent.height;
+  {
+    int req = volume.mesh_resolution;
+    if (req == 0 && m.settings.mesh_divisor > 1) req = std::max(2, int(shadow.extent.width) / m.settings.mesh_divisor);
+    if (req != 0 && req < 2) return invalid("volume.mesh_resolution", std::to_string(req) + ": at least 2 (0 = per texel)");
+    if (req > int(shadow.extent.width)) {
+      return unsupported("volume.mesh_resolution", std::to_string(req) + " exceeds the shadow map's " +
+                                                       std::to_string(shadow.extent.width) + " texels");
+    }
+    if (req != 0 && req < int(shadow.extent.width)) {
+      mesh_x = uint32_t(req);
+      mesh_y = uint32_t(std::clamp(int(std::lround(double(req) * shadow.extent.height / shadow.extent.width)), 2,
+                                   int(shadow.extent.height)));
+    }
   }
+  const bool coarse = mesh_x != shadow.extent.width || mesh_y != shadow.extent.height;
   if (!std::isfinite(volume.depth_bias)) return invalid("volume.depth_bias", "must be finite");
   for (int c = 0; c < 3; ++c) {
     if (!(light.intensity[c] >= 0.0f) || !std::isfinite(light.intensity[c])) {
@@ -963,8 +1327,8 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
     }
   }
   lb.intensity = glm::vec4(light.intensity, lb.intensity.a);
-  lb.shadow = glm::vec4(float(shadow.extent.width), float(shadow.extent.height), volume.depth_bias,
-                        shadow.reversed_z ? 1.0f : 0.0f);
+  lb.shadow = glm::vec4(float(mesh_x), float(mesh_y), volume.depth_bias, shadow.reversed_z ? 1.0f : 0.0f);
+  lb.texels = glm::ivec4(int(shadow.extent.width), int(shadow.extent.height), coarse ? 1 : 0, 0);
   const glm::dmat4 vp(m.viewer.view_proj);
   const glm::dmat4 to_rel = glm::translate(glm::dmat4(1.0), -eye);
   VkFrontFace front[6];
@@ -981,10 +1345,10 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   (void)med;
 
   FrameSlot& slot = m.slots[m.slot];
-  const VkDeviceSize off = slot.ubo_offset + m.frame_stride + m.light_stride * m.lights_this_frame;
+  const VkDeviceSize off = slot.ubo_offset + 2 * m.frame_stride + m.light_stride * m.lights_this_frame;
   std::memcpy(static_cast<char*>(m.ubo.mapped) + off, &lb, sizeof(lb));
   const uint32_t vertex_count =
-      uint32_t(faces) * 2u * (shadow.extent.width + 2u) * (shadow.extent.height + 2u);
+      uint32_t(faces) * 2u * (mesh_x + 2u) * (mesh_y + 2u);
   Result<VkDescriptorBufferInfo> verts = m.alloc_vertices(VkDeviceSize(vertex_count) * 16u);
   if (!verts) return verts.error();
   Result<VkDescriptorSet> set = m.alloc_set(m.light_layout);
@@ -992,7 +1356,7 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   VkDescriptorSet ls = set.value();
   VkDescriptorBufferInfo bl{m.ubo.buffer, off, sizeof(gpu::VolumeLightBlock)};
   VkDescriptorImageInfo ish{m.nearest, shadow.view, shadow.layout};
-  Result<IndexMesh*> mesh = m.mesh(shadow.extent.width, shadow.extent.height);
+  Result<IndexMesh*> mesh = m.mesh(mesh_x, mesh_y);
   if (!mesh) return mesh.error();
   VkDescriptorBufferInfo bidx{mesh.value()->buffer.buffer, 0, VkDeviceSize(mesh.value()->count) * sizeof(uint32_t)};
   VkWriteDescriptorSet w[4]{};
@@ -1073,6 +1437,62 @@ Result<bool> VolumetricContext::end_accumulation(VkCommandBuffer cmd) {
   Impl& m = *impl_;
   if (!m.in_frame) return invalid("end_accumulation", "called without begin_accumulation");
   if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
+  if (m.internal) {
+    const VkPipelineStageFlags2 att = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    const VkPipelineStageFlags2 frag = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    const VkAccessFlags2 aw = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, sr = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+    const VkImageLayout CA = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, RO = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    const bool ms = m.samples != VK_SAMPLE_COUNT_1_BIT;
+    image_barrier(cmd, m.accum_ms.image, VK_IMAGE_ASPECT_COLOR_BIT, CA, RO, att, aw, frag | VK_PIPELINE_STAGE_2_COPY_BIT,
+                  sr | (ms ? 0 : VK_ACCESS_2_TRANSFER_READ_BIT));
+    const ImageMem& lo = ms ? m.lo_res : m.accum_ms;
+    if (ms) {  // custom resolve: the average of the samples
+      Result<VkDescriptorSet> rset = m.post_set(m.depth_lo.view, m.depth_lo.view, m.depth_lo.view, m.accum_ms.view);
+      if (!rset) return rset.error();
+      image_barrier(cmd, m.lo_res.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, CA,
+                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, att,
+                    aw);
+      m.begin_color(cmd, {m.lo_res.view}, m.lo_extent);
+      VkDescriptorSet sets[2] = {m.frame_set, rset.value()};
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.resolve_ms_pipe);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.post_pl, 0, 2, sets, 0, nullptr);
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+      vkCmdEndRendering(cmd);
+      image_barrier(cmd, m.lo_res.image, VK_IMAGE_ASPECT_COLOR_BIT, CA, RO, att, aw, frag | VK_PIPELINE_STAGE_2_COPY_BIT,
+                    sr | VK_ACCESS_2_TRANSFER_READ_BIT);
+    }
+    // Upsampling (+ temporal filter) into the full-res accumulation (and the next history).
+    const bool temporal = m.settings.temporal;
+    const uint32_t prev = m.history_cur ^ 1u;
+    if (temporal) {
+      for (uint32_t h : {prev, m.history_cur}) {
+        const bool read = h == prev;
+        if (read && m.history_ready[h]) continue;  // left readable by the previous frame
+        image_barrier(cmd, m.history[h].image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, read ? RO : CA,
+                      VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
+                      read ? frag : att, read ? sr : aw);
+        m.history_ready[h] = false;
+      }
+    }
+    Result<VkDescriptorSet> uset =
+        m.post_set(lo.view, m.depth_lo.view, temporal ? m.history[prev].view : m.depth_lo.view, m.depth_lo.view);
+    if (!uset) return uset.error();
+    image_barrier(cmd, m.accum.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, CA,
+                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, att, aw);
+    if (temporal) m.begin_color(cmd, {m.accum.view, m.history[m.history_cur].view}, m.viewer.extent);
+    else m.begin_color(cmd, {m.accum.view}, m.viewer.extent);
+    VkDescriptorSet sets[2] = {m.full_set, uset.value()};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.upsample_pipe);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.post_pl, 0, 2, sets, 0, nullptr);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRendering(cmd);
+    if (temporal) {
+      image_barrier(cmd, m.history[m.history_cur].image, VK_IMAGE_ASPECT_COLOR_BIT, CA, RO, att, aw, frag, sr);
+      m.history_ready[m.history_cur] = true;
+      m.history_cur = prev;
+      m.have_history = true;
+    }
+  }
   image_barrier(cmd, m.accum.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
@@ -1132,8 +1552,8 @@ Result<bool> VolumetricContext::apply_lighting(VkCommandBuffer cmd, const ColorT
   ri.colorAttachmentCount = 1;
   ri.pColorAttachments = &ca;
   vkCmdBeginRendering(cmd, &ri);
-  m.set_viewport(cmd);
-  VkDescriptorSet sets[2] = {m.frame_set, set.value()};
+  m.set_viewport(cmd, float(m.viewer.extent.width), float(m.viewer.extent.height), m.viewer.extent);
+  VkDescriptorSet sets[2] = {m.full_set, set.value()};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, it->second);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.apply_pl, 0, 2, sets, 0, nullptr);
   vkCmdDraw(cmd, 3, 1, 0, 0);

@@ -3,3 +3,7 @@
 if(TARGET vulkan_volume_test AND TARGET polyvol::vulkan)
   target_link_libraries(vulkan_volume_test PRIVATE polyvol::vulkan)
 endif()
+# The quality knobs' tests (tests/vulkan_knobs_test.cpp): the same self-contained caller.
+if(TARGET vulkan_knobs_test AND TARGET polyvol::vulkan)
+  target_link_libraries(vulkan_knobs_test PRIVATE polyvol::vulkan)
+endif()

@@ -23,6 +23,16 @@
 #define MEDIA_VOLUME_LIGHT_OMNI 2
 #define MEDIA_VOLUME_MAX_FACES 6
 #define MEDIA_VOLUME_MAX_NODES 64  // SpotLight::nodes ∈ [1, 64]
+// VolumeFrameBlock::knobs
+#define MEDIA_VOLUME_DOWNSAMPLE_NEAREST 0
+#define MEDIA_VOLUME_DOWNSAMPLE_CLOSEST 1
+#define MEDIA_VOLUME_DOWNSAMPLE_FARTHEST 2
+#define MEDIA_VOLUME_DOWNSAMPLE_CHECKERBOARD 3
+#define MEDIA_VOLUME_UPSAMPLE_POINT 0
+#define MEDIA_VOLUME_UPSAMPLE_BILINEAR 1
+#define MEDIA_VOLUME_UPSAMPLE_BILATERAL 2
+#define MEDIA_VOLUME_FLAG_TEMPORAL 1
+#define MEDIA_VOLUME_FLAG_HISTORY 2
 
 MEDIA_GPU_BEGIN
 
@@ -37,6 +47,15 @@ MEDIA_GPU_STRUCT(VolumeFrameBlock) {
                                 // (unnormalised, pointing away from the eye)
   MEDIA_GPU_VEC4 viewport;      // x: width, y: height, z: 1 for a reversed-Z viewer, w: 0
   MEDIA_GPU_VEC4 post;          // x: exposure (apply_lighting), yzw: 0
+  // Quality knobs (media/vulkan/volumetric.h RenderSettings).  The internal passes get a frame
+  // block of the jittered low-res viewport; end_accumulation's passes one of the full-res one.
+  MEDIA_GPU_MAT4 reproject;     // full-res pixel (p_x, p_y, z, 1) → the previous frame's clip
+  MEDIA_GPU_VEC4 prev_w;        // 1/w_c of the previous frame from its (ndc_x, ndc_y, z, 1)
+  MEDIA_GPU_VEC4 internal;      // x: scale s, y: bilateral σ, zw: jitter δ (low-res pixels)
+  MEDIA_GPU_IVEC4 knobs;        // x: MEDIA_VOLUME_DOWNSAMPLE_*, y: MEDIA_VOLUME_UPSAMPLE_*,
+                                // z: MSAA samples, w: MEDIA_VOLUME_FLAG_* bits
+  MEDIA_GPU_IVEC4 cell;         // xy: the jitter's sub-pixel cell, zw: full-res extent
+  MEDIA_GPU_VEC4 temporal;      // x: blend, y: depth tolerance, zw: previous frame's extent
 };
 
 // Per light (set 1, binding 0).
@@ -53,16 +72,20 @@ MEDIA_GPU_STRUCT(VolumeLightBlock) {
   // Gauss–Legendre rule on [−1, 1] for params.w nodes (media::quad::gauss_legendre):
   // gl_rule[k/2] = (x_2k', w_2k', x_2k'+1, w_2k'+1), node k at .xy (k even) or .zw (k odd).
   MEDIA_GPU_VEC4 gl_rule[MEDIA_VOLUME_MAX_NODES / 2];
+  // x, y: shadow-map texels per axis (shadow.xy is the MESH grid, equal unless coarse);
+  // z: 1 for a coarse mesh (vertex depth = max over its footprint), w: 0
+  MEDIA_GPU_IVEC4 texels;
 };
 
 MEDIA_GPU_END
 
 #ifdef __cplusplus
 namespace media::gpu {
-static_assert(sizeof(VolumeFrameBlock) == 64 + 16 * 4 + 16 + 16 * 3 + 32);
+static_assert(sizeof(VolumeFrameBlock) == 64 + 16 * 4 + 16 + 16 * 3 + 32 + 64 + 16 * 5);
+static_assert(offsetof(VolumeFrameBlock, reproject) == 224 && offsetof(VolumeFrameBlock, temporal) == 352);
 static_assert(offsetof(VolumeFrameBlock, dist_a) == 64 && offsetof(VolumeFrameBlock, dist_w) == 128);
 static_assert(offsetof(VolumeFrameBlock, ray_dir) == 144 && offsetof(VolumeFrameBlock, viewport) == 192);
-static_assert(sizeof(VolumeLightBlock) == 64 * MEDIA_VOLUME_MAX_FACES + 16 * 6 + 8 * MEDIA_VOLUME_MAX_NODES);
+static_assert(sizeof(VolumeLightBlock) == 64 * MEDIA_VOLUME_MAX_FACES + 16 * 7 + 8 * MEDIA_VOLUME_MAX_NODES);
 static_assert(offsetof(VolumeLightBlock, position) == 64 * MEDIA_VOLUME_MAX_FACES);
 static_assert(offsetof(VolumeLightBlock, params) == 64 * MEDIA_VOLUME_MAX_FACES + 64);
 static_assert(offsetof(VolumeLightBlock, gl_rule) == 64 * MEDIA_VOLUME_MAX_FACES + 96);

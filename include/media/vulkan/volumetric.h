@@ -56,6 +56,7 @@
 
 #include <glm/glm.hpp>
 #include <memory>
+#include <string_view>
 
 #include "media/attenuation.h"
 #include "media/errors.h"
@@ -64,6 +65,73 @@
 #include "media/vulkan/shadow_faces.h"
 
 namespace media::vk {
+
+// ---- Quality knobs (issue 6) ------------------------------------------------------------------
+//
+// The volume passes (depth copy, meshes, stencil resolve) run at an INTERNAL resolution
+// ceil(W/s) × ceil(H/s), s = internal_scale, optionally with MSAA; end_accumulation then resolves
+// the samples, upsamples (and, with `temporal`, filters over frames) into the full-resolution
+// accumulation image, so accumulation_image() and apply_lighting are unchanged.  The defaults
+// (s = 1, 1 sample, no temporal, full mesh) take the original path bit for bit.
+//
+// Depth downsampling (which scene depth a low-resolution pixel is tested against).  The
+// accumulation of a pixel is a sum of ±L(eye → t) terms whose depth test and whose stencil
+// resolve L(eye → scene) use the SAME stored depth on the SAME ray, so any single depth value
+// keeps the ± accounting closed; the question is only which surface the low-res sample
+// represents.  An AVERAGE of the sub-pixel depths is a surface that exists nowhere (at a
+// silhouette it floats between foreground and background, giving an in-scatter length right for
+// neither), so only real sub-pixel depths are offered:
+//   nearest      the sub-pixel under the (jittered) sample point — exact for that sub-pixel;
+//                the temporal filter always uses it (each frame samples a different sub-pixel);
+//   closest/farthest  the nearest / farthest surface of the s × s block;
+//   checkerboard closest and farthest alternating in a checkerboard (the DEFAULT): every 2 × 2
+//                low-res neighbourhood then holds both the foreground and the background depth
+//                of a silhouette, so the bilateral upsampler finds, for every full-res pixel, a
+//                sample whose depth matches its own (closest-only or farthest-only loses one
+//                side of every silhouette; nearest loses thin features at random).
+// Upsampling: point (the block's sample), bilinear (the 4 nearest low-res samples), bilateral
+// (bilinear weights × a depth weight exp(−(Δd/(σ d))²) between the full-res pixel's view depth d
+// and each sample's, σ = bilateral_sigma; falls back to the best-matching sample when every
+// weight vanishes).  Works with or without the temporal filter.
+enum class DepthDownsample { nearest, closest, farthest, checkerboard };
+enum class Upsample { point, bilinear, bilateral };
+
+struct RenderSettings {
+  int internal_scale = 1;       // 1 full, 2 half, 4 quarter resolution (per axis)
+  DepthDownsample depth_downsample = DepthDownsample::checkerboard;
+  Upsample upsample = Upsample::bilateral;
+  float bilateral_sigma = 0.02f;  // relative view-depth tolerance of the bilateral weights
+  // MSAA of the internal target: 1 or a count the device offers for RGBA32F colour and the
+  // depth-stencil format (lavapipe: 1, 4).  Samples are averaged before compositing (custom
+  // resolve); each sample is tested against the full-res scene depth under it.
+  int msaa_samples = 1;
+  // Temporal filter (full-resolution history fed by jittered low-res samples): each frame the
+  // low-res pass is jittered to one of the s × s sub-pixel centres (their order: a Halton(2, 3)
+  // sequence quantised to the grid, first visits only; period s²), so its samples ARE full-res
+  // pixels; the history is reprojected with the unjittered viewers (FrameOptions::previous),
+  // clipped to the current 3 × 3 low-res neighbourhood's min/max, rejected where the previous
+  // frame's depth disagrees (relative view depth > temporal_depth_tolerance) or where it or the
+  // new sample is not finite; a pixel hit by this frame's sample takes
+  // mix(history, sample, temporal_blend).  Static scene: exact after s² frames (blend 1).
+  bool temporal = false;
+  float temporal_blend = 1.0f;
+  float temporal_depth_tolerance = 0.01f;
+  // The clip box is the neighbourhood's [min, max] widened by margin × (max − min) per channel:
+  // a sub-pixel feature (a shaft narrower than a low-res pixel) lies outside the box of the
+  // samples around it, and a margin-0 clip would erase what the jittered samples accumulated.
+  float temporal_clip_margin = 1.0f;
+  // Mesh density when VolumeDesc::mesh_resolution == 0: one vertex per `mesh_divisor` texels
+  // (1 = one per texel, the exact mesh).
+  int mesh_divisor = 1;
+};
+
+// Named presets (docs/renderer.md has the measured errors):
+//   low    quarter resolution, bilateral, checkerboard depth, mesh 1/4, no MSAA, no temporal
+//   medium half resolution, bilateral, checkerboard depth, mesh 1/2
+//   high   half resolution + temporal (bilateral fallback), full mesh
+//   ultra  full resolution, 4× MSAA (create() returns unsupported where 4 is not offered), full mesh
+// Unknown names: Error{ErrorCode::invalid_data, "preset: …"}.
+Result<RenderSettings> quality_preset(std::string_view name);
 
 struct ContextCreateInfo {
   VkPhysicalDevice physical_device = VK_NULL_HANDLE;
@@ -79,7 +147,9 @@ struct ContextCreateInfo {
   const VkPhysicalDeviceFeatures2* enabled_features = nullptr;
   uint32_t frames_in_flight = 2;          // see "Frames in flight" above; >= 1
   uint32_t max_lights_per_frame = 16;     // render_volume calls between begin/end; >= 1
+  RenderSettings settings{};              // quality knobs (above); validated by create()
 };
+
 
 // The viewer of a frame (perspective).  Depth is Vulkan's [0, 1]; with reversed_z the near plane
 // maps to 1.  extent must equal the scene depth's size and be within max_extent.
@@ -88,6 +158,14 @@ struct Viewer {
   glm::vec3 eye{0.0f};        // world-space eye position
   VkExtent2D extent{0, 0};    // viewport size in pixels (the scene depth's size)
   bool reversed_z = false;
+};
+
+// Optional per-frame input of begin_accumulation.
+struct FrameOptions {
+  // The previous frame's (unjittered) viewer, for the temporal filter's reprojection; null (or
+  // reset_history) discards the history.  Ignored without RenderSettings::temporal.
+  const Viewer* previous = nullptr;
+  bool reset_history = false;
 };
 
 // The caller's scene depth (sampled: VK_IMAGE_USAGE_SAMPLED_BIT, depth aspect).
@@ -140,7 +218,13 @@ struct Light {
 // Light types and shadow maps: directional and spot take a simple map, omni a cube map.
 
 struct VolumeDesc {
-  int mesh_resolution = 0;  // vertices per shadow-map side; 0 = one per texel (the only value yet)
+  // Vertices per shadow-map side (x; y in proportion), 2 … the map's width; 0 = the context's
+  // RenderSettings::mesh_divisor (default one vertex per texel, the exact mesh).  A coarser grid
+  // takes at each vertex the MAXIMUM forward depth (the farthest occluder) of every texel that
+  // influences the exact interpolant in the coarse cells around it, so the coarse lit volume
+  // CONTAINS the exact one: it never loses lit space (thin shafts through gaps survive); the
+  // error is extra light within one coarse cell of shadow edges.
+  int mesh_resolution = 0;
   // Added to the FORWARD shadow depth ζ (kernels/shadow_volume.h: z, or 1 − z for reversed-Z)
   // before the mesh is built: > 0 moves occluders away from the light.
   float depth_bias = 0.0f;
@@ -174,7 +258,7 @@ class VolumetricContext {
   // and the stencil, writes the frame's constants.  The scene depth must stay valid (and in its
   // layout) until apply_lighting has been recorded and executed.
   Result<bool> begin_accumulation(VkCommandBuffer cmd, const SceneDepth& depth, const Viewer& viewer,
-                                  const std::shared_ptr<DeviceMedium>& medium);
+                                  const std::shared_ptr<DeviceMedium>& medium, const FrameOptions& options = {});
   Result<bool> render_volume(VkCommandBuffer cmd, const ShadowMap& shadow, const Light& light,
                              const VolumeDesc& volume = {});
   Result<bool> end_accumulation(VkCommandBuffer cmd);
@@ -184,6 +268,12 @@ class VolumetricContext {
   // SHADER_READ_ONLY_OPTIMAL: for read-back in tests and tools.
   VkImage accumulation_image() const;
   VkImageView accumulation_view() const;
+  // The knobs' internal (resolved, low-resolution, 1-sample) target of the last frame, RGBA32F in
+  // SHADER_READ_ONLY_OPTIMAL after end_accumulation, and its extent; the accumulation image
+  // itself when the defaults take the original path.
+  VkImage internal_image() const;
+  VkExtent2D internal_extent() const;
+  const RenderSettings& settings() const;
 
   class Impl;
 

@@ -10,6 +10,8 @@ layout(std140, set = 0, binding = 0) uniform FrameUbo { VolumeFrameBlock frame; 
 layout(std140, set = 0, binding = 1) uniform MediumUbo { GpuMedium medium; };
 layout(set = 0, binding = 2) uniform sampler2DArray lut_tex;   // texelFetch only (manual bilinear)
 layout(set = 0, binding = 3) uniform sampler2D scene_depth;    // the caller's depth, texelFetch
+// (at the internal resolution: the downsampled depth of depth_downsample.frag)
+layout(set = 0, binding = 4) uniform sampler2D scene_depth_full;  // the caller's full-res depth
 
 // The pixel ray's unit direction.  `precise`: every pass must get the same bits for one pixel,
 // so that the ± terms of its fragments cancel exactly where they should.

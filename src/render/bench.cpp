@@ -1,0 +1,594 @@
+// polyvol-render --bench (see bench.h).
+#include "bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "metrics.h"
+#include "reference.h"
+#include "scenes.h"
+
+namespace media::render::bench {
+
+namespace {
+
+using nlohmann::json;
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+double pass(const std::vector<PassTime>& v, const std::string& name) {
+  for (const PassTime& p : v) {
+    if (p.pass == name) return p.ms;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+json passes(const std::vector<PassTime>& v) {
+  json j = json::object();
+  for (const PassTime& p : v) j[p.pass] = p.ms;
+  return j;
+}
+
+// The volume pass (begin_accumulation … end_accumulation) and the ray-march pass: the timestamp
+// span when the device has timestamps, else the pass's submission wall time.
+double volume_ms(const FrameResult& f) {
+  return f.gpu_ms.empty() ? pass(f.wall_ms, "volume_accumulation+readback") : pass(f.gpu_ms, "volume_accumulation");
+}
+double volume_wall_ms(const FrameResult& f) { return pass(f.wall_ms, "volume_accumulation+readback"); }
+double march_ms(const FrameResult& f) { return f.gpu_ms.empty() ? pass(f.wall_ms, "raymarch") : pass(f.gpu_ms, "raymarch"); }
+
+FrameResult render_or_throw(SceneRenderer& r, const Scene& scene, const std::vector<LightSetup>& lights,
+                            const RenderSettings& s) {
+  auto f = r.render(scene, lights, s);
+  if (!f) throw std::runtime_error(f.error().message);
+  return std::move(f).value();
+}
+
+// `repeat` renders; the one with the smallest `key` time is kept.
+template <class Key>
+FrameResult render_min(SceneRenderer& r, const Scene& scene, const std::vector<LightSetup>& lights,
+                       const RenderSettings& s, int repeat, Key key) {
+  FrameResult best = render_or_throw(r, scene, lights, s);
+  for (int i = 1; i < repeat; ++i) {
+    FrameResult f = render_or_throw(r, scene, lights, s);
+    if (key(f) < key(best)) best = std::move(f);
+  }
+  return best;
+}
+
+ImageRgb reference_of(const Medium& m, const FrameResult& f, int threads, double* seconds) {
+  ImageRgb sum(f.view.width, f.view.height);
+  double sec = 0.0;
+  for (std::size_t i = 0; i < f.lights.size(); ++i) {
+    ReferenceStats st;
+    const ImageRgb one = render_reference(m, f.lights[i], f.light_shadows[i], f.view, threads, &st);
+    for (std::size_t k = 0; k < sum.rgb.size(); ++k) sum.rgb[k] += one.rgb[k];
+    sec += st.seconds;
+  }
+  if (seconds) *seconds = sec;
+  return sum;
+}
+
+double halton(int i, int b) {
+  double f = 1.0, r = 0.0;
+  for (; i > 0; i /= b) {
+    f /= b;
+    r += f * (i % b);
+  }
+  return r;
+}
+
+std::string fmt(const char* f, double v) {
+  if (!std::isfinite(v)) return "–";
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+double jd(const json& j) { return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN(); }
+
+}  // namespace
+
+std::vector<QualityPreset> known_presets() {
+  std::vector<QualityPreset> out{QualityPreset{}};
+  for (const char* n : {"low", "medium", "high", "ultra"}) {
+    if (auto q = vk::quality_preset(n); q) out.push_back(QualityPreset{n, q.value(), 0});
+  }
+  return out;
+}
+
+std::optional<QualityPreset> preset_by_name(const std::string& name) {
+  for (const QualityPreset& p : known_presets()) {
+    if (p.name == name) return p;
+  }
+  return std::nullopt;
+}
+
+void apply(const QualityPreset& p, RenderSettings& s) { s.mesh_resolution = p.mesh_resolution; }
+
+json to_json(const QualityPreset& p) {
+  const vk::RenderSettings& q = p.quality;
+  static const char* const ds[] = {"nearest", "closest", "farthest", "checkerboard"};
+  static const char* const up[] = {"point", "bilinear", "bilateral"};
+  return {{"name", p.name},
+          {"internal_scale", q.internal_scale},
+          {"depth_downsample", ds[int(q.depth_downsample) & 3]},
+          {"upsample", up[std::min(2, int(q.upsample))]},
+          {"msaa_samples", q.msaa_samples},
+          {"temporal", q.temporal},
+          {"mesh_divisor", q.mesh_divisor},
+          {"mesh_resolution", p.mesh_resolution}};
+}
+
+EqualError equal_error_search(double target, const std::function<MarchSample(int)>& eval, int n_min, int n_max,
+                              int bisect_steps) {
+  EqualError e;
+  e.target = target;
+  n_min = std::max(1, n_min);
+  n_max = std::max(n_min, n_max);
+  auto run = [&](int n) {
+    MarchSample s = eval(n);
+    s.n = n;
+    e.samples.push_back(s);
+    return s;
+  };
+  MarchSample prev = run(n_min), cur = prev;
+  while (cur.rmse > target && cur.n < n_max) {
+    prev = cur;
+    cur = run(std::min(n_max, cur.n * 2));
+  }
+  auto loglog = [](const MarchSample& a, const MarchSample& b, double target_err, double& n, double& ms) {
+    // log n linear in log rmse between (or beyond) a and b; ms log-log in n.
+    const double la = std::log(a.rmse), lb = std::log(b.rmse);
+    const double u = (std::abs(lb - la) > 1e-300) ? (std::log(target_err) - la) / (lb - la) : 0.5;
+    n = std::exp(std::log(double(a.n)) + u * (std::log(double(b.n)) - std::log(double(a.n))));
+    if (a.ms > 0.0 && b.ms > 0.0) {
+      const double v = (std::log(n) - std::log(double(a.n))) / (std::log(double(b.n)) - std::log(double(a.n)));
+      ms = std::exp(std::log(a.ms) + v * (std::log(b.ms) - std::log(a.ms)));
+    } else {
+      ms = a.ms + (b.ms - a.ms) * (n - a.n) / double(b.n - a.n);
+    }
+  };
+  const bool below_at_min = e.samples.size() == 1 && cur.rmse <= target;
+  if (cur.rmse > target || below_at_min) {
+    // The target is not bracketed: N_max is not enough, or N_min is already better.  Extrapolate
+    // from the two nearest samples: the error along their log-log slope, the time linear in N.
+    e.extrapolated = true;
+    if (below_at_min) {
+      e.lo = cur;
+      e.hi = run(cur.n * 2);
+    } else {
+      e.lo = prev;
+      e.hi = cur;
+    }
+    const MarchSample& base = below_at_min ? e.lo : e.hi;
+    e.n_star = double(base.n);
+    e.ms_star = base.ms;
+    if (e.lo.n < e.hi.n && e.lo.rmse > 0.0 && e.hi.rmse > 0.0) {
+      const double slope = std::log(e.hi.rmse / e.lo.rmse) / std::log(double(e.hi.n) / double(e.lo.n));
+      if (slope < 0.0) e.n_star = double(base.n) * std::pow(target / base.rmse, 1.0 / slope);
+      const double per_n = (e.hi.ms - e.lo.ms) / double(e.hi.n - e.lo.n);
+      e.ms_star = std::max(0.0, base.ms + per_n * (e.n_star - double(base.n)));
+    }
+    return e;
+  }
+  MarchSample lo = prev, hi = cur;  // lo.rmse > target >= hi.rmse
+  for (int step = 0; step < bisect_steps && hi.n - lo.n > 1; ++step) {
+    int m = int(std::lround(std::sqrt(double(lo.n) * double(hi.n))));
+    m = std::clamp(m, lo.n + 1, hi.n - 1);
+    const MarchSample s = run(m);
+    if (s.rmse > target) {
+      lo = s;
+    } else {
+      hi = s;
+    }
+  }
+  e.lo = lo;
+  e.hi = hi;
+  e.bracketed = lo.rmse >= target && target >= hi.rmse;
+  loglog(lo, hi, target, e.n_star, e.ms_star);
+  return e;
+}
+
+json to_json(const EqualError& e) {
+  json s = json::array();
+  for (const MarchSample& m : e.samples) s.push_back({{"n", m.n}, {"relative_rmse", num(m.rmse)}, {"ms", num(m.ms)}});
+  return {{"target_rmse", num(e.target)},
+          {"n_star", num(e.n_star)},
+          {"raymarch_ms_at_n_star", num(e.ms_star)},
+          {"bracketed", e.bracketed},
+          {"extrapolated", e.extrapolated},
+          {"bracket", {{{"n", e.lo.n}, {"relative_rmse", num(e.lo.rmse)}, {"ms", num(e.lo.ms)}},
+                       {{"n", e.hi.n}, {"relative_rmse", num(e.hi.rmse)}, {"ms", num(e.hi.ms)}}}},
+          {"samples", s}};
+}
+
+double mean_value(const ImageRgb& img) {
+  double s = 0.0;
+  for (float v : img.rgb) s += std::abs(double(v));
+  return img.rgb.empty() ? 0.0 : s / double(img.rgb.size());
+}
+
+double flicker(const std::vector<ImageRgb>& frames, double scale) {
+  if (frames.size() < 2 || !(scale > 0.0)) return 0.0;
+  double sum = 0.0;
+  for (std::size_t k = 1; k < frames.size(); ++k) {
+    const ImageRgb &a = frames[k - 1], &b = frames[k];
+    if (a.rgb.size() != b.rgb.size()) throw std::runtime_error("flicker: frames differ in size");
+    double d = 0.0;
+    for (std::size_t i = 0; i < a.rgb.size(); ++i) d += std::abs(double(b.rgb[i]) - double(a.rgb[i]));
+    sum += d / double(a.rgb.size());
+  }
+  return sum / double(frames.size() - 1) / scale;
+}
+
+json run_bench(const RendererFactory& make_renderer, const Medium& medium, const BenchOptions& o) {
+  auto log = [&](const std::string& s) {
+    if (o.log) o.log(s);
+  };
+  const int repeat = std::max(1, o.repeat);
+  json out;
+  out["size"] = {o.width, o.height};
+  out["light"] = std::string(to_string(o.light));
+  out["device"] = o.device;
+  out["device_type"] = o.cpu_device ? "cpu" : "gpu";
+  out["timing"] = std::string("volume_ms / raymarch ms: ") +
+                  "the timestamp span of the pass (gpu_ms) where the device has timestamps, else its submission "
+                  "wall time; min over " + std::to_string(repeat) + " render(s)" +
+                  (o.cpu_device ? "; CPU device: these are CPU-emulation times, not GPU times" : "");
+  json presets = json::array();
+  for (const QualityPreset& p : o.presets) presets.push_back(to_json(p));
+  out["presets"] = presets;
+  json errors = json::array();
+  auto make = [&](const QualityPreset& p) -> std::unique_ptr<SceneRenderer> {
+    auto r = make_renderer(p.quality);
+    if (!r) {
+      errors.push_back({{"preset", p.name}, {"error", r.error().message}});
+      if (o.log) o.log("preset " + p.name + ": " + r.error().message);
+      return nullptr;
+    }
+    return std::move(r).value();
+  };
+  const QualityPreset full{};
+  std::unique_ptr<SceneRenderer> full_renderer = make(full);
+  if (!full_renderer) throw std::runtime_error("cannot create the renderer: " + errors.back()["error"].get<std::string>());
+  SceneRenderer& renderer = *full_renderer;
+
+  RenderSettings base;
+  base.width = o.width;
+  base.height = o.height;
+  base.light = o.light;
+
+  // Warm-up (first-use costs of the driver: pipeline compiles, allocations), not recorded.
+  if (!o.scenes.empty()) {
+    auto sc = make_scene(o.scenes.front());
+    if (!sc) throw std::runtime_error("unknown scene '" + o.scenes.front() + "'");
+    (void)render_or_throw(renderer, *sc, {sc->light(o.light)}, base);
+  }
+
+  // ---- table + equal error ----------------------------------------------------------------------
+  json table = json::array(), equal = json::array();
+  if (o.table || o.equal_error) {
+    for (const QualityPreset& p : o.presets) {
+      std::unique_ptr<SceneRenderer> own;
+      if (p.name != "full") {
+        own = make(p);
+        if (!own) continue;
+      }
+      SceneRenderer& pr = own ? *own : renderer;
+      try {
+      for (const std::string& name : o.scenes) {
+        auto sc = make_scene(name);
+        if (!sc) throw std::runtime_error("unknown scene '" + name + "'");
+        RenderSettings rs = base;
+        apply(p, rs);
+        const std::vector<LightSetup> lights{sc->light(o.light)};
+        log("table: " + p.name + " / " + name);
+        const FrameResult f = render_min(pr, *sc, lights, rs, repeat, volume_ms);
+        double ref_s = 0.0;
+        const ImageRgb ref = reference_of(medium, f, o.threads, &ref_s);
+        const ImageError err = compare_images(f.inscatter, ref);
+        const double vol = volume_ms(f);
+        json row = {{"preset", p.name},
+                    {"scene", name},
+                    {"gpu_ms", passes(f.gpu_ms)},
+                    {"wall_ms", passes(f.wall_ms)},
+                    {"volume_ms", num(vol)},
+                    {"volume_wall_ms", num(volume_wall_ms(f))},
+                    {"psnr_db", num(err.psnr_db)},
+                    {"relative_rmse", num(err.relative_rmse)},
+                    {"peak", num(err.peak)},
+                    {"reference_s", num(ref_s)},
+                    {"shadow_size", f.light.shadow_size},
+                    {"triangles", sc->mesh.triangle_count()}};
+        table.push_back(row);
+        if (!o.equal_error) continue;
+        log("equal error: " + p.name + " / " + name + " (target relative RMSE " + fmt("%.3e", err.relative_rmse) + ")");
+        RenderSettings ms = rs;
+        ms.volume = false;
+        auto eval = [&](int n) {
+          ms.raymarch_samples = n;
+          const FrameResult m = render_min(pr, *sc, lights, ms, repeat, march_ms);
+          MarchSample s;
+          s.n = n;
+          s.rmse = compare_images(m.raymarch, ref).relative_rmse;
+          s.ms = march_ms(m);
+          return s;
+        };
+        const EqualError e = equal_error_search(err.relative_rmse, eval, o.sweep_min, o.sweep_max, o.bisect_steps);
+        json ej = to_json(e);
+        ej["preset"] = p.name;
+        ej["scene"] = name;
+        ej["volume_ms"] = num(vol);
+        ej["speedup"] = num(vol > 0.0 ? e.ms_star / vol : std::numeric_limits<double>::quiet_NaN());
+        equal.push_back(ej);
+      }
+      } catch (const std::exception& ex) {
+        errors.push_back({{"preset", p.name}, {"error", ex.what()}});
+        log("preset " + p.name + ": " + ex.what());
+      }
+    }
+  }
+  if (o.table) out["table"] = table;
+  if (o.equal_error) out["equal_error"] = equal;
+
+  // ---- emitters ---------------------------------------------------------------------------------
+  if (o.emitters) {
+    auto sc = make_scene(o.emitter_scene);
+    if (!sc) throw std::runtime_error("unknown scene '" + o.emitter_scene + "'");
+    const LightSetup big = sc->spot;
+    RenderSettings rs = base;
+    apply(o.presets.empty() ? QualityPreset{} : o.presets.front(), rs);
+    json rows = json::array();
+    double single = std::numeric_limits<double>::quiet_NaN();
+    struct Case {
+      int count;
+      bool split;
+    };
+    std::vector<Case> cases{{1, false}};
+    for (int c : o.emitter_counts) {
+      if (c == 1) continue;
+      cases.push_back({c, false});
+      cases.push_back({c, true});
+    }
+    for (const Case& c : cases) {
+      const std::vector<LightSetup> lights = c.count == 1 ? std::vector<LightSetup>{big} : spot_grid(big, c.count, c.split);
+      if (lights.empty()) throw std::runtime_error("emitter count " + std::to_string(c.count) + " is not a perfect square");
+      log("emitters: " + std::to_string(c.count) + (c.split ? " (split shadow maps)" : ""));
+      const FrameResult f = render_min(renderer, *sc, lights, rs, repeat, volume_ms);
+      const double vol = volume_ms(f);
+      if (c.count == 1) single = vol;
+      long long texels = 0;
+      for (const LightSetup& l : f.lights) texels += (long long)l.shadow_size * l.shadow_size;
+      json row = {{"scene", o.emitter_scene},
+                  {"lights", c.count},
+                  {"shadow_size", f.lights.front().shadow_size},
+                  {"shadow_texels_total", texels},
+                  {"split_shadow", c.split},
+                  {"coverage_ratio", num(coverage_ratio(big, lights))},
+                  {"volume_ms", num(vol)},
+                  {"volume_wall_ms", num(volume_wall_ms(f))},
+                  {"shadow_maps_ms", num(f.gpu_ms.empty() ? pass(f.wall_ms, "shadow_maps") : pass(f.gpu_ms, "shadow_maps"))},
+                  {"ratio_to_single", num(vol / single)}};
+      if (o.emitter_reference) {
+        double ref_s = 0.0;
+        const ImageRgb ref = reference_of(medium, f, o.threads, &ref_s);
+        const ImageError err = compare_images(f.inscatter, ref);
+        row["psnr_db"] = num(err.psnr_db);
+        row["relative_rmse"] = num(err.relative_rmse);
+        row["reference_s"] = num(ref_s);
+      }
+      rows.push_back(row);
+    }
+    out["emitters"] = rows;
+  }
+
+  // ---- temporal ---------------------------------------------------------------------------------
+  if (o.temporal) {
+    auto sc0 = make_scene(o.temporal_scene);
+    if (!sc0) throw std::runtime_error("unknown scene '" + o.temporal_scene + "'");
+    RenderSettings rs = base;
+    apply(o.presets.empty() ? QualityPreset{} : o.presets.front(), rs);
+    const int F = std::max(2, o.temporal_frames);
+    const LightSetup light = sc0->light(o.light);
+    // Moving camera: a 0.8 m truck to the camera's right with a 2° pan, over F frames.
+    const glm::dvec3 fwd = glm::normalize(sc0->camera.target - sc0->camera.eye);
+    const glm::dvec3 right = glm::normalize(glm::cross(fwd, sc0->camera.up));
+    json moving = json::array();
+    double sum_rmse = 0.0, sum_psnr = 0.0;
+    for (int k = 0; k < F; ++k) {
+      Scene sc = *sc0;
+      const double u = double(k) / double(F - 1);
+      sc.camera.eye += 0.8 * u * right;
+      sc.camera.target += (0.8 * u + glm::length(sc0->camera.target - sc0->camera.eye) * std::tan(0.0349 * u)) * right;
+      log("temporal: moving frame " + std::to_string(k));
+      const FrameResult f = render_or_throw(renderer, sc, {light}, rs);
+      const ImageRgb ref = reference_of(medium, f, o.threads, nullptr);
+      const ImageError e = compare_images(f.inscatter, ref);
+      moving.push_back({{"frame", k}, {"psnr_db", num(e.psnr_db)}, {"relative_rmse", num(e.relative_rmse)}});
+      sum_rmse += e.relative_rmse;
+      sum_psnr += e.psnr_db;
+    }
+    // Static camera, sub-pixel jitter (Halton 2, 3, centred).
+    std::vector<ImageRgb> gpu_frames, ref_frames, err_frames;
+    for (int k = 0; k < F; ++k) {
+      RenderSettings js = rs;
+      js.jitter_px = {halton(k + 1, 2) - 0.5, halton(k + 1, 3) - 0.5};
+      log("temporal: jittered frame " + std::to_string(k));
+      FrameResult f = render_or_throw(renderer, *sc0, {light}, js);
+      ImageRgb ref = reference_of(medium, f, o.threads, nullptr);
+      ImageRgb err(ref.width, ref.height);
+      for (std::size_t i = 0; i < err.rgb.size(); ++i) err.rgb[i] = f.inscatter.rgb[i] - ref.rgb[i];
+      gpu_frames.push_back(std::move(f.inscatter));
+      ref_frames.push_back(std::move(ref));
+      err_frames.push_back(std::move(err));
+    }
+    const double scale = mean_value(ref_frames.front());
+    // Filter on: the library's "high" preset (temporal) and the same without the filter, both on
+    // the jittered static sequence and the moving one (history reset at frame 0).
+    json on = nullptr, off_same = nullptr;
+    std::optional<QualityPreset> high;
+    for (const QualityPreset& p : known_presets()) {
+      if (p.quality.temporal) high = p;
+    }
+    if (high) {
+      auto seq = [&](const QualityPreset& qp) -> json {
+        std::unique_ptr<SceneRenderer> tr = make(qp);
+        if (!tr) return nullptr;
+        try {
+          json mv = json::array();
+          double sr = 0.0;
+          for (int k = 0; k < F; ++k) {
+            Scene sc = *sc0;
+            const double u = double(k) / double(F - 1);
+            sc.camera.eye += 0.8 * u * right;
+            sc.camera.target += (0.8 * u + glm::length(sc0->camera.target - sc0->camera.eye) * std::tan(0.0349 * u)) * right;
+            RenderSettings ts = rs;
+            ts.reset_history = k == 0;
+            const FrameResult f = render_or_throw(*tr, sc, {light}, ts);
+            const ImageError e = compare_images(f.inscatter, reference_of(medium, f, o.threads, nullptr));
+            mv.push_back({{"frame", k}, {"psnr_db", num(e.psnr_db)}, {"relative_rmse", num(e.relative_rmse)}});
+            sr += e.relative_rmse;
+          }
+          std::vector<ImageRgb> g2, e2;
+          for (int k = 0; k < F; ++k) {
+            RenderSettings js = rs;
+            js.jitter_px = {halton(k + 1, 2) - 0.5, halton(k + 1, 3) - 0.5};
+            js.reset_history = k == 0;
+            FrameResult f = render_or_throw(*tr, *sc0, {light}, js);
+            ImageRgb err(ref_frames[std::size_t(k)].width, ref_frames[std::size_t(k)].height);
+            for (std::size_t i = 0; i < err.rgb.size(); ++i) err.rgb[i] = f.inscatter.rgb[i] - ref_frames[std::size_t(k)].rgb[i];
+            g2.push_back(std::move(f.inscatter));
+            e2.push_back(std::move(err));
+          }
+          return {{"preset", to_json(qp)},
+                  {"moving_camera", {{"frames", mv}, {"mean_relative_rmse", num(sr / F)}}},
+                  {"flicker", {{"volume", num(flicker(g2, scale))}, {"reference", num(flicker(ref_frames, scale))},
+                               {"error", num(flicker(e2, scale))}}}};
+        } catch (const std::exception& ex) {
+          errors.push_back({{"preset", qp.name + " (temporal)"}, {"error", ex.what()}});
+          return nullptr;
+        }
+      };
+      log("temporal: filter on (" + high->name + ")");
+      on = seq(*high);
+      QualityPreset no_filter = *high;
+      no_filter.name = high->name + "-no-temporal";
+      no_filter.quality.temporal = false;
+      log("temporal: same preset, filter off");
+      off_same = seq(no_filter);
+    }
+    json off = {{"moving_camera", {{"frames", moving},
+                                   {"mean_relative_rmse", num(sum_rmse / F)},
+                                   {"mean_psnr_db", num(sum_psnr / F)}}},
+                {"flicker", {{"volume", num(flicker(gpu_frames, scale))},
+                             {"reference", num(flicker(ref_frames, scale))},
+                             {"error", num(flicker(err_frames, scale))}}}};
+    out["temporal"] = {
+        {"scene", o.temporal_scene},
+        {"frames", F},
+        {"camera_path", "truck 0.8 m to the camera's right with a 2 degree pan, linear over the frames"},
+        {"jitter", "Halton(2,3) - 0.5 pixels, static camera"},
+        {"flicker_definition", "mean over frames k>=1 of mean |I_k - I_(k-1)| over pixels and channels, divided by the "
+                               "mean of the first jittered reference frame; 'reference' is the ground truth's own "
+                               "change under the jitter, 'error' the same measure of (volume - reference)"},
+        {"off", off},
+        {"on", on},
+        {"off_same_preset", off_same},
+        {"note", "off: full resolution, no filter; on: the library's temporal preset (null when the library has "
+                 "none or it failed, see errors); off_same_preset: that preset with the filter off"}};
+  }
+  out["errors"] = errors;
+  return out;
+}
+
+std::string markdown(const json& r) {
+  std::ostringstream m;
+  const bool cpu = r.value("device_type", "") == "cpu";
+  m << "Device: " << r.value("device", std::string("?")) << (cpu ? " (CPU device: times are CPU emulation)" : "")
+    << "; size " << r["size"][0].get<int>() << "×" << r["size"][1].get<int>() << "; light "
+    << r.value("light", std::string("?")) << ".\n\n";
+  if (r.contains("table")) {
+    m << "### Per preset and scene: pass times and error against the CPU reference\n\n"
+      << "| preset | scene | shadow maps (ms) | scene (ms) | volume (ms) | volume wall (ms) | apply lighting (ms) | "
+         "PSNR (dB) | rel. RMSE | reference (s) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const json& t : r["table"]) {
+      const json& g = t["gpu_ms"].empty() ? t["wall_ms"] : t["gpu_ms"];
+      m << "| " << t["preset"].get<std::string>() << " | " << t["scene"].get<std::string>() << " | "
+        << fmt("%.2f", jd(g.value("shadow_maps", json()))) << " | " << fmt("%.2f", jd(g.value("scene", json())))
+        << " | " << fmt("%.1f", jd(t["volume_ms"])) << " | " << fmt("%.1f", jd(t["volume_wall_ms"])) << " | "
+        << fmt("%.2f", jd(g.value("apply_lighting", json()))) << " | " << fmt("%.1f", jd(t["psnr_db"])) << " | "
+        << fmt("%.2e", jd(t["relative_rmse"])) << " | " << fmt("%.1f", jd(t["reference_s"])) << " |\n";
+    }
+    m << "\n";
+  }
+  if (r.contains("equal_error")) {
+    m << "### Polygonal volumes vs the ray-marching baseline at equal error\n\n"
+      << "N* = the baseline's sample count whose relative RMSE equals the volume's (sweep ×2 from "
+         "the smallest N, bisection in log N, log-log interpolation; *extrapolated* = beyond the largest N "
+         "swept: error along the last log-log slope, time linear in N).\n\n"
+      << "| preset | scene | volume rel. RMSE | N* | ray march at N* (ms) | volume (ms) | volume speed-up | how |\n"
+         "|---|---|---|---|---|---|---|---|\n";
+    for (const json& e : r["equal_error"]) {
+      m << "| " << e["preset"].get<std::string>() << " | " << e["scene"].get<std::string>() << " | "
+        << fmt("%.2e", jd(e["target_rmse"])) << " | " << fmt("%.0f", jd(e["n_star"])) << " | "
+        << fmt("%.1f", jd(e["raymarch_ms_at_n_star"])) << " | " << fmt("%.1f", jd(e["volume_ms"])) << " | "
+        << fmt("%.2f×", jd(e["speedup"])) << " | "
+        << (e["extrapolated"].get<bool>() ? "extrapolated" : (e["bracketed"].get<bool>() ? "bracketed" : "?"))
+        << " (N " << e["bracket"][0]["n"].get<int>() << "–" << e["bracket"][1]["n"].get<int>() << ") |\n";
+    }
+    m << "\n";
+  }
+  if (r.contains("emitters")) {
+    m << "### Emitter scaling: one spotlight vs k² narrow ones covering the same pixels\n\n"
+      << "| scene | lights | shadow map per light | coverage ratio | volume (ms) | ratio to 1 light | shadow maps (ms) "
+         "| PSNR (dB) | rel. RMSE |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const json& e : r["emitters"]) {
+      m << "| " << e["scene"].get<std::string>() << " | " << e["lights"].get<int>() << " | "
+        << e["shadow_size"].get<int>() << "²" << (e["split_shadow"].get<bool>() ? " (split)" : "") << " | "
+        << fmt("%.2f", jd(e["coverage_ratio"])) << " | " << fmt("%.1f", jd(e["volume_ms"])) << " | "
+        << fmt("%.2f×", jd(e["ratio_to_single"])) << " | " << fmt("%.1f", jd(e["shadow_maps_ms"])) << " | "
+        << fmt("%.1f", jd(e.value("psnr_db", json()))) << " | " << fmt("%.2e", jd(e.value("relative_rmse", json())))
+        << " |\n";
+    }
+    m << "\n";
+  }
+  if (r.contains("temporal")) {
+    const json& t = r["temporal"];
+    const json& off = t["off"];
+    m << "### Temporal: moving camera and jittered static camera (" << t["scene"].get<std::string>() << ", "
+      << t["frames"].get<int>() << " frames)\n\n"
+      << "| temporal filter | mean rel. RMSE (moving) | mean PSNR (moving, dB) | flicker: volume | flicker: reference "
+         "| flicker: error |\n|---|---|---|---|---|---|\n"
+      << "| off | " << fmt("%.2e", jd(off["moving_camera"]["mean_relative_rmse"])) << " | "
+      << fmt("%.1f", jd(off["moving_camera"]["mean_psnr_db"])) << " | " << fmt("%.3e", jd(off["flicker"]["volume"]))
+      << " | " << fmt("%.3e", jd(off["flicker"]["reference"])) << " | " << fmt("%.3e", jd(off["flicker"]["error"]))
+      << " |\n";
+    for (const char* key : {"off_same_preset", "on"}) {
+      const json& x = t[key];
+      if (x.is_null()) {
+        m << "| " << key << " | not measured (no temporal preset in the library, or it failed) | | | | |\n";
+        continue;
+      }
+      m << "| " << key << " (" << x["preset"]["name"].get<std::string>() << ") | "
+        << fmt("%.2e", jd(x["moving_camera"]["mean_relative_rmse"])) << " | – | "
+        << fmt("%.3e", jd(x["flicker"]["volume"])) << " | " << fmt("%.3e", jd(x["flicker"]["reference"])) << " | "
+        << fmt("%.3e", jd(x["flicker"]["error"])) << " |\n";
+    }
+    m << "\nPer-frame relative RMSE (moving, filter off):";
+    for (const json& f : off["moving_camera"]["frames"]) m << " " << fmt("%.2e", jd(f["relative_rmse"]));
+    m << ".\n\n";
+  }
+  if (r.contains("errors") && !r["errors"].empty()) {
+    m << "### Not measured (errors)\n\n";
+    for (const json& e : r["errors"]) m << "- " << e["preset"].get<std::string>() << ": " << e["error"].get<std::string>() << "\n";
+    m << "\n";
+  }
+  return m.str();
+}
+
+}  // namespace media::render::bench
