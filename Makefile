@@ -4,7 +4,7 @@ BUILD_TYPE ?= Release
 JOBS       ?= $(shell nproc)
 PYTHON     ?= /usr/bin/python3
 
-.PHONY: deps configure build demo test bench clean
+.PHONY: deps configure build demo test bench sanitize fuzz clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -31,6 +31,16 @@ test: build
 
 bench: build
 	bash scripts/run-benchmarks.sh $(BUILD)
+
+# The whole C++ suite in a second tree under AddressSanitizer + UndefinedBehaviorSanitizer
+# (docs/reliability.md: ~2-3x the plain suite's time, so not part of `make test`).
+sanitize: deps
+	JOBS=$(JOBS) bash scripts/test-sanitizers.sh build-asan
+
+# Every libFuzzer target (clang) for FUZZ_SECONDS each, two at a time.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	JOBS=$(JOBS) bash scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD)

@@ -7,7 +7,6 @@
 #include <sys/stat.h>
 
 #include <cerrno>
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -20,6 +19,7 @@
 #include "media/medium_json.h"
 #include "media/presets.h"
 #include "../src/io/atomic_write.h"
+#include "../src/tools/cli_parse.h"
 
 namespace {
 
@@ -58,23 +58,10 @@ media::Medium resolve_medium(const std::string& spec) {
   throw Failure{m.error().message};
 }
 
-int parse_side(std::string_view s) {
-  int v = 0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size()) return -1;
-  return v;
-}
-
 std::pair<int, int> parse_size(const std::string& s) {
-  const std::size_t x = s.find('x');
-  const int nx = x == std::string::npos ? -1 : parse_side(std::string_view(s).substr(0, x));
-  const int nz = x == std::string::npos ? -1 : parse_side(std::string_view(s).substr(x + 1));
-  if (nx < 0 || nz < 0) throw Failure{"--size '" + s + "': must be NXxNZ with two integers, e.g. 512x256", 2};
-  const int hi = media::lut_file_max_size;
-  if (nx < 8 || nx > hi || nz < 8 || nz > hi) {
-    throw Failure{"--size '" + s + "': each side must lie in [8, " + std::to_string(hi) + "]", 2};
-  }
-  return {nx, nz};
+  auto size = media::cli::parse_size(s, 8, media::lut_file_max_size);
+  if (!size) throw Failure{"--size " + size.error().message, 2};
+  return size.value();
 }
 
 // Fails early (before a long bake) if `path` cannot be created: a directory, a missing or
@@ -135,20 +122,14 @@ int bake(const BakeArgs& a) {
   if (a.out.empty()) throw Failure{"--out is required", 2};
   media::LutOptions o;
   std::tie(o.nx, o.nz) = parse_size(a.size);
-  if (a.precision == "f32") {
-    o.precision = media::LutPrecision::f32;
-  } else if (a.precision == "f16") {
-    o.precision = media::LutPrecision::f16;
-  } else {
-    throw Failure{"--precision '" + a.precision + "': must be f32 or f16", 2};
-  }
-  if (a.tables == "point") {
-    o.spot_layers = false;
-  } else if (a.tables == "spot-fixed" || a.tables == "all") {
-    o.spot_layers = true;
-  } else {
-    throw Failure{"--tables '" + a.tables + "': must be point, spot-fixed or all", 2};
-  }
+  static constexpr std::string_view precisions[] = {"f32", "f16"};
+  auto precision = media::cli::parse_choice(a.precision, precisions);
+  if (!precision) throw Failure{"--precision " + precision.error().message, 2};
+  o.precision = precision.value() == 0 ? media::LutPrecision::f32 : media::LutPrecision::f16;
+  static constexpr std::string_view tables[] = {"point", "spot-fixed", "all"};
+  auto table = media::cli::parse_choice(a.tables, tables);
+  if (!table) throw Failure{"--tables " + table.error().message, 2};
+  o.spot_layers = table.value() != 0;
   o.threads = a.threads;
   const media::Medium medium = resolve_medium(a.medium);
   if (medium.terms().empty()) throw Failure{"medium '" + a.medium + "' has no phase terms: nothing to tabulate"};

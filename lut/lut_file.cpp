@@ -72,7 +72,7 @@ class MemoryOStream final : public Imf::OStream {
 
 class MemoryIStream final : public Imf::IStream {
  public:
-  MemoryIStream(const std::string& name, const std::string& bytes) : Imf::IStream(name.c_str()), bytes_(bytes) {}
+  MemoryIStream(const std::string& name, std::string_view bytes) : Imf::IStream(name.c_str()), bytes_(bytes) {}
   bool read(char c[], int n) override {
     const std::uint64_t size = bytes_.size();
     if (n < 0 || pos_ > size || std::uint64_t(n) > size - pos_) throw Iex::InputExc("unexpected end of file");
@@ -84,7 +84,7 @@ class MemoryIStream final : public Imf::IStream {
   void seekg(std::uint64_t pos) override { pos_ = pos; }  // past the end is allowed; reads then throw
 
  private:
-  const std::string& bytes_;
+  std::string_view bytes_;
   std::uint64_t pos_ = 0;
 };
 
@@ -94,7 +94,7 @@ struct ImageBox {
   std::int64_t x0, y0, x1, y1;
 };
 
-std::int32_t le_i32(const std::string& b, std::size_t at) {
+std::int32_t le_i32(std::string_view b, std::size_t at) {
   std::uint32_t v = 0;
   for (int i = 3; i >= 0; --i) v = (v << 8) | std::uint8_t(b[at + std::size_t(i)]);
   std::int32_t s;
@@ -102,9 +102,52 @@ std::int32_t le_i32(const std::string& b, std::size_t at) {
   return s;
 }
 
+// The value size OpenEXR 3 reads for a fixed-size attribute type, or −1 (variable or unknown:
+// unknown types are read as opaque blobs of the declared size).
+int fixed_attribute_size(std::string_view type) {
+  static constexpr std::pair<std::string_view, int> sizes[] = {
+      {"box2i", 16},       {"box2f", 16},     {"compression", 1}, {"lineOrder", 1}, {"envmap", 1},
+      {"deepImageState", 1}, {"chromaticities", 32}, {"double", 8}, {"float", 4},   {"int", 4},
+      {"keycode", 28},     {"m33f", 36},      {"m33d", 72},       {"m44f", 64},     {"m44d", 128},
+      {"rational", 8},     {"tiledesc", 9},   {"timecode", 8},    {"v2i", 8},       {"v2f", 8},
+      {"v2d", 16},         {"v3i", 12},       {"v3f", 12},        {"v3d", 24}};
+  for (const auto& [t, n] : sizes) {
+    if (t == type) return n;
+  }
+  return -1;
+}
+
+// A chlist value exactly: entries (name\0 + 16 bytes), then one \0 as its last byte.
+bool chlist_fills(std::string_view v) {
+  std::size_t q = 0;
+  while (q < v.size() && v[q] != '\0') {
+    const std::size_t nul = v.find('\0', q);
+    if (nul == std::string_view::npos) return false;
+    q = nul + 1 + 16;
+  }
+  return q + 1 == v.size();
+}
+
+// A preview value exactly: width, height (uint32), then 4 bytes per pixel.
+bool preview_fills(std::string_view v) {
+  if (v.size() < 8) return false;
+  std::uint64_t w = 0, h = 0;
+  for (int i = 3; i >= 0; --i) {
+    w = (w << 8) | std::uint8_t(v[std::size_t(i)]);
+    h = (h << 8) | std::uint8_t(v[4 + std::size_t(i)]);
+  }
+  return (v.size() - 8) % 4 == 0 && w * h == (v.size() - 8) / 4;  // w, h < 2^32: w·h is exact
+}
+
+std::string printable_name(std::string_view s) {
+  std::string out;
+  for (char c : s) out += (std::uint8_t(c) < 0x20 || c == 0x7f) ? '?' : c;
+  return out;
+}
+
 // Walks the single-part header's attribute list (name\0 type\0 int32 size, value), bounds-checked,
 // and returns the data window, or an Error for anything that is not a single-part scanline EXR.
-Result<ImageBox> precheck_header(const std::string& b, const std::string& where) {
+Result<ImageBox> precheck_header(std::string_view b, const std::string& where) {
   if (b.size() < 8 || le_i32(b, 0) != 20000630) {
     return Error{ErrorCode::io_read, where + "not an OpenEXR file (bad magic number)"};
   }
@@ -119,8 +162,8 @@ Result<ImageBox> precheck_header(const std::string& b, const std::string& where)
   std::size_t p = 8;
   auto read_cstr = [&](std::string& out) {
     const std::size_t end = b.find('\0', p);
-    if (end == std::string::npos || end - p > 255) return false;
-    out.assign(b, p, end - p);
+    if (end == std::string_view::npos || end - p > 255) return false;
+    out.assign(b.substr(p, end - p));
     p = end + 1;
     return true;
   };
@@ -134,9 +177,33 @@ Result<ImageBox> precheck_header(const std::string& b, const std::string& where)
     const std::int32_t size = le_i32(b, p);
     p += 4;
     if (size < 0 || std::size_t(size) > b.size() - p) return Error{ErrorCode::io_read, truncated};
+    // OpenEXR reads the value of a fixed-size type by its type, not by the declared size, and a
+    // chlist up to its terminator: a size that disagrees would make OpenEXR's walk and this one
+    // part ways (fuzz_lut_file: a 260-byte "float" sent OpenEXR into a string of garbage length,
+    // 10 s of memset).  So such a size is an error here.
+    const int fixed = fixed_attribute_size(type);
+    if ((fixed >= 0 && size != fixed) || (type == "chlist" && !chlist_fills(b.substr(p, std::size_t(size)))) ||
+        (type == "preview" && !preview_fills(b.substr(p, std::size_t(size))))) {
+      return Error{ErrorCode::io_read, where + "malformed OpenEXR header: attribute '" + printable_name(name) +
+                                           "' of type " + printable_name(type) + " has size " + std::to_string(size)};
+    }
     if (name == "dataWindow") {
       if (type != "box2i" || size != 16) return Error{ErrorCode::io_read, where + "malformed dataWindow attribute"};
       box = ImageBox{le_i32(b, p), le_i32(b, p + 4), le_i32(b, p + 8), le_i32(b, p + 12)};
+    } else if (name == "channels" && type == "chlist") {
+      // Entries: name\0, then 16 bytes (pixel type, pLinear, reserved, x/y sampling); a final \0.
+      // OpenEXR sizes its line buffers by the channel list, so count it before OpenEXR reads it.
+      int count = 0;
+      for (std::size_t q = p, end = p + std::size_t(size); q < end && b[q] != '\0'; ++count) {
+        const std::size_t nul = b.find('\0', q);
+        if (nul == std::string_view::npos || nul >= end) break;
+        q = nul + 1 + 16;
+      }
+      if (count > lut_file_max_terms) {
+        return Error{ErrorCode::invalid_data, where + "the image has " + std::to_string(count) +
+                                                  " channels (a LUT file has at most " +
+                                                  std::to_string(lut_file_max_terms) + ", one per phase term)"};
+      }
     }
     p += std::size_t(size);
   }
@@ -168,7 +235,7 @@ Result<T> get_attr(const Imf::Header& h, const char* name, const char* want,
 
 Error invalid(const std::string& where, const std::string& what) { return Error{ErrorCode::invalid_data, where + what}; }
 
-Result<LoadedLut> decode(const std::string& bytes, const std::string& path) {
+Result<LoadedLut> decode(std::string_view bytes, const std::string& path) {
   const std::string where = path + ": ";
   auto box = precheck_header(bytes, where);
   if (!box) return box.error();
@@ -307,10 +374,27 @@ Result<LoadedLut> decode(const std::string& bytes, const std::string& path) {
 
   // Pixels: [row][ix][term] with row = layer·nz + iz is data()'s layout.  HALF channels are read
   // through FLOAT slices (OpenEXR's half → float conversion is exact).
+  // Before allocating the table: the file must hold every chunk, and its size must be able to
+  // encode the table at all — no lossless EXR compression expands more than deflate's 1032:1, so
+  // a table over lut_file_max_expansion × the file size (a few-kB header claiming gigabytes) is
+  // rejected instead of zero-filling that much memory.
   const std::size_t nt = std::size_t(terms);
-  std::vector<float> data(std::size_t(width) * std::size_t(height) * nt);
+  const std::uint64_t texels = std::uint64_t(width) * std::uint64_t(height) * nt;
   try {
     if (!file->isComplete()) return Error{ErrorCode::io_read, where + "truncated: the pixel data are incomplete"};
+  } catch (const std::exception& e) {
+    return Error{ErrorCode::io_read, where + "cannot read pixel data: " + e.what()};
+  }
+  const std::uint64_t stored = texels * (pixel == Imf::HALF ? 2u : 4u);
+  if (stored > std::uint64_t(lut_file_max_expansion) * bytes.size() + (std::uint64_t(1) << 20)) {
+    return invalid(where, "the header declares " + std::to_string(width) + "x" + std::to_string(height) + " texels x " +
+                              std::to_string(terms) + " channels (" + std::to_string(stored) +
+                              " bytes of pixel data) but the file has only " + std::to_string(bytes.size()) +
+                              " bytes (more than " + std::to_string(lut_file_max_expansion) +
+                              ":1 cannot be lossless EXR compression)");
+  }
+  std::vector<float> data(texels);
+  try {
     Imf::FrameBuffer fb;
     for (int c = 0; c < terms; ++c) {
       fb.insert(channel_name(c), Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(data.data() + c), nt * sizeof(float),
@@ -414,13 +498,36 @@ Result<bool> save_lut(const MediumLut& lut, const std::string& path, const LutFi
   }
 }
 
+namespace {
+
+// Messages quote the file's own strings (attributes, OpenEXR's exception texts): keep them on one
+// line (fuzz_lut_file found a parameterisation attribute with a newline split the message).
+Result<LoadedLut> one_line(Result<LoadedLut> r) {
+  if (r.ok()) return r;
+  Error e = r.error();
+  for (char& c : e.message) {
+    if (c == '\n' || c == '\r' || c == '\0') c = ' ';
+  }
+  return e;
+}
+
+}  // namespace
+
 Result<LoadedLut> load_lut(const std::string& path) {
   try {
     auto bytes = io::read_file(path);
     if (!bytes) return bytes.error();
-    return decode(bytes.value(), path);
+    return one_line(decode(bytes.value(), path));
   } catch (const std::exception& e) {  // e.g. std::bad_alloc
-    return Error{ErrorCode::io_read, path + ": " + e.what()};
+    return one_line(Error{ErrorCode::io_read, path + ": " + e.what()});
+  }
+}
+
+Result<LoadedLut> load_lut_from_memory(std::string_view bytes, const std::string& name) {
+  try {
+    return one_line(decode(bytes, name));
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc
+    return one_line(Error{ErrorCode::io_read, name + ": " + e.what()});
   }
 }
 

@@ -36,7 +36,10 @@
 //                 table whose f16 data are not exactly representable in binary16.
 // The message names the file and the attribute or texel at fault.
 //
-// Limits the loader enforces before allocating: nx, nz ∈ [8, 16384], at most 256 terms.
+// Limits the loader enforces before allocating: nx, nz ∈ [8, 16384], at most 256 terms (and image
+// channels), and pixel data of at most lut_file_max_expansion × the file size + 1 MiB (no lossless
+// OpenEXR compression expands more than deflate's 1032:1; a tiny file claiming gigabytes is
+// rejected as invalid_data instead of being allocated).
 // Saves are atomic: the file is encoded in memory, written to a temporary next to `path`, synced
 // and renamed over it; on failure the temporary is removed and `path` is untouched.
 #ifndef POLYVOL_LUT_LUT_FILE_H
@@ -62,6 +65,7 @@ inline constexpr std::string_view lut_parameterisation =
 
 inline constexpr int lut_file_max_size = 16384;  // nx, nz upper limit accepted by load_lut
 inline constexpr int lut_file_max_terms = 256;
+inline constexpr int lut_file_max_expansion = 4096;  // stored pixel bytes per file byte, at most
 
 // Metadata stored next to the table.
 struct LutFileInfo {
@@ -78,6 +82,10 @@ struct LoadedLut {
 Result<bool> save_lut(const MediumLut& lut, const std::string& path, const LutFileInfo& info);
 // Reads and validates a LUT file.
 Result<LoadedLut> load_lut(const std::string& path);
+// The same for a file's bytes already in memory (an archive member, a network buffer, a fuzzer's
+// input); `name` stands for the path in messages.  Same checks, limits and errors, except that
+// io_open cannot occur.
+Result<LoadedLut> load_lut_from_memory(std::string_view bytes, const std::string& name = "(memory)");
 
 }  // namespace media
 

@@ -3,8 +3,11 @@
 // normalisation) or from Lorenz–Mie theory for water droplets at 550 nm (media/mie.h).
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -12,85 +15,40 @@
 #include <string>
 #include <vector>
 
+#include "../io/atomic_write.h"
 #include "media/fit.h"
 #include "media/medium_json.h"
 #include "media/mie.h"
+#include "media/phase_curve_csv.h"
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) out.push_back(trim(f));
-  return out;
-}
-
-double parse_number(const std::string& s, const std::string& where) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size()) throw std::runtime_error(where + ": not a number: '" + s + "'");
-  if (!std::isfinite(v)) throw std::runtime_error(where + ": non-finite value '" + s + "'");
-  return v;
-}
-
-// Reads "theta_deg,value" or "mu,value" (header line first; blank lines and '#' comments skipped).
+// Reads "theta_deg,value" or "mu,value" (header line first; blank lines and '#' comments skipped;
+// the format and its checks are media::parse_phase_curve_csv's, media/phase_curve_csv.h).
 media::PhaseCurve read_csv(const std::string& path) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error("cannot open '" + path + "': is a directory");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  std::string line;
-  int line_no = 0;
-  bool header = false;
-  bool theta = false;
-  std::vector<double> x, v;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    const std::vector<std::string> f = split(t);
-    const std::string where = path + ":" + std::to_string(line_no);
-    if (!header) {
-      if (f.size() != 2 || (f[0] != "theta_deg" && f[0] != "mu") || f[1] != "value") {
-        throw std::runtime_error(where + ": header must be 'theta_deg,value' or 'mu,value'");
-      }
-      theta = f[0] == "theta_deg";
-      header = true;
-      continue;
-    }
-    if (f.size() != 2) throw std::runtime_error(where + ": expected 2 columns, got " + std::to_string(f.size()));
-    const double a = parse_number(f[0], where);
-    const double b = parse_number(f[1], where);
-    if (b < 0.0) throw std::runtime_error(where + ": negative value " + f[1]);
-    if (theta && (a < 0.0 || a > 180.0)) throw std::runtime_error(where + ": theta_deg " + f[0] + " outside [0, 180]");
-    if (!x.empty() && !(a > x.back())) {
-      throw std::runtime_error(where + ": " + (theta ? "theta_deg" : "mu") + " not strictly increasing (" + f[0] + ")");
-    }
-    x.push_back(a);
-    v.push_back(b);
-  }
-  if (!header) throw std::runtime_error(path + ": empty file (no header)");
-  if (x.size() < 8) throw std::runtime_error(path + ": too few samples (" + std::to_string(x.size()) + ", need >= 8)");
-  media::PhaseCurve c;
-  if (theta) {  // θ increasing → μ decreasing: reverse
-    for (std::size_t i = x.size(); i-- > 0;) {
-      c.mu.push_back(std::cos(x[i] * MEDIA_PI / 180.0));
-      c.value.push_back(v[i]);
-    }
-    // cos rounds: keep the ends exact and the order strict.
-    if (x.back() == 180.0) c.mu.front() = -1.0;
-    if (x.front() == 0.0) c.mu.back() = 1.0;
-  } else {
-    c.mu = x;
-    c.value = v;
-  }
-  return c;
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::runtime_error("cannot read '" + path + "'");
+  auto curve = media::parse_phase_curve_csv(text.str(), path);
+  if (!curve) throw std::runtime_error(curve.error().message);
+  return std::move(curve).value();
+}
+
+// Fails early (before a long fit) if `path` cannot be created: a directory, a missing or
+// read-only folder.  Leaves nothing behind (as polyvol-bake's preflight).
+void preflight_output(const std::string& option, const std::string& path) {
+  if (path.empty()) return;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error("cannot write " + path + ": is a directory");
+  const std::string tmp = media::io::temporary_path_for(path);
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error(option + ": cannot create " + path + ": " + std::strerror(errno));
+  std::fclose(f);
+  std::remove(tmp.c_str());
 }
 
 struct MieSpec {
@@ -182,6 +140,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (csv.empty() && !(*o_mie)) throw std::runtime_error("need --csv FILE or --mie-diameter UM");
+    preflight_output("--out", out);
+    preflight_output("--curve-out", curve_out);
     const media::PhaseCurve curve = csv.empty() ? mie_curve(mie, angles) : read_csv(csv);
     media::FitOptions opt;
     opt.lobes = lobes;
@@ -213,8 +173,7 @@ int main(int argc, char** argv) {
       std::printf("wrote %s\n", out.c_str());
     }
     if (!curve_out.empty()) {
-      std::ofstream f(curve_out);
-      if (!f) throw std::runtime_error("cannot write '" + curve_out + "'");
+      std::ostringstream f;
       double integral = 0.0;
       for (std::size_t i = 0; i + 1 < curve.mu.size(); ++i) {
         integral += 0.5 * (curve.mu[i + 1] - curve.mu[i]) * (curve.value[i] + curve.value[i + 1]);
@@ -225,7 +184,8 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < curve.mu.size(); ++i) {
         f << curve.mu[i] << ',' << curve.value[i] / integral << ',' << media::evaluate_fit(r, curve.mu[i]) << '\n';
       }
-      if (!f) throw std::runtime_error("writing '" + curve_out + "' failed");
+      auto w = media::io::write_file_atomic(curve_out, f.str());  // whole or not at all
+      if (!w) throw std::runtime_error(w.error().message);
       std::printf("wrote %s\n", curve_out.c_str());
     }
   } catch (const std::exception& e) {

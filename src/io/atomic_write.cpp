@@ -1,5 +1,6 @@
 #include "atomic_write.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -40,6 +41,12 @@ Result<bool> write_file_atomic(const std::string& path, const std::string& bytes
 }
 
 Result<std::string> read_file(const std::string& path) {
+  // std::ifstream opens a directory on Linux and then reads nothing: say so instead of handing an
+  // empty "file" to a parser.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    return Error{ErrorCode::io_open, "cannot open " + path + ": " + std::strerror(EISDIR)};
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{ErrorCode::io_open, "cannot open " + path + ": " + std::strerror(errno)};
   std::ostringstream s;

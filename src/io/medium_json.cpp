@@ -16,10 +16,35 @@ using nlohmann::json;
 
 std::string type_name(const json& j) { return j.type_name(); }
 
+// User strings quoted in messages: control characters escaped (\n, \xHH), so that a key or value
+// with a newline cannot split the one-line message (found by tests/fuzz/fuzz_lut_file.cpp, which
+// reads media from LUT headers).
+std::string printable(std::string_view s) {
+  static const char hex[] = "0123456789abcdef";
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 void only_keys(const json& obj, const std::string& path, const std::set<std::string>& allowed) {
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     if (!allowed.count(it.key())) {
-      fail(path + "." + it.key(), "present", "unknown key (schema version 1)");
+      fail(path + "." + printable(it.key()), "present", "unknown key (schema version 1)");
     }
   }
 }
@@ -61,7 +86,7 @@ PhaseTerm term_from_json(const json& t, const std::string& path) {
   if (!type_j.is_string()) fail(path + ".type", type_name(type_j), "must be a string");
   const std::string type_s = type_j.get<std::string>();
   const auto type = phase_type_from_string(type_s);
-  if (!type) fail(path + ".type", type_s, "unknown phase type");
+  if (!type) fail(path + ".type", printable(type_s), "unknown phase type");
   PhaseTerm term;
   term.sigma_s = rgb(required(t, path, "sigma_s"), path + ".sigma_s");
   term.phase.type = *type;
@@ -133,13 +158,20 @@ Medium medium_from_json(std::string_view text) {
     j = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     fail("json", std::to_string(e.byte) + " (byte)", std::string("parse error: ") + e.what());
+  } catch (const json::exception& e) {
+    // e.g. out_of_range.406 "number overflow parsing '1e400'": also a parse error for the caller
+    // (a ValidationError, as documented; it used to escape load_medium's Result as json::exception).
+    fail("json", "invalid", std::string("parse error: ") + e.what());
   }
   const std::string root = "medium";
   if (!j.is_object()) fail(root, type_name(j), "must be a JSON object");
   only_keys(j, root, {"polyvol_medium", "name", "mode", "absorption", "terms"});
   const json& ver = required(j, root, "polyvol_medium");
   if (!ver.is_number_integer() || ver.get<long long>() != 1) {
-    fail(root + ".polyvol_medium", ver.dump(), "unsupported schema version (expected 1)");
+    // Quote scalars only: dump() of a deeply nested array recurses once per level (a 100 kB
+    // "[[[[…" overflowed the stack here).
+    fail(root + ".polyvol_medium", ver.is_primitive() ? ver.dump() : type_name(ver),
+         "unsupported schema version (expected 1)");
   }
   std::string name;
   if (j.contains("name")) {
@@ -150,7 +182,7 @@ Medium medium_from_json(std::string_view text) {
   if (j.contains("mode")) {
     if (!j["mode"].is_string()) fail(root + ".mode", type_name(j["mode"]), "must be a string");
     const auto m = phase_mode_from_string(j["mode"].get<std::string>());
-    if (!m) fail(root + ".mode", j["mode"].get<std::string>(), "must be \"physical\" or \"gameworks\"");
+    if (!m) fail(root + ".mode", printable(j["mode"].get<std::string>()), "must be \"physical\" or \"gameworks\"");
     mode = *m;
   }
   const Rgb absorption = rgb(required(j, root, "absorption"), root + ".absorption");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_parse.h"
 #include "media/media.h"
 
 namespace {
@@ -43,9 +44,16 @@ int main(int argc, char** argv) {
   std::string json_out;
   app.add_option("--medium", medium, "a preset name or a medium JSON file (default: all presets)");
   app.add_option("--depth", depth, "view-segment length in world units (metres for presets)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(media::cli::positive_finite_error, "POSITIVE"));
   app.add_option("--json", json_out, "also write the medium as JSON to this file (needs --medium)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // One line on stderr, exit status 2 (CLI11_PARSE printed two lines and CLI11's own codes).
+    std::fprintf(stderr, "polyvol-media: %s\n", media::cli::one_line(e.what()).c_str());
+    return 2;
+  }
   try {
     std::vector<media::Medium> list;
     if (medium.empty()) {

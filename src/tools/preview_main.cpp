@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_parse.h"
 #include "media/media.h"
 #include "media/point_lut.h"
 #include "media/spot.h"
@@ -40,8 +41,16 @@ int main(int argc, char** argv) {
   app.add_option("--height", height, "image height")->check(CLI::Range(16, 4096))->capture_default_str();
   app.add_option("--table-x", table_x, "table texels along x")->check(CLI::Range(8, 8192))->capture_default_str();
   app.add_option("--table-z", table_z, "table texels along z")->check(CLI::Range(8, 8192))->capture_default_str();
-  app.add_option("--exposure", exposure, "exposure multiplier")->check(CLI::PositiveNumber)->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--exposure", exposure, "exposure multiplier")->check(CLI::Validator(media::cli::positive_finite_error, "POSITIVE"))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // One line on stderr, exit status 2 (CLI11_PARSE printed two lines and CLI11's own codes).
+    std::fprintf(stderr, "polyvol-preview: %s\n", media::cli::one_line(e.what()).c_str());
+    return 2;
+  }
   try {
     media::Medium m;
     if (auto p = media::presets::by_name(medium_spec)) {

@@ -1,0 +1,312 @@
+// Every polyvol CLI on hostile input (issue 9): missing or unreadable files, corrupt or truncated
+// EXR / JSON / CSV, bad flag values and unwritable outputs must give a non-zero exit status,
+// exactly one line on stderr that starts with the tool's name and names the problem, and no
+// output or temporary file left behind.  One TEST per family of cases; each case runs in a fresh
+// working directory (polyvol-preview's default output goes to the current directory), whose
+// contents are compared before and after.  The executables come from tests/cmake/reliability.cmake
+// (POLYVOL_<TOOL>_EXE); a tool that this build does not make is skipped.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "lut_file.h"
+#include "media/medium_json.h"
+#include "media/presets.h"
+
+namespace media {
+namespace {
+
+namespace fs = std::filesystem;
+
+#ifdef POLYVOL_BAKE_EXE
+constexpr const char* bake = POLYVOL_BAKE_EXE;
+#else
+constexpr const char* bake = nullptr;
+#endif
+#ifdef POLYVOL_FIT_EXE
+constexpr const char* fit = POLYVOL_FIT_EXE;
+#else
+constexpr const char* fit = nullptr;
+#endif
+#ifdef POLYVOL_MEDIA_EXE
+constexpr const char* media_exe = POLYVOL_MEDIA_EXE;
+#else
+constexpr const char* media_exe = nullptr;
+#endif
+#ifdef POLYVOL_PREVIEW_EXE
+constexpr const char* preview = POLYVOL_PREVIEW_EXE;
+#else
+constexpr const char* preview = nullptr;
+#endif
+#ifdef POLYVOL_SHADERGEN_EXE
+constexpr const char* shadergen = POLYVOL_SHADERGEN_EXE;
+#else
+constexpr const char* shadergen = nullptr;
+#endif
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q.append("'\\''");
+    } else {
+      q.push_back(c);
+    }
+  }
+  return q + "'";
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_bytes(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+// Every path under `dir`, recursively (so temporaries inside sub-folders count too).
+std::set<std::string> tree(const fs::path& dir) {
+  std::set<std::string> s;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) s.insert(fs::relative(e.path(), dir).string());
+  return s;
+}
+
+struct Case {
+  const char* exe;  // may be null: the tool is not built
+  std::string tool;
+  std::vector<std::string> args;
+  std::string expect;  // a substring the stderr line must contain (the problem named)
+};
+
+class CliErrors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / ("polyvol_cli_errors_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(work());
+    make_inputs();
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::permissions(work() / "ro", fs::perms::owner_all, ec);
+    fs::remove_all(root_, ec);
+  }
+  fs::path work() const { return root_ / "work"; }
+  std::string w(const std::string& name) const { return (work() / name).string(); }
+
+  // The inputs every family draws on, all inside work/.
+  void make_inputs() {
+    write_bytes(work() / "fog.json", to_json(*presets::by_name("fog")));
+    const std::string fog = read_bytes(work() / "fog.json");
+    write_bytes(work() / "truncated.json", fog.substr(0, fog.size() / 2));
+    write_bytes(work() / "garbage.bin", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR\xff\xfe", 18));
+    write_bytes(work() / "empty", "");
+    write_bytes(work() / "deep.json", "{\"polyvol_medium\": " + std::string(200000, '[') + std::string(200000, ']') + "}");
+    write_bytes(work() / "bad_g.json", "{\"polyvol_medium\": 1, \"absorption\": [0, 0, 0], \"terms\": [{\"type\": "
+                                       "\"henyey_greenstein\", \"sigma_s\": [0.1, 0.1, 0.1], \"g\": 1.5}]}");
+    LutOptions o;
+    o.nx = 8;
+    o.nz = 8;
+    o.threads = 1;
+    ASSERT_TRUE(save_lut(MediumLut::build(*presets::by_name("fog"), o), w("good.exr"), {0.5, 10}).ok());
+    const std::string exr = read_bytes(work() / "good.exr");
+    write_bytes(work() / "truncated.exr", exr.substr(0, exr.size() * 3 / 4));
+    write_bytes(work() / "header_only.exr", exr.substr(0, 300));
+    std::string flipped = exr;
+    for (std::size_t i = 40; i < 200; i += 7) flipped[i] = char(flipped[i] ^ 0x5a);
+    write_bytes(work() / "corrupt.exr", flipped);
+    std::string rows = "theta_deg,value\n";
+    for (int i = 0; i <= 8; ++i) rows += std::to_string(i * 22.5) + "," + std::to_string(1.0 / (1 + i)) + "\n";
+    write_bytes(work() / "good.csv", rows);
+    write_bytes(work() / "truncated.csv", rows.substr(0, rows.size() / 2));
+    write_bytes(work() / "nul.csv", std::string("mu,value\n-1,1\n-0.5,1") + '\0' + "2\n");
+    write_bytes(work() / "bad_header.csv", "angle,value\n" + rows.substr(16));
+    write_bytes(work() / "nan.csv", "mu,value\n-1,nan\n");
+    fs::create_directories(work() / "adir");
+    write_bytes(work() / "afile", "x");
+    fs::create_directories(work() / "ro");
+  }
+
+  struct Run {
+    int status = -1;
+    std::string out, err;
+  };
+  Run run(const Case& c) const {
+    std::string cmd = "cd " + shell_quote(work().string()) + " && " + shell_quote(c.exe);
+    for (const std::string& a : c.args) cmd += " " + shell_quote(a);
+    const fs::path out = root_ / "stdout", err = root_ / "stderr";
+    cmd += " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null";
+    const int s = std::system(cmd.c_str());
+    Run r;
+    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + (WIFSIGNALED(s) ? WTERMSIG(s) : 0);
+    r.out = read_bytes(out);
+    r.err = read_bytes(err);
+    return r;
+  }
+
+  // Runs every case and checks the contract; returns how many ran (tools not built are skipped).
+  int check_all(const std::vector<Case>& cases) {
+    int ran = 0;
+    for (const Case& c : cases) {
+      if (!c.exe) continue;
+      ++ran;
+      std::string joined = c.tool;
+      for (const std::string& a : c.args) joined += " " + (a.size() > 60 ? a.substr(0, 60) + "..." : a);
+      SCOPED_TRACE(joined);
+      const std::set<std::string> before = tree(work());
+      const Run r = run(c);
+      EXPECT_NE(r.status, 0);
+      EXPECT_LT(r.status, 128) << "killed by a signal (crash)";
+      std::vector<std::string> lines;
+      std::istringstream in(r.err);
+      for (std::string l; std::getline(in, l);) lines.push_back(l);
+      if (lines.size() != 1) {
+        ADD_FAILURE() << "stderr must be exactly one line:\n" << r.err;
+        continue;
+      }
+      EXPECT_EQ(lines[0].rfind(c.tool + ": ", 0), 0u) << lines[0];
+      EXPECT_NE(lines[0].find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << lines[0];
+      EXPECT_EQ(tree(work()), before) << "the run created or removed files";
+    }
+    return ran;
+  }
+
+  fs::path root_;
+};
+
+TEST_F(CliErrors, MissingAndUnreadableInputs) {
+  std::vector<Case> cases = {
+      {bake, "polyvol-bake", {"--medium", w("missing.json"), "--out", w("o.exr")}, "missing.json"},
+      {bake, "polyvol-bake", {"--medium", w("adir"), "--out", w("o.exr")}, "Is a directory"},
+      {bake, "polyvol-bake", {"--check", w("missing.exr")}, "missing.exr"},
+      {bake, "polyvol-bake", {"--check", w("adir")}, "Is a directory"},
+      {fit, "polyvol-fit", {"--csv", w("missing.csv")}, "missing.csv"},
+      {fit, "polyvol-fit", {"--csv", w("adir")}, "is a directory"},
+      {media_exe, "polyvol-media", {"--medium", w("missing.json")}, "missing.json"},
+      {media_exe, "polyvol-media", {"--medium", w("adir")}, "Is a directory"},
+      {preview, "polyvol-preview", {"--medium", w("missing.json")}, "missing.json"},
+      {preview, "polyvol-preview", {"--medium", w("adir")}, "Is a directory"},
+      {shadergen, "polyvol-shadergen", {"--medium", w("missing.json"), "--out", w("o.glsl")}, "missing.json"},
+  };
+  if (::geteuid() != 0) {  // root reads mode-000 files
+    write_bytes(work() / "locked.json", read_bytes(work() / "fog.json"));
+    fs::permissions(work() / "locked.json", fs::perms::none);
+    cases.push_back({media_exe, "polyvol-media", {"--medium", w("locked.json")}, "locked.json"});
+    cases.push_back({bake, "polyvol-bake", {"--medium", w("locked.json"), "--out", w("o.exr")}, "locked.json"});
+  }
+  if (check_all(cases) == 0) GTEST_SKIP() << "no CLI built";
+}
+
+TEST_F(CliErrors, CorruptOrTruncatedFiles) {
+  const std::vector<Case> cases = {
+      {bake, "polyvol-bake", {"--check", w("truncated.exr")}, "truncated.exr"},
+      {bake, "polyvol-bake", {"--check", w("header_only.exr")}, "header_only.exr"},
+      {bake, "polyvol-bake", {"--check", w("corrupt.exr")}, "corrupt.exr"},
+      {bake, "polyvol-bake", {"--check", w("garbage.bin")}, "not an OpenEXR file"},
+      {bake, "polyvol-bake", {"--check", w("empty")}, "not an OpenEXR file"},
+      {bake, "polyvol-bake", {"--check", w("fog.json")}, "not an OpenEXR file"},
+      {bake, "polyvol-bake", {"--medium", w("truncated.json"), "--out", w("o.exr")}, "parse error"},
+      {bake, "polyvol-bake", {"--medium", w("deep.json"), "--out", w("o.exr")}, "polyvol_medium"},
+      {bake, "polyvol-bake", {"--medium", w("bad_g.json"), "--out", w("o.exr")}, "terms[0]"},
+      {fit, "polyvol-fit", {"--csv", w("truncated.csv")}, "truncated.csv:"},  // cut mid-line
+      {fit, "polyvol-fit", {"--csv", w("nul.csv")}, "not a number"},
+      {fit, "polyvol-fit", {"--csv", w("bad_header.csv")}, "header must be"},
+      {fit, "polyvol-fit", {"--csv", w("nan.csv")}, "non-finite"},
+      {fit, "polyvol-fit", {"--csv", w("garbage.bin")}, "garbage.bin"},
+      {fit, "polyvol-fit", {"--csv", w("empty")}, "empty file"},
+      {media_exe, "polyvol-media", {"--medium", w("truncated.json")}, "parse error"},
+      {media_exe, "polyvol-media", {"--medium", w("deep.json")}, "polyvol_medium"},
+      {media_exe, "polyvol-media", {"--medium", w("garbage.bin")}, "parse error"},
+      {media_exe, "polyvol-media", {"--medium", w("empty")}, "parse error"},
+      {preview, "polyvol-preview", {"--medium", w("bad_g.json")}, "terms[0]"},
+      {preview, "polyvol-preview", {"--medium", w("deep.json")}, "polyvol_medium"},
+      {shadergen, "polyvol-shadergen", {"--medium", w("truncated.json"), "--out", w("o.glsl")}, "parse error"},
+      {shadergen, "polyvol-shadergen", {"--medium", w("deep.json"), "--out", w("o.glsl")}, "polyvol_medium"},
+  };
+  if (check_all(cases) == 0) GTEST_SKIP() << "no CLI built";
+}
+
+TEST_F(CliErrors, BadFlagValues) {
+  const std::string out = w("o.exr");
+  const std::vector<Case> cases = {
+      {bake, "polyvol-bake", {"--medium", "fog", "--out", out, "--size", "8x8x8"}, "--size"},
+      {bake, "polyvol-bake", {"--medium", "fog", "--out", out, "--size", "4x4"}, "--size"},
+      {bake, "polyvol-bake", {"--medium", "fog", "--out", out, "--precision", "f64"}, "--precision"},
+      {bake, "polyvol-bake", {"--medium", "fog", "--out", out, "--tables", "spots"}, "--tables"},
+      {bake, "polyvol-bake", {"--medium", "fog", "--out", out, "--threads", "many"}, "--threads"},
+      {bake, "polyvol-bake", {"--medium", "fog", "--out", out, "--samples", "-1"}, "--samples"},
+      {bake, "polyvol-bake", {"--medium", "no-such-preset", "--out", out}, "no-such-preset"},
+      {bake, "polyvol-bake", {"--bogus"}, "--bogus"},
+      {fit, "polyvol-fit", {"--csv", w("good.csv"), "--lobes", "9"}, "--lobes"},
+      {fit, "polyvol-fit", {"--csv", w("good.csv"), "--starts", "0"}, "--starts"},
+      {fit, "polyvol-fit", {"--csv", w("good.csv"), "--model", "spline"}, "--model"},
+      {fit, "polyvol-fit", {"--mie-diameter", "nan"}, "--mie-diameter"},
+      {fit, "polyvol-fit", {"--mie-diameter", "-1"}, "--mie-diameter"},
+      {fit, "polyvol-fit", {"--mie-diameter", "10", "--mie-distribution", "weibull"}, "--mie-distribution"},
+      {fit, "polyvol-fit", {"--csv", w("good.csv"), "--mie-diameter", "10"}, "--csv"},
+      {fit, "polyvol-fit", {}, "need --csv"},
+      {media_exe, "polyvol-media", {"--depth", "nan"}, "--depth"},
+      {media_exe, "polyvol-media", {"--depth", "-1"}, "--depth"},
+      {media_exe, "polyvol-media", {"--depth", "1e999"}, "--depth"},
+      {media_exe, "polyvol-media", {"--depth", "abc"}, "--depth"},
+      {media_exe, "polyvol-media", {"--medium", "no-such-preset"}, "no-such-preset"},
+      {media_exe, "polyvol-media", {"--json", w("x.json")}, "--json needs --medium"},
+      {media_exe, "polyvol-media", {"--bogus"}, "--bogus"},
+      {preview, "polyvol-preview", {"--exposure", "nan"}, "--exposure"},
+      {preview, "polyvol-preview", {"--exposure", "inf"}, "--exposure"},
+      {preview, "polyvol-preview", {"--width", "5"}, "--width"},
+      {preview, "polyvol-preview", {"--height", "tall"}, "--height"},
+      {preview, "polyvol-preview", {"--table-x", "99999"}, "--table-x"},
+      {shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", w("o.glsl"), "--lut-size", "3x3"}, "--lut-size"},
+      {shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", w("o.glsl"), "--prefix", "1bad"}, "prefix"},
+  };
+  if (check_all(cases) == 0) GTEST_SKIP() << "no CLI built";
+}
+
+TEST_F(CliErrors, UnwritableOutputs) {
+  const std::string fast_preview[] = {"--width", "16", "--height", "16", "--table-x", "8", "--table-z", "8"};
+  auto pv = [&](const std::string& out) {
+    std::vector<std::string> a(std::begin(fast_preview), std::end(fast_preview));
+    a.push_back("--out");
+    a.push_back(out);
+    return a;
+  };
+  const std::string mie[] = {"--mie-diameter", "10", "--mie-angles", "16", "--starts", "1"};
+  auto ft = [&](const std::string& opt, const std::string& out) {
+    std::vector<std::string> a(std::begin(mie), std::end(mie));
+    a.push_back(opt);
+    a.push_back(out);
+    return a;
+  };
+  std::vector<std::string> dests = {w("missing/dir/o"), w("adir"), w("afile/o")};
+  if (::geteuid() != 0) {  // root writes into read-only folders
+    fs::permissions(work() / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+    dests.push_back(w("ro/o"));
+  }
+  std::vector<Case> cases;
+  for (const std::string& d : dests) {
+    const std::string why = d == w("adir") ? "directory" : d;  // the message names the path
+    cases.push_back({bake, "polyvol-bake", {"--medium", "fog", "--out", d, "--size", "8x8", "--samples", "10"}, why});
+    cases.push_back({fit, "polyvol-fit", ft("--out", d), why});
+    cases.push_back({fit, "polyvol-fit", ft("--curve-out", d), why});
+    cases.push_back({media_exe, "polyvol-media", {"--medium", "fog", "--json", d}, why});
+    cases.push_back({preview, "polyvol-preview", pv(d), why});
+    cases.push_back({shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", d}, why});
+  }
+  if (check_all(cases) == 0) GTEST_SKIP() << "no CLI built";
+}
+
+}  // namespace
+}  // namespace media
