@@ -7,3 +7,8 @@ endif()
 if(TARGET vulkan_knobs_test AND TARGET polyvol::vulkan)
   target_link_libraries(vulkan_knobs_test PRIVATE polyvol::vulkan)
 endif()
+
+# Resource hygiene: 100 context create/destroy cycles on a headless device (issue 9).
+if(TARGET vulkan_lifecycle_test AND TARGET polyvol::vulkan)
+  target_link_libraries(vulkan_lifecycle_test PRIVATE polyvol::vulkan polyvol::vk_headless)
+endif()
