@@ -74,6 +74,28 @@ class MediumLut {
   LutPrecision precision() const { return precision_; }
   const Medium& medium() const { return medium_; }
   const std::vector<float>& data() const { return data_; }
+
+  // The GPU layout (one definition for the renderer, the GPU tests and media::shadergen): a
+  // sampler2DArray of RGBA texels where four phase terms share a texel — term i of table layer l
+  // sits in array layer l·rgba_groups() + i/4, component i%4 (unused components 0); the returned
+  // data are [array layer][iz][ix][rgba].
+  int rgba_groups() const { return (channels() + 3) / 4; }
+  int rgba_array_layers() const { return layers_ * rgba_groups(); }
+  std::vector<float> pack_rgba() const {
+    const std::size_t nx = std::size_t(nx_), nz = std::size_t(nz_), groups = std::size_t(rgba_groups());
+    std::vector<float> out(std::size_t(rgba_array_layers()) * nz * nx * 4, 0.0f);
+    for (int l = 0; l < layers_; ++l) {
+      for (std::size_t iz = 0; iz < nz; ++iz) {
+        for (std::size_t ix = 0; ix < nx; ++ix) {
+          for (int i = 0; i < channels(); ++i) {
+            const std::size_t layer = std::size_t(l) * groups + std::size_t(i / 4);
+            out[((layer * nz + iz) * nx + ix) * 4 + std::size_t(i % 4)] = texel(l, int(ix), int(iz), i);
+          }
+        }
+      }
+    }
+    return out;
+  }
   float texel(int layer, int ix, int iz, int c) const {
     return data_[((std::size_t(layer) * nz_ + iz) * nx_ + ix) * channels() + c];
   }

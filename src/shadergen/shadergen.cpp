@@ -491,22 +491,6 @@ std::string generate_glsl(const Medium& medium, const Options& options) {
   return o;
 }
 
-std::vector<float> pack_lut_rgba(const MediumLut& lut) {
-  const int nt = lut.channels(), nx = lut.nx(), nz = lut.nz();
-  std::vector<float> out(std::size_t(lut.layers()) * std::size_t(lut_groups(nt)) * std::size_t(nz) * std::size_t(nx) * 4,
-                         0.0f);
-  for (int l = 0; l < lut.layers(); ++l) {
-    for (int i = 0; i < nt; ++i) {
-      const std::size_t layer = std::size_t(lut_array_layer(l, i, nt));
-      for (int iz = 0; iz < nz; ++iz) {
-        for (int ix = 0; ix < nx; ++ix) {
-          out[((layer * std::size_t(nz) + std::size_t(iz)) * std::size_t(nx) + std::size_t(ix)) * 4 + std::size_t(i % 4)] =
-              lut.texel(l, ix, iz, i);
-        }
-      }
-    }
-  }
-  return out;
-}
+std::vector<float> pack_lut_rgba(const MediumLut& lut) { return lut.pack_rgba(); }
 
 }  // namespace media::shadergen

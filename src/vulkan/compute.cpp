@@ -434,22 +434,8 @@ Result<bool> ComputePipeline::dispatch(uint32_t gx, uint32_t gy, uint32_t gz, co
 // ---- medium-only table ---------------------------------------------------------------------------
 
 std::vector<float> pack_medium_lut_rgba(const MediumLut& lut, uint32_t* layers) {
-  const int nt = lut.channels();
-  const int per = (nt + 3) / 4;
-  const int total = lut.layers() * per;
-  if (layers) *layers = uint32_t(total);
-  std::vector<float> out(std::size_t(total) * lut.nz() * lut.nx() * 4, 0.0f);
-  for (int L = 0; L < lut.layers(); ++L) {
-    for (int iz = 0; iz < lut.nz(); ++iz) {
-      for (int ix = 0; ix < lut.nx(); ++ix) {
-        for (int c = 0; c < nt; ++c) {
-          const int layer = L * per + c / 4;
-          out[((std::size_t(layer) * lut.nz() + iz) * lut.nx() + ix) * 4 + std::size_t(c % 4)] = lut.texel(L, ix, iz, c);
-        }
-      }
-    }
-  }
-  return out;
+  if (layers) *layers = uint32_t(lut.rgba_array_layers());
+  return lut.pack_rgba();
 }
 
 Result<SampledImage> upload_medium_lut(HeadlessDevice& device, const MediumLut& lut, VkFilter filter) {

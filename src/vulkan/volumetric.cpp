@@ -927,8 +927,7 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
   const Rgb st = med.sigma_t();
   g.sigma_t = glm::vec4(float(st[0]), float(st[1]), float(st[2]), 0.0f);
   g.lut_shape = glm::vec4(float(lut.peak_width()), float(lut.back_peak_width()), float(lut.nx()), float(lut.nz()));
-  const int groups = (nt + 3) / 4;
-  g.lut_layout = glm::ivec4(nt, lut.layers(), groups, MEDIA_GPU_LUT_MANUAL_BILINEAR);
+  g.lut_layout = glm::ivec4(nt, lut.layers(), lut.rgba_groups(), MEDIA_GPU_LUT_MANUAL_BILINEAR);
   for (int i = 0; i < nt; ++i) {
     const PhaseTerm& t = med.terms()[std::size_t(i)];
     glm::vec4 params;
@@ -943,16 +942,9 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
   dm->ubo = ub.value();
   std::memcpy(dm->ubo.mapped, &g, sizeof(g));
 
-  // The table as RGBA32F array layers: layer L·groups + i/4, component i%4 = term i.
-  const uint32_t nx = uint32_t(lut.nx()), nz = uint32_t(lut.nz()), layers = uint32_t(lut.layers() * groups);
-  std::vector<float> texels(std::size_t(layers) * nz * nx * 4, 0.0f);
-  for (int L = 0; L < lut.layers(); ++L)
-    for (uint32_t iz = 0; iz < nz; ++iz)
-      for (uint32_t ix = 0; ix < nx; ++ix)
-        for (int c = 0; c < nt; ++c) {
-          const std::size_t layer = std::size_t(L * groups + c / 4);
-          texels[((layer * nz + iz) * nx + ix) * 4 + std::size_t(c % 4)] = lut.texel(L, int(ix), int(iz), c);
-        }
+  // The table as RGBA32F array layers (MediumLut::pack_rgba: layer L·groups + i/4, component i%4).
+  const uint32_t nx = uint32_t(lut.nx()), nz = uint32_t(lut.nz()), layers = uint32_t(lut.rgba_array_layers());
+  const std::vector<float> texels = lut.pack_rgba();
   Result<ImageMem> im = make_image(m.info.physical_device, m.dev(), VK_FORMAT_R32G32B32A32_SFLOAT, {nx, nz}, layers,
                                    VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
   if (!im) return im.error();
