@@ -21,15 +21,7 @@ layout(std430, binding = 3) readonly buffer Lights { GpuSpotLight v[]; } lights;
 layout(std430, binding = 4) readonly buffer Rule { vec2 v[]; } rule;  // (x_k, w_k)
 layout(push_constant) uniform Push { uint n; uint nodes; } pc;
 
-// The medium hook (as medium_lut.glsl defines it, without the table).
-float media_point_sigma_s_phase(int channel, float mu) {
-  float sum = 0.0;
-  for (int i = 0; i < medium.lut_layout.x; ++i) {
-    vec4 s = medium.term_sigma_s[i], p = medium.term_params[i];
-    sum += s[channel] * phase_term_evaluate(int(s.w), p.x, p.y, p.z, p.w, mu);
-  }
-  return sum;
-}
+#include "media/glsl/medium_table.glsl"  // the medium hook (no table bound)
 
 void main() {
   uint i = gl_GlobalInvocationID.x;

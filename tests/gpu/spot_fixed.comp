@@ -22,24 +22,6 @@ layout(push_constant) uniform Push { uint n; } pc;
 
 #include "medium_lut.glsl"
 
-// Σ_i σ_s,i,c R_i and Σ_i σ_s,i,c |R_i| of table layer L at (x, z).
-float weighted_with_magnitude(int L, float x, float z, int c, out float magnitude) {
-  int nt = medium.lut_layout.x, per = medium.lut_layout.z;
-  float sum = 0.0;
-  magnitude = 0.0;
-  for (int a = 0; a < per; ++a) {
-    vec4 r = medium_lut_fetch(L * per + a, x, z);
-    for (int k = 0; k < 4; ++k) {
-      int i = 4 * a + k;
-      if (i < nt) {
-        sum += medium.term_sigma_s[i][c] * r[k];
-        magnitude += medium.term_sigma_s[i][c] * abs(r[k]);
-      }
-    }
-  }
-  return sum;
-}
-
 void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i >= pc.n) return;
@@ -66,9 +48,9 @@ void main() {
       if (ee == 0.0) continue;
       float z = point_lut_z_from_uy(u, ys[e], w);
       float a1, as, ac;
-      float s1 = weighted_with_magnitude(0, xs[e], z, c, a1);
-      float ss = weighted_with_magnitude(1, xs[e], z, c, as);
-      float sc = weighted_with_magnitude(2, xs[e], z, c, ac);
+      float s1 = medium_lut_weighted(0, xs[e], z, c, a1);
+      float ss = medium_lut_weighted(1, xs[e], z, c, as);
+      float sc = medium_lut_weighted(2, xs[e], z, c, ac);
       float fe = ee * point_lut_envelope(u, ys[e], w) * inv;
       float m_e;
       val[e] = spot_fixed_endpoint(fe, av, aw, co, s1, ss, sc, a1, as, ac, m_e);

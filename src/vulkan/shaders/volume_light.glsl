@@ -3,16 +3,6 @@
 // layers.  Include after volume_common.glsl.
 layout(std140, set = 1, binding = 0) uniform LightUbo { VolumeLightBlock light; };
 
-// Σ_i σ_s,i,c p_i(μ) (needed by the direct path of kernels/point_inscatter.h).
-float media_point_sigma_s_phase(int c, float mu) {
-  float s = 0.0;
-  for (int i = 0; i < medium.lut_layout.x; ++i) {
-    vec4 p = medium.term_params[i];
-    s += medium.term_sigma_s[i][c] * phase_term_evaluate(int(medium.term_sigma_s[i].w), p.x, p.y, p.z, p.w, mu);
-  }
-  return s;
-}
-
 #include "media/kernels/transmittance.h"
 #include "media/kernels/point_inscatter.h"
 #include "media/kernels/cone.h"
@@ -22,43 +12,10 @@ float media_point_sigma_s_phase(int c, float mu) {
 // MediumLut::conditioning_limit(): the κ above which a segment is integrated directly.
 #define MEDIA_VOLUME_KAPPA_LIMIT 2.0
 
-// MediumLut::sample: bilinear with clamp-to-edge, texel centres at (i + 0.5)/n, fp32 weights.
-vec4 lut_bilinear(int array_layer, float x, float z) {
-  float nx = medium.lut_shape.z, nz = medium.lut_shape.w;
-  float fs = clamp(lut_uv_from_unit(x, nx) * nx - 0.5, 0.0, nx - 1.0);
-  float ft = clamp(lut_uv_from_unit(z, nz) * nz - 0.5, 0.0, nz - 1.0);
-  int i0 = min(int(fs), int(nx) - 2), j0 = min(int(ft), int(nz) - 2);
-  float a = fs - float(i0), b = ft - float(j0);
-  vec4 v00 = texelFetch(lut_tex, ivec3(i0, j0, array_layer), 0);
-  vec4 v10 = texelFetch(lut_tex, ivec3(i0 + 1, j0, array_layer), 0);
-  vec4 v01 = texelFetch(lut_tex, ivec3(i0, j0 + 1, array_layer), 0);
-  vec4 v11 = texelFetch(lut_tex, ivec3(i0 + 1, j0 + 1, array_layer), 0);
-  return (1.0 - b) * ((1.0 - a) * v00 + a * v10) + b * ((1.0 - a) * v01 + a * v11);
-}
-
-// σ_s weights of channel c for the terms 4g … 4g + 3.
-vec4 term_weights(int g, int c) {
-  vec4 w = vec4(0.0);
-  for (int k = 0; k < 4; ++k) {
-    int i = 4 * g + k;
-    if (i < medium.lut_layout.x) w[k] = medium.term_sigma_s[i][c];
-  }
-  return w;
-}
-
-// Σ_i σ_s,i,c R_i(x, z) of table layer L (and Σ σ_s |R_i| in abs_sum).
-float weighted_tail(int table_layer, float x, float z, int c, out float abs_sum) {
-  float s = 0.0;
-  abs_sum = 0.0;
-  int groups = medium.lut_layout.z;
-  for (int g = 0; g < groups; ++g) {
-    vec4 r = lut_bilinear(table_layer * groups + g, x, z);
-    vec4 w = term_weights(g, c);
-    s += dot(r, w);
-    abs_sum += dot(abs(r), w);
-  }
-  return s;
-}
+// The table fetch, σ_s-weighted sums and the medium hook (one GLSL definition, shared with the
+// GPU tests); create_medium sets the manual-bilinear flag.
+#define MEDIA_GLSL_LUT lut_tex
+#include "media/glsl/medium_table.glsl"
 
 // Point light (no falloff) over [t_a, t_b], t_b finite: media::inscatter_point on the GPU (the
 // per-segment combination is kernels/point_inscatter.h, shared with the C++ path).
@@ -74,8 +31,8 @@ vec3 point_segment(vec3 v, float t_a, float t_b) {
     float u = st * h;
     float dummy;
     float ea = transmittance(st, pa), eb = transmittance(st, pb);
-    float sa = point_endpoint_term(ea, u, ya, w, weighted_tail(0, xa, point_lut_z_from_uy(u, ya, w), c, dummy));
-    float sb = eb > 0.0 ? point_endpoint_term(eb, u, yb, w, weighted_tail(0, xb, point_lut_z_from_uy(u, yb, w), c, dummy)) : 0.0;
+    float sa = point_endpoint_term(ea, u, ya, w, medium_lut_weighted(0, xa, point_lut_z_from_uy(u, ya, w), c, dummy));
+    float sb = eb > 0.0 ? point_endpoint_term(eb, u, yb, w, medium_lut_weighted(0, xb, point_lut_z_from_uy(u, yb, w), c, dummy)) : 0.0;
     float l;
     if (!point_combine(sa, sb, MEDIA_VOLUME_KAPPA_LIMIT, l)) {
       l = point_direct_segment(c, u, point_xi_from_y(ya), point_xi_width(ya, yb, dy, false), ea, 8);
@@ -166,9 +123,9 @@ vec3 spot_fixed_segment(vec3 v, float t_a, float t_b) {
       if (ee == 0.0) continue;
       float z = point_lut_z_from_uy(u, ys[e], w);
       float a1, as, ac;
-      float r1 = weighted_tail(0, xs[e], z, c, a1);
-      float rs = weighted_tail(1, xs[e], z, c, as);
-      float rc = weighted_tail(2, xs[e], z, c, ac);
+      float r1 = medium_lut_weighted(0, xs[e], z, c, a1);
+      float rs = medium_lut_weighted(1, xs[e], z, c, as);
+      float rc = medium_lut_weighted(2, xs[e], z, c, ac);
       float fe = ee * point_lut_envelope(u, ys[e], w) * inv;
       float m_e;
       val[e] = spot_fixed_endpoint(fe, av, aw, co, r1, rs, rc, a1, as, ac, m_e);
