@@ -7,12 +7,14 @@ namespace media::vk {
 
 Result<RenderSettings> quality_preset(std::string_view name) {
   RenderSettings s;
+  // No preset coarsens the mesh: mesh_divisor takes the farthest occluder under each coarse vertex,
+  // which widens openings by up to mesh_divisor texels — measured on dusty-room (128 × 72, 256²
+  // shadow map): low with mesh ÷ 4 15.4 dB, ÷ 2 19.0 dB; medium with ÷ 2 41.1 dB, ÷ 1 46.4 dB.
+  // It stays a knob for large shadow maps.
   if (name == "low") {
     s.internal_scale = 4;
-    s.mesh_divisor = 4;
   } else if (name == "medium") {
     s.internal_scale = 2;
-    s.mesh_divisor = 2;
   } else if (name == "high") {
     s.internal_scale = 2;
     s.temporal = true;

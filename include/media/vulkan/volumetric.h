@@ -126,8 +126,8 @@ struct RenderSettings {
 };
 
 // Named presets (docs/renderer.md has the measured errors):
-//   low    quarter resolution, bilateral, checkerboard depth, mesh 1/4, no MSAA, no temporal
-//   medium half resolution, bilateral, checkerboard depth, mesh 1/2
+//   low    quarter resolution, bilateral, checkerboard depth, full mesh, no MSAA, no temporal
+//   medium half resolution, bilateral, checkerboard depth, full mesh
 //   high   half resolution + temporal (bilateral fallback), full mesh
 //   ultra  full resolution, 4× MSAA (create() returns unsupported where 4 is not offered), full mesh
 // Unknown names: Error{ErrorCode::invalid_data, "preset: …"}.
