@@ -19,44 +19,14 @@
 #include "media/medium_json.h"
 #include "media/presets.h"
 #include "../src/io/atomic_write.h"
-#include "../src/tools/cli_parse.h"
+#include "../src/tools/cli_common.h"
 
 namespace {
 
-// A user-facing failure: main prints "polyvol-bake: <message>" on one line.
-struct Failure {
-  std::string message;
-  int exit_code = 1;
-};
-
-std::string one_line(std::string s) {
-  for (char& c : s) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return s;
-}
-
-int report(const Failure& f) {
-  std::fflush(stdout);
-  std::fprintf(stderr, "polyvol-bake: %s\n", one_line(f.message).c_str());
-  return f.exit_code;
-}
-
-std::string preset_list() {
-  std::string s;
-  for (const std::string& n : media::presets::names()) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
-media::Medium resolve_medium(const std::string& spec) {
-  if (auto p = media::presets::by_name(spec)) return *p;
-  auto m = media::load_medium(spec);
-  if (m) return m.value();
-  if (m.error().code == media::ErrorCode::io_open) {
-    throw Failure{"unknown medium '" + spec + "': not a preset (" + preset_list() + ") and " + m.error().message};
-  }
-  throw Failure{m.error().message};
-}
+using media::cli::Failure;
+using media::cli::preset_list;
+using media::cli::resolve_medium;
+int report(const Failure& f) { return media::cli::report("polyvol-bake", f); }
 
 std::pair<int, int> parse_size(const std::string& s) {
   auto size = media::cli::parse_size(s, 8, media::lut_file_max_size);

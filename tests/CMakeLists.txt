@@ -9,6 +9,9 @@ foreach(src IN LISTS polyvol_test_sources)
   if(name STREQUAL "fit_test" AND NOT TARGET polyvol::fit)
     continue()  # built only with POLYVOL_FIT (Ceres)
   endif()
+  if(name STREQUAL "cli_errors_test" AND NOT POLYVOL_TOOLS)
+    continue()  # runs the CLIs, built only with POLYVOL_TOOLS
+  endif()
   if(name MATCHES "^(gpu|vulkan|render)_" AND NOT POLYVOL_VULKAN)
     continue()  # built only with POLYVOL_VULKAN
   endif()

@@ -206,7 +206,7 @@ TEST_F(CliErrors, MissingAndUnreadableInputs) {
     cases.push_back({media_exe, "polyvol-media", {"--medium", w("locked.json")}, "locked.json"});
     cases.push_back({bake, "polyvol-bake", {"--medium", w("locked.json"), "--out", w("o.exr")}, "locked.json"});
   }
-  if (check_all(cases) == 0) GTEST_SKIP() << "no CLI built";
+  EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
 }
 
 TEST_F(CliErrors, CorruptOrTruncatedFiles) {
@@ -235,7 +235,7 @@ TEST_F(CliErrors, CorruptOrTruncatedFiles) {
       {shadergen, "polyvol-shadergen", {"--medium", w("truncated.json"), "--out", w("o.glsl")}, "parse error"},
       {shadergen, "polyvol-shadergen", {"--medium", w("deep.json"), "--out", w("o.glsl")}, "polyvol_medium"},
   };
-  if (check_all(cases) == 0) GTEST_SKIP() << "no CLI built";
+  EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
 }
 
 TEST_F(CliErrors, BadFlagValues) {
@@ -272,7 +272,7 @@ TEST_F(CliErrors, BadFlagValues) {
       {shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", w("o.glsl"), "--lut-size", "3x3"}, "--lut-size"},
       {shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", w("o.glsl"), "--prefix", "1bad"}, "prefix"},
   };
-  if (check_all(cases) == 0) GTEST_SKIP() << "no CLI built";
+  EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
 }
 
 TEST_F(CliErrors, UnwritableOutputs) {
@@ -305,7 +305,7 @@ TEST_F(CliErrors, UnwritableOutputs) {
     cases.push_back({preview, "polyvol-preview", pv(d), why});
     cases.push_back({shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", d}, why});
   }
-  if (check_all(cases) == 0) GTEST_SKIP() << "no CLI built";
+  EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
 }
 
 }  // namespace

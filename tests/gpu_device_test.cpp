@@ -45,10 +45,15 @@ TEST(GpuDevice, MessengerRecordsValidationErrors) {
 }
 
 TEST(GpuDevice, UnknownDeviceNameIsAnError) {
-  if (std::getenv("POLYVOL_VK_DEVICE")) GTEST_SKIP() << "POLYVOL_VK_DEVICE overrides device_name";
+  // POLYVOL_VK_DEVICE would override device_name: take it out of the environment for this call
+  // (and put it back), so the test runs whatever device the suite was pointed at.
+  const char* env = std::getenv("POLYVOL_VK_DEVICE");
+  const std::string saved = env ? env : "";
+  if (env) ::unsetenv("POLYVOL_VK_DEVICE");
   vk::HeadlessOptions o;
   o.device_name = "no such device 8d1f";
   Result<std::unique_ptr<vk::HeadlessDevice>> r = vk::HeadlessDevice::create(o);
+  if (env) ::setenv("POLYVOL_VK_DEVICE", saved.c_str(), 1);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::unsupported);
   EXPECT_NE(r.error().message.find("no such device 8d1f"), std::string::npos) << r.error().message;

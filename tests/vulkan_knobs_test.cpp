@@ -16,6 +16,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "media/vulkan/volumetric.h"
+#include "vulkan_caller.h"
 
 namespace {
 
@@ -26,174 +27,7 @@ using namespace media::vk;
 using namespace media;
 using namespace media::vk;
 
-// ---- a minimal caller: instance + validation + device with the features the context needs ----
-
-struct Caller {
-  VkInstance instance = VK_NULL_HANDLE;
-  VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
-  VkPhysicalDevice pd = VK_NULL_HANDLE;
-  VkDevice device = VK_NULL_HANDLE;
-  VkQueue queue = VK_NULL_HANDLE;
-  uint32_t family = 0;
-  VkCommandPool pool = VK_NULL_HANDLE;
-  VkPhysicalDeviceVulkan13Features f13{};
-  VkPhysicalDeviceFeatures2 f2{};
-  std::mutex mutex;
-  std::vector<std::string> messages;
-  std::string error;
-
-  static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT,
-                                                   VkDebugUtilsMessageTypeFlagsEXT,
-                                                   const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
-    auto* c = static_cast<Caller*>(user);
-    std::lock_guard<std::mutex> lock(c->mutex);
-    c->messages.emplace_back(data->pMessage ? data->pMessage : "?");
-    return VK_FALSE;
-  }
-
-  bool init() {
-    VkApplicationInfo app{};
-    app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
-    app.apiVersion = VK_API_VERSION_1_3;
-    const char* layer = "VK_LAYER_KHRONOS_validation";
-    const char* ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
-    VkDebugUtilsMessengerCreateInfoEXT mi{};
-    mi.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
-    mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
-    mi.pfnUserCallback = on_message;
-    mi.pUserData = this;
-    VkInstanceCreateInfo ii{};
-    ii.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
-    ii.pApplicationInfo = &app;
-    ii.enabledLayerCount = 1;
-    ii.ppEnabledLayerNames = &layer;
-    ii.enabledExtensionCount = 1;
-    ii.ppEnabledExtensionNames = &ext;
-    if (vkCreateInstance(&ii, nullptr, &instance) != VK_SUCCESS) return fail("vkCreateInstance (validation layer)");
-    auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-        vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
-    if (!create || create(instance, &mi, nullptr, &messenger) != VK_SUCCESS) return fail("debug messenger");
-    uint32_t n = 0;
-    vkEnumeratePhysicalDevices(instance, &n, nullptr);
-    std::vector<VkPhysicalDevice> pds(n);
-    vkEnumeratePhysicalDevices(instance, &n, pds.data());
-    for (VkPhysicalDevice p : pds) {
-      VkPhysicalDeviceProperties props;
-      vkGetPhysicalDeviceProperties(p, &props);
-      if (props.apiVersion < VK_API_VERSION_1_3) continue;
-      uint32_t qn = 0;
-      vkGetPhysicalDeviceQueueFamilyProperties(p, &qn, nullptr);
-      std::vector<VkQueueFamilyProperties> q(qn);
-      vkGetPhysicalDeviceQueueFamilyProperties(p, &qn, q.data());
-      for (uint32_t i = 0; i < qn; ++i) {
-        if (q[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) {
-          pd = p;
-          family = i;
-          break;
-        }
-      }
-      if (pd) break;
-    }
-    if (!pd) return fail("no Vulkan 1.3 device");
-    f13.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES;
-    f13.dynamicRendering = VK_TRUE;
-    f13.synchronization2 = VK_TRUE;
-    f2.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2;
-    f2.pNext = &f13;
-    f2.features.depthClamp = VK_TRUE;
-    f2.features.dualSrcBlend = VK_TRUE;
-    const float prio = 1.0f;
-    VkDeviceQueueCreateInfo qi{};
-    qi.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
-    qi.queueFamilyIndex = family;
-    qi.queueCount = 1;
-    qi.pQueuePriorities = &prio;
-    VkDeviceCreateInfo di{};
-    di.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
-    di.pNext = &f2;
-    di.queueCreateInfoCount = 1;
-    di.pQueueCreateInfos = &qi;
-    if (vkCreateDevice(pd, &di, nullptr, &device) != VK_SUCCESS) return fail("vkCreateDevice");
-    vkGetDeviceQueue(device, family, 0, &queue);
-    VkCommandPoolCreateInfo pi{};
-    pi.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
-    pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pi.queueFamilyIndex = family;
-    vkCreateCommandPool(device, &pi, nullptr, &pool);
-    return true;
-  }
-  bool fail(const std::string& what) {
-    error = what;
-    return false;
-  }
-  ~Caller() {
-    if (device) {
-      vkDeviceWaitIdle(device);
-      vkDestroyCommandPool(device, pool, nullptr);
-      vkDestroyDevice(device, nullptr);
-    }
-    if (messenger) {
-      auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
-          vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));
-      destroy(instance, messenger, nullptr);
-    }
-    if (instance) vkDestroyInstance(instance, nullptr);
-  }
-  std::vector<std::string> take_messages() {
-    std::lock_guard<std::mutex> lock(mutex);
-    return std::exchange(messages, {});
-  }
-  ContextCreateInfo context_info(VkExtent2D extent) const {
-    ContextCreateInfo ci;
-    ci.physical_device = pd;
-    ci.device = device;
-    ci.queue_family = family;
-    ci.upload_queue = queue;
-    ci.max_extent = extent;
-    ci.enabled_features = &f2;
-    return ci;
-  }
-  template <class F>
-  void submit(F&& record) {
-    VkCommandBufferAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-    ai.commandPool = pool;
-    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ai.commandBufferCount = 1;
-    VkCommandBuffer cmd;
-    vkAllocateCommandBuffers(device, &ai, &cmd);
-    VkCommandBufferBeginInfo bi{};
-    bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-    vkBeginCommandBuffer(cmd, &bi);
-    record(cmd);
-    vkEndCommandBuffer(cmd);
-    VkSubmitInfo si{};
-    si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &cmd;
-    vkQueueSubmit(queue, 1, &si, VK_NULL_HANDLE);
-    vkQueueWaitIdle(queue);
-    vkFreeCommandBuffers(device, pool, 1, &cmd);
-  }
-};
-
-Caller& caller() {
-  static Caller* c = [] {
-    auto* p = new Caller;
-    p->init();
-    return p;
-  }();
-  return *c;
-}
-
-uint32_t memory_type(VkPhysicalDevice pd, uint32_t bits, VkMemoryPropertyFlags f) {
-  VkPhysicalDeviceMemoryProperties mp;
-  vkGetPhysicalDeviceMemoryProperties(pd, &mp);
-  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i)
-    if ((bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & f) == f) return i;
-  return 0;
-}
+using namespace media::vk::test;
 
 
 struct HostBuffer {
@@ -497,7 +331,7 @@ double psnr_floor(const std::vector<float>& ref, VkExtent2D e, int s) {
 class VulkanKnobs : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!caller().device) GTEST_SKIP() << "no Vulkan device: " << caller().error;
+    if (!caller().device) GTEST_FAIL() << "no Vulkan device: " << caller().error;
     caller().take_messages();
   }
   void TearDown() override {

@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -12,60 +13,21 @@
 #include "media/medium_json.h"
 #include "media/point_lut.h"
 #include "media/presets.h"
+#include "../tools/cli_common.h"
 #include "media/shadergen.h"
 #include "../io/atomic_write.h"
 
 namespace {
 
-// A user-facing failure: main prints "polyvol-shadergen: <message>" on one line.
-struct Failure {
-  std::string message;
-  int exit_code = 1;
-};
-
-std::string one_line(std::string s) {
-  for (char& c : s) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return s;
-}
-
-int report(const Failure& f) {
-  std::fflush(stdout);
-  std::fprintf(stderr, "polyvol-shadergen: %s\n", one_line(f.message).c_str());
-  return f.exit_code;
-}
-
-std::string preset_list() {
-  std::string s;
-  for (const std::string& n : media::presets::names()) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
-media::Medium resolve_medium(const std::string& spec) {
-  if (auto p = media::presets::by_name(spec)) return *p;
-  auto m = media::load_medium(spec);
-  if (m) return m.value();
-  if (m.error().code == media::ErrorCode::io_open) {
-    throw Failure{"unknown medium '" + spec + "': not a preset (" + preset_list() + ") and " + m.error().message};
-  }
-  throw Failure{m.error().message};
-}
-
-int parse_side(std::string_view s) {
-  int v = 0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size()) return -1;
-  return v;
-}
+using media::cli::Failure;
+using media::cli::preset_list;
+using media::cli::resolve_medium;
+int report(const Failure& f) { return media::cli::report("polyvol-shadergen", f); }
 
 std::pair<int, int> parse_size(const std::string& s) {
-  const std::size_t x = s.find('x');
-  const int nx = x == std::string::npos ? -1 : parse_side(std::string_view(s).substr(0, x));
-  const int nz = x == std::string::npos ? -1 : parse_side(std::string_view(s).substr(x + 1));
-  if (nx < 0 || nz < 0) throw Failure{"--lut-size '" + s + "': must be NXxNZ with two integers, e.g. 2048x512", 2};
-  if (nx < 8 || nz < 8) throw Failure{"--lut-size '" + s + "': each side must be >= 8", 2};
-  return {nx, nz};
+  auto size = media::cli::parse_size(s, 8, std::numeric_limits<int>::max());
+  if (!size) throw Failure{"--lut-size " + size.error().message, 2};
+  return size.value();
 }
 
 struct Args {
