@@ -3,6 +3,7 @@ BUILD      ?= build
 BUILD_TYPE ?= Release
 JOBS       ?= $(shell nproc)
 PYTHON     ?= /usr/bin/python3
+FUZZ_SECONDS ?= 60
 
 .PHONY: deps configure build demo test bench sanitize fuzz clean
 
@@ -26,19 +27,23 @@ demo: build
 	@cat $(BUILD)/demo/render/report.json
 	$(BUILD)/bin/polyvol-preview --medium fog --out $(BUILD)/demo/preview.png
 
+# Every test: the plain tree's suite (C++, Python, GPU on lavapipe), then the whole C++ suite again
+# in a second tree under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer on; it
+# reuses the plain tree's default-size test tables), then every libFuzzer target for
+# FUZZ_SECONDS each (docs/reliability.md has the budget).
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	JOBS=$(JOBS) POLYVOL_TEST_TABLES_FROM=$(BUILD)/test_tables bash scripts/test-sanitizers.sh build-asan
+	JOBS=$(JOBS) bash scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
 
 bench: build
 	bash scripts/run-benchmarks.sh $(BUILD)
 
-# The whole C++ suite in a second tree under AddressSanitizer + UndefinedBehaviorSanitizer
-# (docs/reliability.md: ~2-3x the plain suite's time, so not part of `make test`).
+# The sanitizer and fuzzing steps of `make test` on their own.
 sanitize: deps
 	JOBS=$(JOBS) bash scripts/test-sanitizers.sh build-asan
 
 # Every libFuzzer target (clang) for FUZZ_SECONDS each, two at a time.
-FUZZ_SECONDS ?= 60
 fuzz: deps
 	JOBS=$(JOBS) bash scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
 

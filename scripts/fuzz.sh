@@ -20,12 +20,18 @@ GEN=()
 if [ ! -f "$BUILD/CMakeCache.txt" ] && command -v ninja >/dev/null; then GEN=(-G Ninja); fi
 CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S . -B "$BUILD" "${GEN[@]}" \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DPOLYVOL_FUZZ=ON -DPOLYVOL_SANITIZE=address,undefined \
   -DPOLYVOL_TESTS=OFF -DPOLYVOL_TOOLS=OFF -DPOLYVOL_FIT=OFF -DPOLYVOL_VULKAN=OFF \
   -DPOLYVOL_PYTHON=OFF -DPOLYVOL_BENCH=OFF >/dev/null
 cmake --build "$BUILD" -j "$JOBS" --target fuzzers
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:symbolize=1
+# Symbolised reports (function, file:line) need llvm-symbolizer.
+for c in llvm-symbolizer llvm-symbolizer-14 /usr/lib/llvm-14/bin/llvm-symbolizer; do
+  if command -v "$c" >/dev/null; then export ASAN_SYMBOLIZER_PATH=$(command -v "$c"); break; fi
+done
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ART="$ROOT/$BUILD/fuzz-artifacts"
 mkdir -p "$ART"

@@ -4,6 +4,26 @@ include(GoogleTest)
 # Every tests/<name>_test.cpp is its own GoogleTest executable (one job per file), linked with
 # the core libraries.  Tests needing more (Ceres, Vulkan, …) add their libraries below.
 file(GLOB polyvol_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Default-size tables shared by the precision tests (tests/test_tables.h): the fixture
+# `test_tables` bakes them once per ctest run into POLYVOL_TEST_TABLES_DIR (skipping those already
+# there and valid); the tests that need them load them.  The sanitizer tree points this at the
+# plain tree's directory (scripts/test-sanitizers.sh).
+set(POLYVOL_TEST_TABLES_DIR "${PROJECT_BINARY_DIR}/test_tables" CACHE PATH
+    "Where the test_tables fixture keeps the shared default-size test tables")
+set(polyvol_table_tests point_lut_test spot_test domain_sweep_test)
+find_package(OpenEXR CONFIG REQUIRED)
+add_executable(bake_test_tables bake_test_tables.cpp)
+target_include_directories(bake_test_tables PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bake_test_tables PRIVATE polyvol::media polyvol::io polyvol::lut polyvol_warnings)
+# This tree's own directory: bake afresh every run.  Another tree's (the sanitizer tree pointed at
+# the plain tree's by `make test`): reuse what is there when it holds the right media and sizes.
+set(polyvol_bake_reuse)
+if(NOT POLYVOL_TEST_TABLES_DIR STREQUAL "${PROJECT_BINARY_DIR}/test_tables")
+  set(polyvol_bake_reuse --reuse)
+endif()
+add_test(NAME test_tables_bake COMMAND bake_test_tables ${polyvol_bake_reuse} ${POLYVOL_TEST_TABLES_DIR})
+set_tests_properties(test_tables_bake PROPERTIES FIXTURES_SETUP test_tables TIMEOUT 1500)
+
 foreach(src IN LISTS polyvol_test_sources)
   get_filename_component(name ${src} NAME_WE)
   if(name STREQUAL "fit_test" AND NOT TARGET polyvol::fit)
@@ -18,7 +38,14 @@ foreach(src IN LISTS polyvol_test_sources)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE polyvol::media polyvol::io GTest::gtest_main polyvol_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(name IN_LIST polyvol_table_tests)
+    target_link_libraries(${name} PRIVATE polyvol::lut)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_tables
+                                    ENVIRONMENT "POLYVOL_TEST_TABLES=${POLYVOL_TEST_TABLES_DIR}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endforeach()
 
 # Per-area link setup for the tests of each area (tests/cmake/<area>.cmake, owned by that area).

@@ -112,6 +112,40 @@ TEST(Directional, Limits) {
   EXPECT_EQ(kernels::inscatter_directional<float>(0.3f, 0.0f, 0.0f), 0.0f);
 }
 
+// Segment [t_a, t_b] and the cascade slice form G(t) = ∫_{t_a}^{clamp(t, t_a, t_b)} against
+// quadrature of the integrand over the segment (the reference above shifted by t_a: the integrand
+// at t_a + s is σsp e^{−σ_t t_a} e^{−σ_t s}); G = 0 before the slice, constant after it, and the
+// slices of a partition sum to the whole ray.
+TEST(Directional, SegmentAndSliceMatchQuadrature) {
+  auto g = test::rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    const double st = test::log_uniform(g, 1e-6, 10.0);
+    const double sp = st * u(g) * kernels::phase_hg(2.0 * u(g) - 1.0, 0.6);
+    const double ta = (i % 40 == 0) ? 0.0 : test::log_uniform(g, 1e-4, 1e2);
+    const double tb = ta + test::log_uniform(g, 1e-6, 1e3);
+    const double want = sp * std::exp(-st * ta) * reference(1.0, st, tb - ta);
+    EXPECT_LE(rel_err(kernels::inscatter_directional_segment(sp, st, ta, tb), want), 1e-12) << st << " " << ta << " " << tb;
+    EXPECT_LE(rel_err(kernels::inscatter_directional_slice(sp, st, tb + 1.0 + u(g) * 1e3, ta, tb), want), 1e-12);
+    EXPECT_EQ(kernels::inscatter_directional_slice(sp, st, ta * u(g), ta, tb), 0.0);
+  }
+  // [0, d] is bit for bit the cumulative form, also in float (the one-cascade case of the GPU).
+  EXPECT_EQ(kernels::inscatter_directional_segment(0.3, 0.02, 0.0, 7.5), kernels::inscatter_directional(0.3, 0.02, 7.5));
+  EXPECT_EQ(kernels::inscatter_directional_slice<float>(0.3f, 0.02f, 7.5f, 0.0f, HUGE_VALF),
+            kernels::inscatter_directional<float>(0.3f, 0.02f, 7.5f));
+  // Empty slices (t_a = +∞: a split beyond every ray) and an infinite last slice.
+  EXPECT_EQ(kernels::inscatter_directional_slice(0.3, 0.02, 5.0, HUGE_VAL, HUGE_VAL), 0.0);
+  EXPECT_LT(rel_err(kernels::inscatter_directional_slice(0.3, 0.02, HUGE_VAL, 10.0, HUGE_VAL),
+                    15.0 * std::exp(-0.2)), 1e-15);
+  // A partition of [0, t] into slices sums to the cumulative form.
+  const double splits[] = {0.0, 0.7, 3.1, 12.0, HUGE_VAL};
+  for (double t : {0.3, 2.0, 5.0, 40.0}) {
+    double sum = 0.0;
+    for (int k = 0; k < 4; ++k) sum += kernels::inscatter_directional_slice(0.3, 0.02, t, splits[k], splits[k + 1]);
+    EXPECT_LT(rel_err(sum, kernels::inscatter_directional(0.3, 0.02, t)), 4e-15) << t;
+  }
+}
+
 TEST(Directional, MediumRgbIsTheSumOfItsTerms) {
   const Medium m({{PhaseFunction::henyey_greenstein(0.72), Rgb(0.011, 0.013, 0.017)},
                   {PhaseFunction::rayleigh(), Rgb(0.002, 0.004, 0.009)},

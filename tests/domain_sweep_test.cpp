@@ -32,13 +32,16 @@
 #include "media/medium.h"
 #include "media/point_lut.h"
 #include "media/spot.h"
+#include "test_tables.h"
 #include "test_util.h"
 
 namespace media {
 namespace {
 
 using LD = long double;
-constexpr long kSweep = 10'000'000;  // inputs per kernel for the finiteness sweep
+// Inputs per kernel for the finiteness sweep: 1e7 (test::scaled: fewer only in the sanitizer tree,
+// see test_util.h; the printed counts say how many ran).
+const long kSweep = test::scaled(10'000'000);
 
 template <class T>
 constexpr double eps() {
@@ -708,7 +711,7 @@ bool all_sigma_t_positive(const Medium& m) {
 // (6e6 channel values) in all, two TESTs splitting the media.  (A full evaluation costs ~1–10 µs
 // — two lookups, or the 64-point direct path with one phase evaluation and one exp per point and
 // channel — so 1e7 rays would take minutes; the cheap kernels above get 1e7 inputs each.)
-constexpr long kPointRays = 1'000'000;  // per TEST
+const long kPointRays = test::scaled(1'000'000);  // per TEST
 void point_sweep(int first, int last, std::uint64_t seed) {
   const std::vector<Medium> media = sweep_media();
   FiniteCount fc;
@@ -752,7 +755,7 @@ TEST(DomainSweep, SpotLightFinite) {
   FiniteCount fc;
   long negative = 0;
   Gen gen(0x5eed30);
-  const long per_medium = 1'000'000 / long(media.size());
+  const long per_medium = std::max(1L, test::scaled(1'000'000) / long(media.size()));
   for (const Medium& m : media) {
     LutOptions o;
     o.nx = 32;
@@ -791,10 +794,11 @@ TEST(DomainSweep, SpotLightFinite) {
 TEST(DomainSweep, PointLightDefaultTableWithinStatedBound) {
   // One term (the bake costs ~20 s per term and layer on two cores; point_lut_test.cpp covers
   // five media at this size).
-  const Medium m({{PhaseFunction::henyey_greenstein(0.83), Rgb(0.02, 0.03, 0.05)}}, Rgb(0.001, 0.002, 0.003));
-  LutOptions opts;
-  opts.spot_layers = false;
-  const MediumLut lut = MediumLut::build(m, opts);
+  // (tests/test_tables.h's point-hg083, baked once per ctest run by the test_tables fixture.)
+  const MediumLut& lut = test::table("point-hg083");
+  const Medium& m = lut.medium();
+  ASSERT_EQ(lut.nx(), LutOptions{}.nx);
+  ASSERT_EQ(lut.nz(), LutOptions{}.nz);
   Gen gen(0x5eed40);
   Worst worst;
   const double st = luminance(m.sigma_t());

@@ -379,5 +379,50 @@ TEST(LightTable, ThickMediaAndLightBehind) {
   }
 }
 
+// Rays passing just inside the inverse polynomial's clamp radius r1 (the two-block table's inner
+// rows next to h = r1, where the middle piece |x| < √(r1² − h²) is a sliver): the inner block's
+// first row (ρ = 0) once carried NaN coefficients there (a 0/0 of the degenerate piece) that every
+// such ray's row stencil read.  Finite and within the table's accuracy now.
+TEST(LightTable, RaysGrazingTheClampRadius) {
+  const Medium m({{PhaseFunction::henyey_greenstein(0.9), Rgb(0.03, 0.15, 0.6)},
+                  {PhaseFunction::mie_hazy(), Rgb(0.01, 0.02, 0.2)}},
+                 Rgb(0.01, 0.03, 0.2));
+  const Attenuation att = Attenuation::inverse_polynomial(0.2, 0.3, 0.1, 0.05);
+  const PointLightTable t(m, att, 16.0);
+  ASSERT_EQ(t.blocks(), 2);
+  const double r1 = t.kink_radius();
+  int n = 0;
+  double worst = 0.0;
+  for (double f : {1e-6, 1e-4, 1e-3, 4e-3, 1e-2}) {
+    const double h = r1 * (1.0 - f), K = std::sqrt((r1 - h) * (r1 + h));
+    for (double t0 : {-3.0, 0.5, 9.0}) {
+      for (double xa : {-1.5 * K, -0.5 * K, 0.0, 0.7 * K}) {
+        for (double xb : {0.9 * K, 3.0 * K, 20.0}) {
+          if (!(xb > xa)) continue;
+          const Rgb L = t.lookup_segment(Rgb(1.0), h, t0, t0 + xa, t0 + xb);
+          const glm::dvec3 o(0.0), v(1.0, 0.0, 0.0), P(t0, h, 0.0);
+          const Rgb ref = compute_point_inscatter_reference(m, att, Rgb(1.0), o + (t0 + xa) * v, v, P, xb - xa, 16.0);
+          for (int c = 0; c < 3; ++c) {
+            // The reference starts its weights e^{−σ_t t} at t0 + x_a: shift them back.
+            const double r = ref[c] * std::exp(-m.sigma_t()[c] * (t0 + xa));
+            ASSERT_TRUE(std::isfinite(L[c])) << f << " " << t0 << " " << xa << " " << xb;
+            // Relative to L_a, the in-scatter from x_a to the exit (the endpoint term's scale).
+            // Measured ≤ 3.8e-5 (above the table's 5.2e-6 elsewhere: x_a just before the kink
+            // in the thicker channels, where T(kink) is interpolated across rows whose
+            // log T(kink) turns fast as h → r1) — a limit of the table, not of the lookup.
+            const Rgb la = t.lookup_segment(Rgb(1.0), h, t0, t0 + xa, HUGE_VAL);
+            const double e = std::abs(L[c] - r) / la[c];
+            worst = std::max(worst, e);
+            EXPECT_LE(e, 1e-4) << f << " " << t0 << " " << xa << " " << xb << " c" << c;
+            ++n;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(n, 300);
+  std::printf("[ grazing r1 ] %d channel values, worst |L - ref| / L_a %.3g\n", n, worst);
+}
+
 }  // namespace
 }  // namespace media

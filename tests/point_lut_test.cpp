@@ -4,6 +4,7 @@
 
 #include "media/point_lut.h"
 #include "media/presets.h"
+#include "test_tables.h"
 #include "test_util.h"
 
 namespace media {
@@ -149,21 +150,16 @@ MediumLut to_f16(const MediumLut& f32) {
 // backward peak's mass sets a u-scale of 1/w_b that the z axis resolves coarsely; noted in the
 // README.)
 TEST(PointLut, ErrorModelAtDefaultSize) {
-  const std::vector<Medium> media = {
-      Medium({{PhaseFunction::henyey_greenstein(0.95), Rgb(0.02, 0.03, 0.04)}}, Rgb(0.01)),
-      Medium({{PhaseFunction::henyey_greenstein(-0.9), Rgb(0.05)}}, Rgb(0.0)),
-      Medium({{PhaseFunction::henyey_greenstein(0.63), Rgb(0.011, 0.013, 0.017)},
-              {PhaseFunction::rayleigh(), Rgb(0.002, 0.004, 0.009)}},
-             Rgb(0.001, 0.0, 0.004)),
-      presets::fog(250.0, 12.0),
-      Medium({{PhaseFunction::draine(-0.37, 2.1), Rgb(0.3)}, {PhaseFunction::mie_murky(), Rgb(0.1)}}, Rgb(0.2)),
-  };
+  // The five media (forward lobes to g = 0.95, backward to −0.9, Draine α = 250 fog, absorption)
+  // are tests/test_tables.h's point-* tables, baked once per ctest run (the test_tables fixture).
+  const char* keys[] = {"point-hg095", "point-hgm09", "point-hg-rayleigh", "point-fog", "point-draine-murky"};
   double worst32 = 0.0, worst16 = 0.0;
   std::uint64_t seed = 100;
-  for (const Medium& m : media) {
-    LutOptions o;
-    o.spot_layers = false;
-    const MediumLut lut = MediumLut::build(m, o);
+  for (const char* key : keys) {
+    const MediumLut& lut = test::table(key);
+    const Medium& m = lut.medium();
+    ASSERT_EQ(lut.nx(), LutOptions{}.nx);
+    ASSERT_EQ(lut.nz(), LutOptions{}.nz);
     const ErrorStats e32 = measure(lut, 2000, seed);
     const ErrorStats e16 = measure(to_f16(lut), 2000, seed);
     ++seed;
@@ -173,7 +169,7 @@ TEST(PointLut, ErrorModelAtDefaultSize) {
     EXPECT_LE(e16.worst, 2e-3) << m.name();
   }
   std::printf("point LUT %dx%d: worst relative error fp32 %.3g, fp16 %.3g over %d rays\n", LutOptions{}.nx,
-              LutOptions{}.nz, worst32, worst16, 2000 * int(media.size()));
+              LutOptions{}.nz, worst32, worst16, 2000 * int(std::size(keys)));
 }
 
 TEST(PointLut, RejectsBadInput) {

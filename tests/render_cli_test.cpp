@@ -88,7 +88,7 @@ TEST(RenderCli, GoodRunWritesEveryFileAndTheReport) {
 TEST(RenderCli, BadInputsFailWithOneLineAndNoFiles) {
   const fs::path d = fresh_dir("bad");
   const std::string out = " --out " + d.string();
-  const std::array<std::string, 9> bad = {
+  const std::array<std::string, 20> bad = {
       "--scene kitchen --light spot" + out,
       "--scene street --light laser" + out,
       "--scene street --light spot --medium soup" + out,
@@ -98,6 +98,17 @@ TEST(RenderCli, BadInputsFailWithOneLineAndNoFiles) {
       "--scene street --light spot --raymarch 0" + out,
       "--scene street --light spot --out /proc/polyvol_cannot_create_this",
       "--scene street --light spot --frobnicate" + out,
+      "--scene forest --light directional --cascades 0" + out,
+      "--scene forest --light directional --cascades 7" + out,
+      "--scene forest --light directional --cascades two" + out,
+      "--scene forest --light spot --cascades 2" + out,
+      "--scene forest --light directional --cascades 2 --cascade-lambda 1.5" + out,
+      "--scene street --light omni --attenuation quadratic" + out,
+      "--scene street --light omni --attenuation polynomial:0.1,0.2" + out,
+      "--scene street --light omni --attenuation polynomial:1.5,0.1,0.01" + out,
+      "--scene street --light omni --attenuation inverse_polynomial:1,0.1,x,0" + out,
+      "--scene street --light omni --attenuation inverse_polynomial:0,0,0,0.5" + out,
+      "--scene street --light directional --attenuation none" + out,
   };
   for (const std::string& a : bad) {
     const CliRun r = run_cli(a);
@@ -129,6 +140,40 @@ TEST(RenderCli, HelpExitsZero) {
   const CliRun r = run_cli("--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("--scene"), std::string::npos);
+  EXPECT_NE(r.out.find("--cascades"), std::string::npos);
+  EXPECT_NE(r.out.find("--cascade-lambda"), std::string::npos);
+  EXPECT_NE(r.out.find("--attenuation"), std::string::npos);
+}
+
+// A lamp with the inverse polynomial through its point-light table, against the reference.
+TEST(RenderCli, AttenuatedOmniRunMatchesTheReference) {
+  const fs::path d = fresh_dir("attenuation");
+  const CliRun r = run_cli("--scene street --light omni --attenuation inverse_polynomial:0.5,0.1,0.02,0.05 --medium fog "
+                           "--size 64x36 --lut-size 128x32 --reference --validation --json --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["settings"]["attenuation"], "inverse_polynomial:0.5,0.1,0.02,0.05");
+  EXPECT_GT(j["settings"]["light_range"].get<double>(), 0.0);
+  EXPECT_GE(j["reference"]["psnr_db"].get<double>(), 40.0);
+  EXPECT_TRUE(j["validation_messages"].empty());
+  fs::remove_all(d);
+}
+
+TEST(RenderCli, CascadedSunRunReportsTheSplitsAndMatchesTheReference) {
+  const fs::path d = fresh_dir("cascades");
+  const CliRun r = run_cli("--scene forest --light directional --cascades 3 --cascade-lambda 0.6 --medium fog "
+                           "--size 64x36 --lut-size 128x32 --reference --validation --json --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["settings"]["cascades"], 3);
+  EXPECT_EQ(j["settings"]["cascade_lambda"], 0.6);
+  EXPECT_EQ(j["settings"]["shadow_faces"], 3);
+  ASSERT_EQ(j["settings"]["cascade_splits"].size(), 4u);
+  EXPECT_EQ(j["settings"]["cascade_splits"][0], 0.0);
+  EXPECT_TRUE(j["settings"]["cascade_splits"][3].is_null());  // +inf
+  EXPECT_GE(j["reference"]["psnr_db"].get<double>(), 40.0);
+  EXPECT_TRUE(j["validation_messages"].empty());
+  fs::remove_all(d);
 }
 
 }  // namespace

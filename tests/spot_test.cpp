@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "media/spot.h"
+#include "test_tables.h"
 #include "test_util.h"
 
 namespace media {
@@ -18,7 +19,7 @@ struct SpotCase {
 // Random spotlights lit by an eye at the origin: light in [−L, L]³, axis random, half-angle
 // 5°…80°, the eye ray aimed at a random point inside the cone (so most rays cross it), t_b up to
 // 3L.  σ_t·L log-uniform in [1e-3, 3] (fog to thick fog over the light's reach).
-std::vector<SpotCase> cases(int n, std::uint64_t seed, double sigma_t) {
+std::vector<SpotCase> cases(int n, std::uint64_t seed, double sigma_t, double fixed_L = 0.0) {
   auto g = test::rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   auto unit = [&]() {
@@ -28,7 +29,8 @@ std::vector<SpotCase> cases(int n, std::uint64_t seed, double sigma_t) {
   };
   std::vector<SpotCase> out;
   for (int i = 0; i < n; ++i) {
-    const double L = std::pow(10.0, -3.0 + std::log10(3000.0) * u(g)) / sigma_t;
+    const double L0 = std::pow(10.0, -3.0 + std::log10(3000.0) * u(g)) / sigma_t;
+    const double L = fixed_L > 0.0 ? fixed_L : L0;
     SpotCase c;
     c.spot.position = L * glm::dvec3(2 * u(g) - 1, 2 * u(g) - 1, 2 * u(g) - 1);
     c.spot.axis = unit();
@@ -49,26 +51,18 @@ std::vector<SpotCase> cases(int n, std::uint64_t seed, double sigma_t) {
   return out;
 }
 
-const Medium& medium() {
-  static const Medium m({{PhaseFunction::henyey_greenstein(0.72), Rgb(0.011, 0.013, 0.017)},
-                         {PhaseFunction::rayleigh(), Rgb(0.002, 0.004, 0.009)}},
-                        Rgb(0.001, 0.0, 0.004));
-  return m;
-}
+// The spotlight medium is tests/test_tables.h's spot-hg072-rayleigh: HG 0.72 + Rayleigh with
+// absorption, its default-size 3-layer table baked once per ctest run (the test_tables fixture).
+// The fixed falloff reads all three layers, no falloff layer 0 (the point layer, the same texels
+// a 1-layer table holds), and the custom falloff only the table's peak width (a tiny one).
+const Medium& medium() { return test::table_spec("spot-hg072-rayleigh").medium; }
 
-// ctest runs every TEST in its own process, so each test builds only the table it needs: the
-// default-size 3-layer table for the fixed falloff, the default-size point layer for no falloff,
-// and (custom falloff reads only the table's peak width) a tiny one.
 const MediumLut& table_for(SpotFalloff mode) {
-  if (mode == SpotFalloff::fixed) {
-    static const MediumLut lut3 = MediumLut::build(medium(), LutOptions{});
-    return lut3;
-  }
-  if (mode == SpotFalloff::none) {
-    LutOptions o;
-    o.spot_layers = false;
-    static const MediumLut lut1 = MediumLut::build(medium(), o);
-    return lut1;
+  if (mode == SpotFalloff::fixed || mode == SpotFalloff::none) {
+    const MediumLut& lut = test::table("spot-hg072-rayleigh");
+    EXPECT_EQ(lut.nx(), LutOptions{}.nx);
+    EXPECT_EQ(lut.layers(), 3);
+    return lut;
   }
   static const MediumLut tiny = MediumLut::build(medium(), LutOptions{16, 16, LutPrecision::f32, false, 0, {}});
   return tiny;
@@ -165,6 +159,86 @@ TEST(Spot, CustomFalloffInfiniteRay) {
     const Rgb want = compute_spot_inscatter_reference(m, s, glm::dvec3(0.0), dir, 0.0, 1e9);
     for (int c = 0; c < 3; ++c) EXPECT_LT(rel_err(got[c], want[c]), 1e-6) << n << " " << c;
   }
+}
+
+// Attenuation models other than inverse-square, and a finite range (media/spot.h): fixed and custom
+// by the custom rule with A(r) r² at its nodes, the segment clipped to the range and split at the
+// inverse polynomial's clamp radius; none through a PointLightTable (its lookups at the clipped
+// ends) — all against the reference, which integrates A(r) in t directly.  Lights of reach L = 10
+// in the fog medium (σ_t L ≈ 0.1 … 0.3), the coefficients on the scale of L.
+TEST(Spot, AttenuationModels) {
+  const double L = 10.0;
+  struct Model {
+    const char* name;
+    Attenuation att;
+    double range;
+  };
+  const Model models[] = {{"none, range 2L", Attenuation::none(), 2.0 * L},
+                          {"inverse_square, range 1.5L", Attenuation::inverse_square(), 1.5 * L},
+                          {"polynomial (cut-off 1.2L)", Attenuation::polynomial(0.05, 0.3 / L, 0.5 / (L * L)), HUGE_VAL},
+                          {"inverse_polynomial (kink 0.6L)", Attenuation::inverse_polynomial(0.2, 0.5 / L, 1.0 / (L * L), 0.05),
+                           2.0 * L}};
+  for (const Model& md : models) {
+    const PointLightTable table(medium(), md.att, md.range);
+    for (int mode = 0; mode < 4; ++mode) {
+      const SpotFalloff f = mode == 0 ? SpotFalloff::none : (mode == 1 ? SpotFalloff::fixed : SpotFalloff::custom);
+      const double power = mode == 3 ? 2.5 : 1.0;
+      double worst[2] = {0.0, 0.0};
+      int lit = 0;
+      for (int ni = 0; ni < 2; ++ni) {
+        for (SpotCase c : cases(300, 70 + std::uint64_t(mode), medium().sigma_t().g, L)) {
+          c.spot.falloff = f;
+          c.spot.power = power;
+          c.spot.nodes = ni == 0 ? 17 : 33;
+          c.spot.attenuation = md.att;
+          c.spot.range = table.range();
+          c.spot.min_distance = 1e-3;  // the table's h clamp is 1e-3 R: keep rays beyond both
+          const Rgb got = inscatter_spot(table, c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
+          const Rgb want = compute_spot_inscatter_reference(medium(), c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
+          for (int ch = 0; ch < 3; ++ch) {
+            ASSERT_TRUE(std::isfinite(got[ch]));
+            if (want[ch] > 1e-300) {
+              worst[ni] = std::max(worst[ni], rel_err(got[ch], want[ch]));
+              lit += ni == 0;
+            } else {
+              EXPECT_LE(got[ch], 1e-300);
+            }
+          }
+        }
+      }
+      const char* fname = mode == 0 ? "none" : (mode == 1 ? "fixed" : (mode == 2 ? "custom N=1" : "custom N=2.5"));
+      std::printf("spot %-32s %-12s worst relative error %.3g (17 nodes), %.3g (33 nodes); %d lit channel values\n",
+                  md.name, fname, worst[0], worst[1], lit);
+      EXPECT_GT(lit, 150) << md.name << " " << fname;
+      // none: the table's two-lookup bound ε_e κ (measured ≤ 1.2e-5); the rule: the custom
+      // falloff's 1e-6 at 17 nodes (measured ≤ 7.6e-7), and 33 nodes converge geometrically.
+      EXPECT_LE(worst[0], mode == 0 ? 1e-4 : 1e-6) << md.name << " " << fname;
+      if (mode > 0) {
+        EXPECT_LE(worst[1], 1e-8) << md.name << " " << fname;
+      }
+    }
+  }
+}
+
+// The range pieces of the attenuated custom rule: clipped to the range, split at the kink.
+TEST(Spot, RangePieces) {
+  double d[4];
+  // h = 3, range 5 (X = 4), kink 4 (K = √7).
+  EXPECT_EQ(kernels::spot_range_pieces(3.0, 5.0, 4.0, -10.0, 10.0, false, d[0], d[1], d[2], d[3]), 3);
+  EXPECT_DOUBLE_EQ(d[0], -4.0);
+  EXPECT_DOUBLE_EQ(d[1], -std::sqrt(7.0));
+  EXPECT_DOUBLE_EQ(d[2], std::sqrt(7.0));
+  EXPECT_DOUBLE_EQ(d[3], 4.0);
+  EXPECT_EQ(kernels::spot_range_pieces(3.0, 5.0, 4.0, 0.0, HUGE_VAL, true, d[0], d[1], d[2], d[3]), 2);
+  EXPECT_DOUBLE_EQ(d[0], 0.0);
+  EXPECT_DOUBLE_EQ(d[1], std::sqrt(7.0));
+  EXPECT_DOUBLE_EQ(d[2], 4.0);
+  EXPECT_EQ(kernels::spot_range_pieces(3.0, 5.0, 0.0, 1.0, 2.0, false, d[0], d[1], d[2], d[3]), 1);
+  EXPECT_DOUBLE_EQ(d[0], 1.0);
+  EXPECT_DOUBLE_EQ(d[1], 2.0);
+  EXPECT_EQ(kernels::spot_range_pieces(6.0, 5.0, 0.0, 1.0, 2.0, false, d[0], d[1], d[2], d[3]), 0);
+  EXPECT_EQ(kernels::spot_range_pieces(3.0, 5.0, 0.0, 4.5, 9.0, false, d[0], d[1], d[2], d[3]), 0);
+  EXPECT_EQ(kernels::spot_range_pieces(3.0, HUGE_VAL, 4.0, -1.0, 1.0, false, d[0], d[1], d[2], d[3]), 1);
 }
 
 TEST(Spot, FalloffKernel) {

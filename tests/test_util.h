@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include "media/kernels/prelude.h"
@@ -33,6 +35,24 @@ inline double rel_err(double got, double want) {
 }
 
 inline std::mt19937_64 rng(std::uint64_t seed) { return std::mt19937_64(seed); }
+
+// Repetition scale of the statistical sweeps: POLYVOL_TEST_SCALE in (0, 1], default 1.  The
+// plain tree runs every sweep at its stated size (e.g. the domain sweep's 1e7 inputs per kernel).
+// The sanitizer tree (scripts/test-sanitizers.sh) runs the very same tests — same inputs
+// generator, same assertions, same bounds — on the first `scale` fraction of the inputs: ASan and
+// UBSan look for memory and undefined-behaviour defects on the code paths a test executes, and a
+// max-error or zero-NaN assertion over a subset can only be easier to meet than over the whole
+// set, so nothing asserted is weakened; what the subset gives up is statistical reach (rare
+// inputs), which the plain tree keeps.  Values outside (0, 1] or unparsable ones mean 1.
+inline double sample_scale() {
+  const char* s = std::getenv("POLYVOL_TEST_SCALE");
+  if (!s || !*s) return 1.0;
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  return (end && *end == '\0' && v > 0.0 && v <= 1.0) ? v : 1.0;
+}
+// n scaled by sample_scale(), at least 1.
+inline long scaled(long n) { return std::max(1L, long(std::llround(double(n) * sample_scale()))); }
 
 inline double log_uniform(std::mt19937_64& g, double lo, double hi) {
   std::uniform_real_distribution<double> u(std::log(lo), std::log(hi));

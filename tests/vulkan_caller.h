@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "headless.h"
 #include "media/vulkan/volumetric.h"
 
 namespace media::vk::test {
@@ -106,6 +107,7 @@ struct Caller {
     di.queueCreateInfoCount = 1;
     di.pQueueCreateInfos = &qi;
     if (vkCreateDevice(pd, &di, nullptr, &device) != VK_SUCCESS) return fail("vkCreateDevice");
+    keep_vulkan_libraries_resident();  // LSan attributes the driver's leftovers (headless.h)
     vkGetDeviceQueue(device, family, 0, &queue);
     VkCommandPoolCreateInfo pi{};
     pi.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;

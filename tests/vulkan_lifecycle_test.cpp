@@ -1,5 +1,6 @@
 // Resource hygiene of the Vulkan layer (issue 9): creating and destroying a VolumetricContext (with
-// an uploaded medium) 100 times on one device leaks nothing.
+// an uploaded medium) 100 times on one device leaks nothing; images created without the usage the
+// context needs are refused with an error naming the field, not recorded (WrongUsage… below).
 //
 // How a leak would show: every context owns device memory (the accumulation target, its
 // depth-stencil, uniform and vertex buffers, the LUT image: ≥ 0.5 MB here); on lavapipe device
@@ -70,6 +71,137 @@ TEST(VulkanLifecycle, HundredContextsLeakNothing) {
               after - before);
   ASSERT_GT(before, 0);
   EXPECT_LT(after - before, 8 * 1024);
+  const std::vector<std::string> msgs = dev->validation_messages();
+  EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
+}
+
+// Images created without the usage the library needs: a scene depth and a shadow map that are not
+// SAMPLED, a colour target that is not a COLOR_ATTACHMENT.  Recording a sample from such an image
+// is undefined behaviour on a real device (validation would flag it at record time); the context
+// must refuse each with invalid_data naming the field and the declared usage, record nothing
+// for it, and stay usable.  The command buffer is never submitted, and validation stays silent.
+TEST(VulkanLifecycle, WrongUsageIsAnErrorNotACrash) {
+  auto dev_r = vk::HeadlessDevice::create();
+  ASSERT_TRUE(dev_r.ok()) << dev_r.error().message;
+  std::unique_ptr<vk::HeadlessDevice> dev = std::move(dev_r).value();
+  VkDevice d = dev->device();
+  const VkExtent2D ext{32, 16};
+  // A depth image usable only as an attachment (no SAMPLED bit), and a sampled one.
+  auto make_depth = [&](VkImageUsageFlags usage, VkImage& img, VkDeviceMemory& mem, VkImageView& view) {
+    VkImageCreateInfo ii{};
+    ii.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
+    ii.imageType = VK_IMAGE_TYPE_2D;
+    ii.format = VK_FORMAT_D32_SFLOAT;
+    ii.extent = {ext.width, ext.height, 1};
+    ii.mipLevels = 1;
+    ii.arrayLayers = 1;
+    ii.samples = VK_SAMPLE_COUNT_1_BIT;
+    ii.tiling = VK_IMAGE_TILING_OPTIMAL;
+    ii.usage = usage;
+    ASSERT_EQ(vkCreateImage(d, &ii, nullptr, &img), VK_SUCCESS);
+    VkMemoryRequirements mr;
+    vkGetImageMemoryRequirements(d, img, &mr);
+    VkPhysicalDeviceMemoryProperties mp;
+    vkGetPhysicalDeviceMemoryProperties(dev->physical_device(), &mp);
+    uint32_t type = 0;
+    while (type < mp.memoryTypeCount && !(mr.memoryTypeBits & (1u << type))) ++type;
+    VkMemoryAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+    ai.allocationSize = mr.size;
+    ai.memoryTypeIndex = type;
+    ASSERT_EQ(vkAllocateMemory(d, &ai, nullptr, &mem), VK_SUCCESS);
+    ASSERT_EQ(vkBindImageMemory(d, img, mem, 0), VK_SUCCESS);
+    VkImageViewCreateInfo vi{};
+    vi.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
+    vi.image = img;
+    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    vi.format = VK_FORMAT_D32_SFLOAT;
+    vi.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+    ASSERT_EQ(vkCreateImageView(d, &vi, nullptr, &view), VK_SUCCESS);
+  };
+  VkImage bad_img = VK_NULL_HANDLE, good_img = VK_NULL_HANDLE;
+  VkDeviceMemory bad_mem = VK_NULL_HANDLE, good_mem = VK_NULL_HANDLE;
+  VkImageView bad_view = VK_NULL_HANDLE, good_view = VK_NULL_HANDLE;
+  make_depth(VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, bad_img, bad_mem, bad_view);
+  make_depth(VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, good_img, good_mem, good_view);
+  LutOptions o;
+  o.nx = 64;
+  o.nz = 16;
+  o.spot_layers = false;
+  const MediumLut lut = MediumLut::build(Medium({{PhaseFunction::isotropic(), Rgb(0.01)}}, Rgb(0.001)), o);
+  vk::ContextCreateInfo ci;
+  ci.physical_device = dev->physical_device();
+  ci.device = d;
+  ci.queue_family = dev->queue_family();
+  ci.upload_queue = dev->queue();
+  ci.max_extent = ext;
+  ci.enabled_features = &dev->enabled_features();
+  {
+    auto ctx_r = vk::VolumetricContext::create(ci);
+    ASSERT_TRUE(ctx_r.ok()) << ctx_r.error().message;
+    auto& ctx = *ctx_r.value();
+    auto dm = ctx.create_medium(lut);
+    ASSERT_TRUE(dm.ok()) << dm.error().message;
+    VkCommandPoolCreateInfo pi{};
+    pi.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+    pi.queueFamilyIndex = dev->queue_family();
+    VkCommandPool pool = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateCommandPool(d, &pi, nullptr, &pool), VK_SUCCESS);
+    VkCommandBufferAllocateInfo cai{};
+    cai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+    cai.commandPool = pool;
+    cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cai.commandBufferCount = 1;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    ASSERT_EQ(vkAllocateCommandBuffers(d, &cai, &cmd), VK_SUCCESS);
+    VkCommandBufferBeginInfo bi{};
+    bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+    ASSERT_EQ(vkBeginCommandBuffer(cmd, &bi), VK_SUCCESS);
+    vk::Viewer viewer;
+    viewer.view_proj = glm::mat4(1.0f);
+    viewer.view_proj[2][3] = 1.0f;  // a non-singular projective matrix
+    viewer.view_proj[3][3] = 0.0f;
+    viewer.view_proj[3][2] = 0.1f;
+    viewer.extent = ext;
+    auto expect_usage_error = [](const auto& r, const char* field) {
+      ASSERT_FALSE(r.ok()) << field << " accepted";
+      EXPECT_EQ(r.error().code, ErrorCode::invalid_data);
+      EXPECT_NE(r.error().message.find(field), std::string::npos) << r.error().message;
+      EXPECT_NE(r.error().message.find("DEPTH_STENCIL_ATTACHMENT"), std::string::npos) << r.error().message;
+      EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
+    };
+    // The scene depth: declared (truthfully) without SAMPLED.
+    vk::SceneDepth bad_depth{bad_img, bad_view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_FORMAT_D32_SFLOAT,
+                             VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT};
+    expect_usage_error(ctx.begin_accumulation(cmd, bad_depth, viewer, dm.value()), "scene_depth.usage");
+    // The context is still usable: a frame with a good depth, a shadow map lacking SAMPLED.
+    vk::SceneDepth good_depth{good_img, good_view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_FORMAT_D32_SFLOAT,
+                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT};
+    auto begun = ctx.begin_accumulation(cmd, good_depth, viewer, dm.value());
+    ASSERT_TRUE(begun.ok()) << begun.error().message;
+    vk::ShadowMap shadow;
+    shadow.image = bad_img;
+    shadow.view = bad_view;
+    shadow.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    shadow.extent = ext;
+    vk::Light light;
+    light.type = vk::LightType::spot;
+    light.position = glm::vec3(0.0f, 2.0f, 0.0f);
+    expect_usage_error(ctx.render_volume(cmd, shadow, light), "shadow_map.usage");
+    auto ended = ctx.end_accumulation(cmd);
+    ASSERT_TRUE(ended.ok()) << ended.error().message;
+    // The colour target: declared without COLOR_ATTACHMENT.
+    vk::ColorTarget target;
+    target.image = bad_img;
+    target.view = bad_view;
+    target.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    expect_usage_error(ctx.apply_lighting(cmd, target), "target.usage");
+    vkEndCommandBuffer(cmd);
+    vkDestroyCommandPool(d, pool, nullptr);  // never submitted
+  }
+  for (VkImageView v : {bad_view, good_view}) vkDestroyImageView(d, v, nullptr);
+  for (VkImage i : {bad_img, good_img}) vkDestroyImage(d, i, nullptr);
+  for (VkDeviceMemory m : {bad_mem, good_mem}) vkFreeMemory(d, m, nullptr);
   const std::vector<std::string> msgs = dev->validation_messages();
   EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
 }

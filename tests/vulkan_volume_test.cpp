@@ -931,8 +931,45 @@ TEST_F(VulkanVolume, ErrorsNameTheField) {
     light.nodes = 65;
     EXPECT_NE(ctx.value()->render_volume(cmd, sm, light).error().message.find("light.nodes"), std::string::npos);
     light.nodes = 17;
+    // Attenuation models other than inverse-square need the light's table: errors, never a crash
+    // (the frame stays usable), for a missing table, one built for another attenuation, for
+    // another medium, or by another context.
     light.attenuation = Attenuation::polynomial(0.2, 0.1, 0.01);
-    EXPECT_EQ(ctx.value()->render_volume(cmd, sm, light).error().code, ErrorCode::unsupported);
+    auto expect_table_error = [&](const char* what, const char* detail) {
+      const Result<bool> e = ctx.value()->render_volume(cmd, sm, light);
+      ASSERT_FALSE(e) << what;
+      EXPECT_EQ(e.error().code, ErrorCode::invalid_data) << what;
+      EXPECT_NE(e.error().message.find("light.attenuation_table"), std::string::npos) << what << ": " << e.error().message;
+      EXPECT_NE(e.error().message.find(detail), std::string::npos) << what << ": " << e.error().message;
+    };
+    expect_table_error("missing table", "is null");
+    const PointLightTableOptions tiny{16, 16};
+    auto other_att = ctx.value()->create_light_table(
+        PointLightTable(small_lut().medium(), Attenuation::inverse_polynomial(1.0, 0.1, 0.01, 0.0), 20.0, tiny));
+    ASSERT_TRUE(other_att) << other_att.error().message;
+    light.attenuation_table = other_att.value();
+    expect_table_error("table of another attenuation", "inverse_polynomial");
+    const Medium& lm = small_lut().medium();
+    std::vector<PhaseTerm> terms = lm.terms();
+    for (PhaseTerm& t : terms) t.sigma_s = t.sigma_s * 2.0;
+    auto other_medium = ctx.value()->create_light_table(
+        PointLightTable(Medium(terms, lm.absorption(), lm.mode()), light.attenuation, 20.0, tiny));
+    ASSERT_TRUE(other_medium) << other_medium.error().message;
+    light.attenuation_table = other_medium.value();
+    expect_table_error("table of another medium", "different medium");
+    auto ctx2 = VolumetricContext::create(c.context_info(kExtent));
+    ASSERT_TRUE(ctx2);
+    auto other_ctx = ctx2.value()->create_light_table(PointLightTable(lm, light.attenuation, 20.0, tiny));
+    ASSERT_TRUE(other_ctx) << other_ctx.error().message;
+    light.attenuation_table = other_ctx.value();
+    expect_table_error("table of another context", "another VolumetricContext");
+    light.attenuation_table.reset();
+    light.attenuation.B = -1.0;  // invalid coefficients: the validation error, not a throw
+    {
+      const Result<bool> e = ctx.value()->render_volume(cmd, sm, light);
+      ASSERT_FALSE(e);
+      EXPECT_NE(e.error().message.find("light.attenuation.B"), std::string::npos) << e.error().message;
+    }
     light.attenuation = Attenuation::inverse_square();
     light.falloff = SpotFalloff::fixed;  // the small table has 1 layer
     EXPECT_NE(ctx.value()->render_volume(cmd, sm, light).error().message.find("light.falloff"), std::string::npos);

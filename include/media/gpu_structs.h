@@ -14,6 +14,7 @@
 //                        constants (peak widths, size, channel count): what a point-light or
 //                        spotlight LUT lookup needs;
 //   GpuPointLight, GpuSpotLight, GpuDirectionalLight;
+//   GpuLightTable        the header of a packed PointLightTable (any attenuation model);
 //   phase_term_evaluate  Σ-free evaluation of one phase term from its GPU encoding (a kernel in
 //                        the C++/GLSL common subset, so C++ tests check it equals the C++
 //                        PhaseFunction::evaluate).
@@ -103,6 +104,29 @@ MEDIA_GPU_STRUCT(GpuDirectionalLight) {
                               // (kernels/transmittance.h inscatter_directional_extinct), else 0
 };
 
+// A point-light table of any attenuation model (media/light_table.h PointLightTable::pack_gpu):
+// this header at the start of a storage buffer, followed by the table's float data (layout in
+// kernels/light_table_lookup.h, which unpacks the header with light_table_shape_unpack):
+//   layout(std430, binding = B) readonly buffer T { GpuLightTable header; float data[]; };
+MEDIA_GPU_STRUCT(GpuLightTable) {
+  MEDIA_GPU_VEC4 radii;      // x: table radius R, y: lookup range R_u ≤ R, z: h_min,
+                             // w: kink radius r1 of a two-block table (0: one block)
+  MEDIA_GPU_VEC4 att;        // the attenuation's A, B, C, D (media/attenuation.h)
+  MEDIA_GPU_VEC4 att_radii;  // x: polynomial cut-off r0 (0 when B = C = 0 or another model),
+                             // y: inverse polynomial clamp radius when finite and > 0 (else 0); zw: 0
+  MEDIA_GPU_VEC4 columns;    // x: Δs = 2/(N − 1), y: column warp β, z: tanh β (1 for β = 0), w: 0
+  MEDIA_GPU_VEC4 kink_w;     // xy: w at the inner block's kink nodes (w_lo, w_hi); zw: 0
+  MEDIA_GPU_VEC4 sigma_t;    // rgb: the medium's σ_t the table was built for; a: 0
+  MEDIA_GPU_VEC4 blocks;     // x, y: outer block's coordinate maximum η_max and row warp ν;
+                             // z, w: the inner block's ρ_max and ν (0 without one)
+  MEDIA_GPU_IVEC4 config;    // x: MEDIA_ATTENUATION_*, y: columns N, z: blocks (1, 2),
+                             // w: 1 if the inverse polynomial is clamped on the whole table
+  MEDIA_GPU_IVEC4 rows;      // x, y: rows per block; z, w: the inner block's kink nodes i_lo, i_hi
+  MEDIA_GPU_IVEC4 offsets;   // x, y: coefficient offset per block, z: kink offset, w: floats in all
+  MEDIA_GPU_IVEC4 alive;     // xyz: 1 where the channel scatters (σ_s > 0); w: 0
+  MEDIA_GPU_IVEC4 same;      // xyz: the first channel with the same σ_t; w: 0
+};
+
 MEDIA_GPU_END
 
 #ifdef __cplusplus
@@ -115,6 +139,8 @@ static_assert(sizeof(GpuPointLight) == 32 && offsetof(GpuPointLight, intensity) 
 static_assert(sizeof(GpuSpotLight) == 64 && offsetof(GpuSpotLight, axis) == 16 &&
               offsetof(GpuSpotLight, intensity) == 32 && offsetof(GpuSpotLight, falloff) == 48);
 static_assert(sizeof(GpuDirectionalLight) == 32 && offsetof(GpuDirectionalLight, irradiance) == 16);
+static_assert(sizeof(GpuLightTable) == 16 * 12 && offsetof(GpuLightTable, config) == 16 * 7 &&
+              offsetof(GpuLightTable, same) == 16 * 11);
 }  // namespace media::gpu
 #endif
 

@@ -55,8 +55,11 @@
 //
 // Lookup (one per endpoint): cubic Hermite in s from node values and exact derivatives — ∂_q log T
 // = u e^q − g/T from the tail's ODE, ∂_q log Π analytic — and a 4-point Lagrange cubic in v;
-// then T = e^λ Π.  LightTableFilter::bilinear (a GPU texture unit's filter) is offered for
-// comparison: linear interpolation errs by Δ²/8 |λ''| per axis, ≈ 3e-5 |∂²λ/∂s²| at Δs = 2/127,
+// then T = e^λ Π.  The lookup is kernels/light_table_lookup.h, one source with the GPU's
+// (lookup_segment runs it in double on data(); pack_gpu() hands the same layout to a shader in
+// fp32, where its error analysis lives), and the build's prefactor, smooth factor and Gauss-2
+// nodes are that kernel's functions too.  LightTableFilter::bilinear (a GPU texture unit's
+// filter) is offered for comparison: linear interpolation errs by Δ²/8 |λ''| per axis, ≈ 3e-5 |∂²λ/∂s²| at Δs = 2/127,
 // and ∂²λ/∂s² reaches 1e2 (measured: 1e-2 … 3e-1 max relative error at 128 × 160).
 //
 // ---- Kinks ----------------------------------------------------------------------------------------
@@ -113,6 +116,8 @@
 
 #include "attenuation.h"
 #include "errors.h"
+#include "gpu_structs.h"
+#include "kernels/light_table_lookup.h"
 #include "medium.h"
 #include "quadrature.h"
 
@@ -137,7 +142,7 @@ class PointLightTable {
   // B or C > 0, whose range is at most its cut-off radius r0 (range >= r0, +∞ included, selects r0).
   PointLightTable(const Medium& medium, const Attenuation& attenuation, double range,
                   PointLightTableOptions options = {})
-      : att_(attenuation) {
+      : att_(attenuation), medium_(medium) {
     att_.validate();
     const double r0 = att_.cutoff_radius();
     if (!(range > 0.0)) fail("light_table.range", range, "must be > 0");
@@ -224,11 +229,20 @@ class PointLightTable {
       outer.rows = options.h_samples;
       n_blocks_ = 1;
     }
+    // One flat array (the layout of kernels/light_table_lookup.h): each block's coefficients,
+    // then the inner block's kink values.
+    std::size_t total = 0;
     for (int b = 0; b < n_blocks_; ++b) {
-      Block& blk = blocks_[b];
-      blk.coef.assign(std::size_t(blk.rows) * std::size_t(N_ - 1) * 12, 0.0);
-      if (blk.inner) blk.kink.assign(std::size_t(blk.rows) * 6, -std::numeric_limits<double>::infinity());
-      for (int j = 0; j < blk.rows; ++j) build_row(medium, blk, j);
+      blocks_[b].coef_offset = total;
+      total += std::size_t(blocks_[b].rows) * std::size_t(N_ - 1) * 12;
+    }
+    kink_offset_ = total;
+    if (n_blocks_ > 1) total += std::size_t(blocks_[1].rows) * 6;
+    data_.assign(total, 0.0);
+    std::fill(data_.begin() + std::ptrdiff_t(kink_offset_), data_.end(), -std::numeric_limits<double>::infinity());
+    make_shape();
+    for (int b = 0; b < n_blocks_; ++b) {
+      for (int j = 0; j < blocks_[b].rows; ++j) build_row(medium, blocks_[b], j);
     }
     scratch_q_ = {}, scratch_e_ = {}, scratch_m_ = {};
     scratch_g_ = {};
@@ -252,19 +266,11 @@ class PointLightTable {
   // at t0, at distance h (world units; the weights e^{−σ_t t} count from t = 0).
   Rgb lookup_segment(const Rgb& intensity, double h, double t0, double t_begin, double t_end,
                      LightTableFilter filter = LightTableFilter::cubic) const {
-    Rgb out(0.0);
-    if (!(t_end > t_begin) || !(h < R_user_) || !(h >= 0.0)) return out;
-    const double he = std::max(h, h_min_);
-    const double X = std::sqrt((R_ - he) * (R_ + he));
-    const double Xu = R_user_ < R_ ? std::sqrt((R_user_ - he) * (R_user_ + he)) : X;
-    const double xa = std::clamp(t_begin - t0, -Xu, Xu), xb = std::clamp(t_end - t0, -Xu, Xu);
-    if (!(xb > xa)) return out;
-    const Stencil st = stencil(he, X, filter);
-    double va[3], vb[3];
-    endpoint(st, xa, t0, filter, va);
-    endpoint(st, xb, t0, filter, vb);
-    for (int c = 0; c < 3; ++c) out[c] = alive_[c] ? intensity[c] * std::max(0.0, va[c] - vb[c]) : 0.0;
-    return out;
+    // kernels/light_table_lookup.h: the same source as the GPU's lookup (in double here).
+    const glm::dvec3 v = kernels::light_table_segment<double>(
+        [this](int i) { return data_[std::size_t(i)]; }, shape_, h, t0, t_begin, t_end,
+        filter == LightTableFilter::cubic);
+    return Rgb(intensity[0] * v[0], intensity[1] * v[1], intensity[2] * v[2]);
   }
 
   double range() const { return R_user_; }
@@ -277,10 +283,45 @@ class PointLightTable {
   int blocks() const { return n_blocks_; }
   // The inverse polynomial's clamp radius r1 when it splits the table into two blocks, else 0.
   double kink_radius() const { return r1_; }
-  std::size_t bytes() const {
-    std::size_t n = 0;
-    for (int b = 0; b < n_blocks_; ++b) n += (blocks_[b].coef.size() + blocks_[b].kink.size()) * sizeof(double);
-    return n;
+  std::size_t bytes() const { return data_.size() * sizeof(double); }
+
+  // What the table was built for: lookups are valid only for lights of this attenuation in this
+  // medium (the GPU layer checks both).
+  const Attenuation& attenuation() const { return att_; }
+  const Medium& medium() const { return medium_; }
+
+  // The lookup's view of the table (kernels/light_table_lookup.h) and its flat data in double.
+  const kernels::LightTableShape<double>& shape() const { return shape_; }
+  const std::vector<double>& data() const { return data_; }
+
+  // The table packed for a GPU storage buffer: the header (gpu_structs.h GpuLightTable) and the
+  // data as fp32 (kink values of −∞, never produced by the build, would become −FLT_MAX).
+  struct GpuPacked {
+    gpu::GpuLightTable header{};
+    std::vector<float> data;
+    // The bytes of a storage buffer { GpuLightTable header; float data[]; }.
+    std::size_t bytes() const { return sizeof(header) + data.size() * sizeof(float); }
+  };
+  GpuPacked pack_gpu() const {
+    GpuPacked g;
+    const kernels::LightTableShape<double>& s = shape_;
+    g.header.radii = glm::vec4(float(s.range), float(s.range_user), float(s.h_min), float(s.kink_radius));
+    g.header.att = glm::vec4(float(s.att_a), float(s.att_b), float(s.att_c), float(s.att_d));
+    g.header.att_radii = glm::vec4(float(s.cutoff), float(s.clamp_radius), 0.0f, 0.0f);
+    g.header.columns = glm::vec4(float(s.ds), float(s.beta), float(s.tb), 0.0f);
+    g.header.kink_w = glm::vec4(float(s.w_lo), float(s.w_hi), 0.0f, 0.0f);
+    g.header.sigma_t = glm::vec4(float(s.sigma_t[0]), float(s.sigma_t[1]), float(s.sigma_t[2]), 0.0f);
+    g.header.blocks = glm::vec4(float(s.coord_max[0]), float(s.nu[0]), float(s.coord_max[1]), float(s.nu[1]));
+    g.header.config = glm::ivec4(s.kind, s.columns, s.blocks, s.clamped_everywhere);
+    g.header.rows = glm::ivec4(s.rows[0], s.rows[1], s.i_lo, s.i_hi);
+    g.header.offsets = glm::ivec4(s.coef_offset[0], s.coef_offset[1], s.kink_offset, int(data_.size()));
+    g.header.alive = glm::ivec4(s.alive[0], s.alive[1], s.alive[2], 0);
+    g.header.same = glm::ivec4(s.same[0], s.same[1], s.same[2], 0);
+    g.data.resize(data_.size());
+    for (std::size_t i = 0; i < data_.size(); ++i) {
+      g.data[i] = float(std::clamp(data_[i], -double(FLT_MAX), double(FLT_MAX)));
+    }
+    return g;
   }
 
   // Row coordinate: η = acosh(R/h) = log((R + √(R² − h²))/h), with log1p so that h → R keeps
@@ -300,8 +341,10 @@ class PointLightTable {
     double coord_max = 0.0;  // row coordinate: η (outer) or ρ = acosh(r1/h) (inner), from 0
     double nu = 0.0;         // row warp: coord = coord_max φ(v), φ(v) = v (1 − ν + ν v), v = j/(rows − 1)
     int i_lo = 0, i_hi = 0;  // inner block: nodes of the kinks q = −ρ, +ρ
-    std::vector<double> coef;  // [((row · (N−1) + cell) · 3 + channel) · 4 + k], λ = Σ c_k a^k
-    std::vector<double> kink;  // inner: [(row · 2 + k) · 3 + c] = log T at the kink nodes i_lo, i_hi
+    // In data_: coefficients at coef_offset + [((row · (N−1) + cell) · 3 + channel) · 4 + k],
+    // λ = Σ c_k a^k; the inner block's kink values at kink_offset_ + [(row · 2 + k) · 3 + c] =
+    // log T at the kink nodes i_lo, i_hi.
+    std::size_t coef_offset = 0;
     double coord_of(int j) const {
       const double v = double(j) / double(rows - 1);
       return coord_max * v * (1.0 - nu + nu * v);
@@ -356,14 +399,6 @@ class PointLightTable {
     double q_end(int p) const { return !inner || p == 2 ? eta : (p == 0 ? -rho : rho); }
     double p_end(int p) const { return p == 2 || !inner ? p_exit : h * std::exp(q_end(p)); }
   };
-  struct Stencil {
-    const Block* block;
-    Row row;
-    double X;       // half chord √(R² − h²)
-    int j0, nrows;  // first row of the stencil, 4 (cubic) or 2 (bilinear) rows
-    double w[4];    // row weights
-  };
-
   // The warp at node i: w, dw/ds, w_{i+1} − w_i, 1 − w_i, w(s_i) − w(s_i − δ), dw/ds at s_i − δ.
   struct Column {
     double w, dw, step, to_end, del, dw_del;
@@ -431,69 +466,16 @@ class PointLightTable {
   // A_s is A's smooth branch on the piece (1 on the inverse polynomial's clamped piece, else the
   // unclamped formula); and d log F/dp'.
   double smooth_factor(const Row& g, bool clamped, double pp, double dpp_exit, double* dlogf) const {
-    const double hp = g.h / pp;
-    const double r = 0.5 * pp * (1.0 + hp * hp);
-    double a = 1.0, dla = 0.0;  // A_s(r'), d log A_s/dr
-    switch (att_.kind) {
-      case AttenuationKind::none: break;
-      case AttenuationKind::inverse_square:
-        a = 1.0 / (r * r);
-        dla = -2.0 / r;
-        break;
-      case AttenuationKind::polynomial: {
-        if (att_.B == 0.0 && att_.C == 0.0) {
-          a = 1.0 - att_.A;
-          break;
-        }
-        const double R_minus_r = 0.5 * dpp_exit * (1.0 - g.h * g.h / (g.p_exit * pp));
-        a = ((r0_ - R_) + R_minus_r) * (att_.B + att_.C * (r + r0_));
-        dla = -(att_.B + 2.0 * att_.C * r) / a;
-        break;
-      }
-      case AttenuationKind::inverse_polynomial: {
-        if (clamped || clamped_everywhere_) break;
-        const double poly = att_.A + r * (att_.B + att_.C * r);
-        a = 1.0 / poly + att_.D;
-        dla = -(att_.B + 2.0 * att_.C * r) / (poly * (1.0 + att_.D * poly));
-        break;
-      }
-    }
-    // dr'/dp' = (1 − h²/p'²)/2, d log(r'/p')/dp' = −2h²/(p'(p'² + h²)).
-    if (dlogf) *dlogf = dla * 0.5 * (1.0 - hp * hp) - 2.0 * hp * hp / (pp * (1.0 + hp * hp));
-    return a * 0.5 * (1.0 + hp * hp);
+    double dl = 0.0;
+    const double f = kernels::light_table_smooth_factor<double>(shape_, g.h, g.p_exit, clamped, pp, dpp_exit, dl);
+    if (dlogf) *dlogf = dl;
+    return f;
   }
 
-  // m_k(z) = ∫_0^1 t^k e^{−zt} dt for k = 0 … K−1, z ≥ 0.  Below z = 0.2 the Maclaurin series
-  // Σ_n (−z)^n/(n! (n + k + 1)) in Horner form, to degree 10 (truncation z¹¹/11! < 5.2e-16);
-  // above it the upward recurrence m_k = (k m_{k−1} − e^{−z})/z, whose rounding grows by
-  // Π k/z ≤ 4!/0.2⁴ (≤ 4e-12 relative), with 1 − e^{−z} ≥ 0.18 free of cancellation.  Returns e^{−z}.
-  struct MomentSeries {
-    double c[5][11];
-    constexpr MomentSeries() : c{} {
-      double f = 1.0;  // (−1)^n/n!
-      for (int n = 0; n < 11; ++n) {
-        for (int k = 0; k < 5; ++k) c[k][n] = f / double(n + k + 1);
-        f = -f / double(n + 1);
-      }
-    }
-  };
-  template <int K>
-  static double exp_moments(double z, double m[K]) {
-    static constexpr MomentSeries S;
-    if (z < 0.2) {
-      // Degree by z: truncation z^{d+1}/(d+1)! ≤ 1e-13 relative (d = 3 below 1e-3, 5 below 0.02).
-      const int d = z < 1e-3 ? 3 : (z < 0.02 ? 5 : 10);
-      for (int k = 0; k < K; ++k) {
-        double v = S.c[k][d];
-        for (int n = d - 1; n >= 0; --n) v = v * z + S.c[k][n];
-        m[k] = v;
-      }
-      return 1.0 - z * m[0];
-    }
-    const double e = std::exp(-z), iz = 1.0 / z;
-    m[0] = (1.0 - e) * iz;
-    for (int k = 1; k < K; ++k) m[k] = (double(k) * m[k - 1] - e) * iz;
-    return e;
+  // m_k(z) = ∫_0^1 t^k e^{−zt} dt for k = 0 … 4, z ≥ 0: kernels/light_table_lookup.h (the
+  // downward recurrence below z = 6, upward above; error analysis there).  Returns e^{−z}.
+  static double exp_moments(double z, double m[5]) {
+    return kernels::light_table_exp_moments<double>(z, m[0], m[1], m[2], m[3], m[4]);
   }
 
   // 2-point Gauss rule for the weight e^{−z t} on t ∈ [0, 1] (exact for cubics): nodes t1 < t2,
@@ -508,20 +490,19 @@ class PointLightTable {
   };
   static Gauss2 gauss2(double z, bool deriv) {
     double m[5];
-    const double e = exp_moments<5>(z, m);
-    const double i0 = 1.0 / m[0];
-    const double mu1 = m[1] * i0, mu2 = m[2] * i0, mu3 = m[3] * i0;
-    const double V = mu2 - mu1 * mu1, Nn = mu3 - mu1 * mu2;
-    const double a = Nn / V, b = a * mu1 - mu2;
-    const double d = std::sqrt(std::max(a * a - 4.0 * b, 0.0));
+    const double e = exp_moments(z, m);
     Gauss2 g;
-    g.t2 = 0.5 * (a + d);
-    g.t1 = b / g.t2;  // the smaller root, without cancellation
-    g.w1 = (g.t2 - mu1) / (g.t2 - g.t1);
+    kernels::light_table_gauss2<double>(m[0], m[1], m[2], m[3], g.t1, g.t2, g.w1);  // the lookup's nodes
     g.w2 = 1.0 - g.w1;
     g.exprel = m[0];
     g.emz = e;
     if (deriv) {
+      // d/dz of the nodes and weights (the build only).
+      const double i0 = 1.0 / m[0];
+      const double mu1 = m[1] * i0, mu2 = m[2] * i0, mu3 = m[3] * i0;
+      const double V = mu2 - mu1 * mu1, Nn = mu3 - mu1 * mu2;
+      const double a = Nn / V, b = a * mu1 - mu2;
+      const double d = std::sqrt(std::max(a * a - 4.0 * b, 0.0));
       const double mu4 = m[4] * i0;
       const double d1 = mu1 * mu1 - mu2, d2 = mu2 * mu1 - mu3, d3 = mu3 * mu1 - mu4;
       const double dV = d2 - 2.0 * mu1 * d1, dN = d3 - d1 * mu2 - mu1 * d2;
@@ -568,7 +549,7 @@ class PointLightTable {
                                        {0.0, 16.0 / 3.0, -112.0 / 3.0, 224.0 / 3.0, -128.0 / 3.0},
                                        {0.0, -1.0, 22.0 / 3.0, -16.0, 32.0 / 3.0}};
     double m[5];  // m_k = ∫_0^1 ζ^k e^{−Zζ} dζ
-    const double e = exp_moments<5>(Z, m);
+    const double e = exp_moments(Z, m);
     for (int jj = 0; jj < 5; ++jj) {
       double sum = 0.0;
       for (int k = 0; k < 5; ++k) sum += L[jj][k] * m[k];
@@ -607,7 +588,7 @@ class PointLightTable {
 
   void build_row(const Medium& m, Block& b, int j) {
     const std::size_t cells = std::size_t(N_ - 1);
-    double* coef = &b.coef[std::size_t(j) * cells * 12];
+    double* coef = &data_[b.coef_offset + std::size_t(j) * cells * 12];
     const Row g = make_row(b, row_h(b, j));
     if (!b.inner && j == 0) {
       // η = 0 (h = R, a row of zero length): T → σsp(0) ∫ A dx over the vanishing chord, which Π
@@ -673,7 +654,7 @@ class PointLightTable {
       for (int k = 0; k < 2; ++k) {
         const std::size_t node = std::size_t(k == 0 ? b.i_lo : b.i_hi);
         for (std::size_t c = 0; c < 3; ++c) {
-          b.kink[(std::size_t(j) * 2 + std::size_t(k)) * 3 + c] = std::log(std::max(Tf[node][c], DBL_MIN));
+          data_[kink_offset_ + (std::size_t(j) * 2 + std::size_t(k)) * 3 + c] = std::log(std::max(Tf[node][c], DBL_MIN));
         }
       }
     }
@@ -747,6 +728,20 @@ class PointLightTable {
         hermite(L[i][cc], L[i + 1][3 + cc], D[i][cc] * ds_, D[i + 1][3 + cc] * ds_, coef + (i * 3 + cc) * 4);
       }
     }
+    if (g.inner && j == 0) {
+      // ρ = 0 (h = r1): the middle piece has zero length and its cells' 0/0 limits were NaN,
+      // which the row stencil of every ray with h within a few rows of r1 read.  Its λ has the
+      // exact limit log σsp(0): T_local and Π both → σsp(0) r1 Δq and r1 Δq (μ → 0, A = 1, F → 1),
+      // the argument of the outer block's η = 0 row.
+      const Rgb sp0 = m.sigma_s_phase(0.0);
+      for (std::size_t i = std::size_t(b.i_lo); i < std::size_t(b.i_hi); ++i) {
+        for (std::size_t c = 0; c < 3; ++c) {
+          double* k = coef + (i * 3 + c) * 4;
+          k[0] = alive_[c] ? std::log(std::max(sp0[int(c)], DBL_MIN)) : 0.0;
+          k[1] = k[2] = k[3] = 0.0;
+        }
+      }
+    }
   }
 
   // Cubic on a ∈ [0, 1] with values y0, y1 and derivatives (per unit a) d0, d1.
@@ -757,83 +752,53 @@ class PointLightTable {
     k[3] = 2.0 * (y0 - y1) + d0 + d1;
   }
 
-  Stencil stencil(double he, double X, LightTableFilter filter) const {
-    Stencil st{};
-    const bool inner = n_blocks_ > 1 && he < r1_;
-    const Block& b = blocks_[inner ? 1 : 0];
-    st.block = &b;
-    st.X = X;
-    st.row = make_row(b, he);
-    const double y = b.row_of(inner ? st.row.rho : st.row.eta);
-    if (filter == LightTableFilter::bilinear) {
-      st.nrows = 2;
-      st.j0 = std::clamp(int(std::floor(y)), 0, b.rows - 2);
-      const double f = y - double(st.j0);
-      st.w[0] = 1.0 - f;
-      st.w[1] = f;
-      return st;
-    }
-    st.nrows = 4;
-    st.j0 = std::clamp(int(std::floor(y)) - 1, 0, b.rows - 4);
-    const double t = y - double(st.j0);
-    st.w[0] = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
-    st.w[1] = t * (t - 2.0) * (t - 3.0) / 2.0;
-    st.w[2] = -t * (t - 1.0) * (t - 3.0) / 2.0;
-    st.w[3] = t * (t - 1.0) * (t - 2.0) / 6.0;
-    return st;
-  }
-
-  // e^{−σ_t (t + r)} T(h, x) per channel at a point x ∈ [−X, X] of the (clamped) chord, t = t0 + x:
-  // T = e^{λ} Π on the last piece; before a kink T = e^{λ} Π + e^{−σ_t Δp} T(kink).
-  void endpoint(const Stencil& st, double x, double t0, LightTableFilter filter, double out[3]) const {
-    const Row& g = st.row;
-    const double h = g.h, X = st.X;
-    const double r = std::hypot(h, x);
-    const double p = x >= 0.0 ? x + r : h * h / (r - x);        // x + r = h e^q, no cancellation
-    const double dp_exit = (X - x) * (1.0 + (X + x) / (R_ + r));  // (X − x) + (R − r)
-    if (!(dp_exit > 0.0)) {
-      out[0] = out[1] = out[2] = 0.0;
-      return;
-    }
-    const double q = std::log(p / h);
-    const double w = std::clamp(g.w_from_q(q), -1.0, 1.0);
-    const double s = std::clamp(unwarp(w), -1.0, 1.0);
-    const double idx = (s + 1.0) / ds_;
-    const int i = std::min(int(idx), N_ - 2);
-    const double a = idx - double(i);
-    const Block& b = *st.block;
-    const int piece = piece_of_cell(b, i);
-    const double dp = piece == 2 || !g.inner ? dp_exit : g.p_end(piece) - p;
-    const double tr = (t0 + x) + r;
-    const std::size_t cells = std::size_t(N_ - 1);
-    double lam[3] = {0.0, 0.0, 0.0}, kink[3] = {0.0, 0.0, 0.0};
-    for (int k = 0; k < st.nrows; ++k) {
-      const std::size_t row = std::size_t(st.j0 + k);
-      const double* cr = &b.coef[(row * cells + std::size_t(i)) * 12];
-      for (int c = 0; c < 3; ++c) {
-        const double* cf = cr + 4 * c;
-        const double v = filter == LightTableFilter::bilinear ? cf[0] + a * (cf[1] + cf[2] + cf[3])
-                                                              : cf[0] + a * (cf[1] + a * (cf[2] + a * cf[3]));
-        lam[c] += st.w[k] * v;
-        if (g.inner && piece < 2) kink[c] += st.w[k] * b.kink[(row * 2 + std::size_t(piece)) * 3 + std::size_t(c)];
-      }
-    }
-    double pis[3] = {0.0, 0.0, 0.0};
+  // The lookup's shape (kernels/light_table_lookup.h), filled before the rows are built (the
+  // build's smooth factor reads it).
+  void make_shape() {
+    kernels::LightTableShape<double>& s = shape_;
+    s.range = R_;
+    s.range_user = R_user_;
+    s.h_min = h_min_;
+    s.kink_radius = r1_;
+    s.cutoff = std::isfinite(r0_) ? r0_ : 0.0;
+    const double rc = att_.clamp_radius();
+    s.clamp_radius = att_.kind == AttenuationKind::inverse_polynomial && rc > 0.0 && std::isfinite(rc) ? rc : 0.0;
+    s.att_a = att_.A;
+    s.att_b = att_.B;
+    s.att_c = att_.C;
+    s.att_d = att_.D;
+    s.kind = static_cast<int>(att_.kind);
+    s.clamped_everywhere = clamped_everywhere_ ? 1 : 0;
+    s.columns = N_;
+    s.blocks = n_blocks_;
+    s.ds = ds_;
+    s.beta = beta_;
+    s.tb = tb_;
+    const Block& in = blocks_[1];
+    s.i_lo = n_blocks_ > 1 ? in.i_lo : 0;
+    s.i_hi = n_blocks_ > 1 ? in.i_hi : 0;
+    s.w_lo = n_blocks_ > 1 ? warp(s_node(in.i_lo)) : -1.0;
+    s.w_hi = n_blocks_ > 1 ? warp(s_node(in.i_hi)) : 1.0;
     for (int c = 0; c < 3; ++c) {
-      if (!alive_[c] || !(dp > 0.0)) {
-        out[c] = 0.0;
-        continue;
-      }
-      const int sc = same_[c];
-      pis[c] = sc != c && alive_[sc] ? pis[sc] : prefactor(g, g.inner && piece == 1, p, dp, dp_exit, c);
-      // e^{−σ_t(t + r)} T, the exponents combined (each ≤ 0 up to λ).
-      double v = std::exp(lam[c] - sigma_t_[c] * tr) * pis[c];
-      if (g.inner && piece < 2) v += std::exp(kink[c] - sigma_t_[c] * (tr + dp));
-      out[c] = v;
+      s.sigma_t[c] = sigma_t_[c];
+      s.alive[c] = alive_[c] ? 1 : 0;
+      s.same[c] = same_[c];
     }
+    for (int b = 0; b < 2; ++b) {
+      const bool used = b < n_blocks_;
+      s.rows[b] = used ? blocks_[b].rows : 0;
+      s.coord_max[b] = used ? blocks_[b].coord_max : 0.0;
+      s.nu[b] = used ? blocks_[b].nu : 0.0;
+      s.coef_offset[b] = used ? int(blocks_[b].coef_offset) : 0;
+    }
+    s.kink_offset = int(kink_offset_);
   }
 
   Attenuation att_;
+  Medium medium_;
+  std::vector<double> data_;  // coefficients of every block, then the inner block's kink values
+  std::size_t kink_offset_ = 0;
+  kernels::LightTableShape<double> shape_{};
   double R_ = 0.0, R_user_ = 0.0, r0_ = 0.0, r1_ = 0.0, h_min_ = 0.0, ds_ = 0.0, beta_ = 0.0, tb_ = 1.0;
   bool root_ = false, clamped_everywhere_ = false;
   int N_ = 0, n_blocks_ = 1;

@@ -171,24 +171,36 @@ inline double psi(double k) {
 
 inline double compute_point_tail(const PhaseFunction& p, PhaseMode mode, int layer, double u, double y) {
   const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
+  // y(x) − y(ξ) as detail::y_difference computes it, with the ξ factor cos(π/4 + ξ/2) hoisted out
+  // of the integrand (the same operations, so the same bits).
+  const double cos_a0 = std::cos(0.25 * MEDIA_PI + 0.5 * xi);
   auto f = [&](double x) {
-    const double e = u > 0.0 ? std::exp(-u * detail::y_difference(x, xi)) : 1.0;
+    double e = 1.0;
+    if (u > 0.0) {
+      const double c = std::cos(0.25 * MEDIA_PI + 0.5 * x) * cos_a0;
+      e = c > 0.0 ? std::exp(-u * (std::sin(0.5 * (x - xi)) / c)) : 0.0;
+    }
     return p.evaluate(-std::sin(x), mode) * detail::tail_weight(layer, x) * e;
   };
   // Breakpoints: the exponential's decay scale 1/(u dy/dξ) (dy/dξ = (1 + y²)/2) and the forward
-  // phase peak at ξ = −π/2 (μ = 1), so the adaptive rule never has to find them by luck.
-  std::vector<double> cuts = {xi};
+  // phase peak at ξ = −π/2 (μ = 1), so the adaptive rule never has to find them by luck.  (At
+  // most 6; a fixed array: this runs once per texel.)
+  double cuts[6];
+  int n = 0;
+  cuts[n++] = xi;
   const double scale = u > 0.0 ? 2.0 / (u * (1.0 + y * y)) : HUGE_VAL;
   for (double c : {1.0, 8.0}) {
-    if (xi + c * scale < 0.5 * MEDIA_PI) cuts.push_back(xi + c * scale);
+    if (xi + c * scale < 0.5 * MEDIA_PI) cuts[n++] = xi + c * scale;
   }
   for (double c : {0.01, 0.1}) {
-    if (-0.5 * MEDIA_PI + c > xi) cuts.push_back(-0.5 * MEDIA_PI + c);
+    if (-0.5 * MEDIA_PI + c > xi) cuts[n++] = -0.5 * MEDIA_PI + c;
   }
-  cuts.push_back(0.5 * MEDIA_PI);
-  std::sort(cuts.begin(), cuts.end());
+  cuts[n++] = 0.5 * MEDIA_PI;
+  for (int i = 1; i < n; ++i) {  // insertion sort (n ≤ 6)
+    for (int j = i; j > 0 && cuts[j] < cuts[j - 1]; --j) std::swap(cuts[j], cuts[j - 1]);
+  }
   double sum = 0.0;
-  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+  for (int i = 0; i + 1 < n; ++i) {
     if (cuts[i + 1] <= cuts[i]) continue;
     sum += quad::gauss_kronrod(f, cuts[i], cuts[i + 1], 1e-9, 1e-300, 2000).value;
   }
@@ -249,6 +261,10 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
   shape.peak_width_ = wp;
   shape.back_peak_width_ = back_peak_width_for(medium);
   std::vector<float> data(std::size_t(layers) * o.nz * o.nx * nt);
+  // The column map x → y is the same for every row: solved once per column (an 80-step
+  // bisection, ~15 % of the build when it was repeated per texel).
+  std::vector<double> ys(std::size_t(o.nx), HUGE_VAL);
+  for (int ix = 0; ix + 1 < o.nx; ++ix) ys[std::size_t(ix)] = shape.y_from_x(double(ix) / (o.nx - 1));
   const int rows = layers * o.nz;
   std::atomic<int> next{0}, done{0};
   auto worker = [&](bool report) {
@@ -256,7 +272,6 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
       const int layer = row / o.nz, iz = row % o.nz;
       const double z = double(iz) / (o.nz - 1);
       for (int ix = 0; ix < o.nx; ++ix) {
-        const double x = double(ix) / (o.nx - 1);
         for (int c = 0; c < nt; ++c) {
           const PhaseFunction& p = medium.terms()[std::size_t(c)].phase;
           const PhaseMode mode = medium.mode();
@@ -270,7 +285,7 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
               r = p.evaluate(-1.0, mode) * w_inf * (1.0 + k) * detail::psi(k);
             }
           } else {
-            const double y = shape.y_from_x(x);
+            const double y = ys[std::size_t(ix)];
             const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
             if (iz == o.nz - 1) {  // u = ∞: Watson's lemma
               r = p.evaluate(-std::sin(xi), mode) * detail::tail_weight(layer, xi) * (1.0 + y) * (wp + y) /

@@ -18,6 +18,17 @@
 //                        Measured in tests/spot_test.cpp: ≤ 3.3e-7 relative at 17 nodes for
 //                        N = 0…8.
 //
+// Attenuation models other than inverse-square (SpotLight::attenuation, media/attenuation.h) and
+// a finite range (SpotLight::range, the lit region r ≤ range: what a PointLightTable spans):
+//   none                 a PointLightTable's lookups at the clipped ends — inscatter_spot(table, …)
+//                        (the MediumLut overload has no table for them and fails);
+//   fixed and custom     the custom rule with the factor A(r) r² at its nodes (N = 1 for fixed, its
+//                        fallback rule; the 3-layer table's G_sin/G_cos hold 1/r² only), the
+//                        segment clipped to the range and split at the attenuation's kink
+//                        (kernels/spot_inscatter.h, spot_range_pieces); measured in
+//                        tests/spot_test.cpp against the reference, which integrates A(r) directly.
+// The GPU renderer takes the same paths (media/vulkan/volumetric.h, Light::attenuation_table).
+//
 // Why not Newton–Cotes (DESIGN.md §4.4 asked for composite Simpson/Boole in ξ): on the same test
 // set Boole with 17 evaluations reaches only 2.9e-2 in ξ and 7.9e-3 in z; its error h⁶ g⁽⁶⁾ needs
 // the integrand to be nearly a low-degree polynomial per panel, which the extinction near ξ → π/2
@@ -28,9 +39,11 @@
 #include <cmath>
 #include <string>
 
+#include "attenuation.h"
 #include "kernels/cone.h"
 #include "kernels/spot_falloff.h"
 #include "kernels/spot_inscatter.h"
+#include "light_table.h"
 #include "point_lut.h"
 #include "quadrature.h"
 
@@ -47,6 +60,8 @@ struct SpotLight {
   SpotFalloff falloff = SpotFalloff::fixed;
   double power = 1.0;  // N for SpotFalloff::custom, ≥ 0
   int nodes = 17;      // Gauss–Legendre nodes for SpotFalloff::custom (quality knob), 1…64
+  Attenuation attenuation = Attenuation::inverse_square();  // A(r) (media/attenuation.h)
+  double range = HUGE_VAL;  // the lit region r ≤ range (> 0; +∞: unbounded)
 
   void validate() const {
     require_finite("spot.position.x", position.x);
@@ -61,7 +76,17 @@ struct SpotLight {
     require_nonnegative("spot.power", power);
     if (nodes < 1 || nodes > 64) fail("spot.nodes", double(nodes), "must lie in [1, 64]");
     for (int c = 0; c < 3; ++c) require_nonnegative("spot.intensity", intensity[c]);
+    attenuation.validate("spot.attenuation");
+    if (!(range > 0.0)) fail("spot.range", range, "must be > 0 (+inf: unbounded)");
   }
+  // The radius beyond which nothing is lit: range, or the polynomial's cut-off if nearer.
+  double lit_radius() const { return std::min(range, attenuation.cutoff_radius()); }
+  // The attenuation's kink inside the lit region (the inverse polynomial's clamp radius), or 0.
+  double kink_radius() const {
+    const double r = attenuation.clamp_radius();
+    return attenuation.kind == AttenuationKind::inverse_polynomial && r > 0.0 && std::isfinite(r) ? r : 0.0;
+  }
+  bool plain() const { return attenuation.kind == AttenuationKind::inverse_square && std::isinf(range); }
 };
 
 // Reference in double: adaptive Gauss–Kronrod in t over the clipped segment of
@@ -74,8 +99,16 @@ Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s, glm::d
 Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double c0,
                                   double c1);
 
-// The spotlight in-scatter through the table (fixed needs a 3-layer table).
+// The spotlight in-scatter through the table (fixed needs a 3-layer table).  With another
+// attenuation or a finite range: fixed and custom by the custom rule (above); none fails (it needs
+// a PointLightTable, the overload below).
 Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double t_a,
+                   double t_b);
+// The spotlight in-scatter of any attenuation: none through `table` (its lookups at the clipped
+// ends, h clamped to min_distance and then to the table's h_min), fixed and custom by the custom
+// rule with the table's range.  s.attenuation must be the table's (ValidationError
+// "spot.attenuation" otherwise); s.range is replaced by table.range().
+Rgb inscatter_spot(const PointLightTable& table, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double t_a,
                    double t_b);
 
 // ---- implementation -----------------------------------------------------------------------------
@@ -116,7 +149,9 @@ inline const quad::GaussLegendreRule& spot_gl_rule(int n) {
 // s = c asinh(z/c)), for the
 // clipped segment δ ∈ [δ_a, δ_b] (δ = t − t0), u = σ_t,c h, falloff exponent n.
 inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, double cos_outer, double n,
-                                   int nodes, double da, double db, double dt, bool b_inf, double u) {
+                                   int nodes, double da, double db, double dt, bool b_inf, double u,
+                                   const Attenuation& att = Attenuation::inverse_square()) {
+  const int kind = static_cast<int>(att.kind);
   double sa, width, e_za;
   const int panels = kernels::spot_custom_interval(da, db, dt, b_inf, fr.h, u, sa, width, e_za);
   const quad::GaussLegendreRule& rule = spot_gl_rule(nodes);
@@ -126,8 +161,10 @@ inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, 
     const double mid = sa + (2 * p + 1) * half;
     for (std::size_t k = 0; k < rule.x.size(); ++k) {
       double mu;
-      const double w = kernels::spot_custom_weight(mid + half * rule.x[k], e_za, u, fr.av, fr.aw, cos_outer, n, mu);
+      const double sk = mid + half * rule.x[k];
+      double w = kernels::spot_custom_weight(sk, e_za, u, fr.av, fr.aw, cos_outer, n, mu);
       if (w == 0.0) continue;
+      w *= kernels::spot_custom_attenuation_factor(sk, fr.h, kind, att.A, att.B, att.C, att.D);
       double sp = 0.0;
       for (const PhaseTerm& t : m.terms()) sp += t.sigma_s[c] * t.phase.evaluate(mu, m.mode());
       sum += rule.w[k] * half * sp * w;
@@ -148,6 +185,15 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
   const detail::SpotFrame fr = detail::spot_frame(s, o, v);
   const Rgb st = m.sigma_t();
   const double n = s.falloff == SpotFalloff::none ? 0.0 : (s.falloff == SpotFalloff::fixed ? 1.0 : s.power);
+  const bool inv_sq = s.attenuation.kind == AttenuationKind::inverse_square;
+  const double lit = s.lit_radius();
+  if (std::isfinite(lit)) {  // nothing beyond the lit radius
+    if (!(fr.h < lit)) return Rgb(0.0);
+    const double X = std::sqrt((lit - fr.h) * (lit + fr.h));
+    c0 = std::max(c0, fr.t0 - X);
+    c1 = std::min(c1, fr.t0 + X);
+    if (!(c1 > c0)) return Rgb(0.0);
+  }
   Rgb out(0.0);
   for (int c = 0; c < 3; ++c) {
     // The light–point vector with the clamped distance h (as for point lights: a ray closer than
@@ -160,9 +206,19 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
       const double r = std::sqrt(rh2);
       const double cphi = glm::dot(s.axis, d) / r;
       const double fall = kernels::spot_falloff_inside(cphi, s.cos_outer, n);
-      return m.sigma_s_phase(-dl / r)[c] * fall * std::exp(-st[c] * (t + r)) / rh2;
+      const double a = inv_sq ? 1.0 / rh2 : (r <= lit ? s.attenuation.evaluate(r) : 0.0);
+      return m.sigma_s_phase(-dl / r)[c] * fall * std::exp(-st[c] * (t + r)) * a;
     };
     std::vector<double> cuts = {c0};
+    // The lit radius and the attenuation's kink: r = ρ at δ = ±√(ρ² − h²).
+    for (double rk : {lit, s.kink_radius()}) {
+      if (rk > fr.h && std::isfinite(rk)) {
+        const double K = std::sqrt((rk - fr.h) * (rk + fr.h));
+        for (double ct : {fr.t0 - K, fr.t0 + K}) {
+          if (ct > c0 && ct < c1) cuts.push_back(ct);
+        }
+      }
+    }
     for (double k : {-100.0, -10.0, -3.0, -1.0, -0.3, 0.0, 0.3, 1.0, 3.0, 10.0, 100.0}) {
       const double ct = fr.t0 + k * fr.h;
       if (ct > c0 && ct < c1) cuts.push_back(ct);
@@ -187,6 +243,32 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
                                          double c1) {
   const detail::SpotFrame fr = detail::spot_frame(s, o, v);
   const double h = fr.h;
+  if (!s.plain()) {
+    // Another attenuation or a finite range: the pieces within the lit radius, split at the kink
+    // (kernels/spot_inscatter.h), each by the rule with the factor A(r) r².
+    double d[4];
+    const bool inf = std::isinf(c1);
+    const int np = kernels::spot_range_pieces(h, s.lit_radius(), s.kink_radius(), c0 - fr.t0,
+                                              inf ? HUGE_VAL : c1 - fr.t0, inf, d[0], d[1], d[2], d[3]);
+    const Rgb st = m.sigma_t();
+    Rgb out(0.0);
+    for (int k = 0; k < np; ++k) {
+      const double da = d[k], db = d[k + 1];
+      const bool b_inf = std::isinf(db);
+      // The segment's own Δt where a piece keeps both of its ends (exact for fp32 inputs).
+      const double dt = np == 1 && da == c0 - fr.t0 && !b_inf && db == c1 - fr.t0 ? c1 - c0 : db - da;
+      const double ra = std::sqrt(h * h + da * da);
+      for (int c = 0; c < 3; ++c) {
+        const double ea = std::exp(-st[c] * ((fr.t0 + da) + ra));
+        if (ea == 0.0 || s.intensity[c] == 0.0) continue;
+        out[c] += s.intensity[c] * ea *
+                  detail::spot_custom_integral(m, c, fr, s.cos_outer, s.falloff == SpotFalloff::fixed ? 1.0 : s.power,
+                                               s.nodes, da, db, dt, b_inf, st[c] * h, s.attenuation) /
+                  h;
+      }
+    }
+    return out;
+  }
   const double da = c0 - fr.t0, db = c1 - fr.t0;
   const bool b_inf = std::isinf(c1);
   const double ra = std::sqrt(h * h + da * da);
@@ -208,6 +290,14 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
   double c0, c1;
   if (!kernels::clip_segment_to_cone(o, v, t_a, t_b, s.position, s.axis, s.cos_outer, c0, c1) || !(c1 > c0)) {
     return Rgb(0.0);
+  }
+  if (!s.plain()) {
+    if (s.falloff == SpotFalloff::none) {
+      fail("spot.attenuation", double(static_cast<int>(s.attenuation.kind)),
+           "falloff none with an attenuation other than inverse_square (or a finite range) needs a PointLightTable "
+           "(inscatter_spot(const PointLightTable&, ...))");
+    }
+    return inscatter_spot_custom_clipped(lut.medium(), s, o, v, c0, c1);
   }
   if (s.falloff == SpotFalloff::none) {
     PointLight p;
@@ -269,6 +359,34 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
     out[c] = s.intensity[c] * l / h;
   }
   return out;
+}
+
+inline Rgb inscatter_spot(const PointLightTable& table, const SpotLight& s_in, glm::dvec3 o, glm::dvec3 v, double t_a,
+                          double t_b) {
+  SpotLight s = s_in;
+  s.range = table.range();
+  s.validate();
+  const Attenuation& ta = table.attenuation();
+  if (ta.kind != s.attenuation.kind || ta.A != s.attenuation.A || ta.B != s.attenuation.B || ta.C != s.attenuation.C ||
+      ta.D != s.attenuation.D) {
+    fail("spot.attenuation", double(static_cast<int>(s.attenuation.kind)),
+         "differs from the PointLightTable's (built for " + std::string(to_string(ta.kind)) + ")");
+  }
+  double c0, c1;
+  if (!kernels::clip_segment_to_cone(o, v, t_a, t_b, s.position, s.axis, s.cos_outer, c0, c1) || !(c1 > c0)) {
+    return Rgb(0.0);
+  }
+  if (s.falloff == SpotFalloff::none) {
+    double t0, h;
+    kernels::point_light_geometry(o, v, s.position, t0, h);
+    return table.lookup_segment(s.intensity, std::max(h, s.min_distance), t0, c0, c1);
+  }
+  // fixed (N = 1) and custom: the custom rule with the attenuation factor and the table's range.
+  if (s.falloff == SpotFalloff::fixed) {
+    s.falloff = SpotFalloff::custom;
+    s.power = 1.0;
+  }
+  return inscatter_spot_custom_clipped(table.medium(), s, o, v, c0, c1);
 }
 
 }  // namespace media

@@ -387,6 +387,88 @@ json run_bench(const RendererFactory& make_renderer, const Medium& medium, const
     out["emitters"] = rows;
   }
 
+  // ---- cascades ---------------------------------------------------------------------------------
+  if (o.cascades) {
+    json rows = json::array();
+    RenderSettings rs = base;
+    rs.light = LightKind::directional;
+    rs.cascade_lambda = o.cascade_lambda;
+    apply(o.presets.empty() ? QualityPreset{} : o.presets.front(), rs);
+    for (const std::string& scene_name : o.cascade_scenes) {
+      auto sc = make_scene(scene_name);
+      if (!sc) throw std::runtime_error("unknown scene '" + scene_name + "'");
+      const LightSetup sun = sc->directional;
+      // The fine reference: one map of cascade_truth_size² texels, CPU reference only.
+      RenderSettings ts = rs;
+      ts.shadow_size = o.cascade_truth_size;
+      ts.volume = false;
+      log("cascades: " + scene_name + ": fine reference (one " + std::to_string(o.cascade_truth_size) + "² map)");
+      const FrameResult tf = render_or_throw(renderer, *sc, {sun}, ts);
+      double truth_s = 0.0;
+      const ImageRgb truth = reference_of(medium, tf, o.threads, &truth_s);
+      const ImageRgb truth_near =
+          render_reference(medium, tf.light, tf.shadows, tf.view, o.threads, nullptr, o.cascade_near_depth);
+      const glm::dmat4 one_map(shadow_projection(*sc, sun, false).faces[0]);
+      auto texel_area = [](const glm::dmat4& m, int n) {
+        const double sx = 1.0 / glm::length(glm::dvec3(m[0][0], m[1][0], m[2][0]));
+        const double sy = 1.0 / glm::length(glm::dvec3(m[0][1], m[1][1], m[2][1]));
+        return (2.0 * sx / n) * (2.0 * sy / n);
+      };
+      int most = 1;
+      for (int n : o.cascade_counts) most = std::max(most, n);
+      struct Case {
+        int cascades, shadow_size;
+      };
+      std::vector<Case> cases;
+      for (int n : o.cascade_counts) cases.push_back({n, sun.shadow_size});
+      // One map with the texel count of the largest cascade set (n maps of N² = one (√n N)²).
+      if (most > 1) cases.push_back({1, int(std::lround(std::sqrt(double(most)) * sun.shadow_size))});
+      double single = std::numeric_limits<double>::quiet_NaN();
+      for (const Case& c : cases) {
+        RenderSettings cs = rs;
+        cs.cascades = c.cascades;
+        cs.shadow_size = c.shadow_size;
+        log("cascades: " + std::to_string(c.cascades) + " x " + std::to_string(c.shadow_size) + "²");
+        const FrameResult f = render_min(renderer, *sc, {sun}, cs, repeat, volume_ms);
+        double ref_s = 0.0;
+        const ImageRgb ref = reference_of(medium, f, o.threads, &ref_s);
+        const ImageError own = compare_images(f.inscatter, ref);
+        const ImageError fine = compare_images(f.inscatter, truth);
+        const ImageError disc = compare_images(ref, truth);
+        const ImageError near = compare_images(
+            render_reference(medium, f.light, f.shadows, f.view, o.threads, nullptr, o.cascade_near_depth), truth_near);
+        const double vol = volume_ms(f);
+        if (c.cascades == 1 && c.shadow_size == sun.shadow_size) single = vol;
+        json splits = json::array();
+        for (double d : f.shadows.cascade_splits) splits.push_back(num(d));
+        rows.push_back({{"scene", scene_name},
+                        {"cascades", c.cascades},
+                        {"shadow_size", c.shadow_size},
+                        {"shadow_texels_total", (long long)c.cascades * c.shadow_size * c.shadow_size},
+                        {"splits", splits},
+                        {"near_texel_density", num(texel_area(one_map, sun.shadow_size) /
+                                                   texel_area(glm::dmat4(f.shadows.faces[0].view_proj), c.shadow_size))},
+                        {"volume_ms", num(vol)},
+                        {"volume_wall_ms", num(volume_wall_ms(f))},
+                        {"shadow_maps_ms", num(f.gpu_ms.empty() ? pass(f.wall_ms, "shadow_maps") : pass(f.gpu_ms, "shadow_maps"))},
+                        {"ratio_to_one_map", num(vol / single)},
+                        {"psnr_db", num(own.psnr_db)},
+                        {"relative_rmse", num(own.relative_rmse)},
+                        {"fine_psnr_db", num(fine.psnr_db)},
+                        {"fine_relative_rmse", num(fine.relative_rmse)},
+                        {"reference_fine_relative_rmse", num(disc.relative_rmse)},
+                        {"near_fine_psnr_db", num(near.psnr_db)},
+                        {"near_fine_relative_rmse", num(near.relative_rmse)},
+                        {"reference_s", num(ref_s)},
+                        {"truth_reference_s", num(truth_s)}});
+      }
+    }
+    out["cascades"] = {{"rows", rows},
+                       {"truth_shadow_size", o.cascade_truth_size},
+                       {"near_view_depth", o.cascade_near_depth},
+                       {"lambda", rs.cascade_lambda}};
+  }
+
   // ---- temporal ---------------------------------------------------------------------------------
   if (o.temporal) {
     auto sc0 = make_scene(o.temporal_scene);
@@ -554,6 +636,27 @@ std::string markdown(const json& r) {
         << fmt("%.2f×", jd(e["ratio_to_single"])) << " | " << fmt("%.1f", jd(e["shadow_maps_ms"])) << " | "
         << fmt("%.1f", jd(e.value("psnr_db", json()))) << " | " << fmt("%.2e", jd(e.value("relative_rmse", json())))
         << " |\n";
+    }
+    m << "\n";
+  }
+  if (r.contains("cascades")) {
+    const json& c = r["cascades"];
+    m << "### Cascaded shadow maps (directional light, λ = " << fmt("%.2f", jd(c["lambda"]))
+      << "): error against the own reference (same maps) and against a fine reference (one "
+      << c["truth_shadow_size"].get<int>() << "² map); *near*: the in-scatter of view depths below "
+      << fmt("%.0f", jd(c["near_view_depth"])) << " only, CPU reference of the maps vs the fine one\n\n"
+      << "| scene | cascades × map | near texel density | volume (ms) | ratio to 1 map | PSNR own (dB) | rel. RMSE own "
+         "| PSNR fine (dB) | rel. RMSE fine | rel. RMSE fine, near | splits (view depth) |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const json& e : c["rows"]) {
+      std::string sp;
+      for (const json& d : e["splits"]) sp += (sp.empty() ? "" : ", ") + (d.is_null() ? std::string("∞") : fmt("%.1f", jd(d)));
+      m << "| " << e["scene"].get<std::string>() << " | " << e["cascades"].get<int>() << " × " << e["shadow_size"].get<int>()
+        << "² | " << fmt("%.2f×", jd(e["near_texel_density"])) << " | " << fmt("%.1f", jd(e["volume_ms"])) << " | "
+        << fmt("%.2f×", jd(e["ratio_to_one_map"])) << " | " << fmt("%.1f", jd(e["psnr_db"])) << " | "
+        << fmt("%.2e", jd(e["relative_rmse"])) << " | " << fmt("%.1f", jd(e["fine_psnr_db"])) << " | "
+        << fmt("%.2e", jd(e["fine_relative_rmse"])) << " | " << fmt("%.2e", jd(e["near_fine_relative_rmse"])) << " | "
+        << (sp.empty() ? "–" : sp) << " |\n";
     }
     m << "\n";
   }

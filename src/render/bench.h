@@ -10,7 +10,12 @@
 //                spot_grid), volume-pass time ratio to the single light;
 //   temporal     a moving-camera sequence (per-frame error against a per-frame reference) and a
 //                static jittered sequence (flicker = mean |I_k − I_{k−1}| / mean |I_ref|), with
-//                the temporal filter off — and on, once the library has the knob.
+//                the temporal filter off — and on, once the library has the knob;
+//   cascades     (not in the default --parts) the scene's sun with 1, 2, 4 … cascaded shadow maps
+//                of the scene's shadow size each, and one map with the texels of the largest count:
+//                volume time, error against the own reference (the accounting: same maps) and
+//                against a fine reference (one map of cascade_truth_size texels: the shadow-map
+//                discretisation error that cascades reduce), the near cascade's texel density.
 // Timing: "gpu_ms" (timestamps) is the primary time on every device; "wall_ms" (submit to fence
 // of the pass's own submission) is reported next to it.  On a CPU device (lavapipe) both are CPU
 // emulation times, not GPU times: the JSON says which device produced them.
@@ -87,6 +92,12 @@ struct BenchOptions {
   bool emitter_reference = true;  // also the multi-light in-scatter against the summed reference
   std::string temporal_scene = "dusty-room";
   int temporal_frames = 8;
+  bool cascades = false;
+  std::vector<std::string> cascade_scenes = {"forest", "dusty-room"};
+  std::vector<int> cascade_counts = {1, 2, 4};
+  int cascade_truth_size = 2048;  // texels per side of the fine reference's one map
+  double cascade_near_depth = 10.0;  // the "near" error: in-scatter of view depths below this only
+  double cascade_lambda = 0.5;       // RenderSettings::cascade_lambda
   int repeat = 1;  // timed renders per measurement (min taken)
   std::function<void(const std::string&)> log;  // progress lines (may be empty)
   std::string device;       // the device's name (recorded)

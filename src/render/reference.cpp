@@ -167,6 +167,40 @@ std::vector<std::pair<double, double>> lit_intervals(const std::vector<LitFace>&
   return merged;
 }
 
+namespace {
+void merge_into(std::vector<std::pair<double, double>>& raw, std::vector<std::pair<double, double>>& merged) {
+  std::sort(raw.begin(), raw.end());
+  for (const auto& iv : raw) {
+    if (!(iv.second > iv.first)) continue;
+    if (!merged.empty() && iv.first <= merged.back().second) {
+      merged.back().second = std::max(merged.back().second, iv.second);
+    } else {
+      merged.push_back(iv);
+    }
+  }
+}
+}  // namespace
+
+double cascade_ray_distance(const glm::dmat4& view_proj, glm::dvec3 v, double d) {
+  const double fv = view_proj[0][3] * v.x + view_proj[1][3] * v.y + view_proj[2][3] * v.z;
+  if (!(d > 0.0)) return 0.0;
+  return fv > 0.0 ? d / fv : HUGE_VAL;
+}
+
+std::vector<std::pair<double, double>> cascade_lit_intervals(const std::vector<LitFace>& faces,
+                                                             const std::vector<double>& splits,
+                                                             const glm::dmat4& view_proj, glm::dvec3 o, glm::dvec3 v,
+                                                             double t0, double t1) {
+  std::vector<std::pair<double, double>> raw, merged;
+  for (std::size_t k = 0; k < faces.size() && k + 1 < splits.size(); ++k) {
+    const double a = std::max(t0, cascade_ray_distance(view_proj, v, splits[k]));
+    const double b = std::min(t1, cascade_ray_distance(view_proj, v, splits[k + 1]));
+    if (b > a) faces[k].lit_intervals(o, v, a, b, raw);
+  }
+  merge_into(raw, merged);
+  return merged;
+}
+
 SpotLight to_spot(const LightSetup& l) {
   SpotLight s;
   s.position = glm::dvec3(glm::vec3(l.position));
@@ -176,6 +210,8 @@ SpotLight to_spot(const LightSetup& l) {
   s.min_distance = double(float(l.min_distance));
   s.falloff = l.falloff;
   s.power = double(float(l.power));
+  s.attenuation = l.attenuation;
+  s.range = l.range;
   return s;
 }
 
@@ -202,7 +238,18 @@ Rgb reference_segment(const Medium& m, const LightSetup& light, glm::dvec3 o, gl
       return out;
     }
     case LightKind::spot: return compute_spot_inscatter_reference(m, to_spot(light), o, v, a, b);
-    case LightKind::omni: return compute_point_inscatter_reference(m, to_point(light), o, v, a, b);
+    case LightKind::omni: {
+      if (light.plain_attenuation()) return compute_point_inscatter_reference(m, to_point(light), o, v, a, b);
+      // Any attenuation over r ≤ range (media/light_table.h's reference, in ξ with its kinks
+      // split): it integrates from its origin, so start at o + a v and restore e^{−σ_t a}.
+      const PointLight p = to_point(light);
+      const Rgb l = compute_point_inscatter_reference(m, light.attenuation, p.intensity, o + a * v, v, p.position, b - a,
+                                                      light.range);
+      const Rgb st = m.sigma_t();
+      Rgb out;
+      for (int c = 0; c < 3; ++c) out[c] = l[c] * std::exp(-st[c] * a);
+      return out;
+    }
   }
   return Rgb(0.0);
 }
@@ -218,15 +265,19 @@ void pixel_ray(const ReferenceView& view, const glm::dmat4& inv, int x, int y, g
 }
 
 ImageRgb render_reference(const Medium& m, const LightSetup& light, const ShadowSet& shadows,
-                          const ReferenceView& view, int threads, ReferenceStats* stats) {
+                          const ReferenceView& view, int threads, ReferenceStats* stats, double view_depth_limit) {
   const auto start = std::chrono::steady_clock::now();
   if (view.width <= 0 || view.height <= 0 || view.depth.size() != std::size_t(view.width) * std::size_t(view.height)) {
     fail("reference.view.depth", double(view.depth.size()), "must hold width*height depths");
   }
   std::vector<LitFace> faces;
   for (const ShadowFace& f : shadows.faces) faces.emplace_back(f, shadows.reversed_z, shadows.bias);
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(view.view_proj));
+  const glm::dmat4 vp(view.view_proj);
+  const glm::dmat4 inv = glm::inverse(vp);
   const glm::dvec3 eye = glm::dvec3(glm::vec3(view.eye));
+  if (!shadows.cascade_splits.empty() && shadows.cascade_splits.size() != faces.size() + 1) {
+    fail("reference.shadows.cascade_splits", double(shadows.cascade_splits.size()), "must hold faces + 1 splits");
+  }
   ImageRgb img(view.width, view.height);
   std::atomic<int> next{0};
   std::atomic<std::uint64_t> intervals{0};
@@ -237,8 +288,12 @@ ImageRgb render_reference(const Medium& m, const LightSetup& light, const Shadow
         glm::dvec3 v;
         double len;
         pixel_ray(view, inv, x, y, v, len);
+        if (view_depth_limit < HUGE_VAL) len = std::min(len, cascade_ray_distance(vp, v, view_depth_limit));
         Rgb sum(0.0);
-        for (const auto& iv : lit_intervals(faces, eye, v, 0.0, len)) {
+        const auto ivs = shadows.cascade_splits.empty()
+                             ? lit_intervals(faces, eye, v, 0.0, len)
+                             : cascade_lit_intervals(faces, shadows.cascade_splits, vp, eye, v, 0.0, len);
+        for (const auto& iv : ivs) {
           sum += reference_segment(m, light, eye, v, iv.first, iv.second);
           ++count;
         }

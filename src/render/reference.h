@@ -8,7 +8,8 @@
 //     read-back depth d (a far-plane texel gives the far distance), unprojected with the inverse
 //     view-projection: v = (X − eye)/|X − eye|, the segment t ∈ [0, |X − eye|].
 //  2. The lit set along the segment, per shadow face (kernels/shadow_volume.h defines it; omni
-//     lights: the union over the six cube faces).  A ray maps to a straight line in the face's
+//     lights: the union over the six cube faces; cascaded directional maps: face k on the ray's
+//     part in view-depth slice k only, the GPU's cascade selection).  A ray maps to a straight line in the face's
 //     NDC, affinely in the projective parameter λ (t = t_a + (t_b − t_a) λ w_a/((1 − λ) w_b + λ w_a)
 //     between the ends t_a, t_b of the ray's part inside the frustum square, found exactly from
 //     the four linear inequalities |x_c| ≤ w_c, |y_c| ≤ w_c).  Along that line ζ is affine in λ and
@@ -21,13 +22,17 @@
 //  3. The in-scatter over each lit interval [a, b], in double:
 //       directional: E σ_s p(μ) e^{−σ_t a} (1 − e^{−σ_t (b − a)})/σ_t  (closed form, μ = −v·l);
 //       spot:        media::compute_spot_inscatter_reference (adaptive Gauss–Kronrod in t, cone
-//                    clipped exactly, falloff from the geometry);
-//       omni:        media::compute_point_inscatter_reference (adaptive Gauss–Kronrod in t).
-//     The Gauss–Kronrod integrals run at 1e-12 relative tolerance, independent of the table.
+//                    clipped exactly, falloff from the geometry; the light's attenuation A(r)
+//                    and range, split at its kinks);
+//       omni:        media::compute_point_inscatter_reference (adaptive Gauss–Kronrod in t; with
+//                    an attenuation other than inverse-square or a finite range, the
+//                    media/light_table.h one: A(r) over r ≤ range, in ξ, split at the kinks).
+//     The Gauss–Kronrod integrals run at 1e-12 relative tolerance, independent of the tables.
 // Threads: rows are handed out dynamically to std::thread workers.
 #ifndef POLYVOL_SRC_RENDER_REFERENCE_H
 #define POLYVOL_SRC_RENDER_REFERENCE_H
 
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -49,9 +54,13 @@ struct ShadowFace {
 };
 
 struct ShadowSet {
-  std::vector<ShadowFace> faces;  // 1 (directional, spot) or 6 (omni)
+  std::vector<ShadowFace> faces;  // 1 (directional, spot) or 6 (omni); cascaded: one per cascade
   bool reversed_z = false;
   double bias = 0.0;              // forward-depth units (shadow_volume.h)
+  // Cascaded directional maps (media::vk::ShadowCascades, as the GPU got them): faces.size() + 1
+  // view-depth splits; empty = not cascaded.  Face k is the lit set only on the ray interval
+  // [t_k, t_{k+1}], t_k = split_k / (f·v), f the camera's clip-w row (ReferenceView::view_proj).
+  std::vector<double> cascade_splits;
 };
 
 // The lit test of kernels/shadow_volume.h for one face, in double, with the texel depths ζ_ij
@@ -90,12 +99,25 @@ struct ReferenceStats {
 std::vector<std::pair<double, double>> lit_intervals(const std::vector<LitFace>& faces, glm::dvec3 o,
                                                      glm::dvec3 v, double t0, double t1);
 
+// Cascaded maps: the ray distance of view-depth split d along the unit ray v (f·v from the
+// camera's clip-w row f): 0 for d = 0, d/(f·v), +∞ where f·v ≤ 0 (the GPU's formula in double).
+double cascade_ray_distance(const glm::dmat4& view_proj, glm::dvec3 v, double d);
+// Lit intervals of one ray over cascaded faces: face k restricted to [t_k, t_{k+1}] ∩ [t0, t1]
+// (sorted, merged across splits).
+std::vector<std::pair<double, double>> cascade_lit_intervals(const std::vector<LitFace>& faces,
+                                                             const std::vector<double>& splits,
+                                                             const glm::dmat4& view_proj, glm::dvec3 o, glm::dvec3 v,
+                                                             double t0, double t1);
+
 // The in-scatter of `light` over [a, b] along (o, v), in double (step 3 above).
 Rgb reference_segment(const Medium& m, const LightSetup& light, glm::dvec3 o, glm::dvec3 v, double a, double b);
 
 // The whole image: linear RGB in-scatter per pixel.  threads = 0: hardware_concurrency.
+// view_depth_limit: integrate only the part of each ray whose view depth (the camera's w_clip −
+// w_clip(eye)) is below it (e.g. the in-scatter near the eye, where cascades add texels).
 ImageRgb render_reference(const Medium& m, const LightSetup& light, const ShadowSet& shadows,
-                          const ReferenceView& view, int threads = 0, ReferenceStats* stats = nullptr);
+                          const ReferenceView& view, int threads = 0, ReferenceStats* stats = nullptr,
+                          double view_depth_limit = HUGE_VAL);
 
 // The view ray of pixel (x, y) from the read-back depth: direction and length.
 void pixel_ray(const ReferenceView& view, const glm::dmat4& inv_view_proj, int x, int y, glm::dvec3& dir,

@@ -63,9 +63,10 @@ nlohmann::json error_json(const media::render::ImageError& e) {
 struct Options {
   std::string scene = "dusty-room", light = "spot", medium = "fog", size = "640x360", out;
   std::string lut_size = "512x128";
+  std::string attenuation = "inverse_square";
   bool reference = false, json = false, reversed_z = false, validation = false;
-  int raymarch = 0, shadow_size = 0, threads = 0;
-  double exposure = 0.0, bias = 0.0;
+  int raymarch = 0, shadow_size = 0, threads = 0, cascades = 1;
+  double exposure = 0.0, bias = 0.0, cascade_lambda = 0.5;
   // --bench
   bool bench = false;
   std::string preset = "all", bench_json, parts = "table,equal-error,emitters,temporal", emitters = "16,64";
@@ -89,6 +90,37 @@ std::vector<std::string> split_list(const std::string& s) {
 
 media::Medium medium_from(const std::string& name);
 
+// --attenuation none | inverse_square | polynomial:A,B,C | inverse_polynomial:A,B,C,D
+// (media/attenuation.h; validated there).
+media::Attenuation attenuation_from(const std::string& text) {
+  const std::string usage = " (none, inverse_square, polynomial:A,B,C or inverse_polynomial:A,B,C,D)";
+  const std::size_t colon = text.find(':');
+  const std::string model = text.substr(0, colon);
+  std::vector<double> k;
+  if (colon != std::string::npos) {
+    for (const std::string& c : split_list(text.substr(colon + 1))) {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(c, &used);
+      } catch (...) {
+        used = 0;
+      }
+      if (used != c.size() || !std::isfinite(v)) throw Failure{2, "bad --attenuation coefficient '" + c + "'" + usage};
+      k.push_back(v);
+    }
+  }
+  try {
+    if (model == "none" && colon == std::string::npos) return media::Attenuation::none();
+    if (model == "inverse_square" && colon == std::string::npos) return media::Attenuation::inverse_square();
+    if (model == "polynomial" && k.size() == 3) return media::Attenuation::polynomial(k[0], k[1], k[2]);
+    if (model == "inverse_polynomial" && k.size() == 4) return media::Attenuation::inverse_polynomial(k[0], k[1], k[2], k[3]);
+  } catch (const media::ValidationError& e) {
+    throw Failure{2, std::string("bad --attenuation '") + text + "': " + e.what()};
+  }
+  throw Failure{2, "bad --attenuation '" + text + "'" + usage};
+}
+
 // polyvol-render --bench: see src/render/bench.h.  Prints the Markdown tables; --json FILE writes
 // the full result.
 int run_bench(const Options& o) {
@@ -108,7 +140,9 @@ int run_bench(const Options& o) {
     bo.scenes = {o.scene};
     bo.emitter_scene = o.scene;
     bo.temporal_scene = o.scene;
+    bo.cascade_scenes = {o.scene};
   }
+  bo.cascade_lambda = o.cascade_lambda;
   auto kind = media::render::light_kind_from_string(o.light);
   if (!kind) throw Failure{2, "unknown light '" + o.light + "' (one of: directional, spot, omni)"};
   bo.light = *kind;
@@ -116,13 +150,14 @@ int run_bench(const Options& o) {
   if (!parse_size(size, bo.width, bo.height, 1, 8192)) throw Failure{2, "bad --size '" + size + "' (expected WxH, each in 1..8192)"};
   int lut_nx = 0, lut_nz = 0;
   if (!parse_size(o.lut_size, lut_nx, lut_nz, 8, 8192)) throw Failure{2, "bad --lut-size '" + o.lut_size + "' (expected NXxNZ, each in 8..8192)"};
-  bo.table = bo.equal_error = bo.emitters = bo.temporal = false;
+  bo.table = bo.equal_error = bo.emitters = bo.temporal = bo.cascades = false;
   for (const std::string& p : split_list(o.parts)) {
     if (p == "table") bo.table = true;
     else if (p == "equal-error") bo.equal_error = true;
     else if (p == "emitters") bo.emitters = true;
     else if (p == "temporal") bo.temporal = true;
-    else throw Failure{2, "bad --parts entry '" + p + "' (table, equal-error, emitters, temporal)"};
+    else if (p == "cascades") bo.cascades = true;
+    else throw Failure{2, "bad --parts entry '" + p + "' (table, equal-error, emitters, temporal, cascades)"};
   }
   bo.emitter_counts.clear();
   for (const std::string& c : split_list(o.emitters)) {
@@ -182,7 +217,8 @@ int run_bench(const Options& o) {
                  (o.scene_given ? " --scene " + o.scene : std::string()) + " --light " + o.light + " --medium " +
                  o.medium + " --lut-size " + o.lut_size + " --parts " + o.parts + " --emitters " + o.emitters +
                  " --sweep-max " + std::to_string(o.sweep_max) + " --frames " + std::to_string(o.frames) +
-                 " --repeat " + std::to_string(o.repeat);
+                 " --repeat " + std::to_string(o.repeat) +
+                 (bo.cascades ? " --cascade-lambda " + std::to_string(o.cascade_lambda) : std::string());
   std::cout << bench::markdown(r);
   if (!o.bench_json.empty()) {
     if (auto w = media::io::write_file_atomic(o.bench_json, r.dump(2) + "\n"); !w) throw Failure{1, w.error().message};
@@ -209,6 +245,15 @@ int run(const Options& o) {
   media::render::Scene scene = std::move(*scene_opt);
   auto kind = media::render::light_kind_from_string(o.light);
   if (!kind) throw Failure{2, "unknown light '" + o.light + "' (one of: directional, spot, omni)"};
+  if (o.cascades > 1 && *kind != media::render::LightKind::directional) {
+    throw Failure{2, "--cascades " + std::to_string(o.cascades) + " needs --light directional (cascaded shadow maps "
+                     "are for directional lights)"};
+  }
+  const media::Attenuation attenuation = attenuation_from(o.attenuation);
+  if (attenuation.kind != media::AttenuationKind::inverse_square && *kind == media::render::LightKind::directional) {
+    throw Failure{2, "--attenuation " + o.attenuation + " needs --light spot or omni"};
+  }
+  scene.light(*kind).attenuation = attenuation;
   const media::Medium medium = medium_from(o.medium);
   int width = 0, height = 0, lut_nx = 0, lut_nz = 0;
   if (!parse_size(o.size, width, height, 1, 8192)) {
@@ -253,6 +298,8 @@ int run(const Options& o) {
   rs.raymarch_samples = o.raymarch;
   rs.shadow_size = o.shadow_size;
   rs.volume_bias = o.bias;
+  rs.cascades = o.cascades;
+  rs.cascade_lambda = o.cascade_lambda;
   const auto t_render = Clock::now();
   auto frame_r = renderer->render(scene, rs);
   if (!frame_r) throw Failure{1, frame_r.error().message};
@@ -275,7 +322,16 @@ int run(const Options& o) {
   report["settings"] = {{"reversed_z", o.reversed_z},
                         {"shadow_size", frame.light.shadow_size},
                         {"shadow_faces", frame.shadows.faces.size()},
+                        {"cascades", o.cascades},
+                        {"cascade_lambda", o.cascade_lambda},
+                        {"cascade_splits", [&] {
+                           nlohmann::json a = nlohmann::json::array();
+                           for (double d : frame.shadows.cascade_splits) a.push_back(number_or_null(d));
+                           return a;
+                         }()},
                         {"volume_bias", o.bias},
+                        {"attenuation", o.attenuation},
+                        {"light_range", number_or_null(frame.light.range)},
                         {"mesh_resolution", 0},
                         {"lut_size", {lut_nx, lut_nz}},
                         {"triangles", scene.mesh.triangle_count()},
@@ -367,7 +423,7 @@ int main(int argc, char** argv) {
                "issue-6 measurements: per preset x scene times and error, ray march at equal error, emitter "
                "scaling, temporal sequences; prints Markdown tables (src/render/bench.h)");
   app.add_option("--preset", o.preset, "--bench: quality preset NAME or all")->capture_default_str();
-  app.add_option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal")
+  app.add_option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal, cascades")
       ->capture_default_str();
   app.add_option("--emitters", o.emitters, "--bench: narrow-spotlight counts (perfect squares)")->capture_default_str();
   app.add_option("--sweep-max", o.sweep_max, "--bench: largest ray-march N of the equal-error sweep")
@@ -381,7 +437,19 @@ int main(int argc, char** argv) {
   app.add_flag("--reversed-z", o.reversed_z, "reversed-Z camera depth");
   app.add_option("--shadow-size", o.shadow_size, "shadow-map texels per side (default: the scene's)")
       ->check(CLI::Range(2, 4096));
+  app.add_option("--cascades", o.cascades,
+                 "directional lights: cascaded shadow maps, N cascades of --shadow-size texels each (1 = one map)")
+      ->check(CLI::Range(1, int(media::vk::max_cascades)))
+      ->capture_default_str();
+  app.add_option("--cascade-lambda", o.cascade_lambda,
+                 "cascade splits: blend of logarithmic (1) and uniform (0) spacing (practical split scheme)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app.add_option("--lut-size", o.lut_size, "medium table size NXxNZ")->capture_default_str();
+  app.add_option("--attenuation", o.attenuation,
+                 "spot/omni attenuation: none | inverse_square | polynomial:A,B,C | inverse_polynomial:A,B,C,D "
+                 "(media/attenuation.h; others than inverse_square render through the light's point-light table)")
+      ->capture_default_str();
   app.add_option("--exposure", o.exposure, "PNG exposure (default: the scene's)")->check(CLI::PositiveNumber);
   app.add_option("--bias", o.bias, "light-volume depth bias (forward light-depth units)")->check(CLI::Range(0.0, 1.0));
   app.add_option("--threads", o.threads, "CPU threads for the table bake and the reference (0: all)")

@@ -282,7 +282,46 @@ struct SceneRenderer::Impl {
   VkExtent2D max_extent{0, 0};
   bool has_previous = false;
   vk::Viewer previous;  // the last frame's viewer (FrameOptions::previous of the temporal filter)
+  // The lights' attenuation tables, built once per (attenuation, range).
+  struct Table {
+    Attenuation att;
+    double range = 0.0;
+    double table_range = 0.0;  // PointLightTable::range()
+    double min_distance = 0.0;
+    std::shared_ptr<vk::DeviceLightTable> device;
+  };
+  std::vector<Table> tables;
+  Result<const Table*> table_for(const Attenuation& att, double range, double min_distance);
 };
+
+Result<const SceneRenderer::Impl::Table*> SceneRenderer::Impl::table_for(const Attenuation& att, double range,
+                                                                        double min_distance) {
+  for (const Table& t : tables) {
+    if (t.att.kind == att.kind && t.att.A == att.A && t.att.B == att.B && t.att.C == att.C && t.att.D == att.D &&
+        t.range == range && t.min_distance == min_distance) {
+      return &t;
+    }
+  }
+  Table t;
+  t.att = att;
+  t.range = range;
+  t.min_distance = min_distance;
+  try {
+    // The table's h clamp no coarser than the light's (min_distance, which the reference and the
+    // inverse-square path use): rays aimed at the light then see the same parallel ray.
+    PointLightTableOptions opt;
+    opt.h_min = std::min(min_distance, 1e-3 * std::min(range, att.cutoff_radius()));
+    const PointLightTable table(medium, att, range, opt);
+    t.table_range = table.range();
+    auto dt = ctx->create_light_table(table);
+    if (!dt) return dt.error();
+    t.device = std::move(dt).value();
+  } catch (const ValidationError& e) {
+    return Error{ErrorCode::invalid_data, std::string("render: light attenuation table: ") + e.what()};
+  }
+  tables.push_back(std::move(t));
+  return &tables.back();
+}
 
 SceneRenderer::SceneRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 SceneRenderer::~SceneRenderer() = default;
@@ -339,21 +378,58 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     return Error{ErrorCode::invalid_data, "render: the ray-marching baseline takes exactly one light"};
   }
   std::vector<LightSetup> lights = lights_in;
-  for (LightSetup& l : lights) {
+  // Spot/omni lights with another attenuation (or a finite range): their tables, and the range
+  // they realise written back (the reference integrates over the same r ≤ range).
+  std::vector<std::shared_ptr<vk::DeviceLightTable>> light_tables(lights.size());
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    LightSetup& l = lights[i];
     if (s.shadow_size > 0) l.shadow_size = s.shadow_size;
     if (l.shadow_size < 2) return Error{ErrorCode::invalid_data, "render: shadow_size must be >= 2"};
+    if (l.plain_attenuation()) continue;
+    double range = l.range;
+    if (!(range < HUGE_VAL)) {  // the shadow map's reach
+      if (l.kind == LightKind::omni) {
+        range = l.far_plane * std::sqrt(3.0);
+      } else {
+        const double ts = 1.05 * std::tan(std::acos(std::clamp(l.cos_outer, -1.0, 1.0)));
+        range = l.far_plane * std::sqrt(1.0 + 2.0 * ts * ts);
+      }
+    }
+    Result<const Impl::Table*> t = im.table_for(l.attenuation, range, double(float(l.min_distance)));
+    if (!t) return t.error();
+    l.range = t.value()->table_range;
+    light_tables[i] = t.value()->device;
+  }
+  if (s.cascades < 1 || s.cascades > int(vk::max_cascades)) {
+    return Error{ErrorCode::invalid_data, "render: cascades " + std::to_string(s.cascades) + " must lie in [1, " +
+                                              std::to_string(vk::max_cascades) + "]"};
+  }
+  if (!(s.cascade_lambda >= 0.0 && s.cascade_lambda <= 1.0)) {
+    return Error{ErrorCode::invalid_data, "render: cascade_lambda " + std::to_string(s.cascade_lambda) +
+                                              " must lie in [0, 1]"};
   }
   const LightSetup& light = lights[0];
   const uint32_t W = uint32_t(s.width), H = uint32_t(s.height), N = uint32_t(light.shadow_size);
+  const double aspect = double(W) / double(H);
+  const bool cascaded = s.cascades > 1 || s.cascaded_api;  // for the directional lights
   std::vector<ShadowProjection> projs;
-  for (const LightSetup& l : lights) projs.push_back(shadow_projection(scene, l, s.shadow_reversed_z));
+  for (const LightSetup& l : lights) {
+    projs.push_back(cascaded && l.kind == LightKind::directional
+                        ? cascade_projection(scene, l, aspect, s.shadow_reversed_z, s.cascades, s.cascade_lambda)
+                        : shadow_projection(scene, l, s.shadow_reversed_z));
+  }
   const ShadowProjection& proj = projs[0];
   const uint32_t faces = uint32_t(proj.faces.size());
-  const double aspect = double(W) / double(H);
   glm::dmat4 jitter(1.0);
   jitter[3][0] = 2.0 * s.jitter_px.x / double(W);
   jitter[3][1] = 2.0 * s.jitter_px.y / double(H);
   const glm::mat4 view_proj = glm::mat4(jitter * scene.camera.view_proj(aspect, s.reversed_z));
+  // Cascade splits as the GPU gets them (float), for the library, the scene shading and the reference.
+  auto float_splits = [](const ShadowProjection& pj) {
+    std::vector<float> f;
+    for (double z : pj.splits) f.push_back(float(z));
+    return f;
+  };
 
   Garbage g;
   g.device = d;
@@ -376,6 +452,14 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   rl.ambient = glm::vec4(glm::vec3(scene.ambient), 0.0f);
   rl.sigma_t = glm::vec4(glm::vec3(im.medium.sigma_t()), 0.0f);
   for (uint32_t f = 0; f < faces; ++f) rl.face_view_proj[f] = glm::mat4(proj.faces[f]);
+  if (!proj.splits.empty()) {  // cascaded: the view depth d(x) = f·(x − eye), f the clip-w row
+    const glm::dmat4 vpd(view_proj);
+    const glm::dvec3 fw(vpd[0][3], vpd[1][3], vpd[2][3]);
+    rl.info.w = 1.0f;
+    rl.cascade_axis = glm::vec4(glm::vec3(fw), float(-glm::dot(fw, glm::dvec3(glm::vec3(scene.camera.eye)))));
+    const std::vector<float> sp = float_splits(proj);
+    for (std::size_t k = 0; k < sp.size(); ++k) rl.cascade_splits[k / 4][k % 4] = sp[k];
+  }
   auto light_ubo = vk::Buffer::create_from(dev, std::span<const gpu::RenderLight>(&rl, 1), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   if (!light_ubo) return light_ubo.error();
 
@@ -407,8 +491,10 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
                           L.faces);
     if (!av) return av.error();
     L.array_view = av.value();
-    // The context takes a 2D view (simple) or a 2D-array view of the six faces (cube).
-    auto cv = create_view(dev, g, L.image, projs[i].cube ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
+    // The context takes a 2D view (simple) or a 2D-array view of the six faces (cube) or of the
+    // cascades (cascaded).
+    const bool array = projs[i].cube || !projs[i].splits.empty();
+    auto cv = create_view(dev, g, L.image, array ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
                           VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, 0, L.faces);
     if (!cv) return cv.error();
     L.ctx_view = cv.value();
@@ -611,6 +697,13 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     smap.near_plane = float(pj.near_plane);
     smap.far_plane = float(pj.far_plane);
     smap.reversed_z = s.shadow_reversed_z;
+    if (!pj.splits.empty()) {
+      smap.kind = vk::ShadowMapKind::cascaded;
+      smap.cascades.count = uint32_t(pj.faces.size());
+      for (std::size_t f = 0; f < pj.faces.size(); ++f) smap.cascades.light_view_proj[f] = glm::mat4(pj.faces[f]);
+      const std::vector<float> sp = float_splits(pj);
+      for (std::size_t k = 0; k < sp.size(); ++k) smap.cascades.splits[k] = sp[k];
+    }
     vk::Light& vl = vls[i];
     vl.type = li.kind == LightKind::directional ? vk::LightType::directional
                                                 : (li.kind == LightKind::spot ? vk::LightType::spot : vk::LightType::omni);
@@ -621,6 +714,9 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     vl.falloff = li.falloff;
     vl.power = float(li.power);
     vl.min_distance = float(li.min_distance);
+    vl.attenuation = li.attenuation;
+    vl.attenuation_table = light_tables[i];
+    if (s.edit_volume) s.edit_volume(smap, vl);
   }
   vk::VolumeDesc vd;
   vd.mesh_resolution = s.mesh_resolution;
@@ -763,10 +859,15 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     fo.previous = im.has_previous ? &im.previous : nullptr;
     fo.reset_history = s.reset_history;
     if (layer_result) layer_result = im.ctx->begin_accumulation(cb, sdepth, viewer, im.device_medium, fo);
+    const bool begun = layer_result.ok();
     for (std::size_t li = 0; li < ls.size() && layer_result; ++li) {
       layer_result = im.ctx->render_volume(cb, smaps[li], vls[li], vd);
     }
-    if (layer_result) layer_result = im.ctx->end_accumulation(cb);
+    // Close the frame even after a rejected render_volume (the context stays usable).
+    if (begun) {
+      Result<bool> ended = im.ctx->end_accumulation(cb);
+      if (layer_result) layer_result = ended;
+    }
     stamp(cb, 4);
     memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT);
@@ -845,6 +946,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
       ShadowSet set;
       set.reversed_z = s.shadow_reversed_z;
       set.bias = double(float(s.volume_bias));
+      for (float z : float_splits(projs[li])) set.cascade_splits.push_back(double(z));
       for (uint32_t f2 = 0; f2 < nf; ++f2) {
         ShadowFace sf;
         sf.view_proj = glm::mat4(projs[li].faces[f2]);

@@ -12,6 +12,7 @@
 #ifndef POLYVOL_SRC_RENDER_SCENE_RENDERER_H
 #define POLYVOL_SRC_RENDER_SCENE_RENDERER_H
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,6 +44,15 @@ struct RenderSettings {
   glm::dvec2 jitter_px{0.0, 0.0};  // sub-pixel camera jitter (pixels, +x right, +y down), applied
                                    // as an NDC translation after the projection; the read-back
                                    // ReferenceView carries the jittered matrix
+  // Cascaded shadow maps for directional lights (scenes.h cascade_projection): 1 … 6 cascades of
+  // shadow_size² texels each, practical splits with log/uniform blend cascade_lambda.  1 = the
+  // one-map path (ShadowMapKind::simple), unless cascaded_api: then one cascade through
+  // ShadowMapKind::cascaded (the same box and map, splits {0, +∞}).
+  int cascades = 1;
+  double cascade_lambda = 0.5;
+  bool cascaded_api = false;
+  // Test hook: edits each light's ShadowMap / Light just before render_volume (error paths).
+  std::function<void(vk::ShadowMap&, vk::Light&)> edit_volume;
 };
 
 struct PassTime {

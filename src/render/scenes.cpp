@@ -335,6 +335,91 @@ Scene forest() {
 
 }  // namespace
 
+std::vector<double> practical_splits(double n, double f, int count, double lambda) {
+  std::vector<double> d(std::size_t(count) + 1);
+  d[0] = 0.0;
+  for (int i = 1; i < count; ++i) {
+    const double r = double(i) / count;
+    d[std::size_t(i)] = lambda * n * std::pow(f / n, r) + (1.0 - lambda) * (n + (f - n) * r);
+  }
+  d[std::size_t(count)] = HUGE_VAL;
+  return d;
+}
+
+ShadowProjection cascade_projection(const Scene& scene, const LightSetup& light, double aspect, bool reversed_z,
+                                    int count, double lambda) {
+  ShadowProjection whole = shadow_projection(scene, light, reversed_z);
+  if (light.kind != LightKind::directional || count < 1) return whole;
+  if (count == 1) {
+    whole.splits = {0.0, HUGE_VAL};
+    return whole;
+  }
+  // The one-map box (as in shadow_projection): light view, rectangle, depth range.
+  glm::dvec3 lo, hi;
+  scene.mesh.bounds(lo, hi);
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const double radius = 0.5 * glm::length(hi - lo) + 1.0;
+  const glm::dvec3 l = glm::normalize(light.direction);
+  const glm::dvec3 up = std::abs(l.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+  const glm::dmat4 view = look_at(centre - l * (radius + 1.0), centre, up);
+  glm::dvec3 vlo(HUGE_VAL), vhi(-HUGE_VAL);
+  for (int i = 0; i < 8; ++i) {
+    const glm::dvec3 corner((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
+    const glm::dvec3 v = glm::dvec3(view * glm::dvec4(corner, 1.0));
+    vlo = glm::min(vlo, v);
+    vhi = glm::max(vhi, v);
+  }
+  const double pad = 0.25;
+  const glm::dvec2 rect_lo(vlo.x - pad, vlo.y - pad), rect_hi(vhi.x + pad, vhi.y + pad);
+  const double near_l = -vhi.z - pad, far_l = -vlo.z + pad;
+  // The camera frame and the depth range the splits cover.
+  const Camera& cam = scene.camera;
+  const glm::dvec3 fwd = glm::normalize(cam.target - cam.eye);
+  const glm::dmat4 cview = cam.view();
+  const glm::dvec3 right(cview[0][0], cview[1][0], cview[2][0]), cup(cview[0][1], cview[1][1], cview[2][1]);
+  const double ty = std::tan(0.5 * cam.fov_y), tx = ty * aspect;
+  const glm::dmat4 inv_view = glm::inverse(view);
+  double box_far = 0.0;  // the farthest view depth of the one-map box
+  for (int i = 0; i < 8; ++i) {
+    const glm::dvec3 c((i & 1) ? rect_hi.x : rect_lo.x, (i & 2) ? rect_hi.y : rect_lo.y, (i & 4) ? -far_l : -near_l);
+    box_far = std::max(box_far, glm::dot(fwd, glm::dvec3(inv_view * glm::dvec4(c, 1.0)) - cam.eye));
+  }
+  const double n = cam.near_plane;
+  const double F = std::clamp(box_far, 2.0 * n, cam.far_plane);
+  ShadowProjection p;
+  p.near_plane = near_l;
+  p.far_plane = far_l;
+  p.splits = practical_splits(n, F, count, lambda);
+  const int tex = std::max(2, light.shadow_size);
+  for (int i = 0; i < count; ++i) {
+    const double d0 = p.splits[std::size_t(i)], d1 = std::min(p.splits[std::size_t(i) + 1], F);
+    glm::dvec2 slo(HUGE_VAL), shi(-HUGE_VAL);
+    for (double d : {d0, d1}) {
+      for (int k = 0; k < 4; ++k) {
+        const glm::dvec3 w = cam.eye + d * (fwd + ((k & 1) ? tx : -tx) * right + ((k & 2) ? ty : -ty) * cup);
+        const glm::dvec3 q = glm::dvec3(view * glm::dvec4(w, 1.0));
+        slo = glm::min(slo, glm::dvec2(q));
+        shi = glm::max(shi, glm::dvec2(q));
+      }
+    }
+    glm::dvec2 blo, bhi;
+    for (int a = 0; a < 2; ++a) {
+      double a0 = std::max(slo[a], rect_lo[a]), a1 = std::min(shi[a], rect_hi[a]);
+      if (!(a1 > a0)) a0 = rect_lo[a], a1 = rect_hi[a];  // the slice misses the box: keep the whole
+      // Texel snapping: world texel size quantised up to a power of 2^{1/4}, origin on the grid.
+      const double texel = std::exp2(std::ceil(4.0 * std::log2((a1 - a0) / (tex - 1))) / 4.0);
+      blo[a] = std::floor(a0 / texel) * texel;
+      bhi[a] = blo[a] + tex * texel;
+      // Never beyond the one-map rectangle: the lit domain stays the one-map image's (a side
+      // clamped there is fixed in the world, the texel size then follows the other side).
+      blo[a] = std::max(blo[a], rect_lo[a]);
+      bhi[a] = std::min(bhi[a], rect_hi[a]);
+    }
+    p.faces.push_back(orthographic(blo.x, bhi.x, blo.y, bhi.y, near_l, far_l, reversed_z) * view);
+  }
+  return p;
+}
+
 ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, bool reversed_z) {
   ShadowProjection p;
   switch (light.kind) {

@@ -19,6 +19,7 @@
 
 #include <glm/glm.hpp>
 
+#include "media/attenuation.h"
 #include "media/color.h"
 #include "media/spot.h"
 
@@ -73,7 +74,9 @@ struct Camera {
 
 // One light with what its shadow map needs.  directional: `direction` is the direction light
 // travels, `intensity` the irradiance E; spot: `direction` is the unit axis, `intensity` the
-// intensity I; omni: `intensity` the intensity I.  Spot and omni use the inverse-square law.
+// intensity I; omni: `intensity` the intensity I.  Spot and omni use the inverse-square law unless
+// `attenuation` says otherwise (then the scene renderer builds the light's PointLightTable, of
+// `range`, and the reference integrates A(r) over the same range).
 struct LightSetup {
   LightKind kind = LightKind::spot;
   glm::dvec3 position{0.0};
@@ -85,6 +88,18 @@ struct LightSetup {
   int shadow_size = 256;                       // texels per side (per cube face for omni)
   double near_plane = 0.1, far_plane = 100.0;  // spot / omni shadow depth range
   double min_distance = 1e-3;                  // ray–light distance clamp (spot, omni)
+  // spot, omni: A(r) (media/attenuation.h).  Anything but inverse_square, or a finite range,
+  // renders through a PointLightTable (media::vk::Light::attenuation_table).
+  Attenuation attenuation = Attenuation::inverse_square();
+  // spot, omni: the lit region r ≤ range.  +∞ with another attenuation: the scene renderer takes
+  // the shadow map's reach (omni far·√3, spot the far corner of its frustum) and writes the
+  // table's range() back into the FrameResult's lights (what the reference then uses).
+  double range = HUGE_VAL;
+  // Whether the light takes the inverse-square medium-only path (no table).
+  bool plain_attenuation() const {
+    return kind == LightKind::directional ||
+           (attenuation.kind == AttenuationKind::inverse_square && !(range < HUGE_VAL));
+  }
 };
 
 struct Scene {
@@ -115,13 +130,37 @@ struct Scene {
 //                standard z = f (m_a − n)/((f − n) m_a), reversed 1 − z.
 struct ShadowProjection {
   bool cube = false;
-  std::vector<glm::dmat4> faces;  // world → light clip, 1 or 6
+  std::vector<glm::dmat4> faces;  // world → light clip, 1 or 6 (cascaded: one per cascade)
   glm::dmat4 light_view{1.0};     // cube: world → light view (light at the origin)
   double near_plane = 0.0, far_plane = 1.0;
+  // Cascaded directional maps (media::vk::ShadowMapKind::cascaded): faces.size() + 1 view-depth
+  // splits (the camera's w_clip − w_clip(eye)), splits[0] = 0, the last +∞; empty otherwise.
+  std::vector<double> splits;
 };
 // (The cube faces are media::vk::cube_face_view_proj, include/media/vulkan/shadow_faces.h: one
 // definition shared with the volume renderer.)
 ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, bool reversed_z);
+
+// Cascaded shadow maps of a directional light (issue 6) for the scene's camera at `aspect`:
+// `count` cascades (1 … media::vk::max_cascades) over the view-depth range [n, F], n the camera's
+// near plane, F = min(camera far, the farthest view depth of shadow_projection's box — beyond it
+// nothing is lit), with the practical split scheme (Zhang et al. 2006)
+//   d_i = λ n (F/n)^{i/N} + (1 − λ)(n + (F − n) i/N),   i = 1 … N − 1,
+// λ ∈ [0, 1] the log/uniform blend (default 0.5); d_0 = 0 (the eye: the in-scatter starts there,
+// not at the near plane) and d_N = +∞.  Cascade i's orthographic box shares the light view and the
+// depth range of shadow_projection's box (every occluder of the scene) and covers, across the
+// light, the light-space bounds of the frustum slice [d_i, min(d_{i+1}, F)] intersected with that
+// box's rectangle (outside it nothing is lit in the one-map image either), texel-snapped: the
+// world texel size is the next power of 2^{1/4} above extent/(n_tex − 1) and the box origin a
+// whole number of texels, so a translating camera moves the maps by whole texels (no shimmer)
+// and the box still contains the slice; then clipped to that rectangle, so the lit domain is
+// the one-map image's (a clipped side is fixed in the world; there the texel size follows the
+// other side and sub-texel shifts remain).  count = 1 returns shadow_projection's box with the
+// splits {0, +∞} (the cascaded path reproducing the one-map image).
+ShadowProjection cascade_projection(const Scene& scene, const LightSetup& light, double aspect, bool reversed_z,
+                                    int count, double lambda);
+// The practical split scheme above: count + 1 splits, d_0 = 0, d_count = +∞.
+std::vector<double> practical_splits(double near_plane, double far_plane, int count, double lambda);
 
 std::vector<std::string> scene_names();  // dusty-room, street, forest
 

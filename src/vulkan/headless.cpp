@@ -1,6 +1,9 @@
 // Headless Vulkan 1.3 instance + device (see headless.h).
 #include "headless.h"
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -99,6 +102,29 @@ static VKAPI_ATTR VkBool32 VKAPI_CALL record_message(VkDebugUtilsMessageSeverity
   std::lock_guard<std::mutex> lock(log->mutex);
   log->messages.push_back(s.str());
   return VK_FALSE;  // never abort the call (the application decides)
+}
+
+int keep_vulkan_libraries_resident() {
+  std::vector<std::string> paths;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* user) {
+        const char* name = info->dlpi_name;
+        if (!name || !*name) return 0;
+        const char* base = std::strrchr(name, '/');
+        base = base ? base + 1 : name;
+        // ICDs: libvulkan_<driver>.so (Mesa), layers: libVkLayer_*.so; not the loader libvulkan.so.1.
+        if (std::strncmp(base, "libvulkan_", 10) == 0 || std::strncmp(base, "libVkLayer_", 11) == 0) {
+          static_cast<std::vector<std::string>*>(user)->push_back(name);
+        }
+        return 0;
+      },
+      &paths);
+  int pinned = 0;
+  for (const std::string& p : paths) {
+    // A second reference with RTLD_NODELETE; never closed (that is the point).
+    if (dlopen(p.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE)) ++pinned;
+  }
+  return pinned;
 }
 
 Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOptions& options) {
@@ -255,6 +281,7 @@ Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOpt
   if (VkResult r = vkCreateDevice(d->physical_, &dci, nullptr, &d->device_); r != VK_SUCCESS) {
     return vulkan_error("vkCreateDevice", r);
   }
+  keep_vulkan_libraries_resident();
   vkGetDeviceQueue(d->device_, d->queue_family_, 0, &d->queue_);
 
   VkCommandPoolCreateInfo pci{};

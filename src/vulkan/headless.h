@@ -28,6 +28,16 @@ std::string to_string(VkResult r);
 // Error{ErrorCode::vulkan, "<call> failed: <VkResult name>"}.
 Error vulkan_error(std::string_view call, VkResult r);
 
+// Marks every Vulkan driver (ICD) and layer library loaded into the process RTLD_NODELETE, so
+// the loader's dlclose() at vkDestroyInstance no longer unmaps them.  Lets LeakSanitizer name
+// the driver's own leftovers (lavapipe and its LLVM JIT keep allocations to process exit; the
+// sanitizer tree suppresses those by library, scripts/sanitizers/lsan-mesa.supp) instead of
+// reporting them from an "<unknown module>"; also spares a process that makes many devices the
+// driver reload.  Loads nothing (RTLD_NOLOAD).  HeadlessDevice::create calls it; callers with
+// their own instance (tests/vulkan_caller.h) call it after vkCreateDevice.  Returns how many
+// libraries it pinned.
+int keep_vulkan_libraries_resident();
+
 struct HeadlessOptions {
   bool validation = true;           // enable VK_LAYER_KHRONOS_validation + debug messenger
   bool prefer_discrete_gpu = true;  // pick a discrete/integrated GPU over a CPU device

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <string>
@@ -28,6 +29,28 @@ Error vk_fail(const std::string& call, VkResult r) {
 Error invalid(const std::string& field, const std::string& why) {
   return Error{ErrorCode::invalid_data, field + ": " + why};
 }
+// "usage 0x4 (TRANSFER_DST)"-style text for messages.
+std::string usage_text(VkImageUsageFlags u) {
+  static const std::pair<VkImageUsageFlags, const char*> names[] = {
+      {VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "TRANSFER_SRC"}, {VK_IMAGE_USAGE_TRANSFER_DST_BIT, "TRANSFER_DST"},
+      {VK_IMAGE_USAGE_SAMPLED_BIT, "SAMPLED"},           {VK_IMAGE_USAGE_STORAGE_BIT, "STORAGE"},
+      {VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "COLOR_ATTACHMENT"},
+      {VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, "DEPTH_STENCIL_ATTACHMENT"},
+      {VK_IMAGE_USAGE_INPUT_ATTACHMENT_BIT, "INPUT_ATTACHMENT"}};
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "0x%x", unsigned(u));
+  std::string s = std::string("usage ") + hex + " (";
+  bool first = true;
+  for (const auto& [bit, name] : names) {
+    if (u & bit) {
+      if (!first) s += '|';
+      s += name;
+      first = false;
+    }
+  }
+  return s + (first ? "none)" : ")");
+}
+
 Error unsupported(const std::string& field, const std::string& why) {
   return Error{ErrorCode::unsupported, field + ": " + why};
 }
@@ -237,6 +260,58 @@ class DeviceMedium {
   }
 };
 
+// ---- DeviceLightTable ---------------------------------------------------------------------------
+
+// A PointLightTable in a device-local storage buffer { GpuLightTable header; float data[]; },
+// with what render_volume checks a light against.
+class DeviceLightTable {
+ public:
+  VkDevice device = VK_NULL_HANDLE;
+  const void* context = nullptr;  // the Impl that created it
+  Attenuation attenuation;
+  double range = 0.0;
+  Medium medium;
+  BufferMem buffer;
+  ~DeviceLightTable() { destroy_buffer(device, buffer); }
+};
+
+namespace {
+
+// Whether two media give the same in-scatter (what a table built for one would serve the other
+// with): σ_t, σ_s and Σ σ_s,i p_i(μ) at a few μ, to 1e-9 relative.
+bool same_medium(const Medium& a, const Medium& b) {
+  auto close = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y)); };
+  for (int c = 0; c < 3; ++c) {
+    if (!close(a.sigma_t()[c], b.sigma_t()[c]) || !close(a.sigma_s()[c], b.sigma_s()[c])) return false;
+  }
+  for (double mu : {-1.0, -0.6, -0.1, 0.0, 0.3, 0.8, 0.97, 1.0}) {
+    const Rgb pa = a.sigma_s_phase(mu), pb = b.sigma_s_phase(mu);
+    for (int c = 0; c < 3; ++c) {
+      if (!close(pa[c], pb[c])) return false;
+    }
+  }
+  return true;
+}
+
+std::string describe(const Attenuation& a) {
+  std::string s(to_string(a.kind));
+  if (a.kind == AttenuationKind::polynomial || a.kind == AttenuationKind::inverse_polynomial) {
+    char buf[128];
+    if (a.kind == AttenuationKind::polynomial) std::snprintf(buf, sizeof buf, "(%.9g, %.9g, %.9g)", a.A, a.B, a.C);
+    else std::snprintf(buf, sizeof buf, "(%.9g, %.9g, %.9g, %.9g)", a.A, a.B, a.C, a.D);
+    s += buf;
+  }
+  return s;
+}
+
+bool same_attenuation(const Attenuation& a, const Attenuation& b) {
+  if (a.kind != b.kind) return false;
+  if (a.kind != AttenuationKind::polynomial && a.kind != AttenuationKind::inverse_polynomial) return true;
+  return a.A == b.A && a.B == b.B && a.C == b.C && (a.kind == AttenuationKind::polynomial || a.D == b.D);
+}
+
+}  // namespace
+
 // ---- Impl ---------------------------------------------------------------------------------------
 
 // The light-volume vertices of one frame: chunks of device memory, reused from the start when
@@ -251,6 +326,7 @@ struct FrameSlot {
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDeviceSize ubo_offset = 0;
   std::shared_ptr<DeviceMedium> medium;  // kept alive while the slot may be in flight
+  std::vector<std::shared_ptr<DeviceLightTable>> tables;  // the lights' tables, likewise
   VertexArena vertices;
 };
 
@@ -272,6 +348,7 @@ class VolumetricContext::Impl {
   std::map<VkFormat, VkPipeline> apply_pipes;
   ImageMem accum, ds;
   BufferMem ubo;
+  BufferMem dummy_table;  // binding 4 of a light without an attenuation table (a zero header)
   VkDeviceSize frame_stride = 0, light_stride = 0, slot_stride = 0;
   std::vector<FrameSlot> slots;
   std::map<std::pair<uint32_t, uint32_t>, IndexMesh> meshes;
@@ -345,6 +422,7 @@ VolumetricContext::Impl::~Impl() {
   destroy_image(d, accum);
   destroy_image(d, ds);
   destroy_buffer(d, ubo);
+  destroy_buffer(d, dummy_table);
 }
 
 // kind: 0 depth copy, 1 volume mesh, 2 stencil resolve, 3 apply (dual-source); colour-only
@@ -539,7 +617,8 @@ Result<bool> VolumetricContext::Impl::init() {
   // Light set: block, shadow map, the mesh's vertices (written by the compute pass), and the
   // mesh's index buffer read as a storage buffer (volume_mesh.vert fetches its triangle's three
   // vertices for the exact ray–plane intersection of volume_face.frag).
-  PV_CHECK(layout({ubo_t, img_t, ssbo_t, ssbo_t}, vf | VK_SHADER_STAGE_COMPUTE_BIT, &light_layout));
+  // Binding 4: the light's attenuation table (DeviceLightTable), or dummy_table.
+  PV_CHECK(layout({ubo_t, img_t, ssbo_t, ssbo_t, ssbo_t}, vf | VK_SHADER_STAGE_COMPUTE_BIT, &light_layout));
   PV_CHECK(layout({img_t}, vf, &apply_layout));
   VkPushConstantRange pc{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 16};
   VkDescriptorSetLayout vl[2] = {frame_layout, light_layout};
@@ -598,7 +677,7 @@ Result<bool> VolumetricContext::Impl::init() {
   slots.resize(info.frames_in_flight);
   for (uint32_t i = 0; i < info.frames_in_flight; ++i) {
     const uint32_t n = info.max_lights_per_frame;
-    VkDescriptorPoolSize sizes[3] = {{ubo_t, 4 + n}, {img_t, n + 20}, {ssbo_t, 2 * n}};
+    VkDescriptorPoolSize sizes[3] = {{ubo_t, 4 + n}, {img_t, n + 20}, {ssbo_t, 3 * n}};
     auto pi = vk_struct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
     pi.maxSets = n + 8;
     pi.poolSizeCount = 3;
@@ -610,6 +689,13 @@ Result<bool> VolumetricContext::Impl::init() {
   cpi.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
   cpi.queueFamilyIndex = info.queue_family;
   PV_CHECK(vkCreateCommandPool(d, &cpi, nullptr, &upload_pool));
+  {
+    Result<BufferMem> b = make_host_buffer(info.physical_device, d, sizeof(gpu::GpuLightTable) + 16,
+                                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    if (!b) return b.error();
+    dummy_table = b.value();
+    std::memset(dummy_table.mapped, 0, sizeof(gpu::GpuLightTable) + 16);
+  }
   if (internal) return init_knobs();
   return true;
 }
@@ -910,6 +996,39 @@ Result<std::unique_ptr<VolumetricContext>> VolumetricContext::create(const Conte
   return std::unique_ptr<VolumetricContext>(new VolumetricContext(std::move(impl)));
 }
 
+// Records `record` into a one-time command buffer of the context's upload pool, submits it to
+// info.upload_queue, waits, and frees it and the staging buffer `sb` (whatever happens).
+template <class Record>
+static Result<bool> submit_upload(VolumetricContext::Impl& m, BufferMem sb, const char* what, Record&& record) {
+  auto cai = vk_struct<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
+  cai.commandPool = m.upload_pool;
+  cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  cai.commandBufferCount = 1;
+  VkCommandBuffer cmd;
+  if (VkResult r = vkAllocateCommandBuffers(m.dev(), &cai, &cmd); r != VK_SUCCESS) {
+    destroy_buffer(m.dev(), sb);
+    return vk_fail("vkAllocateCommandBuffers", r);
+  }
+  auto bi = vk_struct<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  vkBeginCommandBuffer(cmd, &bi);
+  record(cmd);
+  vkEndCommandBuffer(cmd);
+  auto fi = vk_struct<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
+  VkFence fence;
+  vkCreateFence(m.dev(), &fi, nullptr, &fence);
+  auto sub = vk_struct<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO);
+  sub.commandBufferCount = 1;
+  sub.pCommandBuffers = &cmd;
+  VkResult r = vkQueueSubmit(m.info.upload_queue, 1, &sub, fence);
+  if (r == VK_SUCCESS) r = vkWaitForFences(m.dev(), 1, &fence, VK_TRUE, UINT64_MAX);
+  vkDestroyFence(m.dev(), fence, nullptr);
+  vkFreeCommandBuffers(m.dev(), m.upload_pool, 1, &cmd);
+  destroy_buffer(m.dev(), sb);
+  if (r != VK_SUCCESS) return vk_fail(std::string("vkQueueSubmit/vkWaitForFences (") + what + ")", r);
+  return true;
+}
+
 Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const MediumLut& lut) {
   Impl& m = *impl_;
   if (!m.info.upload_queue) return invalid("info.upload_queue", "is VK_NULL_HANDLE (create_medium needs it)");
@@ -963,42 +1082,74 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
   if (!staging) return staging.error();
   BufferMem sb = staging.value();
   std::memcpy(sb.mapped, texels.data(), texels.size() * sizeof(float));
-  auto cai = vk_struct<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
-  cai.commandPool = m.upload_pool;
-  cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  cai.commandBufferCount = 1;
-  VkCommandBuffer cmd;
-  if (VkResult r = vkAllocateCommandBuffers(m.dev(), &cai, &cmd); r != VK_SUCCESS) {
-    destroy_buffer(m.dev(), sb);
-    return vk_fail("vkAllocateCommandBuffers", r);
-  }
-  auto bi = vk_struct<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
-  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  vkBeginCommandBuffer(cmd, &bi);
-  image_barrier(cmd, dm->lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
-                VK_ACCESS_2_TRANSFER_WRITE_BIT);
-  VkBufferImageCopy region{};
-  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
-  region.imageExtent = {nx, nz, 1};
-  vkCmdCopyBufferToImage(cmd, sb.buffer, dm->lut.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-  image_barrier(cmd, dm->lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  vkEndCommandBuffer(cmd);
-  auto fi = vk_struct<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
-  VkFence fence;
-  vkCreateFence(m.dev(), &fi, nullptr, &fence);
-  auto sub = vk_struct<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO);
-  sub.commandBufferCount = 1;
-  sub.pCommandBuffers = &cmd;
-  VkResult r = vkQueueSubmit(m.info.upload_queue, 1, &sub, fence);
-  if (r == VK_SUCCESS) r = vkWaitForFences(m.dev(), 1, &fence, VK_TRUE, UINT64_MAX);
-  vkDestroyFence(m.dev(), fence, nullptr);
-  vkFreeCommandBuffers(m.dev(), m.upload_pool, 1, &cmd);
-  destroy_buffer(m.dev(), sb);
-  if (r != VK_SUCCESS) return vk_fail("vkQueueSubmit/vkWaitForFences (LUT upload)", r);
+  const Result<bool> up = submit_upload(m, sb, "LUT upload", [&](VkCommandBuffer cmd) {
+    image_barrier(cmd, dm->lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
+    region.imageExtent = {nx, nz, 1};
+    vkCmdCopyBufferToImage(cmd, sb.buffer, dm->lut.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    image_barrier(cmd, dm->lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  });
+  if (!up) return up.error();
   return dm;
+}
+
+Result<std::shared_ptr<DeviceLightTable>> VolumetricContext::create_light_table(const PointLightTable& table) {
+  Impl& m = *impl_;
+  if (!m.info.upload_queue) return invalid("info.upload_queue", "is VK_NULL_HANDLE (create_light_table needs it)");
+  const PointLightTable::GpuPacked packed = table.pack_gpu();
+  const VkDeviceSize bytes = packed.bytes();
+  auto dt = std::make_shared<DeviceLightTable>();
+  dt->device = m.dev();
+  dt->context = &m;
+  dt->attenuation = table.attenuation();
+  dt->range = table.range();
+  dt->medium = table.medium();
+  // Device-local storage buffer, filled from a staging buffer.
+  {
+    auto bi = vk_struct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
+    bi.size = bytes;
+    bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    PV_CHECK(vkCreateBuffer(m.dev(), &bi, nullptr, &dt->buffer.buffer));
+    VkMemoryRequirements mr;
+    vkGetBufferMemoryRequirements(m.dev(), dt->buffer.buffer, &mr);
+    auto ai = vk_struct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
+    ai.allocationSize = mr.size;
+    ai.memoryTypeIndex = find_memory(m.info.physical_device, mr.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    if (ai.memoryTypeIndex == UINT32_MAX) ai.memoryTypeIndex = find_memory(m.info.physical_device, mr.memoryTypeBits, 0);
+    PV_CHECK(vkAllocateMemory(m.dev(), &ai, nullptr, &dt->buffer.memory));
+    PV_CHECK(vkBindBufferMemory(m.dev(), dt->buffer.buffer, dt->buffer.memory, 0));
+    dt->buffer.size = bytes;
+  }
+  Result<BufferMem> staging = make_host_buffer(m.info.physical_device, m.dev(), bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  if (!staging) return staging.error();
+  BufferMem sb = staging.value();
+  std::memcpy(sb.mapped, &packed.header, sizeof(packed.header));
+  std::memcpy(static_cast<char*>(sb.mapped) + sizeof(packed.header), packed.data.data(),
+              packed.data.size() * sizeof(float));
+  const Result<bool> up = submit_upload(m, sb, "light table upload", [&](VkCommandBuffer cmd) {
+    VkBufferCopy region{0, 0, bytes};
+    vkCmdCopyBuffer(cmd, sb.buffer, dt->buffer.buffer, 1, &region);
+    auto bb = vk_struct<VkBufferMemoryBarrier2>(VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2);
+    bb.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    bb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    bb.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    bb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
+    bb.srcQueueFamilyIndex = bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    bb.buffer = dt->buffer.buffer;
+    bb.offset = 0;
+    bb.size = VK_WHOLE_SIZE;
+    auto di = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
+    di.bufferMemoryBarrierCount = 1;
+    di.pBufferMemoryBarriers = &bb;
+    vkCmdPipelineBarrier2(cmd, &di);
+  });
+  if (!up) return up.error();
+  return dt;
 }
 
 // The frame block of a viewer projection `vp` over a W × H pixel grid (pixel → NDC 2p/W − 1).
@@ -1043,6 +1194,9 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
   if (!medium) return invalid("medium", "is null");
   if (!depth.image || !depth.view) return invalid("scene_depth.view", "is VK_NULL_HANDLE");
   if (!sampleable_layout(depth.layout)) return invalid("scene_depth.layout", "must be a layout the shader can sample");
+  if (!(depth.usage & VK_IMAGE_USAGE_SAMPLED_BIT)) {
+    return invalid("scene_depth.usage", usage_text(depth.usage) + " lacks VK_IMAGE_USAGE_SAMPLED_BIT (the depth is sampled)");
+  }
   if (viewer.extent.width == 0 || viewer.extent.height == 0 || viewer.extent.width > m.info.max_extent.width ||
       viewer.extent.height > m.info.max_extent.height) {
     return invalid("viewer.extent", std::to_string(viewer.extent.width) + "x" + std::to_string(viewer.extent.height) +
@@ -1068,6 +1222,7 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
   FrameSlot& slot = m.slots[m.slot];
   PV_CHECK(vkResetDescriptorPool(m.dev(), slot.pool, 0));
   slot.medium = medium;
+  slot.tables.clear();
   slot.vertices.chunk = 0;
   slot.vertices.used = 0;
   m.medium = medium;
@@ -1209,6 +1364,51 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
   return true;
 }
 
+// Cascaded directional shadow maps (ShadowMapKind::cascaded; volumetric.h): validates the
+// cascades and fills the light block's face matrices, view axis and splits.
+static Result<bool> setup_cascades(const ShadowCascades& c, const glm::mat4& viewer_view_proj, gpu::VolumeLightBlock& lb,
+                                   glm::dmat4* face_proj, int& faces) {
+  auto num = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", x);
+    return std::string(buf);
+  };
+  if (c.count < 1 || c.count > max_cascades) {
+    return invalid("shadow_map.cascades.count", std::to_string(c.count) + " must lie in [1, " +
+                                                    std::to_string(max_cascades) + "]");
+  }
+  for (uint32_t k = 0; k <= c.count; ++k) {
+    const float z = c.splits[k];
+    const std::string field = "shadow_map.cascades.splits[" + std::to_string(k) + "]";
+    if (std::isnan(z) || (std::isinf(z) && !(k == c.count && z > 0.0f))) {
+      return invalid(field, num(z) + " must be finite (only the last split may be +inf)");
+    }
+    if (k == 0 && !(z >= 0.0f)) return invalid(field, num(z) + " must be >= 0 (a view depth)");
+    if (k > 0 && !(z > c.splits[k - 1])) {
+      return invalid(field, num(z) + " must exceed splits[" + std::to_string(k - 1) + "] = " + num(c.splits[k - 1]) +
+                                " (splits strictly increasing)");
+    }
+  }
+  for (uint32_t k = 0; k < c.count; ++k) {
+    const glm::dmat4 p(c.light_view_proj[k]);
+    const double det = glm::determinant(p);
+    if (!std::isfinite(det) || det == 0.0) {
+      return invalid("shadow_map.cascades.light_view_proj[" + std::to_string(k) + "]", "is singular or not finite");
+    }
+    face_proj[k] = p;
+  }
+  // The viewer's clip-w row: w(eye + X) − w(eye) = f·X for eye-relative X.
+  const glm::dvec3 f(viewer_view_proj[0][3], viewer_view_proj[1][3], viewer_view_proj[2][3]);
+  if (!(glm::length(f) > 0.0) || !std::isfinite(glm::length(f))) {
+    return invalid("viewer.view_proj", "cascades need a perspective viewer (its clip-w row is zero or not finite)");
+  }
+  faces = int(c.count);
+  lb.params.z = faces;
+  lb.cascade_axis = glm::vec4(glm::vec3(f), float(c.count));
+  for (uint32_t k = 0; k <= c.count; ++k) lb.cascade_splits[k / 4][k % 4] = c.splits[k];
+  return true;
+}
+
 Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowMap& shadow, const Light& light,
                                               const VolumeDesc& volume) {
   Impl& m = *impl_;
@@ -1219,6 +1419,9 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   }
   if (!shadow.image || !shadow.view) return invalid("shadow_map.view", "is VK_NULL_HANDLE");
   if (!sampleable_layout(shadow.layout)) return invalid("shadow_map.layout", "must be a layout the shader can sample");
+  if (!(shadow.usage & VK_IMAGE_USAGE_SAMPLED_BIT)) {
+    return invalid("shadow_map.usage", usage_text(shadow.usage) + " lacks VK_IMAGE_USAGE_SAMPLED_BIT (the mesh pass samples it)");
+  }
   if (shadow.extent.width < 2 || shadow.extent.height < 2) {
     return invalid("shadow_map.extent", std::to_string(shadow.extent.width) + "x" +
                                             std::to_string(shadow.extent.height) + ": at least 2x2 texels");
@@ -1228,6 +1431,9 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   }
   if ((light.type == LightType::omni) != (shadow.kind == ShadowMapKind::cube)) {
     return invalid("shadow_map.kind", "omni lights take a cube map, directional and spot lights a simple one");
+  }
+  if (shadow.kind == ShadowMapKind::cascaded && light.type != LightType::directional) {
+    return invalid("shadow_map.kind", "cascaded maps are for directional lights only");
   }
   // Mesh grid: one vertex per texel, or a coarser grid (VolumeDesc::mesh_resolution, or the
   // settings' mesh_divisor) whose vertices carry the max forward depth of their footprint.
@@ -1265,10 +1471,33 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
     lb.params = glm::ivec4(MEDIA_VOLUME_LIGHT_DIRECTIONAL, 0, 1, 0);
     lb.axis = glm::vec4(glm::vec3(ln), 0.0f);
     face_proj[0] = glm::dmat4(shadow.light_view_proj);
+    if (shadow.kind == ShadowMapKind::cascaded) {
+      if (Result<bool> r = setup_cascades(shadow.cascades, m.viewer.view_proj, lb, face_proj, faces); !r) return r;
+    }
     // μ = −v·l varies per pixel: the GPU evaluates σ_s p(μ) from the medium's terms.
   } else {
-    if (light.attenuation.kind != AttenuationKind::inverse_square) {
-      return unsupported("light.attenuation", "only inverse_square has a medium-only table path");
+    // Attenuation: inverse_square through the medium-only table, anything through the light's
+    // attenuation table (which must match the light and the frame's medium).
+    try {
+      light.attenuation.validate("light.attenuation");
+    } catch (const ValidationError& e) {
+      return Error{ErrorCode::invalid_data, e.what()};
+    }
+    if (const DeviceLightTable* t = light.attenuation_table.get(); t) {
+      if (t->context != &m) return invalid("light.attenuation_table", "was created by another VolumetricContext");
+      if (!same_attenuation(t->attenuation, light.attenuation)) {
+        return invalid("light.attenuation_table", "was built for attenuation " + describe(t->attenuation) +
+                                                      ", the light has " + describe(light.attenuation));
+      }
+      if (!same_medium(t->medium, m.medium->medium)) {
+        return invalid("light.attenuation_table",
+                       "was built for a different medium than begin_accumulation's (sigma_t " +
+                           std::to_string(t->medium.sigma_t()[1]) + " vs " +
+                           std::to_string(m.medium->medium.sigma_t()[1]) + " in green, or its phase terms)");
+      }
+    } else if (light.attenuation.kind != AttenuationKind::inverse_square) {
+      return invalid("light.attenuation_table", "is null: attenuation " + describe(light.attenuation) +
+                                                    " needs a table (VolumetricContext::create_light_table)");
     }
     if (!(light.min_distance > 0.0f)) return invalid("light.min_distance", "must be > 0");
     for (int i = 0; i < 3; ++i) {
@@ -1287,7 +1516,7 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
       if (light.falloff != SpotFalloff::none && (light.nodes < 1 || light.nodes > MEDIA_VOLUME_MAX_NODES)) {
         return invalid("light.nodes", std::to_string(light.nodes) + " must lie in [1, 64]");
       }
-      if (light.falloff == SpotFalloff::fixed && m.medium->table_layers < 3) {
+      if (light.falloff == SpotFalloff::fixed && m.medium->table_layers < 3 && !light.attenuation_table) {
         return invalid("light.falloff", "fixed needs a 3-layer table (LutOptions::spot_layers)");
       }
       const glm::dvec3 ax = glm::normalize(glm::dvec3(light.direction));
@@ -1319,6 +1548,8 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
     }
   }
   lb.intensity = glm::vec4(light.intensity, lb.intensity.a);
+  // The attenuation table flag (checked above; the spot branch has written lb.spot.x).
+  if (light.type != LightType::directional && light.attenuation_table) lb.spot.y = 1.0f;
   lb.shadow = glm::vec4(float(mesh_x), float(mesh_y), volume.depth_bias, shadow.reversed_z ? 1.0f : 0.0f);
   lb.texels = glm::ivec4(int(shadow.extent.width), int(shadow.extent.height), coarse ? 1 : 0, 0);
   const glm::dmat4 vp(m.viewer.view_proj);
@@ -1351,8 +1582,11 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   Result<IndexMesh*> mesh = m.mesh(mesh_x, mesh_y);
   if (!mesh) return mesh.error();
   VkDescriptorBufferInfo bidx{mesh.value()->buffer.buffer, 0, VkDeviceSize(mesh.value()->count) * sizeof(uint32_t)};
-  VkWriteDescriptorSet w[4]{};
-  for (uint32_t i = 0; i < 4; ++i) {
+  // Binding 4: the attenuation table (spot/omni with one), else the dummy — always written.
+  const DeviceLightTable* table = light.type != LightType::directional ? light.attenuation_table.get() : nullptr;
+  VkDescriptorBufferInfo btab{table ? table->buffer.buffer : m.dummy_table.buffer, 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSet w[5]{};
+  for (uint32_t i = 0; i < 5; ++i) {
     w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     w[i].dstSet = ls;
     w[i].dstBinding = i;
@@ -1366,7 +1600,10 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   w[2].pBufferInfo = &verts.value();
   w[3].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   w[3].pBufferInfo = &bidx;
-  vkUpdateDescriptorSets(m.dev(), 4, w, 0, nullptr);
+  w[4].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  w[4].pBufferInfo = &btab;
+  vkUpdateDescriptorSets(m.dev(), 5, w, 0, nullptr);
+  if (table) slot.tables.push_back(light.attenuation_table);  // alive while the frame may be in flight
   ++m.lights_this_frame;
 
   // The mesh's vertices: the shadow map (caller's writes → our compute reads) → the arena.
@@ -1375,7 +1612,8 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   VkDescriptorSet sets[2] = {m.frame_set, ls};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
-                    shadow.kind == ShadowMapKind::cube ? m.vertices_cube_pipe : m.vertices_pipe);
+                    shadow.kind == ShadowMapKind::cube || shadow.kind == ShadowMapKind::cascaded ? m.vertices_cube_pipe
+                                                                                                : m.vertices_pipe);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.volume_pl, 0, 2, sets, 0, nullptr);
   vkCmdDispatch(cmd, (vertex_count + 63u) / 64u, 1, 1);
   auto vb = vk_struct<VkBufferMemoryBarrier2>(VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2);
@@ -1408,19 +1646,30 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   vkCmdSetDepthCompareOp(cmd, m.viewer.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS);
   // Non-indexed: vertex k of the draw is corner k % 3 of triangle k / 3 (volume_mesh.vert reads
   // the index buffer itself, so each triangle's provoking vertex can carry its exact plane).
+  // Cube faces share one stencil count and one resolve (one L_s); cascade f has its own G_f, so
+  // each cascade's mesh is followed by its own resolve (which resets the count to 0).
+  const bool per_face_resolve = shadow.kind == ShadowMapKind::cascaded;
+  auto resolve = [&](int f) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.resolve_pipe);
+    for (int sign : {1, -1}) {
+      const glm::ivec4 push(f, sign, 0, 0);
+      vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, sign > 0 ? 1u : 255u);
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+    }
+  };
   for (int f = 0; f < faces; ++f) {
+    if (per_face_resolve && f > 0) {  // back from the resolve pipeline (static depth state): re-set
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.mesh_pipe);
+      vkCmdSetDepthCompareOp(cmd, m.viewer.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS);
+    }
     glm::ivec4 push(f, 0, 0, 0);
     vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
     vkCmdSetFrontFace(cmd, front[f]);
     vkCmdDraw(cmd, mesh.value()->count, 1, 0, 0);
+    if (per_face_resolve) resolve(f);
   }
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.resolve_pipe);
-  for (int sign : {1, -1}) {
-    const glm::ivec4 push(0, sign, 0, 0);
-    vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
-    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, sign > 0 ? 1u : 255u);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
-  }
+  if (!per_face_resolve) resolve(0);
   vkCmdEndRendering(cmd);
   return true;
 }
@@ -1499,6 +1748,9 @@ Result<bool> VolumetricContext::apply_lighting(VkCommandBuffer cmd, const ColorT
   if (!m.ended) return invalid("apply_lighting", "needs end_accumulation first");
   if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
   if (!target.image || !target.view) return invalid("target.view", "is VK_NULL_HANDLE");
+  if (!(target.usage & VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT)) {
+    return invalid("target.usage", usage_text(target.usage) + " lacks VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT (it is blended into)");
+  }
   if (target.layout != VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL && target.layout != VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL &&
       target.layout != VK_IMAGE_LAYOUT_GENERAL) {
     return invalid("target.layout", "must be COLOR_ATTACHMENT_OPTIMAL, ATTACHMENT_OPTIMAL or GENERAL");

@@ -11,6 +11,7 @@ set(polyvol_gpu_test_shaders
   gpu_directional_test directional.comp
   gpu_cone_test        cone.comp
   gpu_point_test       point.comp
+  gpu_light_table_test light_table.comp
   gpu_device_test      phase.comp)
 list(LENGTH polyvol_gpu_test_shaders n)
 math(EXPR n "${n} / 2 - 1")
@@ -24,7 +25,8 @@ foreach(i RANGE ${n})
   endif()
 endforeach()
 
-foreach(test IN ITEMS gpu_device_test gpu_phase_test gpu_directional_test gpu_cone_test gpu_point_test)
+foreach(test IN ITEMS gpu_device_test gpu_phase_test gpu_directional_test gpu_cone_test gpu_point_test
+                      gpu_light_table_test)
   if(TARGET ${test})
     target_link_libraries(${test} PRIVATE polyvol::vk_headless)
     target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gpu)

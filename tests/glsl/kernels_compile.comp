@@ -3,12 +3,17 @@
 // check.  Each kernel is called once so that glslc type-checks its body.
 #extension GL_GOOGLE_include_directive : require
 #include "media/kernels/all.h"
+#include "media/kernels/light_table_lookup.h"
+#include "media/gpu_structs.h"
 
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) buffer Data { float v[]; } data;
 
 // The point-light direct path's medium hook (kernels/point_inscatter.h): Σ_i σ_s,i,c p_i(μ).
 float media_point_sigma_s_phase(int channel, float mu) { return (0.1 + 0.01 * float(channel)) * phase_hg(mu, 0.37); }
+// The point-light table's data hook (kernels/light_table_lookup.h).
+layout(std430, binding = 1) readonly buffer Table { GpuLightTable header; float data[]; } table;
+float media_light_table_data(int index) { return table.data[index]; }
 
 void main() {
   uint i = gl_GlobalInvocationID.x;
@@ -58,6 +63,16 @@ void main() {
     float sa, sw, eza, smu;
     int np = spot_custom_interval(-0.3, 2.0, 2.3, false, 0.5, 0.01, sa, sw, eza);
     acc += float(np) + spot_custom_weight(sa + 0.5 * sw, eza, 0.01, 0.3, 0.9, 0.8, 2.5, smu) + smu + spot_asinh(mu);
+  }
+  {
+    GpuLightTable g = table.header;
+    LightTableShape shape = light_table_shape_unpack(g.radii, g.att, g.att_radii, g.columns, g.kink_w, g.sigma_t,
+                                                     g.blocks, g.config, g.rows, g.offsets, g.alive, g.same);
+    vec3 lt = light_table_segment(shape, 0.5 + mu, -1.0, 0.0, 2.0, true);
+    float m0, m1, m2, m3, m4, t1, t2, w1;
+    acc += light_table_exp_moments(mu + 1.0, m0, m1, m2, m3, m4);
+    light_table_gauss2(m0, m1, m2, m3, t1, t2, w1);
+    acc += lt.x + lt.y + lt.z + t1 + t2 + w1;
   }
   data.v[i] = acc;
 }

@@ -41,6 +41,7 @@
 #define MEDIA_KERNELS_SPOT_INSCATTER_H
 
 #include "prelude.h"
+#include "attenuation.h"
 #include "spot_falloff.h"
 
 MEDIA_BEGIN_KERNELS
@@ -125,6 +126,69 @@ MEDIA_KERNEL Real spot_custom_weight(Real s, Real e_za, Real u, Real a_dot_v, Re
   // u (e^z − e^{z_a}) ≥ 0 on the interval; z ≤ z_a + 40 keeps e^z finite in float for z_a ≤ 48.
   // (c sinh(s/c) near s = 0 loses only absolute accuracy ~1e-7, harmless for the integrand.)
   return f * exp(-u * (exp(z) - e_za)) * sech * dz_ds;
+}
+
+// ---- Attenuation models other than inverse-square (media/attenuation.h) -----------------------
+// The custom rule integrates W(z) above, whose sech z is dt/r² in z (dt = h cosh z dz, r = h cosh z,
+// over h).  A light of attenuation A(r) has the integrand σsp f A(r) e^{−σ_t(t + r)} dt instead, i.e.
+// the inverse-square one times A(r) r²: the rule is unchanged but for that factor at its nodes
+// (spot_custom_attenuation_factor; 1 for inverse-square).  The factor is analytic in z except where
+// A has kinks — the inverse polynomial's clamp radius r_k, the polynomial's cut-off (which bounds
+// the light's range) — and the light's range R cuts the segment (r ≤ R): spot_range_pieces clips
+// δ = t − t0 to |δ| ≤ √(R² − h²) and splits it at |δ| = √(r_k² − h²), so that every piece the rule
+// sees is analytic again (Gauss–Legendre across a kink would converge only like n⁻²).  The growth
+// of A r² (r² for A = 1: the z-integrand grows like e^{|z|} instead of decaying like e^{−|z|}) costs
+// geometric convergence nothing, but a long piece needs more nodes for the same error
+// (tests/spot_test.cpp measures it).
+MEDIA_KERNEL Real spot_custom_attenuation_factor(Real s, Real h, int kind, Real a, Real b, Real c, Real d) {
+  if (kind == MEDIA_ATTENUATION_INVERSE_SQUARE) return Real(1);
+  Real q = exp(s / Real(MEDIA_SPOT_S_SCALE));
+  Real z = Real(0.5 * MEDIA_SPOT_S_SCALE) * (q - Real(1) / q);
+  Real e = exp(-abs(z));
+  Real r = h * Real(0.5) * (Real(1) / e + e);  // h cosh z
+  return attenuation(kind, r, a, b, c, d) * r * r;
+}
+
+// The pieces of the clipped segment δ ∈ [δ_a, δ_b] (δ_b may be +∞ in C++; pass b_infinite) within
+// the range R (r ≤ R; R = +∞ or 0: no clip) split at the kink radius r_k (0: none): the count
+// (0 … 3) and the cut points d0 ≤ … ≤ d3, piece i = [d_i, d_{i+1}].  h > 0 is the (clamped)
+// ray–light distance.  A piece's end that is not a cut of the original segment is exact in
+// δ (±√(r² − h²), formed as √((r − h)(r + h))).
+MEDIA_KERNEL int spot_range_pieces(Real h, Real range, Real kink, Real da, Real db, bool b_infinite, MEDIA_OUT(Real) d0,
+                                   MEDIA_OUT(Real) d1, MEDIA_OUT(Real) d2, MEDIA_OUT(Real) d3) {
+  d0 = da;
+  d1 = db;
+  d2 = db;
+  d3 = db;
+  bool bounded = range > Real(0) && range < Real(3.0e38);
+  Real lo = da, hi = db;
+  bool hi_inf = b_infinite;
+  if (bounded) {
+    if (!(h < range)) return 0;
+    Real X = sqrt((range - h) * (range + h));
+    lo = max(lo, -X);
+    hi = hi_inf ? X : min(hi, X);
+    hi_inf = false;
+  }
+  if (!hi_inf && !(hi > lo)) return 0;
+  d0 = lo;
+  int n = 1;
+  if (kink > h && (!bounded || kink < range)) {
+    Real K = sqrt((kink - h) * (kink + h));
+    if (-K > lo && (hi_inf || -K < hi)) {
+      d1 = -K;
+      n = 2;
+    }
+    if (K > lo && (hi_inf || K < hi)) {
+      if (n == 2) d2 = K;
+      else d1 = K;
+      n = n + 1;
+    }
+  }
+  if (n == 1) d1 = hi;
+  if (n == 2) d2 = hi;
+  if (n == 3) d3 = hi;
+  return n;
 }
 
 // The fixed falloff (N = 1, linear in cos φ) from the three table tails at one segment end

@@ -66,6 +66,26 @@ MEDIA_KERNEL Real inscatter_directional_extinct(Real sigma_s_phase, Real sigma_t
   return sigma_s_phase * exp(-sigma_t * ell0) * optical_segment_integral(sigma_t * k, d);
 }
 
+// Directional light over the segment [t_a, t_b] of the ray, no light-path extinction:
+//   ∫_{t_a}^{t_b} σ_s p e^{−σ_t s} ds = σ_s p e^{−σ_t t_a} (1 − e^{−σ_t (t_b − t_a)})/σ_t.
+// Cascaded shadow maps (media/vulkan/volumetric.h) use its clamped form below.
+// Precondition: 0 ≤ t_a ≤ t_b, t_a finite.  e^{−σ_t t_a} is exactly 1 at t_a = 0, so the
+// segment [0, d] is bit-identical to inscatter_directional(σ_s p, σ_t, d).
+MEDIA_KERNEL Real inscatter_directional_segment(Real sigma_s_phase, Real sigma_t, Real t_a, Real t_b) {
+  Real e = t_a > Real(0) ? exp(-sigma_t * t_a) : Real(1);
+  return sigma_s_phase * e * optical_segment_integral(sigma_t, t_b - t_a);
+}
+
+// The slice form: G(t) = ∫_{t_a}^{clamp(t, t_a, t_b)} σ_s p e^{−σ_t s} ds, the in-scatter from
+// the eye to t restricted to the slice [t_a, t_b] of the ray (one shadow cascade's share).  G is
+// monotone in t with G(t) = 0 for t ≤ t_a, so ± sums of G over a closed volume's crossings give
+// the in-scatter over (lit ∩ slice), and G(0) = 0 whenever t_a ≥ 0.  t_b may be +∞ and t_a +∞
+// (an empty slice: 0); t ≥ 0 finite.
+MEDIA_KERNEL Real inscatter_directional_slice(Real sigma_s_phase, Real sigma_t, Real t, Real t_a, Real t_b) {
+  Real hi = min(t, t_b);
+  return hi > t_a ? inscatter_directional_segment(sigma_s_phase, sigma_t, t_a, hi) : Real(0);
+}
+
 MEDIA_END_KERNELS
 
 #endif  // MEDIA_KERNELS_TRANSMITTANCE_H

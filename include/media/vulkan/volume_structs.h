@@ -64,7 +64,8 @@ MEDIA_GPU_STRUCT(VolumeLightBlock) {
   MEDIA_GPU_VEC4 position;        // xyz: eye-relative light position (spot, omni); w: min_distance
   MEDIA_GPU_VEC4 axis;            // xyz: unit spot axis / directional travel direction; w: cos θ_o
   MEDIA_GPU_VEC4 intensity;       // rgb: I (spot, omni) or E (directional); a: sin θ_o
-  MEDIA_GPU_VEC4 spot;            // x: falloff exponent N (custom; fixed uses 1), yzw: 0
+  MEDIA_GPU_VEC4 spot;            // x: falloff exponent N (custom; fixed uses 1), y: 1 when the
+                                  // light has an attenuation table (set 1, binding 4), zw: 0
   MEDIA_GPU_IVEC4 params;         // x: MEDIA_VOLUME_LIGHT_*, y: MEDIA_GPU_FALLOFF_*, z: faces,
                                   // w: Gauss–Legendre nodes (spot custom, and fixed's fallback)
   MEDIA_GPU_VEC4 shadow;          // x: n_x, y: n_y texels, z: depth bias (forward units),
@@ -75,6 +76,12 @@ MEDIA_GPU_STRUCT(VolumeLightBlock) {
   // x, y: shadow-map texels per axis (shadow.xy is the MESH grid, equal unless coarse);
   // z: 1 for a coarse mesh (vertex depth = max over its footprint), w: 0
   MEDIA_GPU_IVEC4 texels;
+  // Cascaded directional shadow maps (ShadowMapKind::cascaded; face f = cascade f):
+  // xyz: f, the viewer's clip-w row (eye-relative view depth d = f·X); w: cascade count (0: the
+  // light is not cascaded, every path unchanged).
+  MEDIA_GPU_VEC4 cascade_axis;
+  // The view-depth splits: split k = cascade_splits[k / 4][k % 4], k = 0 … count (may be +∞).
+  MEDIA_GPU_VEC4 cascade_splits[2];
 };
 
 MEDIA_GPU_END
@@ -85,7 +92,8 @@ static_assert(sizeof(VolumeFrameBlock) == 64 + 16 * 4 + 16 + 16 * 3 + 32 + 64 + 
 static_assert(offsetof(VolumeFrameBlock, reproject) == 224 && offsetof(VolumeFrameBlock, temporal) == 352);
 static_assert(offsetof(VolumeFrameBlock, dist_a) == 64 && offsetof(VolumeFrameBlock, dist_w) == 128);
 static_assert(offsetof(VolumeFrameBlock, ray_dir) == 144 && offsetof(VolumeFrameBlock, viewport) == 192);
-static_assert(sizeof(VolumeLightBlock) == 64 * MEDIA_VOLUME_MAX_FACES + 16 * 7 + 8 * MEDIA_VOLUME_MAX_NODES);
+static_assert(sizeof(VolumeLightBlock) == 64 * MEDIA_VOLUME_MAX_FACES + 16 * 7 + 8 * MEDIA_VOLUME_MAX_NODES + 16 * 3);
+static_assert(offsetof(VolumeLightBlock, cascade_axis) == 64 * MEDIA_VOLUME_MAX_FACES + 16 * 7 + 8 * MEDIA_VOLUME_MAX_NODES);
 static_assert(offsetof(VolumeLightBlock, position) == 64 * MEDIA_VOLUME_MAX_FACES);
 static_assert(offsetof(VolumeLightBlock, params) == 64 * MEDIA_VOLUME_MAX_FACES + 64);
 static_assert(offsetof(VolumeLightBlock, gl_rule) == 64 * MEDIA_VOLUME_MAX_FACES + 96);

@@ -24,7 +24,8 @@
 //
 // How the accounting is made exact.  Every L_s(eye → t) is the CUMULATIVE in-scatter from the
 // eye along the pixel's ray (directional: the closed form; omni: the medium-only table's tail
-// lookups; spot: the ray clipped exactly to the cone first), so a closed volume crossed at
+// lookups, or the light's attenuation table's (Light::attenuation_table); spot: the ray clipped
+// exactly to the cone first), so a closed volume crossed at
 // t_1 < t_2 < … sums to the integral over the lit segments.  The mesh is rasterised with DEPTH
 // CLAMP (VkPhysicalDeviceFeatures::depthClamp, required): triangles are then not clipped at the
 // viewer's near or far plane (only at w = 0 and the side planes), so the mesh stays closed on
@@ -55,11 +56,13 @@
 #include <vulkan/vulkan.h>
 
 #include <glm/glm.hpp>
+#include <array>
 #include <memory>
 #include <string_view>
 
 #include "media/attenuation.h"
 #include "media/errors.h"
+#include "media/light_table.h"
 #include "media/point_lut.h"
 #include "media/spot.h"
 #include "media/vulkan/shadow_faces.h"
@@ -174,15 +177,50 @@ struct SceneDepth {
   VkImageView view = VK_NULL_HANDLE;  // depth aspect, 2D
   VkImageLayout layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   VkFormat format = VK_FORMAT_D32_SFLOAT;
+  // The usage the image was created with (a VkImage cannot be queried for it, so the caller
+  // declares it, as it declares the layout).  begin_accumulation checks it holds
+  // VK_IMAGE_USAGE_SAMPLED_BIT and returns invalid_data "scene_depth.usage" otherwise, instead
+  // of recording a read the device may fault on.  The default is that bit.
+  VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT;
 };
 
 // A light's shadow map (depth, sampled).
-enum class ShadowMapKind { simple, dual_paraboloid, cube };
+enum class ShadowMapKind { simple, dual_paraboloid, cube, cascaded };
+
+// Cascaded shadow maps of a DIRECTIONAL light (ShadowMapKind::cascaded; docs/renderer.md
+// "Cascaded shadow maps").  Cascade i covers the view-depth slice [splits[i], splits[i+1]) of
+// the viewer, d = w_clip(X) − w_clip(eye) of Viewer::view_proj (the distance along the view
+// axis for a standard perspective matrix); on each pixel ray the slice is the ray interval
+// [t_i, t_{i+1}], t_i = splits[i] / (f·v) with f the clip-w row of view_proj and v the ray.
+// Cascade i's volume mesh (from layer i of the map, light_view_proj[i]) is accounted with the
+// in-scatter restricted to that interval, G_i(t) = L(t_i → clamp(t, t_i, t_{i+1})), in its
+// faces and its own stencil resolve, so the cascades sum to the in-scatter over the lit part of
+// the whole ray with each slice taken from its own (finer) map; a camera inside a lit region
+// still needs nothing special (G_i(0) = 0).  The caller fits each orthographic box so that it
+// contains its slice of the view frustum (what lies outside box i within slice i is unlit).
+// Requirements (ErrorCode::invalid_data naming the field and value): 1 ≤ count ≤ max_cascades;
+// splits[0] ≥ 0, strictly increasing, finite except splits[count] which may be +∞ (covers
+// everything behind the last split); each light_view_proj finite and non-singular; a
+// perspective viewer (non-zero clip-w row).  ShadowMap::view: a 2D-ARRAY view of (at least)
+// `count` layers, layer i = cascade i; ShadowMap::extent per layer.  light_view_proj and
+// near/far_plane of ShadowMap are not used.
+// max_cascades = 6: the cascades reuse the per-light block's six face matrices (the cube map's),
+// so neither the uniform block nor the shaders' face indexing grow; each cascade costs one full
+// mesh (a compute dispatch's vertices, one draw, one stencil resolve), and with the practical
+// split scheme the texel-density gain near the eye grows only slowly past 3–4 cascades.
+inline constexpr uint32_t max_cascades = 6;
+struct ShadowCascades {
+  uint32_t count = 0;
+  std::array<glm::mat4, max_cascades> light_view_proj{};  // world → light clip (orthographic) per cascade
+  std::array<float, max_cascades + 1> splits{};           // view depths, count + 1 used
+};
+
 struct ShadowMap {
   ShadowMapKind kind = ShadowMapKind::simple;
   VkImage image = VK_NULL_HANDLE;
   // simple: a 2D view; cube: a 2D-ARRAY view of the 6 faces (layer f = face f of
-  // shadow_faces.h; not a CUBE view: the mesh fetches texels by index).  Depth aspect only.
+  // shadow_faces.h; not a CUBE view: the mesh fetches texels by index); cascaded: a 2D-ARRAY
+  // view, layer k = cascade k.  Depth aspect only.
   // render_volume records a compute dispatch (outside any render pass) before its draws.
   // dual_paraboloid: not supported (its volume is not polygonal; kernels/shadow_volume.h).
   VkImageView view = VK_NULL_HANDLE;
@@ -190,6 +228,8 @@ struct ShadowMap {
   // SHADER_READ_ONLY_OPTIMAL,
   // DEPTH_STENCIL_READ_ONLY_OPTIMAL, DEPTH_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or GENERAL.
   VkImageLayout layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  // Declared creation usage (see SceneDepth::usage): must hold SAMPLED_BIT.
+  VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT;
   VkExtent2D extent{0, 0};            // texels per face, >= 2 per axis
   // simple: world → light clip space (orthographic for directional, perspective for spot).
   // cube: world → light view (the light at the origin); the faces are
@@ -197,9 +237,12 @@ struct ShadowMap {
   glm::mat4 light_view_proj{1.0f};
   float near_plane = 0.1f, far_plane = 100.0f;  // cube only
   bool reversed_z = false;
+  ShadowCascades cascades{};  // cascaded only (see above)
 };
 
 enum class LightType { directional, spot, omni };
+// A PointLightTable uploaded to the device (VolumetricContext::create_light_table).
+class DeviceLightTable;
 struct Light {
   LightType type = LightType::spot;
   glm::vec3 position{0.0f};           // spot, omni
@@ -212,10 +255,25 @@ struct Light {
   float power = 1.0f;                 // spot, custom falloff exponent N >= 0
   int nodes = 17;                     // spot: Gauss–Legendre nodes of the custom rule (and of fixed's
                                       // fallback), 1…64; SpotLight::nodes (quality knob)
-  Attenuation attenuation = Attenuation::inverse_square();  // spot, omni: inverse_square only
+  // spot, omni: A(r) (media/attenuation.h).  inverse_square (the default) takes the medium-only
+  // table of create_medium and needs nothing else; any other model needs attenuation_table.
+  Attenuation attenuation = Attenuation::inverse_square();
+  // spot, omni: the light's PointLightTable (create_light_table), built for this attenuation and
+  // the frame's medium; required unless attenuation is inverse_square (then optional: it makes
+  // the light's range the table's).  With a table the lit region is also bounded by the table's
+  // range() (r ≤ range, the light volume still bounds it too), and
+  //   omni, spot falloff none   take the table's lookups at the segment's ends (one source with
+  //                             the C++ PointLightTable::lookup_segment, kernels/light_table_lookup.h);
+  //   spot fixed and custom     the custom rule with A(r) r² at its nodes (fixed: N = 1),
+  //                             clipped to the range and split at the attenuation's kink
+  //                             (media/spot.h, inscatter_spot(const PointLightTable&, …)).
+  // Errors (ErrorCode::invalid_data): "light.attenuation_table" when it is null for another
+  // model, was created by another context, or was built for another attenuation or medium.
+  std::shared_ptr<DeviceLightTable> attenuation_table;
   float min_distance = 1e-3f;         // clamp of the ray–light distance h
 };
-// Light types and shadow maps: directional and spot take a simple map, omni a cube map.
+// Light types and shadow maps: directional and spot take a simple map, omni a cube map;
+// directional lights may take a cascaded one instead.
 
 struct VolumeDesc {
   // Vertices per shadow-map side (x; y in proportion), 2 … the map's width; 0 = the context's
@@ -236,6 +294,8 @@ struct ColorTarget {
   VkImageView view = VK_NULL_HANDLE;
   VkImageLayout layout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
   VkFormat format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  // Declared creation usage (see SceneDepth::usage): must hold COLOR_ATTACHMENT_BIT.
+  VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
 };
 struct PostDesc {
   float exposure = 1.0f;  // multiplies L_in before compositing
@@ -253,6 +313,13 @@ class VolumetricContext {
   // Uploads `lut` (and its medium's constants) once; the handle stays valid until destroyed
   // with the context or by destroy_medium.
   Result<std::shared_ptr<DeviceMedium>> create_medium(const MediumLut& lut);
+
+  // Uploads a point-light table (any attenuation model; media/light_table.h) once into a storage
+  // buffer (PointLightTable::pack_gpu: fp32, 1 MB at the default 128 × 160) through
+  // info.upload_queue; Light::attenuation_table takes the handle.  It remembers the table's
+  // attenuation, range and medium for render_volume's checks, and is kept alive by the frames
+  // that use it.
+  Result<std::shared_ptr<DeviceLightTable>> create_light_table(const PointLightTable& table);
 
   // Copies the scene depth into the context's depth attachment, clears the accumulation target
   // and the stencil, writes the frame's constants.  The scene depth must stay valid (and in its

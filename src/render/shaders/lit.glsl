@@ -23,6 +23,13 @@ bool face_lit(int f, vec3 x) {
 
 bool point_lit(vec3 x) {
   int n = int(light.info.x);
+  if (light.info.w > 0.0) {  // cascaded: the cascade of x's view-depth slice decides
+    float d = dot(light.cascade_axis.xyz, x) + light.cascade_axis.w;
+    for (int f = 0; f < n; ++f) {
+      if (d >= light.cascade_splits[f / 4][f % 4] && d < light.cascade_splits[(f + 1) / 4][(f + 1) % 4]) return face_lit(f, x);
+    }
+    return false;
+  }
   for (int f = 0; f < n; ++f) {
     if (face_lit(f, x)) return true;
   }

@@ -24,10 +24,16 @@ MEDIA_GPU_STRUCT(RenderLight) {
   MEDIA_GPU_VEC4 direction;  // xyz: direction light travels (directional) / unit axis (spot); w: cos θ_o
   MEDIA_GPU_VEC4 intensity;  // rgb: E (directional) or I; w: spot falloff exponent N (0: hard cone)
   MEDIA_GPU_VEC4 shadow;     // x: n_x, y: n_y (per face), z: depth bias (forward units), w: 1 = reversed-Z
-  MEDIA_GPU_VEC4 info;       // x: face count, y: min_distance, z: surface normal offset, w: unused
+  MEDIA_GPU_VEC4 info;       // x: face count, y: min_distance, z: surface normal offset,
+                             // w: 1 = cascaded directional (face f = cascade f), 0 otherwise
   MEDIA_GPU_VEC4 ambient;    // rgb: ambient radiance factor (times albedo)
   MEDIA_GPU_VEC4 sigma_t;    // rgb: the medium's σ_t (light-path extinction of spot/omni surface light)
   RENDER_MAT4 face_view_proj[6];  // world → light clip per face
+  // Cascaded (info.w = 1): view depth d(x) = dot(cascade_axis.xyz, x) + cascade_axis.w (the
+  // camera's w_clip − w_clip(eye)); x belongs to cascade f where split f ≤ d < split f + 1,
+  // split k = cascade_splits[k / 4][k % 4] (media::vk::ShadowCascades).
+  MEDIA_GPU_VEC4 cascade_axis;
+  MEDIA_GPU_VEC4 cascade_splits[2];
 };
 
 // The ray-marching baseline's per-frame constants.
@@ -40,7 +46,7 @@ MEDIA_GPU_STRUCT(RaymarchFrame) {
 MEDIA_GPU_END
 
 #ifdef __cplusplus
-static_assert(sizeof(media::gpu::RenderLight) == 7 * 16 + 6 * 64);
+static_assert(sizeof(media::gpu::RenderLight) == 7 * 16 + 6 * 64 + 3 * 16);
 static_assert(sizeof(media::gpu::RaymarchFrame) == 64 + 32);
 #endif
 

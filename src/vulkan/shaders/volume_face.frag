@@ -23,6 +23,7 @@
 layout(location = 0) in vec3 rel_position;
 layout(location = 1) flat in vec4 plane;
 layout(location = 0) out vec4 out_color;
+layout(push_constant) uniform Push { ivec4 face; } push;  // x: the face (= the cascade of a cascaded map)
 void main() {
   vec3 v = pixel_ray(gl_FragCoord.xy);
   float t = length(rel_position);
@@ -32,6 +33,6 @@ void main() {
     precise float tp = plane.w / den;
     if (abs(tp - t) <= 1e-2 * t) t = tp;  // false for NaN/Inf
   }
-  vec3 l = light_inscatter(v, t);
+  vec3 l = volume_inscatter(v, t, push.face.x);
   out_color = vec4(gl_FrontFacing ? -l : l, 0.0);
 }

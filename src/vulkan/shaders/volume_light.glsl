@@ -1,13 +1,22 @@
 // L_s(eye → t) for the light of set 1 (media/vulkan/volumetric.h): directional closed form,
 // omni via the medium-only table, spot via exact cone clipping + the table's G / G_sin / G_cos
-// layers.  Include after volume_common.glsl.
+// layers.  Lights with an attenuation table (light.spot.y = 1: any attenuation model, the
+// light's range): omni and spot without falloff through the point-light table's lookup
+// (kernels/light_table_lookup.h), spot fixed and custom by the custom rule with the factor
+// A(r) r² (kernels/spot_inscatter.h), clipped to the table's range.  Include after
+// volume_common.glsl.
 layout(std140, set = 1, binding = 0) uniform LightUbo { VolumeLightBlock light; };
+// The light's PointLightTable (VolumetricContext::create_light_table), or a dummy when it has
+// none (every binding is written: lavapipe).
+layout(std430, set = 1, binding = 4) readonly buffer LightTableBuf { GpuLightTable header; float data[]; } light_table;
+float media_light_table_data(int index) { return light_table.data[index]; }
 
 #include "media/kernels/transmittance.h"
 #include "media/kernels/point_inscatter.h"
 #include "media/kernels/cone.h"
 #include "media/kernels/spot_falloff.h"
 #include "media/kernels/spot_inscatter.h"
+#include "media/kernels/light_table_lookup.h"
 
 // MediumLut::conditioning_limit(): the κ above which a segment is integrated directly.
 #define MEDIA_VOLUME_KAPPA_LIMIT 2.0
@@ -42,6 +51,25 @@ vec3 point_segment(vec3 v, float t_a, float t_b) {
   return out_l;
 }
 
+// ---- Attenuation tables -------------------------------------------------------------------------
+bool light_has_table() { return light.spot.y > 0.5; }
+
+LightTableShape light_table_shape() {
+  GpuLightTable g = light_table.header;
+  return light_table_shape_unpack(g.radii, g.att, g.att_radii, g.columns, g.kink_w, g.sigma_t, g.blocks, g.config,
+                                  g.rows, g.offsets, g.alive, g.same);
+}
+
+// Omni or spot without falloff over [t_a, t_b] through the table: PointLightTable::lookup_segment
+// with h clamped to min_distance (and, inside, to the table's h_min).
+vec3 table_segment(vec3 v, float t_a, float t_b) {
+  if (!(t_b > t_a)) return vec3(0.0);
+  float t0, h;
+  point_light_geometry(vec3(0.0), v, light.position.xyz, t0, h);
+  h = max(h, light.position.w);
+  return light.intensity.rgb * light_table_segment(light_table_shape(), h, t0, t_a, t_b, true);
+}
+
 // The spot frame of media/spot.h (detail::spot_frame): a·v and a·ŵ, ŵ the unit vector from the
 // light to the ray's closest point (any unit vector ⊥ v for a ray through the light).
 void spot_frame(vec3 v, out float av, out float aw) {
@@ -59,8 +87,9 @@ vec2 spot_gl_node(int k) {
 
 // media/spot.h detail::spot_custom_integral: ∫ Σ_i σ_s,i,c p_i(−tanh z) W(z) dz over the clipped
 // segment (δ = t − t0), by Gauss–Legendre in s (kernels/spot_inscatter.h), falloff exponent n.
+// With an attenuation table, each node's weight gains A(r) r² (att_kind, att: the table's model).
 float spot_custom_integral(int c, float av, float aw, float co, float n, float da, float db, float dt, float h,
-                           float u) {
+                           float u, int att_kind, vec4 att) {
   float sa, width, e_za;
   int panels = spot_custom_interval(da, db, dt, false, h, u, sa, width, e_za);
   int nodes = light.params.w;
@@ -71,8 +100,10 @@ float spot_custom_integral(int c, float av, float aw, float co, float n, float d
     for (int k = 0; k < nodes; ++k) {
       vec2 xw = spot_gl_node(k);
       float mu;
-      float wt = spot_custom_weight(mid + half_width * xw.x, e_za, u, av, aw, co, n, mu);
+      float sk = mid + half_width * xw.x;
+      float wt = spot_custom_weight(sk, e_za, u, av, aw, co, n, mu);
       if (wt == 0.0) continue;
+      wt *= spot_custom_attenuation_factor(sk, h, att_kind, att.x, att.y, att.z, att.w);
       sum += xw.y * half_width * media_point_sigma_s_phase(c, mu) * wt;
     }
   }
@@ -88,12 +119,35 @@ vec3 spot_custom_segment(vec3 v, float t_a, float t_b) {
   float av, aw;
   spot_frame(v, av, aw);
   vec3 out_l = vec3(0.0);
+  if (light_has_table()) {
+    // media/spot.h inscatter_spot_custom_clipped with an attenuation: the pieces within the
+    // table's range, split at the inverse polynomial's clamp radius, each with A(r) r² at the
+    // nodes (fixed: N = 1, light.spot.x).
+    GpuLightTable g = light_table.header;
+    float d[4];
+    int np = spot_range_pieces(h, g.radii.y, g.att_radii.y, t_a - t0, t_b - t0, false, d[0], d[1], d[2], d[3]);
+    for (int k = 0; k < np; ++k) {
+      float dk = d[k], dk1 = d[k + 1];
+      // The segment's own Δt where the piece keeps both of its ends.
+      float dt = np == 1 && dk == t_a - t0 && dk1 == t_b - t0 ? t_b - t_a : dk1 - dk;
+      float ra = sqrt(h * h + dk * dk);
+      for (int c = 0; c < 3; ++c) {
+        float st = medium.sigma_t[c];
+        float ea = transmittance(st, (t0 + dk) + ra);
+        if (ea == 0.0) continue;
+        out_l[c] += light.intensity[c] * ea *
+                    spot_custom_integral(c, av, aw, light.axis.w, light.spot.x, dk, dk1, dt, h, st * h, g.config.x, g.att) / h;
+      }
+    }
+    return out_l;
+  }
   for (int c = 0; c < 3; ++c) {
     float st = medium.sigma_t[c];
     float ea = transmittance(st, pa);
     if (ea == 0.0) continue;
     out_l[c] = light.intensity[c] * ea *
-               spot_custom_integral(c, av, aw, light.axis.w, light.spot.x, t_a - t0, t_b - t0, t_b - t_a, h, st * h) / h;
+               spot_custom_integral(c, av, aw, light.axis.w, light.spot.x, t_a - t0, t_b - t0, t_b - t_a, h, st * h,
+                                    MEDIA_ATTENUATION_INVERSE_SQUARE, vec4(0.0)) / h;
   }
   return out_l;
 }
@@ -133,7 +187,8 @@ vec3 spot_fixed_segment(vec3 v, float t_a, float t_b) {
     }
     float l;
     if (!spot_fixed_combine(val[0], mag[0], val[1], mag[1], MEDIA_VOLUME_KAPPA_LIMIT, l)) {
-      l = transmittance(st, pa) * spot_custom_integral(c, av, aw, co, 1.0, t_a - t0, t_b - t0, t_b - t_a, h, u);
+      l = transmittance(st, pa) * spot_custom_integral(c, av, aw, co, 1.0, t_a - t0, t_b - t0, t_b - t_a, h, u,
+                                                       MEDIA_ATTENUATION_INVERSE_SQUARE, vec4(0.0));
     }
     out_l[c] = light.intensity[c] * l / h;
   }
@@ -149,13 +204,40 @@ vec3 light_inscatter(vec3 v, float t) {
     for (int c = 0; c < 3; ++c) l[c] = inscatter_directional(media_point_sigma_s_phase(c, mu), medium.sigma_t[c], t);
     return light.intensity.rgb * l;
   }
-  if (type == MEDIA_VOLUME_LIGHT_OMNI) return point_segment(v, 0.0, t);
+  if (type == MEDIA_VOLUME_LIGHT_OMNI) return light_has_table() ? table_segment(v, 0.0, t) : point_segment(v, 0.0, t);
   float c0, c1;
   if (!clip_segment_to_cone_cs(vec3(0.0), v, 0.0, t, light.position.xyz, light.axis.xyz, light.axis.w,
                                light.intensity.a, c0, c1)) {
     return vec3(0.0);
   }
-  if (light.params.y == MEDIA_GPU_FALLOFF_NONE) return point_segment(v, c0, c1);
-  if (light.params.y == MEDIA_GPU_FALLOFF_CUSTOM) return spot_custom_segment(v, c0, c1);
+  if (light.params.y == MEDIA_GPU_FALLOFF_NONE) return light_has_table() ? table_segment(v, c0, c1) : point_segment(v, c0, c1);
+  // Custom, and fixed with a table (the rule with N = 1: light.spot.x).
+  if (light.params.y == MEDIA_GPU_FALLOFF_CUSTOM || light_has_table()) return spot_custom_segment(v, c0, c1);
   return spot_fixed_segment(v, c0, c1);
+}
+
+// ---- Cascaded directional shadow maps (ShadowMapKind::cascaded, media/vulkan/volumetric.h) ----
+// Cascade k's mesh and stencil resolve account G_k(t) = L(t_k → clamp(t, t_k, t_{k+1})), the
+// in-scatter restricted to the ray's part in the view-depth slice [d_k, d_{k+1}):
+// t_k = d_k / (f·v), f the viewer's clip-w row (eye-relative).  `precise` and one formula for
+// every pass: a pixel's faces and resolve see the same t_k bits.  Not cascaded
+// (cascade_axis.w = 0): light_inscatter unchanged.
+float cascade_split(int k) { return light.cascade_splits[k / 4][k % 4]; }
+
+float cascade_ray_distance(vec3 v, float d) {
+  precise float fv = dot(light.cascade_axis.xyz, v);
+  if (!(d > 0.0)) return 0.0;
+  return fv > 0.0 ? d / fv : uintBitsToFloat(0x7f800000u);  // +∞: the slice starts beyond the ray
+}
+
+vec3 volume_inscatter(vec3 v, float t, int cascade) {
+  if (light.params.x != MEDIA_VOLUME_LIGHT_DIRECTIONAL || !(light.cascade_axis.w > 0.0)) return light_inscatter(v, t);
+  float ta = cascade_ray_distance(v, cascade_split(cascade));
+  float tb = cascade_ray_distance(v, cascade_split(cascade + 1));
+  float mu = -dot(v, light.axis.xyz);  // μ = −v·l (DESIGN.md §4.2)
+  vec3 l;
+  for (int c = 0; c < 3; ++c) {
+    l[c] = inscatter_directional_slice(media_point_sigma_s_phase(c, mu), medium.sigma_t[c], t, ta, tb);
+  }
+  return light.intensity.rgb * l;
 }

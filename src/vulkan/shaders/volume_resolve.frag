@@ -7,8 +7,8 @@
 #include "volume_common.glsl"
 #include "volume_light.glsl"
 layout(location = 0) out vec4 out_color;
-layout(push_constant) uniform Push { ivec4 face; } push;  // y: the sign
+layout(push_constant) uniform Push { ivec4 face; } push;  // x: the cascade (cascaded maps: one resolve each), y: the sign
 void main() {
   vec3 v = pixel_ray(gl_FragCoord.xy);
-  out_color = vec4(float(push.face.y) * light_inscatter(v, pixel_scene_distance(gl_FragCoord.xy)), 0.0);
+  out_color = vec4(float(push.face.y) * volume_inscatter(v, pixel_scene_distance(gl_FragCoord.xy), push.face.x), 0.0);
 }
