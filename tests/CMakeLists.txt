@@ -22,7 +22,21 @@ if(NOT POLYVOL_TEST_TABLES_DIR STREQUAL "${PROJECT_BINARY_DIR}/test_tables")
   set(polyvol_bake_reuse --reuse)
 endif()
 add_test(NAME test_tables_bake COMMAND bake_test_tables ${polyvol_bake_reuse} ${POLYVOL_TEST_TABLES_DIR})
-set_tests_properties(test_tables_bake PROPERTIES FIXTURES_SETUP test_tables TIMEOUT 1500)
+set_tests_properties(test_tables_bake PROPERTIES FIXTURES_SETUP test_tables TIMEOUT 1500 COST 500)
+
+# ctest -j starts the tests with the highest COST first (then those with cost data from an
+# earlier run).  A fresh tree has no cost data, so the executables whose tests run longest say so
+# here: started first, they overlap the many short tests instead of forming a serial tail (the
+# 100-context lifecycle test alone takes ~1 min, ~5 min in the sanitizer tree).
+set(polyvol_test_cost_vulkan_lifecycle_test 1000)
+set(polyvol_test_cost_vulkan_knobs_test 200)
+set(polyvol_test_cost_render_bench_test 100)
+set(polyvol_test_cost_domain_sweep_test 50)
+set(polyvol_test_cost_render_attenuation_test 40)
+set(polyvol_test_cost_render_cascades_test 40)
+set(polyvol_test_cost_render_cases_test 30)
+set(polyvol_test_cost_vulkan_volume_test 30)
+set(polyvol_test_cost_fit_test 30)
 
 foreach(src IN LISTS polyvol_test_sources)
   get_filename_component(name ${src} NAME_WE)
@@ -38,13 +52,17 @@ foreach(src IN LISTS polyvol_test_sources)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE polyvol::media polyvol::io GTest::gtest_main polyvol_warnings)
+  set(cost 0)
+  if(DEFINED polyvol_test_cost_${name})
+    set(cost ${polyvol_test_cost_${name}})
+  endif()
   if(name IN_LIST polyvol_table_tests)
     target_link_libraries(${name} PRIVATE polyvol::lut)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_tables
+                         PROPERTIES TIMEOUT 600 COST ${cost} FIXTURES_REQUIRED test_tables
                                     ENVIRONMENT "POLYVOL_TEST_TABLES=${POLYVOL_TEST_TABLES_DIR}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${cost})
   endif()
 endforeach()
 

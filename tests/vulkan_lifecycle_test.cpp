@@ -8,8 +8,8 @@
 // by ≥ 50 MB over 100 cycles.  The bar, 8 MB, leaves room for allocator caches and the
 // validation layer's bookkeeping: measured growth after the warm-up is +3.5 MB (~35 KB per
 // cycle, an order of magnitude below one context's device memory; whether it is the layer's or
-// the driver's caches is not yet pinned down).  Host-side leaks of the library are
-// LeakSanitizer's job in `make sanitize`.  Validation must stay silent
+// the driver's caches is not yet pinned down).  In the sanitizer tree (part of `make test`) the
+// same test asks LeakSanitizer instead of the resident set (below).  Validation must stay silent
 // (object lifetimes, destroy order).
 #include <gtest/gtest.h>
 
@@ -17,6 +17,17 @@
 #include <string>
 
 #include "headless.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define POLYVOL_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define POLYVOL_TEST_ASAN 1
+#endif
+#endif
+#ifdef POLYVOL_TEST_ASAN
+#include <sanitizer/lsan_interface.h>
+#endif
 #include "media/point_lut.h"
 #include "media/vulkan/volumetric.h"
 
@@ -70,7 +81,16 @@ TEST(VulkanLifecycle, HundredContextsLeakNothing) {
   std::printf("[vulkan] 100 context create/destroy cycles: resident set %ld -> %ld KiB (%+ld KiB)\n", before, after,
               after - before);
   ASSERT_GT(before, 0);
+#ifdef POLYVOL_TEST_ASAN
+  // Under AddressSanitizer the resident set says nothing: its quarantine holds freed memory back
+  // (256 MB by default; measured +22 MB here).  LeakSanitizer does the accounting instead, now,
+  // with the device alive (so the driver's own allocations are reachable): any allocation the
+  // 105 cycles left unreachable is reported and fails the test (scripts/test-sanitizers.sh runs
+  // with detect_leaks=1; the driver's suppressions apply, lsan-mesa.supp).
+  EXPECT_EQ(__lsan_do_recoverable_leak_check(), 0) << "LeakSanitizer found leaks after 100 cycles";
+#else
   EXPECT_LT(after - before, 8 * 1024);
+#endif
   const std::vector<std::string> msgs = dev->validation_messages();
   EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
 }
