@@ -37,6 +37,9 @@ set(polyvol_test_cost_render_cascades_test 40)
 set(polyvol_test_cost_render_cases_test 30)
 set(polyvol_test_cost_vulkan_volume_test 30)
 set(polyvol_test_cost_fit_test 30)
+# Per-test timeout: 600 s, except the lifecycle test, which takes ~1 min in the plain tree but
+# 4–7 min under ASan + UBSan (docs/reliability.md): a slower CI runner must not time it out.
+set(polyvol_test_timeout_vulkan_lifecycle_test 1800)
 
 foreach(src IN LISTS polyvol_test_sources)
   get_filename_component(name ${src} NAME_WE)
@@ -56,13 +59,17 @@ foreach(src IN LISTS polyvol_test_sources)
   if(DEFINED polyvol_test_cost_${name})
     set(cost ${polyvol_test_cost_${name}})
   endif()
+  set(timeout 600)
+  if(DEFINED polyvol_test_timeout_${name})
+    set(timeout ${polyvol_test_timeout_${name}})
+  endif()
   if(name IN_LIST polyvol_table_tests)
     target_link_libraries(${name} PRIVATE polyvol::lut)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 600 COST ${cost} FIXTURES_REQUIRED test_tables
+                         PROPERTIES TIMEOUT ${timeout} COST ${cost} FIXTURES_REQUIRED test_tables
                                     ENVIRONMENT "POLYVOL_TEST_TABLES=${POLYVOL_TEST_TABLES_DIR}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${cost})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} COST ${cost})
   endif()
 endforeach()
 
