@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -97,6 +98,23 @@ TEST(RenderBench, NarrowSpotGridTilesTheBigCone) {
   EXPECT_GT(cov, 1.0);
   EXPECT_LT(cov, 3.0);
   for (const auto& l : grid) EXPECT_EQ(l.shadow_size, scene.spot.shadow_size / 4);
+  // Tangent cones: each inside its cell, so no two overlap (axes at least the sum of the
+  // half-angles apart; 1e-3 rad: the cell boundary is sampled at 65 points per edge), and their
+  // total solid angle is close to the big cone's (the inscribed circles fill the square as the big
+  // circle does, up to the 1.05 margin and the perspective of the off-axis cells).
+  const auto tangent = media::render::spot_grid(scene.spot, 16, true, true);
+  ASSERT_EQ(tangent.size(), 16u);
+  for (std::size_t i = 0; i < tangent.size(); ++i) {
+    for (std::size_t j = i + 1; j < tangent.size(); ++j) {
+      const double apart = std::acos(std::clamp(glm::dot(glm::normalize(tangent[i].direction),
+                                                         glm::normalize(tangent[j].direction)), -1.0, 1.0));
+      EXPECT_GE(apart, std::acos(tangent[i].cos_outer) + std::acos(tangent[j].cos_outer) - 1e-3) << i << " " << j;
+    }
+  }
+  const double tcov = media::render::coverage_ratio(scene.spot, tangent);
+  EXPECT_LT(tcov, cov);
+  EXPECT_GT(tcov, 0.8);
+  EXPECT_LT(tcov, 1.3);
   // Rendered in one frame: the in-scatter equals the sum of the per-light references.
   media::render::RenderSettings s;
   s.width = 64;
@@ -149,13 +167,20 @@ TEST(RenderBench, CliSmokeRunWritesEveryField) {
   EXPECT_TRUE(e["bracketed"].get<bool>() || e["extrapolated"].get<bool>());
   EXPECT_GE(e["samples"].size(), 2u);
   EXPECT_GT(e["n_star"].get<double>(), 0.0);
-  ASSERT_EQ(j["emitters"].size(), 3u);  // 1, 4, 4 split
+  ASSERT_EQ(j["emitters"].size(), 8u);  // per view (scene camera, along the light axis): 1, 4, 4 split, 4 tangent
   for (const json& r : j["emitters"]) {
-    for (const char* k : {"volume_ms", "ratio_to_single", "coverage_ratio", "psnr_db", "relative_rmse"}) {
+    for (const char* k : {"volume_ms", "ratio_to_single", "coverage_ratio", "screen_coverage_ratio",
+                          "ratio_per_coverage", "psnr_db", "relative_rmse"}) {
       expect_number(r, k, "emitters");
     }
   }
-  EXPECT_DOUBLE_EQ(j["emitters"][0]["ratio_to_single"].get<double>(), 1.0);
+  for (int v : {0, 4}) {  // each view's first row is its single light
+    EXPECT_EQ(j["emitters"][v]["lights"].get<int>(), 1);
+    EXPECT_DOUBLE_EQ(j["emitters"][v]["ratio_to_single"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(j["emitters"][v]["screen_coverage_ratio"].get<double>(), 1.0);
+  }
+  EXPECT_EQ(j["emitters"][0]["view"].get<std::string>(), "scene camera");
+  EXPECT_EQ(j["emitters"][4]["view"].get<std::string>(), "along the light axis");
   const json& tm = j["temporal"];
   EXPECT_EQ(tm["off"]["moving_camera"]["frames"].size(), 3u);
   for (const char* k : {"volume", "reference", "error"}) expect_number(tm["off"]["flicker"], k, "flicker");

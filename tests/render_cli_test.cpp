@@ -88,7 +88,7 @@ TEST(RenderCli, GoodRunWritesEveryFileAndTheReport) {
 TEST(RenderCli, BadInputsFailWithOneLineAndNoFiles) {
   const fs::path d = fresh_dir("bad");
   const std::string out = " --out " + d.string();
-  const std::array<std::string, 20> bad = {
+  const std::array<std::string, 24> bad = {
       "--scene kitchen --light spot" + out,
       "--scene street --light laser" + out,
       "--scene street --light spot --medium soup" + out,
@@ -109,6 +109,10 @@ TEST(RenderCli, BadInputsFailWithOneLineAndNoFiles) {
       "--scene street --light omni --attenuation inverse_polynomial:1,0.1,x,0" + out,
       "--scene street --light omni --attenuation inverse_polynomial:0,0,0,0.5" + out,
       "--scene street --light directional --attenuation none" + out,
+      "--scene forest --light directional --prefilter max:9" + out,
+      "--scene forest --light directional --prefilter min:0" + out,
+      "--scene forest --light directional --prefilter avg:1" + out,
+      "--scene forest --light directional --prefilter max" + out,
   };
   for (const std::string& a : bad) {
     const CliRun r = run_cli(a);
@@ -143,6 +147,7 @@ TEST(RenderCli, HelpExitsZero) {
   EXPECT_NE(r.out.find("--cascades"), std::string::npos);
   EXPECT_NE(r.out.find("--cascade-lambda"), std::string::npos);
   EXPECT_NE(r.out.find("--attenuation"), std::string::npos);
+  EXPECT_NE(r.out.find("--prefilter"), std::string::npos);
 }
 
 // A lamp with the inverse polynomial through its point-light table, against the reference.
@@ -173,6 +178,25 @@ TEST(RenderCli, CascadedSunRunReportsTheSplitsAndMatchesTheReference) {
   EXPECT_TRUE(j["settings"]["cascade_splits"][3].is_null());  // +inf
   EXPECT_GE(j["reference"]["psnr_db"].get<double>(), 40.0);
   EXPECT_TRUE(j["validation_messages"].empty());
+  fs::remove_all(d);
+}
+
+// The pre-filtered shadow map (VolumeDesc::prefilter): reported, and the reference is that of the
+// same filtered map; a bad value names the flag and the value on its one line.
+TEST(RenderCli, PrefilterRunReportsItAndMatchesTheReference) {
+  const fs::path d = fresh_dir("prefilter");
+  const CliRun r = run_cli("--scene forest --light directional --prefilter max:2 --medium fog "
+                           "--size 64x36 --lut-size 128x32 --reference --validation --json --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["settings"]["prefilter"], "max:2");
+  EXPECT_GE(j["reference"]["psnr_db"].get<double>(), 40.0);
+  EXPECT_TRUE(j["validation_messages"].empty());
+  fs::remove_all(d);
+  const CliRun bad = run_cli("--scene forest --light directional --prefilter max:9 --out " + d.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--prefilter 'max:9'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("prefilter.radius: 9"), std::string::npos) << bad.err;
   fs::remove_all(d);
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -121,6 +122,7 @@ json to_json(const QualityPreset& p) {
           {"msaa_samples", q.msaa_samples},
           {"temporal", q.temporal},
           {"mesh_divisor", q.mesh_divisor},
+          {"adaptive_mesh_pixels", q.adaptive_mesh_pixels},
           {"mesh_resolution", p.mesh_resolution}};
 }
 
@@ -337,6 +339,12 @@ json run_bench(const RendererFactory& make_renderer, const Medium& medium, const
   if (o.equal_error) out["equal_error"] = equal;
 
   // ---- emitters ---------------------------------------------------------------------------------
+  // Two views: the scene's camera (the narrow lights' volumes seen from the side: a view ray
+  // crosses several of them, so their summed screen coverage exceeds the big light's), and a
+  // camera just behind the big light looking along its axis (each ray stays in about one narrow
+  // light's frustum: the lights split the big light's pixels, the case "k² lights covering the
+  // same pixels as one" isolates the per-light cost).  screen_coverage_ratio = Σ over lights of
+  // the pixels each one's reference lights (> 1e-6 of the brightest), over the big light's.
   if (o.emitters) {
     auto sc = make_scene(o.emitter_scene);
     if (!sc) throw std::runtime_error("unknown scene '" + o.emitter_scene + "'");
@@ -344,45 +352,80 @@ json run_bench(const RendererFactory& make_renderer, const Medium& medium, const
     RenderSettings rs = base;
     apply(o.presets.empty() ? QualityPreset{} : o.presets.front(), rs);
     json rows = json::array();
-    double single = std::numeric_limits<double>::quiet_NaN();
     struct Case {
       int count;
-      bool split;
+      bool split, tangent;
     };
-    std::vector<Case> cases{{1, false}};
+    std::vector<Case> cases{{1, false, false}};
     for (int c : o.emitter_counts) {
       if (c == 1) continue;
-      cases.push_back({c, false});
-      cases.push_back({c, true});
+      cases.push_back({c, false, false});
+      cases.push_back({c, true, false});
+      cases.push_back({c, true, true});
     }
-    for (const Case& c : cases) {
-      const std::vector<LightSetup> lights = c.count == 1 ? std::vector<LightSetup>{big} : spot_grid(big, c.count, c.split);
-      if (lights.empty()) throw std::runtime_error("emitter count " + std::to_string(c.count) + " is not a perfect square");
-      log("emitters: " + std::to_string(c.count) + (c.split ? " (split shadow maps)" : ""));
-      const FrameResult f = render_min(renderer, *sc, lights, rs, repeat, volume_ms);
-      const double vol = volume_ms(f);
-      if (c.count == 1) single = vol;
-      long long texels = 0;
-      for (const LightSetup& l : f.lights) texels += (long long)l.shadow_size * l.shadow_size;
-      json row = {{"scene", o.emitter_scene},
-                  {"lights", c.count},
-                  {"shadow_size", f.lights.front().shadow_size},
-                  {"shadow_texels_total", texels},
-                  {"split_shadow", c.split},
-                  {"coverage_ratio", num(coverage_ratio(big, lights))},
-                  {"volume_ms", num(vol)},
-                  {"volume_wall_ms", num(volume_wall_ms(f))},
-                  {"shadow_maps_ms", num(f.gpu_ms.empty() ? pass(f.wall_ms, "shadow_maps") : pass(f.gpu_ms, "shadow_maps"))},
-                  {"ratio_to_single", num(vol / single)}};
-      if (o.emitter_reference) {
-        double ref_s = 0.0;
-        const ImageRgb ref = reference_of(medium, f, o.threads, &ref_s);
-        const ImageError err = compare_images(f.inscatter, ref);
-        row["psnr_db"] = num(err.psnr_db);
-        row["relative_rmse"] = num(err.relative_rmse);
-        row["reference_s"] = num(ref_s);
+    Scene axis_scene = *sc;
+    {
+      const glm::dvec3 a = glm::normalize(big.direction);
+      const glm::dvec3 up = std::abs(a.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+      axis_scene.camera.eye = big.position - 1.0 * a;
+      axis_scene.camera.target = big.position + 10.0 * a;
+      axis_scene.camera.up = up;
+      const double t = std::sqrt(std::max(0.0, 1.0 - big.cos_outer * big.cos_outer)) / big.cos_outer;
+      axis_scene.camera.fov_y = 2.0 * std::atan(1.15 * t);
+      axis_scene.camera.near_plane = 0.05;
+    }
+    const std::vector<std::pair<std::string, const Scene*>> views = {{"scene camera", &*sc},
+                                                                     {"along the light axis", &axis_scene}};
+    for (const auto& [view_name, scene] : views) {
+      double single = std::numeric_limits<double>::quiet_NaN();
+      double single_px = std::numeric_limits<double>::quiet_NaN();
+      for (const Case& c : cases) {
+        const std::vector<LightSetup> lights =
+            c.count == 1 ? std::vector<LightSetup>{big} : spot_grid(big, c.count, c.split, c.tangent);
+        if (lights.empty()) throw std::runtime_error("emitter count " + std::to_string(c.count) + " is not a perfect square");
+        log("emitters (" + view_name + "): " + std::to_string(c.count) + (c.split ? " (split shadow maps)" : "") +
+            (c.tangent ? " (tangent cones)" : ""));
+        const FrameResult f = render_min(renderer, *scene, lights, rs, repeat, volume_ms);
+        const double vol = volume_ms(f);
+        if (c.count == 1) single = vol;
+        long long texels = 0;
+        for (const LightSetup& l : f.lights) texels += (long long)l.shadow_size * l.shadow_size;
+        json row = {{"scene", o.emitter_scene},
+                    {"view", view_name},
+                    {"lights", c.count},
+                    {"shadow_size", f.lights.front().shadow_size},
+                    {"shadow_texels_total", texels},
+                    {"split_shadow", c.split},
+                    {"tangent_cones", c.tangent},
+                    {"coverage_ratio", num(coverage_ratio(big, lights))},
+                    {"volume_ms", num(vol)},
+                    {"volume_wall_ms", num(volume_wall_ms(f))},
+                    {"shadow_maps_ms", num(f.gpu_ms.empty() ? pass(f.wall_ms, "shadow_maps") : pass(f.gpu_ms, "shadow_maps"))},
+                    {"ratio_to_single", num(vol / single)}};
+        if (o.emitter_reference) {
+          ImageRgb sum(f.view.width, f.view.height);
+          double ref_s = 0.0, lit_px = 0.0;
+          for (std::size_t i = 0; i < f.lights.size(); ++i) {
+            ReferenceStats st;
+            const ImageRgb one = render_reference(medium, f.lights[i], f.light_shadows[i], f.view, o.threads, &st);
+            ref_s += st.seconds;
+            double peak = 0.0;
+            for (double v : one.rgb) peak = std::max(peak, v);
+            for (std::size_t k = 0; k < one.rgb.size(); k += 3) {
+              if (std::max({one.rgb[k], one.rgb[k + 1], one.rgb[k + 2]}) > 1e-6 * peak) lit_px += 1.0;
+            }
+            for (std::size_t k = 0; k < sum.rgb.size(); ++k) sum.rgb[k] += one.rgb[k];
+          }
+          if (c.count == 1) single_px = lit_px;
+          const ImageError err = compare_images(f.inscatter, sum);
+          row["screen_coverage_ratio"] = num(lit_px / single_px);
+          row["ratio_per_coverage"] = num(vol / single / (lit_px / single_px));
+          row["psnr_db"] = num(err.psnr_db);
+          row["relative_rmse"] = num(err.relative_rmse);
+          row["reference_s"] = num(ref_s);
+        }
+        rows.push_back(row);
       }
-      rows.push_back(row);
     }
     out["emitters"] = rows;
   }
@@ -467,6 +510,72 @@ json run_bench(const RendererFactory& make_renderer, const Medium& medium, const
                        {"truth_shadow_size", o.cascade_truth_size},
                        {"near_view_depth", o.cascade_near_depth},
                        {"lambda", rs.cascade_lambda}};
+  }
+
+  // ---- mesh options on dense occluders ------------------------------------------------------------
+  if (o.mesh) {
+    json rows = json::array();
+    struct Variant {
+      std::string name;
+      ShadowPrefilter prefilter;
+      int mesh_divisor;
+      float adaptive_pixels;  // RenderSettings::adaptive_mesh_pixels (0: the static mesh)
+    };
+    const std::vector<Variant> variants = {{"exact", {}, 1, 0.0f},
+                                           {"prefilter max:1", {ShadowPrefilterKind::max, 1}, 1, 0.0f},
+                                           {"prefilter max:2", {ShadowPrefilterKind::max, 2}, 1, 0.0f},
+                                           {"prefilter min:1", {ShadowPrefilterKind::min, 1}, 1, 0.0f},
+                                           {"mesh ÷ 2", {}, 2, 0.0f},
+                                           {"adaptive 1 px", {}, 1, 1.0f},
+                                           {"adaptive 2 px", {}, 1, 2.0f},
+                                           {"adaptive 4 px", {}, 1, 4.0f}};
+    // The adaptive mesh is a context setting: one renderer per target, created once.
+    std::map<float, std::unique_ptr<SceneRenderer>> adaptive_renderers;
+    for (const Variant& v : variants) {
+      if (v.adaptive_pixels <= 0.0f || adaptive_renderers.count(v.adaptive_pixels)) continue;
+      QualityPreset q;
+      q.name = v.name;
+      q.quality.adaptive_mesh_pixels = v.adaptive_pixels;
+      adaptive_renderers[v.adaptive_pixels] = make(q);
+    }
+    for (const auto& [scene_name, kind] : o.mesh_cases) {
+      auto sc = make_scene(scene_name);
+      if (!sc) throw std::runtime_error("unknown scene '" + scene_name + "'");
+      const LightSetup light = sc->light(kind);
+      RenderSettings rs = base;
+      rs.light = kind;
+      apply(o.presets.empty() ? QualityPreset{} : o.presets.front(), rs);
+      ImageRgb exact;
+      double exact_ms = std::numeric_limits<double>::quiet_NaN();
+      for (const Variant& v : variants) {
+        RenderSettings vs = rs;
+        vs.prefilter = v.prefilter;
+        if (v.mesh_divisor > 1) vs.mesh_resolution = std::max(2, light.shadow_size / v.mesh_divisor);
+        SceneRenderer* r = v.adaptive_pixels > 0.0f ? adaptive_renderers[v.adaptive_pixels].get() : &renderer;
+        if (!r) continue;  // recorded in "errors"
+        log("mesh: " + scene_name + " " + std::string(to_string(kind)) + ": " + v.name);
+        const FrameResult f = render_min(*r, *sc, {light}, vs, repeat, volume_ms);
+        ReferenceStats st;
+        const ImageRgb ref = render_reference(medium, f.light, f.shadows, f.view, o.threads, &st);
+        if (v.name == "exact") exact = ref;
+        const ImageError own = compare_images(f.inscatter, ref);
+        const ImageError bias = compare_images(f.inscatter, exact);
+        const double vol = volume_ms(f);
+        if (v.name == "exact") exact_ms = vol;
+        rows.push_back({{"scene", scene_name},
+                        {"light", std::string(to_string(kind))},
+                        {"variant", v.name},
+                        {"volume_ms", num(vol)},
+                        {"ratio_to_exact", num(vol / exact_ms)},
+                        {"mesh_triangles", f.mesh_triangles},
+                        {"lit_intervals_per_pixel", num(double(st.lit_intervals) / (double(f.view.width) * f.view.height))},
+                        {"psnr_db", num(own.psnr_db)},
+                        {"relative_rmse", num(own.relative_rmse)},
+                        {"bias_relative_rmse", num(bias.relative_rmse)},
+                        {"bias_psnr_db", num(bias.psnr_db)}});
+      }
+    }
+    out["mesh"] = rows;
   }
 
   // ---- temporal ---------------------------------------------------------------------------------
@@ -626,16 +735,24 @@ std::string markdown(const json& r) {
     m << "\n";
   }
   if (r.contains("emitters")) {
-    m << "### Emitter scaling: one spotlight vs k² narrow ones covering the same pixels\n\n"
-      << "| scene | lights | shadow map per light | coverage ratio | volume (ms) | ratio to 1 light | shadow maps (ms) "
-         "| PSNR (dB) | rel. RMSE |\n|---|---|---|---|---|---|---|---|---|\n";
+    m << "### Emitter scaling: one spotlight vs k² narrow ones tiling its cone\n\n"
+      << "*solid angle*: Σ of the narrow cones' solid angles over the big one's (circles around the cells of a "
+         "square grid around the big circle; *tangent cones*: circles inside the cells, which touch without "
+         "overlapping); *screen coverage*: Σ of the pixels each light lights (its own "
+         "reference) over the big light's — from the side a ray crosses several narrow volumes; along the axis "
+         "each ray stays in about one.\n\n"
+      << "| view | lights | shadow map per light | solid angle | screen coverage | volume (ms) | ratio to 1 light "
+         "| ratio / screen coverage | shadow maps (ms) | PSNR (dB) | rel. RMSE |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const json& e : r["emitters"]) {
-      m << "| " << e["scene"].get<std::string>() << " | " << e["lights"].get<int>() << " | "
-        << e["shadow_size"].get<int>() << "²" << (e["split_shadow"].get<bool>() ? " (split)" : "") << " | "
-        << fmt("%.2f", jd(e["coverage_ratio"])) << " | " << fmt("%.1f", jd(e["volume_ms"])) << " | "
-        << fmt("%.2f×", jd(e["ratio_to_single"])) << " | " << fmt("%.1f", jd(e["shadow_maps_ms"])) << " | "
-        << fmt("%.1f", jd(e.value("psnr_db", json()))) << " | " << fmt("%.2e", jd(e.value("relative_rmse", json())))
-        << " |\n";
+      m << "| " << e.value("view", std::string("scene camera")) << " | " << e["lights"].get<int>() << " | "
+        << e["shadow_size"].get<int>() << "²" << (e["split_shadow"].get<bool>() ? " (split)" : "")
+        << (e.value("tangent_cones", false) ? ", tangent cones" : "") << " | "
+        << fmt("%.2f", jd(e["coverage_ratio"])) << " | " << fmt("%.2f", jd(e.value("screen_coverage_ratio", json())))
+        << " | " << fmt("%.1f", jd(e["volume_ms"])) << " | " << fmt("%.2f×", jd(e["ratio_to_single"])) << " | "
+        << fmt("%.2f×", jd(e.value("ratio_per_coverage", json()))) << " | " << fmt("%.1f", jd(e["shadow_maps_ms"]))
+        << " | " << fmt("%.1f", jd(e.value("psnr_db", json()))) << " | "
+        << fmt("%.2e", jd(e.value("relative_rmse", json()))) << " |\n";
     }
     m << "\n";
   }
@@ -657,6 +774,23 @@ std::string markdown(const json& r) {
         << fmt("%.2e", jd(e["relative_rmse"])) << " | " << fmt("%.1f", jd(e["fine_psnr_db"])) << " | "
         << fmt("%.2e", jd(e["fine_relative_rmse"])) << " | " << fmt("%.2e", jd(e["near_fine_relative_rmse"])) << " | "
         << (sp.empty() ? "–" : sp) << " |\n";
+    }
+    m << "\n";
+  }
+  if (r.contains("mesh")) {
+    m << "### Mesh options on dense occluders: shadow-map pre-filters and coarser meshes vs the exact mesh\n\n"
+      << "*own*: against the CPU reference of the same (filtered) map — the accounting; *bias*: against the exact "
+         "mesh's reference — what the option costs in accuracy; *crossings*: the reference's lit intervals per "
+         "pixel (the volume faces a ray meets).  The CPU reference does not model coarse meshes: for "
+         "*mesh ÷ 2* and *adaptive* it is the exact map's, so their own error is their bias.\n\n"
+      << "| scene | light | variant | volume (ms) | ratio to exact | triangles | crossings / px | PSNR own (dB) | "
+         "bias rel. RMSE |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const json& e : r["mesh"]) {
+      m << "| " << e["scene"].get<std::string>() << " | " << e["light"].get<std::string>() << " | "
+        << e["variant"].get<std::string>() << " | " << fmt("%.1f", jd(e["volume_ms"])) << " | "
+        << fmt("%.2f×", jd(e["ratio_to_exact"])) << " | " << e["mesh_triangles"].get<std::uint64_t>() << " | "
+        << fmt("%.2f", jd(e["lit_intervals_per_pixel"])) << " | " << fmt("%.1f", jd(e["psnr_db"])) << " | "
+        << fmt("%.2e", jd(e["bias_relative_rmse"])) << " |\n";
     }
     m << "\n";
   }

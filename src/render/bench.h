@@ -11,6 +11,8 @@
 //   temporal     a moving-camera sequence (per-frame error against a per-frame reference) and a
 //                static jittered sequence (flicker = mean |I_k − I_{k−1}| / mean |I_ref|), with
 //                the temporal filter off — and on, once the library has the knob;
+//   mesh         (not in the default --parts) mesh options on dense occluders: shadow-map
+//                pre-filters and coarser meshes vs the exact mesh (see BenchOptions::mesh);
 //   cascades     (not in the default --parts) the scene's sun with 1, 2, 4 … cascaded shadow maps
 //                of the scene's shadow size each, and one map with the texels of the largest count:
 //                volume time, error against the own reference (the accounting: same maps) and
@@ -93,6 +95,14 @@ struct BenchOptions {
   std::string temporal_scene = "dusty-room";
   int temporal_frames = 8;
   bool cascades = false;
+  // mesh (not in the default --parts): the light-volume mesh options on dense occluders — the
+  // exact mesh, the shadow-map pre-filters (VolumeDesc::prefilter) and the coarser meshes —
+  // per case: volume time, triangles drawn, the reference's lit intervals per pixel (the face
+  // crossings a ray makes), the error against the own reference (same filtered map) and the bias
+  // against the exact mesh's reference.
+  bool mesh = false;
+  std::vector<std::pair<std::string, LightKind>> mesh_cases = {
+      {"forest", LightKind::directional}, {"forest", LightKind::spot}, {"street", LightKind::omni}};
   std::vector<std::string> cascade_scenes = {"forest", "dusty-room"};
   std::vector<int> cascade_counts = {1, 2, 4};
   int cascade_truth_size = 2048;  // texels per side of the fine reference's one map

@@ -271,7 +271,15 @@ ImageRgb render_reference(const Medium& m, const LightSetup& light, const Shadow
     fail("reference.view.depth", double(view.depth.size()), "must hold width*height depths");
   }
   std::vector<LitFace> faces;
-  for (const ShadowFace& f : shadows.faces) faces.emplace_back(f, shadows.reversed_z, shadows.bias);
+  for (const ShadowFace& f : shadows.faces) {
+    if (shadows.prefilter.kind == ShadowPrefilterKind::none) {
+      faces.emplace_back(f, shadows.reversed_z, shadows.bias);
+    } else {
+      ShadowFace g = f;
+      prefilter_shadow_depths(g.depth, g.width, g.height, 1, shadows.prefilter, shadows.reversed_z);
+      faces.emplace_back(g, shadows.reversed_z, shadows.bias);
+    }
+  }
   const glm::dmat4 vp(view.view_proj);
   const glm::dmat4 inv = glm::inverse(vp);
   const glm::dvec3 eye = glm::dvec3(glm::vec3(view.eye));

@@ -41,6 +41,7 @@
 
 #include "image.h"
 #include "media/medium.h"
+#include "media/shadow_prefilter.h"
 #include "scenes.h"
 
 namespace media::render {
@@ -61,6 +62,10 @@ struct ShadowSet {
   // view-depth splits; empty = not cascaded.  Face k is the lit set only on the ray interval
   // [t_k, t_{k+1}], t_k = split_k / (f·v), f the camera's clip-w row (ReferenceView::view_proj).
   std::vector<double> cascade_splits;
+  // The pre-filter the GPU applied before meshing (VolumeDesc::prefilter; media/
+  // shadow_prefilter.h): render_reference applies the same C++ filter to each face's depths, so
+  // the reference is that of the filtered map (set none on a copy for the unfiltered truth).
+  ShadowPrefilter prefilter{};
 };
 
 // The lit test of kernels/shadow_volume.h for one face, in double, with the texel depths ζ_ij

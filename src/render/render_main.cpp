@@ -64,9 +64,11 @@ struct Options {
   std::string scene = "dusty-room", light = "spot", medium = "fog", size = "640x360", out;
   std::string lut_size = "512x128";
   std::string attenuation = "inverse_square";
+  std::string prefilter = "none";
   bool reference = false, json = false, reversed_z = false, validation = false;
   int raymarch = 0, shadow_size = 0, threads = 0, cascades = 1;
   double exposure = 0.0, bias = 0.0, cascade_lambda = 0.5;
+  double adaptive_mesh = 0.0;  // RenderSettings::adaptive_mesh_pixels (0: off)
   // --bench
   bool bench = false;
   std::string preset = "all", bench_json, parts = "table,equal-error,emitters,temporal", emitters = "16,64";
@@ -150,14 +152,15 @@ int run_bench(const Options& o) {
   if (!parse_size(size, bo.width, bo.height, 1, 8192)) throw Failure{2, "bad --size '" + size + "' (expected WxH, each in 1..8192)"};
   int lut_nx = 0, lut_nz = 0;
   if (!parse_size(o.lut_size, lut_nx, lut_nz, 8, 8192)) throw Failure{2, "bad --lut-size '" + o.lut_size + "' (expected NXxNZ, each in 8..8192)"};
-  bo.table = bo.equal_error = bo.emitters = bo.temporal = bo.cascades = false;
+  bo.table = bo.equal_error = bo.emitters = bo.temporal = bo.cascades = bo.mesh = false;
   for (const std::string& p : split_list(o.parts)) {
     if (p == "table") bo.table = true;
     else if (p == "equal-error") bo.equal_error = true;
     else if (p == "emitters") bo.emitters = true;
     else if (p == "temporal") bo.temporal = true;
     else if (p == "cascades") bo.cascades = true;
-    else throw Failure{2, "bad --parts entry '" + p + "' (table, equal-error, emitters, temporal, cascades)"};
+    else if (p == "mesh") bo.mesh = true;
+    else throw Failure{2, "bad --parts entry '" + p + "' (table, equal-error, emitters, temporal, cascades, mesh)"};
   }
   bo.emitter_counts.clear();
   for (const std::string& c : split_list(o.emitters)) {
@@ -254,6 +257,8 @@ int run(const Options& o) {
     throw Failure{2, "--attenuation " + o.attenuation + " needs --light spot or omni"};
   }
   scene.light(*kind).attenuation = attenuation;
+  const media::Result<media::ShadowPrefilter> prefilter = media::parse_shadow_prefilter(o.prefilter);
+  if (!prefilter) throw Failure{2, "bad --prefilter '" + o.prefilter + "': " + prefilter.error().message};
   const media::Medium medium = medium_from(o.medium);
   int width = 0, height = 0, lut_nx = 0, lut_nz = 0;
   if (!parse_size(o.size, width, height, 1, 8192)) {
@@ -287,7 +292,9 @@ int run(const Options& o) {
   auto dev_r = media::vk::HeadlessDevice::create(ho);
   if (!dev_r) throw Failure{1, dev_r.error().message};
   auto dev = std::move(dev_r).value();
-  auto renderer_r = media::render::SceneRenderer::create(*dev, lut, {uint32_t(width), uint32_t(height)});
+  media::vk::RenderSettings quality;
+  quality.adaptive_mesh_pixels = float(o.adaptive_mesh);
+  auto renderer_r = media::render::SceneRenderer::create(*dev, lut, {uint32_t(width), uint32_t(height)}, 64, quality);
   if (!renderer_r) throw Failure{1, renderer_r.error().message};
   auto renderer = std::move(renderer_r).value();
   media::render::RenderSettings rs;
@@ -298,6 +305,7 @@ int run(const Options& o) {
   rs.raymarch_samples = o.raymarch;
   rs.shadow_size = o.shadow_size;
   rs.volume_bias = o.bias;
+  rs.prefilter = prefilter.value();
   rs.cascades = o.cascades;
   rs.cascade_lambda = o.cascade_lambda;
   const auto t_render = Clock::now();
@@ -330,9 +338,12 @@ int run(const Options& o) {
                            return a;
                          }()},
                         {"volume_bias", o.bias},
+                        {"prefilter", media::to_string(prefilter.value())},
                         {"attenuation", o.attenuation},
                         {"light_range", number_or_null(frame.light.range)},
                         {"mesh_resolution", 0},
+                        {"adaptive_mesh_pixels", o.adaptive_mesh},
+                        {"volume_mesh_triangles", frame.mesh_triangles},
                         {"lut_size", {lut_nx, lut_nz}},
                         {"triangles", scene.mesh.triangle_count()},
                         {"exposure", exposure},
@@ -423,7 +434,7 @@ int main(int argc, char** argv) {
                "issue-6 measurements: per preset x scene times and error, ray march at equal error, emitter "
                "scaling, temporal sequences; prints Markdown tables (src/render/bench.h)");
   app.add_option("--preset", o.preset, "--bench: quality preset NAME or all")->capture_default_str();
-  app.add_option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal, cascades")
+  app.add_option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal, cascades, mesh")
       ->capture_default_str();
   app.add_option("--emitters", o.emitters, "--bench: narrow-spotlight counts (perfect squares)")->capture_default_str();
   app.add_option("--sweep-max", o.sweep_max, "--bench: largest ray-march N of the equal-error sweep")
@@ -451,6 +462,16 @@ int main(int argc, char** argv) {
                  "(media/attenuation.h; others than inverse_square render through the light's point-light table)")
       ->capture_default_str();
   app.add_option("--exposure", o.exposure, "PNG exposure (default: the scene's)")->check(CLI::PositiveNumber);
+  app.add_option("--prefilter", o.prefilter,
+                 "shadow-map pre-filter for dense occluders: none | max:R (farthest occluder of each (2R+1)^2 "
+                 "window: lit volume contains the exact one) | min:R (nearest: contained in it); R in 1..8")
+      ->capture_default_str();
+  app.add_option("--adaptive-mesh", o.adaptive_mesh,
+                 "view-adaptive light-volume mesh: target cell size in pixels (tiles of 8x8 texel cells meshed "
+                 "every 1, 2, 4 or 8 texels, coarse where small on screen; lit volume contains the exact one); "
+                 "0 = the per-texel mesh")
+      ->check(CLI::Range(0.0, 1024.0))
+      ->capture_default_str();
   app.add_option("--bias", o.bias, "light-volume depth bias (forward light-depth units)")->check(CLI::Range(0.0, 1.0));
   app.add_option("--threads", o.threads, "CPU threads for the table bake and the reference (0: all)")
       ->check(CLI::Range(0, 1024));

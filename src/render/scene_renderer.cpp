@@ -721,6 +721,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   vk::VolumeDesc vd;
   vd.mesh_resolution = s.mesh_resolution;
   vd.depth_bias = float(s.volume_bias);
+  vd.prefilter = s.prefilter;
   vk::ColorTarget target;
   target.image = color.value().image;
   target.view = color_view.value();
@@ -919,6 +920,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   out.light = light;
   out.lights = lights;
   out.wall_ms = wall;
+  if (s.volume) out.mesh_triangles = im.ctx->mesh_triangles();
   {
     auto h = rb_noscatter.value().download_vector<std::uint16_t>(pixels * 4);
     if (!h) return h.error();
@@ -946,6 +948,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
       ShadowSet set;
       set.reversed_z = s.shadow_reversed_z;
       set.bias = double(float(s.volume_bias));
+      set.prefilter = s.prefilter;
       for (float z : float_splits(projs[li])) set.cascade_splits.push_back(double(z));
       for (uint32_t f2 = 0; f2 < nf; ++f2) {
         ShadowFace sf;

@@ -33,6 +33,7 @@ struct RenderSettings {
   bool shadow_reversed_z = false;  // the shadow maps' depth convention
   double volume_bias = 0.0;        // VolumeDesc::depth_bias (forward light-depth units)
   int mesh_resolution = 0;         // VolumeDesc::mesh_resolution (0: one vertex per texel)
+  ShadowPrefilter prefilter{};     // VolumeDesc::prefilter (also recorded in the read-back ShadowSet)
   double surface_offset = 0.03;    // normal offset of the surfaces' shadow test [world units]
   int raymarch_samples = 0;        // > 0: run the ray-marching baseline with N samples
   int shadow_size = 0;             // > 0: overrides the light's shadow_size
@@ -71,6 +72,7 @@ struct FrameResult {
   std::vector<LightSetup> lights;   // every light as rendered (lights[0] == light)
   std::vector<ShadowSet> light_shadows;  // their shadow faces (light_shadows[0] == shadows)
   std::vector<PassTime> gpu_ms;   // per pass, from timestamp queries (empty if unsupported)
+  uint64_t mesh_triangles = 0;    // light-volume mesh triangles drawn (VolumetricContext::mesh_triangles)
   std::vector<PassTime> wall_ms;  // per pass, CPU wall time of its submission (submit to fence):
                                   // on lavapipe, which defers rasterisation past the timestamp
                                   // writes, only these are meaningful per pass

@@ -473,7 +473,7 @@ ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, 
 
 std::vector<std::string> scene_names() { return {"dusty-room", "street", "forest"}; }
 
-std::vector<LightSetup> spot_grid(const LightSetup& big, int count, bool split_shadow) {
+std::vector<LightSetup> spot_grid(const LightSetup& big, int count, bool split_shadow, bool tangent) {
   int k = 1;
   while (k * k < count) ++k;
   if (count < 1 || k * k != count) return {};
@@ -492,6 +492,17 @@ std::vector<LightSetup> spot_grid(const LightSetup& big, int count, bool split_s
       for (int c = 0; c < 4; ++c) {
         const double px = cx + ((c & 1) ? 0.5 : -0.5) * cell, py = cy + ((c & 2) ? 0.5 : -0.5) * cell;
         cos_min = std::min(cos_min, glm::dot(d, glm::normalize(a + px * u + py * w)));
+      }
+      if (tangent) {  // the largest cone inside the cell: the nearest point of its boundary
+        double cos_max = -1.0;
+        for (int e = 0; e < 4; ++e) {
+          for (int n = 0; n <= 64; ++n) {
+            const double f = n / 64.0 - 0.5, side = (e & 1) ? 0.5 : -0.5;
+            const double px = cx + (e < 2 ? side : f) * cell, py = cy + (e < 2 ? f : side) * cell;
+            cos_max = std::max(cos_max, glm::dot(d, glm::normalize(a + px * u + py * w)));
+          }
+        }
+        cos_min = cos_max;
       }
       LightSetup l = big;
       l.direction = d;

@@ -175,7 +175,12 @@ std::vector<std::string> scene_names();  // dusty-room, street, forest
 // split_shadow: each light gets max(8, big.shadow_size / k) texels per side (the same texel
 // density on the floor as the big light, i.e. the same total light-volume mesh size); otherwise
 // each keeps big.shadow_size (k² times the mesh).  `count` must be a perfect square >= 1.
-std::vector<LightSetup> spot_grid(const LightSetup& big, int count, bool split_shadow);
+// tangent: each cone is instead the largest INSIDE its cell (half-angle = the smallest angle to
+// the midpoints of its four edges): neighbouring cones touch without overlapping, so seen along
+// the axis each pixel is lit by at most one narrow light, and their total solid angle is
+// 1.05² × the big cone's (the k² inscribed circles fill the square as the big circle fills it,
+// π/4, up to the 1.05 margin) — k² lights that light as many pixels as the one, not more.
+std::vector<LightSetup> spot_grid(const LightSetup& big, int count, bool split_shadow, bool tangent = false);
 // Σ solid angle of the narrow cones / solid angle of the big cone (≥ 1: the overlap factor).
 double coverage_ratio(const LightSetup& big, const std::vector<LightSetup>& grid);
 std::optional<Scene> make_scene(std::string_view name);

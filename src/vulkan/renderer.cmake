@@ -1,7 +1,7 @@
 # polyvol::vulkan — the volume renderer (issue 5): polygonal light volumes recorded into the
 # caller's command buffers (include/media/vulkan/volumetric.h).  Included from
 # src/vulkan/CMakeLists.txt (which found Vulkan and included cmake/EmbedSpirv.cmake).
-add_library(polyvol_vulkan STATIC volumetric.cpp volumetric_presets.cpp volume_mesh.cpp)
+add_library(polyvol_vulkan STATIC volumetric.cpp volumetric_presets.cpp volume_mesh.cpp shadow_prefilter_pass.cpp)
 add_library(polyvol::vulkan ALIAS polyvol_vulkan)
 target_link_libraries(polyvol_vulkan PUBLIC Vulkan::Vulkan polyvol::media PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_vulkan PROPERTIES EXPORT_NAME vulkan POSITION_INDEPENDENT_CODE ON)
@@ -12,6 +12,10 @@ polyvol_embed_spirv(polyvol_vulkan polyvol_volume_shaders.h
           ${polyvol_volume_shader_dir}/volume_mesh.vert
           ${polyvol_volume_shader_dir}/volume_vertices.comp
           ${polyvol_volume_shader_dir}/volume_vertices_cube.comp
+          ${polyvol_volume_shader_dir}/volume_adaptive_levels.comp
+          ${polyvol_volume_shader_dir}/volume_adaptive_refine.comp
+          ${polyvol_volume_shader_dir}/volume_adaptive_refine_cube.comp
+          ${polyvol_volume_shader_dir}/volume_adaptive_indices.comp
           ${polyvol_volume_shader_dir}/volume_face.frag
           ${polyvol_volume_shader_dir}/volume_resolve.frag
           ${polyvol_volume_shader_dir}/apply_lighting.frag
@@ -20,6 +24,8 @@ polyvol_embed_spirv(polyvol_vulkan polyvol_volume_shaders.h
           ${polyvol_volume_shader_dir}/msaa_resolve.frag
           ${polyvol_volume_shader_dir}/upsample.frag
           ${polyvol_volume_shader_dir}/temporal.frag
+          ${polyvol_volume_shader_dir}/shadow_prefilter.comp
+          ${polyvol_volume_shader_dir}/shadow_prefilter_2d.comp
   INCLUDE_DIRS ${polyvol_volume_shader_dir})
 
 # kernels/shadow_volume.h must stay valid GLSL: compile a tiny shader that includes it.

@@ -16,6 +16,14 @@ namespace media::vk {
 
 std::vector<uint32_t> volume_mesh_indices(uint32_t nx, uint32_t ny);
 
+// The view-adaptive mesh (kernels/adaptive_mesh.h): the static part — the skirt cells, the side
+// walls and the near cap of volume_mesh_indices, in its order — then, per tile (row-major), the
+// cells of the tile's level stitched to its neighbours.  `levels`: one per tile,
+// adaptive_tiles(nx) × adaptive_tiles(ny) row-major, each in [0, 3] (narrower last tiles are
+// level 0 whatever they hold).  The CPU mirror of shaders/volume_adaptive_indices.comp, for tests.
+std::vector<uint32_t> volume_mesh_border_indices(uint32_t nx, uint32_t ny);
+std::vector<uint32_t> volume_mesh_adaptive_indices(uint32_t nx, uint32_t ny, const std::vector<int>& levels);
+
 }  // namespace media::vk
 
 #endif  // POLYVOL_VULKAN_VOLUME_MESH_H

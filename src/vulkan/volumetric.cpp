@@ -15,9 +15,12 @@
 #include "media/gpu_structs.h"
 #include "media/kernels/phase.h"
 #include "media/quadrature.h"
+#include "media/vulkan/volume_bounds.h"
 #include "media/vulkan/volume_structs.h"
 #include "polyvol_volume_shaders.h"
 #include "volume_mesh.h"
+#include "media/kernels/adaptive_mesh.h"
+#include "shadow_prefilter_pass.h"
 
 namespace media::vk {
 
@@ -328,6 +331,14 @@ struct FrameSlot {
   std::shared_ptr<DeviceMedium> medium;  // kept alive while the slot may be in flight
   std::vector<std::shared_ptr<DeviceLightTable>> tables;  // the lights' tables, likewise
   VertexArena vertices;
+  // The adaptive mesh (RenderSettings::adaptive_mesh_pixels; created on first use): the draw
+  // commands the GPU writes (host-visible: mesh_triangles reads them back), one
+  // MEDIA_VOLUME_MAX_FACES block per light, the pool of the passes' sets, and this frame's
+  // statistics (triangles of static meshes; offsets and face counts of the adaptive draws).
+  BufferMem draws;
+  VkDescriptorPool adaptive_pool = VK_NULL_HANDLE;
+  uint64_t static_triangles = 0;
+  std::vector<std::pair<VkDeviceSize, int>> adaptive_draws;
 };
 
 struct IndexMesh {
@@ -352,6 +363,15 @@ class VolumetricContext::Impl {
   VkDeviceSize frame_stride = 0, light_stride = 0, slot_stride = 0;
   std::vector<FrameSlot> slots;
   std::map<std::pair<uint32_t, uint32_t>, IndexMesh> meshes;
+  // The adaptive mesh's passes (shaders/volume_adaptive_body.glsl), created on first use.
+  std::map<std::pair<uint32_t, uint32_t>, IndexMesh> border_meshes;  // volume_mesh_border_indices
+  VkDescriptorSetLayout adaptive_layout = VK_NULL_HANDLE;
+  VkPipelineLayout adaptive_pl = VK_NULL_HANDLE;
+  VkPipeline levels_pipe = VK_NULL_HANDLE, refine_pipe = VK_NULL_HANDLE, refine_cube_pipe = VK_NULL_HANDLE,
+             indices_pipe = VK_NULL_HANDLE;
+  VkDeviceSize draws_stride = 0;
+  uint32_t last_slot = 0;
+  std::unique_ptr<ShadowPrefilterPass> prefilter;  // VolumeDesc::prefilter, created on first use
   VkCommandPool upload_pool = VK_NULL_HANDLE;
 
   // Quality knobs (RenderSettings).  `internal`: the volume passes render into the internal
@@ -371,6 +391,10 @@ class VolumetricContext::Impl {
   glm::ivec2 cell{0};
   Viewer previous;
   VkExtent2D lo_extent{0, 0};  // this frame's internal extent
+  // The volume passes' raster transform of this frame: world → clip (jittered with the knobs) and
+  // the viewport size it maps NDC onto (W/s × H/s with the knobs); render_volume's scissor.
+  glm::dmat4 raster_view_proj{1.0};
+  glm::dvec2 raster_size{0.0};
   VkDescriptorSet full_set = VK_NULL_HANDLE;  // frame set of the full-res block (end / apply)
 
   // Frame state.
@@ -387,7 +411,8 @@ class VolumetricContext::Impl {
   Result<VkPipeline> make_pipeline(std::span<const uint32_t> vs, std::span<const uint32_t> fs, VkPipelineLayout layout,
                                    int kind, VkFormat color_format, VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT,
                                    uint32_t sample_mask = ~0u, uint32_t color_count = 1);
-  Result<VkPipeline> make_compute_pipeline(std::span<const uint32_t> cs);
+  Result<VkPipeline> make_compute_pipeline(std::span<const uint32_t> cs, VkPipelineLayout layout = VK_NULL_HANDLE);
+  Result<bool> init_adaptive();
   Result<VkDescriptorSet> alloc_set(VkDescriptorSetLayout layout);
   Result<VkDescriptorBufferInfo> alloc_vertices(VkDeviceSize size);
   Result<IndexMesh*> mesh(uint32_t nx, uint32_t ny);
@@ -403,6 +428,14 @@ VolumetricContext::Impl::~Impl() {
   VkDevice d = dev();
   if (!d) return;
   for (auto& [k, m] : meshes) destroy_buffer(d, m.buffer);
+  for (auto& [k, m] : border_meshes) destroy_buffer(d, m.buffer);
+  for (VkPipeline p : {levels_pipe, refine_pipe, refine_cube_pipe, indices_pipe}) if (p) vkDestroyPipeline(d, p, nullptr);
+  if (adaptive_pl) vkDestroyPipelineLayout(d, adaptive_pl, nullptr);
+  if (adaptive_layout) vkDestroyDescriptorSetLayout(d, adaptive_layout, nullptr);
+  for (auto& s : slots) {
+    if (s.adaptive_pool) vkDestroyDescriptorPool(d, s.adaptive_pool, nullptr);
+    if (s.draws.buffer) destroy_buffer(d, s.draws);
+  }
   for (auto& s : slots) {
     if (s.pool) vkDestroyDescriptorPool(d, s.pool, nullptr);
     for (auto& c : s.vertices.chunks) destroy_buffer(d, c);
@@ -545,7 +578,7 @@ Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32
   return p;
 }
 
-Result<VkPipeline> VolumetricContext::Impl::make_compute_pipeline(std::span<const uint32_t> cs) {
+Result<VkPipeline> VolumetricContext::Impl::make_compute_pipeline(std::span<const uint32_t> cs, VkPipelineLayout layout) {
   auto mi = vk_struct<VkShaderModuleCreateInfo>(VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
   mi.codeSize = cs.size_bytes();
   mi.pCode = cs.data();
@@ -556,7 +589,7 @@ Result<VkPipeline> VolumetricContext::Impl::make_compute_pipeline(std::span<cons
   ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   ci.stage.module = mod;
   ci.stage.pName = "main";
-  ci.layout = volume_pl;
+  ci.layout = layout ? layout : volume_pl;
   VkPipeline p = VK_NULL_HANDLE;
   VkResult r = vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &ci, nullptr, &p);
   vkDestroyShaderModule(dev(), mod, nullptr);
@@ -838,6 +871,63 @@ Result<VkDescriptorBufferInfo> VolumetricContext::Impl::alloc_vertices(VkDeviceS
   return VkDescriptorBufferInfo{a.chunks[a.chunk].buffer, off, size};
 }
 
+// The adaptive mesh's set layout (levels, draws, static part, generated indices, frame block),
+// pipeline layout, pipelines and per-slot draws buffers and pools: on first use.
+Result<bool> VolumetricContext::Impl::init_adaptive() {
+  if (indices_pipe) return true;
+  VkDevice d = dev();
+  if (!adaptive_layout) {
+    VkDescriptorSetLayoutBinding b[5];
+    for (uint32_t i = 0; i < 5; ++i) {
+      b[i] = {i, i == 4 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+              VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    }
+    auto li = vk_struct<VkDescriptorSetLayoutCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
+    li.bindingCount = 5;
+    li.pBindings = b;
+    PV_CHECK(vkCreateDescriptorSetLayout(d, &li, nullptr, &adaptive_layout));
+  }
+  if (!adaptive_pl) {
+    VkPushConstantRange pc{VK_SHADER_STAGE_COMPUTE_BIT, 0, 32};
+    VkDescriptorSetLayout sl[3] = {frame_layout, light_layout, adaptive_layout};
+    auto pli = vk_struct<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
+    pli.setLayoutCount = 3;
+    pli.pSetLayouts = sl;
+    pli.pushConstantRangeCount = 1;
+    pli.pPushConstantRanges = &pc;
+    PV_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &adaptive_pl));
+  }
+  const VkDeviceSize al = std::max<VkDeviceSize>(props.limits.minStorageBufferOffsetAlignment, 16);
+  draws_stride = align_up(sizeof(VkDrawIndirectCommand) * MEDIA_VOLUME_MAX_FACES, al);
+  for (FrameSlot& s : slots) {
+    const uint32_t n = info.max_lights_per_frame;
+    if (!s.adaptive_pool) {
+      VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * n}, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, n}};
+      auto pi = vk_struct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
+      pi.maxSets = n;
+      pi.poolSizeCount = 2;
+      pi.pPoolSizes = sizes;
+      PV_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &s.adaptive_pool));
+    }
+    if (!s.draws.buffer) {
+      Result<BufferMem> b = make_host_buffer(info.physical_device, d, draws_stride * n,
+                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
+      if (!b) return b.error();
+      s.draws = b.value();
+    }
+  }
+  for (auto [cs, out] : {std::pair{volume_adaptive_levels_comp_spirv, &levels_pipe},
+                         std::pair{volume_adaptive_refine_comp_spirv, &refine_pipe},
+                         std::pair{volume_adaptive_refine_cube_comp_spirv, &refine_cube_pipe},
+                         std::pair{volume_adaptive_indices_comp_spirv, &indices_pipe}}) {
+    if (*out) continue;
+    Result<VkPipeline> p = make_compute_pipeline(cs, adaptive_pl);
+    if (!p) return p.error();
+    *out = p.value();
+  }
+  return true;
+}
+
 Result<IndexMesh*> VolumetricContext::Impl::mesh(uint32_t nx, uint32_t ny) {
   auto key = std::make_pair(nx, ny);
   auto it = meshes.find(key);
@@ -931,6 +1021,18 @@ VkExtent2D VolumetricContext::internal_extent() const {
 }
 const RenderSettings& VolumetricContext::settings() const { return impl_->settings; }
 
+uint64_t VolumetricContext::mesh_triangles() const {
+  const Impl& m = *impl_;
+  if (m.slots.empty()) return 0;
+  const FrameSlot& s = m.slots[m.last_slot];
+  uint64_t n = s.static_triangles;
+  for (const auto& [off, faces] : s.adaptive_draws) {
+    const auto* cmd = reinterpret_cast<const VkDrawIndirectCommand*>(static_cast<const char*>(s.draws.mapped) + off);
+    for (int f = 0; f < faces; ++f) n += cmd[f].vertexCount / 3;
+  }
+  return n;
+}
+
 Result<std::unique_ptr<VolumetricContext>> VolumetricContext::create(const ContextCreateInfo& info) {
   if (!info.physical_device) return invalid("info.physical_device", "is VK_NULL_HANDLE");
   if (!info.device) return invalid("info.device", "is VK_NULL_HANDLE");
@@ -969,6 +1071,15 @@ Result<std::unique_ptr<VolumetricContext>> VolumetricContext::create(const Conte
     return invalid("settings.temporal_depth_tolerance", "must be finite and > 0");
   }
   if (rs.mesh_divisor < 1) return invalid("settings.mesh_divisor", "must be >= 1");
+  if (!(rs.adaptive_mesh_pixels >= 0.0f) || !std::isfinite(rs.adaptive_mesh_pixels)) {
+    return invalid("settings.adaptive_mesh_pixels", std::to_string(rs.adaptive_mesh_pixels) +
+                                                        " must be finite and >= 0 (0 = off)");
+  }
+  if (rs.adaptive_mesh_pixels > 0.0f && rs.mesh_divisor != 1) {
+    return invalid("settings.adaptive_mesh_pixels", std::to_string(rs.adaptive_mesh_pixels) +
+                                                        " needs mesh_divisor = 1 (it refines the per-texel mesh), not " +
+                                                        std::to_string(rs.mesh_divisor));
+  }
   if (!(rs.temporal_clip_margin >= 0.0f) || !std::isfinite(rs.temporal_clip_margin)) {
     return invalid("settings.temporal_clip_margin", "must be finite and >= 0");
   }
@@ -1221,6 +1332,10 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
   ++m.frame_counter;
   FrameSlot& slot = m.slots[m.slot];
   PV_CHECK(vkResetDescriptorPool(m.dev(), slot.pool, 0));
+  if (slot.adaptive_pool) PV_CHECK(vkResetDescriptorPool(m.dev(), slot.adaptive_pool, 0));
+  slot.static_triangles = 0;
+  slot.adaptive_draws.clear();
+  m.last_slot = m.slot;
   slot.medium = medium;
   slot.tables.clear();
   slot.vertices.chunk = 0;
@@ -1235,6 +1350,8 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
   const double W = viewer.extent.width, H = viewer.extent.height;
   const int s = m.settings.internal_scale;
   gpu::VolumeFrameBlock fb = frame_block(vp, eye, W, H, viewer.reversed_z);
+  m.raster_view_proj = vp;
+  m.raster_size = glm::dvec2(W, H);
   auto* base = static_cast<char*>(m.ubo.mapped) + slot.ubo_offset;
   if (m.internal) {
     m.lo_extent = {(viewer.extent.width + uint32_t(s) - 1) / uint32_t(s),
@@ -1250,6 +1367,8 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
     jit[3][0] = -2.0 * o.x / Wl;
     jit[3][1] = -2.0 * o.y / Hl;
     gpu::VolumeFrameBlock lb = frame_block(jit * vp, eye, Wl, Hl, viewer.reversed_z);
+    m.raster_view_proj = jit * vp;
+    m.raster_size = glm::dvec2(Wl, Hl);
     const int flags = (m.settings.temporal ? MEDIA_VOLUME_FLAG_TEMPORAL : 0);
     m.history_valid = use_prev && m.have_history;
     for (gpu::VolumeFrameBlock* b : {&fb, &lb}) {
@@ -1453,7 +1572,16 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
     }
   }
   const bool coarse = mesh_x != shadow.extent.width || mesh_y != shadow.extent.height;
+  const bool adaptive = m.settings.adaptive_mesh_pixels > 0.0f;
+  if (adaptive && volume.mesh_resolution != 0) {
+    return unsupported("volume.mesh_resolution", std::to_string(volume.mesh_resolution) +
+                                                     " with settings.adaptive_mesh_pixels > 0 (the adaptive mesh refines "
+                                                     "the per-texel grid; use 0)");
+  }
   if (!std::isfinite(volume.depth_bias)) return invalid("volume.depth_bias", "must be finite");
+  if (std::string why = shadow_prefilter_problem(volume.prefilter, "volume.prefilter"); !why.empty()) {
+    return Error{ErrorCode::invalid_data, why};
+  }
   for (int c = 0; c < 3; ++c) {
     if (!(light.intensity[c] >= 0.0f) || !std::isfinite(light.intensity[c])) {
       return invalid("light.intensity", "must be finite and >= 0");
@@ -1579,9 +1707,83 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   VkDescriptorSet ls = set.value();
   VkDescriptorBufferInfo bl{m.ubo.buffer, off, sizeof(gpu::VolumeLightBlock)};
   VkDescriptorImageInfo ish{m.nearest, shadow.view, shadow.layout};
+  // VolumeDesc::prefilter: the caller's map → the pass's filtered image (shadow_prefilter_pass.h),
+  // which the vertices pass then samples at binding 1 instead (none: nothing recorded here).
+  if (volume.prefilter.kind != ShadowPrefilterKind::none) {
+    if (!m.prefilter) {
+      Result<std::unique_ptr<ShadowPrefilterPass>> p = ShadowPrefilterPass::create(
+          m.info.physical_device, m.dev(), uint32_t(m.slots.size()), m.info.max_lights_per_frame);
+      if (!p) return p.error();
+      m.prefilter = std::move(p).value();
+    }
+    image_barrier(cmd, shadow.image, VK_IMAGE_ASPECT_DEPTH_BIT, shadow.layout, shadow.layout,
+                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    const bool array = shadow.kind == ShadowMapKind::cube || shadow.kind == ShadowMapKind::cascaded;
+    Result<VkImageView> fv = m.prefilter->record(cmd, m.slot, m.frame_counter, m.nearest, shadow.view, shadow.layout,
+                                                 array, shadow.extent, uint32_t(faces), volume.prefilter,
+                                                 shadow.reversed_z);
+    if (!fv) return fv.error();
+    ish = VkDescriptorImageInfo{m.nearest, fv.value(), VK_IMAGE_LAYOUT_GENERAL};
+  }
   Result<IndexMesh*> mesh = m.mesh(mesh_x, mesh_y);
   if (!mesh) return mesh.error();
   VkDescriptorBufferInfo bidx{mesh.value()->buffer.buffer, 0, VkDeviceSize(mesh.value()->count) * sizeof(uint32_t)};
+  // The adaptive mesh (RenderSettings::adaptive_mesh_pixels): per face a region of `cap` indices
+  // (the full mesh's count bounds every level assignment) that the passes fill, and its draw
+  // command; the mesh draw reads that region at binding 3 instead of the static mesh.
+  VkDescriptorSet as = VK_NULL_HANDLE;
+  VkDeviceSize draw_off = 0;
+  uint32_t tiles = 0, fixed_count = 0;
+  const uint32_t cap = mesh.value()->count;
+  if (adaptive) {
+    if (Result<bool> r = m.init_adaptive(); !r) return r;
+    auto key = std::make_pair(mesh_x, mesh_y);
+    auto it = m.border_meshes.find(key);
+    if (it == m.border_meshes.end()) {
+      std::vector<uint32_t> idx = volume_mesh_border_indices(mesh_x, mesh_y);
+      Result<BufferMem> b = make_host_buffer(m.info.physical_device, m.dev(), idx.size() * sizeof(uint32_t),
+                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+      if (!b) return b.error();
+      IndexMesh bm;
+      bm.buffer = b.value();
+      bm.count = uint32_t(idx.size());
+      std::memcpy(bm.buffer.mapped, idx.data(), idx.size() * sizeof(uint32_t));
+      it = m.border_meshes.emplace(key, bm).first;
+    }
+    fixed_count = it->second.count;
+    tiles = uint32_t(kernels::adaptive_tiles(int(mesh_x)) * kernels::adaptive_tiles(int(mesh_y)));
+    Result<VkDescriptorBufferInfo> lev = m.alloc_vertices(VkDeviceSize(faces) * tiles * 4u);
+    if (!lev) return lev.error();
+    Result<VkDescriptorBufferInfo> gen = m.alloc_vertices(VkDeviceSize(faces) * cap * 4u);
+    if (!gen) return gen.error();
+    bidx = gen.value();
+    draw_off = m.draws_stride * m.lights_this_frame;
+    auto ai = vk_struct<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
+    ai.descriptorPool = slot.adaptive_pool;
+    ai.descriptorSetCount = 1;
+    ai.pSetLayouts = &m.adaptive_layout;
+    PV_CHECK(vkAllocateDescriptorSets(m.dev(), &ai, &as));
+    const VkDescriptorBufferInfo ab[5] = {
+        lev.value(),
+        {slot.draws.buffer, draw_off, sizeof(VkDrawIndirectCommand) * uint32_t(faces)},
+        {it->second.buffer.buffer, 0, VkDeviceSize(fixed_count) * sizeof(uint32_t)},
+        gen.value(),
+        {m.ubo.buffer, slot.ubo_offset + (m.internal ? m.frame_stride : 0), sizeof(gpu::VolumeFrameBlock)}};
+    VkWriteDescriptorSet aw[5]{};
+    for (uint32_t i = 0; i < 5; ++i) {
+      aw[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      aw[i].dstSet = as;
+      aw[i].dstBinding = i;
+      aw[i].descriptorCount = 1;
+      aw[i].descriptorType = i == 4 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      aw[i].pBufferInfo = &ab[i];
+    }
+    vkUpdateDescriptorSets(m.dev(), 5, aw, 0, nullptr);
+    slot.adaptive_draws.emplace_back(draw_off, faces);
+  } else {
+    slot.static_triangles += uint64_t(faces) * (cap / 3u);
+  }
   // Binding 4: the attenuation table (spot/omni with one), else the dummy — always written.
   const DeviceLightTable* table = light.type != LightType::directional ? light.attenuation_table.get() : nullptr;
   VkDescriptorBufferInfo btab{table ? table->buffer.buffer : m.dummy_table.buffer, 0, VK_WHOLE_SIZE};
@@ -1616,6 +1818,38 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
                                                                                                 : m.vertices_pipe);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.volume_pl, 0, 2, sets, 0, nullptr);
   vkCmdDispatch(cmd, (vertex_count + 63u) / 64u, 1, 1);
+  if (adaptive) {  // levels → (refined vertices, indices): shaders/volume_adaptive_body.glsl
+    auto cb = vk_struct<VkMemoryBarrier2>(VK_STRUCTURE_TYPE_MEMORY_BARRIER_2);
+    cb.srcStageMask = cb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    cb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    cb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    auto cd = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
+    cd.memoryBarrierCount = 1;
+    cd.pMemoryBarriers = &cb;
+    struct {
+      glm::ivec4 n;
+      glm::vec4 f;
+    } push{glm::ivec4(int(fixed_count), int(cap), 0, 0), glm::vec4(m.settings.adaptive_mesh_pixels, 0.0f, 0.0f, 0.0f)};
+    VkDescriptorSet asets[3] = {m.frame_set, ls, as};
+    vkCmdPipelineBarrier2(cmd, &cd);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.levels_pipe);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.adaptive_pl, 0, 3, asets, 0, nullptr);
+    vkCmdPushConstants(cmd, m.adaptive_pl, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+    vkCmdDispatch(cmd, (uint32_t(faces) * tiles + 63u) / 64u, 1, 1);
+    vkCmdPipelineBarrier2(cmd, &cd);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
+                      shadow.kind == ShadowMapKind::cube || shadow.kind == ShadowMapKind::cascaded ? m.refine_cube_pipe
+                                                                                                  : m.refine_pipe);
+    vkCmdDispatch(cmd, (uint32_t(faces) * mesh_x * mesh_y + 63u) / 64u, 1, 1);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.indices_pipe);
+    vkCmdDispatch(cmd, (uint32_t(faces) * (tiles + fixed_count / 3u) + 63u) / 64u, 1, 1);
+    // (and the host: mesh_triangles reads the draw commands once the frame has completed)
+    cb.dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT |
+                      VK_PIPELINE_STAGE_2_HOST_BIT;
+    cb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT |
+                       VK_ACCESS_2_HOST_READ_BIT;
+    vkCmdPipelineBarrier2(cmd, &cd);
+  }
   auto vb = vk_struct<VkBufferMemoryBarrier2>(VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2);
   vb.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
   vb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
@@ -1658,18 +1892,47 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
       vkCmdDraw(cmd, 3, 1, 0, 0);
     }
   };
+  // Scissor (media/vulkan/volume_bounds.h): each face's mesh and its resolve touch only the
+  // pixels the face's frustum covers on screen — exact (nothing outside can hold a fragment or a
+  // non-zero stencil count), and a small light no longer pays for a full-screen resolve.  Cube
+  // faces share one resolve: the union of their rectangles.  An empty rectangle (the volume is
+  // off screen) skips the face's draws.
+  const glm::ivec2 target = m.internal ? glm::ivec2(int(m.lo_extent.width), int(m.lo_extent.height))
+                                       : glm::ivec2(int(m.viewer.extent.width), int(m.viewer.extent.height));
+  PixelRect rects[6], all{};
   for (int f = 0; f < faces; ++f) {
-    if (per_face_resolve && f > 0) {  // back from the resolve pipeline (static depth state): re-set
+    rects[f] = light_volume_screen_rect(m.raster_view_proj, m.raster_size, target, face_proj[f]);
+    all = union_of(all, rects[f]);
+  }
+  auto scissor = [&](const PixelRect& r) {
+    const VkRect2D sc{{r.x0, r.y0}, {uint32_t(r.x1 - r.x0), uint32_t(r.y1 - r.y0)}};
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+  };
+  if (!per_face_resolve && !all.empty()) scissor(all);
+  bool mesh_bound = true;
+  for (int f = 0; f < faces; ++f) {
+    if (rects[f].empty()) continue;
+    if (per_face_resolve) scissor(rects[f]);
+    if (!mesh_bound) {  // back from the resolve pipeline (static depth state): re-set
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.mesh_pipe);
       vkCmdSetDepthCompareOp(cmd, m.viewer.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS);
+      mesh_bound = true;
     }
     glm::ivec4 push(f, 0, 0, 0);
     vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
     vkCmdSetFrontFace(cmd, front[f]);
-    vkCmdDraw(cmd, mesh.value()->count, 1, 0, 0);
-    if (per_face_resolve) resolve(f);
+    if (adaptive) {
+      vkCmdDrawIndirect(cmd, slot.draws.buffer, draw_off + sizeof(VkDrawIndirectCommand) * uint32_t(f), 1,
+                        sizeof(VkDrawIndirectCommand));
+    } else {
+      vkCmdDraw(cmd, mesh.value()->count, 1, 0, 0);
+    }
+    if (per_face_resolve) {
+      resolve(f);
+      mesh_bound = false;
+    }
   }
-  if (!per_face_resolve) resolve(0);
+  if (!per_face_resolve && !all.empty()) resolve(0);
   vkCmdEndRendering(cmd);
   return true;
 }

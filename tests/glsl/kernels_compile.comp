@@ -4,6 +4,8 @@
 #extension GL_GOOGLE_include_directive : require
 #include "media/kernels/all.h"
 #include "media/kernels/light_table_lookup.h"
+#include "media/kernels/shadow_prefilter.h"
+#include "media/kernels/adaptive_mesh.h"
 #include "media/gpu_structs.h"
 
 layout(local_size_x = 64) in;
@@ -73,6 +75,19 @@ void main() {
     acc += light_table_exp_moments(mu + 1.0, m0, m1, m2, m3, m4);
     light_table_gauss2(m0, m1, m2, m3, t1, t2, w1);
     acc += lt.x + lt.y + lt.z + t1 + t2 + w1;
+  }
+  {
+    int lo, hi;
+    shadow_prefilter_window(int(i), 3, 17, lo, hi);
+    bool larger = shadow_prefilter_keeps_larger(MEDIA_SHADOW_PREFILTER_MAX, mu > 0.0);
+    acc += shadow_prefilter_select(mu, 0.25, larger) + float(lo + hi);
+  }
+  {
+    int ax, ay, bx, by, cx, cy, eb, er, et, el;
+    adaptive_cell_steps(1, 0, 4, 1, 0, 2, 3, 1, eb, er, et, el);
+    adaptive_cell_triangle(int(i) % 4, 8, 16, 2, eb, er, et, el, ax, ay, bx, by, cx, cy);
+    acc += float(ax + by + cx + adaptive_level(mu, 2.0) + adaptive_cell_triangles(2, eb, er, et, el) +
+                 adaptive_tiles(int(i) + 2) + adaptive_footprint(2));
   }
   data.v[i] = acc;
 }

@@ -64,6 +64,7 @@
 #include "media/errors.h"
 #include "media/light_table.h"
 #include "media/point_lut.h"
+#include "media/shadow_prefilter.h"
 #include "media/spot.h"
 #include "media/vulkan/shadow_faces.h"
 
@@ -126,6 +127,21 @@ struct RenderSettings {
   // Mesh density when VolumeDesc::mesh_resolution == 0: one vertex per `mesh_divisor` texels
   // (1 = one per texel, the exact mesh).
   int mesh_divisor = 1;
+  // View-adaptive mesh (media/kernels/adaptive_mesh.h): 0 = off (the static per-texel mesh, bit
+  // for bit); > 0 = the target size, in volume-pass pixels, of a mesh cell on screen.  The
+  // per-texel grid is split into tiles of 8 × 8 texel cells, each meshed every 2^ℓ texels
+  // (ℓ ∈ [0, 3], the coarsest whose cells' projected size stays ≤ the target: coarse where the
+  // volume's surface is small on screen — far, or seen at a grazing angle — fine where it is
+  // large; tiles that cannot cover a pixel are culled to the coarsest), stitched without
+  // T-junctions; vertices of coarse tiles carry the max forward depth of their footprint, so the
+  // visible lit volume CONTAINS the exact one (as mesh_divisor; the error is extra light within
+  // one coarse cell of shadow edges).  Computed per light and face on the GPU each render_volume
+  // (three compute passes) and drawn with vkCmdDrawIndirect; the triangle order (atomics) may
+  // vary between runs, so results may differ from run to run in the last fp32 bits.  Needs
+  // mesh_divisor = 1; render_volume returns unsupported for VolumeDesc::mesh_resolution ≠ 0.
+  // Errors (invalid_data): "settings.adaptive_mesh_pixels" when negative or not finite, or with
+  // mesh_divisor ≠ 1.  docs/renderer.md ("Adaptive mesh") has the measurements.
+  float adaptive_mesh_pixels = 0.0f;
 };
 
 // Named presets (docs/renderer.md has the measured errors):
@@ -286,6 +302,17 @@ struct VolumeDesc {
   // Added to the FORWARD shadow depth ζ (kernels/shadow_volume.h: z, or 1 − z for reversed-Z)
   // before the mesh is built: > 0 moves occluders away from the light.
   float depth_bias = 0.0f;
+  // Pre-filter of the shadow map before meshing, for dense occluders (foliage; media/
+  // shadow_prefilter.h, kernels/shadow_prefilter.h): max:r (farthest occluder of each
+  // (2r + 1)² window: the lit volume CONTAINS the exact one — occluders narrower than the window
+  // vanish, no shaft is lost) or min:r (nearest: CONTAINED in it — narrow gaps close, no light is
+  // added), r ∈ [1, 8], each face on its own.  render_volume then records two compute dispatches
+  // (along x, along y) into a context-owned R32_SFLOAT image per light (per frame slot, cached by
+  // extent and layers) that its vertices pass samples instead of the map.  The coarse grid of
+  // mesh_resolution applies on top (to the filtered map).  none (the default) is the original
+  // path bit for bit.  Errors: invalid_data "volume.prefilter.radius: 9 must lie in [1, 8] …"
+  // (or ".kind").  docs/renderer.md "Pre-filtered shadow maps" has the measured bias and cost.
+  ShadowPrefilter prefilter{};
 };
 
 // The caller's colour target: composited in place with C = L_in + C_scene · T.
@@ -341,6 +368,11 @@ class VolumetricContext {
   VkImage internal_image() const;
   VkExtent2D internal_extent() const;
   const RenderSettings& settings() const;
+  // Triangles of the light-volume meshes drawn by the most recent begin/end_accumulation frame,
+  // summed over its lights and faces (statistics).  With the adaptive mesh the counts are the
+  // GPU's own draw commands, read from host-visible memory: call once that frame's command
+  // buffer has completed and before the next frame that reuses its slot is recorded.
+  uint64_t mesh_triangles() const;
 
   class Impl;
 

@@ -1,7 +1,9 @@
 // The light-volume mesh of one shadow face, drawn NON-indexed: draw vertex k is corner k % 3 of
 // triangle k / 3 of the index buffer (volume_mesh.h), read here as a storage buffer, and the
 // positions come from the vertex buffer the compute pass (volume_vertices_body.glsl) wrote; face
-// f's vertices start at f·2(n_x + 2)(n_y + 2).
+// f's vertices start at f·2(n_x + 2)(n_y + 2).  The adaptive mesh (volume_adaptive_body.glsl)
+// binds its generated index list instead and draws face f indirectly with firstVertex = the
+// start of the face's index region, so gl_VertexIndex / 3 is the triangle there as well.
 //
 // Each invocation also forms its triangle's plane from the triangle's three (fp32, eye-relative)
 // vertices and passes it flat (the provoking vertex's copy is used; all three copies are equal
