@@ -34,12 +34,11 @@ set(polyvol_test_cost_render_bench_test 100)
 set(polyvol_test_cost_domain_sweep_test 50)
 set(polyvol_test_cost_render_attenuation_test 40)
 set(polyvol_test_cost_render_cascades_test 40)
+set(polyvol_test_cost_render_prefilter_test 40)
 set(polyvol_test_cost_render_cases_test 30)
 set(polyvol_test_cost_vulkan_volume_test 30)
 set(polyvol_test_cost_fit_test 30)
-# Per-test timeout: 600 s, except the lifecycle test, which takes ~1 min in the plain tree but
-# 4–7 min under ASan + UBSan (docs/reliability.md): a slower CI runner must not time it out.
-set(polyvol_test_timeout_vulkan_lifecycle_test 1800)
+# Per-test timeout of the other tests: 600 s.
 
 foreach(src IN LISTS polyvol_test_sources)
   get_filename_component(name ${src} NAME_WE)
@@ -63,7 +62,37 @@ foreach(src IN LISTS polyvol_test_sources)
   if(DEFINED polyvol_test_timeout_${name})
     set(timeout ${polyvol_test_timeout_${name}})
   endif()
-  if(name IN_LIST polyvol_table_tests)
+  if(name MATCHES "^(gpu|vulkan|render)_")
+    # The Vulkan tests run as ONE ctest test per executable (every case in one process): a process
+    # pays for its Vulkan instance, the validation layer and the pipelines it compiles (lavapipe
+    # compiles at creation: ~1 s per context here, 4-7x that under ASan, where every driver
+    # allocation goes through the sanitizer's allocator), and the cases of one file share a static
+    # device and renderer (src/render/render_fixture.h) by design.  One process per case paid that
+    # once per case — about 45 % of these tests' time measured on this machine.  Cases and
+    # failures are still listed one by one in the test's output (--output-on-failure).
+    # Timeout: the whole file's cases (30 min; the longest, the lifecycle test, takes ~1 min here
+    # and 4-7 min under ASan + UBSan): generous for a slower runner, still a hang detector.
+    if(name STREQUAL "vulkan_lifecycle_test")
+      # The 100-context leak test in a process of its own: under ASan it is a LeakSanitizer test,
+      # and there it runs with heap poisoning and the quarantine off (ENVIRONMENT_MODIFICATION
+      # appends to the sanitizer script's ASAN_OPTIONS; LSan, UBSan and the stack/global checks
+      # stay on).  Poisoning and recycling the shadow of the driver's ~0.6 MB shader-compiler
+      # buffers was ~45 % of its time (2.1 → 1.2 s per context measured), and the heap checks
+      # it turns off run on the same context creation in every other Vulkan test of that tree,
+      # this file's other cases included (the first ctest test below).
+      add_test(NAME ${name} COMMAND ${name} --gtest_filter=-*HundredContexts*)
+      add_test(NAME ${name}_leaks COMMAND ${name} --gtest_filter=*HundredContexts*)
+      set_tests_properties(${name} PROPERTIES TIMEOUT 1800 COST 20)
+      set_tests_properties(${name}_leaks PROPERTIES TIMEOUT 1800 COST ${cost})
+      if(POLYVOL_SANITIZE MATCHES "address")
+        set_tests_properties(${name}_leaks PROPERTIES
+                             ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::poison_heap=0:quarantine_size_mb=0")
+      endif()
+      continue()
+    endif()
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 1800 COST ${cost})
+  elseif(name IN_LIST polyvol_table_tests)
     target_link_libraries(${name} PRIVATE polyvol::lut)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                          PROPERTIES TIMEOUT ${timeout} COST ${cost} FIXTURES_REQUIRED test_tables

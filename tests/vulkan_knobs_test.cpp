@@ -4,7 +4,6 @@
 // the same scene (validation on, lavapipe or a GPU).
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -522,40 +521,6 @@ TEST_F(VulkanKnobs, PresetsMatchTheFullResolutionImage) {
     } else {
       EXPECT_GE(c.psnr, psnr_floor(ref, {128, 72}, s));
     }
-  }
-}
-
-// Time per frame (begin … end + apply, one light, 48 × 40 shadow map) at 256 × 144 per preset
-// (reported, not asserted).
-TEST_F(VulkanKnobs, PresetTimings256x144) {
-  Caller& c = caller();
-  const Scene sc({256, 144});
-  for (const char* name : {"full", "low", "medium", "high", "ultra"}) {
-    RenderSettings rs = std::string(name) == "full" ? RenderSettings{} : quality_preset(name).value();
-    Rig r = make_rig(sc.extent, rs);
-    ASSERT_TRUE(r.ctx);
-    DepthImage shadow(c, sc.shadow_extent, sc.shadow_texels);
-    DepthImage depth(c, sc.extent, sc.scene_depth());
-    ShadowMap sm;
-    sm.image = shadow.image;
-    sm.view = shadow.view;
-    sm.extent = sc.shadow_extent;
-    sm.light_view_proj = glm::mat4(sc.light_vp);
-    const Viewer viewer = sc.viewer();
-    double best = 1e30;
-    for (int it = 0; it < 4; ++it) {
-      const auto t0 = std::chrono::steady_clock::now();
-      c.submit([&](VkCommandBuffer cmd) {
-        SceneDepth sd{depth.image, depth.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_FORMAT_D32_SFLOAT};
-        FrameOptions fo;
-        fo.previous = it > 0 ? &viewer : nullptr;
-        (void)r.ctx->begin_accumulation(cmd, sd, viewer, r.dm, fo);
-        (void)r.ctx->render_volume(cmd, sm, sc.light);
-        (void)r.ctx->end_accumulation(cmd);
-      });
-      best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    }
-    std::printf("preset %-6s 256x144: %.2f ms per frame (best of 4, lavapipe: submit + wait)\n", name, best);
   }
 }
 
