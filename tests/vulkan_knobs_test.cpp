@@ -362,16 +362,34 @@ TEST_F(VulkanKnobs, InternalResolutionDepthDownsampleAndUpsampling) {
   std::printf("derived PSNR floors: half %.2f dB, quarter %.2f dB\n", psnr_floor(ref, {128, 72}, 2),
               psnr_floor(ref, {128, 72}, 4));
   for (int s : {2, 4}) {
-    for (DepthDownsample d : {DepthDownsample::nearest, DepthDownsample::closest, DepthDownsample::farthest,
-                              DepthDownsample::checkerboard}) {
-      for (Upsample u : {Upsample::point, Upsample::bilinear, Upsample::bilateral}) {
+    // One context per internal scale; the depth downsampling and the upsampling are per-frame
+    // knobs (VolumetricContext::update_settings).  The first combination of each scale is also
+    // rendered by a fresh context created with it: the images must be identical.
+    RenderSettings first;
+    first.internal_scale = s;
+    first.depth_downsample = DepthDownsample::nearest;
+    first.upsample = Upsample::point;
+    Rig r = make_rig({128, 72}, first);
+    ASSERT_TRUE(r.ctx);
+    for (DepthDownsample d : {DepthDownsample::checkerboard, DepthDownsample::nearest, DepthDownsample::closest,
+                              DepthDownsample::farthest}) {
+      for (Upsample u : {Upsample::bilateral, Upsample::point, Upsample::bilinear}) {
         RenderSettings rs;
         rs.internal_scale = s;
         rs.depth_downsample = d;
         rs.upsample = u;
-        Rig r = make_rig({128, 72}, rs);
-        ASSERT_TRUE(r.ctx);
+        const Result<bool> up = r.ctx->update_settings(rs);
+        ASSERT_TRUE(up) << up.error().message;
         const std::vector<float> img = render(r, Scene());
+        if (d == first.depth_downsample && u == first.upsample) {
+          Rig fresh = make_rig({128, 72}, first);
+          ASSERT_TRUE(fresh.ctx);
+          const std::vector<float> again = render(fresh, Scene());
+          ASSERT_EQ(again.size(), img.size());
+          std::size_t differ = 0;
+          for (std::size_t k = 0; k < img.size(); ++k) differ += !(again[k] == img[k]);
+          EXPECT_EQ(differ, 0u) << "update_settings and a new context differ at 1/" << s;
+        }
         ASSERT_FALSE(img.empty());
         const Compare c = compare(ref, img);
         print("1/" + std::to_string(s) + " " + ds_name(d) + " " + up_name(u), c);
@@ -379,6 +397,62 @@ TEST_F(VulkanKnobs, InternalResolutionDepthDownsampleAndUpsampling) {
       }
     }
   }
+}
+
+// update_settings: the per-frame knobs change, the ones that size the context are refused by
+// name (and leave the settings as they were), invalid values are refused as create() refuses
+// them, and a call inside a frame is an error that records nothing.
+TEST_F(VulkanKnobs, UpdateSettingsChangesOnlyThePerFrameKnobs) {
+  RenderSettings base;
+  base.internal_scale = 2;
+  Rig r = make_rig({128, 72}, base);
+  ASSERT_TRUE(r.ctx);
+  auto refused = [&](RenderSettings rs, const std::string& field) {
+    const Result<bool> up = r.ctx->update_settings(rs);
+    ASSERT_FALSE(up) << field;
+    EXPECT_EQ(up.error().code, ErrorCode::invalid_data);
+    EXPECT_NE(up.error().message.find(field), std::string::npos) << up.error().message;
+    EXPECT_EQ(r.ctx->settings().internal_scale, 2);
+    EXPECT_EQ(r.ctx->settings().upsample, base.upsample);
+  };
+  RenderSettings rs = base;
+  rs.internal_scale = 4;
+  refused(rs, "settings.internal_scale");
+  rs = base;
+  rs.msaa_samples = 4;
+  refused(rs, "settings.msaa_samples");
+  rs = base;
+  rs.temporal = true;
+  refused(rs, "settings.temporal");
+  rs = base;
+  rs.upsample = Upsample::point;
+  rs.bilateral_sigma = -1.0f;
+  refused(rs, "settings.bilateral_sigma");
+  rs = base;
+  rs.mesh_divisor = 2;
+  rs.adaptive_mesh_pixels = 2.0f;
+  refused(rs, "settings.adaptive_mesh_pixels");
+  rs = base;
+  rs.upsample = Upsample::bilinear;
+  rs.depth_downsample = DepthDownsample::farthest;
+  rs.mesh_divisor = 3;
+  ASSERT_TRUE(r.ctx->update_settings(rs));
+  EXPECT_EQ(r.ctx->settings().upsample, Upsample::bilinear);
+  EXPECT_EQ(r.ctx->settings().depth_downsample, DepthDownsample::farthest);
+  EXPECT_EQ(r.ctx->settings().mesh_divisor, 3);
+  // Inside a frame: refused; the frame still completes.
+  Caller& c = caller();
+  const Scene sc;
+  DepthImage depth(c, sc.extent, sc.scene_depth());
+  c.submit([&](VkCommandBuffer cmd) {
+    SceneDepth sd{depth.image, depth.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_FORMAT_D32_SFLOAT};
+    ASSERT_TRUE(r.ctx->begin_accumulation(cmd, sd, sc.viewer(), r.dm));
+    const Result<bool> up = r.ctx->update_settings(base);
+    ASSERT_FALSE(up);
+    EXPECT_NE(up.error().message.find("update_settings"), std::string::npos) << up.error().message;
+    ASSERT_TRUE(r.ctx->end_accumulation(cmd));
+  });
+  EXPECT_EQ(r.ctx->settings().mesh_divisor, 3);
 }
 
 // Internal MSAA (4× where offered): the custom resolve averages the samples, so an edge pixel

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -1033,6 +1034,63 @@ uint64_t VolumetricContext::mesh_triangles() const {
   return n;
 }
 
+// The checks of RenderSettings shared by create() and update_settings(): the first problem, as
+// invalid_data naming the field and value.
+static std::optional<Error> settings_problem(const RenderSettings& rs) {
+  auto check = [&]() -> Result<bool> {
+    if (rs.internal_scale != 1 && rs.internal_scale != 2 && rs.internal_scale != 4) {
+      return invalid("settings.internal_scale", std::to_string(rs.internal_scale) + " (1, 2 or 4)");
+    }
+    if (int(rs.depth_downsample) < 0 || int(rs.depth_downsample) > 3) return invalid("settings.depth_downsample", "unknown");
+    if (int(rs.upsample) < 0 || int(rs.upsample) > 2) return invalid("settings.upsample", "unknown");
+    if (!(rs.bilateral_sigma > 0.0f) || !std::isfinite(rs.bilateral_sigma)) {
+      return invalid("settings.bilateral_sigma", "must be finite and > 0");
+    }
+    if (!(rs.temporal_blend > 0.0f && rs.temporal_blend <= 1.0f)) return invalid("settings.temporal_blend", "must lie in (0, 1]");
+    if (!(rs.temporal_depth_tolerance > 0.0f) || !std::isfinite(rs.temporal_depth_tolerance)) {
+      return invalid("settings.temporal_depth_tolerance", "must be finite and > 0");
+    }
+    if (rs.mesh_divisor < 1) return invalid("settings.mesh_divisor", "must be >= 1");
+    if (!(rs.adaptive_mesh_pixels >= 0.0f) || !std::isfinite(rs.adaptive_mesh_pixels)) {
+      return invalid("settings.adaptive_mesh_pixels", std::to_string(rs.adaptive_mesh_pixels) +
+                                                          " must be finite and >= 0 (0 = off)");
+    }
+    if (rs.adaptive_mesh_pixels > 0.0f && rs.mesh_divisor != 1) {
+      return invalid("settings.adaptive_mesh_pixels", std::to_string(rs.adaptive_mesh_pixels) +
+                                                          " needs mesh_divisor = 1 (it refines the per-texel mesh), not " +
+                                                          std::to_string(rs.mesh_divisor));
+    }
+    if (!(rs.temporal_clip_margin >= 0.0f) || !std::isfinite(rs.temporal_clip_margin)) {
+      return invalid("settings.temporal_clip_margin", "must be finite and >= 0");
+    }
+    if (rs.msaa_samples != 1 && rs.msaa_samples != 2 && rs.msaa_samples != 4 && rs.msaa_samples != 8) {
+      return invalid("settings.msaa_samples", std::to_string(rs.msaa_samples) + " (1, 2, 4 or 8)");
+    }
+    return true;
+  };
+  Result<bool> r = check();
+  if (!r) return r.error();
+  return std::nullopt;
+}
+
+Result<bool> VolumetricContext::update_settings(const RenderSettings& next) {
+  Impl& m = *impl_;
+  if (m.in_frame) return invalid("update_settings", "called between begin_accumulation and end_accumulation");
+  if (std::optional<Error> e = settings_problem(next)) return *e;
+  const RenderSettings& cur = m.settings;
+  auto fixed = [&](const char* field, auto a, auto b) -> std::optional<Error> {
+    if (a == b) return std::nullopt;
+    return Error{ErrorCode::invalid_data, std::string("settings.") + field + ": " + std::to_string((long long)b) +
+                                              " differs from the context's " + std::to_string((long long)a) +
+                                              " (it sizes the context's targets and pipelines: create a new context)"};
+  };
+  if (auto e = fixed("internal_scale", cur.internal_scale, next.internal_scale)) return *e;
+  if (auto e = fixed("msaa_samples", cur.msaa_samples, next.msaa_samples)) return *e;
+  if (auto e = fixed("temporal", int(cur.temporal), int(next.temporal))) return *e;
+  m.settings = next;
+  return true;
+}
+
 Result<std::unique_ptr<VolumetricContext>> VolumetricContext::create(const ContextCreateInfo& info) {
   if (!info.physical_device) return invalid("info.physical_device", "is VK_NULL_HANDLE");
   if (!info.device) return invalid("info.device", "is VK_NULL_HANDLE");
@@ -1058,34 +1116,7 @@ Result<std::unique_ptr<VolumetricContext>> VolumetricContext::create(const Conte
   if (!f13->dynamicRendering) return unsupported("enabled_features.dynamicRendering", "must be enabled");
   if (!f13->synchronization2) return unsupported("enabled_features.synchronization2", "must be enabled");
   const RenderSettings& rs = info.settings;
-  if (rs.internal_scale != 1 && rs.internal_scale != 2 && rs.internal_scale != 4) {
-    return invalid("settings.internal_scale", std::to_string(rs.internal_scale) + " (1, 2 or 4)");
-  }
-  if (int(rs.depth_downsample) < 0 || int(rs.depth_downsample) > 3) return invalid("settings.depth_downsample", "unknown");
-  if (int(rs.upsample) < 0 || int(rs.upsample) > 2) return invalid("settings.upsample", "unknown");
-  if (!(rs.bilateral_sigma > 0.0f) || !std::isfinite(rs.bilateral_sigma)) {
-    return invalid("settings.bilateral_sigma", "must be finite and > 0");
-  }
-  if (!(rs.temporal_blend > 0.0f && rs.temporal_blend <= 1.0f)) return invalid("settings.temporal_blend", "must lie in (0, 1]");
-  if (!(rs.temporal_depth_tolerance > 0.0f) || !std::isfinite(rs.temporal_depth_tolerance)) {
-    return invalid("settings.temporal_depth_tolerance", "must be finite and > 0");
-  }
-  if (rs.mesh_divisor < 1) return invalid("settings.mesh_divisor", "must be >= 1");
-  if (!(rs.adaptive_mesh_pixels >= 0.0f) || !std::isfinite(rs.adaptive_mesh_pixels)) {
-    return invalid("settings.adaptive_mesh_pixels", std::to_string(rs.adaptive_mesh_pixels) +
-                                                        " must be finite and >= 0 (0 = off)");
-  }
-  if (rs.adaptive_mesh_pixels > 0.0f && rs.mesh_divisor != 1) {
-    return invalid("settings.adaptive_mesh_pixels", std::to_string(rs.adaptive_mesh_pixels) +
-                                                        " needs mesh_divisor = 1 (it refines the per-texel mesh), not " +
-                                                        std::to_string(rs.mesh_divisor));
-  }
-  if (!(rs.temporal_clip_margin >= 0.0f) || !std::isfinite(rs.temporal_clip_margin)) {
-    return invalid("settings.temporal_clip_margin", "must be finite and >= 0");
-  }
-  if (rs.msaa_samples != 1 && rs.msaa_samples != 2 && rs.msaa_samples != 4 && rs.msaa_samples != 8) {
-    return invalid("settings.msaa_samples", std::to_string(rs.msaa_samples) + " (1, 2, 4 or 8)");
-  }
+  if (std::optional<Error> e = settings_problem(rs)) return *e;
   auto impl = std::make_unique<Impl>();
   impl->info = info;
   impl->info.enabled_features = nullptr;

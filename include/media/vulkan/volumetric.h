@@ -368,6 +368,14 @@ class VolumetricContext {
   VkImage internal_image() const;
   VkExtent2D internal_extent() const;
   const RenderSettings& settings() const;
+  // Changes the knobs the passes read per frame, between frames (not between begin_accumulation
+  // and end_accumulation): depth_downsample, upsample, bilateral_sigma, temporal_blend,
+  // temporal_depth_tolerance, temporal_clip_margin, mesh_divisor, adaptive_mesh_pixels — no
+  // pipeline or image is rebuilt (an options menu can switch them live).  internal_scale,
+  // msaa_samples and temporal size the context's targets and pipelines: a different value returns
+  // invalid_data naming the field ("settings.internal_scale: 4 differs from the context's 2 …");
+  // so does any value create() would refuse.  On error the settings are unchanged.
+  Result<bool> update_settings(const RenderSettings& settings);
   // Triangles of the light-volume meshes drawn by the most recent begin/end_accumulation frame,
   // summed over its lights and faces (statistics).  With the adaptive mesh the counts are the
   // GPU's own draw commands, read from host-visible memory: call once that frame's command
