@@ -13,8 +13,7 @@ set_target_properties(polyvol_lut PROPERTIES EXPORT_NAME lut POSITION_INDEPENDEN
 install(FILES lut_file.h error_model.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/polyvol)
 
 if(POLYVOL_TOOLS)
-  find_package(CLI11 CONFIG REQUIRED)
   add_executable(polyvol-bake bake_main.cpp)
-  target_link_libraries(polyvol-bake PRIVATE polyvol::lut CLI11::CLI11 polyvol_warnings)
+  target_link_libraries(polyvol-bake PRIVATE polyvol::lut polyvol_cli polyvol_warnings)
   install(TARGETS polyvol-bake RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

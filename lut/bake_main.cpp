@@ -1,7 +1,6 @@
 // polyvol-bake: bake a medium's point/spotlight in-scatter table (DESIGN.md §4.3, §4.6) to an
 // OpenEXR LUT file (lut_file.h) with its measured error bound (error_model.h), or check a baked
 // file against the adaptive-quadrature reference.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
 #include <sys/stat.h>
@@ -14,6 +13,7 @@
 #include <tuple>
 #include <utility>
 
+#include "cli_app.h"
 #include "error_model.h"
 #include "lut_file.h"
 #include "media/medium_json.h"
@@ -149,7 +149,7 @@ int check(const std::string& path, int samples_arg, bool samples_given, int thre
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  media::cli::App app{
       "polyvol-bake: bake a medium's point/spotlight in-scatter table (the medium-only tail R = T/F of "
       "media/kernels/point_light.h) to an OpenEXR LUT file with its measured error bound, or --check a "
       "baked file: re-measure the error of its two-lookup in-scatter against adaptive quadrature."};
@@ -166,30 +166,28 @@ int main(int argc, char** argv) {
       "Exit status: 0 success, 1 failure (I/O, invalid medium or file, check failed), 2 bad usage.");
   BakeArgs a;
   std::string check_path;
-  auto* medium_opt = app.add_option("--medium", a.medium, "a preset (" + preset_list() + ") or a medium JSON file");
-  auto* out_opt = app.add_option("--out", a.out, "the LUT file to write (OpenEXR), replaced atomically");
-  auto* size_opt = app.add_option("--size", a.size, "table size NXxNZ: texels along x (xi) by z (optical scale)")
-                       ->capture_default_str();
-  auto* prec_opt = app.add_option("--precision", a.precision, "storage precision: f32 or f16")->capture_default_str();
-  auto* tables_opt =
-      app.add_option("--tables", a.tables,
+  auto& medium_opt = app.option("--medium", a.medium, "a preset (" + preset_list() + ") or a medium JSON file");
+  auto& out_opt = app.option("--out", a.out, "the LUT file to write (OpenEXR), replaced atomically");
+  auto& size_opt = app.option("--size", a.size, "table size NXxNZ: texels along x (xi) by z (optical scale)")
+                       .show_default();
+  auto& prec_opt = app.option("--precision", a.precision, "storage precision: f32 or f16").show_default();
+  auto& tables_opt =
+      app.option("--tables", a.tables,
                      "point: layer 0 only (point lights, spotlights without falloff); spot-fixed: also the "
                      "sin/cos layers of the fixed spotlight falloff (3 layers); all: every table (today = spot-fixed)")
-          ->capture_default_str();
-  app.add_option("--threads", a.threads, "worker threads for baking and measuring (0: all cores)")
-      ->capture_default_str();
-  app.add_option("--samples", a.samples,
+          .show_default();
+  app.option("--threads", a.threads, "worker threads for baking and measuring (0: all cores)")
+      .show_default();
+  app.option("--samples", a.samples,
                                      "random rays for the error bound (with --check: default the file's count)")
-                          ->capture_default_str();
-  app.add_flag("--quiet,-q", a.quiet, "no progress on stderr (progress is shown only when stderr is a terminal)");
-  auto* check_opt = app.add_option("--check", check_path, "load a baked LUT file and re-measure its error");
-  for (CLI::Option* o : {medium_opt, out_opt, size_opt, prec_opt, tables_opt}) check_opt->excludes(o);
+                          .show_default();
+  app.flag("--quiet,-q", a.quiet, "no progress on stderr (progress is shown only when stderr is a terminal)");
+  auto& check_opt = app.option("--check", check_path, "load a baked LUT file and re-measure its error");
+  for (media::cli::Option* o : {&medium_opt, &out_opt, &size_opt, &prec_opt, &tables_opt}) check_opt.excludes(*o);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    return report(Failure{e.what(), 2});
+  if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
+    if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
+    return report(Failure{p.message, 2});
   }
   try {
     if (a.threads < 0) throw Failure{"--threads " + std::to_string(a.threads) + ": must be >= 0 (0: all cores)", 2};

@@ -6,6 +6,15 @@ add_library(polyvol::io ALIAS polyvol_io)
 target_link_libraries(polyvol_io PUBLIC polyvol::media PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 
+# polyvol_cli — the command-line front end of every polyvol CLI (tools/cli_app.h): CLI11 (header-only
+# in Debian) is compiled once here instead of in each tool's main.
+if(POLYVOL_TOOLS OR POLYVOL_FIT OR POLYVOL_VULKAN)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_library(polyvol_cli STATIC tools/cli_app.cpp)
+  target_include_directories(polyvol_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+  target_link_libraries(polyvol_cli PRIVATE CLI11::CLI11 polyvol_warnings)
+endif()
+
 add_subdirectory(mie)
 if(POLYVOL_FIT)
   add_subdirectory(fit)

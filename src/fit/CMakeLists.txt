@@ -8,7 +8,6 @@ target_link_libraries(polyvol_fit PUBLIC polyvol::media PRIVATE Ceres::ceres $<B
 set_target_properties(polyvol_fit PROPERTIES EXPORT_NAME fit POSITION_INDEPENDENT_CODE ON)
 
 # polyvol-fit: the technical artist's CLI (CSV or Lorenz–Mie water droplets in, medium JSON out).
-find_package(CLI11 CONFIG REQUIRED)
 add_executable(polyvol-fit fit_main.cpp)
-target_link_libraries(polyvol-fit PRIVATE polyvol::fit polyvol::mie polyvol::io CLI11::CLI11 polyvol_warnings)
+target_link_libraries(polyvol-fit PRIVATE polyvol::fit polyvol::mie polyvol::io polyvol_cli polyvol_warnings)
 install(TARGETS polyvol-fit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

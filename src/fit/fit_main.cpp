@@ -1,7 +1,6 @@
 // polyvol-fit: fit a mixture of Henyey–Greenstein lobes (or HG + Draine) to a phase curve and write
 // it as a polyvol medium.  The curve comes from a CSV file (theta_deg,value or mu,value; any
 // normalisation) or from Lorenz–Mie theory for water droplets at 550 nm (media/mie.h).
-#include <CLI/CLI.hpp>
 
 #include <cerrno>
 #include <cmath>
@@ -15,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_app.h"
 #include "../io/atomic_write.h"
 #include "media/fit.h"
 #include "media/medium_json.h"
@@ -98,7 +98,7 @@ media::PhaseCurve mie_curve(const MieSpec& s, int angles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  media::cli::App app{
       "polyvol-fit: fit K Henyey-Greenstein lobes (or HG + Draine) to a phase curve by least squares "
       "on log p weighted by solid angle (Ceres), and write the lobes as a polyvol medium. Input: a CSV "
       "with header 'theta_deg,value' or 'mu,value' (any normalisation), or Lorenz-Mie water droplets "
@@ -112,34 +112,31 @@ int main(int argc, char** argv) {
   bool draine = false;
   bool robust = false;
   std::vector<double> sigma_s{1.0, 1.0, 1.0};
-  auto* o_csv = app.add_option("--csv", csv, "phase curve CSV (theta_deg,value or mu,value)");
-  auto* o_mie = app.add_option("--mie-diameter", mie.diameter_um,
+  auto& o_csv = app.option("--csv", csv, "phase curve CSV (theta_deg,value or mu,value)");
+  auto& o_mie = app.option("--mie-diameter", mie.diameter_um,
                                "droplet diameter in um (Lorenz-Mie; median for lognormal, 2 r_eff for gamma)");
-  app.add_option("--mie-distribution", mie.distribution, "size distribution: lognormal (default) or gamma");
-  app.add_option("--mie-veff", mie.v_eff, "gamma effective variance (default 0.1)");
-  app.add_option("--mie-wavelength", mie.lambda_um, "wavelength in um (default 0.55)");
-  app.add_option("--mie-index", mie.index, "refractive index n k (m = n - ik; default water)")->expected(2);
-  app.add_option("--model", model, "hg (K lobes, default) or hg-draine");
-  o_csv->excludes(o_mie);
-  app.add_option("--mie-sigma-g", mie.sigma_g, "log-normal geometric std dev of the diameter (1 = monodisperse)");
-  app.add_option("--mie-angles", angles, "Mie samples, uniform in theta")->check(CLI::Range(8, 100000));
-  app.add_option("--lobes", lobes, "number of HG lobes K (1-4)")->check(CLI::Range(1, 4));
-  app.add_flag("--hg-draine", draine, "fit (1-w) HG + w Draine instead of K HG lobes");
-  app.add_option("--starts", starts, "multi-start count")->check(CLI::Range(1, 1000));
-  app.add_flag("--robust", robust, "Cauchy loss (down-weights outliers such as Mie ripples)");
-  app.add_option("--sigma-s", sigma_s, "total scattering coefficient r g b of the written medium")->expected(3);
-  app.add_option("--out", out, "write the fitted medium JSON here");
-  app.add_option("--curve-out", curve_out, "write mu,data,fit CSV here (data normalised)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "polyvol-fit: %s\n", e.what());
+  app.option("--mie-distribution", mie.distribution, "size distribution: lognormal (default) or gamma");
+  app.option("--mie-veff", mie.v_eff, "gamma effective variance (default 0.1)");
+  app.option("--mie-wavelength", mie.lambda_um, "wavelength in um (default 0.55)");
+  app.option("--mie-index", mie.index, "refractive index n k (m = n - ik; default water)").expected(2);
+  app.option("--model", model, "hg (K lobes, default) or hg-draine");
+  o_csv.excludes(o_mie);
+  app.option("--mie-sigma-g", mie.sigma_g, "log-normal geometric std dev of the diameter (1 = monodisperse)");
+  app.option("--mie-angles", angles, "Mie samples, uniform in theta").range(8, 100000);
+  app.option("--lobes", lobes, "number of HG lobes K (1-4)").range(1, 4);
+  app.flag("--hg-draine", draine, "fit (1-w) HG + w Draine instead of K HG lobes");
+  app.option("--starts", starts, "multi-start count").range(1, 1000);
+  app.flag("--robust", robust, "Cauchy loss (down-weights outliers such as Mie ripples)");
+  app.option("--sigma-s", sigma_s, "total scattering coefficient r g b of the written medium").expected(3);
+  app.option("--out", out, "write the fitted medium JSON here");
+  app.option("--curve-out", curve_out, "write mu,data,fit CSV here (data normalised)");
+  if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
+    if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
+    std::fprintf(stderr, "polyvol-fit: %s\n", p.message.c_str());
     return 2;
   }
   try {
-    if (csv.empty() && !(*o_mie)) throw std::runtime_error("need --csv FILE or --mie-diameter UM");
+    if (csv.empty() && app.count("--mie-diameter") == 0) throw std::runtime_error("need --csv FILE or --mie-diameter UM");
     preflight_output("--out", out);
     preflight_output("--curve-out", curve_out);
     const media::PhaseCurve curve = csv.empty() ? mie_curve(mie, angles) : read_csv(csv);

@@ -3,7 +3,6 @@
 # the polyvol-render CLI (issue 5).  Not installed: a tool and test library.
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(PNG REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
 
 add_library(polyvol_render_lib STATIC
@@ -23,5 +22,5 @@ polyvol_embed_spirv(polyvol_render_lib render_shaders.h
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 
 add_executable(polyvol-render render_main.cpp)
-target_link_libraries(polyvol-render PRIVATE polyvol_render_lib CLI11::CLI11 nlohmann_json::nlohmann_json polyvol_warnings)
+target_link_libraries(polyvol-render PRIVATE polyvol_render_lib polyvol_cli nlohmann_json::nlohmann_json polyvol_warnings)
 install(TARGETS polyvol-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

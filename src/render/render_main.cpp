@@ -3,7 +3,6 @@
 // JSON report with per-pass GPU times; optionally the CPU reference (PSNR / relative RMSE) and
 // the ray-marching baseline.  Every input is validated before anything is rendered; on bad input
 // it prints one line to stderr, writes nothing and exits non-zero.
-#include <CLI/CLI.hpp>
 
 #include <unistd.h>
 
@@ -17,6 +16,7 @@
 #include <regex>
 #include <string>
 
+#include "cli_app.h"
 #include "atomic_write.h"
 #include "bench.h"
 #include "headless.h"
@@ -417,75 +417,75 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"polyvol-render: render a demo scene's light shafts with polygonal light volumes (Vulkan, headless) "
+  media::cli::App app{"polyvol-render: render a demo scene's light shafts with polygonal light volumes (Vulkan, headless) "
                "and write PNG/EXR images and a JSON report."};
   Options o;
-  app.add_option("--scene", o.scene, "dusty-room | street | forest (--bench: only this scene; default all)")
-      ->capture_default_str();
-  app.add_option("--light", o.light, "directional | spot | omni")->capture_default_str();
-  app.add_option("--medium", o.medium, "a preset name (polyvol-media lists them) or a medium JSON file")
-      ->capture_default_str();
-  app.add_option("--size", o.size, "image size WxH (--bench: default 960x540)")->capture_default_str();
-  app.add_option("--out", o.out, "output directory (created if missing; required unless --bench)");
-  app.add_flag("--reference", o.reference, "also render the CPU reference and report PSNR / relative RMSE");
-  app.add_option("--raymarch", o.raymarch, "also run the ray-marching baseline with N samples per pixel")
-      ->check(CLI::Range(1, 65536));
-  app.add_flag("--bench", o.bench,
+  app.option("--scene", o.scene, "dusty-room | street | forest (--bench: only this scene; default all)")
+      .show_default();
+  app.option("--light", o.light, "directional | spot | omni").show_default();
+  app.option("--medium", o.medium, "a preset name (polyvol-media lists them) or a medium JSON file")
+      .show_default();
+  app.option("--size", o.size, "image size WxH (--bench: default 960x540)").show_default();
+  app.option("--out", o.out, "output directory (created if missing; required unless --bench)");
+  app.flag("--reference", o.reference, "also render the CPU reference and report PSNR / relative RMSE");
+  app.option("--raymarch", o.raymarch, "also run the ray-marching baseline with N samples per pixel")
+      .range(1, 65536);
+  app.flag("--bench", o.bench,
                "issue-6 measurements: per preset x scene times and error, ray march at equal error, emitter "
                "scaling, temporal sequences; prints Markdown tables (src/render/bench.h)");
-  app.add_option("--preset", o.preset, "--bench: quality preset NAME or all")->capture_default_str();
-  app.add_option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal, cascades, mesh")
-      ->capture_default_str();
-  app.add_option("--emitters", o.emitters, "--bench: narrow-spotlight counts (perfect squares)")->capture_default_str();
-  app.add_option("--sweep-max", o.sweep_max, "--bench: largest ray-march N of the equal-error sweep")
-      ->check(CLI::Range(8, 65536))
-      ->capture_default_str();
-  app.add_option("--frames", o.frames, "--bench: frames of the temporal sequences")->check(CLI::Range(2, 256))->capture_default_str();
-  app.add_option("--repeat", o.repeat, "--bench: timed renders per measurement (min)")->check(CLI::Range(1, 100))->capture_default_str();
+  app.option("--preset", o.preset, "--bench: quality preset NAME or all").show_default();
+  app.option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal, cascades, mesh")
+      .show_default();
+  app.option("--emitters", o.emitters, "--bench: narrow-spotlight counts (perfect squares)").show_default();
+  app.option("--sweep-max", o.sweep_max, "--bench: largest ray-march N of the equal-error sweep")
+      .range(8, 65536)
+      .show_default();
+  app.option("--frames", o.frames, "--bench: frames of the temporal sequences").range(2, 256).show_default();
+  app.option("--repeat", o.repeat, "--bench: timed renders per measurement (min)").range(1, 100).show_default();
   // --json: a flag for a render (print report.json), a FILE with --bench (written there).
-  app.add_option("--json", o.bench_json, "print report.json to stdout; with --bench: write the JSON result to FILE")
-      ->expected(0, 1);
-  app.add_flag("--reversed-z", o.reversed_z, "reversed-Z camera depth");
-  app.add_option("--shadow-size", o.shadow_size, "shadow-map texels per side (default: the scene's)")
-      ->check(CLI::Range(2, 4096));
-  app.add_option("--cascades", o.cascades,
+  app.option("--json", o.bench_json, "print report.json to stdout; with --bench: write the JSON result to FILE")
+      .expected(0, 1);
+  app.flag("--reversed-z", o.reversed_z, "reversed-Z camera depth");
+  app.option("--shadow-size", o.shadow_size, "shadow-map texels per side (default: the scene's)")
+      .range(2, 4096);
+  app.option("--cascades", o.cascades,
                  "directional lights: cascaded shadow maps, N cascades of --shadow-size texels each (1 = one map)")
-      ->check(CLI::Range(1, int(media::vk::max_cascades)))
-      ->capture_default_str();
-  app.add_option("--cascade-lambda", o.cascade_lambda,
+      .range(1, int(media::vk::max_cascades))
+      .show_default();
+  app.option("--cascade-lambda", o.cascade_lambda,
                  "cascade splits: blend of logarithmic (1) and uniform (0) spacing (practical split scheme)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app.add_option("--lut-size", o.lut_size, "medium table size NXxNZ")->capture_default_str();
-  app.add_option("--attenuation", o.attenuation,
+      .range(0.0, 1.0)
+      .show_default();
+  app.option("--lut-size", o.lut_size, "medium table size NXxNZ").show_default();
+  app.option("--attenuation", o.attenuation,
                  "spot/omni attenuation: none | inverse_square | polynomial:A,B,C | inverse_polynomial:A,B,C,D "
                  "(media/attenuation.h; others than inverse_square render through the light's point-light table)")
-      ->capture_default_str();
-  app.add_option("--exposure", o.exposure, "PNG exposure (default: the scene's)")->check(CLI::PositiveNumber);
-  app.add_option("--prefilter", o.prefilter,
+      .show_default();
+  app.option("--exposure", o.exposure, "PNG exposure (default: the scene's)").positive();
+  app.option("--prefilter", o.prefilter,
                  "shadow-map pre-filter for dense occluders: none | max:R (farthest occluder of each (2R+1)^2 "
                  "window: lit volume contains the exact one) | min:R (nearest: contained in it); R in 1..8")
-      ->capture_default_str();
-  app.add_option("--adaptive-mesh", o.adaptive_mesh,
+      .show_default();
+  app.option("--adaptive-mesh", o.adaptive_mesh,
                  "view-adaptive light-volume mesh: target cell size in pixels (tiles of 8x8 texel cells meshed "
                  "every 1, 2, 4 or 8 texels, coarse where small on screen; lit volume contains the exact one); "
                  "0 = the per-texel mesh")
-      ->check(CLI::Range(0.0, 1024.0))
-      ->capture_default_str();
-  app.add_option("--bias", o.bias, "light-volume depth bias (forward light-depth units)")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--threads", o.threads, "CPU threads for the table bake and the reference (0: all)")
-      ->check(CLI::Range(0, 1024));
-  app.add_flag("--validation", o.validation, "enable the Vulkan validation layers and report their messages");
-  try {
-    app.parse(argc, argv);
-    o.json = app.count("--json") > 0;
-    o.scene_given = app.count("--scene") > 0;
-    o.size_given = app.count("--size") > 0;
-    if (!o.bench && o.out.empty()) throw CLI::RequiredError("--out");
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "polyvol-render: " << e.what() << "\n";
+      .range(0.0, 1024.0)
+      .show_default();
+  app.option("--bias", o.bias, "light-volume depth bias (forward light-depth units)").range(0.0, 1.0);
+  app.option("--threads", o.threads, "CPU threads for the table bake and the reference (0: all)")
+      .range(0, 1024);
+  app.flag("--validation", o.validation, "enable the Vulkan validation layers and report their messages");
+  if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
+    if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
+    std::cerr << "polyvol-render: " << p.message << "\n";
+    return 2;
+  }
+  o.json = app.count("--json") > 0;
+  o.scene_given = app.count("--scene") > 0;
+  o.size_given = app.count("--size") > 0;
+  if (!o.bench && o.out.empty()) {
+    std::cerr << "polyvol-render: --out is required\n";  // CLI11's RequiredError wording
     return 2;
   }
   try {

@@ -28,8 +28,7 @@ install(TARGETS polyvol_shadergen EXPORT polyvolTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 if(POLYVOL_TOOLS)
-  find_package(CLI11 CONFIG REQUIRED)
   add_executable(polyvol-shadergen shadergen_main.cpp)
-  target_link_libraries(polyvol-shadergen PRIVATE polyvol::shadergen CLI11::CLI11 polyvol_warnings)
+  target_link_libraries(polyvol-shadergen PRIVATE polyvol::shadergen polyvol_cli polyvol_warnings)
   install(TARGETS polyvol-shadergen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -1,6 +1,5 @@
 // polyvol-shadergen: write the self-contained GLSL header of a medium (media/shadergen.h): the
 // kernels, the medium's constants, its generated functions and the point/spot table binding.
-#include <CLI/CLI.hpp>
 
 #include <charconv>
 #include <cstdio>
@@ -10,6 +9,7 @@
 #include <tuple>
 #include <utility>
 
+#include "cli_app.h"
 #include "media/medium_json.h"
 #include "media/point_lut.h"
 #include "media/presets.h"
@@ -75,7 +75,7 @@ int run(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  media::cli::App app{
       "polyvol-shadergen: write the self-contained GLSL header of a medium: polyvol's kernels (the same "
       "source the C++ tests check, include/media/kernels/, flattened), the medium's constants, generated "
       "medium functions (phase, transmittance, directional in-scatter) and the sampler2DArray binding of "
@@ -90,23 +90,21 @@ int main(int argc, char** argv) {
       "options must match the table the engine uploads (polyvol-bake --size/--tables; layout: docs/shadergen.md).\n"
       "Exit status: 0 success, 1 failure (I/O, invalid medium or options), 2 bad usage.");
   Args a;
-  app.add_option("--medium", a.medium, "a preset (" + preset_list() + ") or a medium JSON file");
-  app.add_option("--out", a.out, "the GLSL file to write, replaced atomically");
-  app.add_option("--set", a.set, "descriptor set of the table's sampler2DArray")->capture_default_str();
-  app.add_option("--binding", a.binding, "binding of the table's sampler2DArray")->capture_default_str();
-  app.add_option("--prefix", a.prefix, "prefix of every generated name (a GLSL identifier)")->capture_default_str();
-  app.add_flag("--no-lut", a.no_lut, "omit the table binding and its lookups (directional lights only)");
-  app.add_option("--lut-size", a.lut_size, "size NXxNZ of the table the engine binds (default 2048x512)");
-  app.add_option("--lut-tables", a.lut_tables, "point: 1 table layer; spot-fixed or all: 3 (as polyvol-bake --tables)")
-      ->capture_default_str();
-  app.add_flag("--no-kernels", a.no_kernels, "omit the kernels (the shader includes media/kernels/all.h itself)");
-  app.add_flag("--emit-version", a.emit_version, "begin with '#version 450' (a complete shader prologue)");
+  app.option("--medium", a.medium, "a preset (" + preset_list() + ") or a medium JSON file");
+  app.option("--out", a.out, "the GLSL file to write, replaced atomically");
+  app.option("--set", a.set, "descriptor set of the table's sampler2DArray").show_default();
+  app.option("--binding", a.binding, "binding of the table's sampler2DArray").show_default();
+  app.option("--prefix", a.prefix, "prefix of every generated name (a GLSL identifier)").show_default();
+  app.flag("--no-lut", a.no_lut, "omit the table binding and its lookups (directional lights only)");
+  app.option("--lut-size", a.lut_size, "size NXxNZ of the table the engine binds (default 2048x512)");
+  app.option("--lut-tables", a.lut_tables, "point: 1 table layer; spot-fixed or all: 3 (as polyvol-bake --tables)")
+      .show_default();
+  app.flag("--no-kernels", a.no_kernels, "omit the kernels (the shader includes media/kernels/all.h itself)");
+  app.flag("--emit-version", a.emit_version, "begin with '#version 450' (a complete shader prologue)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    return report(Failure{e.what(), 2});
+  if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
+    if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
+    return report(Failure{p.message, 2});
   }
   try {
     return run(a);

@@ -1,11 +1,11 @@
 // polyvol-media: inspect media — the preset table, or one medium (preset or JSON file), with its
 // coefficients and the closed-form directional in-scatter at a few phase angles.
-#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "cli_app.h"
 #include "cli_parse.h"
 #include "media/media.h"
 
@@ -35,23 +35,21 @@ void print_row(const media::Medium& m, double depth) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  media::cli::App app{
       "polyvol-media: print polyvol's media presets (or one medium) with their coefficients and the "
       "closed-form directional in-scatter L/E (luminance, 1/sr) over a view segment of --depth "
       "world units at phase angles mu = 1, 0.5, 0, -1."};
   std::string medium;
   double depth = 100.0;
   std::string json_out;
-  app.add_option("--medium", medium, "a preset name or a medium JSON file (default: all presets)");
-  app.add_option("--depth", depth, "view-segment length in world units (metres for presets)")
-      ->check(CLI::Validator(media::cli::positive_finite_error, "POSITIVE"));
-  app.add_option("--json", json_out, "also write the medium as JSON to this file (needs --medium)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+  app.option("--medium", medium, "a preset name or a medium JSON file (default: all presets)");
+  app.option("--depth", depth, "view-segment length in world units (metres for presets)")
+      .check(media::cli::positive_finite_error, "POSITIVE");
+  app.option("--json", json_out, "also write the medium as JSON to this file (needs --medium)");
+  if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
+    if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
     // One line on stderr, exit status 2 (CLI11_PARSE printed two lines and CLI11's own codes).
-    std::fprintf(stderr, "polyvol-media: %s\n", media::cli::one_line(e.what()).c_str());
+    std::fprintf(stderr, "polyvol-media: %s\n", media::cli::one_line(p.message).c_str());
     return 2;
   }
   try {

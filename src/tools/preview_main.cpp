@@ -3,7 +3,6 @@
 // (two lookups per channel) plus the closed-form directional term of a dim sun — written as an
 // sRGB PNG.  No shadows: the shadowed volumes are the Vulkan renderer's job; this shows the
 // integrals themselves.
-#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -11,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_app.h"
 #include "cli_parse.h"
 #include "media/media.h"
 #include "media/point_lut.h"
@@ -27,7 +27,7 @@ double srgb(double x) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  media::cli::App app{
       "polyvol-preview: render the single-scattering in-scatter of a point light, a spotlight and a dim sun in a "
       "medium (CPU, through polyvol's point/spot table and closed forms) to an sRGB PNG."};
   std::string medium_spec = "fog";
@@ -35,20 +35,18 @@ int main(int argc, char** argv) {
   int width = 480, height = 270;
   int table_x = 512, table_z = 128;
   double exposure = 1.0;
-  app.add_option("--medium", medium_spec, "a preset name or a medium JSON file")->capture_default_str();
-  app.add_option("--out", out, "output PNG")->capture_default_str();
-  app.add_option("--width", width, "image width")->check(CLI::Range(16, 4096))->capture_default_str();
-  app.add_option("--height", height, "image height")->check(CLI::Range(16, 4096))->capture_default_str();
-  app.add_option("--table-x", table_x, "table texels along x")->check(CLI::Range(8, 8192))->capture_default_str();
-  app.add_option("--table-z", table_z, "table texels along z")->check(CLI::Range(8, 8192))->capture_default_str();
-  app.add_option("--exposure", exposure, "exposure multiplier")->check(CLI::Validator(media::cli::positive_finite_error, "POSITIVE"))
-      ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+  app.option("--medium", medium_spec, "a preset name or a medium JSON file").show_default();
+  app.option("--out", out, "output PNG").show_default();
+  app.option("--width", width, "image width").range(16, 4096).show_default();
+  app.option("--height", height, "image height").range(16, 4096).show_default();
+  app.option("--table-x", table_x, "table texels along x").range(8, 8192).show_default();
+  app.option("--table-z", table_z, "table texels along z").range(8, 8192).show_default();
+  app.option("--exposure", exposure, "exposure multiplier").check(media::cli::positive_finite_error, "POSITIVE")
+      .show_default();
+  if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
+    if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
     // One line on stderr, exit status 2 (CLI11_PARSE printed two lines and CLI11's own codes).
-    std::fprintf(stderr, "polyvol-preview: %s\n", media::cli::one_line(e.what()).c_str());
+    std::fprintf(stderr, "polyvol-preview: %s\n", media::cli::one_line(p.message).c_str());
     return 2;
   }
   try {
