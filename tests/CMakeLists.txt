@@ -27,18 +27,40 @@ set_tests_properties(test_tables_bake PROPERTIES FIXTURES_SETUP test_tables TIME
 # ctest -j starts the tests with the highest COST first (then those with cost data from an
 # earlier run).  A fresh tree has no cost data, so the executables whose tests run longest say so
 # here: started first, they overlap the many short tests instead of forming a serial tail (the
-# 100-context lifecycle test alone takes ~1 min, ~5 min in the sanitizer tree).
+# 100-context lifecycle test alone takes ~30 s, ~100 s in the sanitizer tree).
+# The costs are the seconds each took in the sanitizer tree (the slower of the two trees; measured
+# 2026-12-15, glslc -O shaders): with the longest started first, the last test to start is a
+# short one.  Without them a 64 s test started last and ran alone for a minute.
 set(polyvol_test_cost_vulkan_lifecycle_test 1000)
-set(polyvol_test_cost_vulkan_knobs_test 200)
-set(polyvol_test_cost_render_bench_test 100)
+set(polyvol_test_cost_vulkan_volume_test 80)
+set(polyvol_test_cost_render_adaptive_test 70)
+set(polyvol_test_cost_vulkan_knobs_test 60)
+set(polyvol_test_cost_render_bench_test 55)
 set(polyvol_test_cost_domain_sweep_test 50)
-set(polyvol_test_cost_render_attenuation_test 40)
-set(polyvol_test_cost_render_cascades_test 40)
-set(polyvol_test_cost_render_prefilter_test 40)
-set(polyvol_test_cost_render_cases_test 30)
-set(polyvol_test_cost_vulkan_volume_test 30)
+set(polyvol_test_cost_render_cli_test 40)
+set(polyvol_test_cost_render_prefilter_test 35)
+set(polyvol_test_cost_render_cases_test 34)
 set(polyvol_test_cost_fit_test 30)
+set(polyvol_test_cost_render_cascades_test 30)
+set(polyvol_test_cost_render_gpu_test 28)
+set(polyvol_test_cost_gpu_point_test 15)
+set(polyvol_test_cost_render_attenuation_test 13)
+set(polyvol_test_cost_gpu_spot_test 12)
+set(polyvol_test_cost_gpu_light_table_test 11)
 # Per-test timeout of the other tests: 600 s.
+
+# One precompiled header for the test executables: GoogleTest and the standard headers the tests
+# use are parsed once per tree instead of once per test file (~3 of each test file's 8-20 s
+# compile).  Only headers no test configures with a macro of its own (glm and the library's
+# headers are not in it: volume_bounds_test.cpp defines GLM_FORCE_DEPTH_ZERO_TO_ONE first).
+# Reused by every test target below, except, with GCC, the few with compile definitions of their
+# own (the CLIs' paths): GCC cannot use a header precompiled without them (clang can).
+add_library(polyvol_test_pch OBJECT test_pch.cpp)
+target_link_libraries(polyvol_test_pch PRIVATE polyvol::media GTest::gtest polyvol_warnings)
+target_precompile_headers(polyvol_test_pch PRIVATE
+  <gtest/gtest.h> <algorithm> <array> <atomic> <chrono> <cmath> <complex> <cstdint> <cstdio> <cstdlib>
+  <cstring> <filesystem> <fstream> <functional> <limits> <map> <memory> <mutex> <numeric> <optional>
+  <random> <set> <sstream> <string> <string_view> <thread> <tuple> <utility> <vector>)
 
 foreach(src IN LISTS polyvol_test_sources)
   get_filename_component(name ${src} NAME_WE)
@@ -54,6 +76,7 @@ foreach(src IN LISTS polyvol_test_sources)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE polyvol::media polyvol::io GTest::gtest_main polyvol_warnings)
+  list(APPEND polyvol_test_targets ${name})
   set(cost 0)
   if(DEFINED polyvol_test_cost_${name})
     set(cost ${polyvol_test_cost_${name}})
@@ -141,3 +164,11 @@ add_test(NAME install_and_consume
                  -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+
+# The shared precompiled header (polyvol_test_pch, above), now that every target has its definitions.
+foreach(name IN LISTS polyvol_test_targets)
+  get_target_property(defs ${name} COMPILE_DEFINITIONS)
+  if(NOT defs OR CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    target_precompile_headers(${name} REUSE_FROM polyvol_test_pch)
+  endif()
+endforeach()
