@@ -2,6 +2,9 @@
 // of the point-light in-scatter against adaptive quadrature in double.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "media/point_lut.h"
 #include "media/presets.h"
 #include "test_tables.h"
@@ -83,6 +86,42 @@ TEST(PointLut, EdgeLimitsMatchQuadrature) {
   EXPECT_LT(rel_err(compute_point_tail(PhaseFunction::isotropic(), PhaseMode::physical, 0, 0.0, 0.0), 0.25), 1e-12);
   // ψ(0) = 1.
   EXPECT_LT(rel_err(detail::psi(0.0), 1.0), 1e-12);
+}
+
+TEST(PointLut, JointTailsMatchTheScalarRule) {
+  // MediumLut::build's per-texel compute_point_tails (every layer and term from one shared
+  // subdivision) against compute_point_tail per layer and term, at random (u, y) over the table's
+  // range (u from 0 to 1e6, y from 0 to 1e3) for a two-term medium with a sharp forward lobe.
+  // Both meet 1e-9 relative per breakpoint interval, so they differ by ≤ 2e-9 of the value; where
+  // a sin/cos-weighted tail nearly cancels, the relative tolerance is unreachable and both stop on
+  // the rounding floor, 50ε ∫|f| per interval over ≤ 5 intervals: |sin|, |cos| ≤ 1 make that
+  // ∫|f| at most the unweighted (layer-0) tail of the same term, so ≤ 250ε ≈ 6e-14 of it each;
+  // the bar is 2e-9 |value| + 1e-12 |layer-0 value|.
+  const Medium m({{PhaseFunction::henyey_greenstein(0.9), Rgb(0.02)}, {PhaseFunction::rayleigh(), Rgb(0.01)}},
+                 Rgb(0.001));
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double tails[6];
+  for (int i = 0; i < 300; ++i) {
+    const double u = i % 10 == 0 ? 0.0 : std::pow(10.0, -3.0 + 9.0 * unit(rng));
+    const double y = i % 7 == 0 ? 0.0 : std::pow(10.0, -3.0 + 6.0 * unit(rng));
+    compute_point_tails(m, 3, u, y, tails);
+    for (int c = 0; c < 2; ++c) {
+      const double one = compute_point_tail(m.terms()[std::size_t(c)].phase, m.mode(), lut_layer_one, u, y);
+      for (int layer = 0; layer < 3; ++layer) {
+        const double s = compute_point_tail(m.terms()[std::size_t(c)].phase, m.mode(), layer, u, y);
+        const double j = tails[layer * 2 + c];
+        EXPECT_LE(std::abs(j - s), 2e-9 * std::abs(s) + 1e-12 * std::abs(one))
+            << "u " << u << " y " << y << " term " << c << " layer " << layer;
+      }
+    }
+  }
+  // One layer and one term: the scalar rule itself, bit for bit.
+  const Medium single({{PhaseFunction::henyey_greenstein(0.5), Rgb(0.02)}}, Rgb(0.0));
+  double t;
+  compute_point_tails(single, 1, 3.0, 0.4, &t);
+  EXPECT_EQ(t, compute_point_tail(single.terms()[0].phase, single.mode(), lut_layer_one, 3.0, 0.4));
+  EXPECT_THROW(compute_point_tails(single, 2, 3.0, 0.4, &t), std::invalid_argument);
 }
 
 TEST(PointLut, InfiniteLineWithoutExtinction) {

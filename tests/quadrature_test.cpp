@@ -517,6 +517,85 @@ void expect_rejects(Fn&& fn, const std::string& field, const std::string& value)
   }
 }
 
+// gauss_kronrod_n: the components of a vector integrand, one shared subdivision.
+TEST(GaussKronrodN, ComponentsMatchClosedFormsAndScalarRule) {
+  // Components that need very different subdivisions: smooth, a narrow peak (Lorentzian of width
+  // 1e-3 at 0.3), an oscillation, one that is zero.  Each must meet the requested 1e-11 relative
+  // to its own value (the bar: the tolerance, plus 1e-14 for rounding of sums over ≲ 100
+  // intervals), whatever the others need, and agree with the scalar rule to the same tolerance.
+  const double w = 1e-3;
+  auto f = [w](double x, double* o) {
+    o[0] = std::exp(x);
+    o[1] = w / ((x - 0.3) * (x - 0.3) + w * w);
+    o[2] = std::cos(40.0 * x);
+    o[3] = 0.0;
+  };
+  const double pts[] = {0.0, 1.0};
+  double v[4], e[4];
+  const bool ok = q::gauss_kronrod_n(f, 4, pts, 1e-11, 1e-300, 4000, v, e);
+  EXPECT_TRUE(ok);
+  const double exact[4] = {std::exp(1.0) - 1.0, std::atan(0.7 / w) + std::atan(0.3 / w), std::sin(40.0) / 40.0, 0.0};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LE(std::abs(v[k] - exact[k]), 1e-11 * std::abs(exact[k]) + 1e-14) << k;
+    EXPECT_LE(e[k], 1e-11 * std::abs(v[k])) << k;  // converged: the estimate meets the tolerance
+    std::function<double(double)> g = [&, k](double x) { double o[4]; f(x, o); return o[k]; };
+    const q::Result r = q::gauss_kronrod(g, 0.0, 1.0, 1e-11, 1e-300, 4000);
+    EXPECT_LE(std::abs(v[k] - r.value), 2e-11 * std::abs(exact[k]) + 1e-14) << k;
+  }
+  EXPECT_EQ(v[3], 0.0);
+  EXPECT_EQ(e[3], 0.0);
+}
+
+TEST(GaussKronrodN, BreakpointsSplitTheRangeAndEqualNeighboursAreSkipped) {
+  // ∫_0^3 of e^{−x}, |x − 1| (a kink at the breakpoint 1): exact with breakpoints, equal
+  // neighbours (1, 1) contribute nothing; one component (n = 1) is the scalar case.
+  auto f = [](double x, double* o) {
+    o[0] = std::exp(-x);
+    o[1] = std::abs(x - 1.0);
+  };
+  const double pts[] = {0.0, 1.0, 1.0, 3.0};
+  double v[2];
+  EXPECT_TRUE(q::gauss_kronrod_n(f, 2, pts, 1e-13, 1e-300, 100, v));
+  EXPECT_NEAR(v[0], 1.0 - std::exp(-3.0), 1e-13);
+  EXPECT_NEAR(v[1], 0.5 + 2.0, 1e-13);  // K15 is exact for the linear pieces
+  const double one[] = {2.0, 2.0};
+  EXPECT_TRUE(q::gauss_kronrod_n(f, 2, one, 1e-13, 1e-300, 100, v));  // empty range
+  EXPECT_EQ(v[0], 0.0);
+  EXPECT_EQ(v[1], 0.0);
+}
+
+TEST(GaussKronrodN, NonFiniteIntegrandAndBudget) {
+  const double pts[] = {0.0, 1.0};
+  double v[2], e[2];
+  auto bad = [](double x, double* o) {
+    o[0] = 1.0;
+    o[1] = x > 0.5 ? std::numeric_limits<double>::infinity() : 1.0;
+  };
+  EXPECT_FALSE(q::gauss_kronrod_n(bad, 2, pts, 1e-10, 1e-300, 100, v, e));
+  EXPECT_TRUE(std::isnan(v[0]) && std::isnan(v[1]));
+  EXPECT_TRUE(std::isinf(e[0]) && std::isinf(e[1]));
+  // An integrable singularity with one bisection allowed: not converged, finite, reported.
+  auto sing = [](double x, double* o) { o[0] = 1.0 / std::sqrt(x); };
+  EXPECT_FALSE(q::gauss_kronrod_n(sing, 1, pts, 1e-12, 1e-300, 2, v, e));
+  EXPECT_TRUE(std::isfinite(v[0]));
+  EXPECT_GT(e[0], 1e-12 * v[0]);
+}
+
+TEST(GaussKronrodN, RejectsBadInput) {
+  auto f = [](double, double* o) { o[0] = 1.0; };
+  double v[1];
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double good[] = {0.0, 1.0}, one[] = {0.0}, back[] = {0.0, 2.0, 1.0}, inf[] = {0.0, HUGE_VAL};
+  const double with_nan[] = {0.0, nan};
+  expect_rejects([&] { q::gauss_kronrod_n(f, 0, good, 1e-10, 0.0, 10, v); }, "gauss_kronrod_n.n", "0");
+  expect_rejects([&] { q::gauss_kronrod_n(f, 1, one, 1e-10, 0.0, 10, v); }, "gauss_kronrod_n.points.size", "1");
+  expect_rejects([&] { q::gauss_kronrod_n(f, 1, back, 1e-10, 0.0, 10, v); }, "gauss_kronrod_n.points[2]", "1");
+  expect_rejects([&] { q::gauss_kronrod_n(f, 1, inf, 1e-10, 0.0, 10, v); }, "gauss_kronrod_n.points[1]", "inf");
+  expect_rejects([&] { q::gauss_kronrod_n(f, 1, with_nan, 1e-10, 0.0, 10, v); }, "gauss_kronrod_n.points[1]", "nan");
+  expect_rejects([&] { q::gauss_kronrod_n(f, 1, good, 0.0, 0.0, 10, v); }, "gauss_kronrod_n.rel_tol", "0");
+  expect_rejects([&] { q::gauss_kronrod_n(f, 1, good, 1e-10, 0.0, 0, v); }, "gauss_kronrod_n.max_intervals", "0");
+}
+
 TEST(Quadrature, RejectsBadInput) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();

@@ -135,6 +135,13 @@ class MediumLut {
 // σ_s-phase weighted tail T_w(u, y) of one phase function by adaptive quadrature in ξ.
 double compute_point_tail(const PhaseFunction& p, PhaseMode mode, int layer, double u, double y);
 
+// The tails of every layer (1: layer 0 only; 3: the three) of every phase term of `m` at one
+// (u, y), at once: out[layer · terms + term] = compute_point_tail(term's phase, m.mode(), layer, u,
+// y), to the same tolerance, from one shared adaptive subdivision (quad::gauss_kronrod_n): the
+// exponential and each phase value are evaluated once per node for all of them.  What
+// MediumLut::build runs per texel.
+void compute_point_tails(const Medium& m, int layers, double u, double y, double* out);
+
 // The point-light in-scatter over [t_a, t_b] by adaptive Gauss–Kronrod in t, in double.
 Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& light, glm::dvec3 origin,
                                       glm::dvec3 dir, double t_a, double t_b);
@@ -169,23 +176,13 @@ inline double psi(double k) {
 
 }  // namespace detail
 
-inline double compute_point_tail(const PhaseFunction& p, PhaseMode mode, int layer, double u, double y) {
-  const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
-  // y(x) − y(ξ) as detail::y_difference computes it, with the ξ factor cos(π/4 + ξ/2) hoisted out
-  // of the integrand (the same operations, so the same bits).
-  const double cos_a0 = std::cos(0.25 * MEDIA_PI + 0.5 * xi);
-  auto f = [&](double x) {
-    double e = 1.0;
-    if (u > 0.0) {
-      const double c = std::cos(0.25 * MEDIA_PI + 0.5 * x) * cos_a0;
-      e = c > 0.0 ? std::exp(-u * (std::sin(0.5 * (x - xi)) / c)) : 0.0;
-    }
-    return p.evaluate(-std::sin(x), mode) * detail::tail_weight(layer, x) * e;
-  };
-  // Breakpoints: the exponential's decay scale 1/(u dy/dξ) (dy/dξ = (1 + y²)/2) and the forward
-  // phase peak at ξ = −π/2 (μ = 1), so the adaptive rule never has to find them by luck.  (At
-  // most 6; a fixed array: this runs once per texel.)
-  double cuts[6];
+namespace detail {
+
+// Breakpoints of a texel's tail integral over [ξ, π/2], ξ = 2 atan y − π/2: the exponential's
+// decay scale 1/(u dy/dξ) (dy/dξ = (1 + y²)/2) and the forward phase peak at ξ = −π/2 (μ = 1), so
+// the adaptive rule never has to find them by luck.  Sorted; at most 6 (a fixed array: this runs
+// once per texel).  Returns the count.
+inline int point_tail_cuts(double u, double y, double xi, double (&cuts)[6]) {
   int n = 0;
   cuts[n++] = xi;
   const double scale = u > 0.0 ? 2.0 / (u * (1.0 + y * y)) : HUGE_VAL;
@@ -199,12 +196,75 @@ inline double compute_point_tail(const PhaseFunction& p, PhaseMode mode, int lay
   for (int i = 1; i < n; ++i) {  // insertion sort (n ≤ 6)
     for (int j = i; j > 0 && cuts[j] < cuts[j - 1]; --j) std::swap(cuts[j], cuts[j - 1]);
   }
+  return n;
+}
+
+}  // namespace detail
+
+inline double compute_point_tail(const PhaseFunction& p, PhaseMode mode, int layer, double u, double y) {
+  const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
+  // y(x) − y(ξ) as detail::y_difference computes it, with the ξ factor cos(π/4 + ξ/2) hoisted out
+  // of the integrand (the same operations, so the same bits).
+  const double cos_a0 = std::cos(0.25 * MEDIA_PI + 0.5 * xi);
+  auto f = [&](double x) {
+    double e = 1.0;
+    if (u > 0.0) {
+      const double c = std::cos(0.25 * MEDIA_PI + 0.5 * x) * cos_a0;
+      e = c > 0.0 ? std::exp(-u * (std::sin(0.5 * (x - xi)) / c)) : 0.0;
+    }
+    return p.evaluate(-std::sin(x), mode) * detail::tail_weight(layer, x) * e;
+  };
+  double cuts[6];
+  const int n = detail::point_tail_cuts(u, y, xi, cuts);
   double sum = 0.0;
   for (int i = 0; i + 1 < n; ++i) {
     if (cuts[i + 1] <= cuts[i]) continue;
     sum += quad::gauss_kronrod(f, cuts[i], cuts[i + 1], 1e-9, 1e-300, 2000).value;
   }
   return sum;
+}
+
+inline void compute_point_tails(const Medium& m, int layers, double u, double y, double* out) {
+  if (layers != 1 && layers != 3) fail("compute_point_tails.layers", double(layers), "must be 1 or 3");
+  const std::vector<PhaseTerm>& terms = m.terms();
+  const std::size_t nt = terms.size();
+  if (nt == 0) fail("medium.terms", 0.0, "a table needs at least one phase term");
+  const PhaseMode mode = m.mode();
+  if (layers == 1 && nt == 1) {  // nothing to share: the scalar rule (same bits)
+    out[0] = compute_point_tail(terms[0].phase, mode, lut_layer_one, u, y);
+    return;
+  }
+  const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
+  const double cos_a0 = std::cos(0.25 * MEDIA_PI + 0.5 * xi);  // as in compute_point_tail
+  auto f = [&](double x, double* o) {
+    double e = 1.0;
+    if (u > 0.0) {
+      const double c = std::cos(0.25 * MEDIA_PI + 0.5 * x) * cos_a0;
+      e = c > 0.0 ? std::exp(-u * (std::sin(0.5 * (x - xi)) / c)) : 0.0;
+    }
+    const double sx = std::sin(x), cx = layers == 3 ? std::cos(x) : 0.0;
+    for (std::size_t c = 0; c < nt; ++c) {
+      const double pe = terms[c].phase.evaluate(-sx, mode) * e;
+      o[c] = pe;
+      if (layers == 3) {
+        o[nt + c] = pe * sx;
+        o[2 * nt + c] = pe * cx;
+      }
+    }
+  };
+  double cuts[6];
+  const int n = detail::point_tail_cuts(u, y, xi, cuts);
+  // compute_point_tail's rule per breakpoint interval: each interval converges relative to its
+  // own value (the tail beyond the decay scales holds e^-8 of the total and must still be found
+  // by bisection: against the whole integral's tolerance one K15 that misses the decay would do).
+  const std::size_t k = std::size_t(layers) * nt;
+  std::vector<double> part(k);
+  for (std::size_t i = 0; i < k; ++i) out[i] = 0.0;
+  for (int i = 0; i + 1 < n; ++i) {
+    if (cuts[i + 1] <= cuts[i]) continue;
+    quad::gauss_kronrod_n(f, int(k), std::span<const double>(cuts + i, 2), 1e-9, 1e-300, 2000, part.data());
+    for (std::size_t j = 0; j < k; ++j) out[j] += part[j];
+  }
 }
 
 inline double MediumLut::peak_widths(const Medium& m, bool forward) {
@@ -265,39 +325,51 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
   // bisection, ~15 % of the build when it was repeated per texel).
   std::vector<double> ys(std::size_t(o.nx), HUGE_VAL);
   for (int ix = 0; ix + 1 < o.nx; ++ix) ys[std::size_t(ix)] = shape.y_from_x(double(ix) / (o.nx - 1));
-  const int rows = layers * o.nz;
+  // One work item per row of z: each texel's layers and terms come from one compute_point_tails
+  // call (the exponential and the phase values shared), the table's edges from their limits.
+  const int rows = o.nz;
+  const PhaseMode mode = medium.mode();
   std::atomic<int> next{0}, done{0};
+  auto store = [&](int layer, int iz, int ix, int c, double r) {
+    float v = float(r);
+    if (o.precision == LutPrecision::f16) v = round_to_half(v);
+    data[((std::size_t(layer) * o.nz + iz) * o.nx + ix) * nt + c] = v;
+  };
   auto worker = [&](bool report) {
-    for (int row = next++; row < rows; row = next++) {
-      const int layer = row / o.nz, iz = row % o.nz;
+    std::vector<double> tails(std::size_t(layers) * nt);
+    for (int iz = next++; iz < rows; iz = next++) {
       const double z = double(iz) / (o.nz - 1);
       for (int ix = 0; ix < o.nx; ++ix) {
-        for (int c = 0; c < nt; ++c) {
-          const PhaseFunction& p = medium.terms()[std::size_t(c)].phase;
-          const PhaseMode mode = medium.mode();
-          double r;
-          if (ix == o.nx - 1) {  // y = ∞: R = p(−1) w(∞) (1 + k) ψ(k)
+        if (ix == o.nx - 1) {  // y = ∞: R = p(−1) w(∞) (1 + k) ψ(k)
+          const double k_factor = iz == o.nz - 1 ? 1.0 : [&] {
+            const double sk = z / (1.0 - z), k = sk * sk;  // at y = ∞, k is the coordinate
+            return (1.0 + k) * detail::psi(k);
+          }();
+          for (int layer = 0; layer < layers; ++layer) {
             const double w_inf = layer == lut_layer_cos ? 0.0 : 1.0;
-            if (iz == o.nz - 1) {
-              r = p.evaluate(-1.0, mode) * w_inf;
-            } else {
-              const double sk = z / (1.0 - z), k = sk * sk;  // at y = ∞, k is the coordinate
-              r = p.evaluate(-1.0, mode) * w_inf * (1.0 + k) * detail::psi(k);
-            }
-          } else {
-            const double y = ys[std::size_t(ix)];
-            const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
-            if (iz == o.nz - 1) {  // u = ∞: Watson's lemma
-              r = p.evaluate(-std::sin(xi), mode) * detail::tail_weight(layer, xi) * (1.0 + y) * (wp + y) /
-                  (1.0 + y * y);
-            } else {
-              const double u = kernels::point_lut_u_from_zy(z, y, wp);
-              r = compute_point_tail(p, mode, layer, u, y) / kernels::point_lut_envelope(u, y, wp);
+            for (int c = 0; c < nt; ++c) {
+              store(layer, iz, ix, c, medium.terms()[std::size_t(c)].phase.evaluate(-1.0, mode) * w_inf * k_factor);
             }
           }
-          float v = float(r);
-          if (o.precision == LutPrecision::f16) v = round_to_half(v);
-          data[((std::size_t(layer) * o.nz + iz) * o.nx + ix) * nt + c] = v;
+          continue;
+        }
+        const double y = ys[std::size_t(ix)];
+        const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
+        if (iz == o.nz - 1) {  // u = ∞: Watson's lemma
+          for (int layer = 0; layer < layers; ++layer) {
+            for (int c = 0; c < nt; ++c) {
+              store(layer, iz, ix, c,
+                    medium.terms()[std::size_t(c)].phase.evaluate(-std::sin(xi), mode) * detail::tail_weight(layer, xi) *
+                        (1.0 + y) * (wp + y) / (1.0 + y * y));
+            }
+          }
+          continue;
+        }
+        const double u = kernels::point_lut_u_from_zy(z, y, wp);
+        const double env = kernels::point_lut_envelope(u, y, wp);
+        compute_point_tails(medium, layers, u, y, tails.data());
+        for (int layer = 0; layer < layers; ++layer) {
+          for (int c = 0; c < nt; ++c) store(layer, iz, ix, c, tails[std::size_t(layer * nt + c)] / env);
         }
       }
       ++done;

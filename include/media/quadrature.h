@@ -16,6 +16,7 @@
 #include <climits>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -278,6 +279,186 @@ Result gauss_kronrod(F&& f, double a, double b, double rel_tol = 1e-13, double a
   }
   if (!std::isfinite(value) || !std::isfinite(error)) return fail_nan();
   return {sign * value, error, evaluations, error <= std::max(abs_tol, rel_tol * std::abs(value))};
+}
+
+// ---- Adaptive Gauss–Kronrod of a vector-valued integrand, one shared subdivision ----------------
+//
+// gauss_kronrod_n(f, n, points, rel_tol, abs_tol, max_intervals, value, error) integrates the n
+// components of f over [points.front(), points.back()] at once — the breakpoints, finite and
+// non-decreasing, give the first intervals (equal neighbours are skipped) — where f(x, out) writes
+// f_0(x) … f_{n−1}(x) to out[0..n).
+// For integrands that share their expensive part (MediumLut::build: one exponential and the phase
+// terms feed every layer and term of a texel) this evaluates it once per node instead of once per
+// component.  Every component gets the same K15 estimate and the same error model per interval as
+// gauss_kronrod; the interval bisected next is the one with the largest error relative to its
+// component's current tolerance, max_k err_k / max(abs_tol, rel_tol |V_k|); the rule stops when
+// every component meets  E_k ≤ max(abs_tol, rel_tol |V_k|)  (V_k, E_k: the sums over the
+// intervals), or when no interval can improve, or at max_intervals.  A component's result is
+// therefore at least as well converged as gauss_kronrod alone would leave it (the shared
+// subdivision is a refinement of what that component needs), not bit-identical to it.
+// value[k], error[k] (error may be null) receive V_k and E_k.  Returns whether every component
+// converged; a non-finite value anywhere gives NaN values, +inf errors and false.  Bad arguments
+// (n < 1, fewer than 2 points, a point NaN or infinite or below its predecessor, tolerances as
+// gauss_kronrod) throw media::ValidationError naming the field.  max_intervals counts the
+// bisections plus the first intervals.
+template <class F>
+bool gauss_kronrod_n(F&& f, int n, std::span<const double> points, double rel_tol, double abs_tol,
+                     int max_intervals, double* value, double* error = nullptr) {
+  if (n < 1) fail("gauss_kronrod_n.n", static_cast<double>(n), "must be >= 1");
+  if (points.size() < 2) fail("gauss_kronrod_n.points.size", static_cast<double>(points.size()), "must be >= 2");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    auto field = [i] { return "gauss_kronrod_n.points[" + std::to_string(i) + "]"; };
+    if (!std::isfinite(points[i])) fail(field(), points[i], "must be finite");
+    if (i > 0 && points[i] < points[i - 1]) fail(field(), points[i], "must be >= the point before it");
+  }
+  detail::check_tolerances("gauss_kronrod_n", rel_tol, abs_tol);
+  if (max_intervals < 1) fail("gauss_kronrod_n.max_intervals", static_cast<double>(max_intervals), "must be >= 1");
+  const std::size_t un = static_cast<std::size_t>(n);
+  auto finish = [&](const double* v, const double* e, bool ok) {
+    for (std::size_t k = 0; k < un; ++k) {
+      value[k] = v[k];
+      if (error) error[k] = e[k];
+    }
+    return ok;
+  };
+  // Per interval: [lo, hi], then n values, n errors and a floored flag per component.
+  struct Interval {
+    double lo, hi, key;
+    std::size_t slot;  // index of its values/errors in the flat arrays
+  };
+  std::vector<double> vals, errs;
+  std::vector<char> floored;
+  std::vector<std::size_t> free_slots;
+  std::vector<double> fc(un), f1(7 * un), f2(7 * un);
+  bool bad = false;
+  auto eval = [&](double x, double* out) {
+    f(x, out);
+    for (std::size_t k = 0; k < un; ++k) {
+      if (!std::isfinite(out[k])) bad = true;
+    }
+  };
+  // K15 on [lo, hi] for every component (the arithmetic of detail::kronrod15, per component).
+  auto kronrod = [&](double lo, double hi) -> std::size_t {
+    std::size_t slot;
+    if (!free_slots.empty()) {
+      slot = free_slots.back();
+      free_slots.pop_back();
+    } else {
+      slot = floored.size();
+      vals.resize(vals.size() + un);
+      errs.resize(errs.size() + un);
+      floored.resize(floored.size() + 1);
+    }
+    const double centre = 0.5 * lo + 0.5 * hi, half = 0.5 * hi - 0.5 * lo;
+    eval(centre, fc.data());
+    for (int j = 0; j < 7; ++j) {
+      const double dx = half * detail::kronrod15_x[j];
+      eval(centre - dx, &f1[static_cast<std::size_t>(j) * un]);
+      eval(centre + dx, &f2[static_cast<std::size_t>(j) * un]);
+    }
+    bool all_floored = true;
+    for (std::size_t k = 0; k < un; ++k) {
+      double g = fc[k] * detail::gauss7_w[3], kr = fc[k] * detail::kronrod15_w[7], ab = std::abs(kr);
+      for (int j = 0; j < 7; ++j) {
+        const double a1 = f1[static_cast<std::size_t>(j) * un + k], a2 = f2[static_cast<std::size_t>(j) * un + k];
+        kr += detail::kronrod15_w[j] * (a1 + a2);
+        ab += detail::kronrod15_w[j] * (std::abs(a1) + std::abs(a2));
+        if (j % 2 == 1) g += detail::gauss7_w[j / 2] * (a1 + a2);
+      }
+      const double mean = 0.5 * kr;
+      double asc = detail::kronrod15_w[7] * std::abs(fc[k] - mean);
+      for (int j = 0; j < 7; ++j) {
+        asc += detail::kronrod15_w[j] * (std::abs(f1[static_cast<std::size_t>(j) * un + k] - mean) +
+                                         std::abs(f2[static_cast<std::size_t>(j) * un + k] - mean));
+      }
+      const double scale = std::abs(half);
+      asc *= scale;
+      ab *= scale;
+      double err = std::abs((kr - g) * half);
+      if (asc != 0.0 && err != 0.0) err = asc * std::min(1.0, std::pow(200.0 * err / asc, 1.5));
+      const double floor = 50.0 * DBL_EPSILON * ab;
+      if (!(err > floor)) {
+        err = floor;
+      } else {
+        all_floored = false;
+      }
+      vals[slot * un + k] = kr * half;
+      errs[slot * un + k] = err;
+    }
+    floored[slot] = all_floored;
+    return slot;
+  };
+  std::vector<double> total_v(un), total_e(un);
+  std::vector<Interval> heap, done;
+  auto by_key = [](const Interval& x, const Interval& y) { return x.key < y.key; };
+  auto tol = [&](std::size_t k) { return std::max(abs_tol, rel_tol * std::abs(total_v[k])); };
+  auto totals = [&]() {
+    for (std::size_t k = 0; k < un; ++k) {
+      detail::CompensatedSum<double> v, e;
+      for (const auto& s : heap) v.add(vals[s.slot * un + k]), e.add(errs[s.slot * un + k]);
+      for (const auto& s : done) v.add(vals[s.slot * un + k]), e.add(errs[s.slot * un + k]);
+      total_v[k] = v.value();
+      total_e[k] = e.value();
+    }
+  };
+  auto key_of = [&](std::size_t slot) {
+    double key = 0.0;
+    for (std::size_t k = 0; k < un; ++k) key = std::max(key, errs[slot * un + k] / tol(k));
+    return key;
+  };
+  auto add = [&](double lo, double hi, std::size_t slot) {
+    const double mid = 0.5 * lo + 0.5 * hi;
+    const Interval s{lo, hi, key_of(slot), slot};
+    if (floored[slot] || !(lo < mid && mid < hi) ||
+        (hi - lo) <= 128.0 * DBL_EPSILON * std::max(std::abs(lo), std::abs(hi))) {
+      done.push_back(s);
+    } else {
+      heap.push_back(s);
+      std::push_heap(heap.begin(), heap.end(), by_key);
+    }
+  };
+  auto converged = [&]() {
+    for (std::size_t k = 0; k < un; ++k) {
+      if (total_e[k] > tol(k)) return false;
+    }
+    return true;
+  };
+  auto fail_nan = [&]() {
+    std::vector<double> nan(un, std::numeric_limits<double>::quiet_NaN()),
+        inf(un, std::numeric_limits<double>::infinity());
+    return finish(nan.data(), inf.data(), false);
+  };
+
+  int intervals = 0;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    if (!(points[i + 1] > points[i])) continue;
+    add(points[i], points[i + 1], kronrod(points[i], points[i + 1]));
+    if (bad) return fail_nan();
+    ++intervals;
+  }
+  totals();
+  // The first intervals were keyed before any total existed: key them against the totals.
+  for (Interval& s : heap) s.key = key_of(s.slot);
+  std::make_heap(heap.begin(), heap.end(), by_key);
+  while (!converged() && intervals < max_intervals && !heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), by_key);
+    const Interval s = heap.back();
+    heap.pop_back();
+    free_slots.push_back(s.slot);
+    const double mid = 0.5 * s.lo + 0.5 * s.hi;
+    // The left half may reuse the parent's slot: the parent's numbers are no longer needed.
+    const std::size_t left = kronrod(s.lo, mid);
+    add(s.lo, mid, left);
+    const std::size_t right = kronrod(mid, s.hi);
+    add(mid, s.hi, right);
+    if (bad) return fail_nan();
+    ++intervals;
+    totals();
+  }
+  for (std::size_t k = 0; k < un; ++k) {
+    if (!std::isfinite(total_v[k]) || !std::isfinite(total_e[k])) return fail_nan();
+  }
+  return finish(total_v.data(), total_e.data(), converged());
 }
 
 // ---- Tanh-sinh (double-exponential) quadrature ----------------------------------------------------
