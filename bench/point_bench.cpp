@@ -3,7 +3,9 @@
 // accuracy, all on the same rays in the same run.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <random>
+#include <utility>
 #include <thread>
 #include <vector>
 
@@ -32,6 +34,56 @@ void BM_Bake(benchmark::State& state) {
 }
 BENCHMARK(BM_Bake)->Args({256, 1})->Args({256, 0})->Args({512, 1})->Args({512, 0})->Args({1024, 0})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The spotlight table's texels (3 layers × the medium's 2 terms): MediumLut::build's joint rule
+// (compute_point_tails, one shared subdivision) against the per-layer, per-term scalar rule it
+// replaced, on the same 512 (u, y) texels of a 128 × 32 grid over the table's range.
+std::vector<std::pair<double, double>> texel_uy() {
+  std::vector<std::pair<double, double>> out;
+  media::MediumLut shape = media::MediumLut::build(medium(), [] {
+    media::LutOptions o;
+    o.nx = 8;
+    o.nz = 8;
+    o.spot_layers = false;
+    return o;
+  }());
+  const double wp = media::MediumLut::peak_width_for(medium());
+  for (int iz = 0; iz < 31; iz += 2) {
+    for (int ix = 0; ix < 127; ix += 4) {
+      const double y = shape.y_from_x(double(ix) / 127.0);
+      out.emplace_back(media::kernels::point_lut_u_from_zy(double(iz) / 31.0, y, wp), y);
+    }
+  }
+  return out;
+}
+
+void BM_SpotTexelsJoint(benchmark::State& state) {
+  static const auto uy = texel_uy();
+  double t[6];
+  for (auto _ : state) {
+    for (const auto& [u, y] : uy) {
+      media::compute_point_tails(medium(), 3, u, y, t);
+      benchmark::DoNotOptimize(t[0]);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(uy.size()));
+}
+BENCHMARK(BM_SpotTexelsJoint)->Unit(benchmark::kMillisecond);
+
+void BM_SpotTexelsPerLayer(benchmark::State& state) {
+  static const auto uy = texel_uy();
+  for (auto _ : state) {
+    for (const auto& [u, y] : uy) {
+      for (int layer = 0; layer < 3; ++layer) {
+        for (const media::PhaseTerm& term : medium().terms()) {
+          benchmark::DoNotOptimize(media::compute_point_tail(term.phase, medium().mode(), layer, u, y));
+        }
+      }
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(uy.size()));
+}
+BENCHMARK(BM_SpotTexelsPerLayer)->Unit(benchmark::kMillisecond);
 
 struct Ray {
   media::PointLight light;
@@ -179,5 +231,7 @@ int main(int argc, char** argv) {
                            "bake speed-up, all threads vs one (256x64)");
   polyvol_bench::add_ratio("BM_Bake/512/0/iterations:1", "BM_Bake/512/1/iterations:1",
                            "bake speed-up, all threads vs one (512x128)");
+  polyvol_bench::add_ratio("BM_SpotTexelsJoint", "BM_SpotTexelsPerLayer",
+                           "spot-table texels (3 layers x 2 terms): one shared subdivision vs per layer and term");
   return polyvol_bench::run(argc, argv);
 }

@@ -7,9 +7,12 @@
 #                       [SCOPE PRIVATE|PUBLIC|INTERFACE])  # include-path scope, default PRIVATE
 #
 # Each shader is compiled by glslc (found once as GLSLC) with
-#   --target-env=vulkan1.2 -I ${PROJECT_SOURCE_DIR}/include [-I dirs] [-D defines] -MD -MF <dep>
+#   --target-env=vulkan1.2 -O -I ${PROJECT_SOURCE_DIR}/include [-I dirs] [-D defines] -MD -MF <dep>
 # (vulkan1.2: runs on every 1.3 device without maintenance4; the shader stage comes from the file
-# extension, e.g. .comp).  The -MD depfile makes every #include'd file — the kernel headers under
+# extension, e.g. .comp).  -O: spirv-opt's performance passes (inlining, dead-code and constant
+# folding, which keep IEEE semantics and `precise`) run once here instead of in every driver:
+# lavapipe's pipeline creation for the ~150 KB in-scatter fragment shaders fell ~3x with them
+# (a VolumetricContext ~1.1 s -> ~0.3 s), and every GPU test's result stayed within its bar.  The -MD depfile makes every #include'd file — the kernel headers under
 # include/media/kernels, media/gpu_structs.h, local .glsl files — a dependency, so editing a kernel
 # recompiles exactly the shaders that use it.
 #

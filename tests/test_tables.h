@@ -1,7 +1,8 @@
 // Default-size (2048 × 512) medium tables shared by the precision tests.
 //
-// Baking one costs ~20 s per phase term and layer on two cores (point_lut.h: one adaptive
-// Gauss–Kronrod tail integral per texel), ~5× that under ASan + UBSan, and several tests need
+// Baking one costs ~7 s per phase term on two cores, ~11 s for a two-term spotlight table
+// (point_lut.h: adaptive Gauss–Kronrod tail integrals per texel, every layer and term of a texel
+// on one subdivision), ~5× that under ASan + UBSan, and several tests need
 // the same ones.  So the tables are baked ONCE per ctest run by `bake_test_tables` (the ctest
 // fixture `test_tables`, tests/CMakeLists.txt) into $POLYVOL_TEST_TABLES/<key>.exr with the
 // product's own LUT file format (lut/lut_file.h: lossless, so a loaded table is bit-identical to
