@@ -199,20 +199,22 @@ inline int point_tail_cuts(double u, double y, double xi, double (&cuts)[6]) {
   return n;
 }
 
+// The tail integrand's exponential e^{−u (y(x) − y(ξ))} at x, y(x) − y(ξ) as detail::y_difference
+// computes it, with the ξ factor cos_a0 = cos(π/4 + ξ/2) hoisted out (the same operations, so the
+// same bits).  Shared by compute_point_tail and compute_point_tails.
+inline double point_tail_decay(double u, double xi, double cos_a0, double x) {
+  if (!(u > 0.0)) return 1.0;
+  const double c = std::cos(0.25 * MEDIA_PI + 0.5 * x) * cos_a0;
+  return c > 0.0 ? std::exp(-u * (std::sin(0.5 * (x - xi)) / c)) : 0.0;
+}
+
 }  // namespace detail
 
 inline double compute_point_tail(const PhaseFunction& p, PhaseMode mode, int layer, double u, double y) {
   const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
-  // y(x) − y(ξ) as detail::y_difference computes it, with the ξ factor cos(π/4 + ξ/2) hoisted out
-  // of the integrand (the same operations, so the same bits).
   const double cos_a0 = std::cos(0.25 * MEDIA_PI + 0.5 * xi);
   auto f = [&](double x) {
-    double e = 1.0;
-    if (u > 0.0) {
-      const double c = std::cos(0.25 * MEDIA_PI + 0.5 * x) * cos_a0;
-      e = c > 0.0 ? std::exp(-u * (std::sin(0.5 * (x - xi)) / c)) : 0.0;
-    }
-    return p.evaluate(-std::sin(x), mode) * detail::tail_weight(layer, x) * e;
+    return p.evaluate(-std::sin(x), mode) * detail::tail_weight(layer, x) * detail::point_tail_decay(u, xi, cos_a0, x);
   };
   double cuts[6];
   const int n = detail::point_tail_cuts(u, y, xi, cuts);
@@ -235,13 +237,9 @@ inline void compute_point_tails(const Medium& m, int layers, double u, double y,
     return;
   }
   const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
-  const double cos_a0 = std::cos(0.25 * MEDIA_PI + 0.5 * xi);  // as in compute_point_tail
+  const double cos_a0 = std::cos(0.25 * MEDIA_PI + 0.5 * xi);
   auto f = [&](double x, double* o) {
-    double e = 1.0;
-    if (u > 0.0) {
-      const double c = std::cos(0.25 * MEDIA_PI + 0.5 * x) * cos_a0;
-      e = c > 0.0 ? std::exp(-u * (std::sin(0.5 * (x - xi)) / c)) : 0.0;
-    }
+    const double e = detail::point_tail_decay(u, xi, cos_a0, x);
     const double sx = std::sin(x), cx = layers == 3 ? std::cos(x) : 0.0;
     for (std::size_t c = 0; c < nt; ++c) {
       const double pe = terms[c].phase.evaluate(-sx, mode) * e;

@@ -96,29 +96,25 @@ struct Segment {
   bool floored;
 };
 
-template <class G>
-Segment kronrod15(G& g, double lo, double hi) {
-  const double centre = 0.5 * lo + 0.5 * hi;
-  const double half = 0.5 * hi - 0.5 * lo;
-  double fv1[7], fv2[7];
-  const double fc = g(centre);
+// The K15 estimate, its G7-based error model and the rounding floor from the 15 values on an
+// interval of half-width `half`: fc at the centre, f1[j·stride] / f2[j·stride] at centre ∓ half·x_j
+// (stride: the layout of gauss_kronrod_n's components).  Returns whether the error sits on the
+// floor.  One formula for the scalar and the vector rule.
+inline bool kronrod15_rule(double fc, const double* f1, const double* f2, std::size_t stride, double half,
+                           double& value, double& error) {
   double resg = fc * gauss7_w[3];
   double resk = fc * kronrod15_w[7];
   double resabs = std::abs(resk);
-  for (int j = 0; j < 7; ++j) {
-    const double dx = half * kronrod15_x[j];
-    const double f1 = g(centre - dx);
-    const double f2 = g(centre + dx);
-    fv1[j] = f1;
-    fv2[j] = f2;
-    resk += kronrod15_w[j] * (f1 + f2);
-    resabs += kronrod15_w[j] * (std::abs(f1) + std::abs(f2));
-    if (j % 2 == 1) resg += gauss7_w[j / 2] * (f1 + f2);
+  for (std::size_t j = 0; j < 7; ++j) {
+    const double a1 = f1[j * stride], a2 = f2[j * stride];
+    resk += kronrod15_w[j] * (a1 + a2);
+    resabs += kronrod15_w[j] * (std::abs(a1) + std::abs(a2));
+    if (j % 2 == 1) resg += gauss7_w[j / 2] * (a1 + a2);
   }
   const double mean = 0.5 * resk;
   double resasc = kronrod15_w[7] * std::abs(fc - mean);
-  for (int j = 0; j < 7; ++j) {
-    resasc += kronrod15_w[j] * (std::abs(fv1[j] - mean) + std::abs(fv2[j] - mean));
+  for (std::size_t j = 0; j < 7; ++j) {
+    resasc += kronrod15_w[j] * (std::abs(f1[j * stride] - mean) + std::abs(f2[j * stride] - mean));
   }
   const double scale = std::abs(half);
   resasc *= scale;
@@ -127,8 +123,25 @@ Segment kronrod15(G& g, double lo, double hi) {
   if (resasc != 0.0 && err != 0.0) err = resasc * std::min(1.0, std::pow(200.0 * err / resasc, 1.5));
   const double floor = 50.0 * DBL_EPSILON * resabs;
   const bool floored = !(err > floor);
-  if (floored) err = floor;
-  return {lo, hi, resk * half, err, floored};
+  value = resk * half;
+  error = floored ? floor : err;
+  return floored;
+}
+
+template <class G>
+Segment kronrod15(G& g, double lo, double hi) {
+  const double centre = 0.5 * lo + 0.5 * hi;
+  const double half = 0.5 * hi - 0.5 * lo;
+  double fv1[7], fv2[7];
+  const double fc = g(centre);
+  for (int j = 0; j < 7; ++j) {
+    const double dx = half * kronrod15_x[j];
+    fv1[j] = g(centre - dx);
+    fv2[j] = g(centre + dx);
+  }
+  Segment s{lo, hi, 0.0, 0.0, false};
+  s.floored = kronrod15_rule(fc, fv1, fv2, 1, half, s.value, s.error);
+  return s;
 }
 
 inline void check_bound(const char* field, double v) {
@@ -349,41 +362,18 @@ bool gauss_kronrod_n(F&& f, int n, std::span<const double> points, double rel_to
       errs.resize(errs.size() + un);
       floored.resize(floored.size() + 1);
     }
-    const double centre = 0.5 * lo + 0.5 * hi, half = 0.5 * hi - 0.5 * lo;
+    const double centre = 0.5 * lo + 0.5 * hi, half_width = 0.5 * hi - 0.5 * lo;
     eval(centre, fc.data());
     for (int j = 0; j < 7; ++j) {
-      const double dx = half * detail::kronrod15_x[j];
+      const double dx = half_width * detail::kronrod15_x[j];
       eval(centre - dx, &f1[static_cast<std::size_t>(j) * un]);
       eval(centre + dx, &f2[static_cast<std::size_t>(j) * un]);
     }
     bool all_floored = true;
     for (std::size_t k = 0; k < un; ++k) {
-      double g = fc[k] * detail::gauss7_w[3], kr = fc[k] * detail::kronrod15_w[7], ab = std::abs(kr);
-      for (int j = 0; j < 7; ++j) {
-        const double a1 = f1[static_cast<std::size_t>(j) * un + k], a2 = f2[static_cast<std::size_t>(j) * un + k];
-        kr += detail::kronrod15_w[j] * (a1 + a2);
-        ab += detail::kronrod15_w[j] * (std::abs(a1) + std::abs(a2));
-        if (j % 2 == 1) g += detail::gauss7_w[j / 2] * (a1 + a2);
-      }
-      const double mean = 0.5 * kr;
-      double asc = detail::kronrod15_w[7] * std::abs(fc[k] - mean);
-      for (int j = 0; j < 7; ++j) {
-        asc += detail::kronrod15_w[j] * (std::abs(f1[static_cast<std::size_t>(j) * un + k] - mean) +
-                                         std::abs(f2[static_cast<std::size_t>(j) * un + k] - mean));
-      }
-      const double scale = std::abs(half);
-      asc *= scale;
-      ab *= scale;
-      double err = std::abs((kr - g) * half);
-      if (asc != 0.0 && err != 0.0) err = asc * std::min(1.0, std::pow(200.0 * err / asc, 1.5));
-      const double floor = 50.0 * DBL_EPSILON * ab;
-      if (!(err > floor)) {
-        err = floor;
-      } else {
+      if (!detail::kronrod15_rule(fc[k], &f1[k], &f2[k], un, half_width, vals[slot * un + k], errs[slot * un + k])) {
         all_floored = false;
       }
-      vals[slot * un + k] = kr * half;
-      errs[slot * un + k] = err;
     }
     floored[slot] = all_floored;
     return slot;
