@@ -110,110 +110,116 @@ float spot_custom_integral(int c, float av, float aw, float co, float n, float d
   return sum;
 }
 
-// Spotlight, custom falloff N over the clipped [t_a, t_b]: media::inscatter_spot (custom).
-vec3 spot_custom_segment(vec3 v, float t_a, float t_b) {
+// Spotlight over the clipped [t_a, t_b] (a falloff; media::inscatter_spot):
+//  - fixed falloff (N = 1) without a table: the three tails per endpoint, with media's
+//    conditioning test (4·κ_limit); a channel that fails it falls back to the custom rule, N = 1;
+//  - custom falloff N: the custom rule;
+//  - either with an attenuation table (media/spot.h inscatter_spot_custom_clipped with an
+//    attenuation): the custom rule on the pieces within the table's range, split at the inverse
+//    polynomial's clamp radius, each with A(r) r² at the nodes (fixed: N = 1, light.spot.x).
+// One function with ONE call of spot_custom_integral: the driver inlines every call site, and
+// each site of that rule (with its phase evaluation) was ~15 % of the shader's compile time.
+vec3 spot_segment(vec3 v, float t_a, float t_b) {
   if (!(t_b > t_a)) return vec3(0.0);
   float h, ya, yb, pa, pb, dy;
   point_segment_geometry(vec3(0.0), v, light.position.xyz, light.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
   float t0 = dot(light.position.xyz, v);
   float av, aw;
   spot_frame(v, av, aw);
+  float co = light.axis.w;
+  bool table = light_has_table();
+  bool tails = !table && light.params.y != MEDIA_GPU_FALLOFF_CUSTOM;
   vec3 out_l = vec3(0.0);
-  if (light_has_table()) {
-    // media/spot.h inscatter_spot_custom_clipped with an attenuation: the pieces within the
-    // table's range, split at the inverse polynomial's clamp radius, each with A(r) r² at the
-    // nodes (fixed: N = 1, light.spot.x).
-    GpuLightTable g = light_table.header;
-    float d[4];
-    int np = spot_range_pieces(h, g.radii.y, g.att_radii.y, t_a - t0, t_b - t0, false, d[0], d[1], d[2], d[3]);
-    for (int k = 0; k < np; ++k) {
-      float dk = d[k], dk1 = d[k + 1];
-      // The segment's own Δt where the piece keeps both of its ends.
-      float dt = np == 1 && dk == t_a - t0 && dk1 == t_b - t0 ? t_b - t_a : dk1 - dk;
-      float ra = sqrt(h * h + dk * dk);
-      for (int c = 0; c < 3; ++c) {
-        float st = medium.sigma_t[c];
-        float ea = transmittance(st, (t0 + dk) + ra);
-        if (ea == 0.0) continue;
-        out_l[c] += light.intensity[c] * ea *
-                    spot_custom_integral(c, av, aw, light.axis.w, light.spot.x, dk, dk1, dt, h, st * h, g.config.x, g.att) / h;
+  bool rule[3] = bool[3](true, true, true);  // channels left to the custom rule
+  if (tails) {
+    float inv = 1.0 / (1.0 - co);
+    float w = medium.lut_shape.x, wb = medium.lut_shape.y;
+    float xs[2] = float[2](point_lut_x_from_y(ya, w, wb), point_lut_x_from_y(yb, w, wb));
+    float ys[2] = float[2](ya, yb);
+    float ps[2] = float[2](pa, pb);
+    for (int c = 0; c < 3; ++c) {
+      float st = medium.sigma_t[c];
+      float u = st * h;
+      float val[2] = float[2](0.0, 0.0), mag[2] = float[2](0.0, 0.0);
+      for (int e = 0; e < 2; ++e) {
+        float ee = transmittance(st, ps[e]);
+        if (ee == 0.0) continue;
+        float z = point_lut_z_from_uy(u, ys[e], w);
+        float a1, as, ac;
+        float r1 = medium_lut_weighted(0, xs[e], z, c, a1);
+        float rs = medium_lut_weighted(1, xs[e], z, c, as);
+        float rc = medium_lut_weighted(2, xs[e], z, c, ac);
+        float fe = ee * point_lut_envelope(u, ys[e], w) * inv;
+        float m_e;
+        val[e] = spot_fixed_endpoint(fe, av, aw, co, r1, rs, rc, a1, as, ac, m_e);
+        mag[e] = m_e;
+      }
+      float l;
+      if (spot_fixed_combine(val[0], mag[0], val[1], mag[1], MEDIA_VOLUME_KAPPA_LIMIT, l)) {
+        out_l[c] = light.intensity[c] * l / h;
+        rule[c] = false;
       }
     }
-    return out_l;
+    if (!rule[0] && !rule[1] && !rule[2]) return out_l;
   }
-  for (int c = 0; c < 3; ++c) {
-    float st = medium.sigma_t[c];
-    float ea = transmittance(st, pa);
-    if (ea == 0.0) continue;
-    out_l[c] = light.intensity[c] * ea *
-               spot_custom_integral(c, av, aw, light.axis.w, light.spot.x, t_a - t0, t_b - t0, t_b - t_a, h, st * h,
-                                    MEDIA_ATTENUATION_INVERSE_SQUARE, vec4(0.0)) / h;
+  // The custom rule: one piece [t_a, t_b] with inverse-square attenuation, or the table's pieces.
+  float d[4];
+  int np = 1, att_kind = MEDIA_ATTENUATION_INVERSE_SQUARE;
+  vec4 att = vec4(0.0);
+  d[0] = t_a - t0;
+  d[1] = t_b - t0;
+  if (table) {
+    GpuLightTable g = light_table.header;
+    np = spot_range_pieces(h, g.radii.y, g.att_radii.y, t_a - t0, t_b - t0, false, d[0], d[1], d[2], d[3]);
+    att_kind = g.config.x;
+    att = g.att;
+  }
+  float n = tails ? 1.0 : light.spot.x;
+  for (int k = 0; k < np; ++k) {
+    float dk = d[k], dk1 = d[k + 1];
+    // The segment's own Δt where the piece keeps both of its ends (always without a table).
+    float dt = np == 1 && dk == t_a - t0 && dk1 == t_b - t0 ? t_b - t_a : dk1 - dk;
+    float ra = sqrt(h * h + dk * dk);
+    for (int c = 0; c < 3; ++c) {
+      if (!rule[c]) continue;
+      float st = medium.sigma_t[c];
+      float ea = transmittance(st, table ? (t0 + dk) + ra : pa);
+      if (ea == 0.0) continue;
+      float q = spot_custom_integral(c, av, aw, co, n, dk, dk1, dt, h, st * h, att_kind, att);
+      // (The tails' fallback keeps its own product order, ea·∫ first.)
+      out_l[c] += tails ? light.intensity[c] * (ea * q) / h : light.intensity[c] * ea * q / h;
+    }
   }
   return out_l;
 }
 
-// Spotlight, fixed falloff (N = 1) over the clipped [t_a, t_b]: media::inscatter_spot's three
-// tails per endpoint, with its conditioning test (4·κ_limit) and its fallback (the custom rule
-// with N = 1).
-vec3 spot_fixed_segment(vec3 v, float t_a, float t_b) {
-  if (!(t_b > t_a)) return vec3(0.0);
-  float h, ya, yb, pa, pb, dy;
-  point_segment_geometry(vec3(0.0), v, light.position.xyz, light.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
-  float t0 = dot(light.position.xyz, v);
-  float av, aw;
-  spot_frame(v, av, aw);
-  float co = light.axis.w, inv = 1.0 / (1.0 - co);
-  float w = medium.lut_shape.x, wb = medium.lut_shape.y;
-  float xs[2] = float[2](point_lut_x_from_y(ya, w, wb), point_lut_x_from_y(yb, w, wb));
-  float ys[2] = float[2](ya, yb);
-  float ps[2] = float[2](pa, pb);
-  vec3 out_l;
+// Directional light: L(0 → t), or with `slice` L(t_a → clamp(t, t_a, t_b)) (a cascade's slice,
+// below).  One call site of the phase sum for both (every call site is compiled separately).
+vec3 directional_inscatter(vec3 v, float t, bool slice, float ta, float tb) {
+  float mu = -dot(v, light.axis.xyz);  // μ = −v·l (DESIGN.md §4.2)
+  vec3 l;
   for (int c = 0; c < 3; ++c) {
-    float st = medium.sigma_t[c];
-    float u = st * h;
-    float val[2] = float[2](0.0, 0.0), mag[2] = float[2](0.0, 0.0);
-    for (int e = 0; e < 2; ++e) {
-      float ee = transmittance(st, ps[e]);
-      if (ee == 0.0) continue;
-      float z = point_lut_z_from_uy(u, ys[e], w);
-      float a1, as, ac;
-      float r1 = medium_lut_weighted(0, xs[e], z, c, a1);
-      float rs = medium_lut_weighted(1, xs[e], z, c, as);
-      float rc = medium_lut_weighted(2, xs[e], z, c, ac);
-      float fe = ee * point_lut_envelope(u, ys[e], w) * inv;
-      float m_e;
-      val[e] = spot_fixed_endpoint(fe, av, aw, co, r1, rs, rc, a1, as, ac, m_e);
-      mag[e] = m_e;
-    }
-    float l;
-    if (!spot_fixed_combine(val[0], mag[0], val[1], mag[1], MEDIA_VOLUME_KAPPA_LIMIT, l)) {
-      l = transmittance(st, pa) * spot_custom_integral(c, av, aw, co, 1.0, t_a - t0, t_b - t0, t_b - t_a, h, u,
-                                                       MEDIA_ATTENUATION_INVERSE_SQUARE, vec4(0.0));
-    }
-    out_l[c] = light.intensity[c] * l / h;
+    float p = media_point_sigma_s_phase(c, mu);
+    l[c] = slice ? inscatter_directional_slice(p, medium.sigma_t[c], t, ta, tb)
+                 : inscatter_directional(p, medium.sigma_t[c], t);
   }
-  return out_l;
+  return light.intensity.rgb * l;
 }
 
-// L_s(eye → t) along the unit pixel ray v.
-vec3 light_inscatter(vec3 v, float t) {
+// L_s(eye → t) along the unit pixel ray v, omni and spot lights.  One call site per segment rule
+// (the driver inlines every call: two sites of a rule would compile it twice).
+vec3 local_light_inscatter(vec3 v, float t) {
   int type = light.params.x;
-  if (type == MEDIA_VOLUME_LIGHT_DIRECTIONAL) {
-    vec3 l;
-    float mu = -dot(v, light.axis.xyz);  // μ = −v·l (DESIGN.md §4.2)
-    for (int c = 0; c < 3; ++c) l[c] = inscatter_directional(media_point_sigma_s_phase(c, mu), medium.sigma_t[c], t);
-    return light.intensity.rgb * l;
-  }
-  if (type == MEDIA_VOLUME_LIGHT_OMNI) return light_has_table() ? table_segment(v, 0.0, t) : point_segment(v, 0.0, t);
-  float c0, c1;
-  if (!clip_segment_to_cone_cs(vec3(0.0), v, 0.0, t, light.position.xyz, light.axis.xyz, light.axis.w,
+  float c0 = 0.0, c1 = t;
+  if (type != MEDIA_VOLUME_LIGHT_OMNI &&
+      !clip_segment_to_cone_cs(vec3(0.0), v, 0.0, t, light.position.xyz, light.axis.xyz, light.axis.w,
                                light.intensity.a, c0, c1)) {
     return vec3(0.0);
   }
-  if (light.params.y == MEDIA_GPU_FALLOFF_NONE) return light_has_table() ? table_segment(v, c0, c1) : point_segment(v, c0, c1);
-  // Custom, and fixed with a table (the rule with N = 1: light.spot.x).
-  if (light.params.y == MEDIA_GPU_FALLOFF_CUSTOM || light_has_table()) return spot_custom_segment(v, c0, c1);
-  return spot_fixed_segment(v, c0, c1);
+  if (type == MEDIA_VOLUME_LIGHT_OMNI || light.params.y == MEDIA_GPU_FALLOFF_NONE) {
+    return light_has_table() ? table_segment(v, c0, c1) : point_segment(v, c0, c1);
+  }
+  return spot_segment(v, c0, c1);
 }
 
 // ---- Cascaded directional shadow maps (ShadowMapKind::cascaded, media/vulkan/volumetric.h) ----
@@ -221,7 +227,7 @@ vec3 light_inscatter(vec3 v, float t) {
 // in-scatter restricted to the ray's part in the view-depth slice [d_k, d_{k+1}):
 // t_k = d_k / (f·v), f the viewer's clip-w row (eye-relative).  `precise` and one formula for
 // every pass: a pixel's faces and resolve see the same t_k bits.  Not cascaded
-// (cascade_axis.w = 0): light_inscatter unchanged.
+// (cascade_axis.w = 0): L(0 → t).
 float cascade_split(int k) { return light.cascade_splits[k / 4][k % 4]; }
 
 float cascade_ray_distance(vec3 v, float d) {
@@ -231,13 +237,12 @@ float cascade_ray_distance(vec3 v, float d) {
 }
 
 vec3 volume_inscatter(vec3 v, float t, int cascade) {
-  if (light.params.x != MEDIA_VOLUME_LIGHT_DIRECTIONAL || !(light.cascade_axis.w > 0.0)) return light_inscatter(v, t);
-  float ta = cascade_ray_distance(v, cascade_split(cascade));
-  float tb = cascade_ray_distance(v, cascade_split(cascade + 1));
-  float mu = -dot(v, light.axis.xyz);  // μ = −v·l (DESIGN.md §4.2)
-  vec3 l;
-  for (int c = 0; c < 3; ++c) {
-    l[c] = inscatter_directional_slice(media_point_sigma_s_phase(c, mu), medium.sigma_t[c], t, ta, tb);
+  if (light.params.x != MEDIA_VOLUME_LIGHT_DIRECTIONAL) return local_light_inscatter(v, t);
+  bool slice = light.cascade_axis.w > 0.0;
+  float ta = 0.0, tb = 0.0;
+  if (slice) {
+    ta = cascade_ray_distance(v, cascade_split(cascade));
+    tb = cascade_ray_distance(v, cascade_split(cascade + 1));
   }
-  return light.intensity.rgb * l;
+  return directional_inscatter(v, t, slice, ta, tb);
 }
