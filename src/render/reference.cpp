@@ -132,6 +132,14 @@ void LitFace::lit_intervals(glm::dvec3 o, glm::dvec3 v, double t0, double t1,
       double tr = t_of(std::clamp(lr, l0, l1));
       double lo = tl0, hi = tl1;
       if (lit_t(lo) == lit0 && lit_t(hi) == lit1) {
+        // The linear root is good to rounding, so first try a bracket of 64 tol around it: ~6
+        // halvings instead of ~33 from the whole piece (same tolerance, same predicate; the wide
+        // bracket stays the fallback where rounding puts the predicate's transition elsewhere).
+        const double a = std::max(lo, tr - 64.0 * tol), b = std::min(hi, tr + 64.0 * tol);
+        if ((a == lo || lit_t(a) == lit0) && (b == hi || lit_t(b) == lit1)) {
+          lo = a;
+          hi = b;
+        }
         while (hi - lo > tol) {
           const double mid = 0.5 * (lo + hi);
           (lit_t(mid) == lit0 ? lo : hi) = mid;
