@@ -27,6 +27,9 @@ layout(set = 1, binding = 1) uniform sampler2DArray shadow_faces;
 #elif defined(ADAPTIVE_REFINE)
 layout(set = 1, binding = 1) uniform sampler2D shadow_map;
 #endif
+#ifdef ADAPTIVE_REFINE
+#include "volume_shadow_window.glsl"
+#endif
 layout(std430, set = 1, binding = 2) buffer Vertices { vec4 rel_position[]; } vertices;
 layout(std430, set = 2, binding = 0) buffer Levels { int level[]; } levels;
 layout(std430, set = 2, binding = 1) buffer Draws { uint word[]; } draws;  // VkDrawIndirectCommand per face
@@ -141,16 +144,8 @@ void main() {
   if (!used) return;
   int w = adaptive_footprint(L);
   bool reversed = light.shadow.w != 0.0;
-  float zeta = 0.0;
-  for (int v = max(y - w, 0); v <= min(y + w, ny() - 1); ++v)
-    for (int u = max(x - w, 0); u <= min(x + w, nx() - 1); ++u) {
-#ifdef VOLUME_CUBE
-      float d = texelFetch(shadow_faces, ivec3(u, v, face), 0).r;
-#else
-      float d = texelFetch(shadow_map, ivec2(u, v), 0).r;
-#endif
-      zeta = max(zeta, shadow_volume_texel_depth(d, light.shadow.z, reversed));
-    }
+  float zeta =
+      max_forward_depth(max(x - w, 0), min(x + w, nx() - 1), max(y - w, 0), min(y + w, ny() - 1), face, reversed);
   int i = x + 1, j = y + 1;
   vec2 unit = vec2(shadow_volume_vertex_unit(float(i), float(nx())), shadow_volume_vertex_unit(float(j), float(ny())));
   vec4 ndc = vec4(2.0 * unit - 1.0, shadow_volume_forward_depth(zeta, reversed), 1.0);

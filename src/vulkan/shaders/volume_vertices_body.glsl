@@ -21,6 +21,7 @@ layout(set = 1, binding = 1) uniform sampler2DArray shadow_faces;
 layout(set = 1, binding = 1) uniform sampler2D shadow_map;
 #endif
 layout(std430, set = 1, binding = 2) writeonly buffer Vertices { vec4 rel_position[]; } vertices;
+#include "volume_shadow_window.glsl"
 
 // Coarse grid (light.texels.z = 1, VolumeDesc::mesh_resolution < the map's size): grid vertex
 // k ∈ [1, n] sits at texel coordinate u_k = (k − 1)(N − 1)/(n − 1) of the N texels (the same
@@ -65,18 +66,7 @@ void main() {
     int tx = light.texels.x, ty = light.texels.y;
     int x0, x1, y0, y1;
     float ux = coarse_axis(i, nx, tx, x0, x1), uy = coarse_axis(j, ny, ty, y0, y1);
-    if (layer == 0) {
-      zeta = 0.0;
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-#ifdef VOLUME_CUBE
-          float d = texelFetch(shadow_faces, ivec3(x, y, face), 0).r;
-#else
-          float d = texelFetch(shadow_map, ivec2(x, y), 0).r;
-#endif
-          zeta = max(zeta, shadow_volume_texel_depth(d, light.shadow.z, reversed));
-        }
-    }
+    if (layer == 0) zeta = max_forward_depth(x0, x1, y0, y1, face, reversed);
     unit.x = i <= 0 ? 0.0 : (i >= nx + 1 ? 1.0 : (ux + 0.5) / float(tx));
     unit.y = j <= 0 ? 0.0 : (j >= ny + 1 ? 1.0 : (uy + 0.5) / float(ty));
   }
