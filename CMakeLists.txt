@@ -35,6 +35,16 @@ include(CMakePackageConfigHelpers)
 # Sanitizer flags for every target of a checking build tree (cmake/Sanitizers.cmake).
 include(cmake/Sanitizers.cmake OPTIONAL)
 
+# A configure prints polyvol's summary (at the end), not the dependencies' discovery: each
+# find_package(Ceres) prints ~20 status lines of its SuiteSparse search, and each
+# find_package(OpenEXR) reports that Debian 12's Imath exports a PyImath target whose library
+# only python3-imath installs (harmless: polyvol links Imath::Imath alone).  Warnings and errors
+# still print; `cmake --log-level=STATUS` (it takes precedence over this variable) shows it all.
+if(NOT DEFINED CMAKE_MESSAGE_LOG_LEVEL)
+  set(CMAKE_MESSAGE_LOG_LEVEL NOTICE)
+  set(polyvol_quiet_discovery ON)
+endif()
+
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 
@@ -63,6 +73,11 @@ target_compile_features(polyvol_media INTERFACE cxx_std_20)
 target_link_libraries(polyvol_media INTERFACE glm::glm)
 set_target_properties(polyvol_media PROPERTIES EXPORT_NAME media)
 
+# media/version.h from the project version, generated into the build tree's include/ directory
+# (installed with the other headers below).
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/media/version.h @ONLY)
+target_include_directories(polyvol_media INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+
 add_subdirectory(src)
 add_subdirectory(lut)
 
@@ -82,6 +97,7 @@ endif()
 
 # ---- install + export + package config -------------------------------------------------------
 install(DIRECTORY include/media DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/media/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/media)
 set(polyvol_exported polyvol_media polyvol_io polyvol_mie polyvol_lut)
 if(TARGET polyvol_fit)
   list(APPEND polyvol_exported polyvol_fit)
@@ -99,3 +115,29 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/polyvolConfigVersion.cmak
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/polyvolConfig.cmake ${PROJECT_BINARY_DIR}/polyvolConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/polyvol)
+
+# ---- configure summary --------------------------------------------------------------------------
+if(polyvol_quiet_discovery)
+  unset(CMAKE_MESSAGE_LOG_LEVEL)
+endif()
+set(polyvol_parts media io mie lut)
+foreach(part fit:polyvol_fit shadergen:polyvol_shadergen vulkan:polyvol_vulkan
+             render:polyvol_render_lib python:polyvol_python)
+  string(REPLACE ":" ";" part ${part})
+  list(GET part 1 target)
+  if(TARGET ${target})
+    list(GET part 0 name)
+    list(APPEND polyvol_parts ${name})
+  endif()
+endforeach()
+foreach(opt TOOLS TESTS BENCH FUZZ)
+  if(POLYVOL_${opt})
+    string(TOLOWER ${opt} opt_name)
+    list(APPEND polyvol_parts ${opt_name})
+  endif()
+endforeach()
+if(POLYVOL_SANITIZE)
+  list(APPEND polyvol_parts "sanitize=${POLYVOL_SANITIZE}")
+endif()
+list(JOIN polyvol_parts ", " polyvol_parts)
+message(STATUS "polyvol ${PROJECT_VERSION} (${CMAKE_BUILD_TYPE}): ${polyvol_parts}")

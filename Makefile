@@ -5,21 +5,28 @@ JOBS       ?= $(shell nproc)
 PYTHON     ?= /usr/bin/python3
 FUZZ_SECONDS ?= 60
 
-.PHONY: deps configure build demo test bench sanitize fuzz clean
+.PHONY: all deps configure build install-build demo test docs bench sanitize fuzz clean
+
+# Plain `make`: configure and build with what is installed (installs nothing; `make deps` does).
+all: build
 
 deps:
 	bash scripts/install-deps.sh
 
-configure: deps
+configure:
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPython_EXECUTABLE=$(PYTHON)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The build after installing what is missing: what demo, test and docs start from.
+install-build: deps
+	@$(MAKE) --no-print-directory build
+
 # The main job: the media presets table, then the default scene (dusty-room, a spotlight in fog)
 # rendered with the Vulkan polygonal light volumes (lavapipe when there is no GPU) into
 # build/demo/render/ (noscatter, inscatter, final .png/.exr, report.json), and the CPU preview.
-demo: build
+demo: install-build
 	$(BUILD)/bin/polyvol-media
 	mkdir -p $(BUILD)/demo
 	$(BUILD)/bin/polyvol-render --scene dusty-room --light spot --medium fog --size 640x360 --out $(BUILD)/demo/render
@@ -31,13 +38,22 @@ demo: build
 # in a second tree under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer on; it
 # reuses the plain tree's default-size test tables), then every libFuzzer target for
 # FUZZ_SECONDS each (docs/reliability.md has the budget).
-test: build
+test: install-build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	JOBS=$(JOBS) POLYVOL_TEST_TABLES_FROM=$(BUILD)/test_tables bash scripts/test-sanitizers.sh build-asan
 	JOBS=$(JOBS) bash scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
 
-bench: build
+bench: install-build
 	bash scripts/run-benchmarks.sh $(BUILD)
+
+# The API reference: Doxygen HTML from the public headers' comments into $(BUILD)/docs/html
+# (index.html); undocumented public API is listed as warnings in $(BUILD)/docs/warnings.log.
+docs: deps
+	@$(MAKE) --no-print-directory configure
+	mkdir -p $(BUILD)/docs
+	POLYVOL_DOCS_OUT=$(BUILD)/docs POLYVOL_BUILD=$(BUILD) doxygen docs/Doxyfile
+	@echo "make docs: $(BUILD)/docs/html/index.html; $$(grep -c 'warning:' $(BUILD)/docs/warnings.log) warnings in $(BUILD)/docs/warnings.log:"
+	@cat $(BUILD)/docs/warnings.log
 
 # The sanitizer and fuzzing steps of `make test` on their own.
 sanitize: deps

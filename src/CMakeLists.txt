@@ -1,4 +1,4 @@
-# Compiled parts of polyvol.  Each subfolder owns one job (DESIGN.md §2).
+# Compiled parts of polyvol.  Each subfolder owns one job (docs/design.md §2).
 
 # polyvol::io — medium JSON (nlohmann-json stays out of the public headers).
 add_library(polyvol_io STATIC io/medium_json.cpp io/atomic_write.cpp io/phase_curve_csv.cpp)

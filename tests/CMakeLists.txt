@@ -148,6 +148,10 @@ endif()
 if(TARGET mie_test)
   target_link_libraries(mie_test PRIVATE polyvol::mie)
 endif()
+if(TARGET version_test)  # media/version.h against the project version and CITATION.cff
+  target_compile_definitions(version_test PRIVATE POLYVOL_PROJECT_VERSION="${PROJECT_VERSION}"
+                             POLYVOL_CITATION_FILE="${PROJECT_SOURCE_DIR}/CITATION.cff")
+endif()
 
 # The kernel headers are valid GLSL: compile a compute shader that includes all of them.
 find_program(GLSLC glslc REQUIRED)

@@ -34,7 +34,7 @@ double reference(double sigma_s_phase, double sigma_t, double d, double k = 1.0,
 }
 
 TEST(Directional, ReferenceValue) {
-  // REFERENCES.md: σ_s = 0.01, σ_t = 0.015, d = 100, HG g = 0.6 at μ = 1 → 0.412142250504622.
+  // docs/references.md: σ_s = 0.01, σ_t = 0.015, d = 100, HG g = 0.6 at μ = 1 → 0.412142250504622.
   const double p = kernels::phase_hg(1.0, 0.6);
   EXPECT_LT(rel_err(p, 0.795774715459477), 1e-14);
   const double l = kernels::inscatter_directional(0.01 * p, 0.015, 100.0);

@@ -7,7 +7,7 @@
 //     and within 1e-7 of ±1, depths from 0 to 1e7 (and +∞ where allowed), rays grazing and
 //     exactly aligned with cone axes and generators, rays through lights and apexes, cone
 //     half-angles from 1e-6 rad to exactly 90°.  A NaN or Inf for valid input is counted; the
-//     count must be 0 (DESIGN.md §7).
+//     count must be 0 (docs/design.md §7).
 //  2. accuracy — on a random subsample (1e3–1e4 per kernel) the error against a reference in
 //     higher precision (long double closed forms, long double bisection of the CDFs, adaptive
 //     Gauss–Kronrod for normalisation and the table integrals) stays within the kernel's stated

@@ -332,7 +332,7 @@ TEST(LightTable, ChannelsWithoutScattering) {
   EXPECT_EQ(L.r + L.g + L.b, 0.0);
 }
 
-// ---- The 1/r² closed form (REFERENCES.md) -----------------------------------------------------------
+// ---- The 1/r² closed form (docs/references.md) -----------------------------------------------
 // No extinction (σ = 1e-13 per unit: e^{−σ(t + r)} = 1 to 4e-10 over the chord), isotropic phase:
 // L = I σ_s/(4π) ∫ dt/r² = I σ_s/(4π) · 2 atan(X/h)/h over the chord |x| ≤ X = √(R² − h²), half of it
 // from the closest approach on; and for the infinite line ∫ dt/r² = π/h — at h = R/1e5 the chord
@@ -354,7 +354,7 @@ TEST(LightTable, InverseSquareClosedForm) {
   EXPECT_LE(rel_err(t.lookup_segment(Rgb(1.0), h, 2.0 * R, 0.0, kInf).g / k, MEDIA_PI / h), 1e-5);
 }
 
-// Optically thick and the light behind the eye (DESIGN.md §4.3's trap: e^{−σ_t t0} would overflow
+// Optically thick, the light behind the eye (docs/design.md §4.3's trap: e^{−σ_t t0} would overflow
 // and the prefix difference cancel): σ_t R = 1e2 and 3e2, t0 down to −5R; the values underflow
 // gracefully to tiny positive numbers, never Inf/NaN, and stay within the bound.
 TEST(LightTable, ThickMediaAndLightBehind) {

@@ -75,7 +75,7 @@ TEST(Medium, RejectsBadTables) {
 }
 
 TEST(Presets, PublishedRayleighCoefficients) {
-  // REFERENCES.md (Bruneton 2017): 5.802339e-6, 1.355776e-5, 3.310001e-5 m⁻¹ at 680/550/440 nm,
+  // docs/references.md (Bruneton 2017): 5.802339e-6, 1.355776e-5, 3.310001e-5 m⁻¹, 680/550/440 nm,
   // given to 7 digits.
   const Medium air = presets::clear_air();
   EXPECT_LT(rel_err(air.sigma_s().r, 5.802339e-6), 1e-6);

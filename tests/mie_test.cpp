@@ -1,4 +1,4 @@
-// Lorenz–Mie solver (include/media/mie.h): published values (REFERENCES.md), an independent
+// Lorenz–Mie solver (include/media/mie.h): published values (docs/references.md), an independent
 // 40-digit evaluation, limits (Rayleigh, geometric optics, anomalous diffraction), energy and
 // optical-theorem identities, size distributions, polydisperse averages, RGB reduction, errors.
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Bohren & Huffman's example sphere: r = 0.525 µm at λ = 0.6328 µm, so x = 5.21282 (REFERENCES.md
+// Bohren & Huffman's example sphere: r = 0.525 µm at λ = 0.6328 µm, x = 5.21282 (docs/references.md
 // prints 5.213; the published digits belong to the exact ratio, and x = 5.213 misses them by 1e-4).
 const double kBhX = 2.0 * kPi * 0.525 / 0.6328;
 
@@ -37,7 +37,7 @@ void expect_published(double got, double published, double last_place, const cha
       << what << ": got " << format_value(got) << ", published " << published;
 }
 
-// ---- Published values (REFERENCES.md) -------------------------------------------------------------
+// ---- Published values (docs/references.md) ------------------------------------------------------
 
 TEST(MieReference, BohrenHuffmanSphere) {
   const Efficiencies e = compute_efficiencies({1.55, 0.0}, kBhX);

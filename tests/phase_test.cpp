@@ -1,4 +1,4 @@
-// Phase functions: normalisation, mean cosine, identities, published values (REFERENCES.md).
+// Phase functions: normalisation, mean cosine, identities, published values (docs/references.md).
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -60,7 +60,7 @@ TEST(Phase, MeanCosineMatchesClosedForm) {
 }
 
 TEST(Phase, MeanCosinePublishedValues) {
-  // REFERENCES.md: HG mean cosine is g; Cornette–Shanks 0.8436363636 at g = 0.8; Draine
+  // docs/references.md: HG mean cosine is g; Cornette–Shanks 0.8436363636 at g = 0.8; Draine
   // 0.7324137931 at g = 0.6, α = 5; Mie-Hazy 2/5 and Mie-Murky 8/17 exactly.  Published to 10
   // digits, so 1e-10 absolute.
   EXPECT_NEAR(PhaseFunction::henyey_greenstein(-0.3).mean_cosine(), -0.3, 0.0);
@@ -73,7 +73,7 @@ TEST(Phase, MeanCosinePublishedValues) {
 }
 
 TEST(Phase, PublishedValues) {
-  // REFERENCES.md values are given to 9–10 significant digits: relative 1e-9.
+  // docs/references.md values are given to 9–10 significant digits: relative 1e-9.
   EXPECT_LT(rel_err(kernels::phase_hg(1.0, 0.8), 3.58098622), 1e-8);
   EXPECT_LT(rel_err(kernels::phase_hg(0.0, 0.8), 0.01364039242), 1e-9);
   EXPECT_LT(rel_err(kernels::phase_hg(-1.0, 0.8), 0.004912189602), 1e-9);

@@ -125,7 +125,7 @@ TEST(PointLut, JointTailsMatchTheScalarRule) {
 }
 
 TEST(PointLut, InfiniteLineWithoutExtinction) {
-  // REFERENCES.md: no extinction, inverse square, infinite line at distance h: ∫ dt/r² = π/h.
+  // docs/references.md: no extinction, inverse square, infinite line at distance h: ∫ dt/r² = π/h.
   // Isotropic phase with σ_s → 0 (σ_t = 1e-12): L = I σ_s/(4π) · π/h.
   const Medium m({{PhaseFunction::isotropic(), Rgb(1e-12)}}, Rgb(0.0));
   LutOptions o;  // isotropic and u ≈ 0: R is linear-ish in x, a small table suffices

@@ -1,5 +1,5 @@
 // Tests for media/quadrature.h against independent references: exact moments, closed forms, the
-// Newton–Cotes facts of REFERENCES.md and the a-priori error formulas.
+// Newton–Cotes facts of docs/references.md and the a-priori error formulas.
 //
 // Notation for tolerances: u = DBL_EPSILON/2 (unit roundoff of double), u_f = FLT_EPSILON/2.
 #include <media/quadrature.h>
@@ -305,7 +305,7 @@ TEST(TanhSinh, NanIntegrandAndLevelBudget) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Newton–Cotes: REFERENCES.md facts.
+// Newton–Cotes: docs/references.md facts.
 
 // Simpson, one panel, ∫_0^1 x⁴: S = (1/6)(0 + 4/16 + 1) = 5/24, error 5/24 − 1/5 = 1/120.
 // S is h/3·1.25 with h/3 rounded: <= 2 ulp of 0.21, i.e. 4u·0.21.
@@ -315,7 +315,7 @@ TEST(NewtonCotes, SimpsonOnePanelQuarticErrsByOneOver120) {
 }
 
 // Boole, one panel (5 points), ∫_0^1 x⁶: error = 2·(1/4)⁶/945·720 = 1/2688 = 3.720238095e-4
-// (REFERENCES.md quotes 10 digits: half a unit of the last digit is 5e-14).
+// (docs/references.md quotes 10 digits: half a unit of the last digit is 5e-14).
 TEST(NewtonCotes, BooleOnePanelSexticErrorMatchesReference) {
   const double bval = q::boole([](double x) { return std::pow(x, 6); }, 0.0, 1.0, 1);
   EXPECT_NEAR(bval - 1.0 / 7.0, 3.720238095e-4, 5e-14);

@@ -1,4 +1,4 @@
-// Linear RGB triples.  Every coefficient in polyvol is per channel (DESIGN.md §3).
+// Linear RGB triples.  Every coefficient in polyvol is per channel (docs/design.md §3).
 #ifndef MEDIA_COLOR_H
 #define MEDIA_COLOR_H
 

@@ -1,4 +1,4 @@
-// polyvol's error policy, written once (STYLE.md practice 7).
+// polyvol's error policy, written once (docs/style.md practice 7).
 //
 //  1. Contract violations inside kernels and internal code: MEDIA_ASSERT (debug builds only;
 //     compiled out in release and absent from shaders).

@@ -29,7 +29,7 @@ inline Rgb inscatter_directional(const Medium& m, double mu, double depth) {
   return out;
 }
 
-// As above with light-path extinction from the light's entry plane (DESIGN.md §4.2): the light
+// As above with light-path extinction from the light's entry plane (docs/design.md §4.2): the light
 // has travelled ℓ0 + t(v·l) = ℓ0 − tμ through the medium at distance t along the ray.
 inline Rgb inscatter_directional(const Medium& m, double mu, double depth, double light_entry) {
   const Rgb sp = m.sigma_s_phase(mu);

@@ -1,11 +1,11 @@
 // Point-light in-scatter with any attenuation model: the per-light table ("flexible path",
-// DESIGN.md §4.3) and its adaptive-quadrature reference.
+// docs/design.md §4.3) and its adaptive-quadrature reference.
 //
 // ---- The integral -------------------------------------------------------------------------------
 // Light of intensity I [power/sr] at P with attenuation A(r) (media/attenuation.h: none, 1/r²,
 // the two clamped polynomials), medium with per-channel σ_t and σsp_c(μ) = Σ_i σ_s,i,c p_i(μ)
 // = Medium::sigma_s_phase(μ)[c] [1/(length·sr)].  Eye ray o + t v (|v| = 1), closest approach
-// t0 = (P − o)·v at distance h, x = t − t0, r = √(h² + x²), μ = −x/r (DESIGN.md §3):
+// t0 = (P − o)·v at distance h, x = t − t0, r = √(h² + x²), μ = −x/r (docs/design.md §3):
 //   L_c = I_c ∫ σsp_c(−x/r) A(r) e^{−σ_t,c (t + r)} dt        [radiance].
 // The light's range R bounds the lit region (the light volume is closed inside it): the table
 // integrates the part of the ray with r ≤ R, |x| ≤ X = √(R² − h²).  Eyes may be outside it.

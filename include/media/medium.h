@@ -1,4 +1,4 @@
-// A homogeneous participating medium: a list of phase terms plus absorption (DESIGN.md §3).
+// A homogeneous participating medium: a list of phase terms plus absorption (docs/design.md §3).
 //
 //   σ_s,c = Σ_i σ_s,i,c,   σ_t,c = σ_s,c + σ_a,c,   p_c(μ) = Σ_i σ_s,i,c p_i(μ) / σ_s,c.
 // Any number of terms (no cap of 4).  Coefficients are in 1/length of the caller's world unit.

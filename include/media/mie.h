@@ -1,5 +1,5 @@
 // Lorenz–Mie scattering by homogeneous spheres, size-distribution averages, and their reduction to
-// the three colour channels of a polyvol Medium (DESIGN.md §3).  Feeds the phase-function fitter
+// the three colour channels of a polyvol Medium (docs/design.md §3).  Feeds the phase fitter
 // (issue 7) and the presets.
 //
 // ---- Conventions -------------------------------------------------------------------------------
@@ -17,7 +17,7 @@
 // range kMinSizeParameter ≤ x ≤ kMaxSizeParameter = 1e4.
 //
 // Angles.  θ is the scattering angle between the incident direction of travel and the scattered
-// direction; μ = cos θ, μ = +1 forward (DESIGN.md §3: the angle between the direction the light
+// direction; μ = cos θ, μ = +1 forward (docs/design.md §3: the angle between the way the light
 // travels and the direction towards the eye).
 //
 // ---- The series (Bohren & Huffman 1983 §4.4, Wiscombe 1980) ------------------------------------
@@ -289,7 +289,7 @@ struct RgbBands {
   std::array<SpectralChannel, 3> channels;  // R, G, B
 };
 
-// The default: boxes 40 nm wide centred on 680, 550, 440 nm (the wavelengths of REFERENCES.md's
+// The default: boxes 40 nm wide centred on 680, 550, 440 nm (docs/references.md's wavelengths for
 // Rayleigh coefficients), each sampled at 5 equally weighted midpoints (±16, ±8, 0 nm).  A plain
 // band average, not CIE-weighted: polyvol's RGB is three independent spectral samples.  Averaging
 // over 40 nm also washes out the ripple structure a single wavelength would alias into a channel.
@@ -300,7 +300,7 @@ struct RgbBands {
 // Per channel c with normalised weights w_j at wavelengths λ_j:
 //   σ_s,c = Σ w_j σ_s(λ_j),  σ_a,c = Σ w_j σ_a(λ_j),
 //   g_c = Σ w_j σ_s(λ_j) g(λ_j) / σ_s,c,  p_c(μ) = Σ w_j σ_s(λ_j) p(μ; λ_j) / σ_s,c
-// (the scattering-weighted effective phase of DESIGN.md §3; still ∫ p_c dΩ = 1).
+// (the scattering-weighted effective phase of docs/design.md §3; still ∫ p_c dΩ = 1).
 struct RgbScattering {
   std::array<double, 3> sigma_s{};  // 1/m
   std::array<double, 3> sigma_a{};  // 1/m

@@ -1,7 +1,7 @@
 // Phase functions as values: the C++ API over kernels/phase.h.
 //
 // A PhaseFunction is a shape (type + parameters); a PhaseTerm adds its per-channel scattering
-// coefficient.  Convention: μ = cos θ, μ = +1 forward, ∫ p dΩ = 1 (DESIGN.md §3).
+// coefficient.  Convention: μ = cos θ, μ = +1 forward, ∫ p dΩ = 1 (docs/design.md §3).
 #ifndef MEDIA_PHASE_H
 #define MEDIA_PHASE_H
 

@@ -1,4 +1,4 @@
-// The medium-only point/spot-light table (DESIGN.md §4.3, §4.6) and the point-light in-scatter
+// The medium-only point/spot-light table (docs/design.md §4.3, §4.6) and the point-light in-scatter
 // from two lookups per channel.  Math and parameterisation: kernels/point_light.h.
 //
 // Layers (one per tail weight w): 0 — w = 1 (point lights, spotlights without falloff),

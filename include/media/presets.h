@@ -82,7 +82,7 @@ inline Medium fog_mie_murky(double visibility_m = 250.0, double length_unit_m = 
 }
 
 // The original GameWorks sample's media.  Only the Rayleigh channel ratios 0.596 : 1.324 : 3.310
-// are the sample's (REFERENCES.md); the absolute scale (×1e-5 per unit, i.e. sea-level air in
+// are the sample's (docs/references.md); the absolute scale (×1e-5 per unit, i.e. sea-level air in
 // metres) and the aerosol terms are polyvol's choice, made to resemble the sample's look:
 //   gameworks-air    Rayleigh only
 //   gameworks-haze   Rayleigh + Mie-Hazy (σ_s = 2e-4) + absorption 2e-5

@@ -1,5 +1,5 @@
-// Reference quadrature in double (DESIGN.md §4.5) and the composite Newton–Cotes rules used by the
-// spotlight's custom falloff (DESIGN.md §4.4).
+// Reference quadrature in double (docs/design.md §4.5) and composite Newton–Cotes rules used by the
+// spotlight's custom falloff (docs/design.md §4.4).
 //
 // Every closed form and every LUT of polyvol is tested against gauss_kronrod / tanh_sinh; the
 // Newton–Cotes rules are the quality knob of the custom spotlight integral, so their a-priori error

@@ -1,4 +1,4 @@
-// Spotlights (DESIGN.md §4.4): a point light restricted to a cone, with three falloff modes.
+// Spotlights (docs/design.md §4.4): a point light restricted to a cone, with three falloff modes.
 //
 // The segment [t_a, t_b] is first clipped exactly to the forward cone (kernels/cone.h).  On the
 // clipped segment, with ŵ the unit vector from the light to the ray's closest point and a the
@@ -29,7 +29,7 @@
 //                        tests/spot_test.cpp against the reference, which integrates A(r) directly.
 // The GPU renderer takes the same paths (media/vulkan/volumetric.h, Light::attenuation_table).
 //
-// Why not Newton–Cotes (DESIGN.md §4.4 asked for composite Simpson/Boole in ξ): on the same test
+// Why not Newton–Cotes (composite Simpson/Boole in ξ, docs/design.md §4.4): on the same test
 // set Boole with 17 evaluations reaches only 2.9e-2 in ξ and 7.9e-3 in z; its error h⁶ g⁽⁶⁾ needs
 // the integrand to be nearly a low-degree polynomial per panel, which the extinction near ξ → π/2
 // (in ξ) and the phase peak (in both) are not.  Gauss–Legendre in z converges geometrically.

@@ -1,7 +1,7 @@
 """polyvol — physically based single scattering in homogeneous media (Python bindings).
 
 Everything is vectorised over numpy arrays with numpy broadcasting; results are float64.
-Conventions (DESIGN.md §3): μ = cos θ between the direction the light travels and the direction
+Conventions (docs/design.md §3): μ = cos θ between the direction the light travels and the direction
 towards the eye (μ = +1 forward); phase functions are normalised, ∫ p dΩ = 1 [1/sr]; coefficients
 are in 1/length of the caller's world unit; colours are linear RGB, last axis of length 3.
 

@@ -49,7 +49,7 @@ def inscatter_directional(medium, mu, depth, light_travel=None):
     """Directional-light single scattering per unit irradiance [1/sr], shape broadcast(mu, depth) + (3,).
 
     L_c/E = Σ_i σ_s,i,c p_i(μ) (1 − e^{−σ_t,c d})/σ_t,c  over the view segment [0, depth]
-    (DESIGN.md §4.2), μ = −v·l for light travelling along l.  With ``light_travel`` = ℓ0 (the
+    (docs/design.md §4.2), μ = −v·l for light travelling along l.  With ``light_travel`` = ℓ0 (the
     light's path length through the medium at the eye's point, ≥ 0), the light is attenuated
     along its own path ℓ(t) = ℓ0 − tμ: e^{−σ_t ℓ0}(1 − e^{−σ_t k d})/(σ_t k), k = 1 − μ
     (valid while ℓ(t) ≥ 0 on the segment).  depth may be inf when every σ_t > 0.
@@ -120,7 +120,7 @@ def inscatter_point(medium, origin, direction, light_pos, intensity=1.0, t_max=n
 
 def inscatter_spot(medium, origin, direction, light_pos, axis, cos_outer, falloff="fixed", power=1.0,
                    intensity=1.0, t_max=np.inf, *, t_min=0.0, method="lut", nodes=None, min_distance=1e-3, lut=None):
-    """Spotlight single scattering along rays, shape batch + (3,) (DESIGN.md §4.4, media/spot.h).
+    """Spotlight single scattering along rays, batch + (3,) (docs/design.md §4.4, media/spot.h).
 
     A point light restricted to the cone {cos φ ≥ cos_outer} around ``axis`` (normalised here),
     the ray clipped to it exactly, with falloff f(φ):

@@ -111,7 +111,7 @@ void bind_medium(py::module_& m) {
   py::class_<Medium, std::shared_ptr<Medium>>(
       m, "Medium",
       "A homogeneous medium: phase terms plus per-channel absorption σ_a [1/length].\n"
-      "σ_s = Σ σ_s,i, σ_t = σ_s + σ_a, p_c(μ) = Σ σ_s,i,c p_i(μ)/σ_s,c (DESIGN.md §3).\n\n"
+      "σ_s = Σ σ_s,i, σ_t = σ_s + σ_a, p_c(μ) = Σ σ_s,i,c p_i(μ)/σ_s,c (docs/design.md §3).\n\n"
       "Medium(terms, absorption=0, mode='physical', name=''): mode 'gameworks' evaluates the original "
       "library's un-normalised shapes (isotropic, rayleigh, henyey_greenstein, mie_hazy, mie_murky only).")
       .def(py::init([](std::vector<PhaseTerm> terms, py::object absorption, const std::string& mode,

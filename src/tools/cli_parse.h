@@ -26,8 +26,15 @@ inline std::string one_line(std::string_view s) {
   return out;
 }
 
-// User text quoted for a message, on one line.
-inline std::string quote(std::string_view s) { return "'" + one_line(s) + "'"; }
+// User text quoted for a message, on one line.  Appended rather than `"'" + one_line(s) + "'"`:
+// GCC 12 at -O3 reports a false -Wrestrict inside libstdc++'s insert for literal + rvalue string,
+// in every tool that includes this header.
+inline std::string quote(std::string_view s) {
+  std::string q(1, '\'');
+  q += one_line(s);
+  q += '\'';
+  return q;
+}
 
 // A non-negative decimal integer that fits in int: digits only (no sign, blanks or base prefix).
 // Returns -1 otherwise.

@@ -10,6 +10,13 @@ endif()
 
 if(TARGET cli_errors_test)
   target_link_libraries(cli_errors_test PRIVATE polyvol::lut)
+  # GCC 12 at -O3 reports -Wrestrict and -Warray-bounds inside libstdc++ for this file's string
+  # concatenations and vector<string> built from arrays: false positives of GCC 12's inlining
+  # (the code is plain value semantics; GCC 13 and clang do not warn).  Off for this one-file
+  # target only, and only for GCC 12 and older.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(cli_errors_test PRIVATE -Wno-restrict -Wno-array-bounds)
+  endif()
   foreach(pair "BAKE;polyvol-bake" "FIT;polyvol-fit" "MEDIA;polyvol-media" "PREVIEW;polyvol-preview"
                "SHADERGEN;polyvol-shadergen")
     list(GET pair 0 key)

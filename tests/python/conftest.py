@@ -1,6 +1,6 @@
 """Shared fixtures and the independent numpy references of the polyvol binding tests.
 
-The references are written from the formulas (DESIGN.md, the papers cited in the C++ headers),
+The references are written from the formulas (docs/design.md, the papers cited in the C++ headers),
 never by calling polyvol, so that a binding or kernel bug cannot cancel out."""
 
 import numpy as np
@@ -91,7 +91,7 @@ def composite_gl(f, a, b, panels, order=16):
 
 @pytest.fixture(scope="session")
 def mix_medium():
-    """HG g = 0.37 + Rayleigh, non-special per-channel coefficients (STYLE.md practice 5)."""
+    """HG g = 0.37 + Rayleigh, non-special per-channel coefficients (docs/style.md practice 5)."""
     return polyvol.Medium([polyvol.PhaseTerm("henyey_greenstein", [0.013, 0.021, 0.017], g=0.37),
                            polyvol.PhaseTerm("rayleigh", [0.0031, 0.0052, 0.0113])],
                           [0.0023, 0.0011, 0.0007], name="mix")

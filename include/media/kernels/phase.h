@@ -1,6 +1,6 @@
 // Phase functions p(μ) — values and pdfs (solid-angle measure).
 //
-// Convention (DESIGN.md §3): μ = cos θ, θ between the direction the light travels at the
+// Convention (docs/design.md §3): μ = cos θ, θ between the direction the light travels at the
 // scattering point and the direction towards the eye; μ = +1 is forward scattering.  Every
 // function here is normalised, ∫_{S²} p dΩ = 2π ∫_{-1}^{1} p(μ) dμ = 1, units 1/sr, and tested
 // for it.  Valid range: μ ∈ [-1, 1], |g| < 1, α ≥ 0.

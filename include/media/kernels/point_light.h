@@ -1,5 +1,5 @@
 // Point-light single scattering: geometry and the medium-only table parameterisation
-// (DESIGN.md §4.3).
+// (docs/design.md §4.3).
 //
 // Eye ray x(t) = o + t v (|v| = 1), point light of intensity I at P.  With t0 = (P − o)·v the
 // closest approach, h = |(P − o) × v| the light's distance from the line, δ = t − t0 and

@@ -1,4 +1,4 @@
-// The lit region of one shadow "face" — the polygonal light volume (DESIGN.md §5) — defined once
+// The lit region of a shadow "face" (the polygonal light volume, docs/design.md §5), defined once
 // for the GPU mesh (src/vulkan/shaders/volume_mesh.glsl) and the CPU reference renderer.
 //
 // A face is a depth image of n_x × n_y texels rendered with a projection P: world → light clip

@@ -1,4 +1,4 @@
-// Spotlight angular falloff (DESIGN.md §4.4), for φ the angle between the spot axis and the
+// Spotlight angular falloff (docs/design.md §4.4), for φ the angle between the spot axis and the
 // direction from the light to the point, θ_o the cone half-angle:
 //   f(φ) = ((cos φ − cos θ_o)/(1 − cos θ_o))^N inside the cone (cos φ ≥ cos θ_o), 0 outside.
 // N = 1 is the "fixed" falloff (linear in cos φ, integrable with the sin/cos tail tables); any

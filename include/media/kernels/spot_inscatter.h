@@ -1,4 +1,4 @@
-// Spotlight in-scatter with an arbitrary falloff exponent (DESIGN.md §4.4, "custom"): the
+// Spotlight in-scatter with an arbitrary falloff exponent (docs/design.md §4.4, "custom"): the
 // integrand in the variable where it is analytic in a strip of fixed width, and the interval.
 //
 // On a ray x(t) = o + t v, a light at P passes at distance h from the ray at t = t0; with
@@ -192,7 +192,7 @@ MEDIA_KERNEL int spot_range_pieces(Real h, Real range, Real kink, Real da, Real 
 }
 
 // The fixed falloff (N = 1, linear in cos φ) from the three table tails at one segment end
-// (DESIGN.md §4.4): with S_w = Σ_i σ_s,i R_w,i the σ_s-weighted scaled tails of table layers
+// (docs/design.md §4.4): with S_w = Σ_i σ_s,i R_w,i the σ_s-weighted scaled tails of table layers
 // w = 1, sin ξ, cos ξ at that end and A_w = Σ_i σ_s,i |R_w,i| their magnitudes, and fe the end's
 // e^{−σ_t(t + r)} · envelope / (1 − cos θ_o),
 //   value     = fe ((a·v) S_sin + (a·ŵ) S_cos − cos θ_o S_1),

@@ -1,7 +1,7 @@
 // Transmittance and the closed-form directional (parallel-light) single-scattering integral.
 //
 // Homogeneous medium, per colour channel: extinction σ_t = σ_s + σ_a [1/length], eye at t = 0,
-// unit view direction v, segment [0, d] along the ray (DESIGN.md §4.1–4.2).
+// unit view direction v, segment [0, d] along the ray (docs/design.md §4.1–4.2).
 #ifndef MEDIA_KERNELS_TRANSMITTANCE_H
 #define MEDIA_KERNELS_TRANSMITTANCE_H
 

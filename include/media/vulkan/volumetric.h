@@ -1,5 +1,5 @@
 // polyvol's Vulkan layer: polygonal light volumes recorded into the caller's command buffers
-// (DESIGN.md §5).  This is the only public header family that includes Vulkan.
+// (docs/design.md §5).  This is the only public header family that includes Vulkan.
 //
 // An engine keeps its device, queues, memory and frame graph.  A VolumetricContext is created on
 // the caller's device and owns only its own pipelines, LUT images and internal buffers (the

@@ -196,7 +196,7 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
 // Directional light: L(0 → t), or with `slice` L(t_a → clamp(t, t_a, t_b)) (a cascade's slice,
 // below).  One call site of the phase sum for both (every call site is compiled separately).
 vec3 directional_inscatter(vec3 v, float t, bool slice, float ta, float tb) {
-  float mu = -dot(v, light.axis.xyz);  // μ = −v·l (DESIGN.md §4.2)
+  float mu = -dot(v, light.axis.xyz);  // μ = −v·l (docs/design.md §4.2)
   vec3 l;
   for (int c = 0; c < 3; ++c) {
     float p = media_point_sigma_s_phase(c, mu);
