@@ -1,4 +1,4 @@
-# Sanitizer build trees (issue 9).  With -DPOLYVOL_SANITIZE=address,undefined (any list the
+# Sanitizer build trees.  With -DPOLYVOL_SANITIZE=address,undefined (any list the
 # compiler's -fsanitize= accepts, comma- or semicolon-separated) every target of this tree is
 # compiled and linked with
 #   -fsanitize=<list> -fno-omit-frame-pointer -fno-sanitize-recover=all

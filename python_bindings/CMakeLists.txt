@@ -1,4 +1,4 @@
-# `import polyvol` (issue 8): the pybind11 extension polyvol._polyvol plus the pure-Python package.
+# `import polyvol`: the pybind11 extension polyvol._polyvol plus the pure-Python package.
 #
 # Build layout: ${PROJECT_BINARY_DIR}/python/polyvol/ holds _polyvol<EXT_SUFFIX> and copies of
 # polyvol/*.py, so `PYTHONPATH=build/python python3 -c "import polyvol"` works from the build tree.

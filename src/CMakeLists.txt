@@ -22,13 +22,13 @@ endif()
 
 # Each area below owns its folder (and its CMakeLists.txt); an area not yet present is skipped.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shadergen/CMakeLists.txt)
-  add_subdirectory(shadergen)   # media::shadergen + polyvol-shadergen (issue 4)
+  add_subdirectory(shadergen)   # media::shadergen + polyvol-shadergen
 endif()
 if(POLYVOL_VULKAN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/CMakeLists.txt)
-  add_subdirectory(vulkan)      # headless context, embedded SPIR-V, the volume renderer (issues 4, 5)
+  add_subdirectory(vulkan)      # headless context, embedded SPIR-V, the volume renderer
 endif()
 if(POLYVOL_VULKAN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
-  add_subdirectory(render)      # demo scenes, CPU reference renderer, polyvol-render (issue 5)
+  add_subdirectory(render)      # demo scenes, CPU reference renderer, polyvol-render
 endif()
 
 if(POLYVOL_TOOLS)

@@ -161,6 +161,14 @@ add_test(NAME glsl_kernels_compile
                  ${CMAKE_CURRENT_SOURCE_DIR}/glsl/kernels_compile.comp
                  -o ${CMAKE_CURRENT_BINARY_DIR}/kernels_compile.spv)
 
+# Every relative link in the Markdown files resolves; nothing names the founding documents'
+# old locations (scripts/check-links.py).
+find_program(POLYVOL_PYTHON3 NAMES python3)
+if(POLYVOL_PYTHON3)
+  add_test(NAME docs_links
+           COMMAND ${POLYVOL_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check-links.py ${PROJECT_SOURCE_DIR})
+endif()
+
 # Install into a temporary prefix and build a tiny consumer with find_package(polyvol).
 add_test(NAME install_and_consume
          COMMAND ${CMAKE_COMMAND}

@@ -1,4 +1,4 @@
-// Every polyvol CLI on hostile input (issue 9): missing or unreadable files, corrupt or truncated
+// Every polyvol CLI on hostile input: missing or unreadable files, corrupt or truncated
 // EXR / JSON / CSV, bad flag values and unwritable outputs must give a non-zero exit status,
 // exactly one line on stderr that starts with the tool's name and names the problem, and no
 // output or temporary file left behind.  One TEST per family of cases; each case runs in a fresh

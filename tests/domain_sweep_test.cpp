@@ -1,4 +1,4 @@
-// Kernel domain sweep (issue 9): every kernel over its whole valid domain, extremes included.
+// Kernel domain sweep: every kernel over its whole valid domain, extremes included.
 //
 // Two checks per kernel:
 //  1. finiteness — ≥ 1e7 random inputs (float and double kernels together), drawn so that the

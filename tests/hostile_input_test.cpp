@@ -1,4 +1,4 @@
-// Hostile input to every parser of outside data (issue 9), and the regression tests for what the
+// Hostile input to every parser of outside data, and the regression tests for what the
 // fuzzers (tests/fuzz/) and the reliability review found.  Each parser must reject bad input with
 // its documented error — media::Result for files and CSV, media::ValidationError for medium JSON,
 // a one-line message naming the input — and never crash, hang, throw something else or allocate

@@ -1,5 +1,5 @@
-// Attenuation models other than inverse-square through the Vulkan renderer (issue 5: "the
-// attenuation models through the flexible table"), against the CPU reference at 128 × 72 with the
+// Attenuation models other than inverse-square through the Vulkan renderer (the
+// attenuation models through the flexible table), against the CPU reference at 128 × 72 with the
 // bars of render_gpu_test.cpp (PSNR ≥ 40 dB, relative RMSE ≤ 1 %, nothing above the unshadowed
 // in-scatter, validation silent).  One scene (street: the lamp behind the fire-escape grating, the
 // spotlight over the street), its three lights each with a model that exercises a different path:

@@ -1,4 +1,4 @@
-// polyvol-render --bench (issue 6) at a small size: the JSON has every field, every number is
+// polyvol-render --bench at a small size: the JSON has every field, every number is
 // finite; the equal-error search brackets its target (on a synthetic error curve and on the real
 // ray-marching baseline against the CPU reference); the multi-light path renders k² narrow
 // spotlights and matches the summed reference.

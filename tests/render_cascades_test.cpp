@@ -1,4 +1,4 @@
-// Cascaded shadow maps for directional lights (issue 6; media::vk::ShadowMapKind::cascaded,
+// Cascaded shadow maps for directional lights (media::vk::ShadowMapKind::cascaded,
 // scenes.h cascade_projection) against the CPU reference, which reads back the very same cascade
 // maps and selects the cascade per ray point by the same view-depth slices.  Bars as in the other
 // render tests (PSNR ≥ 40 dB, relative RMSE ≤ 1 %, nothing above the unshadowed in-scatter,

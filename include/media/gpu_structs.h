@@ -9,7 +9,7 @@
 // of 16 and identical to the C++ layout of alignas(16) structs of glm::vec4/ivec4.  Scalars are
 // packed into the components of those vectors and each field's comment says which.
 //
-// What is here (minimal; the renderer of issue 5 extends it):
+// What is here (minimal; the volume renderer adds its own structs):
 //   GpuMedium            coefficients, phase terms, and the medium-only point/spot table's
 //                        constants (peak widths, size, channel count): what a point-light or
 //                        spotlight LUT lookup needs;

@@ -1,6 +1,6 @@
 // Lorenz–Mie scattering by homogeneous spheres, size-distribution averages, and their reduction to
 // the three colour channels of a polyvol Medium (docs/design.md §3).  Feeds the phase fitter
-// (issue 7) and the presets.
+// (media/fit.h) and the presets.
 //
 // ---- Conventions -------------------------------------------------------------------------------
 //

@@ -1,4 +1,4 @@
-// GLSL code generation for a medium (issue 4): one self-contained GLSL header per media::Medium.
+// GLSL code generation for a medium: one self-contained GLSL header per media::Medium.
 //
 // The header holds, in this order (docs/shadergen.md has an example and the binding layout):
 //   1. a generated-by comment block: the polyvol version, the options and the medium as JSON;

@@ -1,4 +1,4 @@
-// The shadow-map pre-filter for dense occluders (issue 6): its parameters, validation, a parser
+// The shadow-map pre-filter for dense occluders: its parameters, validation, a parser
 // for tools ("none", "max:2", "min:1") and the CPU filter of stored depths.  The per-texel rule is
 // kernels/shadow_prefilter.h (shared with the GPU pass); this header only loops over texels.
 //

@@ -1,4 +1,4 @@
-# polyvol::fit — phase-function fitting (HG mixtures, HG + Draine) with Ceres (issue 7).
+# polyvol::fit — phase-function fitting (HG mixtures, HG + Draine) with Ceres.
 # Ceres stays out of the public header media/fit.h, so it is a PRIVATE dependency.
 find_package(Ceres CONFIG REQUIRED)
 

@@ -1,5 +1,5 @@
 # polyvol::mie — Lorenz–Mie solver for homogeneous spheres, size-distribution averages, RGB
-# reduction and the water refractive index (issue #7).  Standard library only.
+# reduction and the water refractive index.  Standard library only.
 add_library(polyvol_mie STATIC
   mie.cpp
   size_distribution.cpp

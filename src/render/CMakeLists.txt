@@ -1,6 +1,6 @@
 # polyvol_render_lib — demo scenes, the Vulkan scene renderer (shadow maps, lit scene, the volume
 # layer, the ray-marching baseline), the CPU reference renderer, metrics and image output; and
-# the polyvol-render CLI (issue 5).  Not installed: a tool and test library.
+# the polyvol-render CLI.  Not installed: a tool and test library.
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)

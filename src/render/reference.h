@@ -1,4 +1,4 @@
-// CPU reference renderer (issue 5): the single-scattering in-scatter of one light in a homogeneous
+// CPU reference renderer: the single-scattering in-scatter of one light in a homogeneous
 // medium, integrated per pixel in double from the very same shadow map(s) and scene depth that
 // the GPU rendered (read back), so the only differences left against the Vulkan images are the
 // GPU's own errors (float arithmetic, the medium table, rasterisation rules).

@@ -1,4 +1,4 @@
-// The Vulkan scene renderer of polyvol-render and the render tests (issue 5): on a
+// The Vulkan scene renderer of polyvol-render and the render tests: on a
 // HeadlessDevice it renders, in one command buffer,
 //   1. the light's shadow map(s): depth-only, D32_SFLOAT, sampled (1 face, or the 6 layers of a
 //      cube-compatible image for omni lights, faces per media/vulkan/shadow_faces.h);
@@ -94,7 +94,7 @@ class SceneRenderer {
   Result<FrameResult> render(const Scene& scene, const RenderSettings& settings);
   // The same with the light given explicitly (e.g. a test moving the light or the camera).
   Result<FrameResult> render(const Scene& scene, const LightSetup& light, const RenderSettings& settings);
-  // Several lights in one frame (issue 6, emitter scaling): one shadow map per light, then
+  // Several lights in one frame (the emitter-scaling benchmark): one shadow map per light, then
   // begin_accumulation, render_volume once per light, end_accumulation, apply_lighting.  The lit
   // scene's surface lighting uses lights[0] only (the in-scatter, which is what is measured, has
   // every light).  The ray-marching baseline needs exactly one light.

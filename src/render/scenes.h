@@ -1,4 +1,4 @@
-// Procedural demo scenes for polyvol-render (issue 5): triangle meshes with a diffuse albedo per
+// Procedural demo scenes for polyvol-render: triangle meshes with a diffuse albedo per
 // vertex, a camera and one default light per light type, in the spirit of the GDC 2016 GameWorks
 // Volumetric Lighting talk (Fallout 4): light shafts through a hole in a roof, a fire-escape
 // grating in front of a street lamp, a low sun through a forest of thin trunks.
@@ -141,7 +141,7 @@ struct ShadowProjection {
 // definition shared with the volume renderer.)
 ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, bool reversed_z);
 
-// Cascaded shadow maps of a directional light (issue 6) for the scene's camera at `aspect`:
+// Cascaded shadow maps of a directional light for the scene's camera at `aspect`:
 // `count` cascades (1 … media::vk::max_cascades) over the view-depth range [n, F], n the camera's
 // near plane, F = min(camera far, the farthest view depth of shadow_projection's box — beyond it
 // nothing is lit), with the practical split scheme (Zhang et al. 2006)
@@ -164,7 +164,7 @@ std::vector<double> practical_splits(double near_plane, double far_plane, int co
 
 std::vector<std::string> scene_names();  // dusty-room, street, forest
 
-// Emitter-scaling variants (issue 6): `count` = k² narrow spotlights that together cover what the
+// Emitter-scaling variants: `count` = k² narrow spotlights that together cover what the
 // scene's one spotlight `big` covers.  All sit at big's position; the big light's shadow frustum
 // square (half-side tan θ_s = 1.05 tan θ_o in the plane at unit distance along the axis, which
 // circumscribes its cone) is cut into k × k cells, and light (i, j) is aimed at cell (i, j)'s

@@ -1,6 +1,6 @@
 # media::shadergen — GLSL headers for a medium: the kernels (embedded at build time from
 # include/media/kernels/, byte for byte), its constants, generated medium functions and the table
-# binding (issue 4) — and the polyvol-shadergen CLI.
+# binding — and the polyvol-shadergen CLI.
 
 # The kernel set is globbed, not listed: a header added to include/media/kernels/ re-runs the
 # configure step (CONFIGURE_DEPENDS) and is embedded; editing one re-runs the embedding.

@@ -10,5 +10,5 @@ target_link_libraries(polyvol_vk_headless PUBLIC Vulkan::Vulkan polyvol::media $
                       PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_vk_headless PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The volume renderer (issue 5) lives next door.
+# The volume renderer lives next door.
 include(${CMAKE_CURRENT_SOURCE_DIR}/renderer.cmake OPTIONAL)

@@ -1,4 +1,4 @@
-# polyvol::vulkan — the volume renderer (issue 5): polygonal light volumes recorded into the
+# polyvol::vulkan — the volume renderer: polygonal light volumes recorded into the
 # caller's command buffers (include/media/vulkan/volumetric.h).  Included from
 # src/vulkan/CMakeLists.txt (which found Vulkan and included cmake/EmbedSpirv.cmake).
 add_library(polyvol_vulkan STATIC volumetric.cpp volumetric_presets.cpp volume_mesh.cpp shadow_prefilter_pass.cpp)

@@ -1,4 +1,4 @@
-# Link setup for the reliability tests (issue 9): tests/hostile_input_test.cpp (every parser of
+# Link setup for the reliability tests: tests/hostile_input_test.cpp (every parser of
 # outside data, and the regressions found by fuzzing and review), tests/cli_errors_test.cpp (every
 # CLI on hostile input: the executables come in as compile definitions and are built first) and
 # tests/domain_sweep_test.cpp (header-only kernels; nothing to add).  The libFuzzer targets live in

@@ -15,7 +15,7 @@ if(TARGET polyvol_render_lib)
     target_compile_definitions(render_cli_test PRIVATE POLYVOL_RENDER_EXE="$<TARGET_FILE:polyvol-render>")
     add_dependencies(render_cli_test polyvol-render)
   endif()
-  if(TARGET render_bench_test AND TARGET polyvol-render)  # the --bench smoke run (issue 6)
+  if(TARGET render_bench_test AND TARGET polyvol-render)  # the --bench smoke run
     target_compile_definitions(render_bench_test PRIVATE POLYVOL_RENDER_EXE="$<TARGET_FILE:polyvol-render>")
     add_dependencies(render_bench_test polyvol-render)
   endif()

@@ -9,7 +9,7 @@ if(TARGET vulkan_knobs_test AND TARGET polyvol::vulkan)
   target_link_libraries(vulkan_knobs_test PRIVATE polyvol::vulkan polyvol::vk_headless)
 endif()
 
-# Resource hygiene: 100 context create/destroy cycles on a headless device (issue 9).
+# Resource hygiene: 100 context create/destroy cycles on a headless device.
 if(TARGET vulkan_lifecycle_test AND TARGET polyvol::vulkan)
   target_link_libraries(vulkan_lifecycle_test PRIVATE polyvol::vulkan polyvol::vk_headless)
 endif()

@@ -1,4 +1,4 @@
-# Link setup for tests/shadergen_test.cpp (area: media::shadergen, issue 4).  The test compiles the
+# Link setup for tests/shadergen_test.cpp (area: media::shadergen).  The test compiles the
 # generated GLSL with glslc and validates the SPIR-V with spirv-val, compares the embedded kernels
 # with include/media/kernels/ and runs the polyvol-shadergen CLI when it is built.
 if(TARGET shadergen_test)

@@ -1,4 +1,4 @@
-# libFuzzer targets, one per parser of outside data (issue 9).  Built only with -DPOLYVOL_FUZZ=ON
+# libFuzzer targets, one per parser of outside data.  Built only with -DPOLYVOL_FUZZ=ON
 # and clang; meant for a tree that also sets -DPOLYVOL_SANITIZE=address,undefined (scripts/fuzz.sh
 # configures exactly that).  cmake/Sanitizers.cmake adds -fsanitize=fuzzer-no-link to every target
 # of such a tree, so the libraries under test carry coverage instrumentation; the fuzz targets

@@ -1,4 +1,4 @@
-// Spotlight cone: membership and exact clipping of a ray segment (docs/design.md §4.4, issue 3).
+// Spotlight cone: membership and exact clipping of a ray segment (docs/design.md §4.4).
 //
 // Cone: apex A, unit axis a, half-angle θ ∈ (0, π/2], c = cos θ, s = sin θ.  For a point x let
 // w = x − A, p = w·a (axial) and q = |w × a| (radial).  The FORWARD cone (the lit one) is

@@ -1,4 +1,4 @@
-// Order-statistic pre-filter of a shadow face before its light volume is meshed (issue 6: dense
+// Order-statistic pre-filter of a shadow face before its light volume is meshed (for dense
 // occluders), defined once for the GPU pass (src/vulkan/shaders/shadow_prefilter.comp) and the
 // CPU reference (media/shadow_prefilter.h, prefilter_shadow_depths).
 //

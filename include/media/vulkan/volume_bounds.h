@@ -1,7 +1,7 @@
 // Screen-space bounds of a light volume (glm only, no Vulkan): the pixels a shadow face's volume
 // mesh can cover on the viewer's screen.  render_volume scissors each light's mesh draw and its
 // full-screen stencil resolve to this rectangle, so a light costs what its volume covers instead
-// of a full-screen pass (many small lights: issue 6's emitter scaling); a caller may use it for
+// of a full-screen pass (many small lights: the emitter-scaling benchmark); a caller may use it for
 // its own light culling or tiling.
 //
 // Why it is exact (the scissor changes no pixel).  Every vertex of a face's mesh is the image of

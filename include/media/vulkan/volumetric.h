@@ -70,7 +70,7 @@
 
 namespace media::vk {
 
-// ---- Quality knobs (issue 6) ------------------------------------------------------------------
+// ---- Quality knobs ----------------------------------------------------------------------------
 //
 // The volume passes (depth copy, meshes, stencil resolve) run at an INTERNAL resolution
 // ceil(W/s) × ceil(H/s), s = internal_scale, optionally with MSAA; end_accumulation then resolves

@@ -1,4 +1,4 @@
-// Ray-marching baseline (issue 5/6): N shadow-tested samples per pixel along the view ray to the
+// Ray-marching baseline: N shadow-tested samples per pixel along the view ray to the
 // scene depth, midpoint rule t_k = (k + ½) Δt, Δt = t_scene/N.  Each sample's weight is the
 // single-scattering integrand of the same kernels the volume uses:
 //   directional  E Σ_i σ_s,i p_i(μ) e^{−σ_t t},                      μ = −v·l;
