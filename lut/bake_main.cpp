@@ -3,7 +3,6 @@
 // file against the adaptive-quadrature reference.
 #include <unistd.h>
 
-#include <sys/stat.h>
 
 #include <cerrno>
 #include <chrono>
@@ -34,16 +33,10 @@ std::pair<int, int> parse_size(const std::string& s) {
   return size.value();
 }
 
-// Fails early (before a long bake) if `path` cannot be created: a directory, a missing or
-// read-only folder.  Leaves nothing behind.
+// Fails early (before a long bake) if `path` cannot be written (media::io::check_writable: a
+// directory, a missing or read-only folder).  Leaves nothing behind.
 void preflight_output(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw Failure{"cannot write " + path + ": is a directory"};
-  const std::string tmp = media::io::temporary_path_for(path);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw Failure{"cannot create " + path + ": " + std::strerror(errno)};
-  std::fclose(f);
-  std::remove(tmp.c_str());
+  if (auto w = media::io::check_writable(path); !w) throw Failure{w.error().message};
 }
 
 // Progress on stderr, only when it is a terminal (logs and pipes get the final summary only).
@@ -90,6 +83,7 @@ struct BakeArgs {
 int bake(const BakeArgs& a) {
   if (a.medium.empty()) throw Failure{"--medium is required (a preset: " + preset_list() + "; or a JSON file)", 2};
   if (a.out.empty()) throw Failure{"--out is required", 2};
+  media::cli::refuse_output_over_medium("--out", a.out, a.medium);
   media::LutOptions o;
   std::tie(o.nx, o.nz) = parse_size(a.size);
   static constexpr std::string_view precisions[] = {"f32", "f16"};
@@ -192,7 +186,10 @@ int main(int argc, char** argv) {
   try {
     if (a.threads < 0) throw Failure{"--threads " + std::to_string(a.threads) + ": must be >= 0 (0: all cores)", 2};
     if (a.samples < 0) throw Failure{"--samples " + std::to_string(a.samples) + ": must be >= 0", 2};
-    if (!check_path.empty()) return check(check_path, a.samples, app.count("--samples") > 0, a.threads);
+    if (app.count("--check") > 0) {
+      if (check_path.empty()) throw Failure{"--check: the LUT file name is empty", 2};
+      return check(check_path, a.samples, app.count("--samples") > 0, a.threads);
+    }
     return bake(a);
   } catch (const Failure& f) {
     return report(f);

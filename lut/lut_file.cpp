@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "../src/io/atomic_write.h"
+#include "exr_memory_stream.h"
 #include "media/half.h"
 #include "media/medium_json.h"
 
@@ -49,44 +50,8 @@ constexpr const char* attr_error_samples = "polyvol.error_samples";
 
 std::string channel_name(int term) { return "term" + std::to_string(term); }
 
-// ---- in-memory OpenEXR streams -------------------------------------------------------------
-
-class MemoryOStream final : public Imf::OStream {
- public:
-  MemoryOStream() : Imf::OStream("(memory)") {}
-  void write(const char c[], int n) override {
-    if (n < 0) throw Iex::ArgExc("negative write size");
-    const std::size_t end = pos_ + std::size_t(n);
-    if (end > bytes_.size()) bytes_.resize(end);
-    std::memcpy(bytes_.data() + pos_, c, std::size_t(n));
-    pos_ = end;
-  }
-  std::uint64_t tellp() override { return pos_; }
-  void seekp(std::uint64_t pos) override { pos_ = std::size_t(pos); }
-  std::string take() { return std::move(bytes_); }
-
- private:
-  std::string bytes_;
-  std::size_t pos_ = 0;
-};
-
-class MemoryIStream final : public Imf::IStream {
- public:
-  MemoryIStream(const std::string& name, std::string_view bytes) : Imf::IStream(name.c_str()), bytes_(bytes) {}
-  bool read(char c[], int n) override {
-    const std::uint64_t size = bytes_.size();
-    if (n < 0 || pos_ > size || std::uint64_t(n) > size - pos_) throw Iex::InputExc("unexpected end of file");
-    std::memcpy(c, bytes_.data() + pos_, std::size_t(n));
-    pos_ += std::uint64_t(n);
-    return pos_ < size;
-  }
-  std::uint64_t tellg() override { return pos_; }
-  void seekg(std::uint64_t pos) override { pos_ = pos; }  // past the end is allowed; reads then throw
-
- private:
-  std::string_view bytes_;
-  std::uint64_t pos_ = 0;
-};
+using exr::MemoryIStream;
+using exr::MemoryOStream;
 
 // ---- header pre-check ----------------------------------------------------------------------
 
@@ -515,7 +480,7 @@ Result<LoadedLut> one_line(Result<LoadedLut> r) {
 
 Result<LoadedLut> load_lut(const std::string& path) {
   try {
-    auto bytes = io::read_file(path);
+    auto bytes = io::read_file(path, lut_file_max_bytes, "a LUT file");
     if (!bytes) return bytes.error();
     return one_line(decode(bytes.value(), path));
   } catch (const std::exception& e) {  // e.g. std::bad_alloc

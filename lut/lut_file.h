@@ -45,6 +45,7 @@
 #ifndef POLYVOL_LUT_LUT_FILE_H
 #define POLYVOL_LUT_LUT_FILE_H
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -66,6 +67,11 @@ inline constexpr std::string_view lut_parameterisation =
 inline constexpr int lut_file_max_size = 16384;  // nx, nz upper limit accepted by load_lut
 inline constexpr int lut_file_max_terms = 256;
 inline constexpr int lut_file_max_expansion = 4096;  // stored pixel bytes per file byte, at most
+// load_lut reads at most this many bytes: a larger regular file is refused from its size, a
+// stream (/dev/zero, a FIFO) once it has delivered that much.  A default-size table (2048x512,
+// three layers, f32) is 12 MiB per term; 512 MiB holds an 8192x8192 single-term point table
+// uncompressed, more with the file's ZIP compression.
+inline constexpr std::uint64_t lut_file_max_bytes = std::uint64_t(512) << 20;
 
 // Metadata stored next to the table.
 struct LutFileInfo {

@@ -6,8 +6,13 @@
 // contents are compared before and after.  The executables come from tests/cmake/reliability.cmake
 // (POLYVOL_<TOOL>_EXE); a tool that this build does not make is skipped.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <filesystem>
 #include <fstream>
@@ -193,7 +198,7 @@ TEST_F(CliErrors, MissingAndUnreadableInputs) {
       {bake, "polyvol-bake", {"--check", w("missing.exr")}, "missing.exr"},
       {bake, "polyvol-bake", {"--check", w("adir")}, "Is a directory"},
       {fit, "polyvol-fit", {"--csv", w("missing.csv")}, "missing.csv"},
-      {fit, "polyvol-fit", {"--csv", w("adir")}, "is a directory"},
+      {fit, "polyvol-fit", {"--csv", w("adir")}, "Is a directory"},
       {media_exe, "polyvol-media", {"--medium", w("missing.json")}, "missing.json"},
       {media_exe, "polyvol-media", {"--medium", w("adir")}, "Is a directory"},
       {preview, "polyvol-preview", {"--medium", w("missing.json")}, "missing.json"},
@@ -306,6 +311,102 @@ TEST_F(CliErrors, UnwritableOutputs) {
     cases.push_back({shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", d}, why});
   }
   EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
+}
+
+// An output that names an input (through any spelling or link) is refused before any work, and
+// the input is left as it was.
+TEST_F(CliErrors, AnOutputOverAnInputIsRefused) {
+  fs::create_symlink("fog.json", work() / "fog_link.json");
+  const std::string fog = read_bytes(work() / "fog.json"), csv = read_bytes(work() / "good.csv");
+  const std::string fast_preview[] = {"--width", "16", "--height", "16", "--table-x", "8", "--table-z", "8"};
+  std::vector<std::string> pv(std::begin(fast_preview), std::end(fast_preview));
+  pv.insert(pv.end(), {"--medium", w("fog.json"), "--out", "fog_link.json"});
+  const std::vector<Case> cases = {
+      {bake, "polyvol-bake", {"--medium", w("fog.json"), "--out", w("fog.json"), "--size", "8x8", "--samples", "10"},
+       "same file"},
+      {bake, "polyvol-bake", {"--medium", w("fog.json"), "--out", "./fog_link.json", "--size", "8x8"}, "same file"},
+      {shadergen, "polyvol-shadergen", {"--medium", "fog.json", "--out", w("adir/../fog.json")}, "same file"},
+      {preview, "polyvol-preview", pv, "same file"},
+      {fit, "polyvol-fit", {"--csv", w("good.csv"), "--starts", "1", "--out", "good.csv"}, "same file"},
+      {fit, "polyvol-fit", {"--csv", "good.csv", "--starts", "1", "--curve-out", w("good.csv")}, "same file"},
+      {fit, "polyvol-fit", {"--csv", "good.csv", "--starts", "1", "--out", "x.json", "--curve-out", w("x.json")},
+       "same file"},
+  };
+  EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
+  EXPECT_EQ(read_bytes(work() / "fog.json"), fog);
+  EXPECT_EQ(read_bytes(work() / "good.csv"), csv);
+}
+
+// User text with control characters still gives one line; an empty --check names --check.
+TEST_F(CliErrors, MessagesStayOnOneLine) {
+  const std::vector<Case> cases = {
+      {media_exe, "polyvol-media", {"--medium", "no\nsuch"}, "no"},
+      {preview, "polyvol-preview", {"--medium", "two\nlines.json"}, "two"},
+      {fit, "polyvol-fit", {"--csv", "two\nlines.csv"}, "two"},
+      {bake, "polyvol-bake", {"--medium", "a\nb", "--out", w("o.exr")}, "a"},
+      {shadergen, "polyvol-shadergen", {"--medium", "a\r\nb", "--out", w("o.glsl")}, "a"},
+      {bake, "polyvol-bake", {"--check", ""}, "--check"},
+  };
+  EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
+  if (bake) {
+    const Run r = run({bake, "polyvol-bake", {"--check", ""}, ""});
+    EXPECT_EQ(r.err.find("--medium is required"), std::string::npos) << r.err;
+  }
+}
+
+// Endless inputs stop at the reader's cap, with a message, instead of growing memory; a file
+// over the cap is refused from its size (a sparse file: nothing is read).  /dev/zero as a LUT
+// reaches the same refusal after the LUT cap, 512 MiB (seconds): tested through its size here.
+TEST_F(CliErrors, EndlessInputsAreRefusedAtTheCap) {
+  write_bytes(work() / "huge.exr", "");
+  fs::resize_file(work() / "huge.exr", lut_file_max_bytes + 1);
+  const std::vector<Case> cases = {
+      {media_exe, "polyvol-media", {"--medium", "/dev/zero"}, "limit"},
+      {bake, "polyvol-bake", {"--check", w("huge.exr")}, "limit"},
+      {fit, "polyvol-fit", {"--csv", "/dev/zero"}, "limit"},
+  };
+  EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
+}
+
+// A device node at the output path is written through, never replaced by a regular file: a full
+// device gives the system's reason in one line (libpng's own messages included), a null device
+// takes the output.  Private nodes in the work folder (mknod needs root).
+TEST_F(CliErrors, DevicesAtTheOutputAreWrittenThrough) {
+  const fs::path full = work() / "full", null = work() / "null";
+  if (::mknod(full.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) != 0 ||
+      ::mknod(null.c_str(), S_IFCHR | 0600, ::makedev(1, 3)) != 0) {
+    GTEST_SKIP() << "mknod: " << std::strerror(errno);
+  }
+  const std::string nospace = std::strerror(ENOSPC);
+  const std::vector<Case> cases = {
+      {media_exe, "polyvol-media", {"--medium", "fog", "--json", "full"}, nospace},
+      {preview, "polyvol-preview", {"--width", "16", "--height", "16", "--table-x", "8", "--table-z", "8", "--out", "full"},
+       nospace},
+      {shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", "full"}, nospace},
+      {bake, "polyvol-bake", {"--medium", "fog", "--out", "full", "--size", "8x8", "--samples", "10"}, nospace},
+      {fit, "polyvol-fit", {"--csv", "good.csv", "--starts", "1", "--out", "full"}, nospace},
+  };
+  EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
+  if (media_exe) {
+    const Run r = run({media_exe, "polyvol-media", {"--medium", "fog", "--json", "null"}, ""});
+    EXPECT_EQ(r.status, 0) << r.err;
+  }
+  if (preview) {
+    const Run r = run({preview, "polyvol-preview",
+                       {"--width", "16", "--height", "16", "--table-x", "8", "--table-z", "8", "--out", "null"}, ""});
+    EXPECT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_TRUE(fs::is_character_file(full));
+  EXPECT_TRUE(fs::is_character_file(null));
+}
+
+// A valid 250-byte file name (NAME_MAX is 255) is writable: the temporary's name is shortened.
+TEST_F(CliErrors, ALongFileNameIsWritable) {
+  if (!media_exe) GTEST_SKIP();
+  const std::string name(250, 'n');
+  const Run r = run({media_exe, "polyvol-media", {"--medium", "fog", "--json", name}, ""});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(load_medium(w(name)).ok());
 }
 
 }  // namespace

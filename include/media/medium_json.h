@@ -18,6 +18,7 @@
 #ifndef MEDIA_MEDIUM_JSON_H
 #define MEDIA_MEDIUM_JSON_H
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -30,7 +31,11 @@ namespace media {
 std::string to_json(const Medium& m);
 // Parses and validates; throws ValidationError (field = JSON path) on any problem.
 Medium medium_from_json(std::string_view text);
-// Result-returning forms for files.  save_medium writes a temporary and renames it (atomic).
+// Result-returning forms for files.  save_medium writes a temporary and renames it (atomic; a
+// link is followed, a device such as /dev/null written through: src/io/atomic_write.h).
+// load_medium refuses a file of more than medium_file_max_bytes (a regular file from its size, a
+// stream such as /dev/zero once it has delivered that much), naming the limit.
+inline constexpr std::uint64_t medium_file_max_bytes = std::uint64_t(64) << 20;  // 64 MiB of JSON
 Result<Medium> load_medium(const std::string& path);
 Result<bool> save_medium(const Medium& m, const std::string& path);
 

@@ -14,6 +14,7 @@
 #ifndef MEDIA_PHASE_CURVE_CSV_H
 #define MEDIA_PHASE_CURVE_CSV_H
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -24,6 +25,13 @@ namespace media {
 
 // `source` names the text in messages (a file path, "<stdin>", …).
 Result<PhaseCurve> parse_phase_curve_csv(std::string_view text, const std::string& source = "<csv>");
+
+// Reads and parses a CSV file (messages name `path`).  A file of more than
+// phase_curve_csv_max_bytes is refused (a regular file from its size, a stream such as /dev/zero
+// once it has delivered that much), naming the limit; a missing or unreadable file gives
+// Error{io_open or io_read, "cannot open <path>: <reason>"}.
+inline constexpr std::uint64_t phase_curve_csv_max_bytes = std::uint64_t(64) << 20;  // 64 MiB
+Result<PhaseCurve> load_phase_curve_csv(const std::string& path);
 
 }  // namespace media
 

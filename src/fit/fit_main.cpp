@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli_app.h"
+#include "cli_common.h"
 #include "../io/atomic_write.h"
 #include "media/fit.h"
 #include "media/medium_json.h"
@@ -24,31 +25,18 @@
 namespace {
 
 // Reads "theta_deg,value" or "mu,value" (header line first; blank lines and '#' comments skipped;
-// the format and its checks are media::parse_phase_curve_csv's, media/phase_curve_csv.h).
+// the format, its checks and the file-size cap are media/phase_curve_csv.h's).
 media::PhaseCurve read_csv(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error("cannot open '" + path + "': is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw std::runtime_error("cannot read '" + path + "'");
-  auto curve = media::parse_phase_curve_csv(text.str(), path);
+  auto curve = media::load_phase_curve_csv(path);
   if (!curve) throw std::runtime_error(curve.error().message);
   return std::move(curve).value();
 }
 
-// Fails early (before a long fit) if `path` cannot be created: a directory, a missing or
-// read-only folder.  Leaves nothing behind (as polyvol-bake's preflight).
+// Fails early (before a long fit) if `path` cannot be written (media::io::check_writable: a
+// directory, a missing or read-only folder).  Leaves nothing behind.
 void preflight_output(const std::string& option, const std::string& path) {
   if (path.empty()) return;
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error("cannot write " + path + ": is a directory");
-  const std::string tmp = media::io::temporary_path_for(path);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(option + ": cannot create " + path + ": " + std::strerror(errno));
-  std::fclose(f);
-  std::remove(tmp.c_str());
+  if (auto w = media::io::check_writable(path); !w) throw std::runtime_error(option + ": " + w.error().message);
 }
 
 struct MieSpec {
@@ -132,11 +120,14 @@ int main(int argc, char** argv) {
   app.option("--curve-out", curve_out, "write mu,data,fit CSV here (data normalised)");
   if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
     if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
-    std::fprintf(stderr, "polyvol-fit: %s\n", p.message.c_str());
+    std::fprintf(stderr, "polyvol-fit: %s\n", media::cli::one_line(p.message).c_str());
     return 2;
   }
   try {
     if (csv.empty() && app.count("--mie-diameter") == 0) throw std::runtime_error("need --csv FILE or --mie-diameter UM");
+    media::cli::refuse_same_file("--out", out, "--csv", csv);
+    media::cli::refuse_same_file("--curve-out", curve_out, "--csv", csv);
+    media::cli::refuse_same_file("--out", out, "--curve-out", curve_out);
     preflight_output("--out", out);
     preflight_output("--curve-out", curve_out);
     const media::PhaseCurve curve = csv.empty() ? mie_curve(mie, angles) : read_csv(csv);
@@ -185,9 +176,10 @@ int main(int argc, char** argv) {
       if (!w) throw std::runtime_error(w.error().message);
       std::printf("wrote %s\n", curve_out.c_str());
     }
+  } catch (const media::cli::Failure& f) {
+    return media::cli::report("polyvol-fit", f);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "polyvol-fit: %s\n", e.what());
-    return 1;
+    return media::cli::report("polyvol-fit", {e.what()});
   }
   return 0;
 }

@@ -196,7 +196,7 @@ Medium medium_from_json(std::string_view text) {
 }
 
 Result<Medium> load_medium(const std::string& path) {
-  auto text = io::read_file(path);
+  auto text = io::read_file(path, medium_file_max_bytes, "a medium file");
   if (!text) return text.error();
   try {
     return medium_from_json(text.value());

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "atomic_write.h"
 #include "media/kernels/prelude.h"
 
 namespace media {
@@ -113,6 +114,12 @@ Result<PhaseCurve> parse_phase_curve_csv(std::string_view text, const std::strin
     c.value = std::move(v);
   }
   return c;
+}
+
+Result<PhaseCurve> load_phase_curve_csv(const std::string& path) {
+  auto text = io::read_file(path, phase_curve_csv_max_bytes, "a phase-curve CSV file");
+  if (!text) return text.error();
+  return parse_phase_curve_csv(text.value(), path);
 }
 
 }  // namespace media

@@ -1,4 +1,6 @@
-// 8-bit sRGB PNG output (libpng), written whole or not at all (temporary + rename).
+// 8-bit sRGB PNG output (libpng): encoded in memory, then written by write_file_atomic
+// (atomic_write.h: whole or not at all, links followed, devices written through).  libpng prints
+// nothing: its error text becomes the Error's message.
 #ifndef POLYVOL_SRC_IO_PNG_WRITE_H
 #define POLYVOL_SRC_IO_PNG_WRITE_H
 

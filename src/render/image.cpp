@@ -12,6 +12,7 @@
 #include <exception>
 
 #include "atomic_write.h"
+#include "exr_memory_stream.h"
 #include "png_write.h"
 
 namespace media::render {
@@ -47,7 +48,7 @@ Result<bool> write_exr(const std::string& path, const ImageRgb& img) {
   if (img.width <= 0 || img.height <= 0 || img.rgb.size() != std::size_t(img.width) * std::size_t(img.height) * 3) {
     return Error{ErrorCode::invalid_data, "exr: image size does not match its data"};
   }
-  const std::string tmp = io::temporary_path_for(path);
+  exr::MemoryOStream stream;  // encoded in memory, written by write_file_atomic (atomic_write.h)
   try {
     Imf::Header header(img.width, img.height);
     header.compression() = Imf::ZIP_COMPRESSION;
@@ -59,15 +60,14 @@ Result<bool> write_exr(const std::string& path, const ImageRgb& img) {
     fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys));
     fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys));
     {
-      Imf::OutputFile file(tmp.c_str(), header);
+      Imf::OutputFile file(stream, header);
       file.setFrameBuffer(fb);
       file.writePixels(img.height);
     }
   } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
     return Error{ErrorCode::io_write, "cannot write " + path + ": " + e.what()};
   }
-  return io::commit_temporary(tmp, path);
+  return io::write_file_atomic(path, stream.take());
 }
 
 Result<ImageRgb> read_exr(const std::string& path) {

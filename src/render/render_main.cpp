@@ -18,6 +18,7 @@
 
 #include "cli_app.h"
 #include "atomic_write.h"
+#include "output_set.h"
 #include "bench.h"
 #include "headless.h"
 #include "image.h"
@@ -271,11 +272,10 @@ int run(const Options& o) {
   std::error_code ec;
   if (o.out.empty()) throw Failure{2, "--out DIR is required"};
   if (fs::exists(o.out, ec) && !fs::is_directory(o.out, ec)) throw Failure{2, "--out '" + o.out + "' is not a directory"};
-  if (!fs::exists(o.out, ec)) {
-    fs::create_directories(o.out, ec);
-    if (ec) throw Failure{2, "cannot create output directory '" + o.out + "': " + ec.message()};
-  }
-  if (::access(o.out.c_str(), W_OK | X_OK) != 0) throw Failure{2, "output directory '" + o.out + "' is not writable"};
+  // The files are staged and appear in --out as one set, report.json last (src/io/output_set.h).
+  auto set_r = media::io::OutputSet::create(o.out, "report.json");
+  if (!set_r) throw Failure{2, "--out: " + set_r.error().message};
+  media::io::OutputSet out_set = std::move(set_r).value();
 
   // ---- render -----------------------------------------------------------------------------------
   nlohmann::json report;
@@ -389,15 +389,14 @@ int run(const Options& o) {
   }
   if (o.validation) report["validation_messages"] = dev->validation_messages();
 
-  // ---- files (each atomic; report.json last) -------------------------------------------------------
-  const fs::path dir(o.out);
+  // ---- files (staged, then moved into --out as one set; report.json last) ----------------------------
   std::vector<std::string> files;
   auto check = [&](const media::Result<bool>& r) {
     if (!r) throw Failure{1, r.error().message};
   };
   auto image = [&](const std::string& stem, const ImageRgb& img) {
-    check(media::render::write_png((dir / (stem + ".png")).string(), img, exposure));
-    check(media::render::write_exr((dir / (stem + ".exr")).string(), img));
+    check(media::render::write_png(out_set.path(stem + ".png"), img, exposure));
+    check(media::render::write_exr(out_set.path(stem + ".exr"), img));
     files.push_back(stem + ".png");
     files.push_back(stem + ".exr");
   };
@@ -409,7 +408,8 @@ int run(const Options& o) {
   files.push_back("report.json");
   report["files"] = files;
   const std::string text = report.dump(2) + "\n";
-  check(media::io::write_file_atomic((dir / "report.json").string(), text));
+  check(media::io::write_file_atomic(out_set.path("report.json"), text));
+  check(out_set.commit());
   if (o.json) std::cout << text;
   return 0;
 }

@@ -39,6 +39,7 @@ struct Args {
 int run(const Args& a) {
   if (a.medium.empty()) throw Failure{"--medium is required (a preset: " + preset_list() + "; or a JSON file)", 2};
   if (a.out.empty()) throw Failure{"--out is required", 2};
+  media::cli::refuse_output_over_medium("--out", a.out, a.medium);
   media::LutOptions lut_options;
   if (!a.lut_size.empty()) std::tie(lut_options.nx, lut_options.nz) = parse_size(a.lut_size);
   if (a.lut_tables == "point") {

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "../io/atomic_write.h"
 #include "cli_parse.h"
 #include "media/medium_json.h"
 #include "media/presets.h"
@@ -38,9 +39,25 @@ inline Medium resolve_medium(const std::string& spec) {
   auto m = load_medium(spec);
   if (m) return m.value();
   if (m.error().code == ErrorCode::io_open) {
-    throw Failure{"unknown medium '" + spec + "': not a preset (" + preset_list() + ") and " + m.error().message};
+    throw Failure{"unknown medium " + quote(spec) + ": not a preset (" + preset_list() + ") and " + m.error().message};
   }
   throw Failure{m.error().message};
+}
+
+// Refuses, before any work, an output that would overwrite an input: the same regular file
+// through any spelling or link (media::io::same_file; two outputs not yet created compare by
+// their resolved paths).  Usage error (exit status 2).
+inline void refuse_same_file(std::string_view out_option, const std::string& out, std::string_view in_option,
+                             const std::string& in) {
+  if (out.empty() || in.empty() || !io::same_file(out, in)) return;
+  throw Failure{std::string(out_option) + " " + quote(out) + " and " + std::string(in_option) + " " + quote(in) +
+                    " are the same file: refusing to overwrite it",
+                2};
+}
+
+// The same for a --medium spec, which names a file only when it is not a preset name.
+inline void refuse_output_over_medium(std::string_view out_option, const std::string& out, const std::string& medium) {
+  if (!presets::by_name(medium)) refuse_same_file(out_option, out, "--medium", medium);
 }
 
 }  // namespace media::cli

@@ -17,17 +17,43 @@
 
 namespace media::cli {
 
-// Messages go to stderr as one line: newlines, CR and NUL become spaces.
+// Messages go to stderr as one line: newlines, CR and NUL become spaces, other control
+// characters (ESC of a terminal sequence, …) '?'.
 inline std::string one_line(std::string_view s) {
   std::string out(s);
   for (char& c : out) {
-    if (c == '\n' || c == '\r' || c == '\0') c = ' ';
+    if (c == '\n' || c == '\r' || c == '\0') {
+      c = ' ';
+    } else if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == '\x7f') {
+      c = '?';
+    }
   }
   return out;
 }
 
-// User text quoted for a message, on one line.
-inline std::string quote(std::string_view s) { return "'" + one_line(s) + "'"; }
+// User text quoted for a message, on one line, its control characters escaped as C would write
+// them ('a\nb' for a newline, \xHH for the rest) so the text shown is the text given.
+inline std::string quote(std::string_view s) {
+  std::string out = "'";
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      static constexpr char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
 
 // A non-negative decimal integer that fits in int: digits only (no sign, blanks or base prefix).
 // Returns -1 otherwise.

@@ -6,17 +6,10 @@
 #include <vector>
 
 #include "cli_app.h"
-#include "cli_parse.h"
+#include "cli_common.h"
 #include "media/media.h"
 
 namespace {
-
-media::Medium resolve(const std::string& spec) {
-  if (auto p = media::presets::by_name(spec)) return *p;
-  auto m = media::load_medium(spec);
-  if (!m) throw std::runtime_error(m.error().message);
-  return m.value();
-}
 
 void print_row(const media::Medium& m, double depth) {
   const media::Rgb st = m.sigma_t();
@@ -57,7 +50,8 @@ int main(int argc, char** argv) {
     if (medium.empty()) {
       for (const std::string& n : media::presets::names()) list.push_back(*media::presets::by_name(n));
     } else {
-      list.push_back(resolve(medium));
+      if (!json_out.empty()) media::cli::refuse_output_over_medium("--json", json_out, medium);
+      list.push_back(media::cli::resolve_medium(medium));
     }
     std::printf("%-16s %9s %9s %9s  %5s  %6s  %9s  %9s  %9s  %9s  %9s\n", "medium", "sig_t.r", "sig_t.g",
                 "sig_t.b", "alb.g", "g.g", "vis", "L(mu=1)", "L(.5)", "L(0)", "L(-1)");
@@ -68,9 +62,10 @@ int main(int argc, char** argv) {
       if (!r) throw std::runtime_error(r.error().message);
       std::printf("wrote %s\n", json_out.c_str());
     }
+  } catch (const media::cli::Failure& f) {
+    return media::cli::report("polyvol-media", f);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "polyvol-media: %s\n", e.what());
-    return 1;
+    return media::cli::report("polyvol-media", {e.what()});
   }
   return 0;
 }

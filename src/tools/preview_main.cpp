@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "cli_app.h"
-#include "cli_parse.h"
+#include "cli_common.h"
 #include "media/media.h"
 #include "media/point_lut.h"
 #include "media/spot.h"
@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    media::cli::refuse_output_over_medium("--out", out, medium_spec);
     media::Medium m;
     if (auto p = media::presets::by_name(medium_spec)) {
       m = *p;
@@ -102,9 +103,10 @@ int main(int argc, char** argv) {
     const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     std::printf("polyvol-preview: %s (%dx%d, medium %s, table %dx%d baked in %.2f s, total %.2f s)\n", out.c_str(), width,
                 height, m.name().empty() ? medium_spec.c_str() : m.name().c_str(), table_x, table_z, bake_s, total_s);
+  } catch (const media::cli::Failure& f) {
+    return media::cli::report("polyvol-preview", f);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "polyvol-preview: %s\n", e.what());
-    return 1;
+    return media::cli::report("polyvol-preview", {e.what()});
   }
   return 0;
 }

@@ -20,3 +20,9 @@ if(TARGET cli_errors_test)
     endif()
   endforeach()
 endif()
+
+# tests/io_files_test.cpp: the file layer (src/io/atomic_write.h, output_set.h) and every reader's
+# size cap, the LUT reader's included.
+if(TARGET io_files_test)
+  target_link_libraries(io_files_test PRIVATE polyvol::lut)
+endif()
