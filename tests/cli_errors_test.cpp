@@ -24,6 +24,7 @@
 #include "lut_file.h"
 #include "media/medium_json.h"
 #include "media/presets.h"
+#include "test_util.h"
 
 namespace media {
 namespace {
@@ -68,17 +69,8 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_bytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-}
+using test::read_bytes;
+using test::write_bytes;
 
 // Every path under `dir`, recursively (so temporaries inside sub-folders count too).
 std::set<std::string> tree(const fs::path& dir) {

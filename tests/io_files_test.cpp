@@ -21,23 +21,15 @@
 #include "media/medium_json.h"
 #include "media/phase_curve_csv.h"
 #include "media/presets.h"
+#include "test_util.h"
 
 namespace media {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_bytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-}
+using test::read_bytes;
+using test::write_bytes;
 
 std::set<std::string> names_in(const fs::path& dir) {
   std::set<std::string> s;

@@ -2,10 +2,15 @@
 // exit non-zero with exactly one line on stderr, nothing on stdout and no file in --out.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <set>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -83,6 +88,62 @@ TEST(RenderCli, GoodRunWritesEveryFileAndTheReport) {
   EXPECT_EQ(img.value().width, 64);
   EXPECT_EQ(img.value().height, 36);
   fs::remove_all(d);
+}
+
+// Names of the entries of `dir` that contain ".tmp-" (temporaries, staging folders).
+std::set<std::string> temporaries_in(const fs::path& dir) {
+  std::set<std::string> s;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) s.insert(e.path().filename().string());
+  }
+  return s;
+}
+
+// A render's files appear as one set: a render killed while it works leaves no --out (its
+// staging folder is removed by the next run), and a render into a folder that holds an earlier
+// render replaces that set whole — no file of the earlier one (raymarch.*) stays beside it.
+TEST(RenderCli, OutputsAppearAsOneSet) {
+  const fs::path parent = fresh_dir("set");
+  fs::create_directories(parent);
+  const fs::path d = parent / "out";
+  const std::string small = "--scene street --light omni --medium fog --size 32x18 --lut-size 32x8 ";
+  // 1. Killed once its staging folder exists (before any image is made).
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execl(POLYVOL_RENDER_EXE, POLYVOL_RENDER_EXE, "--scene", "street", "--light", "omni", "--reference", "--size",
+            "320x180", "--out", d.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  bool staged = false;
+  for (int i = 0; i < 2000 && !staged; ++i) {  // up to 20 s
+    staged = !temporaries_in(parent).empty();
+    if (!staged) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(staged) << "the render never staged its files beside --out";
+  EXPECT_FALSE(fs::exists(d)) << "a killed render must leave no --out";
+  // 2. A render with --raymarch, then one without, into the same folder.
+  const CliRun a = run_cli(small + "--raymarch 8 --out " + d.string());
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_TRUE(temporaries_in(parent).empty()) << "the killed render's staging folder stayed";
+  ASSERT_TRUE(fs::exists(d / "raymarch.exr"));
+  std::ofstream(d / "notes.txt") << "the user's own file";
+  const CliRun b = run_cli(small + "--out " + d.string());
+  ASSERT_EQ(b.code, 0) << b.err;
+  std::ifstream jf(d / "report.json");
+  const nlohmann::json j = nlohmann::json::parse(jf);
+  std::set<std::string> listed(j["files"].begin(), j["files"].end()), present;
+  for (const auto& e : fs::directory_iterator(d)) present.insert(e.path().filename().string());
+  listed.insert("notes.txt");
+  EXPECT_EQ(present, listed) << "the folder must hold exactly the second render's set (and the user's file)";
+  EXPECT_TRUE(temporaries_in(d).empty());
+  EXPECT_TRUE(temporaries_in(parent).empty());
+  fs::remove_all(parent);
 }
 
 TEST(RenderCli, BadInputsFailWithOneLineAndNoFiles) {

@@ -8,7 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "media/kernels/prelude.h"
 #include "media/quadrature.h"
@@ -57,6 +61,18 @@ inline long scaled(long n) { return std::max(1L, long(std::llround(double(n) * s
 inline double log_uniform(std::mt19937_64& g, double lo, double hi) {
   std::uniform_real_distribution<double> u(std::log(lo), std::log(hi));
   return std::exp(u(g));
+}
+
+// A whole file's bytes ("" if it cannot be read), and a file written with exactly `bytes`.
+inline std::string read_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+inline void write_bytes(const std::filesystem::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), std::streamsize(bytes.size()));
 }
 
 }  // namespace media::test

@@ -120,9 +120,9 @@ Result<OutputTarget> resolve_output(const std::string& path) {
     target.write_through = true;
     return target;
   }
-  if (S_ISDIR(st.st_mode)) return Error{ErrorCode::io_open, "cannot write " + path + ": " + reason(EISDIR)};
+  if (S_ISDIR(st.st_mode)) return write_error(path, EISDIR);
   const char* kind = S_ISBLK(st.st_mode) ? "a block device" : S_ISSOCK(st.st_mode) ? "a socket" : "a special file";
-  return Error{ErrorCode::io_open, "cannot write " + path + ": it is " + std::string(kind) +
+  return Error{ErrorCode::io_write, "cannot write " + path + ": it is " + std::string(kind) +
                                        ", not a regular file (refused rather than replaced or overwritten)"};
 }
 

@@ -38,8 +38,8 @@ struct OutputTarget {
   std::string path;            // the file to write: `path` with its final symbolic links resolved
   bool write_through = false;  // a character device or FIFO: written in place, not replaced
 };
-// Resolves `path` for writing; refuses a directory, a block device, a socket, an empty path and
-// a link loop (Error{io_open, "cannot write <path>: <reason>"}).
+// Resolves `path` for writing; refuses a directory, a block device or a socket (Error{io_write,
+// "cannot write <path>: <reason>"}), an empty path and a link loop (io_open).
 Result<OutputTarget> resolve_output(const std::string& path);
 
 // Fails early (before long work) if `path` cannot be written: resolve_output's refusals, a

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "atomic_write.h"
+#include "printable.h"
 
 namespace media {
 namespace {
@@ -15,31 +16,6 @@ namespace {
 using nlohmann::json;
 
 std::string type_name(const json& j) { return j.type_name(); }
-
-// User strings quoted in messages: control characters escaped (\n, \xHH), so that a key or value
-// with a newline cannot split the one-line message (found by tests/fuzz/fuzz_lut_file.cpp, which
-// reads media from LUT headers).
-std::string printable(std::string_view s) {
-  static const char hex[] = "0123456789abcdef";
-  std::string out;
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c < 0x20 || c == 0x7f) {
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    } else {
-      out += ch;
-    }
-  }
-  return out;
-}
 
 void only_keys(const json& obj, const std::string& path, const std::set<std::string>& allowed) {
   for (auto it = obj.begin(); it != obj.end(); ++it) {

@@ -13,6 +13,7 @@
 #include <system_error>
 #include <utility>
 
+#include "../io/printable.h"
 #include "media/errors.h"
 
 namespace media::cli {
@@ -31,28 +32,15 @@ inline std::string one_line(std::string_view s) {
   return out;
 }
 
-// User text quoted for a message, on one line, its control characters escaped as C would write
-// them ('a\nb' for a newline, \xHH for the rest) so the text shown is the text given.
+// User text quoted for a message, on one line, its control characters escaped (media::printable:
+// 'a\nb' for a newline) so the text shown is the text given; a NUL (which no command-line argument
+// holds) shows as a space.
 inline std::string quote(std::string_view s) {
-  std::string out = "'";
-  for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (u < 0x20 || u == 0x7f) {
-      static constexpr char hex[] = "0123456789abcdef";
-      out += "\\x";
-      out += hex[u >> 4];
-      out += hex[u & 15];
-    } else {
-      out += c;
-    }
+  std::string text(s);
+  for (char& c : text) {
+    if (c == '\0') c = ' ';
   }
-  return out + "'";
+  return "'" + printable(text) + "'";
 }
 
 // A non-negative decimal integer that fits in int: digits only (no sign, blanks or base prefix).
