@@ -13,25 +13,37 @@
 #include <system_error>
 #include <utility>
 
+#include "../io/printable.h"
 #include "media/errors.h"
 
 namespace media::cli {
 
-// Messages go to stderr as one line: newlines, CR and NUL become spaces.
+// Messages go to stderr as one line: newlines, CR and NUL become spaces, other control
+// characters (ESC of a terminal sequence, …) '?'.
 inline std::string one_line(std::string_view s) {
   std::string out(s);
   for (char& c : out) {
-    if (c == '\n' || c == '\r' || c == '\0') c = ' ';
+    if (c == '\n' || c == '\r' || c == '\0') {
+      c = ' ';
+    } else if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == '\x7f') {
+      c = '?';
+    }
   }
   return out;
 }
 
-// User text quoted for a message, on one line.  Appended rather than `"'" + one_line(s) + "'"`:
-// GCC 12 at -O3 reports a false -Wrestrict inside libstdc++'s insert for literal + rvalue string,
-// in every tool that includes this header.
+// User text quoted for a message, on one line, its control characters escaped (media::printable:
+// 'a\nb' for a newline) so the text shown is the text given; a NUL (which no command-line argument
+// holds) shows as a space.  Appended rather than `"'" + printable(text) + "'"`: GCC 12 at -O3
+// reports a false -Wrestrict inside libstdc++'s insert for literal + rvalue string, in every tool
+// that includes this header.
 inline std::string quote(std::string_view s) {
+  std::string text(s);
+  for (char& c : text) {
+    if (c == '\0') c = ' ';
+  }
   std::string q(1, '\'');
-  q += one_line(s);
+  q += printable(text);
   q += '\'';
   return q;
 }
