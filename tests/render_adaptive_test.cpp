@@ -136,10 +136,8 @@ mr::RenderSettings settings(mr::LightKind k) {
   return s;
 }
 
-std::unique_ptr<mr::SceneRenderer> make_renderer(const media::vk::RenderSettings& q) {
-  auto r = mr::SceneRenderer::create(fx::device(), fx::test_lut(), fx::kMaxExtent, 64, q);
-  if (!r) throw std::runtime_error(r.error().message);
-  return std::move(r).value();
+std::unique_ptr<fx::CheckedRenderer> make_renderer(const media::vk::RenderSettings& q) {
+  return fx::make_checked(mr::SceneRenderer::create(fx::device(), fx::test_lut(), fx::kMaxExtent, 64, q));
 }
 
 media::vk::RenderSettings adaptive(float px) {

@@ -72,6 +72,32 @@ TEST(RenderCases, DirectionalThroughTheRoofHoleAtASilhouettePixel) {
   expect_match("dusty-room sun, beam silhouette", scene, l, s);
 }
 
+// A pixel whose scene point lies where depth rounding leaves a stencil count of 2 (street, omni
+// lamp, 176 × 99: pixel (52, 19) sees the wall through the shared wall plane of two cube faces,
+// both counting their volume behind the scene): a resolve of only ±1 counts left that pixel at
+// −2 L_s(eye → scene) of the right value (GPU −0.025 against the reference's +0.016 with the
+// tool's medium; gpu < 0 here).  Bars: the image bars of expect_match, and at that pixel the
+// reference to 1 % + 1e-6·peak — the pixel's own error budget: the table's ~1e-3 relative and
+// fp32 cancellation ≲ 1e-4 of the pixel's largest term, 10× below 1 % (the −2 L_s defect is a
+// 200 % error).
+TEST(RenderCases, StencilCountOfTwoAtACubeFaceSeam) {
+  const mr::Scene scene = *mr::make_scene("street");
+  mr::RenderSettings s = settings(mr::LightKind::omni);
+  s.width = 176;
+  s.height = 99;
+  fx::device().clear_validation_messages();
+  const fx::Comparison c = fx::render_and_compare(scene, scene.omni, s);
+  std::printf("street omni 176x99: %s\n", fx::describe(c).c_str());
+  EXPECT_GE(c.error.psnr_db, 40.0) << fx::describe(c);
+  EXPECT_LE(c.error.relative_rmse, 0.01) << fx::describe(c);
+  for (int ch = 0; ch < 3; ++ch) {
+    const double g = c.frame.inscatter.at(52, 19, ch), r = c.reference.at(52, 19, ch);
+    EXPECT_GT(r, 0.0);
+    EXPECT_NEAR(g, r, 0.01 * r + 1e-6 * c.error.peak) << "pixel (52, 19) channel " << ch;
+  }
+  EXPECT_TRUE(fx::device().validation_messages().empty());
+}
+
 TEST(RenderCases, LookingAtTheSpotFromBehind) {
   // Behind the spotlight (open forest, above the trunks), looking along its axis: the eye is
   // outside the cone, behind the apex, and sees the whole beam in front of it.

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -170,6 +171,23 @@ struct Caller {
     vkFreeCommandBuffers(device, pool, 1, &cmd);
   }
 };
+
+// Every accumulation a test reads back (RGBA32F, rows of vec4) holds radiance: each RGB value
+// finite and ≥ 0 exactly (the library clamps the accumulation where it becomes final; alpha is
+// unused).  Reports the count and the worst texel as a test failure.
+inline void expect_radiance_rgba(const std::vector<float>& rgba, uint32_t width, const char* what) {
+  std::size_t bad = 0, worst = 0;
+  for (std::size_t i = 0; i < rgba.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const float v = rgba[i];
+    if (std::isfinite(v) && v >= 0.0f) continue;
+    if (bad++ == 0 || !std::isfinite(v) || (std::isfinite(rgba[worst]) && v < rgba[worst])) worst = i;
+  }
+  if (bad == 0) return;
+  const std::size_t px = worst / 4;
+  ADD_FAILURE() << what << ": " << bad << " values negative or not finite, worst " << rgba[worst] << " at texel ("
+                << px % width << ", " << px / width << ") channel " << worst % 4;
+}
 
 inline Caller& caller() {
   static Caller* c = [] {

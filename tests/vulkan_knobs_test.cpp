@@ -261,6 +261,7 @@ std::vector<float> render(Rig& rig, const Scene& sc, int frames = 1, const Volum
     });
     if (!ok) return {};
     img = read_image(c, rig.ctx->accumulation_image(), sc.extent);
+    expect_radiance_rgba(img, sc.extent.width, "accumulation");
     if (each) each->push_back(img);
     if (internal_nonfinite) {
       std::size_t bad = 0;

@@ -133,6 +133,7 @@ std::vector<float> read_accumulation(Caller& c, VolumetricContext& ctx, VkExtent
   vkUnmapMemory(c.device, mem);
   vkDestroyBuffer(c.device, buf, nullptr);
   vkFreeMemory(c.device, mem, nullptr);
+  expect_radiance_rgba(out, e.width, "accumulation");
   return out;
 }
 

@@ -1,9 +1,13 @@
 // Shared set-up of the render tests (tests/render_*_test.cpp): one validated HeadlessDevice, one
 // medium table (cached on disk between the per-test processes) and one SceneRenderer per
-// process, and the GPU-vs-reference comparison.  Header-only; test code, not part of the tool.
+// process, the GPU-vs-reference comparison, and the radiance check every rendered frame passes
+// (CheckedRenderer).  Header-only; test code (GoogleTest), not part of the tool.
 #ifndef POLYVOL_SRC_RENDER_RENDER_FIXTURE_H
 #define POLYVOL_SRC_RENDER_RENDER_FIXTURE_H
 
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -52,12 +56,56 @@ inline vk::HeadlessDevice& device() {
 
 inline constexpr VkExtent2D kMaxExtent{256, 256};
 
-inline SceneRenderer& renderer() {
-  static std::unique_ptr<SceneRenderer> r = [] {
-    auto c = SceneRenderer::create(device(), test_lut(), kMaxExtent);
-    if (!c) throw std::runtime_error(c.error().message);
-    return std::move(c).value();
-  }();
+// The radiance every frame must hold: each channel of every read-back image (no-scatter colour,
+// in-scatter, composite, ray-marching baseline) finite and ≥ 0 — exactly, not within a
+// tolerance: the library clamps the accumulation where it becomes final, the scene colours and
+// the baseline's sums are sums of non-negative terms.  Reports the count and the worst pixel of
+// each offending image as a test failure.
+inline void expect_radiance(const ImageRgb& img, const char* name) {
+  std::size_t bad = 0, worst = 0;
+  for (std::size_t i = 0; i < img.rgb.size(); ++i) {
+    const float v = img.rgb[i];
+    if (std::isfinite(v) && v >= 0.0f) continue;
+    if (bad++ == 0 || !std::isfinite(v) || (std::isfinite(img.rgb[worst]) && v < img.rgb[worst])) worst = i;
+  }
+  if (bad == 0) return;
+  const std::size_t px = worst / 3;
+  ADD_FAILURE() << name << ": " << bad << " channel values negative or not finite, worst " << img.rgb[worst]
+                << " at pixel (" << px % std::size_t(img.width) << ", " << px / std::size_t(img.width)
+                << ") channel " << worst % 3;
+}
+
+inline void expect_radiance(const FrameResult& f) {
+  expect_radiance(f.noscatter, "noscatter");
+  expect_radiance(f.inscatter, "inscatter");
+  expect_radiance(f.final_image, "final");
+  expect_radiance(f.raymarch, "raymarch");
+}
+
+// A SceneRenderer whose every frame passes expect_radiance: the one way the render tests render
+// (fixture::renderer() and make_checked for renderers with other quality knobs).
+class CheckedRenderer {
+ public:
+  explicit CheckedRenderer(std::unique_ptr<SceneRenderer> r) : r_(std::move(r)) {}
+  template <class... Args>
+  Result<FrameResult> render(const Args&... args) {
+    Result<FrameResult> f = r_->render(args...);
+    if (f) expect_radiance(f.value());
+    return f;
+  }
+  SceneRenderer& unchecked() { return *r_; }
+
+ private:
+  std::unique_ptr<SceneRenderer> r_;
+};
+
+inline std::unique_ptr<CheckedRenderer> make_checked(Result<std::unique_ptr<SceneRenderer>> created) {
+  if (!created) throw std::runtime_error(created.error().message);
+  return std::make_unique<CheckedRenderer>(std::move(created).value());
+}
+
+inline CheckedRenderer& renderer() {
+  static std::unique_ptr<CheckedRenderer> r = make_checked(SceneRenderer::create(device(), test_lut(), kMaxExtent));
   return *r;
 }
 

@@ -18,6 +18,7 @@ polyvol_embed_spirv(polyvol_vulkan polyvol_volume_shaders.h
           ${polyvol_volume_shader_dir}/volume_adaptive_indices.comp
           ${polyvol_volume_shader_dir}/volume_face.frag
           ${polyvol_volume_shader_dir}/volume_resolve.frag
+          ${polyvol_volume_shader_dir}/accumulation_clamp.frag
           ${polyvol_volume_shader_dir}/apply_lighting.frag
           ${polyvol_volume_shader_dir}/depth_downsample.frag
           ${polyvol_volume_shader_dir}/depth_copy_ms.frag

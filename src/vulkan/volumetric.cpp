@@ -356,6 +356,7 @@ class VolumetricContext::Impl {
   VkDescriptorSetLayout frame_layout = VK_NULL_HANDLE, light_layout = VK_NULL_HANDLE, apply_layout = VK_NULL_HANDLE;
   VkPipelineLayout volume_pl = VK_NULL_HANDLE, apply_pl = VK_NULL_HANDLE;
   VkPipeline copy_pipe = VK_NULL_HANDLE, mesh_pipe = VK_NULL_HANDLE, resolve_pipe = VK_NULL_HANDLE,
+             clamp_pipe = VK_NULL_HANDLE,
              vertices_pipe = VK_NULL_HANDLE, vertices_cube_pipe = VK_NULL_HANDLE;
   std::map<VkFormat, VkPipeline> apply_pipes;
   ImageMem accum, ds;
@@ -420,7 +421,10 @@ class VolumetricContext::Impl {
   void begin_rendering(VkCommandBuffer cmd, bool clear);
   void set_viewport(VkCommandBuffer cmd);
   void set_viewport(VkCommandBuffer cmd, float w, float h, VkExtent2D scissor);
-  void begin_color(VkCommandBuffer cmd, std::initializer_list<VkImageView> views, VkExtent2D extent);
+  void begin_color(VkCommandBuffer cmd, std::initializer_list<VkImageView> views, VkExtent2D extent,
+                   bool load = false);
+  void resolve_stencil_count(VkCommandBuffer cmd, int face);
+  void clamp_accumulation(VkCommandBuffer cmd);
   Result<bool> init_knobs();
   Result<VkDescriptorSet> post_set(VkImageView b0, VkImageView b1, VkImageView b2, VkImageView b3);
 };
@@ -442,7 +446,7 @@ VolumetricContext::Impl::~Impl() {
     for (auto& c : s.vertices.chunks) destroy_buffer(d, c);
   }
   for (auto& [f, p] : apply_pipes) vkDestroyPipeline(d, p, nullptr);
-  for (VkPipeline p : {copy_pipe, mesh_pipe, resolve_pipe, vertices_pipe, vertices_cube_pipe, down_pipe, resolve_ms_pipe,
+  for (VkPipeline p : {copy_pipe, mesh_pipe, resolve_pipe, clamp_pipe, vertices_pipe, vertices_cube_pipe, down_pipe, resolve_ms_pipe,
                        upsample_pipe}) if (p) vkDestroyPipeline(d, p, nullptr);
   for (VkPipeline p : copy_ms_pipes) if (p) vkDestroyPipeline(d, p, nullptr);
   if (post_pl) vkDestroyPipelineLayout(d, post_pl, nullptr);
@@ -460,7 +464,8 @@ VolumetricContext::Impl::~Impl() {
 }
 
 // kind: 0 depth copy, 1 volume mesh, 2 stencil resolve, 3 apply (dual-source); colour-only
-// full-screen passes without blending: 4 depth downsample, 5 MSAA resolve, 6 upsample/temporal.
+// full-screen passes without blending: 4 depth downsample, 5 MSAA resolve, 6 upsample/temporal;
+// 7 the accumulation clamp (blend MAX).
 Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32_t> vs, std::span<const uint32_t> fs,
                                                           VkPipelineLayout layout, int kind, VkFormat color_format,
                                                           VkSampleCountFlagBits raster_samples, uint32_t sample_mask,
@@ -516,20 +521,26 @@ Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32
     dyn.push_back(VK_DYNAMIC_STATE_DEPTH_COMPARE_OP);
     dyn.push_back(VK_DYNAMIC_STATE_FRONT_FACE);
   } else if (kind == 2) {
-    // Signed resolve: drawn twice, with the stencil reference 1 (+L) and 255 (= −1, −L).  A count
-    // of −1 arises where a front face within depth rounding of the scene fails the depth test
-    // while its back face passes (+L at ≈ the scene): subtracting L(eye → scene) there restores
-    // the exact sum; adding it (a non-zero test) would double it.
+    // Signed resolve (resolve_stencil_count): each draw adds w·L(eye → scene) where the masked
+    // stencil EQUALS the reference and zeroes the written bits there; reference and masks are
+    // dynamic, w a push constant.
     ds_state.stencilTestEnable = VK_TRUE;
     VkStencilOpState reset{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_ZERO, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL, 0xff, 0xff, 1};
     ds_state.front = ds_state.back = reset;
     dyn.push_back(VK_DYNAMIC_STATE_STENCIL_REFERENCE);
+    dyn.push_back(VK_DYNAMIC_STATE_STENCIL_COMPARE_MASK);
+    dyn.push_back(VK_DYNAMIC_STATE_STENCIL_WRITE_MASK);
   }
   VkPipelineColorBlendAttachmentState att{};
   att.colorWriteMask = kind == 0 ? 0u
                                  : (VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
                                     VK_COLOR_COMPONENT_A_BIT);
-  if (kind == 1 || kind == 2) {
+  if (kind == 7) {  // accumulation clamp: dst = max(src = 0, dst) (the blend factors are ignored)
+    att.blendEnable = VK_TRUE;
+    att.srcColorBlendFactor = att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
+    att.srcAlphaBlendFactor = att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    att.colorBlendOp = att.alphaBlendOp = VK_BLEND_OP_MAX;
+  } else if (kind == 1 || kind == 2) {
     att.blendEnable = VK_TRUE;
     att.srcColorBlendFactor = att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
     att.srcAlphaBlendFactor = att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
@@ -682,6 +693,12 @@ Result<bool> VolumetricContext::Impl::init() {
     *out = p.value();
   }
   if (auto r = mk(fullscreen_vert_spirv, volume_resolve_frag_spirv, 2, &resolve_pipe); !r) return r;
+  {
+    Result<VkPipeline> p = make_pipeline(fullscreen_vert_spirv, accumulation_clamp_frag_spirv, volume_pl, 7,
+                                         accum_format, VK_SAMPLE_COUNT_1_BIT);
+    if (!p) return p.error();
+    clamp_pipe = p.value();
+  }
 
   // Accumulation target and depth-stencil at max_extent.
   {
@@ -963,14 +980,14 @@ void VolumetricContext::Impl::set_viewport(VkCommandBuffer cmd) {
 }
 
 void VolumetricContext::Impl::begin_color(VkCommandBuffer cmd, std::initializer_list<VkImageView> views,
-                                          VkExtent2D extent) {
+                                          VkExtent2D extent, bool load) {
   VkRenderingAttachmentInfo ca[2]{};
   uint32_t n = 0;
   for (VkImageView v : views) {
     ca[n] = vk_struct<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
     ca[n].imageView = v;
     ca[n].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    ca[n].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    ca[n].loadOp = load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     ca[n].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
     ++n;
   }
@@ -1005,6 +1022,52 @@ void VolumetricContext::Impl::begin_rendering(VkCommandBuffer cmd, bool clear) {
   ri.pStencilAttachment = &sa;
   vkCmdBeginRendering(cmd, &ri);
   set_viewport(cmd);
+}
+
+// The stencil resolve of one light (one cascade): adds c·L(eye → scene) where the stencil holds
+// the signed 8-bit count c of volume faces behind the scene (back +1, front −1, wrapping), and
+// leaves the stencil 0.  A closed volume gives c ∈ {0, 1} in exact arithmetic, but rounding at
+// the scene surface does not: a front face within depth rounding of the scene can fail the depth
+// test while its back face passes (c = −1), and the six faces of a cube map (one shared count),
+// overlapping coincident walls or silhouette pixels give |c| = 2 or more — a resolve of ±1 only
+// left those out, a "black hole" of −2 L_s (or +2 L_s) at isolated pixels.  Every count is
+// therefore resolved: c = ±1 first, each by one EQUAL draw (exact, the common case), then
+// whatever is left bit by bit, c = Σ_b 2^b·bit_b − 256·bit_7 (two's complement): draw b tests
+// and clears bit b only (compare and write mask 1 << b) and adds 2^b·L (−128·L for bit 7).  The
+// bit draws run only at the rare |c| ≥ 2 pixels; their fp32 sum carries ≤ 8 roundings of
+// ≤ 128·L (≲ 6e-5 L), far below the accounting's other errors at such pixels.
+void VolumetricContext::Impl::resolve_stencil_count(VkCommandBuffer cmd, int face) {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_pipe);
+  auto draw = [&](int weight, uint32_t reference, uint32_t mask) {
+    const glm::ivec4 push(face, weight, 0, 0);
+    vkCmdPushConstants(cmd, volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, reference);
+    vkCmdSetStencilCompareMask(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, mask);
+    vkCmdSetStencilWriteMask(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, mask);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+  };
+  draw(1, 1u, 0xffu);
+  draw(-1, 255u, 0xffu);
+  for (int b = 0; b < 8; ++b) draw(b == 7 ? -128 : 1 << b, 1u << b, 1u << b);
+}
+
+// Where the accumulation becomes final (end_accumulation, after every light and any
+// resolve/upsample): negative values — fp32 cancellation of the ± sums, ≲ 1e-3 of the pixel's
+// largest term — are clamped to 0 by one full-screen blend pass, dst = max(0, dst), so no
+// negative radiance reaches accumulation_view() or apply_lighting.
+void VolumetricContext::Impl::clamp_accumulation(VkCommandBuffer cmd) {
+  auto mb = vk_struct<VkMemoryBarrier2>(VK_STRUCTURE_TYPE_MEMORY_BARRIER_2);
+  mb.srcStageMask = mb.dstStageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+  mb.srcAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+  auto di = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
+  di.memoryBarrierCount = 1;
+  di.pMemoryBarriers = &mb;
+  vkCmdPipelineBarrier2(cmd, &di);
+  begin_color(cmd, {accum.view}, viewer.extent, true);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, clamp_pipe);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
 }
 
 // ---- VolumetricContext --------------------------------------------------------------------------
@@ -1914,15 +1977,7 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   // Cube faces share one stencil count and one resolve (one L_s); cascade f has its own G_f, so
   // each cascade's mesh is followed by its own resolve (which resets the count to 0).
   const bool per_face_resolve = shadow.kind == ShadowMapKind::cascaded;
-  auto resolve = [&](int f) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.resolve_pipe);
-    for (int sign : {1, -1}) {
-      const glm::ivec4 push(f, sign, 0, 0);
-      vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
-      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, sign > 0 ? 1u : 255u);
-      vkCmdDraw(cmd, 3, 1, 0, 0);
-    }
-  };
+  auto resolve = [&](int f) { m.resolve_stencil_count(cmd, f); };
   // Scissor (media/vulkan/volume_bounds.h): each face's mesh and its resolve touch only the
   // pixels the face's frustum covers on screen — exact (nothing outside can hold a fragment or a
   // non-zero stencil count), and a small light no longer pays for a full-screen resolve.  Cube
@@ -2028,6 +2083,7 @@ Result<bool> VolumetricContext::end_accumulation(VkCommandBuffer cmd) {
       m.have_history = true;
     }
   }
+  m.clamp_accumulation(cmd);
   image_barrier(cmd, m.accum.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,

@@ -18,9 +18,17 @@
 //
 // Light-volume accounting: each fragment of a light's volume mesh adds (back face) or subtracts
 // (front face) L_s(eye → fragment); fragments behind the scene surface instead count in the
-// stencil (back +1, front −1), and a full-screen pass adds L_s(eye → scene) where the count is
-// non-zero (the scene point is inside the lit volume).  A camera inside a volume needs no special
-// case.  Directional lights close their volume with a far-plane pass.
+// stencil (back +1, front −1, a signed 8-bit count), and a full-screen resolve adds
+// c·L_s(eye → scene) for the pixel's count c — +1 where the scene point is inside the lit volume;
+// depth rounding at the scene surface (a face within rounding of it, the shared walls of a cube
+// map's faces) leaves other counts (−1, ±2, …), and every one is resolved, so each pixel's sum
+// is the integral over its lit segments whatever the rounding.  A camera inside a volume needs
+// no special case.  Directional lights close their volume with a far-plane pass.
+// No negative radiance leaves the context: the ± sums cancel in fp32 (a lit pixel's terms are
+// up to ~1e3 × its value near a light, leaving ≲ 1e-3 of the largest term, of either sign), so
+// end_accumulation clamps the final accumulation to ≥ 0 (one pass, after every light and any
+// resolve/upsample): accumulation_view() and apply_lighting see only values ≥ 0.
+// internal_image(), the knobs' intermediate target, is not clamped.
 //
 // How the accounting is made exact.  Every L_s(eye → t) is the CUMULATIVE in-scatter from the
 // eye along the pixel's ray (directional: the closed form; omni: the medium-only table's tail
@@ -358,8 +366,9 @@ class VolumetricContext {
   Result<bool> end_accumulation(VkCommandBuffer cmd);
   Result<bool> apply_lighting(VkCommandBuffer cmd, const ColorTarget& target, const PostDesc& post = {});
 
-  // The accumulated in-scatter (RGBA32F, linear; alpha unused) after end_accumulation, in
-  // SHADER_READ_ONLY_OPTIMAL: for read-back in tests and tools.
+  // The accumulated in-scatter (RGBA32F, linear, every value ≥ 0: clamped by end_accumulation;
+  // alpha unused) after end_accumulation, in SHADER_READ_ONLY_OPTIMAL: for read-back in tests
+  // and tools.
   VkImage accumulation_image() const;
   VkImageView accumulation_view() const;
   // The knobs' internal (resolved, low-resolution, 1-sample) target of the last frame, RGBA32F in
