@@ -72,15 +72,15 @@ TEST(RenderCases, DirectionalThroughTheRoofHoleAtASilhouettePixel) {
   expect_match("dusty-room sun, beam silhouette", scene, l, s);
 }
 
-// A pixel whose scene point lies where depth rounding leaves a stencil count of 2 (street, omni
-// lamp, 176 × 99: pixel (52, 19) sees the wall through the shared wall plane of two cube faces,
-// both counting their volume behind the scene): a resolve of only ±1 counts left that pixel at
+// A pixel where depth rounding leaves a stencil count of +2 (street, omni lamp, 176 × 99: pixel
+// (52, 19); the six cube faces' volumes share one count, and two of them count the scene point
+// as inside — measured: resolving bit 1 alone restores it): a resolve of only ±1 counts left it at
 // −2 L_s(eye → scene) of the right value (GPU −0.025 against the reference's +0.016 with the
 // tool's medium; gpu < 0 here).  Bars: the image bars of expect_match, and at that pixel the
 // reference to 1 % + 1e-6·peak — the pixel's own error budget: the table's ~1e-3 relative and
 // fp32 cancellation ≲ 1e-4 of the pixel's largest term, 10× below 1 % (the −2 L_s defect is a
 // 200 % error).
-TEST(RenderCases, StencilCountOfTwoAtACubeFaceSeam) {
+TEST(RenderCases, StencilCountOfTwoWithTheOmniCubeFaces) {
   const mr::Scene scene = *mr::make_scene("street");
   mr::RenderSettings s = settings(mr::LightKind::omni);
   s.width = 176;
