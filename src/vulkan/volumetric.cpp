@@ -521,15 +521,12 @@ Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32
     dyn.push_back(VK_DYNAMIC_STATE_DEPTH_COMPARE_OP);
     dyn.push_back(VK_DYNAMIC_STATE_FRONT_FACE);
   } else if (kind == 2) {
-    // Signed resolve (resolve_stencil_count): each draw adds w·L(eye → scene) where the masked
-    // stencil EQUALS the reference and zeroes the written bits there; reference and masks are
-    // dynamic, w a push constant.
+    // Signed resolve (resolve_stencil_count): each draw adds c·L(eye → scene) where the stencil
+    // EQUALS the (dynamic) reference c mod 256 and zeroes it there; c is a push constant.
     ds_state.stencilTestEnable = VK_TRUE;
     VkStencilOpState reset{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_ZERO, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL, 0xff, 0xff, 1};
     ds_state.front = ds_state.back = reset;
     dyn.push_back(VK_DYNAMIC_STATE_STENCIL_REFERENCE);
-    dyn.push_back(VK_DYNAMIC_STATE_STENCIL_COMPARE_MASK);
-    dyn.push_back(VK_DYNAMIC_STATE_STENCIL_WRITE_MASK);
   }
   VkPipelineColorBlendAttachmentState att{};
   att.colorWriteMask = kind == 0 ? 0u
@@ -1028,27 +1025,26 @@ void VolumetricContext::Impl::begin_rendering(VkCommandBuffer cmd, bool clear) {
 // the signed 8-bit count c of volume faces behind the scene (back +1, front −1, wrapping), and
 // leaves the stencil 0.  A closed volume gives c ∈ {0, 1} in exact arithmetic, but rounding at
 // the scene surface does not: a front face within depth rounding of the scene can fail the depth
-// test while its back face passes (c = −1), and the six faces of a cube map (one shared count),
-// overlapping coincident walls or silhouette pixels give |c| = 2 or more — a resolve of ±1 only
-// left those out, a "black hole" of −2 L_s (or +2 L_s) at isolated pixels.  Every count is
-// therefore resolved: c = ±1 first, each by one EQUAL draw (exact, the common case), then
-// whatever is left bit by bit, c = Σ_b 2^b·bit_b − 256·bit_7 (two's complement): draw b tests
-// and clears bit b only (compare and write mask 1 << b) and adds 2^b·L (−128·L for bit 7).  The
-// bit draws run only at the rare |c| ≥ 2 pixels; their fp32 sum carries ≤ 8 roundings of
-// ≤ 128·L (≲ 6e-5 L), far below the accounting's other errors at such pixels.
+// test while its back face passes (c = −1), and two of a cube map's six volumes (one shared
+// count) can both count a scene point as inside, or coincident faces at a silhouette flip
+// together (|c| = 2 or more) — a resolve of ±1 only left those pixels at ∓2 L_s, a "black hole".
+// So every count |c| ≤ kMaxResolvedCount is resolved, one EQUAL draw per value (±1 first, the
+// common case), each adding exactly c·L (no cancellation) and zeroing its pixels.  Only the
+// stencil REFERENCE changes between the draws: lavapipe compiles a new fragment-shader variant
+// for each stencil compare/write mask (seconds for this shader), not for a new reference; the
+// draws for counts that no pixel holds cost only their scissored stencil test.
+constexpr int kMaxResolvedCount = 8;
+
 void VolumetricContext::Impl::resolve_stencil_count(VkCommandBuffer cmd, int face) {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_pipe);
-  auto draw = [&](int weight, uint32_t reference, uint32_t mask) {
-    const glm::ivec4 push(face, weight, 0, 0);
-    vkCmdPushConstants(cmd, volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
-    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, reference);
-    vkCmdSetStencilCompareMask(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, mask);
-    vkCmdSetStencilWriteMask(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, mask);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
-  };
-  draw(1, 1u, 0xffu);
-  draw(-1, 255u, 0xffu);
-  for (int b = 0; b < 8; ++b) draw(b == 7 ? -128 : 1 << b, 1u << b, 1u << b);
+  for (int n = 1; n <= kMaxResolvedCount; ++n) {
+    for (int c : {n, -n}) {
+      const glm::ivec4 push(face, c, 0, 0);
+      vkCmdPushConstants(cmd, volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, uint32_t(c) & 0xffu);
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+    }
+  }
 }
 
 // Where the accumulation becomes final (end_accumulation, after every light and any

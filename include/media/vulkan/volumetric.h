@@ -21,8 +21,9 @@
 // stencil (back +1, front −1, a signed 8-bit count), and a full-screen resolve adds
 // c·L_s(eye → scene) for the pixel's count c — +1 where the scene point is inside the lit volume;
 // depth rounding at the scene surface (a face within rounding of it, the shared walls of a cube
-// map's faces) leaves other counts (−1, ±2, …), and every one is resolved, so each pixel's sum
-// is the integral over its lit segments whatever the rounding.  A camera inside a volume needs
+// map's faces) leaves other counts (−1, ±2, …), and every count up to ±8 is resolved, so each
+// pixel's sum is the integral over its lit segments whatever the rounding (larger counts would
+// need more than 8 faces of one sign within depth rounding of one scene point).  A camera inside a volume needs
 // no special case.  Directional lights close their volume with a far-plane pass.
 // No negative radiance leaves the context: the ± sums cancel in fp32 (a lit pixel's terms are
 // up to ~1e3 × its value near a light, leaving ≲ 1e-3 of the largest term, of either sign), so
