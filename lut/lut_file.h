@@ -63,8 +63,8 @@ inline constexpr std::string_view lut_parameterisation =
     "point-tail-v2: x = [ln(1+q/w) - ln(1+(1-q)/w_b) + ln(1+1/w_b)] / [ln(1+1/w) + ln(1+1/w_b)], "
     "q = y/(1+y); z = sqrt(k)/(1+sqrt(k)), k = u(w+y); R = T/F, F = 2/((1+y)(1+k))";
 
-inline constexpr int lut_file_max_size = 16384;  // nx, nz upper limit accepted by load_lut
-inline constexpr int lut_file_max_terms = 256;
+inline constexpr int lut_file_max_size = lut_max_size;  // nx, nz upper limit (media/point_lut.h's)
+inline constexpr int lut_file_max_terms = lut_max_terms;
 inline constexpr int lut_file_max_expansion = 4096;  // stored pixel bytes per file byte, at most
 
 // Metadata stored next to the table.

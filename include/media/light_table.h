@@ -118,7 +118,9 @@
 #include "errors.h"
 #include "gpu_structs.h"
 #include "kernels/light_table_lookup.h"
+#include "kernels/point_light.h"
 #include "medium.h"
+#include "memory_limit.h"
 #include "quadrature.h"
 
 namespace media {
@@ -158,6 +160,12 @@ class PointLightTable {
     r0_ = r0;
     if (options.xi_samples < 8) fail("light_table.xi_samples", double(options.xi_samples), "must be >= 8");
     if (options.h_samples < 8) fail("light_table.h_samples", double(options.h_samples), "must be >= 8");
+    // Before any allocation: 12 coefficients per cell and row, plus 6 doubles per column.
+    const double n_xi = options.xi_samples, n_h = options.h_samples;
+    require_table_memory("light_table.size", std::to_string(options.xi_samples) + "x" + std::to_string(options.h_samples),
+                         8.0 * (12.0 * n_xi * n_h + 6.0 * n_xi), "12 doubles per column and row");
+    // The lookup forms R² and (R − h)(R + h): finite below 1e150 (far beyond any scene's scale).
+    if (!(R_ < 1e150)) fail("light_table.range", R_, "must be < 1e150");
     if (!(options.column_warp >= 0.0 && options.column_warp <= 4.0)) {
       fail("light_table.column_warp", options.column_warp, "must lie in [0, 4]");
     }
@@ -256,9 +264,8 @@ class PointLightTable {
                        const glm::dvec3& light_pos, double t_max,
                        LightTableFilter filter = LightTableFilter::cubic) const {
     MEDIA_ASSERT(std::abs(glm::dot(dir, dir) - 1.0) < 1e-9);
-    const glm::dvec3 w = light_pos - origin;
-    const double t0 = glm::dot(w, dir);
-    const double h = glm::length(glm::cross(w, dir));
+    double t0, h;  // h as a scaled norm: no overflow of the squares far from the light
+    kernels::point_light_geometry(origin, dir, light_pos, t0, h);
     return lookup_segment(intensity, h, t0, 0.0, t_max, filter);
   }
 

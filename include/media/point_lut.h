@@ -34,6 +34,8 @@
 #include "kernels/point_light.h"
 #include "kernels/transmittance.h"
 #include "medium.h"
+#include "memory_limit.h"
+#include "parallel.h"
 #include "quadrature.h"
 
 namespace media {
@@ -43,13 +45,25 @@ inline std::string_view to_string(LutPrecision p) { return p == LutPrecision::f1
 
 enum LutLayer : int { lut_layer_one = 0, lut_layer_sin = 1, lut_layer_cos = 2 };
 
+// Limits of a table (the LUT file format, lut/lut_file.h, holds the same): nx, nz ∈ [8, lut_max_size],
+// 1 … lut_max_terms phase terms.  MediumLut::build also caps the work: nx·nz ≤ lut_max_texels
+// (16× the default 2048×512; the build takes ≈ 40 µs per texel per core for one term and three
+// layers, so the cap is ≈ 10 min on one core) and the memory (4 bytes per layer, texel and term) at
+// half the physical memory (media/memory_limit.h).  Every limit is checked before any work.
+inline constexpr int lut_max_size = 16384;
+inline constexpr int lut_max_terms = 256;
+inline constexpr long long lut_max_texels = 1LL << 24;
+
 struct LutOptions {
-  int nx = 2048;                // texels along x (ξ), ≥ 8
-  int nz = 512;                 // texels along z (optical scale), ≥ 8
+  int nx = 2048;                // texels along x (ξ), 8 … lut_max_size
+  int nz = 512;                 // texels along z (optical scale), 8 … lut_max_size
   LutPrecision precision = LutPrecision::f32;
   bool spot_layers = true;      // also build the sin ξ and cos ξ layers (spotlight fixed falloff)
   int threads = 0;              // 0: std::thread::hardware_concurrency()
-  std::function<void(double)> progress;  // called with the fraction done (from the main thread)
+  // Called with the fraction done, on the calling thread, after each row it completes (and with 1
+  // at the end).  It may throw: the build then stops its workers, joins them and rethrows.
+  std::function<void(double)> progress;
+  const Cancel* cancel = nullptr;  // polled once per texel; once requested, build throws Cancelled
 };
 
 struct PointLight {
@@ -62,9 +76,14 @@ class MediumLut {
  public:
   MediumLut() = default;
   // Builds the table for `medium` (physical or GameWorks phases alike: the table integrates the
-  // medium's own p_i).
+  // medium's own p_i).  Throws ValidationError for what check_build refuses (before any work), and
+  // whatever options.progress throws, or Cancelled.
   static MediumLut build(const Medium& medium, const LutOptions& options = {});
-  // Adopts existing data (e.g. loaded from a file); validates sizes and finiteness.
+  // The limits above for this medium and these options, without any work: ValidationError naming
+  // "lut.nx", "lut.nz", "medium.terms" or "lut.size" (with the memory estimate in the message).
+  static void check_build(const Medium& medium, const LutOptions& options);
+  // Adopts existing data (e.g. loaded from a file); validates sizes (the limits above but the work
+  // caps) and finiteness.
   MediumLut(Medium medium, int nx, int nz, int layers, LutPrecision precision, std::vector<float> data);
 
   int nx() const { return nx_; }
@@ -101,10 +120,15 @@ class MediumLut {
   }
 
   // CPU texture(): bilinear filtering with clamp-to-edge at texture coordinates (s, t) ∈ [0, 1]²,
-  // texel centres at (i + 0.5)/n — the GPU's convention.  Writes channels() values.
+  // texel centres at (i + 0.5)/n — the GPU's convention.  Writes channels() values.  Any coordinate
+  // outside [0, 1], ±∞ included, reads the edge (clamp-to-edge); NaN has no texel and is refused
+  // (ValidationError "lut.sample.s" / "lut.sample.t"), as is a layer outside [0, layers()).
   void sample(int layer, double s, double t, double* out) const;
-  // R_layer(x, z) at unit-range parameters (x, z) ∈ [0, 1]² (maps through lut_uv_from_unit).
+  // R_layer(x, z) at unit-range parameters (x, z) ∈ [0, 1]² (maps through lut_uv_from_unit); the
+  // same clamping and refusals ("lut.lookup.x" / "lut.lookup.z").
   void lookup(int layer, double x, double z, double* out) const {
+    if (std::isnan(x)) fail("lut.lookup.x", x, "must not be NaN");
+    if (std::isnan(z)) fail("lut.lookup.z", z, "must not be NaN");
     sample(layer, kernels::lut_uv_from_unit(x, double(nx_)), kernels::lut_uv_from_unit(z, double(nz_)), out);
   }
 
@@ -142,17 +166,59 @@ double compute_point_tail(const PhaseFunction& p, PhaseMode mode, int layer, dou
 // MediumLut::build runs per texel.
 void compute_point_tails(const Medium& m, int layers, double u, double y, double* out);
 
-// The point-light in-scatter over [t_a, t_b] by adaptive Gauss–Kronrod in t, in double.
+// The point-light in-scatter over [t_a, t_b] by adaptive Gauss–Kronrod in t, in double (arguments
+// as inscatter_point's; its integrand underflows to 0 where σ_s/r² does, ~1e154 units away).
 Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& light, glm::dvec3 origin,
                                       glm::dvec3 dir, double t_a, double t_b);
 
 // The point-light in-scatter from the table (two lookups per channel, or the direct path where
 // the difference is ill-conditioned; see above).  dir must be unit; 0 ≤ t_a ≤ t_b (t_b may be ∞
-// if every σ_t > 0).
+// if every σ_t > 0).  What check_point_segment refuses throws ValidationError; every other input
+// gives a finite result: distances are scaled norms (a light or an origin 1e154 … 1e308 away is no
+// overflow), a channel whose transmittance to the segment's start underflows is 0, and an end
+// where y = (δ + r)/h exceeds 1e300 (more than 1e300·h past the closest approach) is taken at
+// ξ = π/2, where the tail is 0 (its true size there is ≤ 2/y of the tail at the closest approach).
 Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::dvec3 origin, glm::dvec3 dir,
                     double t_a, double t_b);
 
+// Refuses (ValidationError naming the argument) what no table in-scatter can mean: a non-finite
+// origin or light position, a light and an origin farther apart than DBL_MAX, a direction that is
+// not unit (|‖dir‖ − 1| ≥ 1e-6; NaN or ∞ included), t_a not finite and ≥ 0, t_b < t_a or NaN, t_b = ∞
+// where some σ_t = 0, and a min_distance not finite and > 0.  Shared by inscatter_point and
+// inscatter_spot and compute_point_inscatter_reference (the Python batches add the element index).
+void check_point_segment(const Medium& m, glm::dvec3 light_position, double min_distance, glm::dvec3 origin,
+                         glm::dvec3 dir, double t_a, double t_b);
+
 // ---- implementation -----------------------------------------------------------------------------
+
+namespace detail {
+
+inline void require_finite3(std::string_view field, glm::dvec3 v) {
+  if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z))) {
+    fail(field, "(" + format_value(v.x) + ", " + format_value(v.y) + ", " + format_value(v.z) + ")", "must be finite");
+  }
+}
+
+}  // namespace detail
+
+inline void check_point_segment(const Medium& m, glm::dvec3 light_position, double min_distance, glm::dvec3 o,
+                                glm::dvec3 v, double t_a, double t_b) {
+  detail::require_finite3("origin", o);
+  detail::require_finite3("light.position", light_position);
+  const glm::dvec3 d = light_position - o;
+  detail::require_finite3("light.position - origin", d);
+  if (!std::isfinite(kernels::media_length(d))) fail("|light.position - origin|", HUGE_VAL, "must be finite");
+  detail::require_finite3("dir", v);
+  const double len = kernels::media_length(v);
+  if (!(std::abs(len - 1.0) < 1e-6)) fail("dir.length", len, "must be 1 (a unit vector)");
+  if (!(t_a >= 0.0) || !std::isfinite(t_a)) fail("t_a", t_a, "must be finite and >= 0");
+  if (!(t_b >= t_a)) fail("t_b", t_b, "must be >= t_a = " + format_value(t_a));
+  const Rgb st = m.sigma_t();
+  if (std::isinf(t_b) && !(st.r > 0.0 && st.g > 0.0 && st.b > 0.0)) {
+    fail("t_b", t_b, "may be infinite only when every sigma_t > 0");
+  }
+  require_positive("light.min_distance", min_distance);
+}
 
 namespace detail {
 
@@ -308,10 +374,43 @@ inline double MediumLut::y_from_x(double x) const {
   return q / (1.0 - q);
 }
 
+namespace detail {
+
+// The size limits shared by the builder and the adopting constructor (point_lut.h's header).
+inline void check_lut_shape(int nx, int nz, std::size_t terms) {
+  const std::string range = "must lie in [8, " + std::to_string(lut_max_size) + "]";
+  if (nx < 8 || nx > lut_max_size) fail("lut.nx", double(nx), range);
+  if (nz < 8 || nz > lut_max_size) fail("lut.nz", double(nz), range);
+  if (terms == 0) fail("medium.terms", 0.0, "a table needs at least one phase term");
+  if (terms > std::size_t(lut_max_terms)) {
+    fail("medium.terms", double(terms), "a table holds at most " + std::to_string(lut_max_terms) + " phase terms");
+  }
+}
+
+}  // namespace detail
+
+inline void MediumLut::check_build(const Medium& medium, const LutOptions& o) {
+  detail::check_lut_shape(o.nx, o.nz, medium.terms().size());
+  const int layers = o.spot_layers ? 3 : 1;
+  const std::size_t nt = medium.terms().size();
+  const double texels = double(o.nx) * double(o.nz);
+  const std::string size = std::to_string(o.nx) + "x" + std::to_string(o.nz);
+  const std::string what = std::to_string(layers) + (layers == 1 ? " layer x " : " layers x ") + std::to_string(nt) +
+                           (nt == 1 ? " term" : " terms") + " x " + size + " texels x 4 bytes";
+  // The table itself dominates: the column map (8 bytes per column) and the per-worker scratch are
+  // below 1 % of it.
+  const double bytes = 4.0 * layers * double(nt) * texels + 8.0 * o.nx;
+  if (texels > double(lut_max_texels)) {
+    fail("lut.size", size,
+         std::to_string(static_cast<long long>(texels)) + " texels exceed the limit of " +
+             std::to_string(lut_max_texels) + " (e.g. 8192x2048); the table would need " + format_bytes(bytes) +
+             " (" + what + ")");
+  }
+  require_table_memory("lut.size", size, bytes, what);
+}
+
 inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
-  if (o.nx < 8) fail("lut.nx", double(o.nx), "must be >= 8");
-  if (o.nz < 8) fail("lut.nz", double(o.nz), "must be >= 8");
-  if (medium.terms().empty()) fail("medium.terms", 0.0, "a table needs at least one phase term");
+  check_build(medium, o);
   const int layers = o.spot_layers ? 3 : 1;
   const int nt = int(medium.terms().size());
   const double wp = peak_width_for(medium);
@@ -325,19 +424,18 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
   for (int ix = 0; ix + 1 < o.nx; ++ix) ys[std::size_t(ix)] = shape.y_from_x(double(ix) / (o.nx - 1));
   // One work item per row of z: each texel's layers and terms come from one compute_point_tails
   // call (the exponential and the phase values shared), the table's edges from their limits.
-  const int rows = o.nz;
   const PhaseMode mode = medium.mode();
-  std::atomic<int> next{0}, done{0};
   auto store = [&](int layer, int iz, int ix, int c, double r) {
     float v = float(r);
     if (o.precision == LutPrecision::f16) v = round_to_half(v);
     data[((std::size_t(layer) * o.nz + iz) * o.nx + ix) * nt + c] = v;
   };
-  auto worker = [&](bool report) {
+  auto row = [&](int iz, const Cancel& stop) {
     std::vector<double> tails(std::size_t(layers) * nt);
-    for (int iz = next++; iz < rows; iz = next++) {
+    {  // row iz, polling `stop` per texel (a texel is ~40 µs per term and layer set)
       const double z = double(iz) / (o.nz - 1);
       for (int ix = 0; ix < o.nx; ++ix) {
+        stop.check();
         if (ix == o.nx - 1) {  // y = ∞: R = p(−1) w(∞) (1 + k) ψ(k)
           const double k_factor = iz == o.nz - 1 ? 1.0 : [&] {
             const double sk = z / (1.0 - z), k = sk * sk;  // at y = ∞, k is the coordinate
@@ -370,16 +468,9 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
           for (int c = 0; c < nt; ++c) store(layer, iz, ix, c, tails[std::size_t(layer * nt + c)] / env);
         }
       }
-      ++done;
-      if (report && o.progress) o.progress(double(done.load()) / rows);
     }
   };
-  int nthreads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  nthreads = std::min(nthreads, rows);
-  std::vector<std::thread> pool;
-  for (int i = 1; i < nthreads; ++i) pool.emplace_back(worker, false);
-  worker(true);
-  for (std::thread& t : pool) t.join();
+  parallel_for(o.nz, o.threads, row, o.cancel, o.progress);
   if (o.progress) o.progress(1.0);
   return MediumLut(medium, o.nx, o.nz, layers, o.precision, std::move(data));
 }
@@ -388,10 +479,8 @@ inline MediumLut::MediumLut(Medium medium, int nx, int nz, int layers, LutPrecis
                             std::vector<float> data)
     : medium_(std::move(medium)), nx_(nx), nz_(nz), layers_(layers), precision_(precision),
       peak_width_(peak_width_for(medium_)), back_peak_width_(back_peak_width_for(medium_)), data_(std::move(data)) {
-  if (nx_ < 8) fail("lut.nx", double(nx_), "must be >= 8");
-  if (nz_ < 8) fail("lut.nz", double(nz_), "must be >= 8");
+  detail::check_lut_shape(nx_, nz_, medium_.terms().size());
   if (layers_ != 1 && layers_ != 3) fail("lut.layers", double(layers_), "must be 1 or 3");
-  if (medium_.terms().empty()) fail("medium.terms", 0.0, "a table needs at least one phase term");
   const std::size_t want = std::size_t(layers_) * nz_ * nx_ * medium_.terms().size();
   if (data_.size() != want) {
     fail("lut.data.size", double(data_.size()), "must be layers*nz*nx*terms = " + std::to_string(want));
@@ -402,7 +491,10 @@ inline MediumLut::MediumLut(Medium medium, int nx, int nz, int layers, LutPrecis
 }
 
 inline void MediumLut::sample(int layer, double s, double t, double* out) const {
-  // Texel space: s·n − 0.5, so texel centres sit at integers; clamp-to-edge.
+  if (layer < 0 || layer >= layers_) fail("lut.sample.layer", double(layer), "must lie in [0, layers() - 1]");
+  if (std::isnan(s)) fail("lut.sample.s", s, "must not be NaN");
+  if (std::isnan(t)) fail("lut.sample.t", t, "must not be NaN");
+  // Texel space: s·n − 0.5, so texel centres sit at integers; clamp-to-edge (±∞ included).
   const double fs = std::clamp(s * nx_ - 0.5, 0.0, double(nx_ - 1));
   const double ft = std::clamp(t * nz_ - 0.5, 0.0, double(nz_ - 1));
   const int i0 = std::min(int(fs), nx_ - 2), j0 = std::min(int(ft), nz_ - 2);
@@ -417,16 +509,18 @@ inline void MediumLut::sample(int layer, double s, double t, double* out) const 
 
 inline Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& light, glm::dvec3 o,
                                              glm::dvec3 v, double t_a, double t_b) {
-  const glm::dvec3 d = light.position - o;
-  const double t0 = glm::dot(d, v);
-  const double h = std::max(glm::length(glm::cross(d, v)), light.min_distance);
+  check_point_segment(m, light.position, light.min_distance, o, v, t_a, t_b);
+  double t0, h;
+  kernels::point_light_geometry(o, v, light.position, t0, h);
+  h = std::max(h, light.min_distance);
   const Rgb st = m.sigma_t();
   Rgb out(0.0);
   for (int c = 0; c < 3; ++c) {
     auto f = [&](double t) {
       const double dl = t - t0;
-      const double r2 = h * h + dl * dl, r = std::sqrt(r2);
-      return m.sigma_s_phase(-dl / r)[c] * std::exp(-st[c] * (t + r)) / r2;
+      const double r = kernels::media_hypot(h, dl);  // no overflow of h², δ² (r² may: 1/r² is then 0)
+      const double e = st[c] > 0.0 ? std::exp(-st[c] * (t + r)) : 1.0;
+      return m.sigma_s_phase(-dl / r)[c] * e / (r * r);
     };
     // Breakpoints around the closest approach on the scale h (where 1/r² and the phase vary).
     std::vector<double> cuts = {t_a};
@@ -473,10 +567,15 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
   // The per-segment math is the shader-shared kernels/point_inscatter.h; only the lookups (and
   // the medium's Σσ_s,i p_i for the direct path) are supplied here.
   const Medium& m = lut.medium();
-  const bool b_inf = std::isinf(t_b);
+  check_point_segment(m, light.position, light.min_distance, o, v, t_a, t_b);
   double h, ya, yb, pa, pb, dy;
-  kernels::point_segment_geometry(o, v, light.position, light.min_distance, t_a, b_inf ? 0.0 : t_b, b_inf, h,
-                                  ya, yb, pa, pb, dy);
+  kernels::point_segment_geometry(o, v, light.position, light.min_distance, t_a, std::isinf(t_b) ? 0.0 : t_b,
+                                  std::isinf(t_b), h, ya, yb, pa, pb, dy);
+  // Ends beyond y = 1e300 (NaN where δ overflowed) are at ξ = π/2 (see the declaration): a start
+  // there leaves nothing, an end there is t_b = ∞'s (the sums y_a + y_b stay finite).
+  constexpr double y_max = 1e300;
+  if (!(ya <= y_max)) return Rgb(0.0);
+  const bool b_inf = std::isinf(t_b) || !(yb <= y_max);
   const double wp = lut.peak_width(), wb = lut.back_peak_width();
   const double xa = kernels::point_lut_x_from_y(ya, wp, wb);
   const double xb = b_inf ? 1.0 : kernels::point_lut_x_from_y(yb, wp, wb);
@@ -500,11 +599,16 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
     for (const PhaseTerm& t : m.terms()) sp += t.sigma_s[c] * t.phase.evaluate(mu, m.mode());
     return sp;
   };
+  // e^{−σ_t path}; 1 in a channel without extinction (also where the path overflowed to ∞).
+  auto transmittance = [](double sigma_t, double path) {
+    return sigma_t > 0.0 ? kernels::transmittance(sigma_t, path) : 1.0;
+  };
   Rgb out(0.0);
   for (int c = 0; c < 3; ++c) {
     const double u = st[c] * h;
-    const double ea = kernels::transmittance(st[c], pa);
-    const double eb = b_inf ? 0.0 : kernels::transmittance(st[c], pb);
+    const double ea = transmittance(st[c], pa);
+    if (ea == 0.0) continue;  // the integrand ≤ e^{−σ_t path_a} (path grows along the ray): 0
+    const double eb = b_inf ? 0.0 : transmittance(st[c], pb);
     lut.lookup(lut_layer_one, xa, kernels::point_lut_z_from_uy(u, ya, wp), r_v);
     const double first = kernels::point_endpoint_term(ea, u, ya, wp, weighted(c));
     double second = 0.0;

@@ -257,7 +257,7 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
       const bool b_inf = std::isinf(db);
       // The segment's own Δt where a piece keeps both of its ends (exact for fp32 inputs).
       const double dt = np == 1 && da == c0 - fr.t0 && !b_inf && db == c1 - fr.t0 ? c1 - c0 : db - da;
-      const double ra = std::sqrt(h * h + da * da);
+      const double ra = kernels::media_hypot(h, da);
       for (int c = 0; c < 3; ++c) {
         const double ea = std::exp(-st[c] * ((fr.t0 + da) + ra));
         if (ea == 0.0 || s.intensity[c] == 0.0) continue;
@@ -271,7 +271,7 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
   }
   const double da = c0 - fr.t0, db = c1 - fr.t0;
   const bool b_inf = std::isinf(c1);
-  const double ra = std::sqrt(h * h + da * da);
+  const double ra = kernels::media_hypot(h, da);
   const Rgb st = m.sigma_t();
   Rgb out(0.0);
   for (int c = 0; c < 3; ++c) {
@@ -287,6 +287,7 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
 inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double t_a,
                           double t_b) {
   s.validate();
+  check_point_segment(lut.medium(), s.position, s.min_distance, o, v, t_a, t_b);
   double c0, c1;
   if (!kernels::clip_segment_to_cone(o, v, t_a, t_b, s.position, s.axis, s.cos_outer, c0, c1) || !(c1 > c0)) {
     return Rgb(0.0);
@@ -311,8 +312,8 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
   const double h = fr.h;
   const double da = c0 - fr.t0, db = c1 - fr.t0;
   const bool b_inf = std::isinf(c1);
-  const double ra = std::sqrt(h * h + da * da);
-  const double rb = b_inf ? HUGE_VAL : std::sqrt(h * h + db * db);
+  const double ra = kernels::media_hypot(h, da);
+  const double rb = b_inf ? HUGE_VAL : kernels::media_hypot(h, db);
   const double ya = kernels::point_y(da, ra, h);
   const double yb = b_inf ? HUGE_VAL : kernels::point_y(db, rb, h);
   const Rgb st = m.sigma_t();
@@ -353,8 +354,9 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
     double l;
     if (!kernels::spot_fixed_combine(val[0], mag[0], val[1], mag[1], lut.conditioning_limit(), l)) {
       // Ill-conditioned (grazing the cone edge, or a short segment): the custom rule with N = 1.
-      const double ea = std::exp(-st[c] * (c0 + ra));
-      l = ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, s.nodes, da, db, c1 - c0, b_inf, u);
+      const double ea = std::exp(-st[c] * (c0 + ra));  // 0: so is the integrand (and u may be huge)
+      l = ea == 0.0 ? 0.0
+                    : ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, s.nodes, da, db, c1 - c0, b_inf, u);
     }
     out[c] = s.intensity[c] * l / h;
   }

@@ -38,7 +38,8 @@
 MEDIA_BEGIN_KERNELS
 
 // Per-ray geometry of the segment [t_a, t_b] (t_b = ∞ when b_inf; then y_b, path_b, dy are 0 and
-// unused).  h is clamped to ≥ min_distance; y_e = (δ_e + r_e)/h (kernels::point_y),
+// unused).  h is clamped to ≥ min_distance; r_e = √(h² + δ_e²) by media_hypot (no overflow of
+// the squares); y_e = (δ_e + r_e)/h (kernels::point_y),
 // path_e = t_e + r_e (the light's path length to the eye via x(t_e)), and dy = y_b − y_a formed
 // without cancellation: since r_b − r_a = (δ_b − δ_a)(δ_a + δ_b)/(r_a + r_b),
 //   y_b − y_a = (t_b − t_a)(1 + (δ_a + δ_b)/(r_a + r_b))/h = (t_b − t_a)(y_a + y_b)/(r_a + r_b),
@@ -52,7 +53,7 @@ MEDIA_KERNEL void point_segment_geometry(MEDIA_VEC3 o, MEDIA_VEC3 v, MEDIA_VEC3 
   point_light_geometry(o, v, light, t0, h);
   h = max(h, min_distance);
   Real da = t_a - t0;
-  Real ra = sqrt(h * h + da * da);
+  Real ra = media_hypot(h, da);
   y_a = point_y(da, ra, h);
   path_a = t_a + ra;
   y_b = Real(0);
@@ -60,10 +61,10 @@ MEDIA_KERNEL void point_segment_geometry(MEDIA_VEC3 o, MEDIA_VEC3 v, MEDIA_VEC3 
   dy = Real(0);
   if (!b_inf) {
     Real db = t_b - t0;
-    Real rb = sqrt(h * h + db * db);
+    Real rb = media_hypot(h, db);
     y_b = point_y(db, rb, h);
     path_b = t_b + rb;
-    dy = (t_b - t_a) * ((y_a + y_b) / (ra + rb));
+    dy = ((t_b - t_a) / (ra + rb)) * (y_a + y_b);  // the ratio is ≤ 1: no overflow before y_a + y_b
   }
 }
 

@@ -46,12 +46,13 @@
 MEDIA_BEGIN_KERNELS
 
 // t0 and h of a light P for the ray (o, v).  h from the cross product (no cancellation for rays
-// passing close to the light, unlike √(|P − o|² − t0²)).
+// passing close to the light, unlike √(|P − o|² − t0²)), as a scaled norm (no overflow of the
+// squares for a light or an origin ≥ 1.3e154 away in double, ≥ 1.8e19 in float).
 MEDIA_KERNEL void point_light_geometry(MEDIA_VEC3 o, MEDIA_VEC3 v, MEDIA_VEC3 light,
                                        MEDIA_OUT(Real) t0, MEDIA_OUT(Real) h) {
   MEDIA_VEC3 d = light - o;
   t0 = dot(d, v);
-  h = length(cross(d, v));
+  h = media_length(cross(d, v));
 }
 
 // y = (δ + r)/h, evaluated without cancellation for δ < 0 as h/(r − δ) (since (r + δ)(r − δ) = h²).

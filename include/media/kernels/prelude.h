@@ -108,4 +108,24 @@ float media_exprel_low(float x) {
 }
 #endif
 
+// Scaled norms, one source for C++ and GLSL: √(a² + b²) and |v| formed from the components divided
+// by the largest magnitude m, so the squares neither overflow (|a| above √max: 1.3e154 in double,
+// 1.8e19 in float) nor underflow; exact for m = 0.  Error: ≤ 2.5 ulp more than the naive formula's
+// (one division per component).  Arguments must be finite (an infinite component gives NaN).
+MEDIA_BEGIN_KERNELS
+MEDIA_KERNEL Real media_hypot(Real a, Real b) {
+  Real m = max(abs(a), abs(b));
+  if (m == Real(0)) return Real(0);
+  Real ra = a / m;
+  Real rb = b / m;
+  return m * sqrt(ra * ra + rb * rb);
+}
+MEDIA_KERNEL Real media_length(MEDIA_VEC3 v) {
+  Real m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+  if (m == Real(0)) return Real(0);
+  MEDIA_VEC3 s = v / m;
+  return m * sqrt(dot(s, s));
+}
+MEDIA_END_KERNELS
+
 #endif  // MEDIA_KERNELS_PRELUDE_H
