@@ -308,5 +308,81 @@ TEST_F(CliErrors, UnwritableOutputs) {
   EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
 }
 
+// ---- polyvol-fit: options that mean nothing together, the solver's log, the default density ----
+
+// The Mie curve of 2 µm droplets, coarse and with few starts so each run takes ~0.02 s.
+std::vector<std::string> quick_fit(std::vector<std::string> extra) {
+  std::vector<std::string> a = {"--mie-diameter", "2", "--mie-angles", "91", "--starts", "1"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+TEST_F(CliErrors, FitRefusesOptionsThatConflict) {
+  // HG + Draine is one HG and one Draine term: a lobe count means nothing there.
+  std::vector<Case> cases = {
+      {fit, "polyvol-fit", quick_fit({"--model", "hg-draine", "--lobes", "3"}), "--lobes"},
+      {fit, "polyvol-fit", quick_fit({"--hg-draine", "--lobes", "2"}), "--lobes"},
+      {fit, "polyvol-fit", quick_fit({"--model", "hg", "--hg-draine"}), "--hg-draine"},
+      {fit, "polyvol-fit", quick_fit({"--visibility", "100", "--sigma-s", "1", "1", "1"}), "--visibility"},
+      {fit, "polyvol-fit", quick_fit({"--visibility", "0"}), "--visibility"},
+      {fit, "polyvol-fit", quick_fit({"--visibility", "-5"}), "--visibility"},
+      {fit, "polyvol-fit", quick_fit({"--visibility", "nan"}), "--visibility"},
+      {fit, "polyvol-fit", quick_fit({"--visibility", "inf"}), "--visibility"},
+      {fit, "polyvol-fit", quick_fit({"--sigma-s", "1", "nan", "1"}), "--sigma-s"},
+      {fit, "polyvol-fit", quick_fit({"--sigma-s", "0", "0", "0"}), "--sigma-s"},
+  };
+  EXPECT_GT(check_all(cases), 0) << "polyvol-fit was not built";
+}
+
+TEST_F(CliErrors, FitKeepsTheSolverLogOffTheTerminal) {
+  if (!fit) GTEST_SKIP() << "polyvol-fit was not built";
+  // 20 HG + Draine starts from random seeds: some trial steps leave the finite range (a logit of
+  // -1e3 saturates the Draine weight), which Ceres used to report on stderr as pages of
+  // "Error in evaluating the ResidualBlock" through glog.  A successful fit prints nothing there.
+  const std::vector<std::string> models[] = {{"--model", "hg-draine"}, {"--model", "hg", "--lobes", "4"}};
+  for (const std::vector<std::string>& model : models) {
+    SCOPED_TRACE(model[1]);
+    std::vector<std::string> a = {"--mie-diameter", "2", "--mie-angles", "91", "--starts", "20"};
+    a.insert(a.end(), model.begin(), model.end());
+    const Run r = run({fit, "polyvol-fit", a, ""});
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+  }
+}
+
+TEST_F(CliErrors, FitWritesAPhysicalDensity) {
+  if (!fit) GTEST_SKIP() << "polyvol-fit was not built";
+  // Koschmieder (media/artist.h): a grey, non-absorbing medium of visibility V has
+  // σ_s = σ_t = 3.912 / V in every channel.  The default is V = 250 world units; the JSON keeps
+  // 17 digits, so the sum over the lobes matches to rounding (1e-12 allows for the lobe split).
+  struct Want {
+    std::vector<std::string> args;
+    Rgb sigma_s;
+    std::string visibility;  // as the report prints it
+  };
+  const std::vector<Want> wants = {
+      {{}, Rgb(3.912 / 250.0), "visibility         250"},
+      {{"--visibility", "1000"}, Rgb(3.912 / 1000.0), "visibility         1000"},
+      {{"--sigma-s", "0.1", "0.2", "0.4"}, Rgb(0.1, 0.2, 0.4),
+       "visibility         20.2505"},  // 3.912 / lum(σ_s), lum = Rec. 709 luminance
+  };
+  for (const Want& want : wants) {
+    std::vector<std::string> a = quick_fit(want.args);
+    a.push_back("--out");
+    a.push_back(w("m.json"));
+    SCOPED_TRACE(a.back());
+    const Run r = run({fit, "polyvol-fit", a, ""});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto m = load_medium(w("m.json"));
+    ASSERT_TRUE(m.ok()) << m.error().message;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(m.value().sigma_s()[c], want.sigma_s[c], 1e-12 * want.sigma_s[c]);
+    EXPECT_NE(r.out.find(want.visibility), std::string::npos) << r.out;
+  }
+  // The defaults are in --help.
+  const Run h = run({fit, "polyvol-fit", {"--help"}, ""});
+  EXPECT_NE(h.out.find("--visibility"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("default 250"), std::string::npos) << h.out;
+}
+
 }  // namespace
 }  // namespace media

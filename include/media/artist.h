@@ -31,6 +31,16 @@ struct ArtistMedium {
   PhaseMode mode = PhaseMode::physical;
 };
 
+// σ_t of visibility V and tint (the first formula above; tint 1 = grey): (3.912 / V) · tint / lum(tint).
+inline Rgb extinction_from_visibility(double visibility, const Rgb& tint = Rgb(1.0)) {
+  return tint * (presets::koschmieder_constant / visibility / luminance(tint));
+}
+
+// Its inverse: the luminance-weighted Koschmieder visibility 3.912 / lum(σ_t) (inf when lum = 0).
+inline double visibility_from_extinction(const Rgb& sigma_t) {
+  return presets::koschmieder_constant / luminance(sigma_t);
+}
+
 inline Medium medium_from_artist(const ArtistMedium& a) {
   static const char* ch[3] = {"r", "g", "b"};
   require_positive("visibility", a.visibility);
@@ -49,7 +59,7 @@ inline Medium medium_from_artist(const ArtistMedium& a) {
   for (int c = 0; c < 3; ++c) {
     if (!(wsum[c] > 0.0)) fail(std::string("lobes.weight.") + ch[c], 0.0, "lobe weights sum to 0");
   }
-  const Rgb st = a.tint * (presets::koschmieder_constant / a.visibility / luminance(a.tint));
+  const Rgb st = extinction_from_visibility(a.visibility, a.tint);
   const Rgb ss = a.albedo * st;
   std::vector<PhaseTerm> terms;
   for (const ArtistLobe& l : a.lobes) terms.push_back({l.phase, ss * l.weight / wsum});
@@ -63,7 +73,7 @@ inline ArtistMedium artist_from_medium(const Medium& m) {
     if (!(st[c] > 0.0)) fail(std::string("sigma_t.") + ch[c], st[c], "must be > 0 for an artist form");
   }
   ArtistMedium a;
-  a.visibility = presets::koschmieder_constant / luminance(st);
+  a.visibility = visibility_from_extinction(st);
   a.tint = st / luminance(st);
   a.albedo = m.sigma_s() / st;
   a.mode = m.mode();

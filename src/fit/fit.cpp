@@ -32,6 +32,25 @@ constexpr double kCauchyScale = 0.25;
 // μ = ∓1; the scale keeps |g| ≤ 1 − 2⁻⁴⁰ so every trial stays finite (Ceres then rejects it).
 constexpr double kGScale = 1.0 - 0x1.0p-40;
 
+// A residual and its derivatives are all finite.  ceres::isfinite(Jet) tests the value only, and a
+// trial step can leave the value finite but not the derivatives; Ceres then prints the whole
+// Jacobian through glog ("Error in evaluating the ResidualBlock", thousands of lines over a
+// multi-start).  A cost function that returns false instead marks the step as failed, silently.
+inline bool all_finite(double v) { return std::isfinite(v); }
+template <class T, int N>
+bool all_finite(const ceres::Jet<T, N>& v) {
+  return std::isfinite(v.a) && v.v.allFinite();
+}
+
+// The logistic 1/(1 + e^{−z}) without ∞/∞ in its derivative for large |z| (e^{−z} overflows at
+// z < −709; the mirrored form e^{z}/(1 + e^{z}) has e^{z} → 0 there).
+template <class T>
+T logistic(const T& z) {
+  if (z >= T(0)) return T(1) / (T(1) + exp(-z));
+  const T e = exp(z);
+  return e / (T(1) + e);
+}
+
 // The samples the cost sees (value > 0 only).
 struct FitData {
   std::vector<double> mu;
@@ -67,7 +86,6 @@ struct HgMixtureResidual {
 
   template <class T>
   bool operator()(const T* x, T* r) const {
-    using std::isfinite;
     T w[K];
     T g[K];
     decode(x, w, g);
@@ -76,7 +94,7 @@ struct HgMixtureResidual {
       T p = T(0);
       for (int k = 0; k < K; ++k) p += w[k] * kernels::phase_hg(mu, g[k]);
       r[j] = data->sqrt_w[j] * (log(p) - data->log_p[j]);
-      if (!isfinite(r[j])) return false;  // a failed trial step, not an error
+      if (!all_finite(r[j])) return false;  // a failed trial step, not an error
     }
     return true;
   }
@@ -89,7 +107,7 @@ struct HgDraineResidual {
 
   template <class T>
   static void decode(const T* x, T& w_d, T& g_hg, T& g_d, T& alpha) {
-    w_d = T(1) / (T(1) + exp(-x[0]));
+    w_d = logistic(x[0]);
     g_hg = T(kGScale) * tanh(x[1]);
     g_d = T(kGScale) * tanh(x[2]);
     alpha = exp(x[3]);
@@ -97,14 +115,13 @@ struct HgDraineResidual {
 
   template <class T>
   bool operator()(const T* x, T* r) const {
-    using std::isfinite;
     T w_d, g_hg, g_d, alpha;
     decode(x, w_d, g_hg, g_d, alpha);
     for (std::size_t j = 0; j < data->mu.size(); ++j) {
       const T mu(data->mu[j]);
       const T p = (T(1) - w_d) * kernels::phase_hg(mu, g_hg) + w_d * kernels::phase_draine(mu, g_d, alpha);
       r[j] = data->sqrt_w[j] * (log(p) - data->log_p[j]);
-      if (!isfinite(r[j])) return false;  // a failed trial step, not an error
+      if (!all_finite(r[j])) return false;  // a failed trial step, not an error
     }
     return true;
   }

@@ -16,6 +16,8 @@
 
 #include "cli_app.h"
 #include "../io/atomic_write.h"
+#include "cli_parse.h"
+#include "media/artist.h"
 #include "media/fit.h"
 #include "media/medium_json.h"
 #include "media/mie.h"
@@ -111,7 +113,12 @@ int main(int argc, char** argv) {
   int starts = 8;
   bool draine = false;
   bool robust = false;
-  std::vector<double> sigma_s{1.0, 1.0, 1.0};
+  // The written medium's density: grey and non-absorbing, σ_s = σ_t = 3.912 / V (Koschmieder,
+  // media/artist.h).  250 world units (250 m at metre units) is a light fog: a scene of tens of
+  // units shows the medium and stays lit (σ_s = 1 per unit, V = 3.9, would hide it).
+  constexpr double kDefaultVisibility = 250.0;
+  double visibility = kDefaultVisibility;
+  std::vector<double> sigma_s;
   auto& o_csv = app.option("--csv", csv, "phase curve CSV (theta_deg,value or mu,value)");
   auto& o_mie = app.option("--mie-diameter", mie.diameter_um,
                                "droplet diameter in um (Lorenz-Mie; median for lognormal, 2 r_eff for gamma)");
@@ -123,30 +130,57 @@ int main(int argc, char** argv) {
   o_csv.excludes(o_mie);
   app.option("--mie-sigma-g", mie.sigma_g, "log-normal geometric std dev of the diameter (1 = monodisperse)");
   app.option("--mie-angles", angles, "Mie samples, uniform in theta").range(8, 100000);
-  app.option("--lobes", lobes, "number of HG lobes K (1-4)").range(1, 4);
-  app.flag("--hg-draine", draine, "fit (1-w) HG + w Draine instead of K HG lobes");
+  app.option("--lobes", lobes, "number of HG lobes K (1-4, default 2; --model hg only)").range(1, 4);
+  app.flag("--hg-draine", draine, "fit (1-w) HG + w Draine instead of K HG lobes (= --model hg-draine)");
   app.option("--starts", starts, "multi-start count").range(1, 1000);
   app.flag("--robust", robust, "Cauchy loss (down-weights outliers such as Mie ripples)");
-  app.option("--sigma-s", sigma_s, "total scattering coefficient r g b of the written medium").expected(3);
+  auto& o_vis = app.option("--visibility", visibility,
+                           "Koschmieder visibility of the written medium in world units (default 250): "
+                           "sigma_s = 3.912/V per unit in every channel, no absorption")
+                    .check(media::cli::positive_finite_error, "POSITIVE");
+  auto& o_sigma = app.option("--sigma-s", sigma_s,
+                             "total scattering coefficient r g b of the written medium, per world unit "
+                             "(instead of --visibility; default 3.912/250 = 0.015648)")
+                      .expected(3);
+  o_vis.excludes(o_sigma);
   app.option("--out", out, "write the fitted medium JSON here");
   app.option("--curve-out", curve_out, "write mu,data,fit CSV here (data normalised)");
   if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
     if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
-    std::fprintf(stderr, "polyvol-fit: %s\n", p.message.c_str());
+    std::fprintf(stderr, "polyvol-fit: %s\n", media::cli::one_line(p.message).c_str());
     return 2;
   }
   try {
     if (csv.empty() && app.count("--mie-diameter") == 0) throw std::runtime_error("need --csv FILE or --mie-diameter UM");
+    if (model != "hg" && model != "hg-draine") throw std::runtime_error("--model must be hg or hg-draine, not '" + model + "'");
+    if (draine && app.count("--model") != 0 && model == "hg") {
+      throw std::runtime_error("--hg-draine contradicts --model hg");
+    }
+    const bool hg_draine = draine || model == "hg-draine";
+    // HG + Draine is exactly one HG and one Draine term: a lobe count would be silently ignored.
+    if (hg_draine && app.count("--lobes") != 0) {
+      throw std::runtime_error("--lobes " + std::to_string(lobes) +
+                               " applies to --model hg only (hg-draine fits one HG and one Draine term)");
+    }
+    const media::Rgb sigma_s_total = sigma_s.empty() ? media::extinction_from_visibility(visibility)
+                                                     : media::Rgb(sigma_s[0], sigma_s[1], sigma_s[2]);
+    for (int c = 0; c < 3; ++c) {
+      if (!(std::isfinite(sigma_s_total[c]) && sigma_s_total[c] >= 0.0)) {
+        char v[64];
+        std::snprintf(v, sizeof v, "%.17g", sigma_s_total[c]);
+        throw std::runtime_error(std::string("--sigma-s ") + "rgb"[c] + " = " + v + ": must be finite and >= 0");
+      }
+    }
+    if (!(media::luminance(sigma_s_total) > 0.0)) throw std::runtime_error("--sigma-s: all channels are 0 (no medium)");
     preflight_output("--out", out);
     preflight_output("--curve-out", curve_out);
     const media::PhaseCurve curve = csv.empty() ? mie_curve(mie, angles) : read_csv(csv);
     media::FitOptions opt;
     opt.lobes = lobes;
-    if (model != "hg" && model != "hg-draine") throw std::runtime_error("--model must be hg or hg-draine, not '" + model + "'");
-    opt.hg_draine = draine || model == "hg-draine";
+    opt.hg_draine = hg_draine;
     opt.starts = starts;
     opt.robust = robust;
-    opt.sigma_s_total = media::Rgb(sigma_s[0], sigma_s[1], sigma_s[2]);
+    opt.sigma_s_total = sigma_s_total;
     const media::FitResult r = media::fit_phase(curve, opt);
 
     std::printf("polyvol-fit: %zu samples, %s, data mean cosine %.6f\n", curve.mu.size(),
@@ -161,6 +195,9 @@ int main(int argc, char** argv) {
     std::printf("forward error      %+.6g  (mu = %.6g)\n", r.forward_error, curve.mu.back());
     std::printf("backward error     %+.6g  (mu = %.6g)\n", r.backward_error, curve.mu.front());
     std::printf("usable starts      %d / %d\n", r.starts_usable, starts);
+    std::printf("visibility         %.6g  (world units; sigma_s = %.6g %.6g %.6g per unit, no absorption)\n",
+                media::visibility_from_extinction(sigma_s_total), sigma_s_total[0], sigma_s_total[1],
+                sigma_s_total[2]);
 
     if (!out.empty()) {
       const media::Medium m(media::fitted_terms(r, opt.sigma_s_total), media::Rgb(0.0),
