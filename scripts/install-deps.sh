@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libopenexr-dev libpng-dev
   glslc spirv-tools libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
-  python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
+  python3-dev python3-numpy python3-pytest python3-matplotlib python3-mpmath pybind11-dev
   clang libclang-rt-14-dev llvm-14 ninja-build
 )
 

@@ -148,6 +148,23 @@ endif()
 if(TARGET mie_test)
   target_link_libraries(mie_test PRIVATE polyvol::mie)
 endif()
+if(TARGET mie_series_test)
+  target_link_libraries(mie_series_test PRIVATE polyvol::mie)
+endif()
+# mie_series_test's table (tests/mie_reference_data.h) is what tests/mie_reference.py computes:
+# recompute its cheap rows with mpmath (python3-mpmath; exit 77 = skipped where it is missing).
+# The interpreter of the Python bindings' tests (Python_EXECUTABLE) where the tree has one.
+set(polyvol_mie_python "${Python_EXECUTABLE}")
+if(NOT polyvol_mie_python)
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  set(polyvol_mie_python "${Python3_EXECUTABLE}")
+endif()
+if(polyvol_mie_python)
+  add_test(NAME mie_reference_live
+           COMMAND ${polyvol_mie_python} ${CMAKE_CURRENT_SOURCE_DIR}/mie_reference.py
+                   --check ${CMAKE_CURRENT_SOURCE_DIR}/mie_reference_data.h)
+  set_tests_properties(mie_reference_live PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
 
 # The kernel headers are valid GLSL: compile a compute shader that includes all of them.
 find_program(GLSLC glslc REQUIRED)

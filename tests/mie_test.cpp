@@ -317,16 +317,22 @@ TEST(MieIdentities, WiscombeTermCountIsConverged) {
     EXPECT_NEAR(e1.g, e2.g, 2e-12);
     EXPECT_LT(rel(e1.q_ext, e2.q_ext), 1e-7);
     EXPECT_LT(rel(e1.q_back, e2.q_back), 2e-5);
+    // The term count of mie.h is chosen for 1e-10 in Q_ext, Q_sca, Q_back and g (truncation
+    // ≲ 1e-12, measured): 40 more terms change none of them by more than that.
+    EXPECT_LT(rel(e1.q_ext, e2.q_ext), 1e-12);
+    EXPECT_LT(rel(e1.q_back, e2.q_back), 1e-12);
+    EXPECT_LT(std::abs(e1.g - e2.g), 1e-12 * std::abs(e2.g));
   }
 }
 
 TEST(MieIdentities, TermCountFormula) {
-  EXPECT_EQ(series_terms(1e-6), 3u);         // floored at 3 (mie.h): a_2 is first order in g
-  EXPECT_EQ(series_terms(0.02), 3u);         // 0.02 + 4·0.2714 + 1 = 2.1
-  EXPECT_EQ(series_terms(1.0), 6u);        // 1 + 4 + 1
-  EXPECT_EQ(series_terms(8.0), 17u);       // 8 + 8 + 1
-  EXPECT_EQ(series_terms(100.0), 120u);    // 100 + 4.05·4.6416 + 2 = 120.8
-  EXPECT_EQ(series_terms(1e4), 10088u);    // 1e4 + 4·21.544 + 2 = 10088.2
+  // N = ⌊x + 7 x^{1/3} + 5⌋ (mie.h).
+  EXPECT_EQ(series_terms(1e-6), 5u);      // 1e-6 + 7·0.01 + 5 = 5.07
+  EXPECT_EQ(series_terms(0.02), 6u);      // 0.02 + 7·0.2714 + 5 = 6.92
+  EXPECT_EQ(series_terms(1.0), 13u);      // 1 + 7 + 5
+  EXPECT_EQ(series_terms(8.0), 27u);      // 8 + 14 + 5
+  EXPECT_EQ(series_terms(100.0), 137u);   // 100 + 7·4.6416 + 5 = 137.49
+  EXPECT_EQ(series_terms(1e4), 10155u);   // 1e4 + 7·21.544 + 5 = 10155.8
 }
 
 // ---- Size distributions ---------------------------------------------------------------------------

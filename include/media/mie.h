@@ -47,16 +47,22 @@
 //
 // ---- Numerics (the traps and how they are avoided) ---------------------------------------------
 //
-//  - Number of terms: N_stop = x + 4 x^{1/3} + 1 (x ≤ 8), x + 4.05 x^{1/3} + 2 (8 < x < 4200),
-//    x + 4 x^{1/3} + 2 (x ≥ 4200), truncated to an integer (Wiscombe 1980), but at least 3.
-//    Wiscombe's N_stop = 1 for x < 0.016 belongs to his small-particle expansion; in the full
-//    series it would drop a_2 ∝ x⁵, which is first order in g ∝ x² (g 50 % wrong at x = 0.01).
-//    Truncation error, measured against N + 40 terms over 0 < x ≤ 1e4 and m from 0.2 − 3.1i to
-//    10 − 10i: Q_sca ≤ 2e-15 relative and g ≤ 1e-12 absolute (both quadratic in the
-//    coefficients); Q_ext of absorbing spheres ≤ 4e-8 (linear in Re a_n, which is then first
-//    order); Q_back and the amplitudes at large angles ≤ 1e-5.  Pass n_terms for more.
-//  - D_n(mx) by downward recurrence D_{n−1} = n/z − 1/(D_n + n/z) from D = 0 at
-//    n_start = max(N, |mx|) + 8 |mx|^{1/3} + 16.  Upward recurrence of D_n is unstable whenever
+//  - Number of terms: N = ⌊x + 7 x^{1/3} + 5⌋.  Wiscombe's (1980) N_stop = x + 4 x^{1/3} + 1…2
+//    stops where the terms are ~1e-8 of the sums, and Q_back, which is linear in a_n − b_n, kept
+//    that error (1e-8 relative at m = 1.5 − 0.1i, x = 2π).  The coefficients decay like Airy
+//    functions past n ≈ x, over a scale x^{1/3}; measured against N + 60 terms over
+//    1e-3 ≤ x ≤ 1e4 and m from 0.2 − 3.1i to 10 − 10i (near 1 included), the terms needed for
+//    1e-12 relative in Q_ext, Q_sca, Q_back and g all lie within x + 6.8 x^{1/3} + 4 (the worst
+//    case is m → 1 at large x).  Compared with an independent arbitrary-precision computation
+//    (tests/mie_reference.py, mpmath; 34 spheres over the domain) the errors are rounding, not
+//    truncation: ≤ 3e-14 relative in Q_ext, Q_sca, Q_abs, 2e-15 in g, and in Q_back (a sum of
+//    alternating terms) 2e-14 at x ≤ 100 growing to 5e-12 at x = 1e4; 1e-10 is the tested bar.
+//    Not covered by any term count: resonances of a non-absorbing sphere of large index in a
+//    mode n > N, whose widths in x shrink like the tunnelling factor ψ_n(x)/χ_n(x) and are far
+//    narrower than any practical sampling in x.  Pass n_terms for more.
+//  - D_n(mx) through t_n(mx) by downward recurrence 1/t_n = (2n+1)/z − t_{n+1} (the same continued
+//    fraction as D_{n−1} = n/z − 1/(D_n + n/z)) from t = 0 at n_start = max(N, |mx|) + 8 |mx|^{1/3} + 16
+//    (and likewise for x).  Upward recurrence of D_n is unstable whenever
 //    Im(mx) is not small (absorbing spheres).  Starting from 0 is the continued fraction truncated
 //    at n_start; its error at index n decays like |ψ_{n_start}(z)/ψ_n(z)|², and ψ decays like an
 //    Airy function beyond n ≈ |z|, so 8|z|^{1/3} terms past max(N, |z|) make the start error
@@ -64,20 +70,31 @@
 //  - ψ_n(x): upward recurrence ψ_{n+1} = (2n+1)/x ψ_n − ψ_{n−1} is only neutrally stable while
 //    n ≤ x and unstable beyond (ψ is the minimal solution there), and ψ_1 = sin x/x − cos x
 //    cancels catastrophically as x → 0 (ψ_1 ≈ x²/3).  So: upward from ψ_0 = sin x, ψ_1 for
-//    n ≤ ⌊x⌋ (x ≥ 1), and ψ_n = ψ_{n−1} / (D_n(x) + n/x) beyond, with the real D_n(x) computed
-//    downward like D_n(mx).  ψ_{n−1} ≠ 0 for n − 1 ≥ ⌊x⌋ (the first zero of ψ_n lies beyond
+//    n ≤ ⌊x⌋ (x ≥ 1), and ψ_n = ψ_{n−1} t_n(x) beyond, with the real t_n(x) computed downward
+//    like t_n(mx).  ψ_{n−1} ≠ 0 for n − 1 ≥ ⌊x⌋ (the first zero of ψ_n lies beyond
 //    n + 1.8 n^{1/3}), so these ratios are well conditioned.  χ_n (dominant) goes upward.
 //  - Q_abs is summed from Re a_n − |a_n|² = Im(P R*)/|P + iR|², P = Aψ_n − ψ_{n−1},
 //    R = Aχ_n − χ_{n−1} (A = D_n(mx)/m + n/x, a_n = P/(P + iR)), and the Wronskian
 //    ψ_{n−1}χ_n − ψ_nχ_{n−1} = 1 reduces Im(P R*) to Im(A): Re a_n − |a_n|² = Im A / |A ξ_n − ξ_{n−1}|²
 //    (B = m D_n(mx) + n/x for b_n).  Not Q_ext − Q_sca: no cancellation for weakly absorbing
 //    spheres (m = 1.33 − 1e-9 i), Q_abs ≥ 0, and Q_abs = 0 exactly when k = 0.
-//  - Small x: the formulation above has no cancellation in a_1 and the phase/g are ratios of
-//    sums (x² cancels), so x down to kMinSizeParameter = 1e-12 is exact to rounding (Rayleigh:
-//    Q_sca = (8/3) x⁴ |(m²−1)/(m²+2)|² (1 + O(x²))).  b_1 and a_2 (O(x⁵)) carry relative error
-//    ~ε/x², which is an absolute error ~ε relative to the leading term: harmless.
-//  - m → 1 (n = 1, k = 0): a_n, b_n → 0 and their relative precision is ~ε/|m − 1|; exactly
-//    m = 1 gives Q = 0, for which g = 0 and p = 1/(4π) are returned (finite, by definition).
+//  - The numerators.  With t_n(ρ) = ψ_n(ρ)/ψ_{n−1}(ρ), D_n(mx) = (n+1)/(mx) − t_{n+1}(mx) and
+//    ψ_{n−1} = (2n+1)/x ψ_n − ψ_{n+1}, the numerators Aψ_n − ψ_{n−1} and Bψ_n − ψ_{n−1} of a_n, b_n
+//    become, with w = ψ_n(x) (t_{n+1}(mx) − t_{n+1}(x)),
+//      P_a = [−(n+1)(m² − 1) ψ_n/(mx) + (m − 1) ψ_{n+1} − w] / m,   P_b = −(m − 1) ψ_{n+1} − m w,
+//    and the difference u_n = t_n(mx) − t_n(x) has its own downward recurrence
+//    u_n = t_n(mx) t_n(x) (u_{n+1} − (2n+1)(1/(mx) − 1/x)), which carries the factor m − 1
+//    through every step.  So every term of P is explicitly proportional to m − 1 (n − 1 and k
+//    are exact in floating point): a_n = b_n = 0 exactly at m = 1, and near it they keep full
+//    relative precision (Aψ_n − ψ_{n−1} itself cancels to ε/|m − 1| there).  As m → 1 the
+//    results tend continuously to Rayleigh–Gans (tested at m = 1 ± 1e-12, 1 − 1e-12 i).  w is
+//    formed from the larger of ψ_n, ψ_{n+1}, so zeros of ψ_n(x) cost no precision.
+//  - Small x: the formulation above has no cancellation in a_1 (and the (n+1)/x that cancels
+//    in Bψ_n − ψ_{n−1} as x → 0 does not appear in P_b), and the phase/g are ratios of sums
+//    (x² cancels), so x down to kMinSizeParameter = 1e-12 is exact to rounding (Rayleigh:
+//    Q_sca = (8/3) x⁴ |(m²−1)/(m²+2)|² (1 + O(x²))).
+//  - m = 1 (n = 1, k = 0) exactly gives a_n = b_n = 0 and Q = 0, for which g = 0 and
+//    p = 1/(4π) are returned (finite, by definition).
 //  - π_n(μ) recurrence: dividing by n (not multiplying by a rounded 1/n) makes every step exact
 //    integer arithmetic at μ = ±1, so the optical theorem holds to rounding even at N = 1e4.
 //  - Conditioning in μ: for x ≫ 1 the forward peak has width Δμ ~ 1/x², so p near μ = 1 moves by
@@ -122,7 +139,7 @@ struct RefractiveIndex {
 
 // ---- Homogeneous sphere --------------------------------------------------------------------------
 
-// The number of series terms N for size parameter x: Wiscombe's N_stop, at least 3 (see above).
+// The number of series terms N = ⌊x + 7 x^{1/3} + 5⌋ for size parameter x (see above).
 // Throws for x outside the valid range.
 [[nodiscard]] std::size_t series_terms(double x);
 

@@ -53,7 +53,7 @@ void bind_mie(py::module_& m) {
       });
 
   m.def("series_terms", py::vectorize([](double x) { return double(mie::series_terms(x)); }), py::arg("x"),
-        "Wiscombe's N_stop for size parameter x (at least 3).");
+        "The series term count N = floor(x + 7 x^(1/3) + 5) for size parameter x (media/mie.h).");
   m.def("_efficiencies_batch", [](const darray& x, const darray& n, const darray& k) {
           const py::ssize_t N = x.size();
           require_size(n, N, 1, "n");

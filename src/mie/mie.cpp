@@ -27,23 +27,49 @@ void validate_index(RefractiveIndex m) {
   require_nonnegative("mie.m.k", m.k);
 }
 
-// Downward recurrence for the logarithmic derivative D_n(z) = ψ_n'(z)/ψ_n(z), n = n_min … n_keep,
-// started from D = 0 at n_start (see mie.h for why n_start is enough).  T is double or complex.
-template <class T>
-std::vector<T> log_derivative_downward(T z, std::size_t n_keep, std::size_t n_start, std::size_t n_min = 0) {
-  std::vector<T> d(n_keep + 1);
-  const T inv_z = T(1) / z;
-  T dn = T(0);
-  for (std::size_t n = n_start; n > n_min; --n) {
-    const T nz = static_cast<double>(n) * inv_z;
-    T s = dn + nz;  // = ψ_{n−1}(z)/ψ_n(z)
-    // s = 0 exactly means z is a zero of ψ_{n−1}: D_{n−1} has a pole there.  Nudge to keep the
-    // recurrence finite; measure-zero in floating point.
-    if (s == T(0)) s = T(std::numeric_limits<double>::min());
-    dn = nz - T(1) / s;  // D_{n−1}
-    if (n - 1 <= n_keep) d[n - 1] = dn;
+// The ratios t_n(ρ) = ψ_n(ρ)/ψ_{n−1}(ρ) at ρ = z = mx (complex) and at x (real), n = 1 … n_keep,
+// and their difference u_n = t_n(z) − t_n(x), all by the downward recurrence
+//   1/t_n = (2n + 1)/ρ − t_{n+1},     u_n = t_n(z) t_n(x) (u_{n+1} − (2n + 1) c),  c = 1/z − 1/x,
+// started from t = u = 0 (ψ = 0) above n_start (see mie.h for why n_start is enough).  u_n carries
+// the factor c ∝ m − 1 through every step, so it has full relative precision however close m is
+// to 1, and is exactly 0 at m = 1; t(z) − t(x) would be rounding noise there.
+struct Ratios {
+  std::vector<cplx> tz;
+  std::vector<double> tx;
+  std::vector<cplx> u;
+};
+
+Ratios ratios_downward(cplx z, double x, cplx c, std::size_t n_keep, std::size_t n_start) {
+  Ratios r;
+  r.tz.assign(n_keep + 1, cplx(0.0));
+  r.tx.assign(n_keep + 1, 0.0);
+  r.u.assign(n_keep + 1, cplx(0.0));
+  const cplx inv_z = 1.0 / z;
+  const double inv_x = 1.0 / x;
+  cplx tz(0.0), u(0.0);
+  double tx = 0.0;
+  for (std::size_t n = n_start; n >= 1; --n) {
+    const double w = static_cast<double>(2 * n + 1);
+    cplx dz = w * inv_z - tz;  // = ψ_{n−1}(z)/ψ_n(z)
+    double dx = w * inv_x - tx;
+    // 0 exactly means ρ is a zero of ψ_{n−1}: t_n has a pole there.  Nudge to keep the recurrence
+    // finite; measure-zero in floating point.
+    if (dz == cplx(0.0)) dz = cplx(std::numeric_limits<double>::min());
+    if (dx == 0.0) dx = std::numeric_limits<double>::min();
+    const cplx tz_next = 1.0 / dz;
+    const double tx_next = 1.0 / dx;
+    u = (tz_next * (u - w * c)) * tx_next;
+    // Next to a pole the product can overflow (or be ∞·0); the plain difference is then as good.
+    if (!(std::isfinite(u.real()) && std::isfinite(u.imag()))) u = tz_next - tx_next;
+    tz = tz_next;
+    tx = tx_next;
+    if (n <= n_keep) {
+      r.tz[n] = tz;
+      r.tx[n] = tx;
+      r.u[n] = u;
+    }
   }
-  return d;
+  return r;
 }
 
 std::size_t start_index(double abs_z, std::size_t n_terms) {
@@ -55,16 +81,7 @@ std::size_t start_index(double abs_z, std::size_t n_terms) {
 
 std::size_t series_terms(double x) {
   validate_x(x);
-  const double c = std::cbrt(x);
-  double n = 0.0;
-  if (x <= 8.0) {
-    n = x + 4.0 * c + 1.0;
-  } else if (x < 4200.0) {
-    n = x + 4.05 * c + 2.0;
-  } else {
-    n = x + 4.0 * c + 2.0;
-  }
-  return std::max<std::size_t>(3, static_cast<std::size_t>(n));
+  return static_cast<std::size_t>(x + 7.0 * std::cbrt(x) + 5.0);
 }
 
 Coefficients compute_coefficients(RefractiveIndex m, double x, std::size_t n_terms) {
@@ -77,11 +94,14 @@ Coefficients compute_coefficients(RefractiveIndex m, double x, std::size_t n_ter
   const std::size_t nt = n_terms == 0 ? n_stop : n_terms;
   if (nt > 4 * n_stop + 1000) fail("mie.n_terms", static_cast<double>(nt), "must be <= 4 N_stop + 1000");
 
-  // D_n(mx), n = 0 … nt.
-  const std::vector<cplx> dz = log_derivative_downward<cplx>(z, nt, start_index(std::abs(z), nt));
+  // t_n(mx), t_n(x) and u_n = t_n(mx) − t_n(x), n = 1 … nt + 1.
+  const cplx delta(m.n - 1.0, -m.k);  // m − 1, exact in both parts
+  const cplx c_diff = -delta / (mc * x);  // 1/(mx) − 1/x
+  const std::size_t n_start = std::max(start_index(std::abs(z), nt + 1), start_index(x, nt + 1));
+  const Ratios t = ratios_downward(z, x, c_diff, nt + 1, n_start);
 
-  // ψ_n(x), χ_n(x), n = 0 … nt.
-  std::vector<double> psi(nt + 1), chi(nt + 1);
+  // ψ_n(x), n = 0 … nt + 1, and χ_n(x), n = 0 … nt.
+  std::vector<double> psi(nt + 2), chi(nt + 1);
   const double sx = std::sin(x);
   const double cx = std::cos(x);
   const double inv_x = 1.0 / x;
@@ -91,18 +111,12 @@ Coefficients compute_coefficients(RefractiveIndex m, double x, std::size_t n_ter
   for (std::size_t n = 2; n <= nt; ++n) {
     chi[n] = static_cast<double>(2 * n - 1) * inv_x * chi[n - 1] - chi[n - 2];
   }
-  const std::size_t n_up = x >= 1.0 ? std::min(nt, static_cast<std::size_t>(x)) : 0;
+  const std::size_t n_up = x >= 1.0 ? std::min(nt + 1, static_cast<std::size_t>(x)) : 0;
   if (n_up >= 1) psi[1] = sx * inv_x - cx;
   for (std::size_t n = 2; n <= n_up; ++n) {
     psi[n] = static_cast<double>(2 * n - 1) * inv_x * psi[n - 1] - psi[n - 2];
   }
-  if (n_up < nt) {
-    // Only n > n_up is needed; stopping there also skips the poles of D_n(x) for n < x.
-    const std::vector<double> dx = log_derivative_downward<double>(x, nt, start_index(x, nt), n_up + 1);
-    for (std::size_t n = n_up + 1; n <= nt; ++n) {
-      psi[n] = psi[n - 1] / (dx[n] + static_cast<double>(n) * inv_x);
-    }
-  }
+  for (std::size_t n = n_up + 1; n <= nt + 1; ++n) psi[n] = psi[n - 1] * t.tx[n];
 
   Coefficients c;
   c.x = x;
@@ -110,23 +124,34 @@ Coefficients compute_coefficients(RefractiveIndex m, double x, std::size_t n_ter
   c.b.resize(nt);
   c.absorption.resize(nt);
   const cplx inv_m = 1.0 / mc;
+  const cplx delta_2 = delta * (2.0 + delta);  // m² − 1
   for (std::size_t n = 1; n <= nt; ++n) {
     const double nx = static_cast<double>(n) * inv_x;
-    const cplx xi_n(psi[n], chi[n]);
-    const cplx xi_m(psi[n - 1], chi[n - 1]);
-    const cplx A = dz[n] * inv_m + nx;
-    const cplx B = dz[n] * mc + nx;
+    const cplx dn = static_cast<double>(n + 1) / z - t.tz[n + 1];  // D_n(mx) = (n+1)/(mx) − t_{n+1}(mx)
+    const cplx A = dn * inv_m + nx;
+    const cplx B = dn * mc + nx;
     // χ_n ~ (2n−1)!!/x^n overflows for n ≫ x when more terms than N_stop are requested at tiny
     // x; there a_n, b_n ~ x^{2n+1} underflow anyway.  Keep them 0 rather than inf·0 = NaN.
     if (!(std::max(std::abs(A), std::abs(B)) * std::abs(chi[n]) < 1e300)) {
       for (std::size_t r = n; r <= nt; ++r) c.a[r - 1] = c.b[r - 1] = 0.0;
       break;
     }
-    const cplx qa = A * xi_n - xi_m;
-    const cplx qb = B * xi_n - xi_m;
-    c.a[n - 1] = (A * psi[n] - psi[n - 1]) / qa;
-    c.b[n - 1] = (B * psi[n] - psi[n - 1]) / qb;
-    // Re a − |a|² = Im(P R*)/|qa|² with P = Aψ_n − ψ_{n−1}, R = Aχ_n − χ_{n−1}, qa = P + iR, and
+    // Numerators P = Aψ_n − ψ_{n−1} and Bψ_n − ψ_{n−1} (mie.h), rewritten with
+    // ψ_{n−1} = (2n+1)/x ψ_n − ψ_{n+1} and w = ψ_n u_{n+1} = ψ_n (t_{n+1}(mx) − t_{n+1}(x)) as
+    //   P_a = [−(n+1)(m² − 1) ψ_n/(mx) + (m − 1) ψ_{n+1} − w] / m,   P_b = −(m − 1) ψ_{n+1} − m w:
+    // every term carries m − 1 (0 exactly at m = 1, full relative precision near it), and the
+    // (n+1)/x that cancels in Bψ_n − ψ_{n−1} as x → 0 is gone.  w is formed from the larger of
+    // ψ_n, ψ_{n+1} (ψ_n = ψ_{n+1}/t_{n+1}(x)), so a zero of ψ_n(x) costs no precision.
+    const double pn = psi[n], pn1 = psi[n + 1];
+    const cplx w = std::abs(pn) >= std::abs(pn1) ? pn * t.u[n + 1] : pn1 * (t.u[n + 1] / t.tx[n + 1]);
+    const cplx pa = (-static_cast<double>(n + 1) * delta_2 * pn / z + delta * pn1 - w) * inv_m;
+    const cplx pb = -delta * pn1 - mc * w;
+    const cplx i(0.0, 1.0);
+    const cplx qa = pa + i * (A * chi[n] - chi[n - 1]);  // A ξ_n − ξ_{n−1}
+    const cplx qb = pb + i * (B * chi[n] - chi[n - 1]);
+    c.a[n - 1] = pa / qa;
+    c.b[n - 1] = pb / qb;
+    // Re a − |a|² = Im(P R*)/|qa|² with R = Aχ_n − χ_{n−1}, qa = P + iR, and
     // Im(P R*) = Im(A) (ψ_{n−1}χ_n − ψ_nχ_{n−1}) = Im(A) by the Wronskian.  Likewise for b.
     c.absorption[n - 1] = A.imag() / std::norm(qa) + B.imag() / std::norm(qb);
   }

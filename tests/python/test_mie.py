@@ -13,8 +13,8 @@ def np_bhmie(x, n, k, mu):
     complex conjugate of polyvol's n − ik: efficiencies and |S|² are identical)."""
     m = complex(n, k)
     mx = m * x
-    # Wiscombe's N_stop, as mie.h states (at least 3), so both sides truncate the series alike.
-    nstop = max(3, int(x + 4 * x ** (1 / 3) + 1 if x <= 8 else x + 4.05 * x ** (1 / 3) + 2))
+    # The term count mie.h states, so both sides truncate the series alike.
+    nstop = int(x + 7 * x ** (1 / 3) + 5)
     nmx = int(max(nstop, abs(mx)) + 8 * abs(mx) ** (1 / 3) + 16)
     d = np.zeros(nmx + 1, complex)
     for j in range(nmx, 0, -1):
