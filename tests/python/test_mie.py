@@ -116,3 +116,13 @@ def test_polydisperse_and_water():
         mie.compute_efficiencies(1.33, -1.0)
     with pytest.raises(ValueError):
         mie.water_refractive_index(2.0)
+
+
+def test_index_matched_sphere_is_exactly_invisible():
+    # m = 1: every coefficient is exactly 0 (mie.h), so Q = 0, g = 0 and p = 1/(4π) by the
+    # documented convention; rounding noise in a_n once gave g = 0.5 at x = 1 and p = 770 at x = 100.
+    e = mie.compute_efficiencies(1.0, [1.0, 100.0, 1e4])
+    for f in ("q_ext", "q_sca", "q_abs", "q_back", "g"):
+        assert np.all(e[f] == 0.0), f
+    assert mie.phase(1.0, 100.0, 1.0) == 1.0 / (4 * np.pi)
+    assert np.all(mie.phase(1.0, 7.0, np.linspace(-1, 1, 9)) == 1.0 / (4 * np.pi))
