@@ -97,6 +97,35 @@ media::PhaseCurve mie_curve(const MieSpec& s, int angles) {
   return c;
 }
 
+// HG + Draine (--model hg-draine or --hg-draine) or K HG lobes; refuses a contradiction and a lobe
+// count with HG + Draine (exactly one HG and one Draine term: the count would be ignored).
+bool hg_draine_model(const std::string& model, bool draine_flag, bool model_given, bool lobes_given, int lobes) {
+  if (model != "hg" && model != "hg-draine") throw std::runtime_error("--model must be hg or hg-draine, not '" + model + "'");
+  if (draine_flag && model_given && model == "hg") throw std::runtime_error("--hg-draine contradicts --model hg");
+  const bool hg_draine = draine_flag || model == "hg-draine";
+  if (hg_draine && lobes_given) {
+    throw std::runtime_error("--lobes " + std::to_string(lobes) +
+                             " applies to --model hg only (hg-draine fits one HG and one Draine term)");
+  }
+  return hg_draine;
+}
+
+// σ_s of the written medium: --sigma-s as given (finite, ≥ 0, not all 0), else grey from the
+// visibility, σ_s = 3.912 / V (media/artist.h; σ_a = 0, so σ_t = σ_s).
+media::Rgb written_sigma_s(double visibility, const std::vector<double>& sigma_s) {
+  if (sigma_s.empty()) return media::extinction_from_visibility(visibility);
+  for (int c = 0; c < 3; ++c) {
+    if (!(std::isfinite(sigma_s[std::size_t(c)]) && sigma_s[std::size_t(c)] >= 0.0)) {
+      char v[64];
+      std::snprintf(v, sizeof v, "%.17g", sigma_s[std::size_t(c)]);
+      throw std::runtime_error(std::string("--sigma-s ") + "rgb"[c] + " = " + v + ": must be finite and >= 0");
+    }
+  }
+  const media::Rgb s(sigma_s[0], sigma_s[1], sigma_s[2]);
+  if (!(media::luminance(s) > 0.0)) throw std::runtime_error("--sigma-s: all channels are 0 (no medium)");
+  return s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -152,26 +181,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (csv.empty() && app.count("--mie-diameter") == 0) throw std::runtime_error("need --csv FILE or --mie-diameter UM");
-    if (model != "hg" && model != "hg-draine") throw std::runtime_error("--model must be hg or hg-draine, not '" + model + "'");
-    if (draine && app.count("--model") != 0 && model == "hg") {
-      throw std::runtime_error("--hg-draine contradicts --model hg");
-    }
-    const bool hg_draine = draine || model == "hg-draine";
-    // HG + Draine is exactly one HG and one Draine term: a lobe count would be silently ignored.
-    if (hg_draine && app.count("--lobes") != 0) {
-      throw std::runtime_error("--lobes " + std::to_string(lobes) +
-                               " applies to --model hg only (hg-draine fits one HG and one Draine term)");
-    }
-    const media::Rgb sigma_s_total = sigma_s.empty() ? media::extinction_from_visibility(visibility)
-                                                     : media::Rgb(sigma_s[0], sigma_s[1], sigma_s[2]);
-    for (int c = 0; c < 3; ++c) {
-      if (!(std::isfinite(sigma_s_total[c]) && sigma_s_total[c] >= 0.0)) {
-        char v[64];
-        std::snprintf(v, sizeof v, "%.17g", sigma_s_total[c]);
-        throw std::runtime_error(std::string("--sigma-s ") + "rgb"[c] + " = " + v + ": must be finite and >= 0");
-      }
-    }
-    if (!(media::luminance(sigma_s_total) > 0.0)) throw std::runtime_error("--sigma-s: all channels are 0 (no medium)");
+    const bool hg_draine = hg_draine_model(model, draine, app.count("--model") != 0, app.count("--lobes") != 0, lobes);
+    const media::Rgb sigma_s_total = written_sigma_s(visibility, sigma_s);
     preflight_output("--out", out);
     preflight_output("--curve-out", curve_out);
     const media::PhaseCurve curve = csv.empty() ? mie_curve(mie, angles) : read_csv(csv);
