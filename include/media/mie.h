@@ -54,7 +54,7 @@
 //    1e-3 ≤ x ≤ 1e4 and m from 0.2 − 3.1i to 10 − 10i (near 1 included), the terms needed for
 //    1e-12 relative in Q_ext, Q_sca, Q_back and g all lie within x + 6.8 x^{1/3} + 4 (the worst
 //    case is m → 1 at large x).  Compared with an independent arbitrary-precision computation
-//    (tests/mie_reference.py, mpmath; 34 spheres over the domain) the errors are rounding, not
+//    (tests/mie_reference.py, mpmath; 37 spheres over the domain) the errors are rounding, not
 //    truncation: ≤ 3e-14 relative in Q_ext, Q_sca, Q_abs, 2e-15 in g, and in Q_back (a sum of
 //    alternating terms) 2e-14 at x ≤ 100 growing to 5e-12 at x = 1e4; 1e-10 is the tested bar.
 //    Not covered by any term count: resonances of a non-absorbing sphere of large index in a
