@@ -51,7 +51,9 @@ bench: install-build
 docs: deps
 	@$(MAKE) --no-print-directory configure
 	mkdir -p $(BUILD)/docs
-	POLYVOL_DOCS_OUT=$(BUILD)/docs POLYVOL_BUILD=$(BUILD) doxygen docs/Doxyfile
+	POLYVOL_DOCS_OUT=$(BUILD)/docs POLYVOL_BUILD=$(BUILD) \
+	  POLYVOL_VERSION=$$(sed -n 's/.*POLYVOL_VERSION_STRING "\(.*\)"/\1/p' $(BUILD)/include/media/version.h) \
+	  doxygen docs/Doxyfile
 	@echo "make docs: $(BUILD)/docs/html/index.html; $$(grep -c 'warning:' $(BUILD)/docs/warnings.log) warnings in $(BUILD)/docs/warnings.log:"
 	@cat $(BUILD)/docs/warnings.log
 

@@ -19,10 +19,11 @@ SEPARATOR = re.compile(r"^\s*//\s*-{3,}")
 
 
 def escape(body):
-    """`<` and `>` outside code spans are maths here (⟨C_sca⟩, <r>), not HTML tags."""
+    """Outside code spans `<` and `>` are maths here (⟨C_sca⟩, <r>), not HTML tags, and `#` is
+    text (#include, #version), not a link request."""
     parts = body.split("`")
     for i in range(0, len(parts), 2):
-        parts[i] = parts[i].replace("<", "\\<").replace(">", "\\>")
+        parts[i] = parts[i].replace("<", "\\<").replace(">", "\\>").replace("#", "\\#")
     return "`".join(parts)
 
 

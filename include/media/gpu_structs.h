@@ -1,4 +1,4 @@
-// GPU-visible structs, one declaration for C++ and GLSL (docs/design.md §5; docs/style.md, 6).
+// GPU structs, one declaration for C++ and GLSL (docs/design.md §5, docs/style.md practice 6).
 //
 // The same text compiles as C++ (namespace media::gpu, glm members, static_assert'ed layout) and
 // as GLSL (#include after media/kernels/prelude.h, GL_GOOGLE_include_directive), where the

@@ -8,15 +8,21 @@ if(TARGET hostile_input_test)
   target_link_libraries(hostile_input_test PRIVATE polyvol::lut OpenEXR::OpenEXR)
 endif()
 
+# GCC 12 at -O3 reports -Wrestrict, -Warray-bounds and -Wstringop-overflow inside libstdc++ for
+# these two files' string concatenations ("'" + std::string(s) + …) and vector<string> built from
+# arrays: false positives of GCC 12's inlining (plain value semantics; clang does not warn).  Off
+# for these one-file test targets only, and only for GCC 12 and older.  The tools' shared quote()
+# (src/tools/cli_parse.h), compiled into every tool, avoids the pattern instead.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  foreach(t cli_errors_test hostile_input_test)
+    if(TARGET ${t})
+      target_compile_options(${t} PRIVATE -Wno-restrict -Wno-array-bounds -Wno-stringop-overflow)
+    endif()
+  endforeach()
+endif()
+
 if(TARGET cli_errors_test)
   target_link_libraries(cli_errors_test PRIVATE polyvol::lut)
-  # GCC 12 at -O3 reports -Wrestrict and -Warray-bounds inside libstdc++ for this file's string
-  # concatenations and vector<string> built from arrays: false positives of GCC 12's inlining
-  # (the code is plain value semantics; GCC 13 and clang do not warn).  Off for this one-file
-  # target only, and only for GCC 12 and older.
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(cli_errors_test PRIVATE -Wno-restrict -Wno-array-bounds)
-  endif()
   foreach(pair "BAKE;polyvol-bake" "FIT;polyvol-fit" "MEDIA;polyvol-media" "PREVIEW;polyvol-preview"
                "SHADERGEN;polyvol-shadergen")
     list(GET pair 0 key)
