@@ -28,7 +28,7 @@
 // Forward errors implied, and checked explicitly:
 //   - a transversal endpoint moves by ≤ 2δ/|g'(t*)| (asserted where g has verifiably left the band
 //     [−δ, δ] within that window); for double and |g'| ≥ 1e-5 |d| that is ≤ 7e-10 S, inside the
-//     issue's 1e-9 S; for float and |g'| ≥ 0.1 |d| it is ≤ 4e-5 S;
+//     required 1e-9 S; for float and |g'| ≥ 0.1 |d| it is ≤ 4e-5 S;
 //   - at a tangency the endpoints are only defined to O(√δ): there the clipped length is compared
 //     with the lengths of the reference sets {g ≥ δ} and {g ≥ −δ}, which bracket it; for a regular
 //     tangency they differ by ≈ 4√(δ/κ), κ = −g'' at the tangent point (double: ~2e-7 S for

@@ -43,7 +43,7 @@ TEST(Directional, ReferenceValue) {
 
 // Closed form vs quadrature over random media and depths: σ_t log-uniform in [1e-8, 1e3], depth
 // 0 or log-uniform in [1e-6, 1e6].  In double the closed form has ~3 roundings plus expm1 (≤ 1
-// ulp), GK at 1e-15 relative: the 1e-12 is 1000× above both.
+// ulp), GK at 1e-15 relative: the required 1e-12 is 1000× above both.
 TEST(Directional, DoubleMatchesQuadrature) {
   auto g = test::rng(42);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -61,7 +61,7 @@ TEST(Directional, DoubleMatchesQuadrature) {
 // Float: inputs rounded to float carry 2^-24 ≈ 6e-8 relative each; the result's relative
 // condition number w.r.t. σ_s is 1 and w.r.t. σ_t and d at most 1, so input rounding costs
 // ≤ 1.8e-7, and float evaluation (expm1, one divide, one multiply, series) ≤ ~4 ulp = 2.4e-7.
-// Total ≤ 4.2e-7 < 1e-6 (the bar).
+// Total ≤ 4.2e-7 < 1e-6 (the required bar).
 TEST(Directional, FloatMatchesDoubleReference) {
   auto g = test::rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);

@@ -280,7 +280,7 @@ double peaked_sphere_integral(F&& f, double ag) {
 }
 
 // Normalisation at random parameters over the whole domain (phase_test.cpp checks a few chosen
-// ones): 2π ∫ p dμ = 1 within 1e-10 (the bar), 100 random g / α / d
+// ones): 2π ∫ p dμ = 1 within 1e-10 (the required bar), 100 random g / α / d
 // per function, |g| up to 0.9999.  Backward peaks (g < 0) are integrated as p(−μ; −g) so the
 // quadrature's breakpoints near μ = 1 serve both signs.
 TEST(DomainSweep, PhaseNormalisationAtRandomParameters) {

@@ -298,7 +298,7 @@ TEST(GpuSpot, CustomFalloffMatchesCpp) {
               "rays): GPU %.3g, C++ %.3g\n",
               n, max_err, max_ratio, bounded, n_gap, flushed, n_ref, max_ref_gpu, max_ref_cpu);
   EXPECT_EQ(fails, 0u);
-  // The GPU keeps the issue's 1e-6 quadrature error plus its fp32 rounding (the measured max).
+  // The GPU keeps the required 1e-6 quadrature error plus its fp32 rounding (the measured max).
   EXPECT_LE(max_ref_gpu, max_ref_cpu + max_err + 1e-12);
   EXPECT_NO_VALIDATION_MESSAGES();
 }
@@ -459,8 +459,8 @@ TEST(GpuSpot, FixedFalloffTablePathMatchesCpp) {
               compared, 3 * n, max_err, max_ratio);
   // The table path is exercised.  It is taken on only ~8 % of these random cones (5°…80°): the
   // three-tail combination (a·v) G_sin + (a·ŵ) G_cos − cos θ_o G cancels by ~cos θ_o/(1 − cos θ_o)
-  // and more near the cone's edge, so media::inscatter_spot integrates the rest directly (measured
-  // and reported in the issue note).
+  // and more near the cone's edge, so media::inscatter_spot integrates the rest directly;
+  // `compared` counts the samples that took the table path.
   EXPECT_GT(compared, std::size_t(10000));
   EXPECT_EQ(fails, 0u);
   EXPECT_NO_VALIDATION_MESSAGES();

@@ -43,7 +43,7 @@ std::vector<Case> all_cases() {
 
 // Adaptive GK in double with rel_tol 1e-12 on 6 sub-ranges (the QUADPACK error estimate is
 // pessimistic: the true error is far below it, and compensated summation keeps rounding ≤ 1e-15).
-// 1e-10 (the bar) leaves two orders of margin over the estimate itself, so a failure
+// 1e-10 (the required bar) leaves two orders of margin over the estimate itself, so a failure
 // means a wrong normalisation constant, not numerics.
 TEST(Phase, NormalisedOverSphere) {
   for (const Case& c : all_cases()) {

@@ -184,10 +184,10 @@ MediumLut to_f16(const MediumLut& f32) {
 
 // The error model: ≥ 1e4 random rays over media with forward lobes up to g = 0.95, backward
 // lobes to g = −0.9, Draine α up to 250 (fog), and optical depths 1e-4 to 1e2, at the default
-// size.  The bars are the (fp32 1e-4, fp16 2e-3); the measured worst cases are printed
-// and recorded in the README.  (A g = −0.95 backward lobe reaches 1.3e-4 at this size: the far
-// backward peak's mass sets a u-scale of 1/w_b that the z axis resolves coarsely; noted in the
-// README.)
+// size.  The bars are the stated bounds (fp32 1e-4, fp16 2e-3); the measured worst cases are
+// printed and recorded in docs/measurements/core.md.  (A g = −0.95 backward lobe reaches 1.3e-4 at
+// this size: the far backward peak's mass sets a u-scale of 1/w_b that the z axis resolves
+// coarsely; noted in the same file.)
 TEST(PointLut, ErrorModelAtDefaultSize) {
   // The five media (forward lobes to g = 0.95, backward to −0.9, Draine α = 250 fog, absorption)
   // are tests/test_tables.h's point-* tables, baked once per ctest run (the test_tables fixture).

@@ -121,7 +121,7 @@ TEST(Spot, NoFalloffWithinBound) {
 // Custom falloff, N = 0…8 and non-integer N, on this (deliberately harsh) test set — rays
 // passing within 1e-3…1 L of the light, so clipped segments can subtend nearly π in ξ (up to 6.5
 // in z = asinh((t − t0)/h)), contain the forward phase peak and a narrow f^N lobe.
-// Bar: the 1e-6 at the default 17 nodes (measured ≤ 3.3e-7, N = 2.5 the worst).
+// Bar: the required 1e-6 at the default 17 nodes (measured ≤ 3.3e-7, N = 2.5 the worst).
 // Gauss–Legendre's error for an integrand analytic inside the Bernstein ellipse E_ρ falls like
 // ρ^{−2n}: the convergence check asserts that going from 9 to 17 nodes gains ≥ 100× for every N
 // (ρ ≥ 1.4 gives ρ^{−16} < 5e-3), which a rule with an algebraic error (a kink, a missed

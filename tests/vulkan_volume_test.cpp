@@ -798,8 +798,9 @@ void spot_case(const char* what, const Frame& f, double scene_distance, const Te
   // Bars (triangle inequality): |GPU − ref| ≤ tol (GPU vs CPU through the same table, derived in
   // expected_pixel) + |CPU − ref| (the table's own error), and the table's error ≤ 1e-3 of the
   // cumulative magnitudes Σ|L(t_i)| it differences: the table error is O(Δ²) in the texel size,
-  // ≤ 1e-4 at 2048 × 512 (README), so ≤ 64 × 1e-4 at this 8× coarser 256 × 64 table in the worst
-  // medium; 1e-3 is the measured-with-margin bar for this mild medium (measured ≤ 1.2e-4).
+  // ≤ 1e-4 at 2048 × 512 (docs/measurements/core.md), so ≤ 64 × 1e-4 at this 8× coarser 256 × 64
+  // table in the worst medium; 1e-3 is the measured-with-margin bar for this mild medium
+  // (measured ≤ 1.2e-4).
   // (The previous single bar |GPU − ref| / Σ|L| ≤ 1e-3 failed at 9.4e-3 on the occluder case at
   // ONE pixel whose value is 1e-9 (1e-8 of the peak): a segment grazing the cone edge, where
   // the falloff cancellation and the t error are large relative to the pixel and the table plays

@@ -7,7 +7,7 @@
 // channels pack into RGBA array layers).  Layout of data(): [layer][iz][ix][term], row-major.
 //
 // Error model (tests/point_lut_test.cpp measures it over ≥ 1e4 random rays, lights and media;
-// README "Point-light table" has the table of error against size):
+// docs/measurements/core.md has the table of error against size):
 // bilinear interpolation of the smooth R = T/F is O(Δ²); the default 2048×512 table is within
 // the stated bounds (≤ 1e-4 relative in fp32, ≤ 2e-3 in fp16) of the in-scatter; fp16 storage
 // adds ≤ 2^-11 per texel.  The two-lookup difference E_a T_a − E_b T_b can cancel when the

@@ -5,10 +5,10 @@ A :class:`MediumLut` stores R = T/F of the tail integral of every phase term of 
 (x, z) ∈ [0, 1]² parameterisation of media/kernels/point_light.h; it serves every point light and
 spotlight in that medium.  ``data`` is a read-only float32 view of shape (layers, nz, nx, terms).
 
-Size and cost: the C++ default is 2048 × 512 (≤ 1e-4 relative in-scatter error, ≈ 20 s per layer
+Size and cost: the C++ default is 2048 × 512 (≤ 1e-4 relative in-scatter error, ≈ 7 s per layer
 and term on two cores).  Python defaults to :data:`DEFAULT_SIZE` = 512 × 128, 16× cheaper
-(≈ 1 s per layer and term); bilinear error scales with the texel size squared, so its bound is
-≈ 16 × 1e-4 = 1.6e-3 (README "Point-light table" has the measured table).
+(under a second per layer and term); bilinear error scales with the texel size squared, so its
+bound is ≈ 16 × 1e-4 = 1.6e-3 (docs/measurements/core.md has the measured table).
 """
 
 from collections import OrderedDict

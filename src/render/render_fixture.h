@@ -20,7 +20,7 @@ namespace media::render::fixture {
 
 // The test medium: radiation fog of 120 m visibility (σ_t = 0.0326/m), 10 µm droplets — forward
 // peaked (Jendersie–d'Eon), optical depths 0.1–3 across the scenes.  Table 512 × 128 (fp32):
-// its interpolation error (~1e-3 relative, README) is 40× below the 1 % bar.
+// its interpolation error (~1e-3 relative, docs/measurements/core.md) is 40× below the 1 % bar.
 inline Medium test_medium() { return presets::fog(120.0, 10.0); }
 
 inline const MediumLut& test_lut() {

@@ -103,7 +103,7 @@ def small_lut(mix_medium):
     return polyvol.lut.build(mix_medium, (256, 64), spot_layers=True)
 
 
-# Table error bar at 256 × 64: the default 2048 × 512 table is within 1e-4 (fp32, README "Point-
-# light table", measured over harsh media); bilinear error scales with the squared texel size, so
-# 8× coarser on both axes gives 64 × 1e-4.
+# Table error bar at 256 × 64: the default 2048 × 512 table is within 1e-4 (fp32,
+# docs/measurements/core.md, measured over harsh media); bilinear error scales with the squared
+# texel size, so 8× coarser on both axes gives 64 × 1e-4.
 LUT_256x64_TOL = 64 * 1e-4

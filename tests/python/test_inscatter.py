@@ -206,7 +206,7 @@ def test_spot_reference_matches_numpy(mix_medium, o, v, p, a, co, tb, falloff, p
     ("none", 0.0, LUT_256x64_TOL),      # point-light table lookups at the clipped ends
     ("fixed", 1.0, LUT_256x64_TOL),     # 3-layer tails, same parameterisation and builder
     # custom: Gauss–Legendre over the clipped interval that reads no texels; spot.h states
-    # ≤ 3.3e-7 at the default 17 nodes (tests/spot_test.cpp), so the 1e-6 is the bar.
+    # ≤ 3.3e-7 at the default 17 nodes (tests/spot_test.cpp), so the required 1e-6 is the bar.
     ("custom", 2.0, 1e-6),
 ])
 def test_spot_lut_vs_reference(mix_medium, small_lut, falloff, power, tol):
