@@ -17,6 +17,7 @@
 
 #include "../src/io/atomic_write.h"
 #include "../src/io/output_set.h"
+#include "../src/io/png_write.h"
 #include "lut_file.h"
 #include "media/medium_json.h"
 #include "media/phase_curve_csv.h"
@@ -134,6 +135,28 @@ TEST_F(IoFiles, AFileNameOf250BytesIsWritable) {
     EXPECT_EQ(names_in(dir_).size(), 1u);
     fs::remove(p);
   }
+}
+
+TEST_F(IoFiles, LibpngPrintsNothingAndItsReasonIsTheMessage) {
+  // Wider than libpng's default user limit (1,000,000 columns): libpng refuses the header.  Its
+  // default handlers printed "libpng warning: ..." and "libpng error: ..." on stderr, beside the
+  // tool's own message.
+  const int width = 1100000;
+  const std::vector<std::uint8_t> rgb(std::size_t(width) * 3, 0);
+  ::testing::internal::CaptureStderr();
+  const auto w = io::write_png_rgb8((dir_ / "wide.png").string(), width, 1, rgb);
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(printed, "");
+  EXPECT_NE(w.error().message.find("libpng: "), std::string::npos) << w.error().message;
+  EXPECT_NE(w.error().message.find("width"), std::string::npos) << w.error().message;
+  EXPECT_EQ(names_in(dir_), std::set<std::string>{});
+  // And a normal image goes through write_file_atomic: a full device gives the system's reason.
+  const fs::path full = dir_ / "full";
+  if (::mknod(full.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) != 0) return;
+  const auto f = io::write_png_rgb8(full.string(), 2, 2, std::vector<std::uint8_t>(12, 128));
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().message.find(std::strerror(ENOSPC)), std::string::npos) << f.error().message;
 }
 
 TEST_F(IoFiles, StaleTemporariesOfDeadWritersAreRemovedAndNothingElse) {

@@ -12,11 +12,12 @@ namespace media::io {
 
 namespace {
 
-// libpng reports through these instead of printing to stderr: its error text becomes part of the
-// one-line Error, its warnings (none expected for 8-bit RGB) are dropped.
+// libpng reports through these instead of printing to stderr: its error text, and the warning
+// that explains it if there was one ("Image width exceeds user limit in IHDR" before "Invalid
+// IHDR data"), become part of the one-line Error.
 struct PngSink {
   std::string bytes;
-  std::string error;
+  std::string error, warning;
 };
 
 void on_png_error(png_structp png, png_const_charp message) {
@@ -24,7 +25,10 @@ void on_png_error(png_structp png, png_const_charp message) {
   sink->error = message ? message : "unknown libpng error";
   png_longjmp(png, 1);
 }
-void on_png_warning(png_structp, png_const_charp) {}
+void on_png_warning(png_structp png, png_const_charp message) {
+  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
+  if (sink->warning.empty() && message) sink->warning = message;
+}
 
 void append_bytes(png_structp png, png_bytep data, png_size_t n) {
   bool appended = true;
@@ -62,8 +66,9 @@ Result<bool> write_png_rgb8(const std::string& path, int width, int height, cons
   }
   png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
   if (!ok) {
-    return Error{ErrorCode::io_write,
-                 "cannot write " + path + ": libpng: " + (sink.error.empty() ? "out of memory" : sink.error)};
+    std::string why = sink.error.empty() ? "out of memory" : sink.error;
+    if (!sink.warning.empty()) why += " (" + sink.warning + ")";
+    return Error{ErrorCode::io_write, "cannot write " + path + ": libpng: " + why};
   }
   return write_file_atomic(path, sink.bytes);
 }

@@ -21,8 +21,10 @@ if(TARGET cli_errors_test)
   endforeach()
 endif()
 
-# tests/io_files_test.cpp: the file layer (src/io/atomic_write.h, output_set.h) and every reader's
-# size cap, the LUT reader's included.
+# tests/io_files_test.cpp: the file layer (src/io/atomic_write.h, output_set.h, png_write.h) and
+# every reader's size cap, the LUT reader's included.
 if(TARGET io_files_test)
-  target_link_libraries(io_files_test PRIVATE polyvol::lut)
+  find_package(PNG REQUIRED)
+  target_sources(io_files_test PRIVATE ${PROJECT_SOURCE_DIR}/src/io/png_write.cpp)
+  target_link_libraries(io_files_test PRIVATE polyvol::lut PNG::PNG)
 endif()
