@@ -116,6 +116,38 @@ TEST_F(IoFiles, ANullDeviceAcceptsEverything) {
   EXPECT_TRUE(fs::is_character_file(null));
 }
 
+// /dev/stdout is a link into /proc: on a pipe it is a FIFO, redirected to a file it names that
+// open file.  Both are written through (the file appended to, not replaced by a rename).
+TEST_F(IoFiles, DevStdoutIsWrittenThroughOnAPipeAndOnAFile) {
+  auto in_child = [](int out_fd) {
+    const pid_t child = ::fork();
+    if (child == 0) {
+      ::dup2(out_fd, 1);
+      ::_exit(io::write_file_atomic("/dev/stdout", "through stdout").ok() ? 0 : 1);
+    }
+    int status = -1;
+    ::waitpid(child, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const int piped = in_child(fds[1]);
+  ::close(fds[1]);
+  char buf[64] = {};
+  const ssize_t n = ::read(fds[0], buf, sizeof buf);
+  ::close(fds[0]);
+  EXPECT_EQ(piped, 0);
+  EXPECT_EQ(std::string(buf, n > 0 ? std::size_t(n) : 0), "through stdout");
+  const fs::path file = dir_ / "stdout.txt";
+  write_bytes(file, "before; ");
+  const int fd = ::open(file.c_str(), O_WRONLY | O_APPEND);
+  ASSERT_GE(fd, 0);
+  EXPECT_EQ(in_child(fd), 0);
+  ::close(fd);
+  EXPECT_EQ(read_bytes(file), "before; through stdout");
+  EXPECT_EQ(names_in(dir_), std::set<std::string>{"stdout.txt"});
+}
+
 TEST_F(IoFiles, ADirectoryIsRefusedByName) {
   fs::create_directories(dir_ / "d");
   const auto w = io::write_file_atomic((dir_ / "d").string(), "x");

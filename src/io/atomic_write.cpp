@@ -79,7 +79,7 @@ ssize_t write_all(int fd, std::string_view bytes) {
 // Opens a character device or FIFO for writing in place; a FIFO without a reader is refused
 // (ENXIO from a non-blocking open) instead of blocking.
 int open_in_place(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return -1;
   const int flags = ::fcntl(fd, F_GETFL);
   if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
@@ -99,31 +99,45 @@ Result<bool> write_in_place(const std::string& shown, const std::string& path, s
 
 }  // namespace
 
+namespace {
+
+// What to do with an existing non-regular file at `path` (`shown` in messages).
+Result<OutputTarget> classify_special(const std::string& shown, const std::string& path, const struct stat& st) {
+  if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) return OutputTarget{path, true};
+  if (S_ISDIR(st.st_mode)) return write_error(shown, EISDIR);
+  const char* kind = S_ISBLK(st.st_mode) ? "a block device" : S_ISSOCK(st.st_mode) ? "a socket" : "a special file";
+  return Error{ErrorCode::io_write, "cannot write " + shown + ": it is " + std::string(kind) +
+                                        ", not a regular file (refused rather than replaced or overwritten)"};
+}
+
+}  // namespace
+
 Result<OutputTarget> resolve_output(const std::string& path) {
   if (path.empty()) return Error{ErrorCode::io_open, "cannot write '': " + reason(ENOENT)};
+  // A device or FIFO, through any links (the kernel follows /proc's magic ones too: /dev/stdout
+  // on a pipe): written in place through the path as given.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) return classify_special(path, path, st);
+  // A regular file or nothing yet: follow the links to the file the rename must replace.  A link
+  // into /proc (/dev/stdout, /dev/fd/N redirected to a file) names an open file, not a path:
+  // written through, appended to what the process has written there.
   fs::path p(path);
   std::error_code ec;
+  auto in_proc = [](const fs::path& q) { return q.string().rfind("/proc/", 0) == 0; };
   for (int hops = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
+    if (in_proc(p)) return OutputTarget{path, true};
     if (hops == 40) return Error{ErrorCode::io_open, "cannot write " + path + ": " + reason(ELOOP)};
     const fs::path t = fs::read_symlink(p, ec);
     if (ec) return Error{ErrorCode::io_open, "cannot write " + path + ": " + ec.message()};
     p = t.is_absolute() ? t : folder_of(p) / t;
   }
   OutputTarget target{p.string(), false};
-  struct stat st {};
   if (::stat(target.path.c_str(), &st) != 0) {
     if (errno == ENOENT) return target;  // a new file (a missing folder fails at the write, by name)
     return Error{ErrorCode::io_open, "cannot write " + path + ": " + reason(errno)};
   }
   if (S_ISREG(st.st_mode)) return target;
-  if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
-    target.write_through = true;
-    return target;
-  }
-  if (S_ISDIR(st.st_mode)) return write_error(path, EISDIR);
-  const char* kind = S_ISBLK(st.st_mode) ? "a block device" : S_ISSOCK(st.st_mode) ? "a socket" : "a special file";
-  return Error{ErrorCode::io_write, "cannot write " + path + ": it is " + std::string(kind) +
-                                       ", not a regular file (refused rather than replaced or overwritten)"};
+  return classify_special(path, target.path, st);
 }
 
 std::string temporary_path_for(const std::string& path, pid_t pid, unsigned n) {

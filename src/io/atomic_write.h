@@ -12,6 +12,8 @@
 //   - a character device or a FIFO (/dev/null, /dev/stdout, a pipe): written through in place —
 //     never replaced by a regular file (as root, replacing /dev/null would break the system).
 //     Such a write is not atomic; a FIFO with no reader is refused (ENXIO) instead of blocking.
+//     So is a link into /proc (/dev/stdout redirected to a file): it names an open file, which
+//     is appended to.
 //   - a directory, a block device or a socket: refused with a message naming the path.
 // Failures name the path and give the system's reason (strerror: "No space left on device").
 // A writer killed mid-write leaves its temporary behind; the next write of the same path removes
