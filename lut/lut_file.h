@@ -40,8 +40,10 @@
 // channels), and pixel data of at most lut_file_max_expansion × the file size + 1 MiB (no lossless
 // OpenEXR compression expands more than deflate's 1032:1; a tiny file claiming gigabytes is
 // rejected as invalid_data instead of being allocated).
-// Saves are atomic: the file is encoded in memory, written to a temporary next to `path`, synced
-// and renamed over it; on failure the temporary is removed and `path` is untouched.
+// Saves are atomic: the file is encoded in memory, written to a temporary next to `path` (next to
+// its target when `path` is a symbolic link), synced and renamed over it; on failure the temporary
+// is removed and `path` is untouched.  A device at `path` (/dev/null) is written through, never
+// replaced (src/io/atomic_write.h).
 #ifndef POLYVOL_LUT_LUT_FILE_H
 #define POLYVOL_LUT_LUT_FILE_H
 

@@ -201,6 +201,17 @@ TEST(RenderCli, BadInputsFailWithOneLineAndNoFiles) {
   fs::remove_all(d);
 }
 
+// User text with a newline (a file name, a medium) still gives one line on stderr.
+TEST(RenderCli, MessagesQuotingUserTextStayOnOneLine) {
+  const fs::path d = fresh_dir("one_line");
+  for (const std::string& medium : {"\"$(printf 'no\\nsuch')\"", "\"$(printf 'x\\ny.json')\""}) {
+    const CliRun r = run_cli("--scene street --light spot --medium " + medium + " --out " + d.string());
+    EXPECT_NE(r.code, 0) << medium;
+    EXPECT_EQ(count_lines(r.err), 1) << medium << "\nstderr: " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(d));
+}
+
 TEST(RenderCli, HelpExitsZero) {
   const CliRun r = run_cli("--help");
   EXPECT_EQ(r.code, 0);

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "cli_app.h"
+#include "cli_parse.h"
 #include "atomic_write.h"
 #include "output_set.h"
 #include "bench.h"
@@ -478,7 +479,7 @@ int main(int argc, char** argv) {
   app.flag("--validation", o.validation, "enable the Vulkan validation layers and report their messages");
   if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
     if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
-    std::cerr << "polyvol-render: " << p.message << "\n";
+    std::cerr << "polyvol-render: " << media::cli::one_line(p.message) << "\n";
     return 2;
   }
   o.json = app.count("--json") > 0;
@@ -491,10 +492,10 @@ int main(int argc, char** argv) {
   try {
     return o.bench ? run_bench(o) : run(o);
   } catch (const Failure& f) {
-    std::cerr << "polyvol-render: " << f.message << "\n";
+    std::cerr << "polyvol-render: " << media::cli::one_line(f.message) << "\n";
     return f.code;
   } catch (const std::exception& e) {
-    std::cerr << "polyvol-render: " << e.what() << "\n";
+    std::cerr << "polyvol-render: " << media::cli::one_line(e.what()) << "\n";
     return 1;
   }
 }
