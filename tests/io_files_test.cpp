@@ -17,6 +17,7 @@
 
 #include "../src/io/atomic_write.h"
 #include "../src/io/output_set.h"
+#include "../src/io/png_write.h"
 #include "lut_file.h"
 #include "media/medium_json.h"
 #include "media/phase_curve_csv.h"
@@ -115,6 +116,38 @@ TEST_F(IoFiles, ANullDeviceAcceptsEverything) {
   EXPECT_TRUE(fs::is_character_file(null));
 }
 
+// /dev/stdout is a link into /proc: on a pipe it is a FIFO, redirected to a file it names that
+// open file.  Both are written through (the file appended to, not replaced by a rename).
+TEST_F(IoFiles, DevStdoutIsWrittenThroughOnAPipeAndOnAFile) {
+  auto in_child = [](int out_fd) {
+    const pid_t child = ::fork();
+    if (child == 0) {
+      ::dup2(out_fd, 1);
+      ::_exit(io::write_file_atomic("/dev/stdout", "through stdout").ok() ? 0 : 1);
+    }
+    int status = -1;
+    ::waitpid(child, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const int piped = in_child(fds[1]);
+  ::close(fds[1]);
+  char buf[64] = {};
+  const ssize_t n = ::read(fds[0], buf, sizeof buf);
+  ::close(fds[0]);
+  EXPECT_EQ(piped, 0);
+  EXPECT_EQ(std::string(buf, n > 0 ? std::size_t(n) : 0), "through stdout");
+  const fs::path file = dir_ / "stdout.txt";
+  write_bytes(file, "before; ");
+  const int fd = ::open(file.c_str(), O_WRONLY | O_APPEND);
+  ASSERT_GE(fd, 0);
+  EXPECT_EQ(in_child(fd), 0);
+  ::close(fd);
+  EXPECT_EQ(read_bytes(file), "before; through stdout");
+  EXPECT_EQ(names_in(dir_), std::set<std::string>{"stdout.txt"});
+}
+
 TEST_F(IoFiles, ADirectoryIsRefusedByName) {
   fs::create_directories(dir_ / "d");
   const auto w = io::write_file_atomic((dir_ / "d").string(), "x");
@@ -134,6 +167,28 @@ TEST_F(IoFiles, AFileNameOf250BytesIsWritable) {
     EXPECT_EQ(names_in(dir_).size(), 1u);
     fs::remove(p);
   }
+}
+
+TEST_F(IoFiles, LibpngPrintsNothingAndItsReasonIsTheMessage) {
+  // Wider than libpng's default user limit (1,000,000 columns): libpng refuses the header.  Its
+  // default handlers printed "libpng warning: ..." and "libpng error: ..." on stderr, beside the
+  // tool's own message.
+  const int width = 1100000;
+  const std::vector<std::uint8_t> rgb(std::size_t(width) * 3, 0);
+  ::testing::internal::CaptureStderr();
+  const auto w = io::write_png_rgb8((dir_ / "wide.png").string(), width, 1, rgb);
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(printed, "");
+  EXPECT_NE(w.error().message.find("libpng: "), std::string::npos) << w.error().message;
+  EXPECT_NE(w.error().message.find("width"), std::string::npos) << w.error().message;
+  EXPECT_EQ(names_in(dir_), std::set<std::string>{});
+  // And a normal image goes through write_file_atomic: a full device gives the system's reason.
+  const fs::path full = dir_ / "full";
+  if (::mknod(full.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) != 0) return;
+  const auto f = io::write_png_rgb8(full.string(), 2, 2, std::vector<std::uint8_t>(12, 128));
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().message.find(std::strerror(ENOSPC)), std::string::npos) << f.error().message;
 }
 
 TEST_F(IoFiles, StaleTemporariesOfDeadWritersAreRemovedAndNothingElse) {
