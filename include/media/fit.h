@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "color.h"
+#include "parallel.h"
 #include "phase.h"
 
 namespace media {
@@ -46,6 +47,9 @@ struct FitOptions {
   int starts = 8;          // multi-start count ≥ 1 (start 0 is a fixed spread, the rest seeded)
   bool robust = false;     // Cauchy loss, scale 0.25 in log p (≈ 25 % relative error)
   Rgb sigma_s_total{1.0};  // total σ_s used for medium_json_fragment / fitted_terms, ≥ 0
+  // Polled before each start and after each solver iteration; once requested, fit_phase throws
+  // media::Cancelled (within one iteration: milliseconds).
+  const Cancel* cancel = nullptr;
 };
 
 struct FitLobe {

@@ -1,6 +1,7 @@
 // polyvol.fit: phase-function fitting (include/media/fit.h), present when polyvol::fit (Ceres) is
 // built; otherwise polyvol.fit.available is False and fit_phase raises NotImplementedError.
 #include "common.h"
+#include "interrupt.h"
 
 #ifdef POLYVOL_HAVE_FIT
 #include "media/fit.h"
@@ -56,8 +57,10 @@ void bind_fit(py::module_& m) {
           o.starts = starts;
           o.robust = robust;
           o.sigma_s_total = to_rgb(sigma_s_total, "options.sigma_s_total");
-          py::gil_scoped_release nogil;
-          return media::fit_phase(c, o);
+          return interruptible([&](const media::Cancel& cancel) {
+            o.cancel = &cancel;
+            return media::fit_phase(c, o);
+          });
         },
         py::arg("mu"), py::arg("value"), py::arg("lobes") = 2, py::arg("hg_draine") = false, py::arg("starts") = 8,
         py::arg("robust") = false, py::arg("sigma_s_total") = 1.0,

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common.h"
+#include "interrupt.h"
 #include "media/inscatter.h"
 #include "media/point_lut.h"
 #include "media/spot.h"
@@ -112,9 +113,9 @@ void bind_inscatter(py::module_& m) {
           const media::Rgb st = med.sigma_t();
           py::array_t<double> out(std::vector<py::ssize_t>{n, 3});
           double* o = out.mutable_data();
-          {
-            py::gil_scoped_release nogil;
+          interruptible([&](const media::Cancel& cancel) {  // Ctrl-C between rays
             for (py::ssize_t i = 0; i < n; ++i) {
+              cancel.check();
               const glm::dvec3 org = vec3(origin.data() + 3 * i);
               check_finite3("origin", i, org);
               const glm::dvec3 v = unit("direction", i, vec3(dir.data() + 3 * i));
@@ -130,7 +131,8 @@ void bind_inscatter(py::module_& m) {
                                        : media::compute_point_inscatter_reference(med, pl, org, v, ta, tb);
               for (int j = 0; j < 3; ++j) o[3 * i + j] = c[j];
             }
-          }
+            return true;
+          });
           return out;
         },
         py::arg("medium"), py::arg("lut"), py::arg("origin"), py::arg("direction"), py::arg("light_pos"),
@@ -163,9 +165,9 @@ void bind_inscatter(py::module_& m) {
           const media::Rgb st = med.sigma_t();
           py::array_t<double> out(std::vector<py::ssize_t>{n, 3});
           double* o = out.mutable_data();
-          {
-            py::gil_scoped_release nogil;
+          interruptible([&](const media::Cancel& cancel) {  // Ctrl-C between rays
             for (py::ssize_t i = 0; i < n; ++i) {
+              cancel.check();
               const glm::dvec3 org = vec3(origin.data() + 3 * i);
               check_finite3("origin", i, org);
               const glm::dvec3 v = unit("direction", i, vec3(dir.data() + 3 * i));
@@ -186,7 +188,8 @@ void bind_inscatter(py::module_& m) {
                                        : media::compute_spot_inscatter_reference(med, s, org, v, ta, tb);
               for (int j = 0; j < 3; ++j) o[3 * i + j] = c[j];
             }
-          }
+            return true;
+          });
           return out;
         },
         py::arg("medium"), py::arg("lut"), py::arg("origin"), py::arg("direction"), py::arg("light_pos"), py::arg("axis"),

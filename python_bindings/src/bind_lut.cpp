@@ -3,6 +3,7 @@
 
 #include "common.h"
 #include "error_model.h"
+#include "interrupt.h"
 #include "lut_file.h"
 #include "media/medium_json.h"
 #include "media/point_lut.h"
@@ -15,12 +16,6 @@ media::LutPrecision precision_from(const std::string& s) {
   if (s == "f32") return media::LutPrecision::f32;
   if (s == "f16") return media::LutPrecision::f16;
   media::fail("precision", s, "must be \"f32\" or \"f16\"");
-}
-
-void check_layer(const media::MediumLut& l, int layer) {
-  if (layer < 0 || layer >= l.layers()) {
-    media::fail("layer", double(layer), "must lie in [0, " + std::to_string(l.layers() - 1) + "]");
-  }
 }
 
 template <class F>
@@ -61,16 +56,16 @@ void bind_lut(py::module_& m) {
           },
           "Read-only float32 view of the texels, shape (layers, nz, nx, channels).")
       .def("sample", [](const MediumLut& l, int layer, const darray& s, const darray& t) {
-             check_layer(l, layer);
              return per_channel(l, s, t, [&](double a, double b, double* o) { l.sample(layer, a, b, o); });
            },
            py::arg("layer"), py::arg("s"), py::arg("t"),
-           "CPU texture(): bilinear, clamp-to-edge, texel centres at (i + 0.5)/n; shape s.shape + (channels,).")
+           "CPU texture(): bilinear, clamp-to-edge (±inf included), texel centres at (i + 0.5)/n; shape s.shape + "
+           "(channels,).  ValidationError for NaN or a layer outside [0, layers).")
       .def("lookup", [](const MediumLut& l, int layer, const darray& x, const darray& z) {
-             check_layer(l, layer);
              return per_channel(l, x, z, [&](double a, double b, double* o) { l.lookup(layer, a, b, o); });
            },
-           py::arg("layer"), py::arg("x"), py::arg("z"), "R_layer at unit-range (x, z); shape x.shape + (channels,).")
+           py::arg("layer"), py::arg("x"), py::arg("z"),
+           "R_layer at unit-range (x, z); shape x.shape + (channels,); clamped and refused as sample().")
       .def("y_from_x", py::vectorize([](MediumLut& l, double x) { return l.y_from_x(x); }), py::arg("x"),
            "y = tan ξ + sec ξ at unit-range x (inverse of the x map).")
       .def("measure_error", [](const MediumLut& l, int samples, std::uint64_t seed, int threads) {
@@ -95,13 +90,19 @@ void bind_lut(py::module_& m) {
           o.spot_layers = spot_layers;
           o.threads = threads;
           if (!progress.is_none()) {
-            o.progress = [progress](double f) {
+            if (!PyCallable_Check(progress.ptr())) {
+              throw py::type_error("progress must be callable or None, not " + py::repr(progress).cast<std::string>());
+            }
+            o.progress = [progress](double f) {  // on the build's thread (interrupt.h)
               py::gil_scoped_acquire gil;
               progress(f);
             };
           }
-          py::gil_scoped_release nogil;
-          return std::make_shared<MediumLut>(MediumLut::build(md, o));
+          MediumLut::check_build(md, o);  // the limits, before a thread is started
+          return interruptible([&](const media::Cancel& cancel) {
+            o.cancel = &cancel;
+            return std::make_shared<MediumLut>(MediumLut::build(md, o));
+          });
         },
         py::arg("medium"), py::arg("nx"), py::arg("nz"), py::arg("precision") = "f32", py::arg("spot_layers") = true,
         py::arg("threads") = 0, py::arg("progress") = py::none(), "media::MediumLut::build (see polyvol.lut.build).");

@@ -123,8 +123,22 @@ struct Solved {
   bool usable = false;
 };
 
+// Ends a solve when the caller's Cancel is requested (fit_phase then throws Cancelled).
+class CancelCallback : public ceres::IterationCallback {
+ public:
+  explicit CancelCallback(const Cancel* cancel) : cancel_(cancel) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return cancel_ != nullptr && cancel_->requested() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const Cancel* cancel_;
+};
+
 template <class Residual>
-Solved solve(const FitData& data, std::vector<double> x, bool robust, const std::vector<double>& upper) {
+Solved solve(const FitData& data, std::vector<double> x, bool robust, const std::vector<double>& upper,
+             const Cancel* cancel) {
+  if (cancel) cancel->check();
   ceres::Problem problem;
   auto* cost = new ceres::AutoDiffCostFunction<Residual, ceres::DYNAMIC, Residual::kParams>(
       new Residual{&data}, int(data.mu.size()));
@@ -141,8 +155,11 @@ Solved solve(const FitData& data, std::vector<double> x, bool robust, const std:
   opt.gradient_tolerance = 1e-14;
   opt.parameter_tolerance = 1e-12;
   opt.num_threads = 1;
+  CancelCallback cancelled(cancel);
+  opt.callbacks.push_back(&cancelled);
   ceres::Solver::Summary summary;
   ceres::Solve(opt, &problem, &summary);
+  if (cancel) cancel->check();
   Solved s;
   s.x = std::move(x);
   s.cost = summary.final_cost;
@@ -170,7 +187,7 @@ std::vector<FitLobe> fit_hg_mixture(const FitData& data, const FitOptions& o, do
       for (int k = 1; k < K; ++k) x[std::size_t(k - 1)] = uniform(rng, -2.0, 2.0);
       for (int k = 0; k < K; ++k) x[std::size_t(K - 1 + k)] = std::atanh(uniform(rng, -0.95, 0.95));
     }
-    Solved r = solve<R>(data, std::move(x), o.robust, {});
+    Solved r = solve<R>(data, std::move(x), o.robust, {}, o.cancel);
     if (r.usable) {
       ++usable;
       if (best.x.empty() || r.cost < best.cost) best = std::move(r);
@@ -201,7 +218,7 @@ std::vector<FitLobe> fit_hg_draine(const FitData& data, const FitOptions& o, dou
       x = {uniform(rng, -2.0, 2.0), std::atanh(uniform(rng, -0.95, 0.95)), std::atanh(uniform(rng, -0.9, 0.9)),
            uniform(rng, -2.0, 6.0)};
     }
-    Solved r = solve<R>(data, std::move(x), o.robust, upper);
+    Solved r = solve<R>(data, std::move(x), o.robust, upper, o.cancel);
     if (r.usable) {
       ++usable;
       if (best.x.empty() || r.cost < best.cost) best = std::move(r);
