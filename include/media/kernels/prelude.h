@@ -72,6 +72,17 @@ template <typename T> inline T media_exprel_low(T x) {
 }
 // Real cube root for x >= 0 (pow is exact enough: ≤ 2 ulp; std::cbrt has no Jet overload).
 template <typename T> inline T media_cbrt(T x) { return pow(x, T(1) / T(3)); }
+// Magnitudes whose squares (and sums of three) stay finite and normal: 2^±500 in double (and
+// ceres::Jet), 1e±18 in float (max 3.4e38, smallest normal 1.2e-38).  The argument only selects
+// the precision.
+template <typename T> inline T media_square_safe_max(T) {
+  if constexpr (std::is_same_v<T, float>) return T(1e18f);
+  else return T(0x1p500);
+}
+template <typename T> inline T media_square_safe_min(T) {
+  if constexpr (std::is_same_v<T, float>) return T(1e-18f);
+  else return T(0x1p-500);
+}
 MEDIA_END_KERNELS
 
 #else  // GLSL
@@ -101,6 +112,8 @@ float media_log1p(float x) {
   return log(u) * x / (u - 1.0);
 }
 float media_cbrt(float x) { return pow(x, 1.0 / 3.0); }
+float media_square_safe_max(float x) { return 1e18; }
+float media_square_safe_min(float x) { return 1e-18; }
 // See the C++ definition above (float branch).
 float media_exprel_low(float x) {
   return 1.0 - x * (1.0 / 2.0 - x * (1.0 / 6.0 - x * (1.0 / 24.0 - x * (1.0 / 120.0 - x * (1.0 / 720.0 -
@@ -108,13 +121,15 @@ float media_exprel_low(float x) {
 }
 #endif
 
-// Scaled norms, one source for C++ and GLSL: √(a² + b²) and |v| formed from the components divided
-// by the largest magnitude m, so the squares neither overflow (|a| above √max: 1.3e154 in double,
-// 1.8e19 in float) nor underflow; exact for m = 0.  Error: ≤ 2.5 ulp more than the naive formula's
-// (one division per component).  Arguments must be finite (an infinite component gives NaN).
+// Scaled norms, one source for C++ and GLSL: √(a² + b²) and |v|.  Where the largest magnitude m
+// lies in (media_square_safe_min, media_square_safe_max) — every scene's scale — the plain formula
+// (so the bits are the plain formula's); outside, the components are divided by m first, so the
+// squares neither overflow (|a| above √max: 1.3e154 in double, 1.8e19 in float) nor underflow
+// (≤ 2.5 ulp more error there: one division per component).  Arguments must be finite.
 MEDIA_BEGIN_KERNELS
 MEDIA_KERNEL Real media_hypot(Real a, Real b) {
   Real m = max(abs(a), abs(b));
+  if (m > media_square_safe_min(m) && m < media_square_safe_max(m)) return sqrt(a * a + b * b);
   if (m == Real(0)) return Real(0);
   Real ra = a / m;
   Real rb = b / m;
@@ -122,6 +137,7 @@ MEDIA_KERNEL Real media_hypot(Real a, Real b) {
 }
 MEDIA_KERNEL Real media_length(MEDIA_VEC3 v) {
   Real m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+  if (m > media_square_safe_min(m) && m < media_square_safe_max(m)) return length(v);
   if (m == Real(0)) return Real(0);
   MEDIA_VEC3 s = v / m;
   return m * sqrt(dot(s, s));
