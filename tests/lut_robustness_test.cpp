@@ -238,6 +238,32 @@ TEST(LutRobustness, PointLightTableLookupsStayFinite) {
   EXPECT_GE(near[0], 0.0);
 }
 
+// The table's own arithmetic squares its range: beyond 1e150 it is refused (it used to build and
+// answer 0 everywhere), and a size whose storage exceeds half the physical memory is refused
+// before anything is allocated (it used to throw std::bad_alloc, or swap).
+TEST(LutRobustness, PointLightTableLimits) {
+  PointLightTableOptions o;
+  o.xi_samples = 16;
+  o.h_samples = 16;
+  for (double range : {1e150, 1e155, 1e300}) {
+    try {
+      const PointLightTable t(fog(), Attenuation{}, range, o);
+      ADD_FAILURE() << range << " accepted";
+    } catch (const ValidationError& e) {
+      EXPECT_EQ(e.field(), "light_table.range");
+    }
+  }
+  o.xi_samples = 1 << 30;
+  o.h_samples = 1 << 20;
+  try {
+    const PointLightTable t(fog(), Attenuation{}, 10.0, o);
+    ADD_FAILURE() << "accepted";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "light_table.size");
+    EXPECT_NE(std::string(e.what()).find("PiB"), std::string::npos) << e.what();
+  }
+}
+
 // ---- the build: failures, cancellation, limits -------------------------------------------------------
 
 TEST(LutRobustness, ThrowingProgressStopsAMultiThreadedBuild) {
@@ -331,8 +357,11 @@ TEST(LutRobustness, LimitsAreCheckedBeforeAnyWork) {
   refused(fog(), 16384, 16384, false, "lut.size");
   refused(fog(), lut_max_size + 1, 8, false, "lut.nx");
   refused(fog(), 8, lut_max_size + 1, false, "lut.nz");
-  // The largest term count is accepted (and builds: 8x8 texels).
   many.pop_back();
+  // Within the texel cap but 48 GiB (256 terms x 3 layers x 4096² texels x 4 bytes): refused by the
+  // memory cap wherever that is more than half the physical memory.
+  if (physical_memory_bytes() < 96.0 * (1ull << 30)) refused(Medium(many, Rgb(0.0)), 4096, 4096, true, "lut.size");
+  // The largest term count is accepted (and builds: 8x8 texels).
   LutOptions o;
   o.nx = 8;
   o.nz = 8;
