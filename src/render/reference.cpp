@@ -273,7 +273,8 @@ void pixel_ray(const ReferenceView& view, const glm::dmat4& inv, int x, int y, g
 }
 
 ImageRgb render_reference(const Medium& m, const LightSetup& light, const ShadowSet& shadows,
-                          const ReferenceView& view, int threads, ReferenceStats* stats, double view_depth_limit) {
+                          const ReferenceView& view, int threads, ReferenceStats* stats, double view_depth_limit,
+                          const std::function<void(double)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   if (view.width <= 0 || view.height <= 0 || view.depth.size() != std::size_t(view.width) * std::size_t(view.height)) {
     fail("reference.view.depth", double(view.depth.size()), "must hold width*height depths");
@@ -295,11 +296,12 @@ ImageRgb render_reference(const Medium& m, const LightSetup& light, const Shadow
     fail("reference.shadows.cascade_splits", double(shadows.cascade_splits.size()), "must hold faces + 1 splits");
   }
   ImageRgb img(view.width, view.height);
-  std::atomic<int> next{0};
+  std::atomic<int> next{0}, rows_done{0};
   std::atomic<std::uint64_t> intervals{0};
-  auto worker = [&] {
+  auto worker = [&](bool caller) {
     std::uint64_t count = 0;
-    for (int y = next++; y < view.height; y = next++) {
+    for (int y = next++; y < view.height; y = next++, ++rows_done) {
+      if (caller && progress) progress(double(rows_done.load()) / double(view.height));
       for (int x = 0; x < view.width; ++x) {
         glm::dvec3 v;
         double len;
@@ -321,9 +323,10 @@ ImageRgb render_reference(const Medium& m, const LightSetup& light, const Shadow
   int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
   n = std::min(n, view.height);
   std::vector<std::thread> pool;
-  for (int i = 1; i < n; ++i) pool.emplace_back(worker);
-  worker();
+  for (int i = 1; i < n; ++i) pool.emplace_back(worker, false);
+  worker(true);
   for (std::thread& t : pool) t.join();
+  if (progress) progress(1.0);
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stats->lit_intervals = intervals.load();

@@ -34,6 +34,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -120,9 +121,11 @@ Rgb reference_segment(const Medium& m, const LightSetup& light, glm::dvec3 o, gl
 // The whole image: linear RGB in-scatter per pixel.  threads = 0: hardware_concurrency.
 // view_depth_limit: integrate only the part of each ray whose view depth (the camera's w_clip −
 // w_clip(eye)) is below it (e.g. the in-scatter near the eye, where cascades add texels).
+// progress (optional): called on the calling thread with the fraction of rows done, after each
+// row that thread finishes and with 1 at the end.
 ImageRgb render_reference(const Medium& m, const LightSetup& light, const ShadowSet& shadows,
                           const ReferenceView& view, int threads = 0, ReferenceStats* stats = nullptr,
-                          double view_depth_limit = HUGE_VAL);
+                          double view_depth_limit = HUGE_VAL, const std::function<void(double)>& progress = {});
 
 // The view ray of pixel (x, y) from the read-back depth: direction and length.
 void pixel_ray(const ReferenceView& view, const glm::dmat4& inv_view_proj, int x, int y, glm::dvec3& dir,

@@ -19,6 +19,7 @@
 #include "cli_app.h"
 #include "atomic_write.h"
 #include "bench.h"
+#include "cli_progress.h"
 #include "headless.h"
 #include "image.h"
 #include "lut_file.h"
@@ -71,7 +72,7 @@ struct Options {
   double adaptive_mesh = 0.0;  // RenderSettings::adaptive_mesh_pixels (0: off)
   // --bench
   bool bench = false;
-  std::string preset = "all", bench_json, parts = "table,equal-error,emitters,temporal", emitters = "16,64";
+  std::string preset, bench_json, parts = "table,equal-error,emitters,temporal", emitters = "16,64";
   bool scene_given = false, size_given = false;
   int sweep_max = 4096, frames = 8, repeat = 1;
 };
@@ -123,17 +124,84 @@ media::Attenuation attenuation_from(const std::string& text) {
   throw Failure{2, "bad --attenuation '" + text + "'" + usage};
 }
 
+// A FILE the run will write at its end, checked before any work: its folder exists and is
+// writable, and the path is not a folder nor an existing file that cannot be written.
+void check_writable_file(const std::string& flag, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(path);
+  const fs::path parent = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  if (fs::is_directory(p, ec)) throw Failure{2, flag + " '" + path + "' is a directory (expected a file to write)"};
+  if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK | X_OK) != 0) {
+    throw Failure{2, flag + " '" + path + "': its directory is not writable"};
+  }
+  if (fs::exists(p, ec) && ::access(p.c_str(), W_OK) != 0) throw Failure{2, flag + " '" + path + "' is not writable"};
+}
+
+// Options that mean something only with another: the --bench knobs without --bench, and the
+// render's own options with --bench (which ignores them); --cascade-lambda needs cascades.
+void refuse_meaningless_options(const media::cli::App& app, const Options& o) {
+  auto given = [&](const char* name) { return app.count(name) > 0; };
+  if (!o.bench) {
+    for (const char* name : {"--parts", "--emitters", "--sweep-max", "--frames", "--repeat"}) {
+      if (given(name)) throw Failure{2, std::string(name) + " needs --bench"};
+    }
+    if (!o.bench_json.empty()) {
+      throw Failure{2, "--json '" + o.bench_json + "': --json FILE needs --bench (a render's --json takes no value: "
+                       "it prints report.json)"};
+    }
+    if (given("--cascade-lambda") && o.cascades <= 1) throw Failure{2, "--cascade-lambda needs --cascades N > 1"};
+    return;
+  }
+  for (const char* name : {"--out", "--reference", "--raymarch", "--reversed-z", "--shadow-size", "--cascades",
+                           "--attenuation", "--exposure", "--prefilter", "--adaptive-mesh", "--bias"}) {
+    if (given(name)) throw Failure{2, std::string(name) + " means nothing with --bench (it renders its own settings)"};
+  }
+  if (given("--json") && o.bench_json.empty()) throw Failure{2, "--json needs a FILE with --bench"};
+}
+
+// A render's --preset: the library's defaults ("full", also when not given) or one of
+// media::vk::quality_preset's names; anything else is refused.
+media::render::bench::QualityPreset render_preset(const std::string& name) {
+  namespace bench = media::render::bench;
+  if (auto p = bench::preset_by_name(name.empty() ? "full" : name)) return *p;
+  std::string names;
+  for (const auto& k : bench::known_presets()) names += (names.empty() ? "" : ", ") + k.name;
+  throw Failure{2, "unknown --preset '" + name + "' (one of: " + names + ")"};
+}
+
+// The one line a finished render prints on stderr (as polyvol-preview does).
+std::string summary_line(const Options& o, const nlohmann::json& report, double total_s) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s (%dx%d, %s / %s, medium %s, preset %s; table baked in %.2f s, frame %.2f s",
+                o.out.c_str(), report["size"][0].get<int>(), report["size"][1].get<int>(), o.scene.c_str(),
+                o.light.c_str(), report["medium"].get<std::string>().c_str(),
+                report["settings"]["quality_preset"]["name"].get<std::string>().c_str(),
+                report["cpu_s"]["lut_bake"].get<double>(), report["cpu_s"]["gpu_frame_wall"].get<double>());
+  std::string line = buf;
+  if (report.contains("reference")) {
+    const nlohmann::json& r = report["reference"];
+    std::snprintf(buf, sizeof buf, ", reference %.2f s: PSNR %.1f dB, relative RMSE %.2e", r["seconds"].get<double>(),
+                  r["psnr_db"].is_number() ? r["psnr_db"].get<double>() : NAN,
+                  r["relative_rmse"].is_number() ? r["relative_rmse"].get<double>() : NAN);
+    line += buf;
+  }
+  std::snprintf(buf, sizeof buf, "; total %.2f s)", total_s);
+  return line + buf;
+}
+
 // polyvol-render --bench: see src/render/bench.h.  Prints the Markdown tables; --json FILE writes
 // the full result.
 int run_bench(const Options& o) {
   namespace bench = media::render::bench;
   bench::BenchOptions bo;
-  if (o.preset != "all") {
-    auto p = bench::preset_by_name(o.preset);
+  const std::string preset = o.preset.empty() ? "all" : o.preset;
+  if (preset != "all") {
+    auto p = bench::preset_by_name(preset);
     if (!p) {
       std::string names;
       for (const auto& k : bench::known_presets()) names += (names.empty() ? "" : ", ") + k.name;
-      throw Failure{2, "unknown --preset '" + o.preset + "' (available now: " + names + ", or all)"};
+      throw Failure{2, "unknown --preset '" + preset + "' (available now: " + names + ", or all)"};
     }
     bo.presets = {*p};
   }
@@ -179,13 +247,7 @@ int run_bench(const Options& o) {
   bo.temporal_frames = o.frames;
   bo.repeat = o.repeat;
   bo.threads = o.threads;
-  if (!o.bench_json.empty()) {
-    const std::filesystem::path jp(o.bench_json);
-    const auto parent = jp.parent_path().empty() ? std::filesystem::path(".") : jp.parent_path();
-    if (!std::filesystem::is_directory(parent) || ::access(parent.c_str(), W_OK | X_OK) != 0) {
-      throw Failure{2, "--json '" + o.bench_json + "': its directory is not writable"};
-    }
-  }
+  if (!o.bench_json.empty()) check_writable_file("--json", o.bench_json);
   const media::Medium medium = medium_from(o.medium);
 
   const auto t_bake = Clock::now();
@@ -216,7 +278,7 @@ int run_bench(const Options& o) {
   r["lut_bake_s"] = bake_s;
   r["bench_s"] = seconds_since(t0);
   if (o.validation) r["validation_messages"] = dev->validation_messages();
-  r["command"] = "polyvol-render --bench --preset " + o.preset + " --size " + size +
+  r["command"] = "polyvol-render --bench --preset " + preset + " --size " + size +
                  (o.scene_given ? " --scene " + o.scene : std::string()) + " --light " + o.light + " --medium " +
                  o.medium + " --lut-size " + o.lut_size + " --parts " + o.parts + " --emitters " + o.emitters +
                  " --sweep-max " + std::to_string(o.sweep_max) + " --frames " + std::to_string(o.frames) +
@@ -260,6 +322,7 @@ int run(const Options& o) {
   const media::Result<media::ShadowPrefilter> prefilter = media::parse_shadow_prefilter(o.prefilter);
   if (!prefilter) throw Failure{2, "bad --prefilter '" + o.prefilter + "': " + prefilter.error().message};
   const media::Medium medium = medium_from(o.medium);
+  const media::render::bench::QualityPreset preset = render_preset(o.preset);
   int width = 0, height = 0, lut_nx = 0, lut_nz = 0;
   if (!parse_size(o.size, width, height, 1, 8192)) {
     throw Failure{2, "bad --size '" + o.size + "' (expected WxH, each in 1..8192)"};
@@ -279,11 +342,14 @@ int run(const Options& o) {
 
   // ---- render -----------------------------------------------------------------------------------
   nlohmann::json report;
+  media::render::CliProgress progress;
   const auto t_bake = Clock::now();
   media::LutOptions lo;
   lo.nx = lut_nx;
   lo.nz = lut_nz;
   lo.threads = o.threads;
+  lo.progress = [&](double f) { progress.fraction(f); };
+  progress.stage("baking the medium table " + o.lut_size);
   const media::MediumLut lut = media::MediumLut::build(medium, lo);
   const double bake_s = seconds_since(t_bake);
 
@@ -292,8 +358,9 @@ int run(const Options& o) {
   auto dev_r = media::vk::HeadlessDevice::create(ho);
   if (!dev_r) throw Failure{1, dev_r.error().message};
   auto dev = std::move(dev_r).value();
-  media::vk::RenderSettings quality;
+  media::vk::RenderSettings quality = preset.quality;
   quality.adaptive_mesh_pixels = float(o.adaptive_mesh);
+  progress.stage("rendering on " + dev->device_name());
   auto renderer_r = media::render::SceneRenderer::create(*dev, lut, {uint32_t(width), uint32_t(height)}, 64, quality);
   if (!renderer_r) throw Failure{1, renderer_r.error().message};
   auto renderer = std::move(renderer_r).value();
@@ -308,6 +375,7 @@ int run(const Options& o) {
   rs.prefilter = prefilter.value();
   rs.cascades = o.cascades;
   rs.cascade_lambda = o.cascade_lambda;
+  media::render::bench::apply(preset, rs);
   const auto t_render = Clock::now();
   auto frame_r = renderer->render(scene, rs);
   if (!frame_r) throw Failure{1, frame_r.error().message};
@@ -318,7 +386,9 @@ int run(const Options& o) {
   std::optional<ImageRgb> reference;
   media::render::ReferenceStats ref_stats;
   if (o.reference) {
-    reference = media::render::render_reference(medium, frame.light, frame.shadows, frame.view, o.threads, &ref_stats);
+    progress.stage("CPU reference");
+    reference = media::render::render_reference(medium, frame.light, frame.shadows, frame.view, o.threads, &ref_stats,
+                                                HUGE_VAL, [&](double f) { progress.fraction(f); });
   }
 
   // ---- report -----------------------------------------------------------------------------------
@@ -327,7 +397,8 @@ int run(const Options& o) {
   report["medium"] = medium.name().empty() ? o.medium : medium.name();
   report["size"] = {width, height};
   report["device"] = dev->device_name();
-  report["settings"] = {{"reversed_z", o.reversed_z},
+  report["settings"] = {{"quality_preset", media::render::bench::to_json(preset)},
+                        {"reversed_z", o.reversed_z},
                         {"shadow_size", frame.light.shadow_size},
                         {"shadow_faces", frame.shadows.faces.size()},
                         {"cascades", o.cascades},
@@ -341,7 +412,7 @@ int run(const Options& o) {
                         {"prefilter", media::to_string(prefilter.value())},
                         {"attenuation", o.attenuation},
                         {"light_range", number_or_null(frame.light.range)},
-                        {"mesh_resolution", 0},
+                        {"mesh_resolution", rs.mesh_resolution},
                         {"adaptive_mesh_pixels", o.adaptive_mesh},
                         {"volume_mesh_triangles", frame.mesh_triangles},
                         {"lut_size", {lut_nx, lut_nz}},
@@ -390,6 +461,7 @@ int run(const Options& o) {
   if (o.validation) report["validation_messages"] = dev->validation_messages();
 
   // ---- files (each atomic; report.json last) -------------------------------------------------------
+  progress.stage("writing " + o.out);
   const fs::path dir(o.out);
   std::vector<std::string> files;
   auto check = [&](const media::Result<bool>& r) {
@@ -410,7 +482,9 @@ int run(const Options& o) {
   report["files"] = files;
   const std::string text = report.dump(2) + "\n";
   check(media::io::write_file_atomic((dir / "report.json").string(), text));
+  progress.clear();
   if (o.json) std::cout << text;
+  std::cerr << "polyvol-render: " << summary_line(o, report, seconds_since(t_bake)) << "\n";
   return 0;
 }
 
@@ -433,7 +507,9 @@ int main(int argc, char** argv) {
   app.flag("--bench", o.bench,
                "issue-6 measurements: per preset x scene times and error, ray march at equal error, emitter "
                "scaling, temporal sequences; prints Markdown tables (src/render/bench.h)");
-  app.option("--preset", o.preset, "--bench: quality preset NAME or all").show_default();
+  app.option("--preset", o.preset,
+             "quality preset: full (the library's defaults; a render's default), low, medium, high or ultra "
+             "(media::vk::quality_preset); --bench: NAME or all (its default)");
   app.option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal, cascades, mesh")
       .show_default();
   app.option("--emitters", o.emitters, "--bench: narrow-spotlight counts (perfect squares)").show_default();
@@ -484,11 +560,9 @@ int main(int argc, char** argv) {
   o.json = app.count("--json") > 0;
   o.scene_given = app.count("--scene") > 0;
   o.size_given = app.count("--size") > 0;
-  if (!o.bench && o.out.empty()) {
-    std::cerr << "polyvol-render: --out is required\n";  // CLI11's RequiredError wording
-    return 2;
-  }
   try {
+    refuse_meaningless_options(app, o);
+    if (!o.bench && o.out.empty()) throw Failure{2, "--out is required"};  // CLI11's RequiredError wording
     return o.bench ? run_bench(o) : run(o);
   } catch (const Failure& f) {
     std::cerr << "polyvol-render: " << f.message << "\n";

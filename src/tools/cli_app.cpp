@@ -2,7 +2,11 @@
 #include "cli_app.h"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <deque>
+#include <limits>
+#include <sstream>
+#include <string>
 #include <utility>
 
 namespace media::cli {
@@ -20,13 +24,40 @@ Option& Option::range(int lo, int hi) {
   return *this;
 }
 
+// The double checks parse the value themselves: CLI11's Range and PositiveNumber compare with
+// < and >, which NaN passes, and print their bounds as 300-digit numbers.  Refused: anything that
+// is not a finite number (nan, inf, 1e400) and values outside the bounds.
+namespace {
+::CLI::Validator finite_number(double lo, double hi, bool lo_open, const std::string& what) {
+  return ::CLI::Validator(
+      [lo, hi, lo_open, what](std::string& text) -> std::string {
+        double v = 0.0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (...) {
+          used = 0;
+        }
+        const bool inside = used == text.size() && std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+        return inside ? std::string() : "'" + text + "' is not " + what;
+      },
+      what);
+}
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}  // namespace
+
 Option& Option::range(double lo, double hi) {
-  opt_->check(::CLI::Range(lo, hi));
+  opt_->check(finite_number(lo, hi, false, "a finite number in [" + number_text(lo) + ", " + number_text(hi) + "]"));
   return *this;
 }
 
 Option& Option::positive() {
-  opt_->check(::CLI::PositiveNumber);
+  opt_->check(finite_number(0.0, std::numeric_limits<double>::max(), true, "a finite number > 0"));
   return *this;
 }
 

@@ -25,8 +25,8 @@ namespace media::cli {
 class Option {
  public:
   Option& range(int lo, int hi);        // lo ≤ value ≤ hi
-  Option& range(double lo, double hi);  // lo ≤ value ≤ hi
-  Option& positive();                   // value > 0
+  Option& range(double lo, double hi);  // lo ≤ value ≤ hi, finite (NaN, ±inf refused)
+  Option& positive();                   // value > 0, finite (NaN, inf refused)
   // A custom check: returns "" when the text is valid, else the message (CLI11 Validator).
   Option& check(std::function<std::string(const std::string&)> fn, std::string name);
   Option& show_default();               // print the bound variable's initial value in --help
