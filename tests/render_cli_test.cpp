@@ -2,8 +2,11 @@
 // exit non-zero with exactly one line on stderr, nothing on stdout and no file in --out.
 #include <gtest/gtest.h>
 
+#include <pty.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <array>
 #include <cstdio>
@@ -11,6 +14,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "image.h"
 
@@ -197,6 +202,109 @@ TEST(RenderCli, PrefilterRunReportsItAndMatchesTheReference) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--prefilter 'max:9'"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("prefilter.radius: 9"), std::string::npos) << bad.err;
+  fs::remove_all(d);
+}
+
+// Options that mean nothing without another, bad values of the double options, unknown presets:
+// exit 2 with one line naming the option, nothing on stdout, nothing written — and a --bench
+// --json FILE that cannot be written is refused before the benchmark runs (nothing on stdout:
+// the tables would be printed first).
+TEST(RenderCli, MeaninglessOptionsAndBadValuesAreRefusedBeforeAnyWork) {
+  const fs::path d = fresh_dir("meaningless");
+  fs::create_directories(d);
+  const std::string out = " --out " + (d / "out").string();
+  const std::string small = " --scene street --light spot --size 16x9 --lut-size 16x8";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {small + " --preset bogus" + out, "--preset 'bogus'"},
+      {small + " --parts table" + out, "--parts"},
+      {small + " --emitters 4" + out, "--emitters"},
+      {small + " --frames 3" + out, "--frames"},
+      {small + " --repeat 2" + out, "--repeat"},
+      {small + " --sweep-max 64" + out, "--sweep-max"},
+      {small + " --json " + (d / "r.json").string() + out, "--json"},
+      {small + " --exposure nan" + out, "--exposure"},
+      {small + " --exposure inf" + out, "--exposure"},
+      {small + " --exposure 0" + out, "--exposure"},
+      {small + " --bias nan" + out, "--bias"},
+      {small + " --cascade-lambda 0.3" + out, "--cascade-lambda"},
+      {" --scene forest --light directional --cascades 2 --cascade-lambda nan" + out, "--cascade-lambda"},
+      {" --bench --preset full --parts table" + small + out, "--out"},
+      {" --bench --preset full --parts table" + small + " --exposure 2", "--exposure"},
+      {" --bench --preset full --parts table" + small + " --json " + d.string(), "--json"},
+      {" --bench --preset full --parts table" + small + " --json /nonexistent/polyvol/bench.json", "--json"},
+  };
+  for (const auto& [args, names] : bad) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << args << "\nstderr: " << r.err;
+    EXPECT_EQ(count_lines(r.err), 1) << args << "\nstderr: " << r.err;
+    EXPECT_NE(r.err.find(names), std::string::npos) << args << "\nstderr: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args << "\nstdout: " << r.out;
+    EXPECT_FALSE(fs::exists(d / "out")) << args;
+    EXPECT_FALSE(fs::exists(d / "r.json")) << args;
+  }
+  fs::remove_all(d);
+}
+
+// --preset applies to a render (the library's quality knobs, media::vk::quality_preset) and the
+// settings used are in report.json; without it the library's defaults ("full").
+TEST(RenderCli, PresetAppliesToARenderAndIsReported) {
+  const fs::path d = fresh_dir("preset");
+  const std::string common = "--scene street --light spot --medium fog --size 32x18 --lut-size 32x8 --json --out ";
+  const CliRun full = run_cli(common + (d / "full").string());
+  const CliRun medium = run_cli(common + (d / "medium").string() + " --preset medium");
+  ASSERT_EQ(full.code, 0) << full.err;
+  ASSERT_EQ(medium.code, 0) << medium.err;
+  const nlohmann::json jf = nlohmann::json::parse(full.out), jm = nlohmann::json::parse(medium.out);
+  EXPECT_EQ(jf["settings"]["quality_preset"]["name"], "full");
+  EXPECT_EQ(jf["settings"]["quality_preset"]["internal_scale"], 1);
+  EXPECT_EQ(jm["settings"]["quality_preset"]["name"], "medium");
+  EXPECT_EQ(jm["settings"]["quality_preset"]["internal_scale"], 2);
+  EXPECT_EQ(jm["settings"]["quality_preset"]["upsample"], "bilateral");
+  // Applied, not only recorded: half-resolution volume passes give a different in-scatter.
+  const auto a = media::render::read_exr((d / "full" / "inscatter.exr").string());
+  const auto b = media::render::read_exr((d / "medium" / "inscatter.exr").string());
+  ASSERT_TRUE(a && b);
+  EXPECT_NE(a.value().rgb, b.value().rgb);
+  fs::remove_all(d);
+}
+
+// With stderr on a terminal: the stages and the reference's percent, rewritten in place; at the
+// end (terminal or not) one summary line naming the output folder.  Off a terminal nothing else.
+TEST(RenderCli, ProgressOnATerminalAndOneSummaryLine) {
+  const fs::path d = fresh_dir("progress");
+  const std::string args = "--scene street --light spot --medium fog --size 32x18 --lut-size 32x8 --reference --out " +
+                           d.string();
+  const std::string cmd = std::string(POLYVOL_RENDER_EXE) + " " + args + " >/dev/null";
+  int master = -1;
+  const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::string tty;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(master, buf, sizeof buf);
+    if (n > 0) tty.append(buf, std::size_t(n));
+    else if (n < 0 && errno == EINTR) continue;
+    else break;  // EIO once the child has exited
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(master);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << tty;
+  EXPECT_NE(tty.find("\rpolyvol-render: baking the medium table"), std::string::npos) << tty;
+  EXPECT_NE(tty.find("\rpolyvol-render: rendering on "), std::string::npos) << tty;
+  EXPECT_NE(tty.find("\rpolyvol-render: CPU reference 100 %"), std::string::npos) << tty;
+  EXPECT_NE(tty.find("polyvol-render: " + d.string() + " (32x18"), std::string::npos) << tty;
+  fs::remove_all(d);
+  const CliRun r = run_cli(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("polyvol-render: " + d.string() + " (32x18, street / spot, medium ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("PSNR"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
   fs::remove_all(d);
 }
 
