@@ -5,6 +5,8 @@
 // ray-marching baseline converging to the reference.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "render_fixture.h"
@@ -96,6 +98,51 @@ TEST(RenderCases, StencilCountOfTwoWithTheOmniCubeFaces) {
     EXPECT_NEAR(g, r, 0.01 * r + 1e-6 * c.error.peak) << "pixel (52, 19) channel " << ch;
   }
   EXPECT_TRUE(fx::device().validation_messages().empty());
+}
+
+// Media without phase terms (a vacuum, a pure absorber): no table, no light volume — the
+// in-scatter is exactly 0, as the CPU reference's, and the composite is the lit scene times
+// T = e^{−σ_t s} with s the eye–scene distance of the read-back depth (the far plane for the
+// sky).  Tolerance 2e-3 relative: the scene colour and the composite are RGBA16F (2^-11 relative
+// rounding each, 1e-3 together) and fp32 σ_t·s (≤ 13 here) and exp add ≲ 1e-5.
+TEST(RenderCases, PhaseFreeMediaRenderTransmittanceOnly) {
+  const mr::Scene scene = *mr::make_scene("street");
+  const media::Medium absorber({}, media::Rgb(0.05, 0.08, 0.12), media::PhaseMode::physical, "soot");
+  for (const media::Medium& medium : {media::Medium(), absorber}) {
+    for (mr::LightKind k : {mr::LightKind::spot, mr::LightKind::omni}) {
+      fx::device().clear_validation_messages();
+      auto r = fx::make_checked(mr::SceneRenderer::create(fx::device(), medium, {kWidth, kHeight}));
+      auto f = r->render(scene, scene.light(k), settings(k));
+      ASSERT_TRUE(f) << f.error().message;
+      const mr::FrameResult& fr = f.value();
+      const mr::ImageRgb ref = mr::render_reference(medium, fr.light, fr.shadows, fr.view);
+      const glm::dmat4 inv = glm::inverse(glm::dmat4(fr.view.view_proj));
+      const media::Rgb st = medium.sigma_t();
+      double worst = 0.0;
+      for (int y = 0; y < kHeight; ++y) {
+        for (int x = 0; x < kWidth; ++x) {
+          glm::dvec3 dir;
+          double len;
+          mr::pixel_ray(fr.view, inv, x, y, dir, len);
+          for (int c = 0; c < 3; ++c) {
+            ASSERT_EQ(fr.inscatter.at(x, y, c), 0.0f) << medium.name() << " (" << x << ", " << y << ")";
+            ASSERT_EQ(ref.at(x, y, c), 0.0f);
+            const double want = fr.noscatter.at(x, y, c) * std::exp(-st[c] * len);
+            const double err = std::abs(fr.final_image.at(x, y, c) - want);
+            if (want >= 1e-3) worst = std::max(worst, err / want);
+            EXPECT_LE(err, 2e-3 * want + 1e-7) << medium.name() << " pixel (" << x << ", " << y << ") channel " << c;
+          }
+        }
+      }
+      std::printf("%s, light %d: composite vs scene * T, worst relative %.2e\n",
+                  medium.name().empty() ? "vacuum" : medium.name().c_str(), int(k), worst);
+      EXPECT_TRUE(fx::device().validation_messages().empty());
+    }
+  }
+  // A medium with phase terms still needs its table.
+  auto bad = mr::SceneRenderer::create(fx::device(), fx::test_medium(), {kWidth, kHeight});
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("medium.terms"), std::string::npos) << bad.error().message;
 }
 
 TEST(RenderCases, LookingAtTheSpotFromBehind) {

@@ -308,4 +308,27 @@ TEST(RenderCli, ProgressOnATerminalAndOneSummaryLine) {
   fs::remove_all(d);
 }
 
+// A pure absorber (no phase terms, allowed by the medium schema) renders: in-scatter 0 like the
+// reference's, no table baked (lut_size null), validation silent.
+TEST(RenderCli, PureAbsorberRenders) {
+  const fs::path d = fresh_dir("absorber");
+  fs::create_directories(d);
+  const fs::path m = d / "soot.json";
+  std::ofstream(m) << R"({"polyvol_medium": 1, "mode": "physical", "name": "soot", "absorption": [0.05, 0.08, 0.12], )"
+                   << R"("terms": []})";
+  const CliRun r = run_cli("--scene street --light omni --medium " + m.string() +
+                           " --size 32x18 --reference --validation --json --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["medium"], "soot");
+  EXPECT_TRUE(j["settings"]["lut_size"].is_null());
+  EXPECT_EQ(j["reference"]["max_abs_error"], 0.0);
+  EXPECT_EQ(j["reference"]["peak"], 0.0);
+  EXPECT_TRUE(j["validation_messages"].empty());
+  const auto img = media::render::read_exr((d / "out" / "inscatter.exr").string());
+  ASSERT_TRUE(img) << img.error().message;
+  for (float v : img.value().rgb) ASSERT_EQ(v, 0.0f);
+  fs::remove_all(d);
+}
+
 }  // namespace

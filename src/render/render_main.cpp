@@ -170,6 +170,20 @@ media::render::bench::QualityPreset render_preset(const std::string& name) {
   throw Failure{2, "unknown --preset '" + name + "' (one of: " + names + ")"};
 }
 
+// The medium's table, or none for a medium without phase terms (a vacuum, a pure absorber: it
+// scatters nothing, the renderer needs only its extinction).
+std::optional<media::MediumLut> bake_table(const media::Medium& medium, int nx, int nz, int threads,
+                                           media::render::CliProgress& progress) {
+  if (medium.terms().empty()) return std::nullopt;
+  media::LutOptions lo;
+  lo.nx = nx;
+  lo.nz = nz;
+  lo.threads = threads;
+  lo.progress = [&](double f) { progress.fraction(f); };
+  progress.stage("baking the medium table " + std::to_string(nx) + "x" + std::to_string(nz));
+  return media::MediumLut::build(medium, lo);
+}
+
 // The one line a finished render prints on stderr (as polyvol-preview does).
 std::string summary_line(const Options& o, const nlohmann::json& report, double total_s) {
   char buf[512];
@@ -181,9 +195,13 @@ std::string summary_line(const Options& o, const nlohmann::json& report, double 
   std::string line = buf;
   if (report.contains("reference")) {
     const nlohmann::json& r = report["reference"];
-    std::snprintf(buf, sizeof buf, ", reference %.2f s: PSNR %.1f dB, relative RMSE %.2e", r["seconds"].get<double>(),
-                  r["psnr_db"].is_number() ? r["psnr_db"].get<double>() : NAN,
-                  r["relative_rmse"].is_number() ? r["relative_rmse"].get<double>() : NAN);
+    if (r["psnr_db"].is_number() && r["relative_rmse"].is_number()) {
+      std::snprintf(buf, sizeof buf, ", reference %.2f s: PSNR %.1f dB, relative RMSE %.2e", r["seconds"].get<double>(),
+                    r["psnr_db"].get<double>(), r["relative_rmse"].get<double>());
+    } else {  // a reference of zeros (a medium that scatters nothing)
+      std::snprintf(buf, sizeof buf, ", reference %.2f s: max |error| %.3g", r["seconds"].get<double>(),
+                    r["max_abs_error"].get<double>());
+    }
     line += buf;
   }
   std::snprintf(buf, sizeof buf, "; total %.2f s)", total_s);
@@ -344,13 +362,7 @@ int run(const Options& o) {
   nlohmann::json report;
   media::render::CliProgress progress;
   const auto t_bake = Clock::now();
-  media::LutOptions lo;
-  lo.nx = lut_nx;
-  lo.nz = lut_nz;
-  lo.threads = o.threads;
-  lo.progress = [&](double f) { progress.fraction(f); };
-  progress.stage("baking the medium table " + o.lut_size);
-  const media::MediumLut lut = media::MediumLut::build(medium, lo);
+  const std::optional<media::MediumLut> lut = bake_table(medium, lut_nx, lut_nz, o.threads, progress);
   const double bake_s = seconds_since(t_bake);
 
   media::vk::HeadlessOptions ho;
@@ -361,7 +373,9 @@ int run(const Options& o) {
   media::vk::RenderSettings quality = preset.quality;
   quality.adaptive_mesh_pixels = float(o.adaptive_mesh);
   progress.stage("rendering on " + dev->device_name());
-  auto renderer_r = media::render::SceneRenderer::create(*dev, lut, {uint32_t(width), uint32_t(height)}, 64, quality);
+  const VkExtent2D extent{uint32_t(width), uint32_t(height)};
+  auto renderer_r = lut ? media::render::SceneRenderer::create(*dev, *lut, extent, 64, quality)
+                        : media::render::SceneRenderer::create(*dev, medium, extent, 64, quality);
   if (!renderer_r) throw Failure{1, renderer_r.error().message};
   auto renderer = std::move(renderer_r).value();
   media::render::RenderSettings rs;
@@ -415,7 +429,7 @@ int run(const Options& o) {
                         {"mesh_resolution", rs.mesh_resolution},
                         {"adaptive_mesh_pixels", o.adaptive_mesh},
                         {"volume_mesh_triangles", frame.mesh_triangles},
-                        {"lut_size", {lut_nx, lut_nz}},
+                        {"lut_size", lut ? nlohmann::json{lut_nx, lut_nz} : nlohmann::json(nullptr)},
                         {"triangles", scene.mesh.triangle_count()},
                         {"exposure", exposure},
                         {"tonemap", "PNG: ACES filmic fit (Narkowicz 2015) of exposure * linear, then the sRGB OETF; "

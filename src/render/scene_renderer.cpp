@@ -326,12 +326,14 @@ Result<const SceneRenderer::Impl::Table*> SceneRenderer::Impl::table_for(const A
 SceneRenderer::SceneRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 SceneRenderer::~SceneRenderer() = default;
 
-Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice& device, const MediumLut& lut,
-                                                             VkExtent2D max_extent, uint32_t max_lights,
-                                                             const vk::RenderSettings& quality) {
-  auto impl = std::make_unique<Impl>();
+// The shared part of both create()s: the context on `device`, then the medium's upload (with
+// its table or without) and the ray-marching baseline's constants.
+static Result<std::unique_ptr<SceneRenderer::Impl>> create_impl(
+    vk::HeadlessDevice& device, const Medium& medium, const MediumLut* lut, VkExtent2D max_extent, uint32_t max_lights,
+    const vk::RenderSettings& quality) {
+  auto impl = std::make_unique<SceneRenderer::Impl>();
   impl->dev = &device;
-  impl->medium = lut.medium();
+  impl->medium = medium;
   impl->max_extent = max_extent;
   vk::ContextCreateInfo ci;
   ci.physical_device = device.physical_device();
@@ -345,13 +347,29 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice&
   auto ctx = vk::VolumetricContext::create(ci);
   if (!ctx) return ctx.error();
   impl->ctx = std::move(ctx).value();
-  auto dm = impl->ctx->create_medium(lut);
+  auto dm = lut ? impl->ctx->create_medium(*lut) : impl->ctx->create_medium(medium);
   if (!dm) return dm.error();
   impl->device_medium = std::move(dm).value();
-  auto gm = vk::make_gpu_medium(lut.medium(), &lut);
+  auto gm = vk::make_gpu_medium(medium, lut);
   if (!gm) return gm.error();
   impl->gpu_medium = gm.value();
-  return std::unique_ptr<SceneRenderer>(new SceneRenderer(std::move(impl)));
+  return impl;
+}
+
+Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice& device, const MediumLut& lut,
+                                                             VkExtent2D max_extent, uint32_t max_lights,
+                                                             const vk::RenderSettings& quality) {
+  auto impl = create_impl(device, lut.medium(), &lut, max_extent, max_lights, quality);
+  if (!impl) return impl.error();
+  return std::unique_ptr<SceneRenderer>(new SceneRenderer(std::move(impl).value()));
+}
+
+Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice& device, const Medium& medium,
+                                                             VkExtent2D max_extent, uint32_t max_lights,
+                                                             const vk::RenderSettings& quality) {
+  auto impl = create_impl(device, medium, nullptr, max_extent, max_lights, quality);
+  if (!impl) return impl.error();
+  return std::unique_ptr<SceneRenderer>(new SceneRenderer(std::move(impl).value()));
 }
 
 Result<FrameResult> SceneRenderer::render(const Scene& scene, const RenderSettings& s) {

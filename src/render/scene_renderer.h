@@ -87,6 +87,11 @@ class SceneRenderer {
   static Result<std::unique_ptr<SceneRenderer>> create(vk::HeadlessDevice& device, const MediumLut& lut,
                                                        VkExtent2D max_extent, uint32_t max_lights = 64,
                                                        const vk::RenderSettings& quality = {});
+  // A medium without phase terms (a vacuum, a pure absorber): no table (in-scatter 0, the
+  // composite is the scene times T); a medium with terms: invalid_data naming "medium.terms".
+  static Result<std::unique_ptr<SceneRenderer>> create(vk::HeadlessDevice& device, const Medium& medium,
+                                                       VkExtent2D max_extent, uint32_t max_lights = 64,
+                                                       const vk::RenderSettings& quality = {});
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;

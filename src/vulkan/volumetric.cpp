@@ -1230,10 +1230,76 @@ static Result<bool> submit_upload(VolumetricContext::Impl& m, BufferMem sb, cons
   return true;
 }
 
+namespace {
+
+// A DeviceMedium's table image (RGBA32F, `layers` 2D-array layers of nx × nz) uploaded through
+// info.upload_queue.
+Result<bool> upload_medium_table(VolumetricContext::Impl& m, DeviceMedium& dm, uint32_t nx, uint32_t nz,
+                                 uint32_t layers, const std::vector<float>& texels) {
+  Result<ImageMem> im = make_image(m.info.physical_device, m.dev(), VK_FORMAT_R32G32B32A32_SFLOAT, {nx, nz}, layers,
+                                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+  if (!im) return im.error();
+  dm.lut = im.value();
+  if (layers == 1) {  // a 2D-array view even for one layer (the shader's sampler2DArray)
+    vkDestroyImageView(m.dev(), dm.lut.view, nullptr);
+    auto vi = vk_struct<VkImageViewCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO);
+    vi.image = dm.lut.image;
+    vi.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    vi.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    PV_CHECK(vkCreateImageView(m.dev(), &vi, nullptr, &dm.lut.view));
+  }
+  Result<BufferMem> staging = make_host_buffer(m.info.physical_device, m.dev(), texels.size() * sizeof(float),
+                                               VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  if (!staging) return staging.error();
+  BufferMem sb = staging.value();
+  std::memcpy(sb.mapped, texels.data(), texels.size() * sizeof(float));
+  return submit_upload(m, sb, "LUT upload", [&](VkCommandBuffer cmd) {
+    image_barrier(cmd, dm.lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
+    region.imageExtent = {nx, nz, 1};
+    vkCmdCopyBufferToImage(cmd, sb.buffer, dm.lut.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    image_barrier(cmd, dm.lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  });
+}
+
+}  // namespace
+
+Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Medium& medium) {
+  Impl& m = *impl_;
+  if (!m.info.upload_queue) return invalid("info.upload_queue", "is VK_NULL_HANDLE (create_medium needs it)");
+  if (!medium.terms().empty()) {
+    return invalid("medium.terms", std::to_string(medium.terms().size()) +
+                                       " phase terms: a scattering medium needs its table (create_medium(MediumLut))");
+  }
+  auto dm = std::make_shared<DeviceMedium>();
+  dm->device = m.dev();
+  dm->medium = medium;
+  gpu::GpuMedium g{};
+  const Rgb st = medium.sigma_t();
+  g.sigma_t = glm::vec4(float(st[0]), float(st[1]), float(st[2]), 0.0f);
+  g.lut_shape = glm::vec4(1.0f, 1.0f, 1.0f, 1.0f);
+  g.lut_layout = glm::ivec4(0, 1, 0, MEDIA_GPU_LUT_MANUAL_BILINEAR);
+  Result<BufferMem> ub = make_host_buffer(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  if (!ub) return ub.error();
+  dm->ubo = ub.value();
+  std::memcpy(dm->ubo.mapped, &g, sizeof(g));
+  // No table: one zero texel keeps the frame's descriptor set complete (render_volume draws
+  // nothing for this medium, so no shader reads it).
+  if (Result<bool> up = upload_medium_table(m, *dm, 1, 1, 1, std::vector<float>(4, 0.0f)); !up) return up.error();
+  return dm;
+}
+
 Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const MediumLut& lut) {
   Impl& m = *impl_;
   if (!m.info.upload_queue) return invalid("info.upload_queue", "is VK_NULL_HANDLE (create_medium needs it)");
   const Medium& med = lut.medium();
+  if (med.terms().empty()) return create_medium(med);
   const int nt = lut.channels();
   if (nt > MEDIA_GPU_MAX_TERMS) {
     return unsupported("lut.medium.terms", std::to_string(nt) + " terms (at most " +
@@ -1263,38 +1329,8 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
   std::memcpy(dm->ubo.mapped, &g, sizeof(g));
 
   // The table as RGBA32F array layers (MediumLut::pack_rgba: layer L·groups + i/4, component i%4).
-  const uint32_t nx = uint32_t(lut.nx()), nz = uint32_t(lut.nz()), layers = uint32_t(lut.rgba_array_layers());
-  const std::vector<float> texels = lut.pack_rgba();
-  Result<ImageMem> im = make_image(m.info.physical_device, m.dev(), VK_FORMAT_R32G32B32A32_SFLOAT, {nx, nz}, layers,
-                                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
-  if (!im) return im.error();
-  dm->lut = im.value();
-  if (layers == 1) {  // a 2D-array view even for one layer (the shader's sampler2DArray)
-    vkDestroyImageView(m.dev(), dm->lut.view, nullptr);
-    auto vi = vk_struct<VkImageViewCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO);
-    vi.image = dm->lut.image;
-    vi.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
-    vi.format = VK_FORMAT_R32G32B32A32_SFLOAT;
-    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    PV_CHECK(vkCreateImageView(m.dev(), &vi, nullptr, &dm->lut.view));
-  }
-  Result<BufferMem> staging = make_host_buffer(m.info.physical_device, m.dev(), texels.size() * sizeof(float),
-                                               VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
-  if (!staging) return staging.error();
-  BufferMem sb = staging.value();
-  std::memcpy(sb.mapped, texels.data(), texels.size() * sizeof(float));
-  const Result<bool> up = submit_upload(m, sb, "LUT upload", [&](VkCommandBuffer cmd) {
-    image_barrier(cmd, dm->lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
-                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
-    region.imageExtent = {nx, nz, 1};
-    vkCmdCopyBufferToImage(cmd, sb.buffer, dm->lut.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-    image_barrier(cmd, dm->lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  });
+  const Result<bool> up = upload_medium_table(m, *dm, uint32_t(lut.nx()), uint32_t(lut.nz()),
+                                              uint32_t(lut.rgba_array_layers()), lut.pack_rgba());
   if (!up) return up.error();
   return dm;
 }
@@ -1734,7 +1770,8 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
       if (light.falloff != SpotFalloff::none && (light.nodes < 1 || light.nodes > MEDIA_VOLUME_MAX_NODES)) {
         return invalid("light.nodes", std::to_string(light.nodes) + " must lie in [1, 64]");
       }
-      if (light.falloff == SpotFalloff::fixed && m.medium->table_layers < 3 && !light.attenuation_table) {
+      if (light.falloff == SpotFalloff::fixed && !med.terms().empty() && m.medium->table_layers < 3 &&
+          !light.attenuation_table) {
         return invalid("light.falloff", "fixed needs a 3-layer table (LutOptions::spot_layers)");
       }
       const glm::dvec3 ax = glm::normalize(glm::dvec3(light.direction));
@@ -1783,7 +1820,12 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
     if (m.viewer.reversed_z) s = -s;
     front[f] = s > 0.0 ? VK_FRONT_FACE_COUNTER_CLOCKWISE : VK_FRONT_FACE_CLOCKWISE;
   }
-  (void)med;
+  // A medium without phase terms (a vacuum, a pure absorber) scatters nothing: L_s = 0 for every
+  // light, so the validated light's volume is skipped (apply_lighting still applies T).
+  if (med.terms().empty()) {
+    ++m.lights_this_frame;
+    return true;
+  }
 
   FrameSlot& slot = m.slots[m.slot];
   const VkDeviceSize off = slot.ubo_offset + 2 * m.frame_stride + m.light_stride * m.lights_this_frame;

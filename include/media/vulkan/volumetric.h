@@ -349,6 +349,11 @@ class VolumetricContext {
   // Uploads `lut` (and its medium's constants) once; the handle stays valid until destroyed
   // with the context or by destroy_medium.
   Result<std::shared_ptr<DeviceMedium>> create_medium(const MediumLut& lut);
+  // A medium WITHOUT phase terms (a vacuum, a pure absorber: σ_s = 0) needs no table: its
+  // constants only.  render_volume validates each light and draws nothing for it (L_in = 0
+  // exactly); apply_lighting applies T = e^{−σ_t s}.  create_medium(lut) of such a medium's table
+  // takes this path too.  A medium with terms: invalid_data naming "medium.terms".
+  Result<std::shared_ptr<DeviceMedium>> create_medium(const Medium& medium);
 
   // Uploads a point-light table (any attenuation model; media/light_table.h) once into a storage
   // buffer (PointLightTable::pack_gpu: fp32, 1 MB at the default 128 × 160) through
