@@ -195,7 +195,15 @@ namespace detail {
 
 inline void require_finite3(std::string_view field, glm::dvec3 v) {
   if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z))) {
-    fail(field, "(" + format_value(v.x) + ", " + format_value(v.y) + ", " + format_value(v.z) + ")", "must be finite");
+    // Appended, not `"(" + std::string&&`: GCC 12 at -O3 reports a false -Wrestrict in libstdc++'s insert.
+    std::string text(1, '(');
+    text += format_value(v.x);
+    text += ", ";
+    text += format_value(v.y);
+    text += ", ";
+    text += format_value(v.z);
+    text += ')';
+    fail(field, text, "must be finite");
   }
 }
 
