@@ -141,7 +141,9 @@ enum class LightTableFilter {
 class PointLightTable {
  public:
   // range: the light's range R (> 0).  Must be finite, except for the polynomial model with
-  // B or C > 0, whose range is at most its cut-off radius r0 (range >= r0, +∞ included, selects r0).
+  // B or C > 0, whose range is at most its cut-off radius r0 (range >= r0, +∞ included, selects r0);
+  // the radius the table spans must be < 1e150.  A table whose storage would exceed half the
+  // physical memory is refused before any work (media/memory_limit.h).
   PointLightTable(const Medium& medium, const Attenuation& attenuation, double range,
                   PointLightTableOptions options = {})
       : att_(attenuation), medium_(medium) {

@@ -163,8 +163,8 @@ def _interrupt_latency(work):
 
 
 @pytest.mark.parametrize("work", [
-    "polyvol.lut.build(m, (2048, 512), threads=2)",
-    "polyvol.lut.build(m, (2048, 512), threads=1, progress=lambda f: None)",
+    "polyvol.lut.build(m, (2048, 512), progress=lambda f: None)",  # every core, with a callback
+    "polyvol.lut.build(m, (2048, 512), threads=1)",
     "polyvol.inscatter_point(m, np.zeros((200000, 3)), [1, 0, 0], [2, 0.5, 0], t_max=50.0, method='reference')",
     "polyvol.inscatter_spot(m, np.zeros((200000, 3)), [1, 0, 0], [2, 0.5, 0], [0, -1, 0], 0.5, method='reference')",
 ])
