@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "headless.h"
+#include "radiance_check.h"
 #include "media/vulkan/volumetric.h"
 
 namespace media::vk::test {
@@ -172,21 +172,10 @@ struct Caller {
   }
 };
 
-// Every accumulation a test reads back (RGBA32F, rows of vec4) holds radiance: each RGB value
-// finite and ≥ 0 exactly (the library clamps the accumulation where it becomes final; alpha is
-// unused).  Reports the count and the worst texel as a test failure.
+// Every accumulation a test reads back (RGBA32F rows; alpha unused) holds radiance
+// (radiance_check.h).
 inline void expect_radiance_rgba(const std::vector<float>& rgba, uint32_t width, const char* what) {
-  std::size_t bad = 0, worst = 0;
-  for (std::size_t i = 0; i < rgba.size(); ++i) {
-    if (i % 4 == 3) continue;
-    const float v = rgba[i];
-    if (std::isfinite(v) && v >= 0.0f) continue;
-    if (bad++ == 0 || !std::isfinite(v) || (std::isfinite(rgba[worst]) && v < rgba[worst])) worst = i;
-  }
-  if (bad == 0) return;
-  const std::size_t px = worst / 4;
-  ADD_FAILURE() << what << ": " << bad << " values negative or not finite, worst " << rgba[worst] << " at texel ("
-                << px % width << ", " << px / width << ") channel " << worst % 4;
+  polyvol_test::expect_radiance(rgba.data(), rgba.size(), 4, 3, width, what);
 }
 
 inline Caller& caller() {

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -17,6 +17,7 @@
 #include "lut_file.h"
 #include "media/presets.h"
 #include "metrics.h"
+#include "radiance_check.h"
 #include "reference.h"
 #include "scene_renderer.h"
 
@@ -56,23 +57,9 @@ inline vk::HeadlessDevice& device() {
 
 inline constexpr VkExtent2D kMaxExtent{256, 256};
 
-// The radiance every frame must hold: each channel of every read-back image (no-scatter colour,
-// in-scatter, composite, ray-marching baseline) finite and ≥ 0 — exactly, not within a
-// tolerance: the library clamps the accumulation where it becomes final, the scene colours and
-// the baseline's sums are sums of non-negative terms.  Reports the count and the worst pixel of
-// each offending image as a test failure.
+// Every read-back image of a frame holds radiance (tests/radiance_check.h).
 inline void expect_radiance(const ImageRgb& img, const char* name) {
-  std::size_t bad = 0, worst = 0;
-  for (std::size_t i = 0; i < img.rgb.size(); ++i) {
-    const float v = img.rgb[i];
-    if (std::isfinite(v) && v >= 0.0f) continue;
-    if (bad++ == 0 || !std::isfinite(v) || (std::isfinite(img.rgb[worst]) && v < img.rgb[worst])) worst = i;
-  }
-  if (bad == 0) return;
-  const std::size_t px = worst / 3;
-  ADD_FAILURE() << name << ": " << bad << " channel values negative or not finite, worst " << img.rgb[worst]
-                << " at pixel (" << px % std::size_t(img.width) << ", " << px / std::size_t(img.width)
-                << ") channel " << worst % 3;
+  polyvol_test::expect_radiance(img.rgb.data(), img.rgb.size(), 3, 3, std::size_t(std::max(img.width, 1)), name);
 }
 
 inline void expect_radiance(const FrameResult& f) {
@@ -93,7 +80,6 @@ class CheckedRenderer {
     if (f) expect_radiance(f.value());
     return f;
   }
-  SceneRenderer& unchecked() { return *r_; }
 
  private:
   std::unique_ptr<SceneRenderer> r_;

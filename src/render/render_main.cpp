@@ -2,7 +2,9 @@
 // writes the no-scatter, in-scatter and composite images (tonemapped PNG + linear OpenEXR) and a
 // JSON report with per-pass GPU times; optionally the CPU reference (PSNR / relative RMSE) and
 // the ray-marching baseline.  Every input is validated before anything is rendered; on bad input
-// it prints one line to stderr, writes nothing and exits non-zero.
+// it prints one line to stderr, writes nothing and exits non-zero.  While it works, stderr on a
+// terminal shows the stage and its percent (cli_progress.h); a finished render prints one summary
+// line on stderr.
 
 #include <unistd.h>
 
