@@ -399,6 +399,7 @@ TEST_F(CliErrors, ALongFileNameIsWritable) {
   const Run r = run({media_exe, "polyvol-media", {"--medium", "fog", "--json", name}, ""});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(load_medium(w(name)).ok());
+}
 
 // ---- polyvol-fit: options that mean nothing together, the solver's log, the default density ----
 
