@@ -50,6 +50,12 @@ inline Medium medium_from_artist(const ArtistMedium& a) {
     if (!(wsum[c] > 0.0)) fail(std::string("lobes.weight.") + ch[c], 0.0, "lobe weights sum to 0");
   }
   const Rgb st = a.tint * (presets::koschmieder_constant / a.visibility / luminance(a.tint));
+  // tint/lum(tint) ≤ 1/0.0722, so only a tiny visibility takes σ_t past what a Medium accepts.
+  for (int c = 0; c < 3; ++c) {
+    if (!(st[c] <= kMaxCoefficient)) {
+      fail("visibility", a.visibility, "gives sigma_t." + std::string(ch[c]) + " = " + format_value(st[c]) + ", above 1e+30");
+    }
+  }
   const Rgb ss = a.albedo * st;
   std::vector<PhaseTerm> terms;
   for (const ArtistLobe& l : a.lobes) terms.push_back({l.phase, ss * l.weight / wsum});

@@ -9,8 +9,10 @@
 // A, B, C, D are the original's "attenuation factors" (B in 1/length, C in 1/length², A and D
 // dimensionless).  Only the polynomial models read them; the others ignore them.
 //
-// Accepted ranges (checked by validate(), which every constructor here and PointLightTable run;
-// ValidationError names the field, e.g. "attenuation.B"):
+// Accepted ranges (checked by validate(), which every constructor here, SpotLight, PointLightTable
+// and the GPU renderer run — the one place: an attenuation it accepts builds a PointLightTable for
+// every range > 0; ValidationError names the field, e.g. "attenuation.B").  Every coefficient is
+// at most kMaxCoefficient = 1e30 (media/errors.h), so that the radii below are finite and > 0:
 //   polynomial:          0 ≤ A < 1, B ≥ 0, C ≥ 0 — so A(r) is non-increasing, ≤ 1 without the
 //                        upper clamp, and not identically 0; it reaches 0 at cutoff_radius() if
 //                        B or C > 0 and stays 0 beyond.
@@ -71,22 +73,28 @@ struct Attenuation {
         if (!(A >= 0.0 && A < 1.0)) {
           fail(f + ".A", A, "must lie in [0, 1) (A >= 1 makes the polynomial attenuation zero everywhere)");
         }
-        require_nonnegative(f + ".B", B);
-        require_nonnegative(f + ".C", C);
+        require_coefficient(f + ".B", B);
+        require_coefficient(f + ".C", C);
         return;
       case AttenuationKind::inverse_polynomial:
-        require_nonnegative(f + ".A", A);
-        require_nonnegative(f + ".B", B);
-        require_nonnegative(f + ".C", C);
-        require_nonnegative(f + ".D", D);
+        require_coefficient(f + ".A", A);
+        require_coefficient(f + ".B", B);
+        require_coefficient(f + ".C", C);
+        require_coefficient(f + ".D", D);
         if (A == 0.0 && B == 0.0 && C == 0.0) fail(f + ".A", A, "A, B and C must not all be 0");
         return;
     }
     fail(f + ".kind", double(static_cast<int>(kind)), "is not an attenuation model");
   }
 
-  // A(r) for r ≥ 0 (r > 0 for inverse_square).
-  double evaluate(double r) const { return kernels::attenuation(static_cast<int>(kind), r, A, B, C, D); }
+  // A(r) for finite r ≥ 0 (r > 0 for inverse_square); ValidationError "r" otherwise, and where
+  // 1/r² overflows (r < 1e-154).
+  double evaluate(double r) const {
+    if (!(r >= 0.0) || !std::isfinite(r)) fail("r", r, "must be finite and >= 0");
+    const double a = kernels::attenuation(static_cast<int>(kind), r, A, B, C, D);
+    if (!std::isfinite(a)) fail("r", r, "is too small: A(r) = 1/r^2 overflows");
+    return a;
+  }
 
   // Polynomial model: the radius r0 > 0 where A + B r + C r² = 1, i.e. A(r) = 0 for r ≥ r0;
   // written 2(1 − A)/(B + √(B² + 4C(1 − A))) so that C → 0 loses nothing.  +∞ when B = C = 0 and
@@ -96,7 +104,7 @@ struct Attenuation {
       return std::numeric_limits<double>::infinity();
     }
     const double k = 1.0 - A;
-    return 2.0 * k / (B + std::sqrt(B * B + 4.0 * C * k));
+    return 2.0 * k / (B + kernels::scaled_hypot(B, 2.0 * std::sqrt(C * k)));  // √(B² + 4Ck), no overflow
   }
 
   // Inverse polynomial: the radius r1 below which the clamp to 1 is active (1/P(r) + D > 1),
@@ -108,7 +116,7 @@ struct Attenuation {
     const double k = 1.0 / (1.0 - D) - A;  // P(r) − A must reach k
     if (!(k > 0.0)) return 0.0;
     if (B == 0.0 && C == 0.0) return std::numeric_limits<double>::infinity();
-    return 2.0 * k / (B + std::sqrt(B * B + 4.0 * C * k));
+    return 2.0 * k / (B + kernels::scaled_hypot(B, 2.0 * std::sqrt(C * k)));
   }
 
  private:

@@ -61,6 +61,53 @@ inline void require_nonnegative(std::string_view field, double v) {
 inline void require_positive(std::string_view field, double v) {
   if (!(v > 0.0) || !std::isfinite(v)) fail(field, v, "must be finite and > 0");
 }
+// The largest coefficient a medium accepts (σ_s and σ_a in 1/length, Draine's α): 1e30 spans
+// every physical medium in any length unit (water's strongest absorption is ~1e7 per metre, 1e23
+// per light year), and keeps what the fp32 paths (the GPU, DirectionalInscatterF, the table's
+// float texels) form from it finite: σ_s,i · p with p ≤ 1.6e7 sr⁻¹ for |g| ≤ 0.9999, Σ σ over
+// 256 terms, both far below FLT_MAX ≈ 3.4e38.
+inline constexpr double kMaxCoefficient = 1e30;
+inline void require_coefficient(std::string_view field, double v) {
+  if (!(v >= 0.0 && v <= kMaxCoefficient)) {
+    fail(field, v, "must lie in [0, 1e+30] (finite, >= 0, within the range the fp32 paths hold)");
+  }
+}
+// factor · value, refused (naming `field`, the factor's input) where the product overflows: the
+// check of a result where it is formed, e.g. a light's intensity times its in-scatter per unit
+// intensity.
+inline double checked_product(std::string_view field, double factor, double value) {
+  const double r = factor * value;
+  if (!std::isfinite(r)) {
+    fail(field, factor, "times the result per unit (" + format_value(value) + ") overflows a double");
+  }
+  return r;
+}
+// μ as the phase evaluations accept it: refused (ValidationError naming `field`) when NaN or
+// outside [−1, 1] by more than 1e-12 — the rounding a cosine formed from unit vectors can carry —
+// and clamped to [−1, 1] within that band (the shapes' formulas are defined on [−1, 1] only:
+// HG's 1 + g² − 2gμ turns negative just above μ = 1 for g → 1).
+inline double checked_mu(double mu, std::string_view field = "mu") {
+  if (!(mu >= -1.0 - 1e-12 && mu <= 1.0 + 1e-12)) fail(field, mu, "must lie in [-1, 1]");
+  return mu < -1.0 ? -1.0 : (mu > 1.0 ? 1.0 : mu);
+}
+
+// A 3-vector (any type with x, y, z) with every component finite.
+[[noreturn]] inline void fail_vec3(std::string_view field, double x, double y, double z, std::string_view reason) {
+  std::string v = "(";
+  v += format_value(x);
+  v += ", ";
+  v += format_value(y);
+  v += ", ";
+  v += format_value(z);
+  v += ")";
+  fail(field, v, reason);
+}
+template <class V>
+void require_finite_vec3(std::string_view field, const V& v) {
+  if (!(std::isfinite(double(v.x)) && std::isfinite(double(v.y)) && std::isfinite(double(v.z)))) {
+    fail_vec3(field, double(v.x), double(v.y), double(v.z), "must be finite");
+  }
+}
 // lo < v < hi (open interval), e.g. |g| < 1.
 inline void require_open_range(std::string_view field, double v, double lo, double hi) {
   if (!(v > lo && v < hi)) {

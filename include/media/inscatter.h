@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cfloat>
 #include <cmath>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "kernels/transmittance.h"
@@ -12,28 +15,42 @@
 
 namespace media {
 
-// T(d) per channel.
+// A path length the integrals accept: d ≥ 0, and +∞ only where every σ_t,c > 0 (elsewhere
+// e^{−σ_t d} would be 0·∞).  ValidationError naming `field` otherwise.
+inline void require_depth(std::string_view field, double d, const Rgb& sigma_t) {
+  if (!(d >= 0.0)) fail(field, d, "must be >= 0");
+  if (std::isinf(d) && !(sigma_t.r > 0.0 && sigma_t.g > 0.0 && sigma_t.b > 0.0)) {
+    fail(field, d, "may be infinite only when every sigma_t > 0");
+  }
+}
+
+// T(d) per channel (d as require_depth accepts it, field "distance").
 inline Rgb transmittance(const Medium& m, double d) {
   const Rgb st = m.sigma_t();
+  require_depth("distance", d, st);
   return {std::exp(-st.r * d), std::exp(-st.g * d), std::exp(-st.b * d)};
 }
 
 // Directional light, radiance per unit irradiance [1/sr] over the view segment [0, depth]:
 //   L_c = Σ_i σ_s,i,c p_i(μ) (1 − e^{−σ_t,c d})/σ_t,c,   μ = −v·l.
-// depth ≥ 0 (may be +∞ when every σ_t,c > 0).
+// depth ≥ 0 (may be +∞ when every σ_t,c > 0), μ ∈ [−1, 1]: ValidationError "depth" or "mu".
 inline Rgb inscatter_directional(const Medium& m, double mu, double depth) {
-  const Rgb sp = m.sigma_s_phase(mu);
   const Rgb st = m.sigma_t();
+  require_depth("depth", depth, st);
+  const Rgb sp = m.sigma_s_phase(mu);
   Rgb out;
   for (int c = 0; c < 3; ++c) out[c] = kernels::inscatter_directional(sp[c], st[c], depth);
   return out;
 }
 
 // As above with light-path extinction from the light's entry plane (DESIGN.md §4.2): the light
-// has travelled ℓ0 + t(v·l) = ℓ0 − tμ through the medium at distance t along the ray.
+// has travelled ℓ0 + t(v·l) = ℓ0 − tμ through the medium at distance t along the ray; ℓ0 ≥ 0
+// finite (ValidationError "light_entry").
 inline Rgb inscatter_directional(const Medium& m, double mu, double depth, double light_entry) {
-  const Rgb sp = m.sigma_s_phase(mu);
   const Rgb st = m.sigma_t();
+  require_depth("depth", depth, st);
+  require_nonnegative("light_entry", light_entry);
+  const Rgb sp = m.sigma_s_phase(mu);
   Rgb out;
   for (int c = 0; c < 3; ++c) {
     out[c] = kernels::inscatter_directional_extinct(sp[c], st[c], depth, mu, light_entry);
@@ -71,8 +88,11 @@ class DirectionalInscatterF {
   // Batched form for n rays (mu[i], depth[i]): writes rgb[3i + c] = L_c/E and, if not null,
   // transmittance[3i + c] = e^{−σ_t,c depth_i}.  Works in blocks of 64 rays so that the phase and
   // combine loops vectorise; the exps are shared between in-scatter and transmittance.
+  // The inputs are checked first as inscatter_directional checks them (ValidationError "mu[i]",
+  // "depth[i]"): one compare pass, cheap beside the exps.
   void evaluate_batch(std::size_t n, const float* mu, const float* depth, float* rgb,
                       float* transmittance = nullptr) const {
+    for (std::size_t i = 0; i < n; ++i) check(mu[i], depth[i], i);
     constexpr std::size_t B = 64;
     float sp[3][B];
     float tr[3][B];
@@ -111,6 +131,7 @@ class DirectionalInscatterF {
 
   // Writes L/E for the three channels of one ray.
   void evaluate(float mu, float depth, float* out) const {
+    check(mu, depth, 0);
     float sp[3] = {0.f, 0.f, 0.f};
     for (const Term& t : terms_) {
       const float p = t.phase(mu);
@@ -123,6 +144,12 @@ class DirectionalInscatterF {
   std::size_t term_count() const { return terms_.size(); }
 
  private:
+  void check(float mu, float depth, std::size_t i) const {
+    if (mu >= -1.0f && mu <= 1.0f && depth >= 0.0f && depth <= FLT_MAX) return;
+    const std::string at = "[" + std::to_string(i) + "]";
+    if (!(mu >= -1.0f && mu <= 1.0f)) fail("mu" + at, double(mu), "must lie in [-1, 1]");
+    require_depth("depth" + at, double(depth), Rgb(sigma_t_[0], sigma_t_[1], sigma_t_[2]));
+  }
   struct Term {
     PhaseType type = PhaseType::isotropic;
     bool gameworks = false;

@@ -118,6 +118,7 @@
 #include "errors.h"
 #include "gpu_structs.h"
 #include "kernels/light_table_lookup.h"
+#include "light_ray.h"
 #include "medium.h"
 #include "quadrature.h"
 
@@ -138,8 +139,10 @@ enum class LightTableFilter {
 
 class PointLightTable {
  public:
+  static constexpr double kMaxRange = 1e100;
   // range: the light's range R (> 0).  Must be finite, except for the polynomial model with
   // B or C > 0, whose range is at most its cut-off radius r0 (range >= r0, +∞ included, selects r0).
+  // Ranges (and cut-offs) beyond kMaxRange are cut to it.
   PointLightTable(const Medium& medium, const Attenuation& attenuation, double range,
                   PointLightTableOptions options = {})
       : att_(attenuation), medium_(medium) {
@@ -154,6 +157,10 @@ class PointLightTable {
     // lookups are clipped to the range.
     root_ = range >= r0 * (1.0 - 1e-3);
     R_ = root_ ? r0 : range;
+    // At most kMaxRange = 1e100 world units (the build squares distances and multiplies them by
+    // σ_t ≤ 3e30; a polynomial's cut-off 2k/(B + …) for a tiny B can exceed the double range's
+    // square root): nothing of any scene lies farther, so the lit region is cut there.
+    if (R_ > kMaxRange) root_ = false, R_ = kMaxRange;
     R_user_ = std::min(range, R_);
     r0_ = r0;
     if (options.xi_samples < 8) fail("light_table.xi_samples", double(options.xi_samples), "must be >= 8");
@@ -255,22 +262,31 @@ class PointLightTable {
   Rgb lookup_inscatter(const Rgb& intensity, const glm::dvec3& origin, const glm::dvec3& dir,
                        const glm::dvec3& light_pos, double t_max,
                        LightTableFilter filter = LightTableFilter::cubic) const {
-    MEDIA_ASSERT(std::abs(glm::dot(dir, dir) - 1.0) < 1e-9);
-    const glm::dvec3 w = light_pos - origin;
-    const double t0 = glm::dot(w, dir);
-    const double h = glm::length(glm::cross(w, dir));
+    validate_ray(origin, dir, 0.0, t_max, Rgb(1.0));  // t_max = +∞ is fine: the range bounds it
+    require_finite_vec3("light_pos", light_pos);
+    double t0, h;
+    kernels::point_light_geometry(origin, dir, light_pos, t0, h);
     return lookup_segment(intensity, h, t0, 0.0, t_max, filter);
   }
 
   // The same for the segment t ∈ [t_begin, t_end] of a ray whose closest approach to the light is
   // at t0, at distance h (world units; the weights e^{−σ_t t} count from t = 0).
+  // Refuses (ValidationError naming it) a negative or non-finite intensity or h, a non-finite t0
+  // or t_begin, t_end < t_begin (t_end may be +∞: the range bounds the lit part), and an intensity
+  // whose product with the in-scatter overflows.
   Rgb lookup_segment(const Rgb& intensity, double h, double t0, double t_begin, double t_end,
                      LightTableFilter filter = LightTableFilter::cubic) const {
+    for (int c = 0; c < 3; ++c) require_nonnegative("intensity", intensity[c]);
+    require_nonnegative("h", h);
+    require_finite("t0", t0);
+    require_finite("t_begin", t_begin);
+    if (!(t_end >= t_begin)) fail("t_end", t_end, "must be >= t_begin = " + format_value(t_begin));
     // kernels/light_table_lookup.h: the same source as the GPU's lookup (in double here).
     const glm::dvec3 v = kernels::light_table_segment<double>(
         [this](int i) { return data_[std::size_t(i)]; }, shape_, h, t0, t_begin, t_end,
         filter == LightTableFilter::cubic);
-    return Rgb(intensity[0] * v[0], intensity[1] * v[1], intensity[2] * v[2]);
+    return Rgb(checked_product("intensity", intensity[0], v[0]), checked_product("intensity", intensity[1], v[1]),
+               checked_product("intensity", intensity[2], v[2]));
   }
 
   double range() const { return R_user_; }

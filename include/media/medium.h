@@ -1,7 +1,10 @@
 // A homogeneous participating medium: a list of phase terms plus absorption (DESIGN.md §3).
 //
 //   σ_s,c = Σ_i σ_s,i,c,   σ_t,c = σ_s,c + σ_a,c,   p_c(μ) = Σ_i σ_s,i,c p_i(μ) / σ_s,c.
-// Any number of terms (no cap of 4).  Coefficients are in 1/length of the caller's world unit.
+// Any number of terms (no cap of 4), none included: a vacuum (σ_a = 0) or a pure absorber, whose
+// in-scatter is 0 and whose transmittance is e^{−σ_a d}.  Coefficients are in 1/length of the
+// caller's world unit, each in [0, kMaxCoefficient = 1e30] (media/errors.h says why).
+// The queries taking μ refuse μ outside [−1, 1] (PhaseFunction::evaluate).
 #ifndef MEDIA_MEDIUM_H
 #define MEDIA_MEDIUM_H
 
@@ -42,6 +45,7 @@ class Medium {
 
   // Σ_i σ_s,i,c p_i(μ)  [1/(length·sr)] — what the in-scatter integrals multiply.
   Rgb sigma_s_phase(double mu) const {
+    mu = checked_mu(mu);
     Rgb s(0.0);
     for (const PhaseTerm& t : terms_) s += t.sigma_s * t.phase.evaluate(mu, mode_);
     return s;
@@ -49,6 +53,7 @@ class Medium {
   // The effective per-channel phase p_c(μ) [1/sr]; where σ_s,c = 0 the equal-weight average of
   // the terms' shapes (any choice is physically irrelevant there; this one stays continuous).
   Rgb phase(double mu) const {
+    mu = checked_mu(mu);
     const Rgb s = sigma_s_phase(mu);
     Rgb out;
     for (int c = 0; c < 3; ++c) {
@@ -77,7 +82,7 @@ class Medium {
       const std::string f = "terms[" + std::to_string(i) + "]";
       terms_[i].phase.validate(f);
       for (int c = 0; c < 3; ++c) {
-        require_nonnegative(f + ".sigma_s." + ch[c], terms_[i].sigma_s[c]);
+        require_coefficient(f + ".sigma_s." + ch[c], terms_[i].sigma_s[c]);
       }
       if (mode_ == PhaseMode::gameworks && !terms_[i].phase.has_gameworks_shape()) {
         fail(f + ".type", to_string(terms_[i].phase.type),
@@ -85,7 +90,7 @@ class Medium {
              "mie_hazy, mie_murky)");
       }
     }
-    for (int c = 0; c < 3; ++c) require_nonnegative(std::string("absorption.") + ch[c], sigma_a_[c]);
+    for (int c = 0; c < 3; ++c) require_coefficient(std::string("absorption.") + ch[c], sigma_a_[c]);
   }
 
   std::vector<PhaseTerm> terms_;

@@ -42,7 +42,7 @@ std::optional<PhaseMode> phase_mode_from_string(std::string_view s);
 struct PhaseFunction {
   PhaseType type = PhaseType::isotropic;
   double g = 0.0;            // asymmetry: HG, Cornette–Shanks, Draine; |g| < 1
-  double alpha = 0.0;        // Draine shape, α ≥ 0
+  double alpha = 0.0;        // Draine shape, 0 ≤ α ≤ 1e30 (kMaxCoefficient)
   double diameter_um = 0.0;  // Jendersie–d'Eon droplet diameter in µm, 0 < d ≤ 50
   std::shared_ptr<const TabulatedPhase> table;  // tabulated only
 
@@ -72,7 +72,7 @@ struct PhaseFunction {
   void validate(std::string_view field = "phase") const;
 
   // p(μ) [1/sr], templated so float fast paths and ceres::Jet share the kernel source.
-  // The tabulated type is evaluated in double.
+  // The tabulated type is evaluated in double.  Floating-point μ goes through checked_mu.
   template <class Real>
   Real evaluate(Real mu, PhaseMode mode = PhaseMode::physical) const;
   double operator()(double mu) const { return evaluate(mu); }
@@ -134,7 +134,7 @@ inline void PhaseFunction::validate(std::string_view field) const {
       break;
     case PhaseType::draine:
       require_open_range(f + ".g", g, -1.0, 1.0);
-      require_nonnegative(f + ".alpha", alpha);
+      require_coefficient(f + ".alpha", alpha);
       break;
     case PhaseType::jendersie_deon:
       if (!(diameter_um > 0.0 && diameter_um <= 50.0)) {
@@ -152,6 +152,9 @@ inline void PhaseFunction::validate(std::string_view field) const {
 template <class Real>
 Real PhaseFunction::evaluate(Real mu, PhaseMode mode) const {
   namespace k = kernels;
+  if constexpr (std::is_floating_point_v<Real>) {
+    if (!(mu >= Real(-1) && mu <= Real(1))) mu = Real(checked_mu(double(mu)));
+  }
   if (mode == PhaseMode::gameworks) {
     switch (type) {
       case PhaseType::isotropic: return k::phase_gameworks_isotropic(mu);

@@ -83,10 +83,12 @@ class PhaseSampler {
     }
   }
 
-  // μ for u ∈ [0, 1]; jendersie_deon needs a second uniform u2 for the component choice
+  // μ for u ∈ [0, 1] (ValidationError "u" outside it, and for u2); jendersie_deon needs a second uniform u2 for the component choice
   // (other types ignore it).
   double sample(double u, double u2 = 0.5) const {
     namespace k = kernels;
+    require_closed_range("u", u, 0.0, 1.0);
+    require_closed_range("u2", u2, 0.0, 1.0);
     switch (phase_.type) {
       case PhaseType::isotropic: return k::sample_isotropic(u);
       case PhaseType::rayleigh: return k::sample_rayleigh(u);
@@ -103,6 +105,7 @@ class PhaseSampler {
   }
 
   double pdf(double mu) const {
+    mu = checked_mu(mu);
     switch (phase_.type) {
       case PhaseType::cornette_shanks:
       case PhaseType::draine: return warp_a_->pdf(mu);

@@ -33,6 +33,7 @@
 #include "kernels/point_inscatter.h"
 #include "kernels/point_light.h"
 #include "kernels/transmittance.h"
+#include "light_ray.h"
 #include "medium.h"
 #include "quadrature.h"
 
@@ -54,15 +55,28 @@ struct LutOptions {
 
 struct PointLight {
   glm::dvec3 position{0.0};
-  Rgb intensity{1.0};         // radiant intensity I per channel [W/sr or any radiometric unit]
-  double min_distance = 1e-3;  // h is clamped to ≥ this (a ray through the light diverges)
+  Rgb intensity{1.0};  // radiant intensity I per channel [W/sr or any radiometric unit], ≥ 0
+  // The absolute floor of the clamp of the ray–light distance h (a ray through the light
+  // diverges): h_eff = max(h, min_distance, 1e-6 |P − o|) — kernels::light_distance_clamp, whose
+  // comment says why.  The default 0 leaves only the unit-free relative clamp (rays within 1 µrad
+  // of the light seen from the ray's origin); set it for a ray that starts at the light.
+  double min_distance = 0.0;
+
+  // Throws ValidationError naming `field`.position / .intensity / .min_distance.
+  void validate(std::string_view field = "light") const {
+    const std::string f(field);
+    require_finite_vec3(f + ".position", position);
+    for (int c = 0; c < 3; ++c) require_nonnegative(f + ".intensity", intensity[c]);
+    require_nonnegative(f + ".min_distance", min_distance);
+  }
 };
+
 
 class MediumLut {
  public:
   MediumLut() = default;
   // Builds the table for `medium` (physical or GameWorks phases alike: the table integrates the
-  // medium's own p_i).
+  // medium's own p_i; a medium without phase terms gives a table of no channels).
   static MediumLut build(const Medium& medium, const LutOptions& options = {});
   // Adopts existing data (e.g. loaded from a file); validates sizes and finiteness.
   MediumLut(Medium medium, int nx, int nz, int layers, LutPrecision precision, std::vector<float> data);
@@ -78,8 +92,10 @@ class MediumLut {
   // The GPU layout (one definition for the renderer, the GPU tests and media::shadergen): a
   // sampler2DArray of RGBA texels where four phase terms share a texel — term i of table layer l
   // sits in array layer l·rgba_groups() + i/4, component i%4 (unused components 0); the returned
-  // data are [array layer][iz][ix][rgba].
-  int rgba_groups() const { return (channels() + 3) / 4; }
+  // data are [array layer][iz][ix][rgba].  A medium without phase terms (a vacuum, a pure
+  // absorber: channels() = 0, data() empty, every in-scatter 0) still packs one zero group per
+  // table layer, so that its GPU image has layers.
+  int rgba_groups() const { return std::max(1, (channels() + 3) / 4); }
   int rgba_array_layers() const { return layers_ * rgba_groups(); }
   std::vector<float> pack_rgba() const {
     const std::size_t nx = std::size_t(nx_), nz = std::size_t(nz_), groups = std::size_t(rgba_groups());
@@ -143,6 +159,12 @@ double compute_point_tail(const PhaseFunction& p, PhaseMode mode, int layer, dou
 void compute_point_tails(const Medium& m, int layers, double u, double y, double* out);
 
 // The point-light in-scatter over [t_a, t_b] by adaptive Gauss–Kronrod in t, in double.
+// Both entry points validate the light (PointLight::validate) and the ray (validate_ray), and
+// refuse an intensity whose product with the in-scatter per unit intensity overflows
+// (checked_product, "light.intensity").
+// t_a restricts only the lit part of the ray: the transmittance factors e^{−σ_t (t + r)} still
+// count from the origin (t = 0), so for an eye outside the medium pass the entry point as the
+// origin (o + t_entry v, t measured from there) rather than t_a = t_entry.
 Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& light, glm::dvec3 origin,
                                       glm::dvec3 dir, double t_a, double t_b);
 
@@ -230,7 +252,7 @@ inline void compute_point_tails(const Medium& m, int layers, double u, double y,
   if (layers != 1 && layers != 3) fail("compute_point_tails.layers", double(layers), "must be 1 or 3");
   const std::vector<PhaseTerm>& terms = m.terms();
   const std::size_t nt = terms.size();
-  if (nt == 0) fail("medium.terms", 0.0, "a table needs at least one phase term");
+  if (nt == 0) return;  // no phase terms: nothing to write
   const PhaseMode mode = m.mode();
   if (layers == 1 && nt == 1) {  // nothing to share: the scalar rule (same bits)
     out[0] = compute_point_tail(terms[0].phase, mode, lut_layer_one, u, y);
@@ -311,7 +333,6 @@ inline double MediumLut::y_from_x(double x) const {
 inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
   if (o.nx < 8) fail("lut.nx", double(o.nx), "must be >= 8");
   if (o.nz < 8) fail("lut.nz", double(o.nz), "must be >= 8");
-  if (medium.terms().empty()) fail("medium.terms", 0.0, "a table needs at least one phase term");
   const int layers = o.spot_layers ? 3 : 1;
   const int nt = int(medium.terms().size());
   const double wp = peak_width_for(medium);
@@ -391,7 +412,6 @@ inline MediumLut::MediumLut(Medium medium, int nx, int nz, int layers, LutPrecis
   if (nx_ < 8) fail("lut.nx", double(nx_), "must be >= 8");
   if (nz_ < 8) fail("lut.nz", double(nz_), "must be >= 8");
   if (layers_ != 1 && layers_ != 3) fail("lut.layers", double(layers_), "must be 1 or 3");
-  if (medium_.terms().empty()) fail("medium.terms", 0.0, "a table needs at least one phase term");
   const std::size_t want = std::size_t(layers_) * nz_ * nx_ * medium_.terms().size();
   if (data_.size() != want) {
     fail("lut.data.size", double(data_.size()), "must be layers*nz*nx*terms = " + std::to_string(want));
@@ -417,16 +437,19 @@ inline void MediumLut::sample(int layer, double s, double t, double* out) const 
 
 inline Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& light, glm::dvec3 o,
                                              glm::dvec3 v, double t_a, double t_b) {
-  const glm::dvec3 d = light.position - o;
-  const double t0 = glm::dot(d, v);
-  const double h = std::max(glm::length(glm::cross(d, v)), light.min_distance);
+  light.validate();
   const Rgb st = m.sigma_t();
+  validate_ray(o, v, t_a, t_b, st);
+  double t0, h;
+  kernels::point_light_geometry(o, v, light.position, t0, h);
+  h = clamped_light_distance(h, light.position, o, light.min_distance, "light");
   Rgb out(0.0);
   for (int c = 0; c < 3; ++c) {
+    // Integrated in units of h (r/h = √(1 + (δ/h)²)): no overflow of r² for any finite h.
     auto f = [&](double t) {
       const double dl = t - t0;
-      const double r2 = h * h + dl * dl, r = std::sqrt(r2);
-      return m.sigma_s_phase(-dl / r)[c] * std::exp(-st[c] * (t + r)) / r2;
+      const double r = kernels::scaled_hypot(dl, h), rh = r / h;
+      return m.sigma_s_phase(-dl / r)[c] * std::exp(-st[c] * (t + r)) / (rh * rh);
     };
     // Breakpoints around the closest approach on the scale h (where 1/r² and the phase vary).
     std::vector<double> cuts = {t_a};
@@ -446,7 +469,7 @@ inline Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& 
     for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
       if (cuts[i + 1] > cuts[i]) sum += quad::gauss_kronrod(f, cuts[i], cuts[i + 1], 1e-12, 1e-300, 4000).value;
     }
-    out[c] = light.intensity[c] * sum;
+    out[c] = checked_product("light.intensity", light.intensity[c], sum / h / h);
   }
   return out;
 }
@@ -473,6 +496,13 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
   // The per-segment math is the shader-shared kernels/point_inscatter.h; only the lookups (and
   // the medium's Σσ_s,i p_i for the direct path) are supplied here.
   const Medium& m = lut.medium();
+  light.validate();
+  validate_ray(o, v, t_a, t_b, m.sigma_t());
+  {
+    double t0, h0;  // the degenerate clamp (a ray from the light through it) is refused here
+    kernels::point_light_geometry(o, v, light.position, t0, h0);
+    clamped_light_distance(h0, light.position, o, light.min_distance, "light");
+  }
   const bool b_inf = std::isinf(t_b);
   double h, ya, yb, pa, pb, dy;
   kernels::point_segment_geometry(o, v, light.position, light.min_distance, t_a, b_inf ? 0.0 : t_b, b_inf, h,
@@ -517,7 +547,7 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
       l = kernels::point_direct_segment(sigma_s_phase, c, u, kernels::point_xi_from_y(ya),
                                         kernels::point_xi_width(ya, yb, dy, b_inf), ea, 8);
     }
-    out[c] = light.intensity[c] * l / h;
+    out[c] = checked_product("light.intensity", light.intensity[c], l / h);
   }
   return out;
 }

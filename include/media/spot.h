@@ -56,7 +56,7 @@ struct SpotLight {
   glm::dvec3 axis{0.0, 0.0, -1.0};  // unit
   double cos_outer = 0.9;           // cos θ_o of the cone half-angle, in [1e-4, 1)
   Rgb intensity{1.0};
-  double min_distance = 1e-3;
+  double min_distance = 0.0;         // absolute floor of the h clamp, ≥ 0 (PointLight::min_distance)
   SpotFalloff falloff = SpotFalloff::fixed;
   double power = 1.0;  // N for SpotFalloff::custom, ≥ 0
   int nodes = 17;      // Gauss–Legendre nodes for SpotFalloff::custom (quality knob), 1…64
@@ -64,20 +64,19 @@ struct SpotLight {
   double range = HUGE_VAL;  // the lit region r ≤ range (> 0; +∞: unbounded)
 
   void validate() const {
-    require_finite("spot.position.x", position.x);
-    require_finite("spot.position.y", position.y);
-    require_finite("spot.position.z", position.z);
-    const double al = glm::length(axis);
+    require_finite_vec3("spot.position", position);
+    require_finite_vec3("spot.axis", axis);
+    const double al = kernels::scaled_length(axis);
     if (!(std::abs(al - 1.0) < 1e-6)) fail("spot.axis.length", al, "must be a unit vector");
     if (!(cos_outer >= 1e-4 && cos_outer < 1.0)) {
       fail("spot.cos_outer", cos_outer, "must lie in [1e-4, 1) (half-angle below 90 degrees, cone not degenerate)");
     }
-    require_positive("spot.min_distance", min_distance);
+    require_nonnegative("spot.min_distance", min_distance);
     require_nonnegative("spot.power", power);
     if (nodes < 1 || nodes > 64) fail("spot.nodes", double(nodes), "must lie in [1, 64]");
     for (int c = 0; c < 3; ++c) require_nonnegative("spot.intensity", intensity[c]);
     attenuation.validate("spot.attenuation");
-    if (!(range > 0.0)) fail("spot.range", range, "must be > 0 (+inf: unbounded)");
+    if (!(range > 0.0) || std::isnan(range)) fail("spot.range", range, "must be > 0 (+inf: unbounded)");
   }
   // The radius beyond which nothing is lit: range, or the polynomial's cut-off if nearer.
   double lit_radius() const { return std::min(range, attenuation.cutoff_radius()); }
@@ -105,7 +104,7 @@ Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, glm::dvec
 Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double t_a,
                    double t_b);
 // The spotlight in-scatter of any attenuation: none through `table` (its lookups at the clipped
-// ends, h clamped to min_distance and then to the table's h_min), fixed and custom by the custom
+// ends, h clamped by kernels::light_distance_clamp and then to the table's h_min), fixed and custom by the custom
 // rule with the table's range.  s.attenuation must be the table's (ValidationError
 // "spot.attenuation" otherwise); s.range is replaced by table.range().
 Rgb inscatter_spot(const PointLightTable& table, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double t_a,
@@ -128,7 +127,7 @@ inline glm::dvec3 spot_w_hat(const SpotLight& s, glm::dvec3 o, glm::dvec3 v) {
 inline SpotFrame spot_frame(const SpotLight& s, glm::dvec3 o, glm::dvec3 v) {
   SpotFrame f;
   kernels::point_light_geometry(o, v, s.position, f.t0, f.h);
-  f.h = std::max(f.h, s.min_distance);
+  f.h = clamped_light_distance(f.h, s.position, o, s.min_distance, "spot");
   f.av = glm::dot(s.axis, v);
   f.aw = glm::dot(s.axis, spot_w_hat(s, o, v));
   return f;
@@ -178,6 +177,7 @@ inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, 
 inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s, glm::dvec3 o, glm::dvec3 v,
                                             double t_a, double t_b) {
   s.validate();
+  validate_ray(o, v, t_a, t_b, m.sigma_t());
   double c0, c1;
   if (!kernels::clip_segment_to_cone(o, v, t_a, t_b, s.position, s.axis, s.cos_outer, c0, c1) || !(c1 > c0)) {
     return Rgb(0.0);
@@ -197,16 +197,15 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
   Rgb out(0.0);
   for (int c = 0; c < 3; ++c) {
     // The light–point vector with the clamped distance h (as for point lights: a ray closer than
-    // min_distance is treated as passing at min_distance): x − P = δ v + h ŵ.
+    // the clamp is treated as passing at the clamp distance): x − P = δ v + h ŵ.
     const glm::dvec3 w_hat = detail::spot_w_hat(s, o, v);
     auto f = [&](double t) {
+      // In units of h where the distances are squared (r/h = √(1 + (δ/h)²)): no overflow.
       const double dl = t - fr.t0;
-      const glm::dvec3 d = dl * v + fr.h * w_hat;
-      const double rh2 = fr.h * fr.h + dl * dl;
-      const double r = std::sqrt(rh2);
-      const double cphi = glm::dot(s.axis, d) / r;
+      const double r = kernels::scaled_hypot(dl, fr.h), rh = r / fr.h;
+      const double cphi = glm::dot(s.axis, (dl / r) * v + (fr.h / r) * w_hat);
       const double fall = kernels::spot_falloff_inside(cphi, s.cos_outer, n);
-      const double a = inv_sq ? 1.0 / rh2 : (r <= lit ? s.attenuation.evaluate(r) : 0.0);
+      const double a = inv_sq ? 1.0 / (rh * rh) : (r <= lit ? s.attenuation.evaluate(r) * fr.h * fr.h : 0.0);
       return m.sigma_s_phase(-dl / r)[c] * fall * std::exp(-st[c] * (t + r)) * a;
     };
     std::vector<double> cuts = {c0};
@@ -234,13 +233,15 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
     for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
       if (cuts[i + 1] > cuts[i]) sum += quad::gauss_kronrod(f, cuts[i], cuts[i + 1], 1e-12, 1e-300, 4000).value;
     }
-    out[c] = s.intensity[c] * sum;
+    out[c] = checked_product("spot.intensity", s.intensity[c], sum / fr.h / fr.h);
   }
   return out;
 }
 
 inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double c0,
                                          double c1) {
+  s.validate();
+  validate_ray(o, v, c0, c1, m.sigma_t());
   const detail::SpotFrame fr = detail::spot_frame(s, o, v);
   const double h = fr.h;
   if (!s.plain()) {
@@ -261,10 +262,10 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
       for (int c = 0; c < 3; ++c) {
         const double ea = std::exp(-st[c] * ((fr.t0 + da) + ra));
         if (ea == 0.0 || s.intensity[c] == 0.0) continue;
-        out[c] += s.intensity[c] * ea *
-                  detail::spot_custom_integral(m, c, fr, s.cos_outer, s.falloff == SpotFalloff::fixed ? 1.0 : s.power,
-                                               s.nodes, da, db, dt, b_inf, st[c] * h, s.attenuation) /
-                  h;
+        out[c] += checked_product(
+            "spot.intensity", s.intensity[c],
+            ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, s.falloff == SpotFalloff::fixed ? 1.0 : s.power,
+                                              s.nodes, da, db, dt, b_inf, st[c] * h, s.attenuation) / h);
       }
     }
     return out;
@@ -279,7 +280,7 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
     if (ea == 0.0 || s.intensity[c] == 0.0) continue;
     const double integral =
         detail::spot_custom_integral(m, c, fr, s.cos_outer, s.power, s.nodes, da, db, c1 - c0, b_inf, st[c] * h);
-    out[c] = s.intensity[c] * ea * integral / h;
+    out[c] = checked_product("spot.intensity", s.intensity[c], ea * integral / h);
   }
   return out;
 }
@@ -287,6 +288,7 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
 inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double t_a,
                           double t_b) {
   s.validate();
+  validate_ray(o, v, t_a, t_b, lut.medium().sigma_t());
   double c0, c1;
   if (!kernels::clip_segment_to_cone(o, v, t_a, t_b, s.position, s.axis, s.cos_outer, c0, c1) || !(c1 > c0)) {
     return Rgb(0.0);
@@ -356,7 +358,7 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
       const double ea = std::exp(-st[c] * (c0 + ra));
       l = ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, s.nodes, da, db, c1 - c0, b_inf, u);
     }
-    out[c] = s.intensity[c] * l / h;
+    out[c] = checked_product("spot.intensity", s.intensity[c], l / h);
   }
   return out;
 }
@@ -366,6 +368,7 @@ inline Rgb inscatter_spot(const PointLightTable& table, const SpotLight& s_in, g
   SpotLight s = s_in;
   s.range = table.range();
   s.validate();
+  validate_ray(o, v, t_a, t_b, table.medium().sigma_t());
   const Attenuation& ta = table.attenuation();
   if (ta.kind != s.attenuation.kind || ta.A != s.attenuation.A || ta.B != s.attenuation.B || ta.C != s.attenuation.C ||
       ta.D != s.attenuation.D) {
@@ -379,7 +382,7 @@ inline Rgb inscatter_spot(const PointLightTable& table, const SpotLight& s_in, g
   if (s.falloff == SpotFalloff::none) {
     double t0, h;
     kernels::point_light_geometry(o, v, s.position, t0, h);
-    return table.lookup_segment(s.intensity, std::max(h, s.min_distance), t0, c0, c1);
+    return table.lookup_segment(s.intensity, clamped_light_distance(h, s.position, o, s.min_distance, "spot"), t0, c0, c1);
   }
   // fixed (N = 1) and custom: the custom rule with the attenuation factor and the table's range.
   if (s.falloff == SpotFalloff::fixed) {

@@ -20,7 +20,8 @@ namespace media {
 class TabulatedPhase {
  public:
   // mu: strictly increasing, mu.front() == -1, mu.back() == +1, at least 2 points.
-  // value: same size, finite, >= 0, not all zero; any normalisation (it is rescaled).
+  // value: same size, finite, >= 0, not all zero; any normalisation and any scale (it is
+  // rescaled without overflow: values near 1e308 or subnormal ones normalise like any other).
   // `field` prefixes the error messages (e.g. "terms[2]").
   TabulatedPhase(std::vector<double> mu, std::vector<double> value, std::string_view field = "table")
       : mu_(std::move(mu)), p_(std::move(value)), raw_(p_) {
@@ -31,17 +32,23 @@ class TabulatedPhase {
     }
     if (mu_.front() != -1.0) fail(f + ".mu[0]", mu_.front(), "must be exactly -1");
     if (mu_.back() != 1.0) fail(f + ".mu[last]", mu_.back(), "must be exactly +1");
+    double peak = 0.0;
     for (std::size_t j = 0; j < mu_.size(); ++j) {
-      require_finite(f + ".mu[" + std::to_string(j) + "]", mu_[j]);
+      require_closed_range(f + ".mu[" + std::to_string(j) + "]", mu_[j], -1.0, 1.0);
       require_nonnegative(f + ".value[" + std::to_string(j) + "]", p_[j]);
       if (j > 0 && !(mu_[j] > mu_[j - 1])) {
         fail(f + ".mu[" + std::to_string(j) + "]", mu_[j], "must be strictly increasing");
       }
+      peak = std::max(peak, p_[j]);
     }
+    // Normalised in two steps so that no intermediate overflows or underflows whatever the
+    // values' scale (1e308 or 1e-320 alike): first by the peak (values in [0, 1]), then by the
+    // mass of those, which lies in [Δμ_min · 2π/2, 4π].
+    if (!(peak > 0.0)) fail(f + ".value", 0.0, "integrates to zero over the sphere");
+    for (double& v : p_) v /= peak;
     double mass = 0.0;
     for (std::size_t j = 0; j + 1 < mu_.size(); ++j) mass += 0.5 * (mu_[j + 1] - mu_[j]) * (p_[j] + p_[j + 1]);
     mass *= 2.0 * MEDIA_PI;
-    if (!(mass > 0.0)) fail(f + ".value", 0.0, "integrates to zero over the sphere");
     for (double& v : p_) v /= mass;
     cdf_.assign(mu_.size(), 0.0);
     double first = 0.0;
@@ -54,20 +61,21 @@ class TabulatedPhase {
     mean_cosine_ = 2.0 * MEDIA_PI * first / cdf_.back();
   }
 
-  // p(μ) of the normalised interpolant, 1/sr.
+  // p(μ) of the normalised interpolant, 1/sr (μ through checked_mu, media/errors.h).
   double evaluate(double mu) const {
-    mu = std::clamp(mu, -1.0, 1.0);
+    mu = checked_mu(mu);
     const std::size_t j = cell(mu);
     const double t = (mu - mu_[j]) / (mu_[j + 1] - mu_[j]);
     return p_[j] + (p_[j + 1] - p_[j]) * t;
   }
   double pdf(double mu) const { return evaluate(mu); }
 
-  // μ with density 2π p(μ), for u ∈ [0, 1].  Within a cell with end values a, b the fraction f of
+  // μ with density 2π p(μ), for u ∈ [0, 1] (ValidationError "u" otherwise).  Within a cell with end values a, b the fraction f of
   // its mass is reached at t solving (b − a)t²/2 + a t = f(a + b)/2; the rationalised root
   // t = f(a + b)/(a + √(a² + (b − a) f (a + b))) is stable for a = b, a = 0 and b = 0.
   double sample(double u) const {
-    const double target = std::clamp(u, 0.0, 1.0) * cdf_.back();
+    require_closed_range("u", u, 0.0, 1.0);
+    const double target = u * cdf_.back();
     auto it = std::upper_bound(cdf_.begin(), cdf_.end(), target);
     std::size_t j = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - cdf_.begin() - 1, 0), mu_.size() - 2);
     const double m = cdf_[j + 1] - cdf_[j];

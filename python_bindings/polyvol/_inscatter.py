@@ -91,16 +91,24 @@ def _segment(t_min, t_max):
 
 
 def inscatter_point(medium, origin, direction, light_pos, intensity=1.0, t_max=np.inf, *, t_min=0.0,
-                    method="lut", min_distance=1e-3, lut=None):
+                    method="lut", min_distance=0.0, lut=None):
     """Point-light single scattering along rays, shape batch + (3,) [radiance, intensity units/length²·…].
 
     L_c = I_c ∫_{t_min}^{t_max} Σ_i σ_s,i,c p_i(μ) e^{−σ_t,c (t + r)}/r² dt,  r = |x(t) − light|,
     μ = cos of the angle between the light's travel direction at x(t) and the direction to the eye.
 
-    origin, direction, light_pos: (..., 3) (direction is normalised here; t is distance);
-    intensity: a number or (..., 3); t_min, t_max: (...) with 0 ≤ t_min ≤ t_max (t_max = inf when
-    every σ_t > 0).  All batch shapes broadcast.  The light's distance from the ray is clamped to
-    ≥ min_distance (a ray through the light diverges physically).
+    origin, direction, light_pos: (..., 3) (direction is normalised here, with scaled lengths: any
+    finite non-zero vector; t is distance); intensity: a number or (..., 3); t_min, t_max: (...)
+    with 0 ≤ t_min ≤ t_max (t_max = inf when every σ_t > 0).  All batch shapes broadcast.
+
+    The light's distance h from the ray is clamped (a ray through the light diverges physically)
+    to h ≥ max(min_distance, 1e-6 |light_pos − origin|): the relative term is unit-free (rays
+    within 1 µrad of the light as seen from the origin); min_distance ≥ 0 is an absolute floor on
+    top (default 0; needed only for a ray that starts at the light).
+
+    t_min restricts only the lit part of the ray: the attenuation e^{−σ_t (t + r)} still runs from
+    the origin.  For an eye outside the medium, pass the entry point as ``origin`` (and measure t
+    from there) rather than t_min = the entry distance.
 
     method="lut": two lookups per channel in the medium-only table (media/point_lut.h); a table of
     polyvol.lut.DEFAULT_SIZE is built once per medium and cached, or pass a prebuilt ``lut=``.
@@ -119,7 +127,7 @@ def inscatter_point(medium, origin, direction, light_pos, intensity=1.0, t_max=n
 
 
 def inscatter_spot(medium, origin, direction, light_pos, axis, cos_outer, falloff="fixed", power=1.0,
-                   intensity=1.0, t_max=np.inf, *, t_min=0.0, method="lut", nodes=None, min_distance=1e-3, lut=None):
+                   intensity=1.0, t_max=np.inf, *, t_min=0.0, method="lut", nodes=None, min_distance=0.0, lut=None):
     """Spotlight single scattering along rays, shape batch + (3,) (DESIGN.md §4.4, media/spot.h).
 
     A point light restricted to the cone {cos φ ≥ cos_outer} around ``axis`` (normalised here),
@@ -130,7 +138,7 @@ def inscatter_spot(medium, origin, direction, light_pos, axis, cos_outer, fallof
                the clipped interval; ``nodes`` is its quality knob (media::SpotLight::nodes,
                Gauss–Legendre nodes; None keeps the C++ default, see spot.h for the error).
     cos_outer ∈ [1e-4, 1) and power ≥ 0 broadcast over the batch like the other arguments
-    (see inscatter_point).  method="lut" uses (and caches) a 3-layer table for "fixed";
+    (see inscatter_point, also for min_distance and t_min).  method="lut" uses (and caches) a 3-layer table for "fixed";
     method="reference" integrates the clipped segment adaptively in double.
     """
     if not isinstance(falloff, str):

@@ -22,11 +22,13 @@ void check_finite3(const char* field, py::ssize_t i, const glm::dvec3& v) {
   }
 }
 
+// v/|v| with the length scaled (kernels::scaled_normalize): a direction of length 1e160 or 1e-160
+// is the same direction as its unit vector, not an overflowed or underflowed 0.
 glm::dvec3 unit(const char* field, py::ssize_t i, const glm::dvec3& v) {
   check_finite3(field, i, v);
-  const double l = glm::length(v);
+  const double l = media::kernels::scaled_length(v);
   if (!(l > 0.0)) media::fail(at(field, i), l, "must be a non-zero vector (length shown)");
-  return v / l;
+  return media::kernels::scaled_normalize(v);
 }
 
 // 0 ≤ t_a ≤ t_b; t_b = ∞ needs every σ_t > 0.
@@ -97,6 +99,7 @@ void bind_inscatter(py::module_& m) {
         "Flat batch of media::inscatter_directional (use polyvol.inscatter_directional).");
 
   m.def("_spot_default_quality", [] { return media::SpotLight{}.nodes; });
+  m.def("_default_min_distance", [] { return media::PointLight{}.min_distance; });
 
   m.def("_point_batch",
         [](const media::Medium* md, const media::MediumLut* lut, const darray& origin, const darray& dir,
@@ -107,7 +110,7 @@ void bind_inscatter(py::module_& m) {
           require_size(light, n, 3, "light_pos");
           require_size(intensity, n, 3, "intensity");
           require_size(t_a, n, 1, "t_min");
-          media::require_positive("min_distance", min_distance);
+          media::require_nonnegative("min_distance", min_distance);
           const media::Medium& med = pick_medium(md, lut);
           const media::Rgb st = med.sigma_t();
           py::array_t<double> out(std::vector<py::ssize_t>{n, 3});

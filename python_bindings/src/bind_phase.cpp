@@ -24,7 +24,7 @@ inline double check_u(double u, const char* field = "u") {
 }
 inline void check_phase(media::PhaseType t, const char* name, double g, double alpha, double d) {
   const bool ok_g = g > -1.0 && g < 1.0;
-  const bool ok = t == media::PhaseType::draine ? ok_g && alpha >= 0.0 && std::isfinite(alpha)
+  const bool ok = t == media::PhaseType::draine ? ok_g && alpha >= 0.0 && alpha <= media::kMaxCoefficient
                   : t == media::PhaseType::jendersie_deon ? d > 0.0 && d <= 50.0
                                                            : ok_g;
   if (!ok) media::PhaseFunction::make(t, g, alpha, d).validate(name);

@@ -3,7 +3,7 @@
 // maps are in kernels/point_light.h).
 //
 // For the ray x(t) = o + t v and a light at P (closest approach t0, distance h from the line,
-// clamped to h ≥ min_distance), the in-scatter of channel c over [t_a, t_b] is
+// clamped by kernels::light_distance_clamp), the in-scatter of channel c over [t_a, t_b] is
 //   L_c = (I_c/h) [S_a − S_b],   S_e = E_e F(u, y_e) Σ_i σ_s,i,c R_i(x_e, z_e),
 //   E_e = e^{−σ_t,c (t_e + r_e)},  u = σ_t,c h,  x_e = x(y_e),  z_e = z(u, y_e).
 // E carries the exponents combined analytically (e^{−σ_t t0} e^{−u y} = e^{−σ_t (t + r)}): no
@@ -38,7 +38,7 @@
 MEDIA_BEGIN_KERNELS
 
 // Per-ray geometry of the segment [t_a, t_b] (t_b = ∞ when b_inf; then y_b, path_b, dy are 0 and
-// unused).  h is clamped to ≥ min_distance; y_e = (δ_e + r_e)/h (kernels::point_y),
+// unused).  h is clamped by light_distance_clamp (kernels/point_light.h); r_e = scaled_hypot; y_e = (δ_e + r_e)/h (kernels::point_y),
 // path_e = t_e + r_e (the light's path length to the eye via x(t_e)), and dy = y_b − y_a formed
 // without cancellation: since r_b − r_a = (δ_b − δ_a)(δ_a + δ_b)/(r_a + r_b),
 //   y_b − y_a = (t_b − t_a)(1 + (δ_a + δ_b)/(r_a + r_b))/h = (t_b − t_a)(y_a + y_b)/(r_a + r_b),
@@ -50,9 +50,9 @@ MEDIA_KERNEL void point_segment_geometry(MEDIA_VEC3 o, MEDIA_VEC3 v, MEDIA_VEC3 
                                          MEDIA_OUT(Real) path_a, MEDIA_OUT(Real) path_b, MEDIA_OUT(Real) dy) {
   Real t0 = Real(0);
   point_light_geometry(o, v, light, t0, h);
-  h = max(h, min_distance);
+  h = light_distance_clamp(h, scaled_length(light - o), min_distance);
   Real da = t_a - t0;
-  Real ra = sqrt(h * h + da * da);
+  Real ra = scaled_hypot(da, h);
   y_a = point_y(da, ra, h);
   path_a = t_a + ra;
   y_b = Real(0);
@@ -60,7 +60,7 @@ MEDIA_KERNEL void point_segment_geometry(MEDIA_VEC3 o, MEDIA_VEC3 v, MEDIA_VEC3 
   dy = Real(0);
   if (!b_inf) {
     Real db = t_b - t0;
-    Real rb = sqrt(h * h + db * db);
+    Real rb = scaled_hypot(db, h);
     y_b = point_y(db, rb, h);
     path_b = t_b + rb;
     dy = (t_b - t_a) * ((y_a + y_b) / (ra + rb));

@@ -46,12 +46,27 @@
 MEDIA_BEGIN_KERNELS
 
 // t0 and h of a light P for the ray (o, v).  h from the cross product (no cancellation for rays
-// passing close to the light, unlike √(|P − o|² − t0²)).
+// passing close to the light, unlike √(|P − o|² − t0²)), its length scaled (no overflow).
 MEDIA_KERNEL void point_light_geometry(MEDIA_VEC3 o, MEDIA_VEC3 v, MEDIA_VEC3 light,
                                        MEDIA_OUT(Real) t0, MEDIA_OUT(Real) h) {
   MEDIA_VEC3 d = light - o;
   t0 = dot(d, v);
-  h = length(cross(d, v));
+  h = scaled_length(cross(d, v));
+}
+
+// The clamp of the ray–light distance h, the one rule of every point and spot path (C++, GLSL):
+//   h_eff = max(h, min_distance, κ |P − o|),   κ = MEDIA_RELATIVE_MIN_DISTANCE = 1e-6.
+// The in-scatter of a ray passing a point light at distance h grows like π/h, and diverges for a
+// ray through it; some clamp is needed.  A fixed length is wrong in some unit (1e-3 is a metre in
+// a scene modelled in kilometres, where rays 3 cm from the light came out 33x too dark); the
+// relative term is unit-free — rays within 1 µrad of the light as seen from the ray's origin, far
+// inside any pixel (a 4K frame at 60° has 2.7e-4 rad pixels, so the clamp changes a pixel's
+// average by < 1 %) and just above what fp32 can resolve of h anyway (h from cross(P − o, v)
+// carries ≈ 2e-7 |P − o| of rounding in float).  min_distance (≥ 0, default 0) is an absolute
+// floor on top, for rays starting at the light (|P − o| = 0, where only it keeps h_eff > 0).
+#define MEDIA_RELATIVE_MIN_DISTANCE 1e-6
+MEDIA_KERNEL Real light_distance_clamp(Real h, Real light_distance, Real min_distance) {
+  return max(h, max(min_distance, Real(MEDIA_RELATIVE_MIN_DISTANCE) * light_distance));
 }
 
 // y = (δ + r)/h, evaluated without cancellation for δ < 0 as h/(r − δ) (since (r + δ)(r − δ) = h²).
@@ -66,9 +81,12 @@ MEDIA_KERNEL Real point_lut_x_from_y(Real y, Real w, Real wb) {
   Real lb = media_log1p(Real(1) / wb);
   return (media_log1p(q / w) - media_log1p(p / wb) + lb) / (media_log1p(Real(1) / w) + lb);
 }
+// z = s/(1 + s), s = √(u (w + y)), formed from √u √(w + y) and, for s > 1, as 1/(1 + 1/s), so
+// that nothing overflows: z → 1 where u (w + y) exceeds the floating-point range (an optically
+// thick ray; s/(1 + s) would be ∞/∞).
 MEDIA_KERNEL Real point_lut_z_from_uy(Real u, Real y, Real w) {
-  Real s = sqrt(u * (w + y));
-  return s / (Real(1) + s);
+  Real s = sqrt(u) * sqrt(w + y);
+  return s > Real(1) ? Real(1) / (Real(1) + Real(1) / s) : s / (Real(1) + s);
 }
 MEDIA_KERNEL Real point_lut_u_from_zy(Real z, Real y, Real w) {
   Real s = z / (Real(1) - z);

@@ -108,4 +108,28 @@ float media_exprel_low(float x) {
 }
 #endif
 
+// Lengths and unit vectors of user vectors without overflow or underflow: the components are
+// scaled by the largest magnitude m first, so |v| = m |v/m| is finite for every finite v (the
+// plain √(x² + y² + z²) overflows from |v| ≈ 1.3e154 in double, 1.8e19 in float, and underflows
+// below 1e-154 / 1e-19).  scaled_normalize returns 0 for the zero vector (callers refuse it:
+// scaled_length(v) > 0 is the test).  One definition for C++ (any Real) and GLSL.
+MEDIA_BEGIN_KERNELS
+MEDIA_KERNEL Real scaled_length(MEDIA_VEC3 v) {
+  Real m = max(abs(v.x), max(abs(v.y), abs(v.z)));
+  return m > Real(0) ? m * length(v / m) : m;
+}
+MEDIA_KERNEL MEDIA_VEC3 scaled_normalize(MEDIA_VEC3 v) {
+  Real m = max(abs(v.x), max(abs(v.y), abs(v.z)));
+  return m > Real(0) ? normalize(v / m) : v * Real(0);
+}
+// √(a² + b²) with the same scaling (the distance of a point at offset a along a ray passing at b).
+MEDIA_KERNEL Real scaled_hypot(Real a, Real b) {
+  Real m = max(abs(a), abs(b));
+  if (!(m > Real(0))) return abs(a) + abs(b);
+  Real x = a / m;
+  Real y = b / m;
+  return m * sqrt(x * x + y * y);
+}
+MEDIA_END_KERNELS
+
 #endif  // MEDIA_KERNELS_PRELUDE_H

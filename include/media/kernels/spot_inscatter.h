@@ -95,9 +95,10 @@ MEDIA_KERNEL int spot_custom_interval(Real delta_a, Real delta_b, Real dt, bool 
   if (u > Real(0)) cap = min(cap, log(exp(min(z_a, Real(60))) + Real(27.6) / u) - z_a);
   Real dz = cap;
   if (!b_infinite) {
-    Real ra = sqrt(h * h + delta_a * delta_a), rb = sqrt(h * h + delta_b * delta_b);
-    Real q = (delta_b * ra - delta_a * rb) / (h * h);
-    if (delta_a * delta_b > Real(0)) q = dt * (delta_a + delta_b) / (delta_b * ra + delta_a * rb);
+    // r_e/h (scaled_hypot: no overflow of h² for any finite h), so q is formed without h².
+    Real ra = scaled_hypot(delta_a, h) / h, rb = scaled_hypot(delta_b, h) / h;
+    Real q = (delta_b * ra - delta_a * rb) / h;
+    if (delta_a * delta_b > Real(0)) q = dt * (delta_a + delta_b) / (h * (delta_b * ra + delta_a * rb));
     dz = min(spot_asinh(q), cap);
   }
   dz = max(dz, Real(0));

@@ -61,12 +61,12 @@ LightTableShape light_table_shape() {
 }
 
 // Omni or spot without falloff over [t_a, t_b] through the table: PointLightTable::lookup_segment
-// with h clamped to min_distance (and, inside, to the table's h_min).
+// with h clamped by light_distance_clamp (and, inside, to the table's h_min).
 vec3 table_segment(vec3 v, float t_a, float t_b) {
   if (!(t_b > t_a)) return vec3(0.0);
   float t0, h;
   point_light_geometry(vec3(0.0), v, light.position.xyz, t0, h);
-  h = max(h, light.position.w);
+  h = light_distance_clamp(h, scaled_length(light.position.xyz), light.position.w);
   return light.intensity.rgb * light_table_segment(light_table_shape(), h, t0, t_a, t_b, true);
 }
 
