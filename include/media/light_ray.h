@@ -40,6 +40,22 @@ inline double clamped_light_distance(double h, const glm::dvec3& position, const
   return he;
 }
 
+// The arguments of PointLightTable::lookup_segment: intensity and h finite and ≥ 0, t0 and t_begin
+// finite, t_end ≥ t_begin (+∞ allowed: the table's range bounds the lit part).
+inline void validate_table_segment(const Rgb& intensity, double h, double t0, double t_begin, double t_end) {
+  for (int c = 0; c < 3; ++c) require_nonnegative("intensity", intensity[c]);
+  require_nonnegative("h", h);
+  require_finite("t0", t0);
+  require_finite("t_begin", t_begin);
+  if (!(t_end >= t_begin)) fail("t_end", t_end, "must be >= t_begin = " + format_value(t_begin));
+}
+
+// I_c · L_c per channel, refused naming `field` where a product overflows (checked_product).
+inline Rgb times_intensity(std::string_view field, const Rgb& intensity, const Rgb& per_unit) {
+  return {checked_product(field, intensity.r, per_unit.r), checked_product(field, intensity.g, per_unit.g),
+          checked_product(field, intensity.b, per_unit.b)};
+}
+
 }  // namespace media
 
 #endif  // MEDIA_LIGHT_RAY_H

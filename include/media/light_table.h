@@ -139,10 +139,11 @@ enum class LightTableFilter {
 
 class PointLightTable {
  public:
+  // The lit region is cut at 1e100 world units (farther than anything of any scene): the build
+  // squares distances, and a polynomial's cut-off 2k/(B + …) for a tiny B can be ~1e300.
   static constexpr double kMaxRange = 1e100;
   // range: the light's range R (> 0).  Must be finite, except for the polynomial model with
   // B or C > 0, whose range is at most its cut-off radius r0 (range >= r0, +∞ included, selects r0).
-  // Ranges (and cut-offs) beyond kMaxRange are cut to it.
   PointLightTable(const Medium& medium, const Attenuation& attenuation, double range,
                   PointLightTableOptions options = {})
       : att_(attenuation), medium_(medium) {
@@ -157,10 +158,7 @@ class PointLightTable {
     // lookups are clipped to the range.
     root_ = range >= r0 * (1.0 - 1e-3);
     R_ = root_ ? r0 : range;
-    // At most kMaxRange = 1e100 world units (the build squares distances and multiplies them by
-    // σ_t ≤ 3e30; a polynomial's cut-off 2k/(B + …) for a tiny B can exceed the double range's
-    // square root): nothing of any scene lies farther, so the lit region is cut there.
-    if (R_ > kMaxRange) root_ = false, R_ = kMaxRange;
+    if (R_ > kMaxRange) root_ = false, R_ = kMaxRange;  // (see kMaxRange)
     R_user_ = std::min(range, R_);
     r0_ = r0;
     if (options.xi_samples < 8) fail("light_table.xi_samples", double(options.xi_samples), "must be >= 8");
@@ -271,22 +269,15 @@ class PointLightTable {
 
   // The same for the segment t ∈ [t_begin, t_end] of a ray whose closest approach to the light is
   // at t0, at distance h (world units; the weights e^{−σ_t t} count from t = 0).
-  // Refuses (ValidationError naming it) a negative or non-finite intensity or h, a non-finite t0
-  // or t_begin, t_end < t_begin (t_end may be +∞: the range bounds the lit part), and an intensity
-  // whose product with the in-scatter overflows.
+  // Arguments checked by validate_table_segment (media/light_ray.h).
   Rgb lookup_segment(const Rgb& intensity, double h, double t0, double t_begin, double t_end,
                      LightTableFilter filter = LightTableFilter::cubic) const {
-    for (int c = 0; c < 3; ++c) require_nonnegative("intensity", intensity[c]);
-    require_nonnegative("h", h);
-    require_finite("t0", t0);
-    require_finite("t_begin", t_begin);
-    if (!(t_end >= t_begin)) fail("t_end", t_end, "must be >= t_begin = " + format_value(t_begin));
+    validate_table_segment(intensity, h, t0, t_begin, t_end);
     // kernels/light_table_lookup.h: the same source as the GPU's lookup (in double here).
     const glm::dvec3 v = kernels::light_table_segment<double>(
         [this](int i) { return data_[std::size_t(i)]; }, shape_, h, t0, t_begin, t_end,
         filter == LightTableFilter::cubic);
-    return Rgb(checked_product("intensity", intensity[0], v[0]), checked_product("intensity", intensity[1], v[1]),
-               checked_product("intensity", intensity[2], v[2]));
+    return times_intensity("intensity", intensity, v);
   }
 
   double range() const { return R_user_; }

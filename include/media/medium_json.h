@@ -5,8 +5,9 @@
 //     "polyvol_medium": 1,                      required, the schema version
 //     "name": "fog",                            optional string
 //     "mode": "physical" | "gameworks",         optional, default "physical"
-//     "absorption": [r, g, b],                  required, 1/length, >= 0
-//     "terms": [                                required array (may be empty)
+//     "absorption": [r, g, b],                  required, 1/length, in [0, 1e30]
+//     "terms": [                                required array (may be empty: a vacuum or
+//                                               a pure absorber); sigma_s in [0, 1e30]
 //       { "type": "isotropic" | "rayleigh" | "mie_hazy" | "mie_murky", "sigma_s": [r, g, b] },
 //       { "type": "henyey_greenstein" | "cornette_shanks", "sigma_s": [...], "g": 0.7 },
 //       { "type": "draine", "sigma_s": [...], "g": 0.6, "alpha": 5 },

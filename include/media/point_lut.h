@@ -71,7 +71,6 @@ struct PointLight {
   }
 };
 
-
 class MediumLut {
  public:
   MediumLut() = default;
@@ -498,15 +497,11 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
   const Medium& m = lut.medium();
   light.validate();
   validate_ray(o, v, t_a, t_b, m.sigma_t());
-  {
-    double t0, h0;  // the degenerate clamp (a ray from the light through it) is refused here
-    kernels::point_light_geometry(o, v, light.position, t0, h0);
-    clamped_light_distance(h0, light.position, o, light.min_distance, "light");
-  }
   const bool b_inf = std::isinf(t_b);
   double h, ya, yb, pa, pb, dy;
   kernels::point_segment_geometry(o, v, light.position, light.min_distance, t_a, b_inf ? 0.0 : t_b, b_inf, h,
                                   ya, yb, pa, pb, dy);
+  if (!(h > 0.0)) clamped_light_distance(h, light.position, o, light.min_distance, "light");  // refuses it
   const double wp = lut.peak_width(), wb = lut.back_peak_width();
   const double xa = kernels::point_lut_x_from_y(ya, wp, wb);
   const double xb = b_inf ? 1.0 : kernels::point_lut_x_from_y(yb, wp, wb);

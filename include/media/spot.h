@@ -18,6 +18,18 @@
 //                        Measured in tests/spot_test.cpp: ≤ 3.3e-7 relative at 17 nodes for
 //                        N = 0…8.
 //
+// Other renderers' conventions.  Blender Cycles 3.4's spot lamp emits I cos φ inside the cone —
+// neither of these falloffs, but their combination with the same I:
+//   L_cycles = cos θ_o L_none + (1 − cos θ_o) L_fixed,
+// since cos θ_o + (1 − cos θ_o) (cos φ − cos θ_o)/(1 − cos θ_o) = cos φ (tests/input_domain_test.cpp
+// checks it against a direct quadrature of I cos φ; an outside comparison with Cycles reproduced
+// it exactly).
+//
+// The h clamp: h_eff = max(h, min_distance, 1e-6 |P − o|) (kernels::light_distance_clamp; the
+// default min_distance is 0).  t_a restricts only the lit part of the ray: the extinction
+// e^{−σ_t (t + r)} still counts from the origin (t = 0); for an eye outside the medium pass the
+// entry point as the origin.
+//
 // Attenuation models other than inverse-square (SpotLight::attenuation, media/attenuation.h) and
 // a finite range (SpotLight::range, the lit region r ≤ range: what a PointLightTable spans):
 //   none                 a PointLightTable's lookups at the clipped ends — inscatter_spot(table, …)

@@ -89,7 +89,7 @@ void bind_medium(py::module_& m) {
              t.phase = phase_from_kwargs(kind, kw, "term");
              t.sigma_s = to_rgb(sigma_s, "term.sigma_s");
              static const char* ch[3] = {"r", "g", "b"};
-             for (int c = 0; c < 3; ++c) media::require_nonnegative(std::string("term.sigma_s.") + ch[c], t.sigma_s[c]);
+             for (int c = 0; c < 3; ++c) media::require_coefficient(std::string("term.sigma_s.") + ch[c], t.sigma_s[c]);
              return t;
            }),
            py::arg("kind"), py::arg("sigma_s"))

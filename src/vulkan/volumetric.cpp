@@ -1625,8 +1625,8 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
   glm::dmat4 face_proj[6];
   if (light.type == LightType::directional) {
     const glm::dvec3 l(light.direction);
-    if (!(glm::length(l) > 0.0)) return invalid("light.direction", "must be non-zero");
-    const glm::dvec3 ln = glm::normalize(l);
+    if (!(kernels::scaled_length(l) > 0.0)) return invalid("light.direction", "must be finite and non-zero");
+    const glm::dvec3 ln = kernels::scaled_normalize(l);
     lb.params = glm::ivec4(MEDIA_VOLUME_LIGHT_DIRECTIONAL, 0, 1, 0);
     lb.axis = glm::vec4(glm::vec3(ln), 0.0f);
     face_proj[0] = glm::dmat4(shadow.light_view_proj);
@@ -1668,7 +1668,7 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
       if (!(light.cos_outer >= 1e-4f && light.cos_outer < 1.0f)) {
         return invalid("light.cos_outer", std::to_string(light.cos_outer) + " must lie in [1e-4, 1)");
       }
-      if (!(glm::length(light.direction) > 0.0f)) return invalid("light.direction", "must be non-zero");
+      if (!(kernels::scaled_length(glm::dvec3(light.direction)) > 0.0)) return invalid("light.direction", "must be finite and non-zero");
       if (light.falloff == SpotFalloff::custom && !(light.power >= 0.0f && std::isfinite(light.power))) {
         return invalid("light.power", "must be finite and >= 0");
       }
@@ -1678,7 +1678,7 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
       if (light.falloff == SpotFalloff::fixed && m.medium->table_layers < 3 && !light.attenuation_table) {
         return invalid("light.falloff", "fixed needs a 3-layer table (LutOptions::spot_layers)");
       }
-      const glm::dvec3 ax = glm::normalize(glm::dvec3(light.direction));
+      const glm::dvec3 ax = kernels::scaled_normalize(glm::dvec3(light.direction));
       const double co = light.cos_outer;
       lb.axis = glm::vec4(glm::vec3(ax), float(co));
       lb.intensity.a = float(std::sqrt((1.0 - co) * (1.0 + co)));

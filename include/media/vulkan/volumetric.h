@@ -286,7 +286,9 @@ struct Light {
   // Errors (ErrorCode::invalid_data): "light.attenuation_table" when it is null for another
   // model, was created by another context, or was built for another attenuation or medium.
   std::shared_ptr<DeviceLightTable> attenuation_table;
-  float min_distance = 1e-3f;         // clamp of the ray–light distance h
+  float min_distance = 1e-3f;         // absolute floor of the clamp of the ray–light distance h:
+                                      // h_eff = max(h, min_distance, 1e-6 |P − eye|)
+                                      // (kernels::light_distance_clamp), > 0
 };
 // Light types and shadow maps: directional and spot take a simple map, omni a cube map;
 // directional lights may take a cascaded one instead.
