@@ -216,7 +216,11 @@ TEST(PointLut, RejectsBadInput) {
   LutOptions o;
   o.nx = 4;
   EXPECT_THROW(MediumLut::build(m, o), ValidationError);
-  EXPECT_THROW(MediumLut::build(Medium({}, Rgb(0.1)), LutOptions{}), ValidationError);
+  // A medium without phase terms is valid (a pure absorber): it tabulates to no channels
+  // (tests/input_domain_test.cpp checks its in-scatter is 0); it used to be refused here.
+  o.nx = 16;
+  EXPECT_EQ(MediumLut::build(Medium({}, Rgb(0.1)), o).channels(), 0);
+  o.nx = 4;
   EXPECT_THROW(MediumLut(m, 8, 8, 1, LutPrecision::f32, std::vector<float>(63)), ValidationError);
   std::vector<float> bad(64, 1.0f);
   bad[5] = std::nanf("");

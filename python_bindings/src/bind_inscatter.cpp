@@ -99,7 +99,6 @@ void bind_inscatter(py::module_& m) {
         "Flat batch of media::inscatter_directional (use polyvol.inscatter_directional).");
 
   m.def("_spot_default_quality", [] { return media::SpotLight{}.nodes; });
-  m.def("_default_min_distance", [] { return media::PointLight{}.min_distance; });
 
   m.def("_point_batch",
         [](const media::Medium* md, const media::MediumLut* lut, const darray& origin, const darray& dir,

@@ -81,8 +81,12 @@ def test_errors(tiny, tmp_path):
         polyvol.lut.build(tiny.medium, (4, 16))
     with pytest.raises(ValueError, match="precision"):
         polyvol.lut.build(tiny.medium, (16, 16), "f64")
-    with pytest.raises(ValueError, match="at least one phase term"):
-        polyvol.lut.build(polyvol.Medium([], 0.1), (16, 16))
+    # A medium without phase terms (a vacuum, a pure absorber) tabulates to a table of no
+    # channels (its in-scatter is 0; it used to be refused); a file of no channels is refused.
+    empty = polyvol.lut.build(polyvol.Medium([], 0.1), (16, 16))
+    assert empty.channels == 0
+    with pytest.raises(ValueError, match="empty table"):
+        polyvol.lut.save(empty, tmp_path / "empty.exr")
     with pytest.raises(TypeError):
         polyvol.lut.build(tiny.medium, 16)
     with pytest.raises(ValueError, match="layer"):
