@@ -14,18 +14,15 @@
 namespace media {
 
 // The ray arguments of the point and spot entry points: origin finite, dir a unit vector (|dir|
-// within 1e-6 of 1, measured with kernels::scaled_length), 0 ≤ t_a ≤ t_b, t_a finite, t_b = +∞
-// only where every σ_t > 0.  ValidationError "origin", "dir", "t_a" or "t_b".
-inline void validate_ray(const glm::dvec3& origin, const glm::dvec3& dir, double t_a, double t_b, const Rgb& sigma_t) {
+// within 1e-6 of 1, measured with kernels::scaled_length), 0 ≤ t_a ≤ t_b, t_a finite (t_b = +∞ is
+// fine in any medium: the 1/r² tail converges).  ValidationError "origin", "dir", "t_a" or "t_b".
+inline void validate_ray(const glm::dvec3& origin, const glm::dvec3& dir, double t_a, double t_b) {
   require_finite_vec3("origin", origin);
   require_finite_vec3("dir", dir);
   const double l = kernels::scaled_length(dir);
   if (!(std::abs(l - 1.0) <= 1e-6)) fail("dir.length", l, "must be a unit vector");
   require_nonnegative("t_a", t_a);
   if (!(t_b >= t_a)) fail("t_b", t_b, "must be >= t_a = " + format_value(t_a));
-  if (std::isinf(t_b) && !(sigma_t.r > 0.0 && sigma_t.g > 0.0 && sigma_t.b > 0.0)) {
-    fail("t_b", t_b, "may be infinite only when every sigma_t > 0");
-  }
 }
 
 // h_eff of a light at `position` for the ray (o, v) (kernels::light_distance_clamp), refused

@@ -260,7 +260,7 @@ class PointLightTable {
   Rgb lookup_inscatter(const Rgb& intensity, const glm::dvec3& origin, const glm::dvec3& dir,
                        const glm::dvec3& light_pos, double t_max,
                        LightTableFilter filter = LightTableFilter::cubic) const {
-    validate_ray(origin, dir, 0.0, t_max, Rgb(1.0));  // t_max = +∞ is fine: the range bounds it
+    validate_ray(origin, dir, 0.0, t_max);  // t_max = +∞ is fine: the range bounds it
     require_finite_vec3("light_pos", light_pos);
     double t0, h;
     kernels::point_light_geometry(origin, dir, light_pos, t0, h);

@@ -168,8 +168,8 @@ Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& light, 
                                       glm::dvec3 dir, double t_a, double t_b);
 
 // The point-light in-scatter from the table (two lookups per channel, or the direct path where
-// the difference is ill-conditioned; see above).  dir must be unit; 0 ≤ t_a ≤ t_b (t_b may be ∞
-// if every σ_t > 0).
+// the difference is ill-conditioned; see above).  dir must be unit; 0 ≤ t_a ≤ t_b (t_b may be ∞;
+// validate_ray, media/light_ray.h).
 Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::dvec3 origin, glm::dvec3 dir,
                     double t_a, double t_b);
 
@@ -438,7 +438,7 @@ inline Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& 
                                              glm::dvec3 v, double t_a, double t_b) {
   light.validate();
   const Rgb st = m.sigma_t();
-  validate_ray(o, v, t_a, t_b, st);
+  validate_ray(o, v, t_a, t_b);
   double t0, h;
   kernels::point_light_geometry(o, v, light.position, t0, h);
   h = clamped_light_distance(h, light.position, o, light.min_distance, "light");
@@ -496,7 +496,7 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
   // the medium's Σσ_s,i p_i for the direct path) are supplied here.
   const Medium& m = lut.medium();
   light.validate();
-  validate_ray(o, v, t_a, t_b, m.sigma_t());
+  validate_ray(o, v, t_a, t_b);
   const bool b_inf = std::isinf(t_b);
   double h, ya, yb, pa, pb, dy;
   kernels::point_segment_geometry(o, v, light.position, light.min_distance, t_a, b_inf ? 0.0 : t_b, b_inf, h,

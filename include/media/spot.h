@@ -189,7 +189,7 @@ inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, 
 inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s, glm::dvec3 o, glm::dvec3 v,
                                             double t_a, double t_b) {
   s.validate();
-  validate_ray(o, v, t_a, t_b, m.sigma_t());
+  validate_ray(o, v, t_a, t_b);
   double c0, c1;
   if (!kernels::clip_segment_to_cone(o, v, t_a, t_b, s.position, s.axis, s.cos_outer, c0, c1) || !(c1 > c0)) {
     return Rgb(0.0);
@@ -253,7 +253,7 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
 inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double c0,
                                          double c1) {
   s.validate();
-  validate_ray(o, v, c0, c1, m.sigma_t());
+  validate_ray(o, v, c0, c1);
   const detail::SpotFrame fr = detail::spot_frame(s, o, v);
   const double h = fr.h;
   if (!s.plain()) {
@@ -300,7 +300,7 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
 inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double t_a,
                           double t_b) {
   s.validate();
-  validate_ray(o, v, t_a, t_b, lut.medium().sigma_t());
+  validate_ray(o, v, t_a, t_b);
   double c0, c1;
   if (!kernels::clip_segment_to_cone(o, v, t_a, t_b, s.position, s.axis, s.cos_outer, c0, c1) || !(c1 > c0)) {
     return Rgb(0.0);
@@ -380,7 +380,7 @@ inline Rgb inscatter_spot(const PointLightTable& table, const SpotLight& s_in, g
   SpotLight s = s_in;
   s.range = table.range();
   s.validate();
-  validate_ray(o, v, t_a, t_b, table.medium().sigma_t());
+  validate_ray(o, v, t_a, t_b);
   const Attenuation& ta = table.attenuation();
   if (ta.kind != s.attenuation.kind || ta.A != s.attenuation.A || ta.B != s.attenuation.B || ta.C != s.attenuation.C ||
       ta.D != s.attenuation.D) {
