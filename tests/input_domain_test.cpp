@@ -230,6 +230,7 @@ TEST(InputDomain, SpotFalloffsAndTheCosineSpotOfCycles) {
   ASSERT_GT(cos_phi(t_in), s.cos_outer);
   const double c0 = cos_phi(0.0) >= s.cos_outer ? 0.0 : edge(t_in, 0.0);
   const double c1 = cos_phi(t_b) >= s.cos_outer ? t_b : edge(t_in, t_b);
+  ASSERT_TRUE(c0 < 3.5 && c1 > 4.5) << c0 << " " << c1;  // the breakpoints below lie inside
   const Rgb st = m.sigma_t();
   auto f = [&](double t) {
     const glm::dvec3 d = o + t * v - s.position;
@@ -237,7 +238,7 @@ TEST(InputDomain, SpotFalloffsAndTheCosineSpotOfCycles) {
     return cos_phi(t) * m.sigma_s_phase(-glm::dot(d, v) / r)[1] * std::exp(-st[1] * (t + r)) / r2;
   };
   double want = 0.0;
-  const double cuts[] = {c0, 3.0, 4.0, 5.0, c1};
+  const double cuts[] = {c0, 3.5, 4.0, 4.5, c1};  // around the closest approach (t ≈ 4)
   for (int i = 0; i + 1 < 5; ++i) want += quad::gauss_kronrod(f, cuts[i], cuts[i + 1], 1e-13, 1e-300, 4000).value;
   s.falloff = SpotFalloff::none;
   const double none = compute_spot_inscatter_reference(m, s, o, v, 0.0, t_b).g;
