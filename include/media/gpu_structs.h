@@ -82,7 +82,8 @@ MEDIA_GPU_STRUCT(GpuMedium) {
   MEDIA_GPU_VEC4 term_params[MEDIA_GPU_MAX_TERMS];   // per type, see MEDIA_GPU_PHASE_*
 };
 
-// A point light of radiant intensity I (per channel), h clamped to ≥ min_distance.
+// A point light of radiant intensity I (per channel), h clamped by kernels::light_distance_clamp
+// (≥ min_distance and ≥ 1e-6 of the light's distance from the ray origin).
 MEDIA_GPU_STRUCT(GpuPointLight) {
   MEDIA_GPU_VEC4 position;   // xyz: world position; w: min_distance
   MEDIA_GPU_VEC4 intensity;  // rgb: I; a: 0
