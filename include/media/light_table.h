@@ -119,6 +119,7 @@
 #include "gpu_structs.h"
 #include "kernels/light_table_lookup.h"
 #include "kernels/point_light.h"
+#include "light_ray.h"
 #include "medium.h"
 #include "memory_limit.h"
 #include "quadrature.h"
@@ -140,6 +141,9 @@ enum class LightTableFilter {
 
 class PointLightTable {
  public:
+  // The lit region is cut at 1e100 world units (farther than anything of any scene): the build
+  // squares distances, and a polynomial's cut-off 2k/(B + …) for a tiny B can be ~1e300.
+  static constexpr double kMaxRange = 1e100;
   // range: the light's range R (> 0).  Must be finite, except for the polynomial model with
   // B or C > 0, whose range is at most its cut-off radius r0 (range >= r0, +∞ included, selects r0);
   // the radius the table spans must be < 1e150.  A table whose storage would exceed half the
@@ -158,6 +162,7 @@ class PointLightTable {
     // lookups are clipped to the range.
     root_ = range >= r0 * (1.0 - 1e-3);
     R_ = root_ ? r0 : range;
+    if (R_ > kMaxRange) root_ = false, R_ = kMaxRange;  // (see kMaxRange)
     R_user_ = std::min(range, R_);
     r0_ = r0;
     if (options.xi_samples < 8) fail("light_table.xi_samples", double(options.xi_samples), "must be >= 8");
@@ -265,21 +270,24 @@ class PointLightTable {
   Rgb lookup_inscatter(const Rgb& intensity, const glm::dvec3& origin, const glm::dvec3& dir,
                        const glm::dvec3& light_pos, double t_max,
                        LightTableFilter filter = LightTableFilter::cubic) const {
-    MEDIA_ASSERT(std::abs(glm::dot(dir, dir) - 1.0) < 1e-9);
-    double t0, h;  // h as a scaled norm: no overflow of the squares far from the light
+    validate_ray(origin, dir, 0.0, t_max);  // t_max = +∞ is fine: the range bounds it
+    require_finite_vec3("light_pos", light_pos);
+    double t0, h;
     kernels::point_light_geometry(origin, dir, light_pos, t0, h);
     return lookup_segment(intensity, h, t0, 0.0, t_max, filter);
   }
 
   // The same for the segment t ∈ [t_begin, t_end] of a ray whose closest approach to the light is
   // at t0, at distance h (world units; the weights e^{−σ_t t} count from t = 0).
+  // Arguments checked by validate_table_segment (media/light_ray.h).
   Rgb lookup_segment(const Rgb& intensity, double h, double t0, double t_begin, double t_end,
                      LightTableFilter filter = LightTableFilter::cubic) const {
+    validate_table_segment(intensity, h, t0, t_begin, t_end);
     // kernels/light_table_lookup.h: the same source as the GPU's lookup (in double here).
     const glm::dvec3 v = kernels::light_table_segment<double>(
         [this](int i) { return data_[std::size_t(i)]; }, shape_, h, t0, t_begin, t_end,
         filter == LightTableFilter::cubic);
-    return Rgb(intensity[0] * v[0], intensity[1] * v[1], intensity[2] * v[2]);
+    return times_intensity("intensity", intensity, v);
   }
 
   double range() const { return R_user_; }

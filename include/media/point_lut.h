@@ -33,6 +33,7 @@
 #include "kernels/point_inscatter.h"
 #include "kernels/point_light.h"
 #include "kernels/transmittance.h"
+#include "light_ray.h"
 #include "medium.h"
 #include "memory_limit.h"
 #include "parallel.h"
@@ -68,15 +69,27 @@ struct LutOptions {
 
 struct PointLight {
   glm::dvec3 position{0.0};
-  Rgb intensity{1.0};         // radiant intensity I per channel [W/sr or any radiometric unit]
-  double min_distance = 1e-3;  // h is clamped to ≥ this (a ray through the light diverges)
+  Rgb intensity{1.0};  // radiant intensity I per channel [W/sr or any radiometric unit], ≥ 0
+  // The absolute floor of the clamp of the ray–light distance h (a ray through the light
+  // diverges): h_eff = max(h, min_distance, 1e-6 |P − o|) — kernels::light_distance_clamp, whose
+  // comment says why.  The default 0 leaves only the unit-free relative clamp (rays within 1 µrad
+  // of the light seen from the ray's origin); set it for a ray that starts at the light.
+  double min_distance = 0.0;
+
+  // Throws ValidationError naming `field`.position / .intensity / .min_distance.
+  void validate(std::string_view field = "light") const {
+    const std::string f(field);
+    require_finite_vec3(f + ".position", position);
+    for (int c = 0; c < 3; ++c) require_nonnegative(f + ".intensity", intensity[c]);
+    require_nonnegative(f + ".min_distance", min_distance);
+  }
 };
 
 class MediumLut {
  public:
   MediumLut() = default;
   // Builds the table for `medium` (physical or GameWorks phases alike: the table integrates the
-  // medium's own p_i).  Throws ValidationError for what check_build refuses (before any work), and
+  // medium's own p_i; a medium without phase terms gives a table of no channels).  Throws ValidationError for what check_build refuses (before any work), and
   // whatever options.progress throws, or Cancelled.
   static MediumLut build(const Medium& medium, const LutOptions& options = {});
   // The limits above for this medium and these options, without any work: ValidationError naming
@@ -97,8 +110,10 @@ class MediumLut {
   // The GPU layout (one definition for the renderer, the GPU tests and media::shadergen): a
   // sampler2DArray of RGBA texels where four phase terms share a texel — term i of table layer l
   // sits in array layer l·rgba_groups() + i/4, component i%4 (unused components 0); the returned
-  // data are [array layer][iz][ix][rgba].
-  int rgba_groups() const { return (channels() + 3) / 4; }
+  // data are [array layer][iz][ix][rgba].  A medium without phase terms (a vacuum, a pure
+  // absorber: channels() = 0, data() empty, every in-scatter 0) still packs one zero group per
+  // table layer, so that its GPU image has layers.
+  int rgba_groups() const { return std::max(1, (channels() + 3) / 4); }
   int rgba_array_layers() const { return layers_ * rgba_groups(); }
   std::vector<float> pack_rgba() const {
     const std::size_t nx = std::size_t(nx_), nz = std::size_t(nz_), groups = std::size_t(rgba_groups());
@@ -168,6 +183,12 @@ void compute_point_tails(const Medium& m, int layers, double u, double y, double
 
 // The point-light in-scatter over [t_a, t_b] by adaptive Gauss–Kronrod in t, in double (arguments
 // as inscatter_point's; its integrand underflows to 0 where σ_s/r² does, ~1e154 units away).
+// Both entry points validate the light (PointLight::validate) and the ray (validate_ray), and
+// refuse an intensity whose product with the in-scatter per unit intensity overflows
+// (checked_product, "light.intensity").
+// t_a restricts only the lit part of the ray: the transmittance factors e^{−σ_t (t + r)} still
+// count from the origin (t = 0), so for an eye outside the medium pass the entry point as the
+// origin (o + t_entry v, t measured from there) rather than t_a = t_entry.
 Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& light, glm::dvec3 origin,
                                       glm::dvec3 dir, double t_a, double t_b);
 
@@ -191,41 +212,18 @@ void check_point_segment(const Medium& m, glm::dvec3 light_position, double min_
 
 // ---- implementation -----------------------------------------------------------------------------
 
-namespace detail {
-
-inline void require_finite3(std::string_view field, glm::dvec3 v) {
-  if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z))) {
-    // Appended, not `"(" + std::string&&`: GCC 12 at -O3 reports a false -Wrestrict in libstdc++'s insert.
-    std::string text(1, '(');
-    text += format_value(v.x);
-    text += ", ";
-    text += format_value(v.y);
-    text += ", ";
-    text += format_value(v.z);
-    text += ')';
-    fail(field, text, "must be finite");
-  }
-}
-
-}  // namespace detail
-
 inline void check_point_segment(const Medium& m, glm::dvec3 light_position, double min_distance, glm::dvec3 o,
                                 glm::dvec3 v, double t_a, double t_b) {
-  detail::require_finite3("origin", o);
-  detail::require_finite3("light.position", light_position);
+  validate_ray(o, v, t_a, t_b);
+  require_finite_vec3("light.position", light_position);
   const glm::dvec3 d = light_position - o;
-  detail::require_finite3("light.position - origin", d);
+  require_finite_vec3("light.position - origin", d);
   if (!std::isfinite(kernels::media_length(d))) fail("|light.position - origin|", HUGE_VAL, "must be finite");
-  detail::require_finite3("dir", v);
-  const double len = kernels::media_length(v);
-  if (!(std::abs(len - 1.0) < 1e-6)) fail("dir.length", len, "must be 1 (a unit vector)");
-  if (!(t_a >= 0.0) || !std::isfinite(t_a)) fail("t_a", t_a, "must be finite and >= 0");
-  if (!(t_b >= t_a)) fail("t_b", t_b, "must be >= t_a = " + format_value(t_a));
   const Rgb st = m.sigma_t();
   if (std::isinf(t_b) && !(st.r > 0.0 && st.g > 0.0 && st.b > 0.0)) {
     fail("t_b", t_b, "may be infinite only when every sigma_t > 0");
   }
-  require_positive("light.min_distance", min_distance);
+  require_nonnegative("light.min_distance", min_distance);
 }
 
 namespace detail {
@@ -304,7 +302,7 @@ inline void compute_point_tails(const Medium& m, int layers, double u, double y,
   if (layers != 1 && layers != 3) fail("compute_point_tails.layers", double(layers), "must be 1 or 3");
   const std::vector<PhaseTerm>& terms = m.terms();
   const std::size_t nt = terms.size();
-  if (nt == 0) fail("medium.terms", 0.0, "a table needs at least one phase term");
+  if (nt == 0) return;  // no phase terms: nothing to write
   const PhaseMode mode = m.mode();
   if (layers == 1 && nt == 1) {  // nothing to share: the scalar rule (same bits)
     out[0] = compute_point_tail(terms[0].phase, mode, lut_layer_one, u, y);
@@ -389,7 +387,6 @@ inline void check_lut_shape(int nx, int nz, std::size_t terms) {
   const std::string range = "must lie in [8, " + std::to_string(lut_max_size) + "]";
   if (nx < 8 || nx > lut_max_size) fail("lut.nx", double(nx), range);
   if (nz < 8 || nz > lut_max_size) fail("lut.nz", double(nz), range);
-  if (terms == 0) fail("medium.terms", 0.0, "a table needs at least one phase term");
   if (terms > std::size_t(lut_max_terms)) {
     fail("medium.terms", double(terms), "a table holds at most " + std::to_string(lut_max_terms) + " phase terms");
   }
@@ -517,18 +514,20 @@ inline void MediumLut::sample(int layer, double s, double t, double* out) const 
 
 inline Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& light, glm::dvec3 o,
                                              glm::dvec3 v, double t_a, double t_b) {
+  light.validate();
   check_point_segment(m, light.position, light.min_distance, o, v, t_a, t_b);
+  const Rgb st = m.sigma_t();
   double t0, h;
   kernels::point_light_geometry(o, v, light.position, t0, h);
-  h = std::max(h, light.min_distance);
-  const Rgb st = m.sigma_t();
+  h = clamped_light_distance(h, light.position, o, light.min_distance, "light");
   Rgb out(0.0);
   for (int c = 0; c < 3; ++c) {
+    // Integrated in units of h (r/h = √(1 + (δ/h)²)): no overflow of r² for any finite h.
     auto f = [&](double t) {
       const double dl = t - t0;
-      const double r = kernels::media_hypot(h, dl);  // no overflow of h², δ² (r² may: 1/r² is then 0)
+      const double r = kernels::media_hypot(h, dl), rh = r / h;
       const double e = st[c] > 0.0 ? std::exp(-st[c] * (t + r)) : 1.0;
-      return m.sigma_s_phase(-dl / r)[c] * e / (r * r);
+      return m.sigma_s_phase(-dl / r)[c] * e / (rh * rh);
     };
     // Breakpoints around the closest approach on the scale h (where 1/r² and the phase vary).
     std::vector<double> cuts = {t_a};
@@ -548,7 +547,7 @@ inline Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& 
     for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
       if (cuts[i + 1] > cuts[i]) sum += quad::gauss_kronrod(f, cuts[i], cuts[i + 1], 1e-12, 1e-300, 4000).value;
     }
-    out[c] = light.intensity[c] * sum;
+    out[c] = checked_product("light.intensity", light.intensity[c], sum / h / h);
   }
   return out;
 }
@@ -575,10 +574,12 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
   // The per-segment math is the shader-shared kernels/point_inscatter.h; only the lookups (and
   // the medium's Σσ_s,i p_i for the direct path) are supplied here.
   const Medium& m = lut.medium();
+  light.validate();
   check_point_segment(m, light.position, light.min_distance, o, v, t_a, t_b);
   double h, ya, yb, pa, pb, dy;
   kernels::point_segment_geometry(o, v, light.position, light.min_distance, t_a, std::isinf(t_b) ? 0.0 : t_b,
                                   std::isinf(t_b), h, ya, yb, pa, pb, dy);
+  if (!(h > 0.0)) clamped_light_distance(h, light.position, o, light.min_distance, "light");  // refuses it
   // Ends beyond y = 1e300 (NaN where δ overflowed) are at ξ = π/2 (see the declaration): a start
   // there leaves nothing, an end there is t_b = ∞'s (the sums y_a + y_b stay finite).
   constexpr double y_max = 1e300;
@@ -629,7 +630,7 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
       l = kernels::point_direct_segment(sigma_s_phase, c, u, kernels::point_xi_from_y(ya),
                                         kernels::point_xi_width(ya, yb, dy, b_inf), ea, 8);
     }
-    out[c] = light.intensity[c] * l / h;
+    out[c] = checked_product("light.intensity", light.intensity[c], l / h);
   }
   return out;
 }

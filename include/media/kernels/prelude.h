@@ -121,11 +121,12 @@ float media_exprel_low(float x) {
 }
 #endif
 
-// Scaled norms, one source for C++ and GLSL: √(a² + b²) and |v|.  Where the largest magnitude m
+// Scaled norms, one source for C++ and GLSL: √(a² + b²), |v| and v/|v|.  Where the largest magnitude m
 // lies in (media_square_safe_min, media_square_safe_max) — every scene's scale — the plain formula
 // (so the bits are the plain formula's); outside, the components are divided by m first, so the
 // squares neither overflow (|a| above √max: 1.3e154 in double, 1.8e19 in float) nor underflow
 // (≤ 2.5 ulp more error there: one division per component).  Arguments must be finite.
+// media_normalize returns 0 for the zero vector (callers refuse it: media_length(v) > 0 is the test).
 MEDIA_BEGIN_KERNELS
 MEDIA_KERNEL Real media_hypot(Real a, Real b) {
   Real m = max(abs(a), abs(b));
@@ -141,6 +142,12 @@ MEDIA_KERNEL Real media_length(MEDIA_VEC3 v) {
   if (m == Real(0)) return Real(0);
   MEDIA_VEC3 s = v / m;
   return m * sqrt(dot(s, s));
+}
+MEDIA_KERNEL MEDIA_VEC3 media_normalize(MEDIA_VEC3 v) {
+  Real m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+  if (m > media_square_safe_min(m) && m < media_square_safe_max(m)) return normalize(v);
+  if (m == Real(0)) return v * Real(0);
+  return normalize(v / m);
 }
 MEDIA_END_KERNELS
 
