@@ -186,6 +186,9 @@ if(POLYVOL_PYTHON3)
            COMMAND ${POLYVOL_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check-links.py ${PROJECT_SOURCE_DIR})
 endif()
 
+# The code blocks of the docs (tests/docs/docs.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/docs/docs.cmake)
+
 # Install into a temporary prefix and build a tiny consumer with find_package(polyvol).
 add_test(NAME install_and_consume
          COMMAND ${CMAKE_COMMAND}
@@ -193,6 +196,22 @@ add_test(NAME install_and_consume
                  -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+
+# examples/ built against a temporary install and run (tests/examples/run_examples.cmake).
+if(TARGET polyvol-bake)
+  set(polyvol_examples_python)
+  if(POLYVOL_PYTHON)
+    set(polyvol_examples_python -DPYTHON=${Python_EXECUTABLE})
+  endif()
+  add_test(NAME examples_build_and_run
+           COMMAND ${CMAKE_COMMAND}
+                   -DPOLYVOL_BINARY_DIR=${PROJECT_BINARY_DIR}
+                   -DEXAMPLES_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/examples_work
+                   ${polyvol_examples_python}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_examples.cmake)
+  set_tests_properties(examples_build_and_run PROPERTIES TIMEOUT 300)
+endif()
 
 # The shared precompiled header (polyvol_test_pch, above), now that every target has its definitions.
 foreach(name IN LISTS polyvol_test_targets)

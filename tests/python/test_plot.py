@@ -23,7 +23,7 @@ def test_plots_write_png(tmp_path):
 
 
 def test_make_figures_quick(tmp_path):
-    script = os.path.join(os.path.dirname(__file__), "..", "..", "python_bindings", "examples", "make_figures.py")
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "make_figures.py")
     r = subprocess.run([sys.executable, script, str(tmp_path), "--quick"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     want = {"presets_phase_log.png", "presets_phase_polar.png", "lut_fog.png"}

@@ -7,7 +7,7 @@
                            (water droplets, gamma distribution r_eff = 5 µm, v_eff = 0.1, 550 nm)
   lut_fog.png              the fog preset's point-light table (layer 0)
 
-Usage: PYTHONPATH=build/python /usr/bin/python3 python_bindings/examples/make_figures.py OUT_DIR [--quick]
+Usage: PYTHONPATH=build/python /usr/bin/python3 examples/make_figures.py OUT_DIR [--quick]
 (--quick: smaller Mie grid and table, for tests).
 """
 

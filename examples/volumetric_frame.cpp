@@ -1,0 +1,296 @@
+// One frame of polyvol's Vulkan layer as an engine records it: its own instance and device, a
+// scene depth, one spotlight's shadow map, the four per-frame calls, a read-back written as PNG.
+//   volumetric_frame TABLE.exr OUT.png
+// TABLE.exr is a medium's table baked once by polyvol-bake (the build does it: CMakeLists.txt) and
+// loaded at start-up.  The scene — a floor, a back wall and a plate under the spotlight — is ray
+// cast on the CPU into both depth images, standing in for the engine's depth and shadow passes.
+// Exit status 0 only when every call succeeds, the validation layer (when installed) reports
+// nothing, and the frame is finite with light scattered into it.
+#include <media/vulkan/volumetric.h>
+#include <lut_file.h>  // polyvol::lut: load_lut
+#include <png.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <vector>
+
+namespace vk = media::vk;
+static int validation_messages = 0;
+static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
+                                                 const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
+  std::fprintf(stderr, "validation: %s\n", data->pMessage);
+  ++validation_messages;
+  return VK_FALSE;
+}
+static bool check(bool ok, const char* what) {
+  if (!ok) std::fprintf(stderr, "volumetric_frame: %s failed\n", what);
+  return ok;
+}
+
+// The engine side: device, memory, images, one command buffer.  Objects die with the struct.
+struct Engine {
+  VkInstance instance{};
+  VkDebugUtilsMessengerEXT messenger{};
+  VkPhysicalDevice pd{};
+  VkDevice device{};
+  uint32_t family = 0;
+  VkQueue queue{};
+  VkCommandPool pool{};
+  VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+  VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
+  std::vector<std::function<void()>> destroy;  // in reverse order at exit
+
+  bool init() {
+    uint32_t n = 0;
+    vkEnumerateInstanceLayerProperties(&n, nullptr);
+    std::vector<VkLayerProperties> layers(n);
+    vkEnumerateInstanceLayerProperties(&n, layers.data());
+    bool validation = false;
+    for (const auto& l : layers) validation |= std::strcmp(l.layerName, "VK_LAYER_KHRONOS_validation") == 0;
+    const char* layer = "VK_LAYER_KHRONOS_validation";
+    const char* ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.apiVersion = VK_API_VERSION_1_3;
+    VkInstanceCreateInfo ii{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO, nullptr, 0, &app, validation ? 1u : 0u, &layer,
+                            validation ? 1u : 0u, &ext};
+    if (!check(vkCreateInstance(&ii, nullptr, &instance) == VK_SUCCESS, "vkCreateInstance")) return false;
+    if (validation) {
+      VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+      mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+      mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
+      mi.pfnUserCallback = on_message;
+      auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+          vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
+      if (!check(create && create(instance, &mi, nullptr, &messenger) == VK_SUCCESS, "debug messenger")) return false;
+    }
+    std::printf("validation layer: %s\n", validation ? "on" : "not installed");
+    vkEnumeratePhysicalDevices(instance, &n, nullptr);
+    std::vector<VkPhysicalDevice> pds(n);
+    vkEnumeratePhysicalDevices(instance, &n, pds.data());
+    for (VkPhysicalDevice p : pds) {  // the first Vulkan 1.3 device with a graphics queue
+      VkPhysicalDeviceProperties props;
+      vkGetPhysicalDeviceProperties(p, &props);
+      uint32_t qn = 0;
+      vkGetPhysicalDeviceQueueFamilyProperties(p, &qn, nullptr);
+      std::vector<VkQueueFamilyProperties> q(qn);
+      vkGetPhysicalDeviceQueueFamilyProperties(p, &qn, q.data());
+      for (uint32_t i = 0; i < qn && !pd; ++i)
+        if (props.apiVersion >= VK_API_VERSION_1_3 && (q[i].queueFlags & VK_QUEUE_GRAPHICS_BIT)) pd = p, family = i;
+      if (pd) std::printf("device: %s\n", props.deviceName);
+    }
+    if (!check(pd != VK_NULL_HANDLE, "finding a Vulkan 1.3 device")) return false;
+    // What VolumetricContext needs (ContextCreateInfo::enabled_features says so).
+    f2.features.depthClamp = f2.features.dualSrcBlend = VK_TRUE;
+    f13.dynamicRendering = f13.synchronization2 = VK_TRUE;
+    const float priority = 1.0f;
+    VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO, nullptr, 0, family, 1, &priority};
+    VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f2, 0, 1, &qi};
+    if (!check(vkCreateDevice(pd, &di, nullptr, &device) == VK_SUCCESS, "vkCreateDevice")) return false;
+    vkGetDeviceQueue(device, family, 0, &queue);
+    VkCommandPoolCreateInfo ci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO, nullptr, 0, family};
+    return check(vkCreateCommandPool(device, &ci, nullptr, &pool) == VK_SUCCESS, "vkCreateCommandPool");
+  }
+  ~Engine() {
+    if (device) vkDeviceWaitIdle(device);
+    for (auto it = destroy.rbegin(); it != destroy.rend(); ++it) (*it)();
+    if (pool) vkDestroyCommandPool(device, pool, nullptr);
+    if (device) vkDestroyDevice(device, nullptr);
+    if (messenger)
+      reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+          vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"))(instance, messenger, nullptr);
+    if (instance) vkDestroyInstance(instance, nullptr);
+  }
+  VkDeviceMemory allocate(VkMemoryRequirements r, VkMemoryPropertyFlags want) {
+    VkPhysicalDeviceMemoryProperties mp;
+    vkGetPhysicalDeviceMemoryProperties(pd, &mp);
+    uint32_t type = 0;
+    while (!((r.memoryTypeBits >> type) & 1u) || (mp.memoryTypes[type].propertyFlags & want) != want) ++type;
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO, nullptr, r.size, type};
+    VkDeviceMemory m{};
+    vkAllocateMemory(device, &ai, nullptr, &m);
+    destroy.push_back([this, m] { vkFreeMemory(device, m, nullptr); });
+    return m;
+  }
+  // A host-visible buffer of `bytes`, mapped.
+  std::pair<VkBuffer, void*> buffer(VkDeviceSize bytes, VkBufferUsageFlags usage) {
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO, nullptr, 0, bytes, usage};
+    VkBuffer b{};
+    vkCreateBuffer(device, &bi, nullptr, &b);
+    VkMemoryRequirements r;
+    vkGetBufferMemoryRequirements(device, b, &r);
+    VkDeviceMemory m = allocate(r, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    vkBindBufferMemory(device, b, m, 0);
+    void* p = nullptr;
+    vkMapMemory(device, m, 0, bytes, 0, &p);
+    destroy.push_back([this, b] { vkDestroyBuffer(device, b, nullptr); });
+    return {b, p};
+  }
+  std::pair<VkImage, VkImageView> image(VkFormat format, VkExtent2D e, VkImageUsageFlags usage, VkImageAspectFlags aspect) {
+    VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO, nullptr, 0, VK_IMAGE_TYPE_2D, format, {e.width, e.height, 1},
+                         1, 1, VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_TILING_OPTIMAL, usage};
+    VkImage img{};
+    vkCreateImage(device, &ii, nullptr, &img);
+    VkMemoryRequirements r;
+    vkGetImageMemoryRequirements(device, img, &r);
+    vkBindImageMemory(device, img, allocate(r, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT), 0);
+    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO, nullptr, 0, img, VK_IMAGE_VIEW_TYPE_2D, format,
+                             {}, {aspect, 0, 1, 0, 1}};
+    VkImageView view{};
+    vkCreateImageView(device, &vi, nullptr, &view);
+    destroy.push_back([this, img, view] { vkDestroyImageView(device, view, nullptr), vkDestroyImage(device, img, nullptr); });
+    return {img, view};
+  }
+};
+
+// A layout change ordered against everything before and after it (simple, not fast).
+static void barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to) {
+  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+  b.srcStageMask = b.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  b.srcAccessMask = b.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+  b.oldLayout = from, b.newLayout = to, b.image = image, b.subresourceRange = {aspect, 0, 1, 0, 1};
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  VkDependencyInfo d{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  d.imageMemoryBarrierCount = 1, d.pImageMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cmd, &d);
+}
+
+// The engine's depth pass, by ray casting: Vulkan depth [0, 1] of the nearest of a floor (y = 0),
+// a back wall (z = −40) and a 2 × 2 plate at height 4 under the light; row 0 is NDC y = −1.
+static std::vector<float> depth_pass(const glm::mat4& view_proj, glm::vec3 origin, VkExtent2D e) {
+  const glm::mat4 inv = glm::inverse(view_proj);
+  std::vector<float> depth(std::size_t(e.width) * e.height, 1.0f);
+  for (uint32_t y = 0; y < e.height; ++y)
+    for (uint32_t x = 0; x < e.width; ++x) {
+      const glm::vec4 far = inv * glm::vec4(2.0f * (x + 0.5f) / e.width - 1.0f, 2.0f * (y + 0.5f) / e.height - 1.0f, 1, 1);
+      const glm::vec3 d = glm::vec3(far) / far.w - origin;
+      float t = INFINITY;
+      if (d.y < 0) t = -origin.y / d.y;
+      if (d.z < 0) t = std::min(t, (-40.0f - origin.z) / d.z);
+      const float tp = (4.0f - origin.y) / d.y;
+      const glm::vec3 p = origin + tp * d;
+      if (tp > 0 && std::abs(p.x) < 1 && std::abs(p.z + 12) < 1) t = std::min(t, tp);
+      const glm::vec4 c = view_proj * glm::vec4(origin + t * d, 1.0f);
+      if (std::isfinite(t) && t < 1.0f) depth[y * e.width + x] = std::clamp(c.z / c.w, 0.0f, 1.0f);
+    }
+  return depth;
+}
+
+static bool write_png(const char* path, const std::vector<float>& rgba, VkExtent2D e) {
+  std::vector<unsigned char> rgb(std::size_t(e.width) * e.height * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i) {
+    const float v = rgba[i / 3 * 4 + i % 3];
+    rgb[i] = static_cast<unsigned char>(255.0f * std::pow(v / (1.0f + v), 1.0f / 2.2f) + 0.5f);  // Reinhard, gamma
+  }
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION, img.width = e.width, img.height = e.height, img.format = PNG_FORMAT_RGB;
+  return png_image_write_to_file(&img, path, 0, rgb.data(), 0, nullptr) != 0;
+}
+
+int main(int argc, char** argv) {
+  if (argc != 3) return std::fprintf(stderr, "usage: volumetric_frame TABLE.exr OUT.png\n"), 2;
+  media::Result<media::LoadedLut> table = media::load_lut(argv[1]);  // baked once, loaded at start-up
+  if (!table) return std::fprintf(stderr, "volumetric_frame: %s\n", table.error().message.c_str()), 1;
+  Engine gpu;
+  if (!gpu.init()) return 1;
+  const VkExtent2D size{160, 90}, shadow_size{128, 128};
+
+  // Start-up: the context on the engine's device, and the medium from the file.
+  vk::ContextCreateInfo info{gpu.pd, gpu.device, gpu.family, gpu.queue, size, &gpu.f2};
+  auto context = vk::VolumetricContext::create(info);
+  if (!context) return std::fprintf(stderr, "volumetric_frame: %s\n", context.error().message.c_str()), 1;
+  std::unique_ptr<vk::VolumetricContext> ctx = std::move(context).value();
+  gpu.destroy.push_back([&ctx] { ctx.reset(); });  // before the device goes
+  auto medium = ctx->create_medium(table.value().lut);
+  if (!medium) return std::fprintf(stderr, "volumetric_frame: %s\n", medium.error().message.c_str()), 1;
+
+  // The camera and the spotlight (Vulkan clip space: y down, depth [0, 1]).
+  vk::Viewer viewer;
+  viewer.eye = {0.0f, 1.7f, 0.0f};
+  glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(60.0f), float(size.width) / size.height, 0.1f, 100.0f);
+  proj[1][1] *= -1.0f;
+  viewer.view_proj = proj * glm::lookAt(viewer.eye, glm::vec3(0.0f, 2.0f, -12.0f), glm::vec3(0, 1, 0));
+  viewer.extent = size;
+  vk::Light light;  // spot, fixed falloff (the table's spotlight layers), inverse-square
+  light.position = {0.0f, 7.0f, -12.0f};
+  light.direction = {0.0f, -1.0f, 0.0f};
+  light.intensity = glm::vec3(4000.0f, 3800.0f, 3400.0f);
+  light.cos_outer = std::cos(glm::radians(30.0f));
+  vk::ShadowMap shadow;
+  shadow.extent = shadow_size;
+  glm::mat4 light_proj = glm::perspectiveRH_ZO(glm::radians(62.0f), 1.0f, 0.1f, 30.0f);  // covers the cone
+  light_proj[1][1] *= -1.0f;
+  shadow.light_view_proj = light_proj * glm::lookAt(light.position, light.position + light.direction, glm::vec3(0, 0, -1));
+
+  // The engine's images: scene depth, shadow map (from the "depth passes"), HDR colour target.
+  const VkImageUsageFlags depth_usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  auto [depth_image, depth_view] = gpu.image(VK_FORMAT_D32_SFLOAT, size, depth_usage, VK_IMAGE_ASPECT_DEPTH_BIT);
+  auto [shadow_image, shadow_view] = gpu.image(VK_FORMAT_D32_SFLOAT, shadow_size, depth_usage, VK_IMAGE_ASPECT_DEPTH_BIT);
+  const VkFormat color_format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  const VkImageUsageFlags color_usage =
+      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  auto [color_image, color_view] = gpu.image(color_format, size, color_usage, VK_IMAGE_ASPECT_COLOR_BIT);
+  vk::SceneDepth scene_depth{depth_image, depth_view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_FORMAT_D32_SFLOAT, depth_usage};
+  shadow.image = shadow_image, shadow.view = shadow_view, shadow.usage = depth_usage;
+  vk::ColorTarget target{color_image, color_view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, color_format, color_usage};
+
+  const std::vector<float> depth = depth_pass(viewer.view_proj, viewer.eye, size);
+  const std::vector<float> shadow_depth = depth_pass(shadow.light_view_proj, light.position, shadow_size);
+  auto [depth_upload, depth_data] = gpu.buffer(depth.size() * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  auto [shadow_upload, shadow_data] = gpu.buffer(shadow_depth.size() * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  std::memcpy(depth_data, depth.data(), depth.size() * 4);
+  std::memcpy(shadow_data, shadow_depth.data(), shadow_depth.size() * 4);
+  const VkDeviceSize pixels = VkDeviceSize(size.width) * size.height;
+  auto [readback, readback_data] = gpu.buffer(pixels * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO, nullptr, gpu.pool,
+                                 VK_COMMAND_BUFFER_LEVEL_PRIMARY, 1};
+  VkCommandBuffer cmd{};
+  vkAllocateCommandBuffers(gpu.device, &ai, &cmd);
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  vkBeginCommandBuffer(cmd, &bi);
+  // The engine's passes so far: depth and shadow depth uploaded, the scene's colour cleared.
+  const VkImageAspectFlags D = VK_IMAGE_ASPECT_DEPTH_BIT, C = VK_IMAGE_ASPECT_COLOR_BIT;
+  for (auto [buf, img, e] : {std::tuple{depth_upload, depth_image, size}, std::tuple{shadow_upload, shadow_image, shadow_size}}) {
+    barrier(cmd, img, D, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+    VkBufferImageCopy region{0, 0, 0, {D, 0, 0, 1}, {0, 0, 0}, {e.width, e.height, 1}};
+    vkCmdCopyBufferToImage(cmd, buf, img, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    barrier(cmd, img, D, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  }
+  barrier(cmd, color_image, C, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+  const VkClearColorValue background{{0.02f, 0.02f, 0.03f, 1.0f}};
+  const VkImageSubresourceRange all{C, 0, 1, 0, 1};
+  vkCmdClearColorImage(cmd, color_image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &background, 1, &all);
+  barrier(cmd, color_image, C, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+
+  // polyvol's per-frame calls.
+  bool ok = check(ctx->begin_accumulation(cmd, scene_depth, viewer, medium.value()).ok(), "begin_accumulation") &&
+            check(ctx->render_volume(cmd, shadow, light).ok(), "render_volume") &&  // once per light
+            check(ctx->end_accumulation(cmd).ok(), "end_accumulation") &&
+            check(ctx->apply_lighting(cmd, target).ok(), "apply_lighting");  // C = L_in + C_scene · T
+
+  barrier(cmd, color_image, C, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+  VkBufferImageCopy region{0, 0, 0, {C, 0, 0, 1}, {0, 0, 0}, {size.width, size.height, 1}};
+  vkCmdCopyImageToBuffer(cmd, color_image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback, 1, &region);
+  vkEndCommandBuffer(cmd);
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.commandBufferCount = 1, si.pCommandBuffers = &cmd;
+  ok = ok && check(vkQueueSubmit(gpu.queue, 1, &si, VK_NULL_HANDLE) == VK_SUCCESS, "vkQueueSubmit") &&
+       check(vkQueueWaitIdle(gpu.queue) == VK_SUCCESS, "vkQueueWaitIdle");
+  if (!ok) return 1;
+
+  // The frame: finite, and brighter than the background where the cone scatters light.
+  std::vector<float> rgba(pixels * 4);
+  std::memcpy(rgba.data(), readback_data, rgba.size() * 4);
+  float brightest = 0.0f;
+  bool finite = true;
+  for (std::size_t i = 0; i < rgba.size(); ++i)
+    if (i % 4 != 3) finite &= std::isfinite(rgba[i]), brightest = std::max(brightest, rgba[i]);  // RGB
+  std::printf("brightest value %.4g (background 0.03)\n", brightest);
+  ok = check(finite, "finite frame") && check(brightest > 0.1f, "in-scatter in the frame") &&
+       check(write_png(argv[2], rgba, size), "writing the PNG");
+  if (ok) std::printf("wrote %s (%ux%u)\n", argv[2], size.width, size.height);
+  ctx.reset();
+  return ok && check(validation_messages == 0, "a frame without validation messages") ? 0 : 1;
+}
