@@ -8,153 +8,17 @@
 // nothing, and the frame is finite with light scattered into it.
 #include <media/vulkan/volumetric.h>
 #include <lut_file.h>  // polyvol::lut: load_lut
+#include "engine.h"  // the engine side: instance, device, memory, barriers
 #include <png.h>
 #include <glm/gtc/matrix_transform.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <functional>
+#include <tuple>
 #include <vector>
 
 namespace vk = media::vk;
-static int validation_messages = 0;
-static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
-                                                 const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
-  std::fprintf(stderr, "validation: %s\n", data->pMessage);
-  ++validation_messages;
-  return VK_FALSE;
-}
-static bool check(bool ok, const char* what) {
-  if (!ok) std::fprintf(stderr, "volumetric_frame: %s failed\n", what);
-  return ok;
-}
-
-// The engine side: device, memory, images, one command buffer.  Objects die with the struct.
-struct Engine {
-  VkInstance instance{};
-  VkDebugUtilsMessengerEXT messenger{};
-  VkPhysicalDevice pd{};
-  VkDevice device{};
-  uint32_t family = 0;
-  VkQueue queue{};
-  VkCommandPool pool{};
-  VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
-  VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
-  std::vector<std::function<void()>> destroy;  // in reverse order at exit
-
-  bool init() {
-    uint32_t n = 0;
-    vkEnumerateInstanceLayerProperties(&n, nullptr);
-    std::vector<VkLayerProperties> layers(n);
-    vkEnumerateInstanceLayerProperties(&n, layers.data());
-    bool validation = false;
-    for (const auto& l : layers) validation |= std::strcmp(l.layerName, "VK_LAYER_KHRONOS_validation") == 0;
-    const char* layer = "VK_LAYER_KHRONOS_validation";
-    const char* ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
-    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
-    app.apiVersion = VK_API_VERSION_1_3;
-    VkInstanceCreateInfo ii{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO, nullptr, 0, &app, validation ? 1u : 0u, &layer,
-                            validation ? 1u : 0u, &ext};
-    if (!check(vkCreateInstance(&ii, nullptr, &instance) == VK_SUCCESS, "vkCreateInstance")) return false;
-    if (validation) {
-      VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-      mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-      mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
-      mi.pfnUserCallback = on_message;
-      auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-          vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
-      if (!check(create && create(instance, &mi, nullptr, &messenger) == VK_SUCCESS, "debug messenger")) return false;
-    }
-    std::printf("validation layer: %s\n", validation ? "on" : "not installed");
-    vkEnumeratePhysicalDevices(instance, &n, nullptr);
-    std::vector<VkPhysicalDevice> pds(n);
-    vkEnumeratePhysicalDevices(instance, &n, pds.data());
-    for (VkPhysicalDevice p : pds) {  // the first Vulkan 1.3 device with a graphics queue
-      VkPhysicalDeviceProperties props;
-      vkGetPhysicalDeviceProperties(p, &props);
-      uint32_t qn = 0;
-      vkGetPhysicalDeviceQueueFamilyProperties(p, &qn, nullptr);
-      std::vector<VkQueueFamilyProperties> q(qn);
-      vkGetPhysicalDeviceQueueFamilyProperties(p, &qn, q.data());
-      for (uint32_t i = 0; i < qn && !pd; ++i)
-        if (props.apiVersion >= VK_API_VERSION_1_3 && (q[i].queueFlags & VK_QUEUE_GRAPHICS_BIT)) pd = p, family = i;
-      if (pd) std::printf("device: %s\n", props.deviceName);
-    }
-    if (!check(pd != VK_NULL_HANDLE, "finding a Vulkan 1.3 device")) return false;
-    // What VolumetricContext needs (ContextCreateInfo::enabled_features says so).
-    f2.features.depthClamp = f2.features.dualSrcBlend = VK_TRUE;
-    f13.dynamicRendering = f13.synchronization2 = VK_TRUE;
-    const float priority = 1.0f;
-    VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO, nullptr, 0, family, 1, &priority};
-    VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f2, 0, 1, &qi};
-    if (!check(vkCreateDevice(pd, &di, nullptr, &device) == VK_SUCCESS, "vkCreateDevice")) return false;
-    vkGetDeviceQueue(device, family, 0, &queue);
-    VkCommandPoolCreateInfo ci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO, nullptr, 0, family};
-    return check(vkCreateCommandPool(device, &ci, nullptr, &pool) == VK_SUCCESS, "vkCreateCommandPool");
-  }
-  ~Engine() {
-    if (device) vkDeviceWaitIdle(device);
-    for (auto it = destroy.rbegin(); it != destroy.rend(); ++it) (*it)();
-    if (pool) vkDestroyCommandPool(device, pool, nullptr);
-    if (device) vkDestroyDevice(device, nullptr);
-    if (messenger)
-      reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
-          vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"))(instance, messenger, nullptr);
-    if (instance) vkDestroyInstance(instance, nullptr);
-  }
-  VkDeviceMemory allocate(VkMemoryRequirements r, VkMemoryPropertyFlags want) {
-    VkPhysicalDeviceMemoryProperties mp;
-    vkGetPhysicalDeviceMemoryProperties(pd, &mp);
-    uint32_t type = 0;
-    while (!((r.memoryTypeBits >> type) & 1u) || (mp.memoryTypes[type].propertyFlags & want) != want) ++type;
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO, nullptr, r.size, type};
-    VkDeviceMemory m{};
-    vkAllocateMemory(device, &ai, nullptr, &m);
-    destroy.push_back([this, m] { vkFreeMemory(device, m, nullptr); });
-    return m;
-  }
-  // A host-visible buffer of `bytes`, mapped.
-  std::pair<VkBuffer, void*> buffer(VkDeviceSize bytes, VkBufferUsageFlags usage) {
-    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO, nullptr, 0, bytes, usage};
-    VkBuffer b{};
-    vkCreateBuffer(device, &bi, nullptr, &b);
-    VkMemoryRequirements r;
-    vkGetBufferMemoryRequirements(device, b, &r);
-    VkDeviceMemory m = allocate(r, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-    vkBindBufferMemory(device, b, m, 0);
-    void* p = nullptr;
-    vkMapMemory(device, m, 0, bytes, 0, &p);
-    destroy.push_back([this, b] { vkDestroyBuffer(device, b, nullptr); });
-    return {b, p};
-  }
-  std::pair<VkImage, VkImageView> image(VkFormat format, VkExtent2D e, VkImageUsageFlags usage, VkImageAspectFlags aspect) {
-    VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO, nullptr, 0, VK_IMAGE_TYPE_2D, format, {e.width, e.height, 1},
-                         1, 1, VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_TILING_OPTIMAL, usage};
-    VkImage img{};
-    vkCreateImage(device, &ii, nullptr, &img);
-    VkMemoryRequirements r;
-    vkGetImageMemoryRequirements(device, img, &r);
-    vkBindImageMemory(device, img, allocate(r, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT), 0);
-    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO, nullptr, 0, img, VK_IMAGE_VIEW_TYPE_2D, format,
-                             {}, {aspect, 0, 1, 0, 1}};
-    VkImageView view{};
-    vkCreateImageView(device, &vi, nullptr, &view);
-    destroy.push_back([this, img, view] { vkDestroyImageView(device, view, nullptr), vkDestroyImage(device, img, nullptr); });
-    return {img, view};
-  }
-};
-
-// A layout change ordered against everything before and after it (simple, not fast).
-static void barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to) {
-  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-  b.srcStageMask = b.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-  b.srcAccessMask = b.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-  b.oldLayout = from, b.newLayout = to, b.image = image, b.subresourceRange = {aspect, 0, 1, 0, 1};
-  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  VkDependencyInfo d{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  d.imageMemoryBarrierCount = 1, d.pImageMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &d);
-}
 
 // The engine's depth pass, by ray casting: Vulkan depth [0, 1] of the nearest of a floor (y = 0),
 // a back wall (z = −40) and a 2 × 2 plate at height 4 under the light; row 0 is NDC y = −1.
