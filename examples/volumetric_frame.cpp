@@ -52,9 +52,8 @@ static bool write_png(const char* path, const std::vector<float>& rgba, VkExtent
   return png_image_write_to_file(&img, path, 0, rgb.data(), 0, nullptr) != 0;
 }
 
-int main(int argc, char** argv) {
-  if (argc != 3) return std::fprintf(stderr, "usage: volumetric_frame TABLE.exr OUT.png\n"), 2;
-  media::Result<media::LoadedLut> table = media::load_lut(argv[1]);  // baked once, loaded at start-up
+static int render_frame(const char* table_path, const char* png_path) {
+  media::Result<media::LoadedLut> table = media::load_lut(table_path);  // baked once, loaded at start-up
   if (!table) return std::fprintf(stderr, "volumetric_frame: %s\n", table.error().message.c_str()), 1;
   Engine gpu;
   if (!gpu.init()) return 1;
@@ -151,10 +150,19 @@ int main(int argc, char** argv) {
   bool finite = true;
   for (std::size_t i = 0; i < rgba.size(); ++i)
     if (i % 4 != 3) finite &= std::isfinite(rgba[i]), brightest = std::max(brightest, rgba[i]);  // RGB
+  // The background is at most 0.03 (times T ≤ 1); the in-scatter near the light is ~1.5 here, so
+  // 0.1 is far from both: below it, no light reached the frame.
   std::printf("brightest value %.4g (background 0.03)\n", brightest);
   ok = check(finite, "finite frame") && check(brightest > 0.1f, "in-scatter in the frame") &&
-       check(write_png(argv[2], rgba, size), "writing the PNG");
-  if (ok) std::printf("wrote %s (%ux%u)\n", argv[2], size.width, size.height);
-  ctx.reset();
-  return ok && check(validation_messages == 0, "a frame without validation messages") ? 0 : 1;
+       check(write_png(png_path, rgba, size), "writing the PNG");
+  if (ok) std::printf("wrote %s (%ux%u)\n", png_path, size.width, size.height);
+  return ok ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  if (argc != 3) return std::fprintf(stderr, "usage: volumetric_frame TABLE.exr OUT.png\n"), 2;
+  const int rc = render_frame(argv[1], argv[2]);
+  // Checked once the context, the engine's objects and the device are gone: their destruction
+  // is validated too.
+  return rc == 0 && check(validation_messages == 0, "a run without validation messages") ? 0 : 1;
 }

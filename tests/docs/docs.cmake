@@ -2,7 +2,10 @@
 # where it can run (tests/docs/README.md has the conventions).  tests/docs/snippets.py writes one
 # translation unit per harness kind; the build compiles it at -O0 (a docs typo fails the build,
 # pointing at the Markdown line through #line), the docs_snippets_* tests run the result.
-find_package(Python3 COMPONENTS Interpreter REQUIRED)
+if(NOT POLYVOL_PYTHON3)  # the extractor is a Python script (tests/CMakeLists.txt finds python3)
+  message(WARNING "python3 not found: the docs' code blocks are not checked")
+  return()
+endif()
 set(polyvol_docs_dir ${CMAKE_CURRENT_SOURCE_DIR}/docs)
 file(GLOB_RECURSE polyvol_docs_md CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
 list(APPEND polyvol_docs_md ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/python_bindings/README.md)
@@ -18,7 +21,7 @@ foreach(entry IN LISTS polyvol_doc_kinds)
   list(GET entry 1 lib)
   set(src ${CMAKE_CURRENT_BINARY_DIR}/docs_snippets_${kind}.cpp)
   add_custom_command(OUTPUT ${src}
-    COMMAND ${Python3_EXECUTABLE} ${polyvol_docs_dir}/snippets.py ${PROJECT_SOURCE_DIR} cpp ${kind} ${src}
+    COMMAND ${POLYVOL_PYTHON3} ${polyvol_docs_dir}/snippets.py ${PROJECT_SOURCE_DIR} cpp ${kind} ${src}
     DEPENDS ${polyvol_docs_dir}/snippets.py ${polyvol_docs_md}
     COMMENT "Extracting the ${kind} code blocks of the docs" VERBATIM)
   add_executable(docs_snippets_${kind} ${src})
@@ -39,5 +42,5 @@ if(POLYVOL_PYTHON)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
 endif()
 # Shell blocks: syntax only (they install packages and build; the other tests run the tools).
-add_test(NAME docs_snippets_shell COMMAND ${Python3_EXECUTABLE} ${polyvol_docs_dir}/snippets.py
+add_test(NAME docs_snippets_shell COMMAND ${POLYVOL_PYTHON3} ${polyvol_docs_dir}/snippets.py
                                           ${PROJECT_SOURCE_DIR} shell)
