@@ -10,7 +10,6 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(polyvol CONFIG REQUIRED)
-find_package(PNG REQUIRED)  # the Vulkan example writes its frame with libpng
 
 # Bake once: the asset step.  polyvol-bake writes the medium's table and its measured error
 # bound; the programs load it at start-up.  POLYVOL_EXAMPLES_TABLE_SIZE: 2048x512 is the
@@ -29,6 +28,7 @@ target_link_libraries(lut_at_startup PRIVATE polyvol::lut)
 
 # One frame of the Vulkan layer on the example's own device.
 if(TARGET polyvol::vulkan)
+  find_package(PNG REQUIRED)  # it writes the frame with libpng
   add_executable(volumetric_frame volumetric_frame.cpp)
   target_link_libraries(volumetric_frame PRIVATE polyvol::vulkan polyvol::lut PNG::PNG)
 endif()

@@ -199,16 +199,19 @@ add_test(NAME install_and_consume
 
 # examples/ built against a temporary install and run (tests/examples/run_examples.cmake).
 if(TARGET polyvol-bake)
-  set(polyvol_examples_python)
+  set(polyvol_examples_args)
   if(POLYVOL_PYTHON)
-    set(polyvol_examples_python -DPYTHON=${Python_EXECUTABLE})
+    set(polyvol_examples_args -DPYTHON=${Python_EXECUTABLE})
+  endif()
+  if(TARGET polyvol_vulkan)
+    list(APPEND polyvol_examples_args -DVULKAN=ON)  # the package must offer polyvol::vulkan
   endif()
   add_test(NAME examples_build_and_run
            COMMAND ${CMAKE_COMMAND}
                    -DPOLYVOL_BINARY_DIR=${PROJECT_BINARY_DIR}
                    -DEXAMPLES_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/examples_work
-                   ${polyvol_examples_python}
+                   ${polyvol_examples_args}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_examples.cmake)
   set_tests_properties(examples_build_and_run PROPERTIES TIMEOUT 300)
 endif()

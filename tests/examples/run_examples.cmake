@@ -3,7 +3,8 @@
 # example.  The Vulkan example must exit 0 (every call succeeded, no validation message, a finite
 # frame with in-scatter in it) and write a PNG; make_figures.py runs with the installed module
 # where matplotlib is installed, and is byte-compiled otherwise.
-# Inputs: POLYVOL_BINARY_DIR, EXAMPLES_SOURCE_DIR, WORK_DIR, PYTHON (empty without the bindings).
+# Inputs: POLYVOL_BINARY_DIR, EXAMPLES_SOURCE_DIR, WORK_DIR, PYTHON (empty without the bindings),
+# VULKAN (ON: polyvol was built with polyvol::vulkan, so volumetric_frame must be built).
 function(run what)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message(STATUS "${what}:\n${out}${err}")
@@ -26,7 +27,10 @@ run("configure examples" ${CMAKE_COMMAND} -S ${EXAMPLES_SOURCE_DIR} -B ${build} 
     -DCMAKE_CXX_FLAGS=-O0 -DPOLYVOL_EXAMPLES_TABLE_SIZE=256x64)
 run("build examples" ${CMAKE_COMMAND} --build ${build} -j 2)
 run("lut_at_startup" ${build}/lut_at_startup ${build}/fog.exr)
-if(EXISTS ${build}/volumetric_frame)
+if(VULKAN AND NOT EXISTS ${build}/volumetric_frame)
+  message(FATAL_ERROR "the installed package offers no polyvol::vulkan: volumetric_frame was not built")
+endif()
+if(VULKAN)
   run("volumetric_frame" ${build}/volumetric_frame ${build}/fog.exr ${WORK_DIR}/frame.png)
   if(NOT run_output MATCHES "validation layer: on")
     message(FATAL_ERROR "volumetric_frame ran without the validation layer (Debian: vulkan-validationlayers)")
