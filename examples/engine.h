@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -22,6 +24,10 @@ inline VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlag
 inline bool check(bool ok, const char* what) {
   if (!ok) std::fprintf(stderr, "volumetric_frame: %s failed\n", what);
   return ok;
+}
+// The resource helpers below throw on failure (main reports it).
+inline void vk_ok(VkResult r, const char* what) {
+  if (r != VK_SUCCESS) throw std::runtime_error(std::string(what) + " returned VkResult " + std::to_string(r));
 }
 
 // The engine side: device, memory, images, one command buffer.  Objects die with the struct.
@@ -101,10 +107,13 @@ struct Engine {
     VkPhysicalDeviceMemoryProperties mp;
     vkGetPhysicalDeviceMemoryProperties(pd, &mp);
     uint32_t type = 0;
-    while (!((r.memoryTypeBits >> type) & 1u) || (mp.memoryTypes[type].propertyFlags & want) != want) ++type;
+    while (type < mp.memoryTypeCount &&
+           (!((r.memoryTypeBits >> type) & 1u) || (mp.memoryTypes[type].propertyFlags & want) != want))
+      ++type;
+    if (type == mp.memoryTypeCount) throw std::runtime_error("no memory type with the properties asked for");
     VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO, nullptr, r.size, type};
     VkDeviceMemory m{};
-    vkAllocateMemory(device, &ai, nullptr, &m);
+    vk_ok(vkAllocateMemory(device, &ai, nullptr, &m), "vkAllocateMemory");
     destroy.push_back([this, m] { vkFreeMemory(device, m, nullptr); });
     return m;
   }
@@ -112,13 +121,13 @@ struct Engine {
   std::pair<VkBuffer, void*> buffer(VkDeviceSize bytes, VkBufferUsageFlags usage) {
     VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO, nullptr, 0, bytes, usage};
     VkBuffer b{};
-    vkCreateBuffer(device, &bi, nullptr, &b);
+    vk_ok(vkCreateBuffer(device, &bi, nullptr, &b), "vkCreateBuffer");
     VkMemoryRequirements r;
     vkGetBufferMemoryRequirements(device, b, &r);
     VkDeviceMemory m = allocate(r, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-    vkBindBufferMemory(device, b, m, 0);
+    vk_ok(vkBindBufferMemory(device, b, m, 0), "vkBindBufferMemory");
     void* p = nullptr;
-    vkMapMemory(device, m, 0, bytes, 0, &p);
+    vk_ok(vkMapMemory(device, m, 0, bytes, 0, &p), "vkMapMemory");
     destroy.push_back([this, b] { vkDestroyBuffer(device, b, nullptr); });
     return {b, p};
   }
@@ -126,14 +135,14 @@ struct Engine {
     VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO, nullptr, 0, VK_IMAGE_TYPE_2D, format, {e.width, e.height, 1},
                          1, 1, VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_TILING_OPTIMAL, usage};
     VkImage img{};
-    vkCreateImage(device, &ii, nullptr, &img);
+    vk_ok(vkCreateImage(device, &ii, nullptr, &img), "vkCreateImage");
     VkMemoryRequirements r;
     vkGetImageMemoryRequirements(device, img, &r);
-    vkBindImageMemory(device, img, allocate(r, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT), 0);
+    vk_ok(vkBindImageMemory(device, img, allocate(r, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT), 0), "vkBindImageMemory");
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO, nullptr, 0, img, VK_IMAGE_VIEW_TYPE_2D, format,
                              {}, {aspect, 0, 1, 0, 1}};
     VkImageView view{};
-    vkCreateImageView(device, &vi, nullptr, &view);
+    vk_ok(vkCreateImageView(device, &vi, nullptr, &view), "vkCreateImageView");
     destroy.push_back([this, img, view] { vkDestroyImageView(device, view, nullptr), vkDestroyImage(device, img, nullptr); });
     return {img, view};
   }

@@ -20,6 +20,12 @@
 
 namespace vk = media::vk;
 
+// polyvol's calls return a media::Result: ok(), or error().message naming the call and field.
+static bool succeeded(const media::Result<bool>& r, const char* what) {
+  if (!r) std::fprintf(stderr, "volumetric_frame: %s: %s\n", what, r.error().message.c_str());
+  return r.ok();
+}
+
 // The engine's depth pass, by ray casting: Vulkan depth [0, 1] of the nearest of a floor (y = 0),
 // a back wall (z = −40) and a 2 × 2 plate at height 4 under the light; row 0 is NDC y = −1.
 static std::vector<float> depth_pass(const glm::mat4& view_proj, glm::vec3 origin, VkExtent2D e) {
@@ -128,10 +134,10 @@ static int render_frame(const char* table_path, const char* png_path) {
   barrier(cmd, color_image, C, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
 
   // polyvol's per-frame calls.
-  bool ok = check(ctx->begin_accumulation(cmd, scene_depth, viewer, medium.value()).ok(), "begin_accumulation") &&
-            check(ctx->render_volume(cmd, shadow, light).ok(), "render_volume") &&  // once per light
-            check(ctx->end_accumulation(cmd).ok(), "end_accumulation") &&
-            check(ctx->apply_lighting(cmd, target).ok(), "apply_lighting");  // C = L_in + C_scene · T
+  bool ok = succeeded(ctx->begin_accumulation(cmd, scene_depth, viewer, medium.value()), "begin_accumulation") &&
+            succeeded(ctx->render_volume(cmd, shadow, light), "render_volume") &&  // once per light
+            succeeded(ctx->end_accumulation(cmd), "end_accumulation") &&
+            succeeded(ctx->apply_lighting(cmd, target), "apply_lighting");  // C = L_in + C_scene · T
 
   barrier(cmd, color_image, C, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
   VkBufferImageCopy region{0, 0, 0, {C, 0, 0, 1}, {0, 0, 0}, {size.width, size.height, 1}};
@@ -161,7 +167,12 @@ static int render_frame(const char* table_path, const char* png_path) {
 
 int main(int argc, char** argv) {
   if (argc != 3) return std::fprintf(stderr, "usage: volumetric_frame TABLE.exr OUT.png\n"), 2;
-  const int rc = render_frame(argv[1], argv[2]);
+  int rc = 1;
+  try {
+    rc = render_frame(argv[1], argv[2]);
+  } catch (const std::exception& e) {  // the engine helpers' failures (engine.h)
+    std::fprintf(stderr, "volumetric_frame: %s\n", e.what());
+  }
   // Checked once the context, the engine's objects and the device are gone: their destruction
   // is validated too.
   return rc == 0 && check(validation_messages == 0, "a run without validation messages") ? 0 : 1;
