@@ -2,18 +2,24 @@ cmake_minimum_required(VERSION 3.22)
 project(polyvol VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Polygonal light volumes: exact single scattering in homogeneous media")
 
-# Options default on only when polyvol is the top-level project (vk-bootstrap style), so
-# add_subdirectory(polyvol) in an engine builds just the library.
-if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
-  set(POLYVOL_TOP_LEVEL ON)
-else()
-  set(POLYVOL_TOP_LEVEL OFF)
-endif()
+# Options.  Built as the top-level project (PROJECT_IS_TOP_LEVEL) everything defaults ON.  Added
+# to another project with add_subdirectory(polyvol) (docs/cmake.md), the tests, benchmarks, tools
+# and Python bindings default OFF, and the libraries that need an optional package (polyvol::fit:
+# Ceres; polyvol::vulkan: Vulkan) default ON exactly when that package is found, so they are not
+# silently missing; the configure summary lists what is built.  polyvol::media, io, mie, lut and
+# shadergen are always built.  BUILD_SHARED_LIBS=ON builds the libraries shared (default: static).
+#   option           top level   add_subdirectory
+#   POLYVOL_TESTS    ON          OFF
+#   POLYVOL_BENCH    ON          OFF
+#   POLYVOL_TOOLS    ON          OFF
+#   POLYVOL_PYTHON   ON          OFF
+#   POLYVOL_FIT      ON          ON if Ceres is found
+#   POLYVOL_VULKAN   ON          ON if Vulkan is found
+#   POLYVOL_FUZZ     OFF         OFF
+set(POLYVOL_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
 option(POLYVOL_TESTS  "Build the GoogleTest suite"          ${POLYVOL_TOP_LEVEL})
 option(POLYVOL_BENCH  "Build the Google Benchmark suites"   ${POLYVOL_TOP_LEVEL})
 option(POLYVOL_TOOLS  "Build the command-line tools"        ${POLYVOL_TOP_LEVEL})
-option(POLYVOL_FIT    "Build the Ceres-based phase fitting" ${POLYVOL_TOP_LEVEL})
-option(POLYVOL_VULKAN "Build the Vulkan layer"              ${POLYVOL_TOP_LEVEL})
 option(POLYVOL_PYTHON "Build the Python bindings"           ${POLYVOL_TOP_LEVEL})
 option(POLYVOL_FUZZ   "Build the libFuzzer targets (clang)"  OFF)
 set(POLYVOL_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined (empty: none)")
@@ -43,6 +49,26 @@ include(cmake/Sanitizers.cmake OPTIONAL)
 if(NOT DEFINED CMAKE_MESSAGE_LOG_LEVEL)
   set(CMAKE_MESSAGE_LOG_LEVEL NOTICE)
   set(polyvol_quiet_discovery ON)
+endif()
+
+set(polyvol_fit_default ${POLYVOL_TOP_LEVEL})
+set(polyvol_vulkan_default ${POLYVOL_TOP_LEVEL})
+if(NOT POLYVOL_TOP_LEVEL)
+  if(NOT DEFINED POLYVOL_FIT)
+    find_package(Ceres CONFIG QUIET)
+    set(polyvol_fit_default ${Ceres_FOUND})
+  endif()
+  if(NOT DEFINED POLYVOL_VULKAN)
+    find_package(Vulkan QUIET)
+    set(polyvol_vulkan_default ${Vulkan_FOUND})
+  endif()
+endif()
+option(POLYVOL_FIT    "Build the Ceres-based phase fitting" ${polyvol_fit_default})
+option(POLYVOL_VULKAN "Build the Vulkan layer"              ${polyvol_vulkan_default})
+
+# Installed executables find polyvol's shared libraries next door (BUILD_SHARED_LIBS=ON).
+if(BUILD_SHARED_LIBS AND POLYVOL_TOP_LEVEL AND NOT DEFINED CMAKE_INSTALL_RPATH)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 endif()
 
 find_package(glm CONFIG REQUIRED)
@@ -95,26 +121,8 @@ if(POLYVOL_FUZZ AND EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/CMakeLists.txt)
   add_subdirectory(tests/fuzz)
 endif()
 
-# ---- install + export + package config -------------------------------------------------------
-install(DIRECTORY include/media DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${PROJECT_BINARY_DIR}/include/media/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/media)
-set(polyvol_exported polyvol_media polyvol_io polyvol_mie polyvol_lut)
-if(TARGET polyvol_fit)
-  list(APPEND polyvol_exported polyvol_fit)
-endif()
-install(TARGETS ${polyvol_exported} EXPORT polyvolTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(EXPORT polyvolTargets NAMESPACE polyvol::
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/polyvol)
-configure_package_config_file(cmake/polyvolConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/polyvolConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/polyvol)
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/polyvolConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/polyvolConfig.cmake ${PROJECT_BINARY_DIR}/polyvolConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/polyvol)
+# ---- install + export + package config (components, pkg-config files) ------------------------
+include(cmake/polyvolInstall.cmake)
 
 # ---- configure summary --------------------------------------------------------------------------
 if(polyvol_quiet_discovery)

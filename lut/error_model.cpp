@@ -1,5 +1,5 @@
 // The measured error model of a point-light table (sampling described in error_model.h).
-#include "error_model.h"
+#include "media/error_model.h"
 
 #include <algorithm>
 #include <atomic>

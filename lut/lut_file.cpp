@@ -5,7 +5,7 @@
 // whose destructors swallow late write errors — never touches the destination; the read side
 // pre-checks the header's structure and image size before OpenEXR allocates anything sized by
 // it, so a corrupt header cannot make the loader allocate gigabytes.
-#include "lut_file.h"
+#include "media/lut_file.h"
 
 #include <Iex.h>
 #include <ImfChannelList.h>

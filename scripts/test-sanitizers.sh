@@ -23,7 +23,7 @@
 #                            same generators and assertions; the plain tree runs them all).
 #   POLYVOL_SANITIZE_EXCLUDE an extra ctest -E regex.  Default: none — the whole suite runs.
 # Left out: the Python bindings (CPython is not an ASan build), the benchmarks, and the
-# install_and_consume test (it checks packaging, not memory safety, and its consumer is built
+# install_and_consume* and python_pip_install tests (they check packaging, not memory safety, and what they build is built
 # without sanitizer flags).  The plain `make test` tree runs those.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -74,7 +74,7 @@ fi
 status=0
 # ctest orders by the costs of the previous run (Testing/Temporary/CTestCostData.txt), longest
 # first, so -j keeps every core busy to the end.
-EXCLUDE='^install_and_consume$'
+EXCLUDE='^(install_and_consume|python_pip_install)'
 [ -n "${POLYVOL_SANITIZE_EXCLUDE:-}" ] && EXCLUDE="$EXCLUDE|$POLYVOL_SANITIZE_EXCLUDE"
 (cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$EXCLUDE") || status=$?
 t2=$(date +%s)

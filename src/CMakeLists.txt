@@ -1,9 +1,10 @@
 # Compiled parts of polyvol.  Each subfolder owns one job (docs/design.md §2).
 
-# polyvol::io — medium JSON (nlohmann-json stays out of the public headers).
-add_library(polyvol_io STATIC io/medium_json.cpp io/atomic_write.cpp io/output_set.cpp io/phase_curve_csv.cpp)
+# polyvol::io — medium JSON (nlohmann-json stays out of the public headers; header-only, so it is
+# a build-tree dependency only and consumers of an installed polyvol::io never need it).
+add_library(polyvol_io io/medium_json.cpp io/atomic_write.cpp io/output_set.cpp io/phase_curve_csv.cpp)
 add_library(polyvol::io ALIAS polyvol_io)
-target_link_libraries(polyvol_io PUBLIC polyvol::media PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:polyvol_warnings>)
+target_link_libraries(polyvol_io PUBLIC polyvol::media PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 
 # polyvol_cli — the command-line front end of every polyvol CLI (tools/cli_app.h): CLI11 (header-only

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "lut_file.h"
+#include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/presets.h"
 #include "test_util.h"

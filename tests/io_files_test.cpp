@@ -17,7 +17,7 @@
 
 #include "../src/io/atomic_write.h"
 #include "../src/io/output_set.h"
-#include "lut_file.h"
+#include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/phase_curve_csv.h"
 #include "media/presets.h"

@@ -1,4 +1,4 @@
-// The LUT file format (lut/lut_file.h) and the polyvol-bake CLI (lut/bake_main.cpp).
+// The LUT file format (media/lut_file.h) and the polyvol-bake CLI (lut/bake_main.cpp).
 //
 // Small tables (16×16, 1–3 terms) keep this fast.  Invariants tested: a save/load round trip is
 // bit-exact in f32 and f16 (data, every attribute, the medium); the file is the documented
@@ -38,8 +38,8 @@
 #include <utility>
 #include <vector>
 
-#include "error_model.h"
-#include "lut_file.h"
+#include "media/error_model.h"
+#include "media/lut_file.h"
 #include "media/half.h"
 #include "media/medium_json.h"
 #include "media/presets.h"

@@ -45,7 +45,7 @@ inline std::string_view to_string(LutPrecision p) { return p == LutPrecision::f1
 
 enum LutLayer : int { lut_layer_one = 0, lut_layer_sin = 1, lut_layer_cos = 2 };
 
-// Limits of a table (the LUT file format, lut/lut_file.h, holds the same): nx, nz ∈ [8, lut_max_size],
+// Limits of a table (the LUT file format, media/lut_file.h, holds the same): nx, nz ∈ [8, lut_max_size],
 // 1 … lut_max_terms phase terms.  MediumLut::build also caps the work: nx·nz ≤ lut_max_texels
 // (16× the default 2048×512; the build takes ≈ 40 µs per texel per core for one term and three
 // layers, so the cap is ≈ 10 min on one core) and the memory (4 bytes per layer, texel and term) at

@@ -1,5 +1,5 @@
 """The medium-only point/spot-light table (media/point_lut.h) and its OpenEXR file format
-(lut/lut_file.h).
+(media/lut_file.h).
 
 A :class:`MediumLut` stores R = T/F of the tail integral of every phase term of one medium on the
 (x, z) ∈ [0, 1]² parameterisation of media/kernels/point_light.h; it serves every point light and

@@ -1,9 +1,9 @@
-// polyvol.lut: media::MediumLut (point_lut.h), its file format (lut/lut_file.h) and error model.
+// polyvol.lut: media::MediumLut (point_lut.h), its file format (media/lut_file.h) and error model.
 #include <cstring>
 
 #include "common.h"
-#include "error_model.h"
-#include "lut_file.h"
+#include "media/error_model.h"
+#include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/point_lut.h"
 
@@ -78,7 +78,7 @@ void bind_lut(py::module_& m) {
              return media::measure_point_lut_error(l, samples, seed, threads);
            },
            py::arg("samples") = 1000, py::arg("seed") = media::lut_error_seed, py::arg("threads") = 0,
-           "Max relative error of inscatter_point vs the reference over random rays (lut/error_model.h).")
+           "Max relative error of inscatter_point vs the reference over random rays (media/error_model.h).")
       .def("__repr__", [](const MediumLut& l) {
         return "MediumLut(nx=" + std::to_string(l.nx()) + ", nz=" + std::to_string(l.nz()) + ", layers=" +
                std::to_string(l.layers()) + ", channels=" + std::to_string(l.channels()) + ", precision='" +
@@ -128,7 +128,7 @@ void bind_lut(py::module_& m) {
           return py::make_tuple(std::make_shared<MediumLut>(std::move(l.lut)), info);
         },
         py::arg("path"),
-        "Reads a LUT file (OpenEXR, lut/lut_file.h) → (MediumLut, {'error_bound', 'error_samples'}).  OSError for "
+        "Reads a LUT file (OpenEXR, media/lut_file.h) → (MediumLut, {'error_bound', 'error_samples'}).  OSError for "
         "unreadable files, ValueError for invalid ones.");
   m.def("save", [](const MediumLut& l, const std::string& path, double error_bound, int error_samples) {
           media::LutFileInfo info;

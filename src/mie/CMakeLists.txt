@@ -1,6 +1,6 @@
 # polyvol::mie — Lorenz–Mie solver for homogeneous spheres, size-distribution averages, RGB
 # reduction and the water refractive index.  Standard library only.
-add_library(polyvol_mie STATIC
+add_library(polyvol_mie
   mie.cpp
   size_distribution.cpp
   polydisperse.cpp

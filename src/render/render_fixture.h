@@ -14,7 +14,7 @@
 #include <string>
 
 #include "headless.h"
-#include "lut_file.h"
+#include "media/lut_file.h"
 #include "media/presets.h"
 #include "metrics.h"
 #include "reference.h"

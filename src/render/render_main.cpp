@@ -22,7 +22,7 @@
 #include "bench.h"
 #include "headless.h"
 #include "image.h"
-#include "lut_file.h"
+#include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/presets.h"
 #include "metrics.h"

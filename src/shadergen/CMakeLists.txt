@@ -15,17 +15,14 @@ add_custom_command(
   COMMENT "Embedding the GLSL kernels of include/media/kernels/"
   VERBATIM)
 
-add_library(polyvol_shadergen STATIC shadergen.cpp ${polyvol_embedded_kernels})
+add_library(polyvol_shadergen shadergen.cpp ${polyvol_embedded_kernels})
 add_library(polyvol::shadergen ALIAS polyvol_shadergen)
 target_include_directories(polyvol_shadergen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(polyvol_shadergen PRIVATE POLYVOL_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(polyvol_shadergen PUBLIC polyvol::media polyvol::io PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_shadergen PROPERTIES EXPORT_NAME shadergen POSITION_INDEPENDENT_CODE ON)
-# Joins the export set of the top-level install(EXPORT polyvolTargets) (find_package(polyvol)
-# then provides polyvol::shadergen); the public header installs with include/media.
-install(TARGETS polyvol_shadergen EXPORT polyvolTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# Installed and exported as the component `shadergen` by cmake/polyvolInstall.cmake; the public
+# header installs with include/media.
 
 if(POLYVOL_TOOLS)
   add_executable(polyvol-shadergen shadergen_main.cpp)

@@ -1,7 +1,7 @@
 # polyvol::vulkan — the volume renderer: polygonal light volumes recorded into the
 # caller's command buffers (include/media/vulkan/volumetric.h).  Included from
 # src/vulkan/CMakeLists.txt (which found Vulkan and included cmake/EmbedSpirv.cmake).
-add_library(polyvol_vulkan STATIC volumetric.cpp volumetric_presets.cpp volume_mesh.cpp shadow_prefilter_pass.cpp)
+add_library(polyvol_vulkan volumetric.cpp volumetric_presets.cpp volume_mesh.cpp shadow_prefilter_pass.cpp)
 add_library(polyvol::vulkan ALIAS polyvol_vulkan)
 target_link_libraries(polyvol_vulkan PUBLIC Vulkan::Vulkan polyvol::media PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_vulkan PROPERTIES EXPORT_NAME vulkan POSITION_INDEPENDENT_CODE ON)
@@ -37,8 +37,5 @@ if(POLYVOL_TESTS)
                    -o ${CMAKE_CURRENT_BINARY_DIR}/shadow_volume_compile.spv)
 endif()
 
-# Installed and exported with the other polyvol:: targets (the export set is global; the
-# package config must find_dependency(Vulkan) for this target — see docs/renderer.md).
-install(TARGETS polyvol_vulkan EXPORT polyvolTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# Installed and exported as the component `vulkan` by cmake/polyvolInstall.cmake (its package
+# config finds Vulkan; see docs/cmake.md).

@@ -21,7 +21,7 @@
 //   polyvol.nx, polyvol.nz   int     table size, = image width and height / layers
 //   polyvol.layers           int     1 (point lights) or 3 (also the spotlight sin ξ, cos ξ layers)
 //   polyvol.precision        string  "f32" | "f16", = every channel's pixel type
-//   polyvol.error_bound      double  measured max relative in-scatter error (lut/error_model.h)
+//   polyvol.error_bound      double  measured max relative in-scatter error (media/error_model.h)
 //   polyvol.error_samples    int     number of random rays behind error_bound (≥ 0)
 // Other attributes (OpenEXR's own, or a tool's) are ignored.
 //

@@ -1,4 +1,4 @@
-// A downstream program built against an installed polyvol with find_package(polyvol).
+// polyvol::io from an installed polyvol: a medium to JSON and back.
 #include <media/media.h>
 
 #include <cstdio>
