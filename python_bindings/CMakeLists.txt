@@ -70,4 +70,19 @@ if(POLYVOL_TESTS)
   set_tests_properties(python_bindings PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 600)
+
+  # `pip install --no-build-isolation` of the checkout into a temporary directory, imported from
+  # there (tests/pip/run_pip_install_test.cmake).  The minimal module configuration keeps it short:
+  # no Ceres (polyvol.fit reports itself unavailable) and -O0; the compiler (and its launcher, if
+  # this tree has one) are this tree's.  Its CMake tree persists in the build directory, so only
+  # the first run compiles the module.
+  set(polyvol_pip_args "-DPOLYVOL_FIT=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O0 -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}")
+  if(CMAKE_CXX_COMPILER_LAUNCHER)
+    string(APPEND polyvol_pip_args " -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+  endif()
+  add_test(NAME python_pip_install
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python_EXECUTABLE} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${PROJECT_BINARY_DIR}/pip_install_test "-DCMAKE_ARGS=${polyvol_pip_args}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/pip/run_pip_install_test.cmake)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 900)
 endif()

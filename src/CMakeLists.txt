@@ -9,7 +9,7 @@ set_target_properties(polyvol_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_
 
 # polyvol_cli — the command-line front end of every polyvol CLI (tools/cli_app.h): CLI11 (header-only
 # in Debian) is compiled once here instead of in each tool's main.
-if(POLYVOL_TOOLS OR POLYVOL_FIT OR POLYVOL_VULKAN)
+if(POLYVOL_TOOLS OR POLYVOL_TESTS OR POLYVOL_BENCH)
   find_package(CLI11 CONFIG REQUIRED)
   add_library(polyvol_cli STATIC tools/cli_app.cpp)
   target_include_directories(polyvol_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
@@ -28,7 +28,10 @@ endif()
 if(POLYVOL_VULKAN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/CMakeLists.txt)
   add_subdirectory(vulkan)      # headless context, embedded SPIR-V, the volume renderer
 endif()
-if(POLYVOL_VULKAN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+# The renderer's scenes and CLI serve the tools, tests and benchmarks (an add_subdirectory user
+# gets the libraries alone).
+if(POLYVOL_VULKAN AND (POLYVOL_TOOLS OR POLYVOL_TESTS OR POLYVOL_BENCH)
+   AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)      # demo scenes, CPU reference renderer, polyvol-render
 endif()
 

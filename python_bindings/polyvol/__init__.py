@@ -14,11 +14,9 @@ C++ message, ``TypeError`` for wrong kinds of arguments, and ``OSError`` for I/O
 """
 
 from . import _polyvol
-from ._polyvol import Medium, PhaseTerm, ValidationError, presets
+from ._polyvol import Medium, PhaseTerm, ValidationError, presets, __version__  # the CMake project version
 from . import phase, lut, mie, fit
 from ._inscatter import inscatter_directional, inscatter_point, inscatter_spot
-
-__version__ = "0.1.0"
 
 __all__ = [
     "Medium", "PhaseTerm", "ValidationError", "presets", "phase", "lut", "mie", "fit",

@@ -3,6 +3,7 @@
 #include <string_view>
 
 #include "common.h"
+#include "media/version.h"
 
 namespace pv {
 
@@ -52,6 +53,7 @@ void raise_error(const media::Error& e) {
 PYBIND11_MODULE(_polyvol, m) {
   namespace py = pybind11;
   m.doc() = "polyvol's compiled core (use the `polyvol` package, which wraps and documents it).";
+  m.attr("__version__") = POLYVOL_VERSION_STRING;  // the CMake project's version (media/version.h)
 
   pv::g_validation_error = PyErr_NewExceptionWithDoc(
       "polyvol.ValidationError",

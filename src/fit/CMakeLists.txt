@@ -8,6 +8,8 @@ target_link_libraries(polyvol_fit PUBLIC polyvol::media PRIVATE Ceres::ceres $<B
 set_target_properties(polyvol_fit PROPERTIES EXPORT_NAME fit POSITION_INDEPENDENT_CODE ON)
 
 # polyvol-fit: the technical artist's CLI (CSV or Lorenz–Mie water droplets in, medium JSON out).
-add_executable(polyvol-fit fit_main.cpp)
-target_link_libraries(polyvol-fit PRIVATE polyvol::fit polyvol::mie polyvol::io polyvol_cli polyvol_warnings)
-install(TARGETS polyvol-fit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(POLYVOL_TOOLS)
+  add_executable(polyvol-fit fit_main.cpp)
+  target_link_libraries(polyvol-fit PRIVATE polyvol::fit polyvol::mie polyvol::io polyvol_cli polyvol_warnings)
+  install(TARGETS polyvol-fit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
