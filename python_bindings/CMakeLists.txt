@@ -73,10 +73,11 @@ if(POLYVOL_TESTS)
 
   # `pip install --no-build-isolation` of the checkout into a temporary directory, imported from
   # there (tests/pip/run_pip_install_test.cmake).  The minimal module configuration keeps it short:
-  # no Ceres (polyvol.fit reports itself unavailable) and -O0; the compiler (and its launcher, if
-  # this tree has one) are this tree's.  Its CMake tree persists in the build directory, so only
+  # no Ceres (polyvol.fit reports itself unavailable), -O0 and no LTO; the compiler (and its
+  # launcher, if this tree has one) are this tree's.  Its CMake tree persists in the build directory, so only
   # the first run compiles the module.
-  set(polyvol_pip_args "-DPOLYVOL_FIT=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O0 -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}")
+  set(polyvol_pip_args "-DPOLYVOL_FIT=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O0 -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF")
+  string(APPEND polyvol_pip_args " -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}")
   if(CMAKE_CXX_COMPILER_LAUNCHER)
     string(APPEND polyvol_pip_args " -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
   endif()
