@@ -60,6 +60,12 @@ endforeach()
 add_custom_target(polyvol_python_files ALL DEPENDS ${polyvol_py_copied})
 add_dependencies(polyvol_python polyvol_python_files)
 
+# A shared-library build (BUILD_SHARED_LIBS=ON): the installed module finds libpolyvol_* in the
+# prefix's library directory.
+if(BUILD_SHARED_LIBS)
+  file(RELATIVE_PATH polyvol_py_to_lib /${POLYVOL_PYTHON_INSTALL_DIR}/polyvol /${CMAKE_INSTALL_LIBDIR})
+  set_target_properties(polyvol_python PROPERTIES INSTALL_RPATH "$ORIGIN/${polyvol_py_to_lib}")
+endif()
 install(TARGETS polyvol_python LIBRARY DESTINATION ${POLYVOL_PYTHON_INSTALL_DIR}/polyvol COMPONENT python)
 install(FILES ${polyvol_py_sources} DESTINATION ${POLYVOL_PYTHON_INSTALL_DIR}/polyvol COMPONENT python)
 
