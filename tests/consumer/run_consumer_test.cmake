@@ -5,7 +5,7 @@
 # With EXPECT_ERROR set, step 1 must instead fail to configure and print EXPECT_ERROR (a missing
 # dependency or component is named, not a wall of CMake errors); step 2 is skipped.
 # Inputs: WORK_DIR (holds prefix/), CONSUMER_SOURCE_DIR, COMPONENT, DISABLE (packages),
-#         CXX_COMPILER, PKG_CONFIG (empty: step 2 skipped), EXPECT_ERROR.
+#         CXX_COMPILER, PKG_CONFIG (empty: step 2 skipped), EXPECT_ERROR, NAME_SUFFIX (work folder).
 set(prefix ${WORK_DIR}/prefix)
 set(dir ${WORK_DIR}/${COMPONENT}${NAME_SUFFIX})
 file(REMOVE_RECURSE ${dir})
