@@ -9,7 +9,8 @@ project(polyvol_examples LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(polyvol CONFIG REQUIRED)
+# The components an engine links: the table file (lut) always, the Vulkan layer where it was built.
+find_package(polyvol CONFIG REQUIRED COMPONENTS lut OPTIONAL_COMPONENTS vulkan)
 
 # Bake once: the asset step.  polyvol-bake writes the medium's table and its measured error
 # bound; the programs load it at start-up.  POLYVOL_EXAMPLES_TABLE_SIZE: 2048x512 is the

@@ -60,6 +60,12 @@ endforeach()
 add_custom_target(polyvol_python_files ALL DEPENDS ${polyvol_py_copied})
 add_dependencies(polyvol_python polyvol_python_files)
 
+# A shared-library build (BUILD_SHARED_LIBS=ON): the installed module finds libpolyvol_* in the
+# prefix's library directory.
+if(BUILD_SHARED_LIBS)
+  file(RELATIVE_PATH polyvol_py_to_lib /${POLYVOL_PYTHON_INSTALL_DIR}/polyvol /${CMAKE_INSTALL_LIBDIR})
+  set_target_properties(polyvol_python PROPERTIES INSTALL_RPATH "$ORIGIN/${polyvol_py_to_lib}")
+endif()
 install(TARGETS polyvol_python LIBRARY DESTINATION ${POLYVOL_PYTHON_INSTALL_DIR}/polyvol COMPONENT python)
 install(FILES ${polyvol_py_sources} DESTINATION ${POLYVOL_PYTHON_INSTALL_DIR}/polyvol COMPONENT python)
 
@@ -70,4 +76,20 @@ if(POLYVOL_TESTS)
   set_tests_properties(python_bindings PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 600)
+
+  # `pip install --no-build-isolation` of the checkout into a temporary directory, imported from
+  # there (tests/pip/run_pip_install_test.cmake).  The minimal module configuration keeps it short:
+  # no Ceres (polyvol.fit reports itself unavailable), -O0 and no LTO; the compiler (and its
+  # launcher, if this tree has one) are this tree's.  Its CMake tree persists in the build directory, so only
+  # the first run compiles the module.
+  set(polyvol_pip_args "-DPOLYVOL_FIT=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O0 -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF")
+  string(APPEND polyvol_pip_args " -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}")
+  if(CMAKE_CXX_COMPILER_LAUNCHER)
+    string(APPEND polyvol_pip_args " -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+  endif()
+  add_test(NAME python_pip_install
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python_EXECUTABLE} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${PROJECT_BINARY_DIR}/pip_install_test "-DCMAKE_ARGS=${polyvol_pip_args}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/pip/run_pip_install_test.cmake)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 900)
 endif()

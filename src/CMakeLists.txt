@@ -1,14 +1,15 @@
 # Compiled parts of polyvol.  Each subfolder owns one job (docs/design.md §2).
 
-# polyvol::io — medium JSON (nlohmann-json stays out of the public headers).
-add_library(polyvol_io STATIC io/medium_json.cpp io/atomic_write.cpp io/output_set.cpp io/phase_curve_csv.cpp)
+# polyvol::io — medium JSON (nlohmann-json stays out of the public headers; header-only, so it is
+# a build-tree dependency only and consumers of an installed polyvol::io never need it).
+add_library(polyvol_io io/medium_json.cpp io/atomic_write.cpp io/output_set.cpp io/phase_curve_csv.cpp)
 add_library(polyvol::io ALIAS polyvol_io)
-target_link_libraries(polyvol_io PUBLIC polyvol::media PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:polyvol_warnings>)
+target_link_libraries(polyvol_io PUBLIC polyvol::media PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 
 # polyvol_cli — the command-line front end of every polyvol CLI (tools/cli_app.h): CLI11 (header-only
 # in Debian) is compiled once here instead of in each tool's main.
-if(POLYVOL_TOOLS OR POLYVOL_FIT OR POLYVOL_VULKAN)
+if(POLYVOL_TOOLS OR POLYVOL_TESTS OR POLYVOL_BENCH)
   find_package(CLI11 CONFIG REQUIRED)
   add_library(polyvol_cli STATIC tools/cli_app.cpp)
   target_include_directories(polyvol_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
@@ -27,7 +28,10 @@ endif()
 if(POLYVOL_VULKAN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/CMakeLists.txt)
   add_subdirectory(vulkan)      # headless context, embedded SPIR-V, the volume renderer
 endif()
-if(POLYVOL_VULKAN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+# The renderer's scenes and CLI serve the tools, tests and benchmarks (an add_subdirectory user
+# gets the libraries alone).
+if(POLYVOL_VULKAN AND (POLYVOL_TOOLS OR POLYVOL_TESTS OR POLYVOL_BENCH)
+   AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)      # demo scenes, CPU reference renderer, polyvol-render
 endif()
 

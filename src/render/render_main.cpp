@@ -26,7 +26,7 @@
 #include "cli_progress.h"
 #include "headless.h"
 #include "image.h"
-#include "lut_file.h"
+#include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/presets.h"
 #include "metrics.h"
