@@ -47,11 +47,11 @@ std::vector<std::pair<double, double>> texel_uy() {
     o.spot_layers = false;
     return o;
   }());
-  const double wp = media::MediumLut::peak_width_for(medium());
+  const double wz = shape.depth_width();
   for (int iz = 0; iz < 31; iz += 2) {
     for (int ix = 0; ix < 127; ix += 4) {
       const double y = shape.y_from_x(double(ix) / 127.0);
-      out.emplace_back(media::kernels::point_lut_u_from_zy(double(iz) / 31.0, y, wp), y);
+      out.emplace_back(media::kernels::point_lut_u_from_zy(double(iz) / 31.0, y, wz), y);
     }
   }
   return out;

@@ -60,8 +60,8 @@ inline constexpr int lut_format_version = 1;
 // polyvol.parameterisation differs is rejected: change this string (the "-vN" tag) whenever the
 // map or the stored quantity changes, so stale tables cannot be misread.
 inline constexpr std::string_view lut_parameterisation =
-    "point-tail-v2: x = [ln(1+q/w) - ln(1+(1-q)/w_b) + ln(1+1/w_b)] / [ln(1+1/w) + ln(1+1/w_b)], "
-    "q = y/(1+y); z = sqrt(k)/(1+sqrt(k)), k = u(w+y); R = T/F, F = 2/((1+y)(1+k))";
+    "point-tail-v3: x = [ln(1+q/w) - ln(1+(1-q)/w_b) + ln(1+1/w_b)] / [ln(1+1/w) + ln(1+1/w_b)], "
+    "q = y/(1+y); z = sqrt(k)/(1+sqrt(k)), k = u(w_z+y), w_z = w+(1-w_b)/sqrt(w_b); R = T/F, F = 2/((1+y)(1+k))";
 
 inline constexpr int lut_file_max_size = 16384;  // nx, nz upper limit accepted by load_lut
 inline constexpr int lut_file_max_terms = 256;

@@ -103,7 +103,7 @@ Cond condition(const MediumLut& lut, const PointLight& light, glm::dvec3 o, glm:
   double h, ya, yb, pa, pb, dy;
   k::point_segment_geometry(o, v, light.position, light.min_distance, t_a, b_inf ? 0.0 : t_b, b_inf, h, ya, yb, pa, pb,
                             dy);
-  const double wp = lut.peak_width(), wb = lut.back_peak_width(), st = m.sigma_t()[c], u = st * h;
+  const double wp = lut.peak_width(), wb = lut.back_peak_width(), wz = lut.depth_width(), st = m.sigma_t()[c], u = st * h;
   std::vector<double> r(std::size_t(lut.channels()));
   auto weighted = [&](double x, double z) {
     lut.lookup(0, x, z, r.data());
@@ -116,13 +116,13 @@ Cond condition(const MediumLut& lut, const PointLight& light, glm::dvec3 o, glm:
   q.kappa_h = glm::length(light.position - o) / h;
   q.tau_r = st * glm::length(light.position - o);
   q.tau_a = st * pa;
-  const double xa = k::point_lut_x_from_y(ya, wp, wb), za = k::point_lut_z_from_uy(u, ya, wp);
-  q.s_a = k::point_endpoint_term(std::exp(-q.tau_a), u, ya, wp, weighted(xa, za));
+  const double xa = k::point_lut_x_from_y(ya, wp, wb), za = k::point_lut_z_from_uy(u, ya, wz);
+  q.s_a = k::point_endpoint_term(std::exp(-q.tau_a), u, ya, wz, weighted(xa, za));
   q.j_a = jump(lut, m, c, xa, za);
   if (!b_inf) {
     q.tau_b = st * pb;
-    const double xb = k::point_lut_x_from_y(yb, wp, wb), zb = k::point_lut_z_from_uy(u, yb, wp);
-    if (std::exp(-q.tau_b) > 0) q.s_b = k::point_endpoint_term(std::exp(-q.tau_b), u, yb, wp, weighted(xb, zb));
+    const double xb = k::point_lut_x_from_y(yb, wp, wb), zb = k::point_lut_z_from_uy(u, yb, wz);
+    if (std::exp(-q.tau_b) > 0) q.s_b = k::point_endpoint_term(std::exp(-q.tau_b), u, yb, wz, weighted(xb, zb));
     q.j_b = jump(lut, m, c, xb, zb);
   }
   double l;

@@ -328,7 +328,7 @@ FixedSide fixed_table_path(const MediumLut& lut, const SpotLight& s, glm::dvec3 
   const Medium& m = lut.medium();
   const detail::SpotFrame fr = detail::spot_frame(s, o, v);
   const double h = fr.h, st = m.sigma_t()[c], u = st * h;
-  const double wp = lut.peak_width(), wb = lut.back_peak_width(), inv = 1.0 / (1.0 - s.cos_outer);
+  const double wp = lut.peak_width(), wb = lut.back_peak_width(), wz = lut.depth_width(), inv = 1.0 / (1.0 - s.cos_outer);
   const int nt = lut.channels();
   double val[2] = {0, 0};
   for (int e = 0; e < 2; ++e) {
@@ -337,7 +337,7 @@ FixedSide fixed_table_path(const MediumLut& lut, const SpotLight& s, glm::dvec3 
     out.tau[e] = st * (t + r);
     const double ee = std::exp(-out.tau[e]);
     if (ee == 0.0) continue;
-    const double z = kernels::point_lut_z_from_uy(u, y, wp);
+    const double z = kernels::point_lut_z_from_uy(u, y, wz);
     double sw[3] = {0, 0, 0}, aw[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
     std::vector<double> rr(static_cast<std::size_t>(nt));
     const int ix = std::min(int(std::clamp(x, 0.0, 1.0) * (lut.nx() - 1)), lut.nx() - 2);
@@ -355,7 +355,7 @@ FixedSide fixed_table_path(const MediumLut& lut, const SpotLight& s, glm::dvec3 
         dw[w] += sg * jump;
       }
     }
-    const double fe = ee * kernels::point_lut_envelope(u, y, wp) * inv;
+    const double fe = ee * kernels::point_lut_envelope(u, y, wz) * inv;
     val[e] = kernels::spot_fixed_endpoint(fe, fr.av, fr.aw, s.cos_outer, sw[0], sw[1], sw[2], aw[0], aw[1], aw[2],
                                           out.mag[e]);
     out.d[e] = fe * (s.cos_outer * dw[0] + std::abs(fr.av) * dw[1] + std::abs(fr.aw) * dw[2]);

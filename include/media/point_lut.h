@@ -111,8 +111,11 @@ class MediumLut {
   // The parameterisation's forward and backward peak widths w, w_b (kernels/point_light.h).
   double peak_width() const { return peak_width_; }
   double back_peak_width() const { return back_peak_width_; }
+  // The z axis's and the envelope's scale w_z = kernels::point_lut_depth_width(w, w_b).
+  double depth_width() const { return kernels::point_lut_depth_width(peak_width_, back_peak_width_); }
   // w (forward) and w_b (backward) for a medium: the half-widths of its most peaked lobes in the
-  // table's q variable, clamped to [1e-3, 1].
+  // table's q variable, clamped to [1e-5, 1] (|g| ≤ 0.9999 has half-width ≥ 5e-5: every lobe of
+  // the documented domain gets its own texels).
   static double peak_width_for(const Medium& m) { return peak_widths(m, true); }
   static double back_peak_width_for(const Medium& m) { return peak_widths(m, false); }
   // y at unit-range x (the inverse of kernels::point_lut_x_from_y, by safeguarded Newton).
@@ -291,7 +294,7 @@ inline double MediumLut::peak_widths(const Medium& m, bool forward) {
       default: break;
     }
   }
-  return std::clamp(w, 1e-3, 1.0);
+  return std::clamp(w, 1e-5, 1.0);
 }
 
 inline double MediumLut::y_from_x(double x) const {
@@ -314,10 +317,10 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
   if (medium.terms().empty()) fail("medium.terms", 0.0, "a table needs at least one phase term");
   const int layers = o.spot_layers ? 3 : 1;
   const int nt = int(medium.terms().size());
-  const double wp = peak_width_for(medium);
   MediumLut shape;  // only for its y_from_x map
-  shape.peak_width_ = wp;
+  shape.peak_width_ = peak_width_for(medium);
   shape.back_peak_width_ = back_peak_width_for(medium);
+  const double wz = shape.depth_width();  // the z map's and the envelope's scale
   std::vector<float> data(std::size_t(layers) * o.nz * o.nx * nt);
   // The column map x → y is the same for every row: solved once per column (an 80-step
   // bisection, ~15 % of the build when it was repeated per texel).
@@ -358,13 +361,13 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
             for (int c = 0; c < nt; ++c) {
               store(layer, iz, ix, c,
                     medium.terms()[std::size_t(c)].phase.evaluate(-std::sin(xi), mode) * detail::tail_weight(layer, xi) *
-                        (1.0 + y) * (wp + y) / (1.0 + y * y));
+                        (1.0 + y) * (wz + y) / (1.0 + y * y));
             }
           }
           continue;
         }
-        const double u = kernels::point_lut_u_from_zy(z, y, wp);
-        const double env = kernels::point_lut_envelope(u, y, wp);
+        const double u = kernels::point_lut_u_from_zy(z, y, wz);
+        const double env = kernels::point_lut_envelope(u, y, wz);
         compute_point_tails(medium, layers, u, y, tails.data());
         for (int layer = 0; layer < layers; ++layer) {
           for (int c = 0; c < nt; ++c) store(layer, iz, ix, c, tails[std::size_t(layer * nt + c)] / env);
@@ -477,7 +480,7 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
   double h, ya, yb, pa, pb, dy;
   kernels::point_segment_geometry(o, v, light.position, light.min_distance, t_a, b_inf ? 0.0 : t_b, b_inf, h,
                                   ya, yb, pa, pb, dy);
-  const double wp = lut.peak_width(), wb = lut.back_peak_width();
+  const double wp = lut.peak_width(), wb = lut.back_peak_width(), wz = lut.depth_width();
   const double xa = kernels::point_lut_x_from_y(ya, wp, wb);
   const double xb = b_inf ? 1.0 : kernels::point_lut_x_from_y(yb, wp, wb);
   const Rgb st = m.sigma_t();
@@ -505,12 +508,12 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
     const double u = st[c] * h;
     const double ea = kernels::transmittance(st[c], pa);
     const double eb = b_inf ? 0.0 : kernels::transmittance(st[c], pb);
-    lut.lookup(lut_layer_one, xa, kernels::point_lut_z_from_uy(u, ya, wp), r_v);
-    const double first = kernels::point_endpoint_term(ea, u, ya, wp, weighted(c));
+    lut.lookup(lut_layer_one, xa, kernels::point_lut_z_from_uy(u, ya, wz), r_v);
+    const double first = kernels::point_endpoint_term(ea, u, ya, wz, weighted(c));
     double second = 0.0;
     if (eb > 0.0) {
-      lut.lookup(lut_layer_one, xb, kernels::point_lut_z_from_uy(u, yb, wp), r_v);
-      second = kernels::point_endpoint_term(eb, u, yb, wp, weighted(c));
+      lut.lookup(lut_layer_one, xb, kernels::point_lut_z_from_uy(u, yb, wz), r_v);
+      second = kernels::point_endpoint_term(eb, u, yb, wz, weighted(c));
     }
     double l;
     if (!kernels::point_combine(first, second, lut.conditioning_limit(), l)) {

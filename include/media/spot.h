@@ -323,7 +323,7 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
   // Fixed falloff: three tails per endpoint.
   if (lut.layers() < 3) fail("lut.layers", double(lut.layers()), "the fixed spotlight falloff needs a 3-layer table");
   const int nt = lut.channels();
-  const double wp = lut.peak_width(), wb = lut.back_peak_width();
+  const double wp = lut.peak_width(), wb = lut.back_peak_width(), wz = lut.depth_width();
   const double xa = kernels::point_lut_x_from_y(ya, wp, wb);
   const double xbv = b_inf ? 1.0 : kernels::point_lut_x_from_y(yb, wp, wb);
   const double inv = 1.0 / (1.0 - s.cos_outer);
@@ -336,7 +336,7 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
       const double y = e == 0 ? ya : yb, x = e == 0 ? xa : xbv;
       const double ee = std::exp(-st[c] * (e == 0 ? c0 + ra : c1 + rb));
       if (ee == 0.0) continue;
-      const double z = kernels::point_lut_z_from_uy(u, y, wp);
+      const double z = kernels::point_lut_z_from_uy(u, y, wz);
       lut.lookup(lut_layer_one, x, z, r1.data());
       lut.lookup(lut_layer_sin, x, z, rs.data());
       lut.lookup(lut_layer_cos, x, z, rc.data());
@@ -347,7 +347,7 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
         s1 += sg * r1[k], ss += sg * rs[k], sc += sg * rc[k];
         a1 += sg * std::abs(r1[k]), as += sg * std::abs(rs[k]), ac += sg * std::abs(rc[k]);
       }
-      const double fe = ee * kernels::point_lut_envelope(u, y, wp) * inv;
+      const double fe = ee * kernels::point_lut_envelope(u, y, wz) * inv;
       val[e] = kernels::spot_fixed_endpoint(fe, fr.av, fr.aw, s.cos_outer, s1, ss, sc, a1, as, ac, mag[e]);
     }
     double l;

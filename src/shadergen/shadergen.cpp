@@ -410,9 +410,10 @@ void lut_section(std::string& o, const Medium& m, const std::string& p, const Op
   o += "// Table coordinates (kernels/point_light.h): x from y = tan(xi) + sec(xi), z from u = sigma_t h.\n";
   o += "float " + p + "_lut_x(float y) { return point_lut_x_from_y(y, " + p + "_lut_peak_width, " + p +
        "_lut_back_peak_width); }\n";
-  o += "float " + p + "_lut_z(float u, float y) { return point_lut_z_from_uy(u, y, " + p + "_lut_peak_width); }\n";
-  o += "float " + p + "_lut_envelope(float u, float y) { return point_lut_envelope(u, y, " + p +
-       "_lut_peak_width); }\n";
+  o += "float " + p + "_lut_z(float u, float y) { return point_lut_z_from_uy(u, y, point_lut_depth_width(" + p +
+       "_lut_peak_width, " + p + "_lut_back_peak_width)); }\n";
+  o += "float " + p + "_lut_envelope(float u, float y) { return point_lut_envelope(u, y, point_lut_depth_width(" + p +
+       "_lut_peak_width, " + p + "_lut_back_peak_width)); }\n";
   o += "// R = T / F of terms 4 group .. 4 group + 3 at unit-range (x, z) of one table layer.\n";
   o += "vec4 " + p + "_lut_fetch(int table_layer, int group, float x, float z) {\n";
   o += "  vec3 c = vec3(lut_uv_from_unit(x, " + p + "_lut_nx), lut_uv_from_unit(z, " + p + "_lut_nz), float(table_layer * " +

@@ -19,6 +19,7 @@ vec3 medium_inscatter_point(GpuPointLight light, vec3 o, vec3 v, float t_a, floa
   float h, ya, yb, pa, pb, dy;
   point_segment_geometry(o, v, light.position.xyz, light.position.w, t_a, t_b, b_inf, h, ya, yb, pa, pb, dy);
   float w = medium.lut_shape.x, wb = medium.lut_shape.y;
+  float wz = point_lut_depth_width(w, wb);
   float xa = point_lut_x_from_y(ya, w, wb);
   float xb = b_inf ? 1.0 : point_lut_x_from_y(yb, w, wb);
   vec3 result = vec3(0.0);
@@ -28,9 +29,9 @@ vec3 medium_inscatter_point(GpuPointLight light, vec3 o, vec3 v, float t_a, floa
     float ea = transmittance(st, pa);
     float eb = b_inf ? 0.0 : transmittance(st, pb);
     float mag;
-    float first = point_endpoint_term(ea, u, ya, w, medium_lut_weighted(0, xa, point_lut_z_from_uy(u, ya, w), c, mag));
+    float first = point_endpoint_term(ea, u, ya, wz, medium_lut_weighted(0, xa, point_lut_z_from_uy(u, ya, wz), c, mag));
     float second = 0.0;
-    if (eb > 0.0) second = point_endpoint_term(eb, u, yb, w, medium_lut_weighted(0, xb, point_lut_z_from_uy(u, yb, w), c, mag));
+    if (eb > 0.0) second = point_endpoint_term(eb, u, yb, wz, medium_lut_weighted(0, xb, point_lut_z_from_uy(u, yb, wz), c, mag));
     float l;
     if (!point_combine(first, second, 2.0, l)) {
       l = point_direct_segment(c, u, point_xi_from_y(ya), point_xi_width(ya, yb, dy, b_inf), ea, 8);

@@ -34,6 +34,7 @@ void main() {
   vec3 w_hat = spot_w_hat(r.origin.xyz, v, s.position.xyz);
   float av = dot(s.axis.xyz, v), aw = dot(s.axis.xyz, w_hat), co = s.axis.w;
   float w = medium.lut_shape.x, wb = medium.lut_shape.y, inv = 1.0 / (1.0 - co);
+  float wz = point_lut_depth_width(w, wb);
   float xs[2] = float[2](point_lut_x_from_y(ya, w, wb), point_lut_x_from_y(yb, w, wb));
   float ys[2] = float[2](ya, yb);
   float ps[2] = float[2](pa, pb);
@@ -46,12 +47,12 @@ void main() {
     for (int e = 0; e < 2; ++e) {
       float ee = transmittance(st, ps[e]);
       if (ee == 0.0) continue;
-      float z = point_lut_z_from_uy(u, ys[e], w);
+      float z = point_lut_z_from_uy(u, ys[e], wz);
       float a1, as, ac;
       float s1 = medium_lut_weighted(0, xs[e], z, c, a1);
       float ss = medium_lut_weighted(1, xs[e], z, c, as);
       float sc = medium_lut_weighted(2, xs[e], z, c, ac);
-      float fe = ee * point_lut_envelope(u, ys[e], w) * inv;
+      float fe = ee * point_lut_envelope(u, ys[e], wz) * inv;
       float m_e;
       val[e] = spot_fixed_endpoint(fe, av, aw, co, s1, ss, sc, a1, as, ac, m_e);
       mag[e] = m_e;

@@ -25,9 +25,11 @@
 //                                          ((1 − |g|)/(2√|g|) for HG lobes), each get a fixed
 //                                          number of texels however narrow, while the middle
 //                                          stays near-uniform in q)
-//   k = u (w + y),  z = √k/(1 + √k)      (the optical scale relative to the integrand's local
-//                                          feature size w + y, w = the medium's peak width
-//                                          (MediumLut::peak_width, ≤ 1); √k resolves T's
+//   k = u (w_z + y),  z = √k/(1 + √k)    (the optical scale relative to the integrand's local
+//                                          feature size w_z + y, w_z = w + (1 − w_b)/√w_b
+//                                          (point_lut_depth_width; = the forward peak width w
+//                                          without a backward lobe, larger with one, whose mass
+//                                          lies ~1/w_b further along the ray); √k resolves T's
 //                                          non-analytic u·log u onset at u → 0 caused by the 1/Y²
 //                                          far tail, and 1 − z ≈ k^{-1/2} keeps texels for the
 //                                          1/k approach to the u → ∞ limit)
@@ -36,7 +38,7 @@
 // f(Y) = 2p(μ(Y)) w(Y)/(1 + Y²)).  R is smooth and O(p) on the closed square, so bilinear
 // interpolation has a near-uniform relative error (measured in tests/point_lut_test.cpp).
 // Limits on the edges, tail weight w(ξ) ∈ {1, sin ξ, cos ξ}:
-//   z = 1: R = p(μ(y)) w(y) (1 + y)(w + y)/(1 + y²)     (Watson's lemma, leading term)
+//   z = 1: R = p(μ(y)) w(y) (1 + y)(w_z + y)/(1 + y²)   (Watson's lemma, leading term)
 //   x = 1: R = p(−1) w(π/2) (1 + k) ψ(k),  ψ(k) = ∫_0^∞ e^{−kq}/(1 + q)² dq.
 #ifndef MEDIA_KERNELS_POINT_LIGHT_H
 #define MEDIA_KERNELS_POINT_LIGHT_H
@@ -66,6 +68,13 @@ MEDIA_KERNEL Real point_lut_x_from_y(Real y, Real w, Real wb) {
   Real lb = media_log1p(Real(1) / wb);
   return (media_log1p(q / w) - media_log1p(p / wb) + lb) / (media_log1p(Real(1) / w) + lb);
 }
+// The z axis's and the envelope's length scale w_z = w + (1 − w_b)/√w_b (pass it as their w).  A
+// backward lobe of half-width w_b holds its mass at Y ≈ 1/w_b, a path 1/w_b beyond the
+// endpoint, so T falls by that mass over u ~ w_b, far below the forward scale u ~ 1/(w + y):
+// with k = u (w_z + y) the two scales sit near k ≈ √w_b and k ≈ 1/√w_b, symmetric about k = 1
+// on the √k axis, instead of the backward one vanishing inside the first row.  Without a
+// backward lobe (w_b = 1) w_z = w exactly.
+MEDIA_KERNEL Real point_lut_depth_width(Real w, Real wb) { return w + (Real(1) - wb) / sqrt(wb); }
 MEDIA_KERNEL Real point_lut_z_from_uy(Real u, Real y, Real w) {
   Real s = sqrt(u * (w + y));
   return s / (Real(1) + s);

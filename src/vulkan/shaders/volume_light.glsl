@@ -33,6 +33,7 @@ vec3 point_segment(vec3 v, float t_a, float t_b) {
   float h, ya, yb, pa, pb, dy;
   point_segment_geometry(vec3(0.0), v, light.position.xyz, light.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
   float w = medium.lut_shape.x, wb = medium.lut_shape.y;
+  float wz = point_lut_depth_width(w, wb);
   float xa = point_lut_x_from_y(ya, w, wb), xb = point_lut_x_from_y(yb, w, wb);
   vec3 out_l;
   for (int c = 0; c < 3; ++c) {
@@ -40,8 +41,8 @@ vec3 point_segment(vec3 v, float t_a, float t_b) {
     float u = st * h;
     float dummy;
     float ea = transmittance(st, pa), eb = transmittance(st, pb);
-    float sa = point_endpoint_term(ea, u, ya, w, medium_lut_weighted(0, xa, point_lut_z_from_uy(u, ya, w), c, dummy));
-    float sb = eb > 0.0 ? point_endpoint_term(eb, u, yb, w, medium_lut_weighted(0, xb, point_lut_z_from_uy(u, yb, w), c, dummy)) : 0.0;
+    float sa = point_endpoint_term(ea, u, ya, wz, medium_lut_weighted(0, xa, point_lut_z_from_uy(u, ya, wz), c, dummy));
+    float sb = eb > 0.0 ? point_endpoint_term(eb, u, yb, wz, medium_lut_weighted(0, xb, point_lut_z_from_uy(u, yb, wz), c, dummy)) : 0.0;
     float l;
     if (!point_combine(sa, sb, MEDIA_VOLUME_KAPPA_LIMIT, l)) {
       l = point_direct_segment(c, u, point_xi_from_y(ya), point_xi_width(ya, yb, dy, false), ea, 8);
@@ -134,6 +135,7 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
   if (tails) {
     float inv = 1.0 / (1.0 - co);
     float w = medium.lut_shape.x, wb = medium.lut_shape.y;
+    float wz = point_lut_depth_width(w, wb);
     float xs[2] = float[2](point_lut_x_from_y(ya, w, wb), point_lut_x_from_y(yb, w, wb));
     float ys[2] = float[2](ya, yb);
     float ps[2] = float[2](pa, pb);
@@ -144,12 +146,12 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
       for (int e = 0; e < 2; ++e) {
         float ee = transmittance(st, ps[e]);
         if (ee == 0.0) continue;
-        float z = point_lut_z_from_uy(u, ys[e], w);
+        float z = point_lut_z_from_uy(u, ys[e], wz);
         float a1, as, ac;
         float r1 = medium_lut_weighted(0, xs[e], z, c, a1);
         float rs = medium_lut_weighted(1, xs[e], z, c, as);
         float rc = medium_lut_weighted(2, xs[e], z, c, ac);
-        float fe = ee * point_lut_envelope(u, ys[e], w) * inv;
+        float fe = ee * point_lut_envelope(u, ys[e], wz) * inv;
         float m_e;
         val[e] = spot_fixed_endpoint(fe, av, aw, co, r1, rs, rc, a1, as, ac, m_e);
         mag[e] = m_e;
