@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -84,12 +85,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 struct BakeArgs {
   std::string medium, out, size = std::to_string(media::LutOptions{}.nx) + "x" + std::to_string(media::LutOptions{}.nz), precision = "f32", tables = "all";
   int threads = 0, samples = 2000;
+  double max_error = 1.0;  // relative: 1 refuses a table whose error is as large as the in-scatter
   bool quiet = false;
 };
 
 int bake(const BakeArgs& a) {
   if (a.medium.empty()) throw Failure{"--medium is required (a preset: " + preset_list() + "; or a JSON file)", 2};
   if (a.out.empty()) throw Failure{"--out is required", 2};
+  // A bake stores the error it measures; with no rays that would be a bound of 0 that the file's
+  // own --check then fails.
+  if (a.samples < 1) throw Failure{"--samples " + std::to_string(a.samples) + ": a bake needs >= 1 ray to measure its bound", 2};
+  if (!(a.max_error > 0.0) || !std::isfinite(a.max_error)) {
+    throw Failure{"--max-error " + short_number(a.max_error) + ": must be finite and > 0", 2};
+  }
   media::LutOptions o;
   std::tie(o.nx, o.nz) = parse_size(a.size);
   static constexpr std::string_view precisions[] = {"f32", "f16"};
@@ -115,6 +123,10 @@ int bake(const BakeArgs& a) {
   const auto t1 = std::chrono::steady_clock::now();
   const double bound = media::measure_point_lut_error(lut, a.samples, media::lut_error_seed, a.threads);
   const double t_measure = seconds_since(t1);
+  if (!(bound <= a.max_error)) {
+    throw Failure{"the table's measured error " + short_number(bound) + " over " + std::to_string(a.samples) +
+                  " rays exceeds --max-error " + short_number(a.max_error) + " (a larger --size lowers it); nothing written"};
+  }
   auto saved = media::save_lut(lut, a.out, media::LutFileInfo{bound, a.samples});
   if (!saved) throw Failure{saved.error().message};
   std::printf("polyvol-bake: wrote %s: medium %s, %dx%d, %d layer%s, %d term%s, %s; error bound %.3g over %d rays "
@@ -181,6 +193,10 @@ int main(int argc, char** argv) {
   app.option("--samples", a.samples,
                                      "random rays for the error bound (with --check: default the file's count)")
                           .show_default();
+  app.option("--max-error", a.max_error,
+             "refuse (exit 1, nothing written) a table whose measured relative error bound exceeds this "
+             "(the default refuses only tables no better than no answer; set your budget)")
+      .show_default();
   app.flag("--quiet,-q", a.quiet, "no progress on stderr (progress is shown only when stderr is a terminal)");
   auto& check_opt = app.option("--check", check_path, "load a baked LUT file and re-measure its error");
   for (media::cli::Option* o : {&medium_opt, &out_opt, &size_opt, &prec_opt, &tables_opt}) check_opt.excludes(*o);

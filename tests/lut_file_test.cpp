@@ -769,6 +769,30 @@ TEST_F(BakeCli, CheckFailsWhenTheStoredBoundIsTooSmall) {
   EXPECT_TRUE(contains(r.err, "exceeds the stored bound")) << r.err;
 }
 
+// A bake stores the error it measured; with --samples 0 it measured nothing and would store a
+// bound of 0 that its own --check then fails: refused (usage), nothing written.  And a bake whose
+// measured error exceeds --max-error fails with the measured figure, writing nothing.  (A 16 × 12
+// fog table measures ~0.8 relative error: far above 1e-3.)
+TEST_F(BakeCli, RefusesUnmeasuredOrTooInaccurateTables) {
+  const std::set<std::string> before = entries(dir_);
+  const Run zero = run({"--medium", "fog", "--out", path("z.exr"), "--size", "16x12", "--samples", "0"});
+  EXPECT_EQ(zero.status, 2) << zero.err;
+  ASSERT_EQ(lines(zero.err).size(), 1u) << zero.err;
+  EXPECT_TRUE(contains(zero.err, "--samples 0")) << zero.err;
+  const Run coarse = run({"--medium", "fog", "--out", path("c.exr"), "--size", "16x12", "--tables", "point",
+                          "--samples", "100", "--max-error", "1e-3"});
+  EXPECT_EQ(coarse.status, 1) << coarse.err;
+  ASSERT_EQ(lines(coarse.err).size(), 1u) << coarse.err;
+  EXPECT_TRUE(contains(coarse.err, "measured error 0.")) << coarse.err;
+  EXPECT_TRUE(contains(coarse.err, "--max-error 0.001")) << coarse.err;
+  EXPECT_EQ(entries(dir_), before);
+  // The same bake within its budget writes a file that passes its own --check.
+  const Run ok = run({"--medium", "fog", "--out", path("c.exr"), "--size", "16x12", "--tables", "point", "--samples",
+                      "100", "--max-error", "1"});
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_EQ(run({"--check", path("c.exr")}).status, 0);
+}
+
 TEST_F(BakeCli, BadInputFailsWithOneLineAndNoOutput) {
   write_bytes(path("broken.json"), "{ \"polyvol_medium\": 1, ");
   write_bytes(path("bad_g.json"),

@@ -13,9 +13,11 @@
 // adds ≤ 2^-11 per texel.  The two-lookup difference E_a T_a − E_b T_b can cancel when the
 // segment carries a small part of the tail from its start (a short segment far from the light);
 // its exact amplification κ = E_a T_a / (E_a T_a − E_b T_b) is known after the lookups, and
-// where κ exceeds 2 the segment — then optically thin across (E_b T_b ≥ E_a T_a / 2), so its
-// integrand is smooth — is integrated directly by composite Gauss–Legendre (8 panels × 8 points)
-// in ξ instead; this keeps the table's relative error from being amplified more than 2×.
+// where κ exceeds 2 the segment — then optically thin across (E_b T_b ≥ E_a T_a / 2), or a long
+// segment both of whose tails hold a strongly backward lobe's mass beyond it — is integrated
+// directly by composite Gauss–Legendre (8 panels × 8 points, graded towards a pole of ξ that the
+// segment nears, kernels/point_inscatter.h) in ξ instead; this keeps the table's relative error
+// from being amplified more than 2×.
 #ifndef MEDIA_POINT_LUT_H
 #define MEDIA_POINT_LUT_H
 
@@ -33,6 +35,7 @@
 #include "kernels/point_inscatter.h"
 #include "kernels/point_light.h"
 #include "kernels/transmittance.h"
+#include "lut_defaults.h"
 #include "medium.h"
 #include "quadrature.h"
 
@@ -44,8 +47,8 @@ inline std::string_view to_string(LutPrecision p) { return p == LutPrecision::f1
 enum LutLayer : int { lut_layer_one = 0, lut_layer_sin = 1, lut_layer_cos = 2 };
 
 struct LutOptions {
-  int nx = 2048;                // texels along x (ξ), ≥ 8
-  int nz = 512;                 // texels along z (optical scale), ≥ 8
+  int nx = lut_default_nx;      // texels along x (ξ), ≥ 8 (lut_defaults.h)
+  int nz = lut_default_nz;      // texels along z (optical scale), ≥ 8 (lut_defaults.h)
   LutPrecision precision = LutPrecision::f32;
   bool spot_layers = true;      // also build the sin ξ and cos ξ layers (spotlight fixed falloff)
   int threads = 0;              // 0: std::thread::hardware_concurrency()

@@ -29,6 +29,7 @@
 #include <string_view>
 #include <vector>
 
+#include "lut_defaults.h"
 #include "medium.h"
 
 namespace media {
@@ -40,8 +41,8 @@ namespace media::shadergen {
 
 // What the GLSL lookup needs to know of a MediumLut (everything but its data).
 struct LutInfo {
-  int nx = 2048;                         // texels along x (ξ), >= 8 (LutOptions' default)
-  int nz = 512;                          // texels along z (optical scale), >= 8 (LutOptions' default)
+  int nx = lut_default_nx;               // texels along x (ξ), >= 8 (lut_defaults.h, as LutOptions)
+  int nz = lut_default_nz;               // texels along z (optical scale), >= 8 (lut_defaults.h)
   int layers = 3;                        // 1 (point lights only) or 3 (+ the spot sin/cos tails)
   double peak_width = 1.0;               // MediumLut::peak_width()
   double back_peak_width = 1.0;          // MediumLut::back_peak_width()

@@ -5,10 +5,11 @@ A :class:`MediumLut` stores R = T/F of the tail integral of every phase term of 
 (x, z) ∈ [0, 1]² parameterisation of media/kernels/point_light.h; it serves every point light and
 spotlight in that medium.  ``data`` is a read-only float32 view of shape (layers, nz, nx, terms).
 
-Size and cost: the C++ default is 2048 × 512 (≤ 1e-4 relative in-scatter error, ≈ 20 s per layer
-and term on two cores).  Python defaults to :data:`DEFAULT_SIZE` = 512 × 128, 16× cheaper
-(≈ 1 s per layer and term); bilinear error scales with the texel size squared, so its bound is
-≈ 16 × 1e-4 = 1.6e-3 (README "Point-light table" has the measured table).
+Size and cost: :data:`DEFAULT_SIZE` is the C++ default (media/lut_defaults.h, the one used by
+polyvol-bake, polyvol-shadergen, polyvol-render and polyvol-preview): 2048 × 512, ≤ 1e-4 relative
+in-scatter error, ≈ 20 s per layer and term on two cores.  Pass a smaller ``size`` for speed:
+bilinear error scales with the texel size squared, so 512 × 128 (16× cheaper) errs ≈ 1.6e-3
+(README "Point-light table" has the measured table).
 """
 
 from collections import OrderedDict
@@ -22,7 +23,7 @@ format_version = _core.format_version
 parameterisation = _core.parameterisation
 error_seed = _core.error_seed
 
-DEFAULT_SIZE = (512, 128)
+DEFAULT_SIZE = tuple(_core.default_size)
 """(nx, nz) used by :func:`build` and by the cached tables of ``method="lut"``."""
 
 LAYER_ONE, LAYER_SIN, LAYER_COS = 0, 1, 2

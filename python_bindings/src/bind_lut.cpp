@@ -143,6 +143,7 @@ void bind_lut(py::module_& m) {
   m.attr("format_version") = media::lut_format_version;
   m.attr("parameterisation") = std::string(media::lut_parameterisation);
   m.attr("error_seed") = media::lut_error_seed;
+  m.attr("default_size") = py::make_tuple(media::lut_default_nx, media::lut_default_nz);
 }
 
 }  // namespace pv

@@ -22,6 +22,7 @@
 #include "headless.h"
 #include "image.h"
 #include "lut_file.h"
+#include "media/lut_defaults.h"
 #include "media/medium_json.h"
 #include "media/presets.h"
 #include "metrics.h"
@@ -62,7 +63,7 @@ nlohmann::json error_json(const media::render::ImageError& e) {
 
 struct Options {
   std::string scene = "dusty-room", light = "spot", medium = "fog", size = "640x360", out;
-  std::string lut_size = "512x128";
+  std::string lut_size = std::to_string(media::lut_default_nx) + "x" + std::to_string(media::lut_default_nz);
   std::string attenuation = "inverse_square";
   std::string prefilter = "none";
   bool reference = false, json = false, reversed_z = false, validation = false;

@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
   app.option("--binding", a.binding, "binding of the table's sampler2DArray").show_default();
   app.option("--prefix", a.prefix, "prefix of every generated name (a GLSL identifier)").show_default();
   app.flag("--no-lut", a.no_lut, "omit the table binding and its lookups (directional lights only)");
-  app.option("--lut-size", a.lut_size, "size NXxNZ of the table the engine binds (default 2048x512)");
+  app.option("--lut-size", a.lut_size, "size NXxNZ of the table the engine binds (default " +
+                 std::to_string(media::lut_default_nx) + "x" + std::to_string(media::lut_default_nz) + ", as polyvol-bake)");
   app.option("--lut-tables", a.lut_tables, "point: 1 table layer; spot-fixed or all: 3 (as polyvol-bake --tables)")
       .show_default();
   app.flag("--no-kernels", a.no_kernels, "omit the kernels (the shader includes media/kernels/all.h itself)");

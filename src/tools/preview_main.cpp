@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   std::string medium_spec = "fog";
   std::string out = "preview.png";
   int width = 480, height = 270;
-  int table_x = 512, table_z = 128;
+  int table_x = media::lut_default_nx, table_z = media::lut_default_nz;
   double exposure = 1.0;
   app.option("--medium", medium_spec, "a preset name or a medium JSON file").show_default();
   app.option("--out", out, "output PNG").show_default();

@@ -46,7 +46,7 @@ void main() {
   float t0p, hp;
   point_light_geometry(vec3(0.0), vec3(1.0, 0.0, 0.0), vec3(mu, 1.0, 2.0), t0p, hp);
   acc += t0p + hp + point_y(mu, 2.0, 1.5) + point_lut_x_from_y(mu, 0.02, 0.5);
-  acc += point_lut_z_from_uy(0.3, mu, 0.02) + point_lut_u_from_zy(0.5, mu, 0.02);
+  acc += point_lut_z_from_uy(0.3, mu, 0.02) + point_lut_u_from_zy(0.5, mu, 0.02) + point_lut_depth_width(0.02, 0.5);
   acc += point_lut_envelope(0.3, mu, 0.02) + lut_uv_from_unit(mu, 512.0) + lut_unit_from_uv(mu, 512.0);
   {
     float hq, yqa, yqb, pqa, pqb, dyq, lq;

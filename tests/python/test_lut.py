@@ -91,3 +91,12 @@ def test_errors(tiny, tmp_path):
         polyvol.lut.from_arrays(tiny.medium, np.zeros((1, 8, 8, 3), np.float32))
     with pytest.raises(ValueError, match="finite"):
         polyvol.lut.from_arrays(tiny.medium, np.full((1, 8, 8, 2), np.nan, np.float32))
+
+
+def test_default_size_is_the_libraries():
+    # One default table size everywhere (media/lut_defaults.h): what lut.build and the cached tables
+    # use is the C++ LutOptions default that polyvol-bake and polyvol-shadergen use.
+    import inspect
+    assert polyvol.lut.DEFAULT_SIZE == tuple(polyvol.lut._core.default_size)
+    assert inspect.signature(polyvol.lut.build).parameters["size"].default == polyvol.lut.DEFAULT_SIZE
+    assert polyvol.lut.DEFAULT_SIZE == (2048, 512)

@@ -128,11 +128,17 @@ MEDIA_KERNEL Real gauss_legendre8_weight(Real hw, int k) {
 }
 
 // E_a ∫_0^{Δξ} Σ_i σ_s,i,c p_i(−sin(ξ_a + φ)) e^{−u (y(ξ_a + φ) − y(ξ_a))} dφ by composite 8-point
-// Gauss–Legendre over `panels` equal panels (polyvol uses 8), for ξ_a ∈ [−π/2, π/2) and the width
+// Gauss–Legendre over `panels` panels (polyvol uses 8), for ξ_a ∈ [−π/2, π/2) and the width
 // Δξ = point_xi_width(…) ≥ 0.  The integration runs over the offset φ from ξ_a, so a short
 // segment keeps full relative precision in fp32 (ξ_b − ξ_a would cancel).  Used where κ > limit:
-// the segment is then optically thin across, the integrand smooth and bounded, and the rule's
-// error far below the table's.
+// a short segment, optically thin across; or a long one whose two tails are nearly equal because
+// a strongly backward lobe's mass lies beyond both ends.  The panels are equal, except where the
+// segment runs close to a pole of ξ, where a near-delta lobe (|g| → 1: width ~ (1 − |g|) in ξ)
+// sits in a sliver at that end: a segment reaching within 1/8 of its own distance of ξ = π/2
+// (μ = −1, the backward pole) or starting that close to ξ = −π/2 (μ = +1) gets panels uniform in
+// the logarithm of the distance to the pole instead, down to 1e-10 of it (below, a lobe of peak
+// p ≤ 2/(4π (1 − |g|)²) holds ≤ 1e-10·π·p: < 1e-5 of its mass for |g| ≤ 0.9999); a segment near
+// both poles is split at ξ = 0 into two such pieces.
 #ifdef __cplusplus
 #define MEDIA_POINT_SIGMA_S_PHASE(c, mu) sigma_s_phase(c, mu)
 template <typename Real, typename SigmaSPhase>
@@ -144,15 +150,41 @@ float media_point_sigma_s_phase(int channel, float mu);
 float point_direct_segment(int channel, float u, float xi_a, float width, float e_a, int panels)
 #endif
 {
-  Real panel = width / Real(panels);
-  Real half_width = Real(0.5) * panel;
+  // Distances of the ends from the poles: α = ξ + π/2 (forward), θ = π/2 − ξ (backward).
+  Real alpha_a = xi_a + Real(0.5 * MEDIA_PI), theta_a = Real(0.5 * MEDIA_PI) - xi_a;
+  bool grade_a = alpha_a < Real(0.125) * (alpha_a + width);
+  bool grade_b = theta_a - width < Real(0.125) * theta_a;
+  Real split = grade_b ? (grade_a ? -xi_a : Real(0)) : width;  // piece 0: [0, split], piece 1: [split, width]
   Real total = Real(0);
-  for (int j = 0; j < panels; ++j) {
-    Real mid = (Real(j) + Real(0.5)) * panel;
-    for (int k = 0; k < 8; ++k) {
-      Real phi = mid + gauss_legendre8_node(half_width, k);
-      Real f = MEDIA_POINT_SIGMA_S_PHASE(channel, -sin(xi_a + phi)) * exp(-u * point_y_offset(xi_a, phi));
-      total += gauss_legendre8_weight(half_width, k) * f;
+  for (int piece = 0; piece < 2; ++piece) {
+    Real lo = piece == 0 ? Real(0) : split, hi = piece == 0 ? split : width;
+    if (!(hi > lo)) continue;
+    int mode = piece == 0 ? (grade_a ? 2 : 0) : 1;  // 0 equal panels, 1 graded to the end, 2 to the start
+    Real d0 = Real(1), lr = Real(0);                // graded: distance d = d0 e^{s lr}, s ∈ [0, 1]
+    if (mode == 1) {
+      d0 = theta_a - lo;
+      lr = log(max(theta_a - hi, Real(1e-10) * d0) / d0);
+    }
+    if (mode == 2) {
+      d0 = max(alpha_a + lo, Real(1e-10) * (alpha_a + hi));
+      lr = log((alpha_a + hi) / d0);
+    }
+    Real panel = (mode == 0 ? hi - lo : Real(1)) / Real(panels);
+    Real half_width = Real(0.5) * panel;
+    for (int j = 0; j < panels; ++j) {
+      Real mid = (Real(j) + Real(0.5)) * panel;
+      for (int k = 0; k < 8; ++k) {
+        Real s = mid + gauss_legendre8_node(half_width, k);
+        Real weight = gauss_legendre8_weight(half_width, k);
+        Real phi = lo + s;
+        if (mode != 0) {
+          Real d = d0 * exp(s * lr);
+          phi = mode == 1 ? theta_a - d : d - alpha_a;
+          weight *= d * abs(lr);
+        }
+        Real f = MEDIA_POINT_SIGMA_S_PHASE(channel, -sin(xi_a + phi)) * exp(-u * point_y_offset(xi_a, phi));
+        total += weight * f;
+      }
     }
   }
   return e_a * total;

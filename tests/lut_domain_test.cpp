@@ -1,0 +1,148 @@
+// The point-light table over the whole documented phase domain: |g| up to 0.9999 for every phase
+// function with a g (HG, summed HG, Cornette–Shanks, Draine, tabulated), and the fixed shapes,
+// each table checked against the adaptive-quadrature reference in double
+// (compute_point_inscatter_reference) on rays independent of those its bound was measured on.
+//
+// What is asserted, per medium, for a 256 × 64 table (small, so the test stays fast; the
+// arithmetic is the default size's):
+//  - the bound the bake would store (lut/error_model.h: its seed, its uniform and texel-targeted
+//    rays) is honoured by independent rays of two classes — scene rays like the error model's, and
+//    rays passing close to the light (σ_t h down to 1e-7) over long segments, where a strongly
+//    backward lobe's mass lies beyond both ends (the direct path): max ≤ 1.5 bound + 1e-7.  The
+//    bound is a sample maximum, so an independent sample can exceed it; but half its rays sit in
+//    the table's cells (at the centres, where bilinear interpolation errs most), which pins the
+//    maximum near the table's ceiling: the independent maxima measure 0.3–1.1× the bound over
+//    these media.  1.5× leaves room for that and still fails a bound that misses a region (the
+//    uniform-only sampler's was exceeded 1500×, the close rays' direct path once erred by 93 %);
+//  - the bound itself is small: ≤ 5e-2 for one lobe (bilinear error O(Δ²); the worst, Cornette–
+//    Shanks and Draine at g = −0.9999, measure 2.8e-2), ≤ 0.3 for the two-pole mixture
+//    HG(0.9999) + HG(−0.9999), whose 256 columns are shared by two peaks of width 5e-5 (0.19
+//    measured) — while a parameterisation that loses a lobe (as the z map once did for
+//    g = −0.9999: 1.5e7) fails by orders of magnitude.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "error_model.h"
+#include "media/point_lut.h"
+#include "media/tabulated_phase.h"
+
+namespace media {
+namespace {
+
+double unit(std::mt19937_64& g) { return double(g() >> 11) * 0x1.0p-53; }
+
+// HG(g) tabulated on a mesh geometric towards both poles (its peak of width (1 − |g|)² in μ needs
+// nodes at that scale): 1 ∓ μ from 1e-10 to 1, 100 nodes per side (a factor 1.26 apart).
+std::shared_ptr<const TabulatedPhase> tabulated_hg(double g) {
+  std::vector<double> mu, v;
+  const PhaseFunction hg = PhaseFunction::henyey_greenstein(g);
+  for (int i = 0; i < 100; ++i) mu.push_back(-1.0 + std::pow(10.0, -10.0 + 10.0 * i / 99.0) - 1e-10);
+  for (int i = 98; i >= 0; --i) mu.push_back(1.0 - std::pow(10.0, -10.0 + 10.0 * i / 99.0) + 1e-10);
+  mu.front() = -1.0;
+  mu.back() = 1.0;
+  for (double m : mu) v.push_back(hg.evaluate(m));
+  return std::make_shared<const TabulatedPhase>(mu, v);
+}
+
+// Independent rays: even ones like the error model's scene rays (eye at the origin, light in the
+// cube [−L, L]³, σ_t L log-uniform in [1e-4, 1e2]); odd ones with the light close to the line
+// (h/L log-uniform in [1e-3, 1]) and σ_t h log-uniform in [1e-7, 1e-1], the region where the
+// backward mass and the forward scale are far apart.
+struct Independent {
+  double scene = 0.0, close = 0.0;  // max relative error of the even and the odd rays
+};
+Independent independent_error(const MediumLut& lut, int n, std::uint64_t seed) {
+  std::mt19937_64 g(seed);
+  const Medium& m = lut.medium();
+  const double st = std::max({m.sigma_t().r, m.sigma_t().g, m.sigma_t().b});
+  Independent worst;
+  for (int i = 0; i < n; ++i) {
+    PointLight light;
+    glm::dvec3 dir;
+    double tb;
+    if (i % 2 == 0) {
+      const double L = std::pow(10.0, -4.0 + 6.0 * unit(g)) / st;
+      light.position = L * glm::dvec3(2.0 * unit(g) - 1.0, 2.0 * unit(g) - 1.0, 2.0 * unit(g) - 1.0);
+      light.min_distance = 1e-3 * L;
+      const double cz = 2.0 * unit(g) - 1.0, phi = 2.0 * MEDIA_PI * unit(g), sz = std::sqrt(1.0 - cz * cz);
+      dir = glm::dvec3(sz * std::cos(phi), sz * std::sin(phi), cz);
+      tb = 2.0 * L * unit(g);
+    } else {
+      const double h = std::pow(10.0, -7.0 + 6.0 * unit(g)) / st;
+      const double L = h * std::pow(10.0, 3.0 * unit(g));
+      light.position = glm::dvec3(L * (2.0 * unit(g) - 1.0), h, 0.0);
+      light.min_distance = 1e-3 * h;
+      dir = glm::dvec3(1.0, 0.0, 0.0);
+      tb = 3.0 * L * unit(g);
+    }
+    const Rgb got = inscatter_point(lut, light, glm::dvec3(0.0), dir, 0.0, tb);
+    const Rgb want = compute_point_inscatter_reference(m, light, glm::dvec3(0.0), dir, 0.0, tb);
+    for (int c = 0; c < 3; ++c) {
+      double& w = i % 2 == 0 ? worst.scene : worst.close;
+      if (want[c] > 1e-250) w = std::max(w, std::abs(got[c] - want[c]) / want[c]);
+    }
+  }
+  return worst;
+}
+
+void check_medium(const std::string& name, const Medium& m, double max_bound, std::uint64_t seed) {
+  LutOptions o;
+  o.nx = 256;
+  o.nz = 64;
+  o.spot_layers = false;
+  o.threads = 2;
+  const MediumLut lut = MediumLut::build(m, o);
+  const double bound = measure_point_lut_error(lut, 80, lut_error_seed, 2);
+  const Independent seen = independent_error(lut, 60, seed);
+  std::printf("[%s] bound %.3g, independent scene rays %.3g, close rays %.3g\n", name.c_str(), bound, seen.scene,
+              seen.close);
+  EXPECT_LE(bound, max_bound) << name;
+  EXPECT_LE(seen.scene, 1.5 * bound + 1e-7) << name;
+  EXPECT_LE(seen.close, 1.5 * bound + 1e-7) << name;
+}
+
+void check_media(const std::vector<std::pair<std::string, PhaseFunction>>& phases) {
+  std::uint64_t seed = 0x5eed50;
+  for (const auto& [name, p] : phases) check_medium(name, Medium({{p, Rgb(0.05)}}, Rgb(0.0)), 5e-2, seed++);
+}
+
+TEST(LutDomain, HenyeyGreensteinToPointNineNineNineNine) {
+  check_media({{"HG -0.9999", PhaseFunction::henyey_greenstein(-0.9999)},
+               {"HG -0.99", PhaseFunction::henyey_greenstein(-0.99)},
+               {"HG 0.9999", PhaseFunction::henyey_greenstein(0.9999)}});
+}
+
+TEST(LutDomain, OtherLobesToPointNineNineNineNine) {
+  check_media({{"CS -0.9999", PhaseFunction::cornette_shanks(-0.9999)},
+               {"Draine -0.9999, 1", PhaseFunction::draine(-0.9999, 1.0)},
+               {"Draine 0.9999, 1", PhaseFunction::draine(0.9999, 1.0)}});
+}
+
+TEST(LutDomain, SummedHenyeyGreenstein) {
+  // Summed HG: one medium of two terms (each term is its own channel of the table).
+  check_medium("HG 0.9999 + HG -0.9999",
+               Medium({{PhaseFunction::henyey_greenstein(0.9999), Rgb(0.03)},
+                       {PhaseFunction::henyey_greenstein(-0.9999), Rgb(0.02)}},
+                      Rgb(0.0)),
+               0.3, 0x5eed60);
+}
+
+TEST(LutDomain, TabulatedToPointNineNineNineNine) {
+  check_media({{"tabulated HG -0.9999", PhaseFunction::tabulated(tabulated_hg(-0.9999))}});
+}
+
+TEST(LutDomain, FixedShapes) {
+  check_media({{"Rayleigh", PhaseFunction::rayleigh()},
+               {"Mie murky", PhaseFunction::mie_murky()},
+               {"Jendersie-d'Eon 10 um", PhaseFunction::jendersie_deon(10.0)}});
+}
+
+}  // namespace
+}  // namespace media
