@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "error_model.h"
+#include "media/light_table.h"
 #include "media/point_lut.h"
 #include "media/tabulated_phase.h"
 
@@ -142,6 +143,37 @@ TEST(LutDomain, FixedShapes) {
   check_media({{"Rayleigh", PhaseFunction::rayleigh()},
                {"Mie murky", PhaseFunction::mie_murky()},
                {"Jendersie-d'Eon 10 um", PhaseFunction::jendersie_deon(10.0)}});
+}
+
+// The per-light table (media/light_table.h, any attenuation) at the same extremes: its stated
+// bound is on each endpoint term, |L − L_ref| ≤ ε_e (L_a + L_b) with ε_e = 1e-5 for the default
+// table; its columns are uniform in q = asinh(x/h), i.e. logarithmic in the distance to either
+// pole, so a near-delta lobe gets columns without a width parameter.  Rays as light_table_test's
+// (h ∈ [1e-3 R, R), t0 ∈ [−2R, 2R], t_max to 4R or ∞).  Measured worst ε_e: 4e-7 here (3.1e-6 over 200
+// other rays, HG −0.9999).
+TEST(LutDomain, LightTableToPointNineNineNineNine) {
+  const double R = 100.0;
+  for (const PhaseFunction& p : {PhaseFunction::henyey_greenstein(-0.9999), PhaseFunction::henyey_greenstein(0.9999),
+                                 PhaseFunction::cornette_shanks(-0.9999), PhaseFunction::draine(-0.9999, 1.0)}) {
+    const Medium m({{p, Rgb(0.05)}}, Rgb(0.0));
+    const Attenuation att = Attenuation::inverse_square();
+    const PointLightTable t(m, att, R);
+    std::mt19937_64 g(0x5eed70);
+    double worst = 0.0;
+    for (int i = 0; i < 60; ++i) {
+      const double h = std::min(R * std::pow(10.0, -3.0 * unit(g)), 0.99 * R);
+      const double t0 = R * (4.0 * unit(g) - 2.0), t_max = unit(g) < 0.3 ? HUGE_VAL : 4.0 * R * unit(g);
+      const glm::dvec3 light(h, 0.0, t0), o(0.0), v(0.0, 0.0, 1.0);
+      const Rgb got = t.lookup_inscatter(Rgb(1.0), o, v, light, t_max);
+      const Rgb want = compute_point_inscatter_reference(m, att, Rgb(1.0), o, v, light, t_max, R);
+      const Rgb full = std::isinf(t_max) ? want : compute_point_inscatter_reference(m, att, Rgb(1.0), o, v, light, HUGE_VAL, R);
+      if (!(want[0] > 1e-300)) continue;  // the segment misses the range sphere
+      worst = std::max(worst, std::abs(got[0] - want[0]) / (full[0] + std::max(full[0] - want[0], 0.0)));
+    }
+    std::printf("[light table, %s g = %g] worst eps_e %.3g (bound 1e-5)\n", std::string(to_string(p.type)).c_str(), p.g,
+                worst);
+    EXPECT_LE(worst, 1e-5);
+  }
 }
 
 }  // namespace
