@@ -16,8 +16,8 @@
 //    uniform-only sampler's was exceeded 1500×, the close rays' direct path once erred by 93 %);
 //  - the bound itself is small: ≤ 5e-2 for one lobe (bilinear error O(Δ²); the worst, Cornette–
 //    Shanks and Draine at g = −0.9999, measure 2.8e-2), ≤ 0.3 for the two-pole mixture
-//    HG(0.9999) + HG(−0.9999), whose 256 columns are shared by two peaks of width 5e-5 (0.19
-//    measured) — while a parameterisation that loses a lobe (as the z map once did for
+//    HG(0.9999) + HG(−0.9999), whose 256 columns are shared by two peaks of width 5e-5 (0.06 over
+//    these 80 rays, 0.19 over 200) — while a parameterisation that loses a lobe (as the z map once did for
 //    g = −0.9999: 1.5e7) fails by orders of magnitude.
 #include <gtest/gtest.h>
 
@@ -40,12 +40,13 @@ namespace {
 double unit(std::mt19937_64& g) { return double(g() >> 11) * 0x1.0p-53; }
 
 // HG(g) tabulated on a mesh geometric towards both poles (its peak of width (1 − |g|)² in μ needs
-// nodes at that scale): 1 ∓ μ from 1e-10 to 1, 100 nodes per side (a factor 1.26 apart).
+// nodes at that scale): 1 ∓ μ from 1e-10 to 1, 51 nodes per side (a factor 1.6 apart: each node is a
+// kink of the interpolated phase that the adaptive quadratures must bisect, so few keep it fast).
 std::shared_ptr<const TabulatedPhase> tabulated_hg(double g) {
   std::vector<double> mu, v;
   const PhaseFunction hg = PhaseFunction::henyey_greenstein(g);
-  for (int i = 0; i < 100; ++i) mu.push_back(-1.0 + std::pow(10.0, -10.0 + 10.0 * i / 99.0) - 1e-10);
-  for (int i = 98; i >= 0; --i) mu.push_back(1.0 - std::pow(10.0, -10.0 + 10.0 * i / 99.0) + 1e-10);
+  for (int i = 0; i < 51; ++i) mu.push_back(-1.0 + std::pow(10.0, -10.0 + 10.0 * i / 50.0) - 1e-10);
+  for (int i = 49; i >= 0; --i) mu.push_back(1.0 - std::pow(10.0, -10.0 + 10.0 * i / 50.0) + 1e-10);
   mu.front() = -1.0;
   mu.back() = 1.0;
   for (double m : mu) v.push_back(hg.evaluate(m));
