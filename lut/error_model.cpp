@@ -64,14 +64,34 @@ Sample targeted_sample(std::mt19937_64& g, const MediumLut& lut, double st_max) 
   return s;
 }
 
-// Even samples uniform, odd ones targeted (sample i is the same ray for every count).
+// A close sample: the light at distance h from the line with σ_t,max h log-uniform in [1e-7, 1e-1]
+// (h in the same range for σ_t = 0), a segment from the eye over up to 3L, L/h log-uniform in
+// [1, 1e3] — long segments at small optical scale, where both tails can hold a backward lobe's
+// mass (the direct path) and where κ approaches its limit 2 and doubles the table's error.
+Sample close_sample(std::mt19937_64& g, double st_max) {
+  Sample s;
+  const double tau = std::pow(10.0, -7.0 + 6.0 * unit(g));
+  const double h = st_max > 0.0 ? tau / st_max : tau;
+  const double L = h * std::pow(10.0, 3.0 * unit(g));
+  s.light.position = glm::dvec3(L * (2.0 * unit(g) - 1.0), h, 0.0);
+  s.light.intensity = Rgb(1.0);
+  s.light.min_distance = 1e-3 * h;
+  s.dir = glm::dvec3(1.0, 0.0, 0.0);
+  s.t_b = 3.0 * L * unit(g);
+  return s;
+}
+
+// Samples 0, 2, … uniform, 1, 5, … targeted, 3, 7, … close (sample i is the same ray for every
+// count).
 std::vector<Sample> draw(const MediumLut& lut, int n, std::uint64_t seed) {
   std::mt19937_64 g(seed);
   const Rgb st = lut.medium().sigma_t();
   const double st_max = std::max({st.r, st.g, st.b});
   std::vector<Sample> out(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    out[std::size_t(i)] = i % 2 == 0 ? uniform_sample(g, st_max) : targeted_sample(g, lut, st_max);
+    out[std::size_t(i)] = i % 2 == 0   ? uniform_sample(g, st_max)
+                          : i % 4 == 1 ? targeted_sample(g, lut, st_max)
+                                       : close_sample(g, st_max);
   }
   return out;
 }

@@ -5,18 +5,22 @@
 // path (layer 0); the spotlight layers share its parameterisation and builder.
 //
 // Sampling (deterministic for a seed; mt19937_64 raw output, so identical on every platform),
-// alternating two kinds of ray so that the maximum finds where the table errs, not only where
-// rays fall most often:
+// mixing three kinds of ray so that the maximum finds where the table errs, not only where rays
+// fall most often:
 //  - even samples, scene rays: a scale L with σ_t,max·L log-uniform in [1e-4, 1e2] (σ_t,max = the
 //    medium's largest per-channel extinction; L log-uniform in [1e-4, 1e2] for a medium with
 //    σ_t = 0); the eye at the origin, a unit-intensity point light uniform in the cube [−L, L]³
 //    with min_distance = 1e-3·L, a uniformly random unit view direction, t_a = 0 and t_b uniform
 //    in [0, 2L];
-//  - odd samples, texel-targeted rays: the first endpoint reads a random cell of the table (its
+//  - samples 1, 5, 9, …, texel-targeted rays: the first endpoint reads a random cell of the table (its
 //    centre half the time, where bilinear interpolation errs most; else anywhere in it) for the
 //    channel of largest σ_t, the second endpoint 1 to 64 columns further on — every cell equally
 //    likely, so the narrow peaks and the small optical scales a scene ray rarely hits (a strongly
-//    backward lobe's mass at u ~ w_b) are measured too.
+//    backward lobe's mass at u ~ w_b) are measured too;
+//  - samples 3, 7, 11, …, close rays: the light at distance h from the line, σ_t,max·h log-uniform
+//    in [1e-7, 1e-1], the eye at the origin, the segment [0, t_b] along the line with t_b up to 3L,
+//    L/h log-uniform in [1, 1e3]: long segments at small optical scale, where κ nears its limit 2
+//    (doubling the table's error) and where the direct path integrates a strongly backward lobe.
 // The error of a sample is max over the channels whose reference is > 1e-250 of |lut − ref| / ref;
 // the result is the maximum over the samples (0 when no sample has a positive reference).  Sample
 // i is the same ray for every sample count, so more samples can only raise the maximum.

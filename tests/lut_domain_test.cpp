@@ -16,8 +16,8 @@
 //    uniform-only sampler's was exceeded 1500×, the close rays' direct path once erred by 93 %);
 //  - the bound itself is small: ≤ 5e-2 for one lobe (bilinear error O(Δ²); the worst, Cornette–
 //    Shanks and Draine at g = −0.9999, measure 2.8e-2), ≤ 0.3 for the two-pole mixture
-//    HG(0.9999) + HG(−0.9999), whose 256 columns are shared by two peaks of width 5e-5 (0.06 over
-//    these 80 rays, 0.19 over 200) — while a parameterisation that loses a lobe (as the z map once did for
+//    HG(0.9999) + HG(−0.9999), whose 256 columns are shared by two peaks of width 5e-5 (0.06–0.19
+//    measured) — while a parameterisation that loses a lobe (as the z map once did for
 //    g = −0.9999: 1.5e7) fails by orders of magnitude.
 #include <gtest/gtest.h>
 
@@ -94,14 +94,14 @@ Independent independent_error(const MediumLut& lut, int n, std::uint64_t seed) {
   return worst;
 }
 
-void check_medium(const std::string& name, const Medium& m, double max_bound, std::uint64_t seed) {
+void check_medium(const std::string& name, const Medium& m, double max_bound, std::uint64_t seed, int bound_rays = 80) {
   LutOptions o;
   o.nx = 256;
   o.nz = 64;
   o.spot_layers = false;
   o.threads = 2;
   const MediumLut lut = MediumLut::build(m, o);
-  const double bound = measure_point_lut_error(lut, 80, lut_error_seed, 2);
+  const double bound = measure_point_lut_error(lut, bound_rays, lut_error_seed, 2);
   const Independent seen = independent_error(lut, 60, seed);
   std::printf("[%s] bound %.3g, independent scene rays %.3g, close rays %.3g\n", name.c_str(), bound, seen.scene,
               seen.close);
@@ -128,12 +128,14 @@ TEST(LutDomain, OtherLobesToPointNineNineNineNine) {
 }
 
 TEST(LutDomain, SummedHenyeyGreenstein) {
-  // Summed HG: one medium of two terms (each term is its own channel of the table).
+  // Summed HG: one medium of two terms (each term is its own channel of the table).  Its worst
+  // cells are few (two peaks of width 5e-5 share the columns): 80 rays bound it at 0.020 while
+  // independent rays find 0.063, so its bound takes 320 rays (a bake takes 2000).
   check_medium("HG 0.9999 + HG -0.9999",
                Medium({{PhaseFunction::henyey_greenstein(0.9999), Rgb(0.03)},
                        {PhaseFunction::henyey_greenstein(-0.9999), Rgb(0.02)}},
                       Rgb(0.0)),
-               0.3, 0x5eed60);
+               0.3, 0x5eed60, 320);
 }
 
 TEST(LutDomain, TabulatedToPointNineNineNineNine) {
