@@ -1,6 +1,22 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
+# A test that runs CLIs: polyvol_test_runs_clis(test KEY exe KEY exe …): each exe that is built
+# becomes POLYVOL_<KEY>_EXE (its path) and a build dependency.
+function(polyvol_test_runs_clis test)
+  list(LENGTH ARGN n)
+  math(EXPR last "${n} - 2")
+  foreach(i RANGE 0 ${last} 2)
+    math(EXPR j "${i} + 1")
+    list(GET ARGN ${i} key)
+    list(GET ARGN ${j} exe)
+    if(TARGET ${exe})
+      target_compile_definitions(${test} PRIVATE POLYVOL_${key}_EXE="$<TARGET_FILE:${exe}>")
+      add_dependencies(${test} ${exe})
+    endif()
+  endforeach()
+endfunction()
+
 # Every tests/<name>_test.cpp is its own GoogleTest executable (one job per file), linked with
 # the core libraries.  Tests needing more (Ceres, Vulkan, …) add their libraries below.
 file(GLOB polyvol_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
@@ -144,14 +160,8 @@ if(TARGET lut_file_test)
   endif()
 endif()
 if(TARGET lut_defaults_test)
-  foreach(pair "BAKE;polyvol-bake" "SHADERGEN;polyvol-shadergen" "PREVIEW;polyvol-preview" "RENDER;polyvol-render")
-    list(GET pair 0 key)
-    list(GET pair 1 exe)
-    if(TARGET ${exe})
-      target_compile_definitions(lut_defaults_test PRIVATE POLYVOL_${key}_EXE="$<TARGET_FILE:${exe}>")
-      add_dependencies(lut_defaults_test ${exe})
-    endif()
-  endforeach()
+  polyvol_test_runs_clis(lut_defaults_test BAKE polyvol-bake SHADERGEN polyvol-shadergen PREVIEW polyvol-preview
+                         RENDER polyvol-render)
   target_link_libraries(lut_defaults_test PRIVATE polyvol::shadergen)
 endif()
 if(TARGET lut_domain_test)

@@ -10,13 +10,6 @@ endif()
 
 if(TARGET cli_errors_test)
   target_link_libraries(cli_errors_test PRIVATE polyvol::lut)
-  foreach(pair "BAKE;polyvol-bake" "FIT;polyvol-fit" "MEDIA;polyvol-media" "PREVIEW;polyvol-preview"
-               "SHADERGEN;polyvol-shadergen")
-    list(GET pair 0 key)
-    list(GET pair 1 exe)
-    if(TARGET ${exe})
-      target_compile_definitions(cli_errors_test PRIVATE POLYVOL_${key}_EXE="$<TARGET_FILE:${exe}>")
-      add_dependencies(cli_errors_test ${exe})
-    endif()
-  endforeach()
+  polyvol_test_runs_clis(cli_errors_test BAKE polyvol-bake FIT polyvol-fit MEDIA polyvol-media PREVIEW polyvol-preview
+                         SHADERGEN polyvol-shadergen)
 endif()
