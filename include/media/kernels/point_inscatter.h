@@ -152,8 +152,10 @@ float point_direct_segment(int channel, float u, float xi_a, float width, float 
 {
   // Distances of the ends from the poles: α = ξ + π/2 (forward), θ = π/2 − ξ (backward).
   Real alpha_a = xi_a + Real(0.5 * MEDIA_PI), theta_a = Real(0.5 * MEDIA_PI) - xi_a;
-  bool grade_a = alpha_a < Real(0.125) * (alpha_a + width);
-  bool grade_b = theta_a - width < Real(0.125) * theta_a;
+  // Graded only where the pole distance is resolved (≥ 1e-6: ξ carries ~1e-16 absolute in double;
+  // closer, the segment lies inside any lobe's core, where equal panels do).
+  bool grade_a = alpha_a < Real(0.125) * (alpha_a + width) && alpha_a + width > Real(1e-6);
+  bool grade_b = theta_a - width < Real(0.125) * theta_a && theta_a > Real(1e-6);
   Real split = grade_b ? (grade_a ? -xi_a : Real(0)) : width;  // piece 0: [0, split], piece 1: [split, width]
   Real total = Real(0);
   for (int piece = 0; piece < 2; ++piece) {
