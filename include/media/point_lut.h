@@ -9,13 +9,18 @@
 // Error model (tests/point_lut_test.cpp measures it over ≥ 1e4 random rays, lights and media;
 // docs/measurements/core.md has the table of error against size):
 // bilinear interpolation of the smooth R = T/F is O(Δ²); the default 2048×512 table is within
-// the stated bounds (≤ 1e-4 relative in fp32, ≤ 2e-3 in fp16) of the in-scatter; fp16 storage
-// adds ≤ 2^-11 per texel.  The two-lookup difference E_a T_a − E_b T_b can cancel when the
+// the stated bounds (≤ 1e-4 relative in fp32, ≤ 2e-3 in fp16) of the in-scatter for that test's
+// media (forward lobes to g = 0.95, backward to −0.9); fp16 storage adds ≤ 2^-11 per texel.
+// Lobes toward |g| = 0.9999 err more at a given size (HG −0.9999: 1.5e-2 at 256×64, 2.9e-3 at
+// 512×128; tests/lut_domain_test.cpp sweeps them): what a table honours is the bound its bake
+// measured (lut/error_model.h), which polyvol-bake stores and --check re-measures.  The two-lookup difference E_a T_a − E_b T_b can cancel when the
 // segment carries a small part of the tail from its start (a short segment far from the light);
 // its exact amplification κ = E_a T_a / (E_a T_a − E_b T_b) is known after the lookups, and
-// where κ exceeds 2 the segment — then optically thin across (E_b T_b ≥ E_a T_a / 2), so its
-// integrand is smooth — is integrated directly by composite Gauss–Legendre (8 panels × 8 points)
-// in ξ instead; this keeps the table's relative error from being amplified more than 2×.
+// where κ exceeds 2 the segment — then optically thin across (E_b T_b ≥ E_a T_a / 2), or a long
+// segment both of whose tails hold a strongly backward lobe's mass beyond it — is integrated
+// directly by composite Gauss–Legendre (8 panels × 8 points, graded towards a pole of ξ that the
+// segment nears, kernels/point_inscatter.h) in ξ instead; this keeps the table's relative error
+// from being amplified more than 2×.
 #ifndef MEDIA_POINT_LUT_H
 #define MEDIA_POINT_LUT_H
 
@@ -34,6 +39,7 @@
 #include "kernels/point_light.h"
 #include "kernels/transmittance.h"
 #include "light_ray.h"
+#include "lut_defaults.h"
 #include "medium.h"
 #include "memory_limit.h"
 #include "parallel.h"
@@ -56,8 +62,8 @@ inline constexpr int lut_max_terms = 256;
 inline constexpr long long lut_max_texels = 1LL << 24;
 
 struct LutOptions {
-  int nx = 2048;                // texels along x (ξ), 8 … lut_max_size
-  int nz = 512;                 // texels along z (optical scale), 8 … lut_max_size
+  int nx = lut_default_nx;      // texels along x (ξ), 8 … lut_max_size (lut_defaults.h)
+  int nz = lut_default_nz;      // texels along z (optical scale), 8 … lut_max_size (lut_defaults.h)
   LutPrecision precision = LutPrecision::f32;
   bool spot_layers = true;      // also build the sin ξ and cos ξ layers (spotlight fixed falloff)
   int threads = 0;              // 0: std::thread::hardware_concurrency()
@@ -150,8 +156,11 @@ class MediumLut {
   // The parameterisation's forward and backward peak widths w, w_b (kernels/point_light.h).
   double peak_width() const { return peak_width_; }
   double back_peak_width() const { return back_peak_width_; }
+  // The z axis's and the envelope's scale w_z = kernels::point_lut_depth_width(w, w_b).
+  double depth_width() const { return kernels::point_lut_depth_width(peak_width_, back_peak_width_); }
   // w (forward) and w_b (backward) for a medium: the half-widths of its most peaked lobes in the
-  // table's q variable, clamped to [1e-3, 1].
+  // table's q variable, clamped to [1e-5, 1] (|g| ≤ 0.9999 has half-width ≥ 5e-5: every lobe of
+  // the documented domain gets its own texels).
   static double peak_width_for(const Medium& m) { return peak_widths(m, true); }
   static double back_peak_width_for(const Medium& m) { return peak_widths(m, false); }
   // y at unit-range x (the inverse of kernels::point_lut_x_from_y, by safeguarded Newton).
@@ -363,7 +372,7 @@ inline double MediumLut::peak_widths(const Medium& m, bool forward) {
       default: break;
     }
   }
-  return std::clamp(w, 1e-3, 1.0);
+  return std::clamp(w, 1e-5, 1.0);
 }
 
 inline double MediumLut::y_from_x(double x) const {
@@ -418,10 +427,10 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
   check_build(medium, o);
   const int layers = o.spot_layers ? 3 : 1;
   const int nt = int(medium.terms().size());
-  const double wp = peak_width_for(medium);
   MediumLut shape;  // only for its y_from_x map
-  shape.peak_width_ = wp;
+  shape.peak_width_ = peak_width_for(medium);
   shape.back_peak_width_ = back_peak_width_for(medium);
+  const double wz = shape.depth_width();  // the z map's and the envelope's scale
   std::vector<float> data(std::size_t(layers) * o.nz * o.nx * nt);
   // The column map x → y is the same for every row: solved once per column (an 80-step
   // bisection, ~15 % of the build when it was repeated per texel).
@@ -461,13 +470,13 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
             for (int c = 0; c < nt; ++c) {
               store(layer, iz, ix, c,
                     medium.terms()[std::size_t(c)].phase.evaluate(-std::sin(xi), mode) * detail::tail_weight(layer, xi) *
-                        (1.0 + y) * (wp + y) / (1.0 + y * y));
+                        (1.0 + y) * (wz + y) / (1.0 + y * y));
             }
           }
           continue;
         }
-        const double u = kernels::point_lut_u_from_zy(z, y, wp);
-        const double env = kernels::point_lut_envelope(u, y, wp);
+        const double u = kernels::point_lut_u_from_zy(z, y, wz);
+        const double env = kernels::point_lut_envelope(u, y, wz);
         compute_point_tails(medium, layers, u, y, tails.data());
         for (int layer = 0; layer < layers; ++layer) {
           for (int c = 0; c < nt; ++c) store(layer, iz, ix, c, tails[std::size_t(layer * nt + c)] / env);
@@ -585,7 +594,7 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
   constexpr double y_max = 1e300;
   if (!(ya <= y_max)) return Rgb(0.0);
   const bool b_inf = std::isinf(t_b) || !(yb <= y_max);
-  const double wp = lut.peak_width(), wb = lut.back_peak_width();
+  const double wp = lut.peak_width(), wb = lut.back_peak_width(), wz = lut.depth_width();
   const double xa = kernels::point_lut_x_from_y(ya, wp, wb);
   const double xb = b_inf ? 1.0 : kernels::point_lut_x_from_y(yb, wp, wb);
   const Rgb st = m.sigma_t();
@@ -618,12 +627,12 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
     const double ea = transmittance(st[c], pa);
     if (ea == 0.0) continue;  // the integrand ≤ e^{−σ_t path_a} (path grows along the ray): 0
     const double eb = b_inf ? 0.0 : transmittance(st[c], pb);
-    lut.lookup(lut_layer_one, xa, kernels::point_lut_z_from_uy(u, ya, wp), r_v);
-    const double first = kernels::point_endpoint_term(ea, u, ya, wp, weighted(c));
+    lut.lookup(lut_layer_one, xa, kernels::point_lut_z_from_uy(u, ya, wz), r_v);
+    const double first = kernels::point_endpoint_term(ea, u, ya, wz, weighted(c));
     double second = 0.0;
     if (eb > 0.0) {
-      lut.lookup(lut_layer_one, xb, kernels::point_lut_z_from_uy(u, yb, wp), r_v);
-      second = kernels::point_endpoint_term(eb, u, yb, wp, weighted(c));
+      lut.lookup(lut_layer_one, xb, kernels::point_lut_z_from_uy(u, yb, wz), r_v);
+      second = kernels::point_endpoint_term(eb, u, yb, wz, weighted(c));
     }
     double l;
     if (!kernels::point_combine(first, second, lut.conditioning_limit(), l)) {
