@@ -5,7 +5,7 @@
 //
 // What is asserted, per medium, for a 256 × 64 table (small, so the test stays fast; the
 // arithmetic is the default size's):
-//  - the bound the bake would store (lut/error_model.h: its seed, its uniform and texel-targeted
+//  - the bound the bake would store (media/error_model.h: its seed, its uniform and texel-targeted
 //    rays) is honoured by independent rays of two classes — scene rays like the error model's, and
 //    rays passing close to the light (σ_t h down to 1e-7) over long segments, where a strongly
 //    backward lobe's mass lies beyond both ends (the direct path): max ≤ 1.5 bound + 1e-7.  The
@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "error_model.h"
+#include "media/error_model.h"
 #include "media/light_table.h"
 #include "media/point_lut.h"
 #include "media/tabulated_phase.h"

@@ -13,7 +13,8 @@
 // media (forward lobes to g = 0.95, backward to −0.9); fp16 storage adds ≤ 2^-11 per texel.
 // Lobes toward |g| = 0.9999 err more at a given size (HG −0.9999: 1.5e-2 at 256×64, 2.9e-3 at
 // 512×128; tests/lut_domain_test.cpp sweeps them): what a table honours is the bound its bake
-// measured (lut/error_model.h), which polyvol-bake stores and --check re-measures.  The two-lookup difference E_a T_a − E_b T_b can cancel when the
+// measured (media/error_model.h), which polyvol-bake stores and --check re-measures.  The
+// two-lookup difference E_a T_a − E_b T_b can cancel when the
 // segment carries a small part of the tail from its start (a short segment far from the light);
 // its exact amplification κ = E_a T_a / (E_a T_a − E_b T_b) is known after the lookups, and
 // where κ exceeds 2 the segment — then optically thin across (E_b T_b ≥ E_a T_a / 2), or a long
