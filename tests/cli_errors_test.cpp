@@ -375,7 +375,8 @@ TEST_F(CliErrors, DevicesAtTheOutputAreWrittenThrough) {
       {preview, "polyvol-preview", {"--width", "16", "--height", "16", "--table-x", "8", "--table-z", "8", "--out", "full"},
        nospace},
       {shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", "full"}, nospace},
-      {bake, "polyvol-bake", {"--medium", "fog", "--out", "full", "--size", "8x8", "--samples", "10"}, nospace},
+      {bake, "polyvol-bake", {"--medium", "fog", "--out", "full", "--size", "8x8", "--samples", "10", "--max-error", "100"},
+       nospace},  // an 8 x 8 table measures ~3: the case is about the full device, not the bound
       {fit, "polyvol-fit", {"--csv", "good.csv", "--starts", "1", "--out", "full"}, nospace},
   };
   EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";

@@ -206,9 +206,10 @@ TEST(LutRobustness, OriginFarFromTheLightGivesZero) {
   }
 }
 
-// PointLightTable: its lookups clip to the table's range, so hostile coordinates give 0 or the
-// in-range answer; the distance h from the cross product is a scaled norm (a light 1e160 away
-// along the ray's direction, h ≈ 0.5, still gives the near answer).
+// PointLightTable: its lookups clip to the table's range, so hostile coordinates are refused by
+// name (a non-finite origin, h or segment end: ValidationError) or give 0 or the in-range answer
+// — never NaN; the distance h from the cross product is a scaled norm (a light 1e160 away along
+// the ray's direction, h ≈ 0.5, still gives the near answer).
 TEST(LutRobustness, PointLightTableLookupsStayFinite) {
   const Medium m = fog();
   PointLightTableOptions o;
@@ -216,19 +217,24 @@ TEST(LutRobustness, PointLightTableLookupsStayFinite) {
   o.h_samples = 16;
   const PointLightTable table(m, Attenuation{}, 10.0, o);
   const glm::dvec3 light(2.0, 0.5, 0.0);
+  auto finite_or_refused = [](auto&& lookup, double x) {
+    try {
+      const Rgb r = lookup();
+      for (int ch = 0; ch < 3; ++ch) EXPECT_TRUE(std::isfinite(r[ch]) && r[ch] >= 0.0) << x;
+    } catch (const ValidationError& e) {
+      EXPECT_FALSE(e.field().empty()) << x;
+    }
+  };
   for (double x : kHostile) {
     for (int k = 0; k < 3; ++k) {
       glm::dvec3 o3(0.0), v(1.0, 0.0, 0.0);
       o3[k] = x;
-      const Rgb a = table.lookup_inscatter(Rgb(1.0), o3, v, light, 6.0);
-      const Rgb b = table.lookup_segment(Rgb(1.0), x, 0.0, 0.0, 6.0);
-      const Rgb c = table.lookup_segment(Rgb(1.0), 0.5, x, 0.0, 6.0);
-      const Rgb d = table.lookup_segment(Rgb(1.0), 0.5, 2.0, x, 6.0);
-      const Rgb e = table.lookup_segment(Rgb(1.0), 0.5, 2.0, 0.0, x);
-      for (int ch = 0; ch < 3; ++ch) {
-        for (const Rgb& r : {a, b, c, d, e}) EXPECT_TRUE(std::isfinite(r[ch]) && r[ch] >= 0.0) << x;
-      }
+      finite_or_refused([&] { return table.lookup_inscatter(Rgb(1.0), o3, v, light, 6.0); }, x);
     }
+    finite_or_refused([&] { return table.lookup_segment(Rgb(1.0), x, 0.0, 0.0, 6.0); }, x);
+    finite_or_refused([&] { return table.lookup_segment(Rgb(1.0), 0.5, x, 0.0, 6.0); }, x);
+    finite_or_refused([&] { return table.lookup_segment(Rgb(1.0), 0.5, 2.0, x, 6.0); }, x);
+    finite_or_refused([&] { return table.lookup_segment(Rgb(1.0), 0.5, 2.0, 0.0, x); }, x);
   }
   // A ray starting 1e160 before the light: h from |w × v| with |w| = 1e160 (|w|² overflows).
   const glm::dvec3 far_o(2.0 - 1e160, 0.0, 0.0);
@@ -238,20 +244,20 @@ TEST(LutRobustness, PointLightTableLookupsStayFinite) {
   EXPECT_GE(near[0], 0.0);
 }
 
-// The table's own arithmetic squares its range: beyond 1e150 it is refused (it used to build and
-// answer 0 everywhere), and a size whose storage exceeds half the physical memory is refused
+// The table's own arithmetic squares its range: beyond kMaxRange it is cut (it used to build and
+// answer 0 everywhere for ranges past 1e154), and a size whose storage exceeds half the physical memory is refused
 // before anything is allocated (it used to throw std::bad_alloc, or swap).
 TEST(LutRobustness, PointLightTableLimits) {
   PointLightTableOptions o;
   o.xi_samples = 16;
   o.h_samples = 16;
+  // Ranges past kMaxRange (1e100) are cut there: the table answers as the kMaxRange one, finitely.
+  const PointLightTable capped(fog(), Attenuation{}, PointLightTable::kMaxRange, o);
+  const Rgb want = capped.lookup_segment(Rgb(1.0), 0.5, 2.0, 0.0, 6.0);
   for (double range : {1e150, 1e155, 1e300}) {
-    try {
-      const PointLightTable t(fog(), Attenuation{}, range, o);
-      ADD_FAILURE() << range << " accepted";
-    } catch (const ValidationError& e) {
-      EXPECT_EQ(e.field(), "light_table.range");
-    }
+    const PointLightTable t(fog(), Attenuation{}, range, o);
+    const Rgb got = t.lookup_segment(Rgb(1.0), 0.5, 2.0, 0.0, 6.0);
+    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(got[ch], want[ch]) << range;
   }
   o.xi_samples = 1 << 30;
   o.h_samples = 1 << 20;

@@ -12,6 +12,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -75,10 +76,19 @@ inline void require_coefficient(std::string_view field, double v) {
 // factor · value, refused (naming `field`, the factor's input) where the product overflows: the
 // check of a result where it is formed, e.g. a light's intensity times its in-scatter per unit
 // intensity.
-inline double checked_product(std::string_view field, double factor, double value) {
-  const double r = factor * value;
+inline double checked_product(std::string_view field, double factor, double value, double divisor = 1.0) {
+  // factor · value / divisor associated so that no intermediate leaves the range needlessly: the
+  // quotient first (value/divisor is what a result per unit intensity is), unless it falls below
+  // the normal range — a geometry 1e160 units across gives ~1e-330 per unit intensity, whose
+  // product with a large intensity is still an ordinary number — then the product first.
+  const double q = value / divisor;
+  double r = factor * q;
+  if (std::abs(q) < std::numeric_limits<double>::min() && value != 0.0) {
+    const double p = (factor * value) / divisor;
+    if (std::isfinite(p)) r = p;
+  }
   if (!std::isfinite(r)) {
-    fail(field, factor, "times the result per unit (" + format_value(value) + ") overflows a double");
+    fail(field, factor, "times the result per unit (" + format_value(q) + ") overflows a double");
   }
   return r;
 }

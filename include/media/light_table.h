@@ -146,8 +146,9 @@ class PointLightTable {
   static constexpr double kMaxRange = 1e100;
   // range: the light's range R (> 0).  Must be finite, except for the polynomial model with
   // B or C > 0, whose range is at most its cut-off radius r0 (range >= r0, +∞ included, selects r0);
-  // the radius the table spans must be < 1e150.  A table whose storage would exceed half the
-  // physical memory is refused before any work (media/memory_limit.h).
+  // the radius the table spans is cut at kMaxRange (the lookups form R² and (R − h)(R + h), finite
+  // there).  A table whose storage would exceed half the physical memory is refused before any
+  // work (media/memory_limit.h).
   PointLightTable(const Medium& medium, const Attenuation& attenuation, double range,
                   PointLightTableOptions options = {})
       : att_(attenuation), medium_(medium) {
@@ -171,8 +172,6 @@ class PointLightTable {
     const double n_xi = options.xi_samples, n_h = options.h_samples;
     require_table_memory("light_table.size", std::to_string(options.xi_samples) + "x" + std::to_string(options.h_samples),
                          8.0 * (12.0 * n_xi * n_h + 6.0 * n_xi), "12 doubles per column and row");
-    // The lookup forms R² and (R − h)(R + h): finite below 1e150 (far beyond any scene's scale).
-    if (!(R_ < 1e150)) fail("light_table.range", R_, "must be < 1e150");
     if (!(options.column_warp >= 0.0 && options.column_warp <= 4.0)) {
       fail("light_table.column_warp", options.column_warp, "must lie in [0, 4]");
     }

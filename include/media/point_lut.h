@@ -557,7 +557,7 @@ inline Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& 
     for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
       if (cuts[i + 1] > cuts[i]) sum += quad::gauss_kronrod(f, cuts[i], cuts[i + 1], 1e-12, 1e-300, 4000).value;
     }
-    out[c] = checked_product("light.intensity", light.intensity[c], sum / h / h);
+    out[c] = checked_product("light.intensity", light.intensity[c], sum / h, h);
   }
   return out;
 }
@@ -640,7 +640,7 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
       l = kernels::point_direct_segment(sigma_s_phase, c, u, kernels::point_xi_from_y(ya),
                                         kernels::point_xi_width(ya, yb, dy, b_inf), ea, 8);
     }
-    out[c] = checked_product("light.intensity", light.intensity[c], l / h);
+    out[c] = checked_product("light.intensity", light.intensity[c], l, h);
   }
   return out;
 }

@@ -245,7 +245,7 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
     for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
       if (cuts[i + 1] > cuts[i]) sum += quad::gauss_kronrod(f, cuts[i], cuts[i + 1], 1e-12, 1e-300, 4000).value;
     }
-    out[c] = checked_product("spot.intensity", s.intensity[c], sum / fr.h / fr.h);
+    out[c] = checked_product("spot.intensity", s.intensity[c], sum / fr.h, fr.h);
   }
   return out;
 }
@@ -277,7 +277,8 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
         out[c] += checked_product(
             "spot.intensity", s.intensity[c],
             ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, s.falloff == SpotFalloff::fixed ? 1.0 : s.power,
-                                              s.nodes, da, db, dt, b_inf, st[c] * h, s.attenuation) / h);
+                                              s.nodes, da, db, dt, b_inf, st[c] * h, s.attenuation),
+            h);
       }
     }
     return out;
@@ -292,7 +293,7 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
     if (ea == 0.0 || s.intensity[c] == 0.0) continue;
     const double integral =
         detail::spot_custom_integral(m, c, fr, s.cos_outer, s.power, s.nodes, da, db, c1 - c0, b_inf, st[c] * h);
-    out[c] = checked_product("spot.intensity", s.intensity[c], ea * integral / h);
+    out[c] = checked_product("spot.intensity", s.intensity[c], ea * integral, h);
   }
   return out;
 }
@@ -371,7 +372,7 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
       l = ea == 0.0 ? 0.0
                     : ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, s.nodes, da, db, c1 - c0, b_inf, u);
     }
-    out[c] = checked_product("spot.intensity", s.intensity[c], l / h);
+    out[c] = checked_product("spot.intensity", s.intensity[c], l, h);
   }
   return out;
 }
