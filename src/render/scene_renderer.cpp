@@ -1,5 +1,5 @@
 // The Vulkan scene renderer (see scene_renderer.h).  Plain Vulkan 1.3 (dynamic rendering,
-// synchronization2); buffers and compute pipelines from src/vulkan/compute.h.
+// synchronization2); buffers and compute pipelines from src/vulkan/compute.h, the rest from vk_util.h.
 #include "scene_renderer.h"
 
 #include <algorithm>
@@ -17,14 +17,10 @@ namespace media::render {
 
 namespace {
 
-#define PV_CHECK(call)                                           \
-  do {                                                           \
-    if (VkResult pv_r = (call); pv_r != VK_SUCCESS) return vk::vulkan_error(#call, pv_r); \
-  } while (0)
-
-// Owned Vulkan objects of one frame (destroyed in reverse order of creation).
+// Owned Vulkan objects of one frame (destroyed in reverse order of creation, then the images).
 struct Garbage {
   VkDevice device = VK_NULL_HANDLE;
+  std::vector<vk::OwnedImage> images;
   std::vector<std::function<void()>> items;
   ~Garbage() {
     if (device != VK_NULL_HANDLE) vkDeviceWaitIdle(device);
@@ -39,99 +35,26 @@ struct Image {
 
 Result<Image> create_image(vk::HeadlessDevice& dev, Garbage& g, VkFormat format, uint32_t w, uint32_t h,
                            uint32_t layers, VkImageUsageFlags usage, bool cube) {
-  VkImageCreateInfo ci{};
-  ci.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
-  ci.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
-  ci.imageType = VK_IMAGE_TYPE_2D;
-  ci.format = format;
-  ci.extent = {w, h, 1};
-  ci.mipLevels = 1;
-  ci.arrayLayers = layers;
-  ci.samples = VK_SAMPLE_COUNT_1_BIT;
-  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
-  ci.usage = usage;
-  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  Image img;
-  PV_CHECK(vkCreateImage(dev.device(), &ci, nullptr, &img.image));
-  VkDevice d = dev.device();
-  VkImage handle = img.image;
-  g.items.push_back([d, handle] { vkDestroyImage(d, handle, nullptr); });
-  VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(d, img.image, &req);
-  VkMemoryAllocateInfo ai{};
-  ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = dev.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  if (ai.memoryTypeIndex == UINT32_MAX) ai.memoryTypeIndex = dev.find_memory_type(req.memoryTypeBits, 0);
-  PV_CHECK(vkAllocateMemory(d, &ai, nullptr, &img.memory));
-  VkDeviceMemory mem = img.memory;
-  g.items.push_back([d, mem] { vkFreeMemory(d, mem, nullptr); });
-  PV_CHECK(vkBindImageMemory(d, img.image, img.memory, 0));
-  return img;
+  vk::ImageSpec spec;
+  spec.format = format;
+  spec.extent = {w, h};
+  spec.layers = layers;
+  spec.usage = usage;
+  spec.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
+  spec.with_view = false;
+  Result<vk::OwnedImage> img = vk::OwnedImage::create(dev.physical_device(), dev.device(), spec);
+  if (!img) return img.error();
+  g.images.push_back(std::move(img).value());
+  return Image{g.images.back().image, g.images.back().memory};
 }
 
 Result<VkImageView> create_view(vk::HeadlessDevice& dev, Garbage& g, VkImage image, VkImageViewType type,
                                 VkFormat format, VkImageAspectFlags aspect, uint32_t base_layer, uint32_t layers) {
-  VkImageViewCreateInfo ci{};
-  ci.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-  ci.image = image;
-  ci.viewType = type;
-  ci.format = format;
-  ci.subresourceRange = {aspect, 0, 1, base_layer, layers};
-  VkImageView view;
-  PV_CHECK(vkCreateImageView(dev.device(), &ci, nullptr, &view));
+  Result<VkImageView> view = vk::create_view(dev.device(), image, type, format, aspect, base_layer, layers);
+  if (!view) return view;
   VkDevice d = dev.device();
-  g.items.push_back([d, view] { vkDestroyImageView(d, view, nullptr); });
+  g.items.push_back([d, v = view.value()] { vkDestroyImageView(d, v, nullptr); });
   return view;
-}
-
-Result<VkShaderModule> create_module(VkDevice d, Garbage& g, std::span<const uint32_t> spirv) {
-  VkShaderModuleCreateInfo ci{};
-  ci.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-  ci.codeSize = spirv.size_bytes();
-  ci.pCode = spirv.data();
-  VkShaderModule m;
-  PV_CHECK(vkCreateShaderModule(d, &ci, nullptr, &m));
-  g.items.push_back([d, m] { vkDestroyShaderModule(d, m, nullptr); });
-  return m;
-}
-
-void barrier(VkCommandBuffer cb, VkImage image, VkImageAspectFlags aspect, uint32_t layers, VkImageLayout from,
-             VkImageLayout to, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
-             VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
-  VkImageMemoryBarrier2 b{};
-  b.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2;
-  b.srcStageMask = src_stage;
-  b.srcAccessMask = src_access;
-  b.dstStageMask = dst_stage;
-  b.dstAccessMask = dst_access;
-  b.oldLayout = from;
-  b.newLayout = to;
-  b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.image = image;
-  b.subresourceRange = {aspect, 0, 1, 0, layers};
-  VkDependencyInfo di{};
-  di.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO;
-  di.imageMemoryBarrierCount = 1;
-  di.pImageMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cb, &di);
-}
-
-void memory_barrier(VkCommandBuffer cb, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
-                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
-  VkMemoryBarrier2 b{};
-  b.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2;
-  b.srcStageMask = src_stage;
-  b.srcAccessMask = src_access;
-  b.dstStageMask = dst_stage;
-  b.dstAccessMask = dst_access;
-  VkDependencyInfo di{};
-  di.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO;
-  di.memoryBarrierCount = 1;
-  di.pMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cb, &di);
 }
 
 void copy_image_to_buffer(VkCommandBuffer cb, VkImage image, VkImageAspectFlags aspect, uint32_t w, uint32_t h,
@@ -151,87 +74,26 @@ struct GraphicsPipelineDesc {
 };
 
 Result<VkPipeline> create_graphics_pipeline(VkDevice d, Garbage& g, const GraphicsPipelineDesc& desc) {
-  Result<VkShaderModule> vm = create_module(d, g, desc.vert);
-  if (!vm) return vm.error();
-  VkPipelineShaderStageCreateInfo stages[2]{};
-  stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-  stages[0].module = vm.value();
-  stages[0].pName = "main";
-  uint32_t stage_count = 1;
-  if (!desc.frag.empty()) {
-    Result<VkShaderModule> fm = create_module(d, g, desc.frag);
-    if (!fm) return fm.error();
-    stages[1] = stages[0];
-    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = fm.value();
-    stage_count = 2;
-  }
-  VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-  VkVertexInputAttributeDescription attrs[3] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                                                {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
-                                                {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 24}};
-  VkPipelineVertexInputStateCreateInfo vi{};
-  vi.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
-  vi.vertexBindingDescriptionCount = 1;
-  vi.pVertexBindingDescriptions = &vb;
-  vi.vertexAttributeDescriptionCount = desc.full_vertex ? 3 : 1;
-  vi.pVertexAttributeDescriptions = attrs;
-  VkPipelineInputAssemblyStateCreateInfo ia{};
-  ia.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
-  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  VkPipelineViewportStateCreateInfo vp{};
-  vp.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
-  vp.viewportCount = 1;
-  vp.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo rs{};
-  rs.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
-  rs.polygonMode = VK_POLYGON_MODE_FILL;
-  rs.cullMode = VK_CULL_MODE_NONE;  // thin, single-sided geometry casts shadows from both sides
-  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-  rs.lineWidth = 1.0f;
-  VkPipelineMultisampleStateCreateInfo ms{};
-  ms.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
-  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-  VkPipelineDepthStencilStateCreateInfo ds{};
-  ds.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
-  ds.depthTestEnable = VK_TRUE;
-  ds.depthWriteEnable = VK_TRUE;
-  ds.depthCompareOp = desc.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS;
-  VkPipelineColorBlendAttachmentState cba{};
-  cba.colorWriteMask = 0xF;
-  VkPipelineColorBlendStateCreateInfo cb{};
-  cb.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
-  cb.attachmentCount = desc.color ? 1 : 0;
-  cb.pAttachments = &cba;
-  VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-  VkPipelineDynamicStateCreateInfo dy{};
-  dy.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
-  dy.dynamicStateCount = 2;
-  dy.pDynamicStates = dyn;
-  const VkFormat color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
-  VkPipelineRenderingCreateInfo ri{};
-  ri.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO;
-  ri.colorAttachmentCount = desc.color ? 1 : 0;
-  ri.pColorAttachmentFormats = &color_format;
-  ri.depthAttachmentFormat = VK_FORMAT_D32_SFLOAT;
-  VkGraphicsPipelineCreateInfo ci{};
-  ci.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
-  ci.pNext = &ri;
-  ci.stageCount = stage_count;
-  ci.pStages = stages;
-  ci.pVertexInputState = &vi;
-  ci.pInputAssemblyState = &ia;
-  ci.pViewportState = &vp;
-  ci.pRasterizationState = &rs;
-  ci.pMultisampleState = &ms;
-  ci.pDepthStencilState = &ds;
-  ci.pColorBlendState = &cb;
-  ci.pDynamicState = &dy;
-  ci.layout = desc.layout;
-  VkPipeline p;
-  PV_CHECK(vkCreateGraphicsPipelines(d, VK_NULL_HANDLE, 1, &ci, nullptr, &p));
-  g.items.push_back([d, p] { vkDestroyPipeline(d, p, nullptr); });
+  const VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+  const VkVertexInputAttributeDescription attrs[3] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                                                      {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
+                                                      {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 24}};
+  vk::GraphicsPipelineDesc pd;
+  pd.vert = desc.vert;
+  pd.frag = desc.frag;
+  pd.layout = desc.layout;
+  pd.vertex_bindings = {&vb, 1};
+  pd.vertex_attributes = {attrs, desc.full_vertex ? 3u : 1u};  // thin, single-sided geometry: no culling
+  pd.depth_stencil.depthTestEnable = VK_TRUE;
+  pd.depth_stencil.depthWriteEnable = VK_TRUE;
+  pd.depth_stencil.depthCompareOp = desc.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS;
+  pd.blend.colorWriteMask = 0xF;
+  pd.color_count = desc.color ? 1 : 0;
+  pd.color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  pd.depth_format = VK_FORMAT_D32_SFLOAT;
+  Result<VkPipeline> p = vk::create_graphics_pipeline(d, pd);
+  if (!p) return p;
+  g.items.push_back([d, pipe = p.value()] { vkDestroyPipeline(d, pipe, nullptr); });
   return p;
 }
 
@@ -543,7 +405,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     ci.magFilter = ci.minFilter = VK_FILTER_NEAREST;
     ci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
     ci.addressModeU = ci.addressModeV = ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    PV_CHECK(vkCreateSampler(d, &ci, nullptr, &sampler));
+    POLYVOL_VK_CHECK(vkCreateSampler(d, &ci, nullptr, &sampler));
     g.items.push_back([d, sampler] { vkDestroySampler(d, sampler, nullptr); });
   }
 
@@ -568,7 +430,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     li.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
     li.pushConstantRangeCount = 1;
     li.pPushConstantRanges = &pc;
-    PV_CHECK(vkCreatePipelineLayout(d, &li, nullptr, &shadow_layout));
+    POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &li, nullptr, &shadow_layout));
     g.items.push_back([d, shadow_layout] { vkDestroyPipelineLayout(d, shadow_layout, nullptr); });
 
     VkDescriptorSetLayoutBinding b[2]{};
@@ -578,7 +440,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     sl.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
     sl.bindingCount = 2;
     sl.pBindings = b;
-    PV_CHECK(vkCreateDescriptorSetLayout(d, &sl, nullptr, &scene_set_layout));
+    POLYVOL_VK_CHECK(vkCreateDescriptorSetLayout(d, &sl, nullptr, &scene_set_layout));
     g.items.push_back([d, scene_set_layout] { vkDestroyDescriptorSetLayout(d, scene_set_layout, nullptr); });
     VkPushConstantRange spc{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 80};
     VkPipelineLayoutCreateInfo sli{};
@@ -587,7 +449,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     sli.pSetLayouts = &scene_set_layout;
     sli.pushConstantRangeCount = 1;
     sli.pPushConstantRanges = &spc;
-    PV_CHECK(vkCreatePipelineLayout(d, &sli, nullptr, &scene_layout));
+    POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &sli, nullptr, &scene_layout));
     g.items.push_back([d, scene_layout] { vkDestroyPipelineLayout(d, scene_layout, nullptr); });
 
     VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
@@ -596,14 +458,14 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     pi.maxSets = 1;
     pi.poolSizeCount = 2;
     pi.pPoolSizes = sizes;
-    PV_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &pool));
+    POLYVOL_VK_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &pool));
     g.items.push_back([d, pool] { vkDestroyDescriptorPool(d, pool, nullptr); });
     VkDescriptorSetAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
     ai.descriptorPool = pool;
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = &scene_set_layout;
-    PV_CHECK(vkAllocateDescriptorSets(d, &ai, &scene_set));
+    POLYVOL_VK_CHECK(vkAllocateDescriptorSets(d, &ai, &scene_set));
     VkDescriptorBufferInfo bi{light_ubo.value().handle(), 0, VK_WHOLE_SIZE};
     VkWriteDescriptorSet w{};
     w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
@@ -685,7 +547,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     qi.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
     qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
     qi.queryCount = kQueries;
-    PV_CHECK(vkCreateQueryPool(d, &qi, nullptr, &qpool));
+    POLYVOL_VK_CHECK(vkCreateQueryPool(d, &qi, nullptr, &qpool));
     g.items.push_back([d, qpool] { vkDestroyQueryPool(d, qpool, nullptr); });
   }
   auto stamp = [&](VkCommandBuffer cb, uint32_t i) {
@@ -760,10 +622,10 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     for (std::size_t li = 0; li < ls.size(); ++li) {
     const VkImage shadow_img = ls[li].image;
     const uint32_t nf = ls[li].faces, nl = ls[li].n;
-    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, nf, VK_IMAGE_LAYOUT_UNDEFINED,
+    vk::image_barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
             VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
             VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, nf);
     for (uint32_t f = 0; f < nf; ++f) {
       VkRenderingAttachmentInfo da{};
       da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
@@ -788,22 +650,22 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
       vkCmdDrawIndexed(cb, uint32_t(scene.mesh.indices.size()), 1, 0, 0, 0);
       vkCmdEndRendering(cb);
     }
-    barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, nf, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+    vk::image_barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
             VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_MEMORY_READ_BIT);
+            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_MEMORY_READ_BIT, nf);
     }
     stamp(cb, 1);
    }
    if (stage == 1) {
     // 2. The lit scene.
-    barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_UNDEFINED,
+    vk::image_barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
             VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-    barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, 1, VK_IMAGE_LAYOUT_UNDEFINED,
+            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, 1);
+    vk::image_barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
             VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
             VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, 1);
     {
       VkRenderingAttachmentInfo ca{};
       ca.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
@@ -843,32 +705,32 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     }
     stamp(cb, 2);
     // Read back the no-scatter colour, the scene depth and the shadow faces.
-    barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+    vk::image_barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-    barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, 1, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
+    vk::image_barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
     for (const LightShadow& L : ls) {
-      barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, L.faces, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+      vk::image_barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT,
-              VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+              VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, L.faces);
     }
     copy_image_to_buffer(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, W, H, 1, rb_noscatter.value().handle());
     copy_image_to_buffer(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, W, H, 1, rb_depth.value().handle());
     for (const LightShadow& L : ls) {
       copy_image_to_buffer(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, L.n, L.n, L.faces, L.readback.handle());
     }
-    barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+    vk::image_barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
             VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
-    barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, 1);
+    vk::image_barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, 1);
     for (const LightShadow& L : ls) {
-      barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, L.faces, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+      vk::image_barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
               VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-              VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+              VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, L.faces);
     }
     stamp(cb, 3);
    }
@@ -888,20 +750,20 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
       if (layer_result) layer_result = ended;
     }
     stamp(cb, 4);
-    memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+    vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT);
     const glm::ivec4 ext(int(W), int(H), 0, 0);
     if (layer_result) rb_pipe.record(cb, (W + 7) / 8, (H + 7) / 8, 1, &ext, 16);
-    memory_barrier(cb, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT,
+    vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT,
                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT);
     stamp(cb, 5);
    }
    if (stage == 3) {
     if (layer_result) layer_result = im.ctx->apply_lighting(cb, target, vk::PostDesc{});
     stamp(cb, 6);
-    barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+    vk::image_barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
-            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
     copy_image_to_buffer(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, W, H, 1, rb_final.value().handle());
     stamp(cb, 7);
    }
@@ -912,7 +774,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     }
     stamp(cb, 8);
    }
-    memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+    vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                    VK_ACCESS_2_HOST_READ_BIT);
   };
   static const char* const stage_names[5] = {"shadow_maps", "scene+readback", "volume_accumulation+readback",

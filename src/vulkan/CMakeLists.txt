@@ -6,7 +6,8 @@ include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
 add_library(polyvol_vk_headless STATIC headless.cpp compute.cpp)
 add_library(polyvol::vk_headless ALIAS polyvol_vk_headless)
 target_include_directories(polyvol_vk_headless PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(polyvol_vk_headless PUBLIC Vulkan::Vulkan polyvol::media ${CMAKE_DL_LIBS}
+# The Vulkan toolkit (vk_util.h) is compiled into polyvol::vulkan.
+target_link_libraries(polyvol_vk_headless PUBLIC Vulkan::Vulkan polyvol::media polyvol::vulkan ${CMAKE_DL_LIBS}
                       PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_vk_headless PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

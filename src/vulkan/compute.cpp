@@ -8,96 +8,33 @@
 
 namespace media::vk {
 
-namespace {
-
-Result<VkDeviceMemory> allocate(HeadlessDevice& dev, const VkMemoryRequirements& req, VkMemoryPropertyFlags flags,
-                                const char* what) {
-  const uint32_t type = dev.find_memory_type(req.memoryTypeBits, flags);
-  if (type == UINT32_MAX) {
-    return Error{ErrorCode::unsupported, std::string("no memory type with the required properties for ") + what};
-  }
-  VkMemoryAllocateInfo ai{};
-  ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = type;
-  VkDeviceMemory mem = VK_NULL_HANDLE;
-  if (VkResult r = vkAllocateMemory(dev.device(), &ai, nullptr, &mem); r != VK_SUCCESS) {
-    return vulkan_error(std::string("vkAllocateMemory (") + what + ")", r);
-  }
-  return mem;
-}
-
-}  // namespace
-
 // ---- Buffer --------------------------------------------------------------------------------------
 
 Result<Buffer> Buffer::create(HeadlessDevice& device, VkDeviceSize bytes, VkBufferUsageFlags usage) {
+  Result<OwnedBuffer> r = OwnedBuffer::host(device.physical_device(), device.device(), bytes, usage);
+  if (!r) return r.error();
   Buffer b;
-  b.device_ = &device;
-  b.size_ = bytes;
-  VkBufferCreateInfo bi{};
-  bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
-  bi.size = bytes;
-  bi.usage = usage;
-  bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  if (VkResult r = vkCreateBuffer(device.device(), &bi, nullptr, &b.buffer_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateBuffer", r);
-  }
-  VkMemoryRequirements req;
-  vkGetBufferMemoryRequirements(device.device(), b.buffer_, &req);
-  Result<VkDeviceMemory> mem =
-      allocate(device, req, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, "a buffer");
-  if (!mem) return mem.error();
-  b.memory_ = mem.value();
-  if (VkResult r = vkBindBufferMemory(device.device(), b.buffer_, b.memory_, 0); r != VK_SUCCESS) {
-    return vulkan_error("vkBindBufferMemory", r);
-  }
-  if (VkResult r = vkMapMemory(device.device(), b.memory_, 0, VK_WHOLE_SIZE, 0, &b.mapped_); r != VK_SUCCESS) {
-    return vulkan_error("vkMapMemory", r);
-  }
+  b.buf_ = std::move(r).value();
   return b;
 }
 
-Buffer& Buffer::operator=(Buffer&& o) noexcept {
-  if (this != &o) {
-    reset();
-    device_ = std::exchange(o.device_, nullptr);
-    buffer_ = std::exchange(o.buffer_, VK_NULL_HANDLE);
-    memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);
-    size_ = std::exchange(o.size_, 0);
-    mapped_ = std::exchange(o.mapped_, nullptr);
-  }
-  return *this;
-}
-
-void Buffer::reset() {
-  if (!device_) return;
-  VkDevice d = device_->device();
-  if (buffer_ != VK_NULL_HANDLE) vkDestroyBuffer(d, buffer_, nullptr);
-  if (memory_ != VK_NULL_HANDLE) vkFreeMemory(d, memory_, nullptr);  // unmaps implicitly
-  buffer_ = VK_NULL_HANDLE;
-  memory_ = VK_NULL_HANDLE;
-  mapped_ = nullptr;
-  device_ = nullptr;
-}
-
 Result<bool> Buffer::upload(const void* data, VkDeviceSize bytes, VkDeviceSize offset) {
-  if (!mapped_ || offset + bytes > size_) {
+  if (!buf_.mapped || offset + bytes > buf_.size) {
     return Error{ErrorCode::unsupported, "Buffer::upload: " + std::to_string(bytes) + " bytes at offset " +
                                              std::to_string(offset) + " exceed the buffer's " +
-                                             std::to_string(size_)};
+                                             std::to_string(buf_.size)};
   }
-  std::memcpy(static_cast<char*>(mapped_) + offset, data, bytes);
+  std::memcpy(static_cast<char*>(buf_.mapped) + offset, data, bytes);
   return true;
 }
 
 Result<bool> Buffer::download(void* data, VkDeviceSize bytes, VkDeviceSize offset) const {
-  if (!mapped_ || offset + bytes > size_) {
+  if (!buf_.mapped || offset + bytes > buf_.size) {
     return Error{ErrorCode::unsupported, "Buffer::download: " + std::to_string(bytes) + " bytes at offset " +
                                              std::to_string(offset) + " exceed the buffer's " +
-                                             std::to_string(size_)};
+                                             std::to_string(buf_.size)};
   }
-  std::memcpy(data, static_cast<const char*>(mapped_) + offset, bytes);
+  std::memcpy(data, static_cast<const char*>(buf_.mapped) + offset, bytes);
   return true;
 }
 
@@ -135,30 +72,17 @@ Result<SampledImage> SampledImage::create(HeadlessDevice& device, const ImageDes
   const VkDeviceSize bytes = VkDeviceSize(count) * (half ? 2 : 4);
 
   SampledImage img;
-  img.device_ = &device;
   img.desc_ = desc;
   VkDevice d = device.device();
-  VkImageCreateInfo ii{};
-  ii.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
-  ii.imageType = VK_IMAGE_TYPE_2D;
-  ii.format = format;
-  ii.extent = {desc.width, desc.height, 1};
-  ii.mipLevels = 1;
-  ii.arrayLayers = desc.layers;
-  ii.samples = VK_SAMPLE_COUNT_1_BIT;
-  ii.tiling = VK_IMAGE_TILING_OPTIMAL;
-  ii.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-  ii.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  if (VkResult r = vkCreateImage(d, &ii, nullptr, &img.image_); r != VK_SUCCESS) return vulkan_error("vkCreateImage", r);
-  VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(d, img.image_, &req);
-  Result<VkDeviceMemory> mem = allocate(device, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "an image");
-  if (!mem) return mem.error();
-  img.memory_ = mem.value();
-  if (VkResult r = vkBindImageMemory(d, img.image_, img.memory_, 0); r != VK_SUCCESS) {
-    return vulkan_error("vkBindImageMemory", r);
-  }
+  ImageSpec spec;
+  spec.format = format;
+  spec.extent = {desc.width, desc.height};
+  spec.layers = desc.layers;
+  spec.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  spec.view_type = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+  Result<OwnedImage> im = OwnedImage::create(device.physical_device(), d, spec);
+  if (!im) return im.error();
+  img.img_ = std::move(im).value();
 
   // Staging upload.
   Result<Buffer> staging = Buffer::create(device, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
@@ -170,43 +94,23 @@ Result<SampledImage> SampledImage::create(HeadlessDevice& device, const ImageDes
   } else {
     std::memcpy(st.mapped(), texels.data(), bytes);
   }
-  VkImage image = img.image_;
+  VkImage image = img.img_.image;
   VkBuffer src = st.handle();
   Result<bool> copied = device.submit_and_wait([&](VkCommandBuffer cb) {
-    VkImageMemoryBarrier b{};
-    b.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER;
-    b.srcAccessMask = 0;
-    b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = image;
-    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, desc.layers};
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
-                         nullptr, 1, &b);
+    image_barrier(cb, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  desc.layers);
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, desc.layers};
     region.imageExtent = {desc.width, desc.height, 1};
     vkCmdCopyBufferToImage(cb, src, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-    b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 0, nullptr, 0,
-                         nullptr, 1, &b);
+    image_barrier(cb, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT,
+                  desc.layers);
   });
   if (!copied) return copied.error();
 
-  VkImageViewCreateInfo vi{};
-  vi.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-  vi.image = img.image_;
-  vi.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
-  vi.format = format;
-  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, desc.layers};
-  if (VkResult r = vkCreateImageView(d, &vi, nullptr, &img.view_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateImageView", r);
-  }
   VkSamplerCreateInfo si{};
   si.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO;
   si.magFilter = desc.filter;
@@ -227,28 +131,17 @@ Result<SampledImage> SampledImage::create(HeadlessDevice& device, const ImageDes
 SampledImage& SampledImage::operator=(SampledImage&& o) noexcept {
   if (this != &o) {
     reset();
-    device_ = std::exchange(o.device_, nullptr);
     desc_ = o.desc_;
-    image_ = std::exchange(o.image_, VK_NULL_HANDLE);
-    memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);
-    view_ = std::exchange(o.view_, VK_NULL_HANDLE);
+    img_ = std::move(o.img_);
     sampler_ = std::exchange(o.sampler_, VK_NULL_HANDLE);
   }
   return *this;
 }
 
 void SampledImage::reset() {
-  if (!device_) return;
-  VkDevice d = device_->device();
-  if (sampler_ != VK_NULL_HANDLE) vkDestroySampler(d, sampler_, nullptr);
-  if (view_ != VK_NULL_HANDLE) vkDestroyImageView(d, view_, nullptr);
-  if (image_ != VK_NULL_HANDLE) vkDestroyImage(d, image_, nullptr);
-  if (memory_ != VK_NULL_HANDLE) vkFreeMemory(d, memory_, nullptr);
+  if (sampler_ != VK_NULL_HANDLE) vkDestroySampler(img_.device, sampler_, nullptr);
   sampler_ = VK_NULL_HANDLE;
-  view_ = VK_NULL_HANDLE;
-  image_ = VK_NULL_HANDLE;
-  memory_ = VK_NULL_HANDLE;
-  device_ = nullptr;
+  img_.reset();
 }
 
 // ---- ComputePipeline -----------------------------------------------------------------------------
@@ -415,12 +308,8 @@ void ComputePipeline::record(VkCommandBuffer cb, uint32_t gx, uint32_t gy, uint3
   }
   if (push && push_bytes > 0) vkCmdPushConstants(cb, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes, push);
   vkCmdDispatch(cb, gx, gy, gz);
-  VkMemoryBarrier b{};
-  b.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-  b.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-  b.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-  vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &b, 0, nullptr, 0,
-                       nullptr);
+  memory_barrier(cb, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                 VK_ACCESS_2_HOST_READ_BIT);
 }
 
 Result<bool> ComputePipeline::dispatch(uint32_t gx, uint32_t gy, uint32_t gz, const void* push, uint32_t push_bytes) {

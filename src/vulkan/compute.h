@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "headless.h"
+#include "vk_util.h"
 #include "media/gpu_structs.h"
 #include "media/point_lut.h"
 
@@ -42,15 +43,10 @@ class Buffer {
                                     VkBufferUsageFlags usage = default_usage);
 
   Buffer() = default;
-  Buffer(Buffer&& o) noexcept { *this = std::move(o); }
-  Buffer& operator=(Buffer&& o) noexcept;
-  Buffer(const Buffer&) = delete;
-  Buffer& operator=(const Buffer&) = delete;
-  ~Buffer() { reset(); }
 
-  VkBuffer handle() const { return buffer_; }
-  VkDeviceSize size() const { return size_; }
-  void* mapped() const { return mapped_; }
+  VkBuffer handle() const { return buf_.buffer; }
+  VkDeviceSize size() const { return buf_.size; }
+  void* mapped() const { return buf_.mapped; }
 
   // Copy bytes in/out of the mapping (unsupported error if the range exceeds size()).  Call
   // download only after the work that wrote the buffer has completed (dispatch() waits).
@@ -69,12 +65,7 @@ class Buffer {
   }
 
  private:
-  void reset();
-  HeadlessDevice* device_ = nullptr;
-  VkBuffer buffer_ = VK_NULL_HANDLE;
-  VkDeviceMemory memory_ = VK_NULL_HANDLE;
-  VkDeviceSize size_ = 0;
-  void* mapped_ = nullptr;
+  OwnedBuffer buf_;  // move-only: so is Buffer
 };
 
 enum class TexelFormat { r32f, rgba32f, r16f, rgba16f };
@@ -102,18 +93,15 @@ class SampledImage {
   SampledImage& operator=(const SampledImage&) = delete;
   ~SampledImage() { reset(); }
 
-  VkImage image() const { return image_; }
-  VkImageView view() const { return view_; }
+  VkImage image() const { return img_.image; }
+  VkImageView view() const { return img_.view; }
   VkSampler sampler() const { return sampler_; }
   const ImageDesc& desc() const { return desc_; }
 
  private:
-  void reset();
-  HeadlessDevice* device_ = nullptr;
+  void reset();  // the sampler (the image owns itself)
   ImageDesc desc_;
-  VkImage image_ = VK_NULL_HANDLE;
-  VkDeviceMemory memory_ = VK_NULL_HANDLE;
-  VkImageView view_ = VK_NULL_HANDLE;
+  OwnedImage img_;
   VkSampler sampler_ = VK_NULL_HANDLE;
 };
 

@@ -12,50 +12,6 @@
 
 namespace media::vk {
 
-std::string to_string(VkResult r) {
-  switch (r) {
-#define POLYVOL_VK_CASE(x) \
-  case x:                  \
-    return #x;
-    POLYVOL_VK_CASE(VK_SUCCESS)
-    POLYVOL_VK_CASE(VK_NOT_READY)
-    POLYVOL_VK_CASE(VK_TIMEOUT)
-    POLYVOL_VK_CASE(VK_EVENT_SET)
-    POLYVOL_VK_CASE(VK_EVENT_RESET)
-    POLYVOL_VK_CASE(VK_INCOMPLETE)
-    POLYVOL_VK_CASE(VK_ERROR_OUT_OF_HOST_MEMORY)
-    POLYVOL_VK_CASE(VK_ERROR_OUT_OF_DEVICE_MEMORY)
-    POLYVOL_VK_CASE(VK_ERROR_INITIALIZATION_FAILED)
-    POLYVOL_VK_CASE(VK_ERROR_DEVICE_LOST)
-    POLYVOL_VK_CASE(VK_ERROR_MEMORY_MAP_FAILED)
-    POLYVOL_VK_CASE(VK_ERROR_LAYER_NOT_PRESENT)
-    POLYVOL_VK_CASE(VK_ERROR_EXTENSION_NOT_PRESENT)
-    POLYVOL_VK_CASE(VK_ERROR_FEATURE_NOT_PRESENT)
-    POLYVOL_VK_CASE(VK_ERROR_INCOMPATIBLE_DRIVER)
-    POLYVOL_VK_CASE(VK_ERROR_TOO_MANY_OBJECTS)
-    POLYVOL_VK_CASE(VK_ERROR_FORMAT_NOT_SUPPORTED)
-    POLYVOL_VK_CASE(VK_ERROR_FRAGMENTED_POOL)
-    POLYVOL_VK_CASE(VK_ERROR_UNKNOWN)
-    POLYVOL_VK_CASE(VK_ERROR_OUT_OF_POOL_MEMORY)
-    POLYVOL_VK_CASE(VK_ERROR_INVALID_EXTERNAL_HANDLE)
-    POLYVOL_VK_CASE(VK_ERROR_FRAGMENTATION)
-    POLYVOL_VK_CASE(VK_ERROR_INVALID_OPAQUE_CAPTURE_ADDRESS)
-    POLYVOL_VK_CASE(VK_PIPELINE_COMPILE_REQUIRED)
-    POLYVOL_VK_CASE(VK_ERROR_SURFACE_LOST_KHR)
-    POLYVOL_VK_CASE(VK_ERROR_NATIVE_WINDOW_IN_USE_KHR)
-    POLYVOL_VK_CASE(VK_SUBOPTIMAL_KHR)
-    POLYVOL_VK_CASE(VK_ERROR_OUT_OF_DATE_KHR)
-    POLYVOL_VK_CASE(VK_ERROR_VALIDATION_FAILED_EXT)
-#undef POLYVOL_VK_CASE
-    default:
-      return "VkResult(" + std::to_string(int(r)) + ")";
-  }
-}
-
-Error vulkan_error(std::string_view call, VkResult r) {
-  return Error{ErrorCode::vulkan, std::string(call) + " failed: " + to_string(r)};
-}
-
 namespace {
 struct MessageLog {
   mutable std::mutex mutex;
@@ -319,12 +275,7 @@ void HeadlessDevice::clear_validation_messages() {
 }
 
 uint32_t HeadlessDevice::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags flags) const {
-  VkPhysicalDeviceMemoryProperties mp;
-  vkGetPhysicalDeviceMemoryProperties(physical_, &mp);
-  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i) {
-    if ((type_bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & flags) == flags) return i;
-  }
-  return UINT32_MAX;
+  return vk::find_memory_type(physical_, type_bits, flags);
 }
 
 Result<bool> HeadlessDevice::submit_and_wait_impl(void (*fn)(VkCommandBuffer, void*), void* ctx) {

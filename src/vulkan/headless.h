@@ -20,13 +20,9 @@
 #include <vector>
 
 #include "media/errors.h"
+#include "vk_util.h"  // to_string(VkResult), vulkan_error
 
 namespace media::vk {
-
-// "VK_ERROR_DEVICE_LOST" etc. (the enumerant's name; "VkResult(<n>)" for unknown values).
-std::string to_string(VkResult r);
-// Error{ErrorCode::vulkan, "<call> failed: <VkResult name>"}.
-Error vulkan_error(std::string_view call, VkResult r);
 
 // Marks every Vulkan driver (ICD) and layer library loaded into the process RTLD_NODELETE, so
 // the loader's dlclose() at vkDestroyInstance no longer unmaps them.  Lets LeakSanitizer name

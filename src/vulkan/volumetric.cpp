@@ -22,14 +22,12 @@
 #include "volume_mesh.h"
 #include "media/kernels/adaptive_mesh.h"
 #include "shadow_prefilter_pass.h"
+#include "vk_util.h"
 
 namespace media::vk {
 
 namespace {
 
-Error vk_fail(const std::string& call, VkResult r) {
-  return Error{ErrorCode::vulkan, call + " failed: VkResult " + std::to_string(int(r))};
-}
 Error invalid(const std::string& field, const std::string& why) {
   return Error{ErrorCode::invalid_data, field + ": " + why};
 }
@@ -59,131 +57,19 @@ Error unsupported(const std::string& field, const std::string& why) {
   return Error{ErrorCode::unsupported, field + ": " + why};
 }
 
-#define PV_CHECK(call)                                \
-  do {                                                \
-    VkResult pv_r = (call);                           \
-    if (pv_r != VK_SUCCESS) return vk_fail(#call, pv_r); \
-  } while (0)
-
-template <class T>
-T vk_struct(VkStructureType type) {
-  T t{};
-  t.sType = type;
-  return t;
-}
-
 VkDeviceSize align_up(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
 
-uint32_t find_memory(VkPhysicalDevice pd, uint32_t bits, VkMemoryPropertyFlags flags) {
-  VkPhysicalDeviceMemoryProperties mp;
-  vkGetPhysicalDeviceMemoryProperties(pd, &mp);
-  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i) {
-    if ((bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & flags) == flags) return i;
-  }
-  return UINT32_MAX;
-}
-
-struct BufferMem {
-  VkBuffer buffer = VK_NULL_HANDLE;
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-  void* mapped = nullptr;
-  VkDeviceSize size = 0;
-};
-
-Result<BufferMem> make_host_buffer(VkPhysicalDevice pd, VkDevice dev, VkDeviceSize size, VkBufferUsageFlags usage) {
-  BufferMem b;
-  b.size = size;
-  auto bi = vk_struct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
-  bi.size = size;
-  bi.usage = usage;
-  PV_CHECK(vkCreateBuffer(dev, &bi, nullptr, &b.buffer));
-  VkMemoryRequirements mr;
-  vkGetBufferMemoryRequirements(dev, b.buffer, &mr);
-  auto ai = vk_struct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
-  ai.allocationSize = mr.size;
-  ai.memoryTypeIndex =
-      find_memory(pd, mr.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-  if (ai.memoryTypeIndex == UINT32_MAX) {
-    vkDestroyBuffer(dev, b.buffer, nullptr);
-    return Error{ErrorCode::unsupported, "no host-visible coherent memory type"};
-  }
-  if (VkResult r = vkAllocateMemory(dev, &ai, nullptr, &b.memory); r != VK_SUCCESS) {
-    vkDestroyBuffer(dev, b.buffer, nullptr);
-    return vk_fail("vkAllocateMemory", r);
-  }
-  vkBindBufferMemory(dev, b.buffer, b.memory, 0);
-  PV_CHECK(vkMapMemory(dev, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
-  return b;
-}
-
-void destroy_buffer(VkDevice dev, BufferMem& b) {
-  if (b.buffer) vkDestroyBuffer(dev, b.buffer, nullptr);
-  if (b.memory) vkFreeMemory(dev, b.memory, nullptr);
-  b = BufferMem{};
-}
-
-struct ImageMem {
-  VkImage image = VK_NULL_HANDLE;
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-  VkImageView view = VK_NULL_HANDLE;
-};
-
-Result<ImageMem> make_image(VkPhysicalDevice pd, VkDevice dev, VkFormat format, VkExtent2D extent, uint32_t layers,
-                            VkImageUsageFlags usage, VkImageAspectFlags aspect,
-                            VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT) {
-  ImageMem m;
-  auto ii = vk_struct<VkImageCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO);
-  ii.imageType = VK_IMAGE_TYPE_2D;
-  ii.format = format;
-  ii.extent = {extent.width, extent.height, 1};
-  ii.mipLevels = 1;
-  ii.arrayLayers = layers;
-  ii.samples = samples;
-  ii.tiling = VK_IMAGE_TILING_OPTIMAL;
-  ii.usage = usage;
-  ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  PV_CHECK(vkCreateImage(dev, &ii, nullptr, &m.image));
-  VkMemoryRequirements mr;
-  vkGetImageMemoryRequirements(dev, m.image, &mr);
-  auto ai = vk_struct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
-  ai.allocationSize = mr.size;
-  ai.memoryTypeIndex = find_memory(pd, mr.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  if (ai.memoryTypeIndex == UINT32_MAX) ai.memoryTypeIndex = find_memory(pd, mr.memoryTypeBits, 0);
-  PV_CHECK(vkAllocateMemory(dev, &ai, nullptr, &m.memory));
-  vkBindImageMemory(dev, m.image, m.memory, 0);
-  auto vi = vk_struct<VkImageViewCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO);
-  vi.image = m.image;
-  vi.viewType = layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
-  vi.format = format;
-  vi.subresourceRange = {aspect, 0, 1, 0, layers};
-  PV_CHECK(vkCreateImageView(dev, &vi, nullptr, &m.view));
-  return m;
-}
-
-void destroy_image(VkDevice dev, ImageMem& m) {
-  if (m.view) vkDestroyImageView(dev, m.view, nullptr);
-  if (m.image) vkDestroyImage(dev, m.image, nullptr);
-  if (m.memory) vkFreeMemory(dev, m.memory, nullptr);
-  m = ImageMem{};
-}
-
-void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
-                   VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
-                   VkAccessFlags2 dst_access, uint32_t layers = VK_REMAINING_ARRAY_LAYERS) {
-  auto b = vk_struct<VkImageMemoryBarrier2>(VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2);
-  b.srcStageMask = src_stage;
-  b.srcAccessMask = src_access;
-  b.dstStageMask = dst_stage;
-  b.dstAccessMask = dst_access;
-  b.oldLayout = from;
-  b.newLayout = to;
-  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.image = image;
-  b.subresourceRange = {aspect, 0, 1, 0, layers};
-  auto di = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
-  di.imageMemoryBarrierCount = 1;
-  di.pImageMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &di);
+Result<OwnedImage> make_image(VkPhysicalDevice pd, VkDevice dev, VkFormat format, VkExtent2D extent, uint32_t layers,
+                              VkImageUsageFlags usage, VkImageAspectFlags aspect,
+                              VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT) {
+  ImageSpec spec;
+  spec.format = format;
+  spec.extent = extent;
+  spec.layers = layers;
+  spec.usage = usage;
+  spec.aspect = aspect;
+  spec.samples = samples;
+  return OwnedImage::create(pd, dev, spec);
 }
 
 bool sampleable_layout(VkImageLayout l) {
@@ -253,15 +139,10 @@ std::vector<glm::ivec2> jitter_cells(int s) {
 
 class DeviceMedium {
  public:
-  VkDevice device = VK_NULL_HANDLE;
   Medium medium;
   int table_layers = 1;
-  ImageMem lut;
-  BufferMem ubo;
-  ~DeviceMedium() {
-    destroy_image(device, lut);
-    destroy_buffer(device, ubo);
-  }
+  OwnedImage lut;
+  OwnedBuffer ubo;
 };
 
 // ---- DeviceLightTable ---------------------------------------------------------------------------
@@ -270,13 +151,11 @@ class DeviceMedium {
 // with what render_volume checks a light against.
 class DeviceLightTable {
  public:
-  VkDevice device = VK_NULL_HANDLE;
   const void* context = nullptr;  // the Impl that created it
   Attenuation attenuation;
   double range = 0.0;
   Medium medium;
-  BufferMem buffer;
-  ~DeviceLightTable() { destroy_buffer(device, buffer); }
+  OwnedBuffer buffer;
 };
 
 namespace {
@@ -321,7 +200,7 @@ bool same_attenuation(const Attenuation& a, const Attenuation& b) {
 // The light-volume vertices of one frame: chunks of device memory, reused from the start when
 // the slot comes round again (its previous frame has completed by then: "Frames in flight").
 struct VertexArena {
-  std::vector<BufferMem> chunks;
+  std::vector<OwnedBuffer> chunks;
   std::size_t chunk = 0;
   VkDeviceSize used = 0;
 };
@@ -336,15 +215,27 @@ struct FrameSlot {
   // commands the GPU writes (host-visible: mesh_triangles reads them back), one
   // MEDIA_VOLUME_MAX_FACES block per light, the pool of the passes' sets, and this frame's
   // statistics (triangles of static meshes; offsets and face counts of the adaptive draws).
-  BufferMem draws;
+  OwnedBuffer draws;
   VkDescriptorPool adaptive_pool = VK_NULL_HANDLE;
   uint64_t static_triangles = 0;
   std::vector<std::pair<VkDeviceSize, int>> adaptive_draws;
 };
 
 struct IndexMesh {
-  BufferMem buffer;
+  OwnedBuffer buffer;
   uint32_t count = 0;
+};
+
+// The graphics pipelines' fixed-function state (Impl::make_pipeline).
+enum class PipelineKind {
+  depth_copy,          // writes depth (compare ALWAYS), no colour
+  volume_mesh,         // light-volume faces: depth clamp, depth test, signed stencil count, additive
+  stencil_resolve,     // stencil EQUAL the dynamic reference, zeroed where it passes; additive
+  apply,               // dual-source blend onto the caller's target
+  depth_downsample,    // colour-only full-screen passes without blending
+  msaa_resolve,
+  upsample,            // upsample / temporal filter
+  accumulation_clamp,  // blend MAX with zero
 };
 
 class VolumetricContext::Impl {
@@ -359,9 +250,9 @@ class VolumetricContext::Impl {
              clamp_pipe = VK_NULL_HANDLE,
              vertices_pipe = VK_NULL_HANDLE, vertices_cube_pipe = VK_NULL_HANDLE;
   std::map<VkFormat, VkPipeline> apply_pipes;
-  ImageMem accum, ds;
-  BufferMem ubo;
-  BufferMem dummy_table;  // binding 4 of a light without an attenuation table (a zero header)
+  OwnedImage accum, ds;
+  OwnedBuffer ubo;
+  OwnedBuffer dummy_table;  // binding 4 of a light without an attenuation table (a zero header)
   VkDeviceSize frame_stride = 0, light_stride = 0, slot_stride = 0;
   std::vector<FrameSlot> slots;
   std::map<std::pair<uint32_t, uint32_t>, IndexMesh> meshes;
@@ -382,7 +273,7 @@ class VolumetricContext::Impl {
   RenderSettings settings;
   bool internal = false;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
-  ImageMem depth_lo, accum_ms, ds_ms, lo_res, history[2];
+  OwnedImage depth_lo, accum_ms, ds_ms, lo_res, history[2];
   VkDescriptorSetLayout post_layout = VK_NULL_HANDLE;
   VkPipelineLayout post_pl = VK_NULL_HANDLE;
   VkPipeline down_pipe = VK_NULL_HANDLE, resolve_ms_pipe = VK_NULL_HANDLE, upsample_pipe = VK_NULL_HANDLE;
@@ -411,7 +302,8 @@ class VolumetricContext::Impl {
   ~Impl();
   Result<bool> init();
   Result<VkPipeline> make_pipeline(std::span<const uint32_t> vs, std::span<const uint32_t> fs, VkPipelineLayout layout,
-                                   int kind, VkFormat color_format, VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT,
+                                   PipelineKind kind, VkFormat color_format,
+                                   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT,
                                    uint32_t sample_mask = ~0u, uint32_t color_count = 1);
   Result<VkPipeline> make_compute_pipeline(std::span<const uint32_t> cs, VkPipelineLayout layout = VK_NULL_HANDLE);
   Result<bool> init_adaptive();
@@ -432,18 +324,14 @@ class VolumetricContext::Impl {
 VolumetricContext::Impl::~Impl() {
   VkDevice d = dev();
   if (!d) return;
-  for (auto& [k, m] : meshes) destroy_buffer(d, m.buffer);
-  for (auto& [k, m] : border_meshes) destroy_buffer(d, m.buffer);
   for (VkPipeline p : {levels_pipe, refine_pipe, refine_cube_pipe, indices_pipe}) if (p) vkDestroyPipeline(d, p, nullptr);
   if (adaptive_pl) vkDestroyPipelineLayout(d, adaptive_pl, nullptr);
   if (adaptive_layout) vkDestroyDescriptorSetLayout(d, adaptive_layout, nullptr);
   for (auto& s : slots) {
     if (s.adaptive_pool) vkDestroyDescriptorPool(d, s.adaptive_pool, nullptr);
-    if (s.draws.buffer) destroy_buffer(d, s.draws);
   }
   for (auto& s : slots) {
     if (s.pool) vkDestroyDescriptorPool(d, s.pool, nullptr);
-    for (auto& c : s.vertices.chunks) destroy_buffer(d, c);
   }
   for (auto& [f, p] : apply_pipes) vkDestroyPipeline(d, p, nullptr);
   for (VkPipeline p : {copy_pipe, mesh_pipe, resolve_pipe, clamp_pipe, vertices_pipe, vertices_cube_pipe, down_pipe, resolve_ms_pipe,
@@ -451,98 +339,67 @@ VolumetricContext::Impl::~Impl() {
   for (VkPipeline p : copy_ms_pipes) if (p) vkDestroyPipeline(d, p, nullptr);
   if (post_pl) vkDestroyPipelineLayout(d, post_pl, nullptr);
   if (post_layout) vkDestroyDescriptorSetLayout(d, post_layout, nullptr);
-  for (ImageMem* im : {&depth_lo, &accum_ms, &ds_ms, &lo_res, &history[0], &history[1]}) destroy_image(d, *im);
   if (volume_pl) vkDestroyPipelineLayout(d, volume_pl, nullptr);
   if (apply_pl) vkDestroyPipelineLayout(d, apply_pl, nullptr);
   for (VkDescriptorSetLayout l : {frame_layout, light_layout, apply_layout}) if (l) vkDestroyDescriptorSetLayout(d, l, nullptr);
   if (nearest) vkDestroySampler(d, nearest, nullptr);
   if (upload_pool) vkDestroyCommandPool(d, upload_pool, nullptr);
-  destroy_image(d, accum);
-  destroy_image(d, ds);
-  destroy_buffer(d, ubo);
-  destroy_buffer(d, dummy_table);
 }
 
-// kind: 0 depth copy, 1 volume mesh, 2 stencil resolve, 3 apply (dual-source); colour-only
-// full-screen passes without blending: 4 depth downsample, 5 MSAA resolve, 6 upsample/temporal;
-// 7 the accumulation clamp (blend MAX).
+// The fixed-function state of each graphics pipeline kind (see PipelineKind).
 Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32_t> vs, std::span<const uint32_t> fs,
-                                                          VkPipelineLayout layout, int kind, VkFormat color_format,
-                                                          VkSampleCountFlagBits raster_samples, uint32_t sample_mask,
-                                                          uint32_t color_count) {
-  VkShaderModule mods[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
-  std::span<const uint32_t> code[2] = {vs, fs};
-  for (int i = 0; i < 2; ++i) {
-    auto mi = vk_struct<VkShaderModuleCreateInfo>(VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
-    mi.codeSize = code[i].size_bytes();
-    mi.pCode = code[i].data();
-    if (VkResult r = vkCreateShaderModule(dev(), &mi, nullptr, &mods[i]); r != VK_SUCCESS) {
-      if (mods[0]) vkDestroyShaderModule(dev(), mods[0], nullptr);
-      return vk_fail("vkCreateShaderModule", r);
-    }
-  }
-  VkPipelineShaderStageCreateInfo st[2]{};
-  for (int i = 0; i < 2; ++i) {
-    st[i].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-    st[i].stage = i == 0 ? VK_SHADER_STAGE_VERTEX_BIT : VK_SHADER_STAGE_FRAGMENT_BIT;
-    st[i].module = mods[i];
-    st[i].pName = "main";
-  }
-  auto vi = vk_struct<VkPipelineVertexInputStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO);
-  auto ia = vk_struct<VkPipelineInputAssemblyStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO);
-  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  auto vp = vk_struct<VkPipelineViewportStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO);
-  vp.viewportCount = 1;
-  vp.scissorCount = 1;
-  auto rs = vk_struct<VkPipelineRasterizationStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO);
-  rs.depthClampEnable = kind == 1 ? VK_TRUE : VK_FALSE;
-  rs.polygonMode = VK_POLYGON_MODE_FILL;
-  rs.cullMode = VK_CULL_MODE_NONE;
-  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-  rs.lineWidth = 1.0f;
-  auto ms = vk_struct<VkPipelineMultisampleStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO);
-  ms.rasterizationSamples = raster_samples;
-  const VkSampleMask mask = sample_mask;
-  if (sample_mask != ~0u) ms.pSampleMask = &mask;
-  auto ds_state = vk_struct<VkPipelineDepthStencilStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO);
-  VkStencilOpState keep{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_ALWAYS, 0xff, 0xff, 0};
+                                                          VkPipelineLayout layout, PipelineKind kind,
+                                                          VkFormat color_format, VkSampleCountFlagBits raster_samples,
+                                                          uint32_t sample_mask, uint32_t color_count) {
+  GraphicsPipelineDesc g;
+  g.vert = vs;
+  g.frag = fs;
+  g.layout = layout;
+  g.depth_clamp = kind == PipelineKind::volume_mesh;
+  g.samples = raster_samples;
+  g.sample_mask = sample_mask;
+  g.color_count = color_count;
+  g.color_format = color_format;
+  VkPipelineDepthStencilStateCreateInfo& ds_state = g.depth_stencil;
+  const VkStencilOpState keep{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_ALWAYS,
+                              0xff, 0xff, 0};
   ds_state.front = ds_state.back = keep;
-  std::vector<VkDynamicState> dyn = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-  if (kind == 0) {
+  if (kind == PipelineKind::depth_copy) {
     ds_state.depthTestEnable = VK_TRUE;
     ds_state.depthWriteEnable = VK_TRUE;
     ds_state.depthCompareOp = VK_COMPARE_OP_ALWAYS;
-  } else if (kind == 1) {
+  } else if (kind == PipelineKind::volume_mesh) {
     ds_state.depthTestEnable = VK_TRUE;
     ds_state.depthWriteEnable = VK_FALSE;
     ds_state.stencilTestEnable = VK_TRUE;
     ds_state.front.depthFailOp = VK_STENCIL_OP_DECREMENT_AND_WRAP;
     ds_state.back.depthFailOp = VK_STENCIL_OP_INCREMENT_AND_WRAP;
-    dyn.push_back(VK_DYNAMIC_STATE_DEPTH_COMPARE_OP);
-    dyn.push_back(VK_DYNAMIC_STATE_FRONT_FACE);
-  } else if (kind == 2) {
+    g.extra_dynamic = {VK_DYNAMIC_STATE_DEPTH_COMPARE_OP, VK_DYNAMIC_STATE_FRONT_FACE};
+  } else if (kind == PipelineKind::stencil_resolve) {
     // Signed resolve (resolve_stencil_count): each draw adds c·L(eye → scene) where the stencil
     // EQUALS the (dynamic) reference c mod 256 and zeroes it there; c is a push constant.
     ds_state.stencilTestEnable = VK_TRUE;
-    VkStencilOpState reset{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_ZERO, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL, 0xff, 0xff, 1};
+    const VkStencilOpState reset{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_ZERO, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL,
+                                 0xff, 0xff, 1};
     ds_state.front = ds_state.back = reset;
-    dyn.push_back(VK_DYNAMIC_STATE_STENCIL_REFERENCE);
+    g.extra_dynamic = {VK_DYNAMIC_STATE_STENCIL_REFERENCE};
   }
-  VkPipelineColorBlendAttachmentState att{};
-  att.colorWriteMask = kind == 0 ? 0u
-                                 : (VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
-                                    VK_COLOR_COMPONENT_A_BIT);
-  if (kind == 7) {  // accumulation clamp: dst = max(src = 0, dst) (the blend factors are ignored)
+  VkPipelineColorBlendAttachmentState& att = g.blend;
+  att.colorWriteMask = kind == PipelineKind::depth_copy
+                           ? 0u
+                           : (VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                              VK_COLOR_COMPONENT_A_BIT);
+  if (kind == PipelineKind::accumulation_clamp) {  // dst = max(src = 0, dst) (the blend factors are ignored)
     att.blendEnable = VK_TRUE;
     att.srcColorBlendFactor = att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
     att.srcAlphaBlendFactor = att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
     att.colorBlendOp = att.alphaBlendOp = VK_BLEND_OP_MAX;
-  } else if (kind == 1 || kind == 2) {
+  } else if (kind == PipelineKind::volume_mesh || kind == PipelineKind::stencil_resolve) {
     att.blendEnable = VK_TRUE;
     att.srcColorBlendFactor = att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
     att.srcAlphaBlendFactor = att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
     att.colorBlendOp = att.alphaBlendOp = VK_BLEND_OP_ADD;
-  } else if (kind == 3) {
+  } else if (kind == PipelineKind::apply) {
     att.blendEnable = VK_TRUE;
     att.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
     att.dstColorBlendFactor = VK_BLEND_FACTOR_SRC1_COLOR;
@@ -551,59 +408,14 @@ Result<VkPipeline> VolumetricContext::Impl::make_pipeline(std::span<const uint32
     att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
     att.alphaBlendOp = VK_BLEND_OP_ADD;
   }
-  const VkPipelineColorBlendAttachmentState atts[2] = {att, att};
-  const VkFormat formats[2] = {color_format, color_format};
-  auto cb = vk_struct<VkPipelineColorBlendStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO);
-  cb.attachmentCount = color_count;
-  cb.pAttachments = atts;
-  auto dy = vk_struct<VkPipelineDynamicStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO);
-  dy.dynamicStateCount = uint32_t(dyn.size());
-  dy.pDynamicStates = dyn.data();
-  auto ri = vk_struct<VkPipelineRenderingCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO);
-  ri.colorAttachmentCount = color_count;
-  ri.pColorAttachmentFormats = formats;
-  if (kind <= 2) {
-    ri.depthAttachmentFormat = ds_format;
-    ri.stencilAttachmentFormat = ds_format;
+  if (kind == PipelineKind::depth_copy || kind == PipelineKind::volume_mesh || kind == PipelineKind::stencil_resolve) {
+    g.depth_format = g.stencil_format = ds_format;
   }
-  auto gi = vk_struct<VkGraphicsPipelineCreateInfo>(VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO);
-  gi.pNext = &ri;
-  gi.stageCount = 2;
-  gi.pStages = st;
-  gi.pVertexInputState = &vi;
-  gi.pInputAssemblyState = &ia;
-  gi.pViewportState = &vp;
-  gi.pRasterizationState = &rs;
-  gi.pMultisampleState = &ms;
-  gi.pDepthStencilState = &ds_state;
-  gi.pColorBlendState = &cb;
-  gi.pDynamicState = &dy;
-  gi.layout = layout;
-  VkPipeline p = VK_NULL_HANDLE;
-  VkResult r = vkCreateGraphicsPipelines(dev(), VK_NULL_HANDLE, 1, &gi, nullptr, &p);
-  vkDestroyShaderModule(dev(), mods[0], nullptr);
-  vkDestroyShaderModule(dev(), mods[1], nullptr);
-  if (r != VK_SUCCESS) return vk_fail("vkCreateGraphicsPipelines", r);
-  return p;
+  return create_graphics_pipeline(dev(), g);
 }
 
 Result<VkPipeline> VolumetricContext::Impl::make_compute_pipeline(std::span<const uint32_t> cs, VkPipelineLayout layout) {
-  auto mi = vk_struct<VkShaderModuleCreateInfo>(VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
-  mi.codeSize = cs.size_bytes();
-  mi.pCode = cs.data();
-  VkShaderModule mod = VK_NULL_HANDLE;
-  PV_CHECK(vkCreateShaderModule(dev(), &mi, nullptr, &mod));
-  auto ci = vk_struct<VkComputePipelineCreateInfo>(VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO);
-  ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-  ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  ci.stage.module = mod;
-  ci.stage.pName = "main";
-  ci.layout = layout ? layout : volume_pl;
-  VkPipeline p = VK_NULL_HANDLE;
-  VkResult r = vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &ci, nullptr, &p);
-  vkDestroyShaderModule(dev(), mod, nullptr);
-  if (r != VK_SUCCESS) return vk_fail("vkCreateComputePipelines", r);
-  return p;
+  return create_compute_pipeline(dev(), cs, layout ? layout : volume_pl);
 }
 
 Result<bool> VolumetricContext::Impl::init() {
@@ -638,7 +450,7 @@ Result<bool> VolumetricContext::Impl::init() {
   si.magFilter = si.minFilter = VK_FILTER_NEAREST;
   si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
   si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  PV_CHECK(vkCreateSampler(d, &si, nullptr, &nearest));
+  POLYVOL_VK_CHECK(vkCreateSampler(d, &si, nullptr, &nearest));
 
   auto layout = [&](std::vector<VkDescriptorType> types, VkShaderStageFlags stages, VkDescriptorSetLayout* out) {
     std::vector<VkDescriptorSetLayoutBinding> b(types.size());
@@ -655,13 +467,13 @@ Result<bool> VolumetricContext::Impl::init() {
   // each combined-image-sampler of a bound set at bind time and crashes on an unwritten one
   // (docs/renderer.md, "lavapipe").
   // Frame set: block, medium, scene depth (at the pass's resolution), the caller's full-res depth.
-  PV_CHECK(layout({ubo_t, ubo_t, img_t, img_t, img_t}, vf, &frame_layout));
+  POLYVOL_VK_CHECK(layout({ubo_t, ubo_t, img_t, img_t, img_t}, vf, &frame_layout));
   // Light set: block, shadow map, the mesh's vertices (written by the compute pass), and the
   // mesh's index buffer read as a storage buffer (volume_mesh.vert fetches its triangle's three
   // vertices for the exact ray–plane intersection of volume_face.frag).
   // Binding 4: the light's attenuation table (DeviceLightTable), or dummy_table.
-  PV_CHECK(layout({ubo_t, img_t, ssbo_t, ssbo_t, ssbo_t}, vf | VK_SHADER_STAGE_COMPUTE_BIT, &light_layout));
-  PV_CHECK(layout({img_t}, vf, &apply_layout));
+  POLYVOL_VK_CHECK(layout({ubo_t, img_t, ssbo_t, ssbo_t, ssbo_t}, vf | VK_SHADER_STAGE_COMPUTE_BIT, &light_layout));
+  POLYVOL_VK_CHECK(layout({img_t}, vf, &apply_layout));
   VkPushConstantRange pc{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 16};
   VkDescriptorSetLayout vl[2] = {frame_layout, light_layout};
   auto pli = vk_struct<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
@@ -669,29 +481,30 @@ Result<bool> VolumetricContext::Impl::init() {
   pli.pSetLayouts = vl;
   pli.pushConstantRangeCount = 1;
   pli.pPushConstantRanges = &pc;
-  PV_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &volume_pl));
+  POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &volume_pl));
   VkDescriptorSetLayout al[2] = {frame_layout, apply_layout};
   pli.pSetLayouts = al;
   pli.pushConstantRangeCount = 0;
-  PV_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &apply_pl));
+  POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &apply_pl));
 
-  auto mk = [&](std::span<const uint32_t> vs, std::span<const uint32_t> fs, int kind, VkPipeline* out) -> Result<bool> {
+  auto mk = [&](std::span<const uint32_t> vs, std::span<const uint32_t> fs, PipelineKind kind, VkPipeline* out) -> Result<bool> {
     Result<VkPipeline> p = make_pipeline(vs, fs, volume_pl, kind, accum_format, samples);
     if (!p) return p.error();
     *out = p.value();
     return true;
   };
-  if (auto r = mk(fullscreen_vert_spirv, depth_copy_frag_spirv, 0, &copy_pipe); !r) return r;
-  if (auto r = mk(volume_mesh_vert_spirv, volume_face_frag_spirv, 1, &mesh_pipe); !r) return r;
+  if (auto r = mk(fullscreen_vert_spirv, depth_copy_frag_spirv, PipelineKind::depth_copy, &copy_pipe); !r) return r;
+  if (auto r = mk(volume_mesh_vert_spirv, volume_face_frag_spirv, PipelineKind::volume_mesh, &mesh_pipe); !r) return r;
   for (auto [cs, out] : {std::pair{volume_vertices_comp_spirv, &vertices_pipe},
                          std::pair{volume_vertices_cube_comp_spirv, &vertices_cube_pipe}}) {
     Result<VkPipeline> p = make_compute_pipeline(cs);
     if (!p) return p.error();
     *out = p.value();
   }
-  if (auto r = mk(fullscreen_vert_spirv, volume_resolve_frag_spirv, 2, &resolve_pipe); !r) return r;
+  if (auto r = mk(fullscreen_vert_spirv, volume_resolve_frag_spirv, PipelineKind::stencil_resolve, &resolve_pipe); !r) return r;
   {
-    Result<VkPipeline> p = make_pipeline(fullscreen_vert_spirv, accumulation_clamp_frag_spirv, volume_pl, 7,
+    Result<VkPipeline> p = make_pipeline(fullscreen_vert_spirv, accumulation_clamp_frag_spirv, volume_pl,
+                                         PipelineKind::accumulation_clamp,
                                          accum_format, VK_SAMPLE_COUNT_1_BIT);
     if (!p) return p.error();
     clamp_pipe = p.value();
@@ -699,17 +512,17 @@ Result<bool> VolumetricContext::Impl::init() {
 
   // Accumulation target and depth-stencil at max_extent.
   {
-    Result<ImageMem> a = make_image(info.physical_device, d, accum_format, info.max_extent, 1,
+    Result<OwnedImage> a = make_image(info.physical_device, d, accum_format, info.max_extent, 1,
                                     VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                                         VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                     VK_IMAGE_ASPECT_COLOR_BIT);
     if (!a) return a.error();
-    accum = a.value();
-    Result<ImageMem> z = make_image(info.physical_device, d, ds_format, info.max_extent, 1,
+    accum = std::move(a).value();
+    Result<OwnedImage> z = make_image(info.physical_device, d, ds_format, info.max_extent, 1,
                                     VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                     VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT);
     if (!z) return z.error();
-    ds = z.value();
+    ds = std::move(z).value();
   }
   // Per-frame uniforms and descriptor pools.
   const VkDeviceSize al_ubo = std::max<VkDeviceSize>(props.limits.minUniformBufferOffsetAlignment, 16);
@@ -717,10 +530,10 @@ Result<bool> VolumetricContext::Impl::init() {
   light_stride = align_up(sizeof(gpu::VolumeLightBlock), al_ubo);
   slot_stride = 2 * frame_stride + light_stride * info.max_lights_per_frame;  // full-res + internal block
   {
-    Result<BufferMem> b = make_host_buffer(info.physical_device, d, slot_stride * info.frames_in_flight,
+    Result<OwnedBuffer> b = OwnedBuffer::host(info.physical_device, d, slot_stride * info.frames_in_flight,
                                            VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     if (!b) return b.error();
-    ubo = b.value();
+    ubo = std::move(b).value();
   }
   slots.resize(info.frames_in_flight);
   for (uint32_t i = 0; i < info.frames_in_flight; ++i) {
@@ -730,18 +543,18 @@ Result<bool> VolumetricContext::Impl::init() {
     pi.maxSets = n + 8;
     pi.poolSizeCount = 3;
     pi.pPoolSizes = sizes;
-    PV_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &slots[i].pool));
+    POLYVOL_VK_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &slots[i].pool));
     slots[i].ubo_offset = slot_stride * i;
   }
   auto cpi = vk_struct<VkCommandPoolCreateInfo>(VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO);
   cpi.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
   cpi.queueFamilyIndex = info.queue_family;
-  PV_CHECK(vkCreateCommandPool(d, &cpi, nullptr, &upload_pool));
+  POLYVOL_VK_CHECK(vkCreateCommandPool(d, &cpi, nullptr, &upload_pool));
   {
-    Result<BufferMem> b = make_host_buffer(info.physical_device, d, sizeof(gpu::GpuLightTable) + 16,
+    Result<OwnedBuffer> b = OwnedBuffer::host(info.physical_device, d, sizeof(gpu::GpuLightTable) + 16,
                                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     if (!b) return b.error();
-    dummy_table = b.value();
+    dummy_table = std::move(b).value();
     std::memset(dummy_table.mapped, 0, sizeof(gpu::GpuLightTable) + 16);
   }
   if (internal) return init_knobs();
@@ -754,11 +567,11 @@ Result<bool> VolumetricContext::Impl::init_knobs() {
   const uint32_t s = uint32_t(settings.internal_scale);
   const VkExtent2D lo{(info.max_extent.width + s - 1) / s, (info.max_extent.height + s - 1) / s};
   const VkImageUsageFlags ca = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-  auto img = [&](ImageMem& out, VkFormat f, VkExtent2D e, VkImageUsageFlags u, VkImageAspectFlags a,
+  auto img = [&](OwnedImage& out, VkFormat f, VkExtent2D e, VkImageUsageFlags u, VkImageAspectFlags a,
                  VkSampleCountFlagBits n) -> Result<bool> {
-    Result<ImageMem> r = make_image(info.physical_device, d, f, e, 1, u, a, n);
+    Result<OwnedImage> r = make_image(info.physical_device, d, f, e, 1, u, a, n);
     if (!r) return r.error();
-    out = r.value();
+    out = std::move(r).value();
     return true;
   };
   const bool ms = samples != VK_SAMPLE_COUNT_1_BIT;
@@ -773,7 +586,7 @@ Result<bool> VolumetricContext::Impl::init_knobs() {
                      VK_SAMPLE_COUNT_1_BIT); !r) return r;
   }
   if (settings.temporal) {
-    for (ImageMem& h : history) {
+    for (OwnedImage& h : history) {
       if (auto r = img(h, accum_format, info.max_extent, ca, VK_IMAGE_ASPECT_COLOR_BIT, VK_SAMPLE_COUNT_1_BIT); !r) return r;
     }
     cells = jitter_cells(int(s));
@@ -787,35 +600,35 @@ Result<bool> VolumetricContext::Impl::init_knobs() {
     auto li = vk_struct<VkDescriptorSetLayoutCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
     li.bindingCount = 4;
     li.pBindings = b.data();
-    PV_CHECK(vkCreateDescriptorSetLayout(d, &li, nullptr, &post_layout));
+    POLYVOL_VK_CHECK(vkCreateDescriptorSetLayout(d, &li, nullptr, &post_layout));
     VkDescriptorSetLayout pl[2] = {frame_layout, post_layout};
     auto pli = vk_struct<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
     pli.setLayoutCount = 2;
     pli.pSetLayouts = pl;
-    PV_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &post_pl));
+    POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &post_pl));
   }
-  auto pipe = [&](std::span<const uint32_t> fs, VkPipelineLayout l, int kind, VkFormat f, VkSampleCountFlagBits n,
+  auto pipe = [&](std::span<const uint32_t> fs, VkPipelineLayout l, PipelineKind kind, VkFormat f, VkSampleCountFlagBits n,
                   uint32_t mask, uint32_t count, VkPipeline* out) -> Result<bool> {
     Result<VkPipeline> p = make_pipeline(fullscreen_vert_spirv, fs, l, kind, f, n, mask, count);
     if (!p) return p.error();
     *out = p.value();
     return true;
   };
-  if (auto r = pipe(depth_downsample_frag_spirv, volume_pl, 4, depth_lo_format, VK_SAMPLE_COUNT_1_BIT, ~0u, 1, &down_pipe);
+  if (auto r = pipe(depth_downsample_frag_spirv, volume_pl, PipelineKind::depth_downsample, depth_lo_format, VK_SAMPLE_COUNT_1_BIT, ~0u, 1, &down_pipe);
       !r) return r;
   if (ms) {
     copy_ms_pipes.assign(std::size_t(samples), VK_NULL_HANDLE);
     for (uint32_t k = 0; k < uint32_t(samples); ++k) {
-      if (auto r = pipe(depth_copy_ms_frag_spirv, volume_pl, 0, accum_format, samples, 1u << k, 1, &copy_ms_pipes[k]); !r) {
+      if (auto r = pipe(depth_copy_ms_frag_spirv, volume_pl, PipelineKind::depth_copy, accum_format, samples, 1u << k, 1, &copy_ms_pipes[k]); !r) {
         return r;
       }
     }
-    if (auto r = pipe(msaa_resolve_frag_spirv, post_pl, 5, accum_format, VK_SAMPLE_COUNT_1_BIT, ~0u, 1, &resolve_ms_pipe);
+    if (auto r = pipe(msaa_resolve_frag_spirv, post_pl, PipelineKind::msaa_resolve, accum_format, VK_SAMPLE_COUNT_1_BIT, ~0u, 1, &resolve_ms_pipe);
         !r) return r;
   }
   if (auto r = pipe(settings.temporal ? std::span<const uint32_t>(temporal_frag_spirv)
                                       : std::span<const uint32_t>(upsample_frag_spirv),
-                    post_pl, 6, accum_format, VK_SAMPLE_COUNT_1_BIT, ~0u, settings.temporal ? 2u : 1u, &upsample_pipe);
+                    post_pl, PipelineKind::upsample, accum_format, VK_SAMPLE_COUNT_1_BIT, ~0u, settings.temporal ? 2u : 1u, &upsample_pipe);
       !r) return r;
   return true;
 }
@@ -847,7 +660,7 @@ Result<VkDescriptorSet> VolumetricContext::Impl::alloc_set(VkDescriptorSetLayout
   ai.descriptorSetCount = 1;
   ai.pSetLayouts = &layout;
   VkDescriptorSet s = VK_NULL_HANDLE;
-  PV_CHECK(vkAllocateDescriptorSets(dev(), &ai, &s));
+  POLYVOL_VK_CHECK(vkAllocateDescriptorSets(dev(), &ai, &s));
   return s;
 }
 
@@ -861,24 +674,10 @@ Result<VkDescriptorBufferInfo> VolumetricContext::Impl::alloc_vertices(VkDeviceS
   }
   if (a.chunk == a.chunks.size()) {
     const VkDeviceSize chunk_size = std::max<VkDeviceSize>(size, VkDeviceSize(4) << 20);
-    BufferMem b;
-    b.size = chunk_size;
-    auto bi = vk_struct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
-    bi.size = chunk_size;
-    bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    PV_CHECK(vkCreateBuffer(dev(), &bi, nullptr, &b.buffer));
-    VkMemoryRequirements mr;
-    vkGetBufferMemoryRequirements(dev(), b.buffer, &mr);
-    auto ai = vk_struct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
-    ai.allocationSize = mr.size;
-    ai.memoryTypeIndex = find_memory(info.physical_device, mr.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    if (ai.memoryTypeIndex == UINT32_MAX) ai.memoryTypeIndex = find_memory(info.physical_device, mr.memoryTypeBits, 0);
-    if (VkResult r = vkAllocateMemory(dev(), &ai, nullptr, &b.memory); r != VK_SUCCESS) {
-      vkDestroyBuffer(dev(), b.buffer, nullptr);
-      return vk_fail("vkAllocateMemory (light-volume vertices)", r);
-    }
-    vkBindBufferMemory(dev(), b.buffer, b.memory, 0);
-    a.chunks.push_back(b);
+    Result<OwnedBuffer> b = OwnedBuffer::device_local(info.physical_device, dev(), chunk_size,
+                                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "light-volume vertices");
+    if (!b) return b.error();
+    a.chunks.push_back(std::move(b).value());
     a.used = 0;
   }
   const VkDeviceSize off = align_up(a.used, al);
@@ -900,7 +699,7 @@ Result<bool> VolumetricContext::Impl::init_adaptive() {
     auto li = vk_struct<VkDescriptorSetLayoutCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
     li.bindingCount = 5;
     li.pBindings = b;
-    PV_CHECK(vkCreateDescriptorSetLayout(d, &li, nullptr, &adaptive_layout));
+    POLYVOL_VK_CHECK(vkCreateDescriptorSetLayout(d, &li, nullptr, &adaptive_layout));
   }
   if (!adaptive_pl) {
     VkPushConstantRange pc{VK_SHADER_STAGE_COMPUTE_BIT, 0, 32};
@@ -910,7 +709,7 @@ Result<bool> VolumetricContext::Impl::init_adaptive() {
     pli.pSetLayouts = sl;
     pli.pushConstantRangeCount = 1;
     pli.pPushConstantRanges = &pc;
-    PV_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &adaptive_pl));
+    POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &adaptive_pl));
   }
   const VkDeviceSize al = std::max<VkDeviceSize>(props.limits.minStorageBufferOffsetAlignment, 16);
   draws_stride = align_up(sizeof(VkDrawIndirectCommand) * MEDIA_VOLUME_MAX_FACES, al);
@@ -922,13 +721,13 @@ Result<bool> VolumetricContext::Impl::init_adaptive() {
       pi.maxSets = n;
       pi.poolSizeCount = 2;
       pi.pPoolSizes = sizes;
-      PV_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &s.adaptive_pool));
+      POLYVOL_VK_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &s.adaptive_pool));
     }
     if (!s.draws.buffer) {
-      Result<BufferMem> b = make_host_buffer(info.physical_device, d, draws_stride * n,
+      Result<OwnedBuffer> b = OwnedBuffer::host(info.physical_device, d, draws_stride * n,
                                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
       if (!b) return b.error();
-      s.draws = b.value();
+      s.draws = std::move(b).value();
     }
   }
   for (auto [cs, out] : {std::pair{volume_adaptive_levels_comp_spirv, &levels_pipe},
@@ -948,14 +747,14 @@ Result<IndexMesh*> VolumetricContext::Impl::mesh(uint32_t nx, uint32_t ny) {
   auto it = meshes.find(key);
   if (it != meshes.end()) return &it->second;
   std::vector<uint32_t> idx = volume_mesh_indices(nx, ny);
-  Result<BufferMem> b = make_host_buffer(info.physical_device, dev(), idx.size() * sizeof(uint32_t),
+  Result<OwnedBuffer> b = OwnedBuffer::host(info.physical_device, dev(), idx.size() * sizeof(uint32_t),
                                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   if (!b) return b.error();
   IndexMesh m;
-  m.buffer = b.value();
+  m.buffer = std::move(b).value();
   m.count = uint32_t(idx.size());
   std::memcpy(m.buffer.mapped, idx.data(), idx.size() * sizeof(uint32_t));
-  return &(meshes[key] = m);
+  return &(meshes[key] = std::move(m));
 }
 
 void VolumetricContext::Impl::set_viewport(VkCommandBuffer cmd, float w, float h, VkExtent2D scissor) {
@@ -1198,18 +997,15 @@ Result<std::unique_ptr<VolumetricContext>> VolumetricContext::create(const Conte
 }
 
 // Records `record` into a one-time command buffer of the context's upload pool, submits it to
-// info.upload_queue, waits, and frees it and the staging buffer `sb` (whatever happens).
+// info.upload_queue, waits, and frees it (whatever happens; the caller's staging buffer outlives it).
 template <class Record>
-static Result<bool> submit_upload(VolumetricContext::Impl& m, BufferMem sb, const char* what, Record&& record) {
+static Result<bool> submit_upload(VolumetricContext::Impl& m, const char* what, Record&& record) {
   auto cai = vk_struct<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
   cai.commandPool = m.upload_pool;
   cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
   cai.commandBufferCount = 1;
   VkCommandBuffer cmd;
-  if (VkResult r = vkAllocateCommandBuffers(m.dev(), &cai, &cmd); r != VK_SUCCESS) {
-    destroy_buffer(m.dev(), sb);
-    return vk_fail("vkAllocateCommandBuffers", r);
-  }
+  POLYVOL_VK_CHECK(vkAllocateCommandBuffers(m.dev(), &cai, &cmd));
   auto bi = vk_struct<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   vkBeginCommandBuffer(cmd, &bi);
@@ -1225,8 +1021,7 @@ static Result<bool> submit_upload(VolumetricContext::Impl& m, BufferMem sb, cons
   if (r == VK_SUCCESS) r = vkWaitForFences(m.dev(), 1, &fence, VK_TRUE, UINT64_MAX);
   vkDestroyFence(m.dev(), fence, nullptr);
   vkFreeCommandBuffers(m.dev(), m.upload_pool, 1, &cmd);
-  destroy_buffer(m.dev(), sb);
-  if (r != VK_SUCCESS) return vk_fail(std::string("vkQueueSubmit/vkWaitForFences (") + what + ")", r);
+  if (r != VK_SUCCESS) return vulkan_error(std::string("vkQueueSubmit/vkWaitForFences (") + what + ")", r);
   return true;
 }
 
@@ -1236,10 +1031,10 @@ namespace {
 // info.upload_queue.
 Result<bool> upload_medium_table(VolumetricContext::Impl& m, DeviceMedium& dm, uint32_t nx, uint32_t nz,
                                  uint32_t layers, const std::vector<float>& texels) {
-  Result<ImageMem> im = make_image(m.info.physical_device, m.dev(), VK_FORMAT_R32G32B32A32_SFLOAT, {nx, nz}, layers,
+  Result<OwnedImage> im = make_image(m.info.physical_device, m.dev(), VK_FORMAT_R32G32B32A32_SFLOAT, {nx, nz}, layers,
                                    VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
   if (!im) return im.error();
-  dm.lut = im.value();
+  dm.lut = std::move(im).value();
   if (layers == 1) {  // a 2D-array view even for one layer (the shader's sampler2DArray)
     vkDestroyImageView(m.dev(), dm.lut.view, nullptr);
     auto vi = vk_struct<VkImageViewCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO);
@@ -1247,14 +1042,14 @@ Result<bool> upload_medium_table(VolumetricContext::Impl& m, DeviceMedium& dm, u
     vi.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
     vi.format = VK_FORMAT_R32G32B32A32_SFLOAT;
     vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    PV_CHECK(vkCreateImageView(m.dev(), &vi, nullptr, &dm.lut.view));
+    POLYVOL_VK_CHECK(vkCreateImageView(m.dev(), &vi, nullptr, &dm.lut.view));
   }
-  Result<BufferMem> staging = make_host_buffer(m.info.physical_device, m.dev(), texels.size() * sizeof(float),
+  Result<OwnedBuffer> staging = OwnedBuffer::host(m.info.physical_device, m.dev(), texels.size() * sizeof(float),
                                                VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
   if (!staging) return staging.error();
-  BufferMem sb = staging.value();
+  OwnedBuffer sb = std::move(staging).value();
   std::memcpy(sb.mapped, texels.data(), texels.size() * sizeof(float));
-  return submit_upload(m, sb, "LUT upload", [&](VkCommandBuffer cmd) {
+  return submit_upload(m, "LUT upload", [&](VkCommandBuffer cmd) {
     image_barrier(cmd, dm.lut.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
                   VK_ACCESS_2_TRANSFER_WRITE_BIT);
@@ -1278,16 +1073,15 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
                                        " phase terms: a scattering medium needs its table (create_medium(MediumLut))");
   }
   auto dm = std::make_shared<DeviceMedium>();
-  dm->device = m.dev();
   dm->medium = medium;
   gpu::GpuMedium g{};
   const Rgb st = medium.sigma_t();
   g.sigma_t = glm::vec4(float(st[0]), float(st[1]), float(st[2]), 0.0f);
   g.lut_shape = glm::vec4(1.0f, 1.0f, 1.0f, 1.0f);
   g.lut_layout = glm::ivec4(0, 1, 0, MEDIA_GPU_LUT_MANUAL_BILINEAR);
-  Result<BufferMem> ub = make_host_buffer(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  Result<OwnedBuffer> ub = OwnedBuffer::host(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   if (!ub) return ub.error();
-  dm->ubo = ub.value();
+  dm->ubo = std::move(ub).value();
   std::memcpy(dm->ubo.mapped, &g, sizeof(g));
   // No table: one zero texel keeps the frame's descriptor set complete (render_volume draws
   // nothing for this medium, so no shader reads it).
@@ -1306,7 +1100,6 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
                                                std::to_string(MEDIA_GPU_MAX_TERMS) + " on the GPU)");
   }
   auto dm = std::make_shared<DeviceMedium>();
-  dm->device = m.dev();
   dm->medium = med;
   dm->table_layers = lut.layers();
   gpu::GpuMedium g{};
@@ -1323,9 +1116,9 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
     g.term_sigma_s[i] = glm::vec4(float(t.sigma_s[0]), float(t.sigma_s[1]), float(t.sigma_s[2]), float(type));
     g.term_params[i] = params;
   }
-  Result<BufferMem> ub = make_host_buffer(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  Result<OwnedBuffer> ub = OwnedBuffer::host(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   if (!ub) return ub.error();
-  dm->ubo = ub.value();
+  dm->ubo = std::move(ub).value();
   std::memcpy(dm->ubo.mapped, &g, sizeof(g));
 
   // The table as RGBA32F array layers (MediumLut::pack_rgba: layer L·groups + i/4, component i%4).
@@ -1341,34 +1134,25 @@ Result<std::shared_ptr<DeviceLightTable>> VolumetricContext::create_light_table(
   const PointLightTable::GpuPacked packed = table.pack_gpu();
   const VkDeviceSize bytes = packed.bytes();
   auto dt = std::make_shared<DeviceLightTable>();
-  dt->device = m.dev();
   dt->context = &m;
   dt->attenuation = table.attenuation();
   dt->range = table.range();
   dt->medium = table.medium();
   // Device-local storage buffer, filled from a staging buffer.
   {
-    auto bi = vk_struct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
-    bi.size = bytes;
-    bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-    PV_CHECK(vkCreateBuffer(m.dev(), &bi, nullptr, &dt->buffer.buffer));
-    VkMemoryRequirements mr;
-    vkGetBufferMemoryRequirements(m.dev(), dt->buffer.buffer, &mr);
-    auto ai = vk_struct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
-    ai.allocationSize = mr.size;
-    ai.memoryTypeIndex = find_memory(m.info.physical_device, mr.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    if (ai.memoryTypeIndex == UINT32_MAX) ai.memoryTypeIndex = find_memory(m.info.physical_device, mr.memoryTypeBits, 0);
-    PV_CHECK(vkAllocateMemory(m.dev(), &ai, nullptr, &dt->buffer.memory));
-    PV_CHECK(vkBindBufferMemory(m.dev(), dt->buffer.buffer, dt->buffer.memory, 0));
-    dt->buffer.size = bytes;
+    Result<OwnedBuffer> b = OwnedBuffer::device_local(m.info.physical_device, m.dev(), bytes,
+                                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                      "a light table");
+    if (!b) return b.error();
+    dt->buffer = std::move(b).value();
   }
-  Result<BufferMem> staging = make_host_buffer(m.info.physical_device, m.dev(), bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  Result<OwnedBuffer> staging = OwnedBuffer::host(m.info.physical_device, m.dev(), bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
   if (!staging) return staging.error();
-  BufferMem sb = staging.value();
+  OwnedBuffer sb = std::move(staging).value();
   std::memcpy(sb.mapped, &packed.header, sizeof(packed.header));
   std::memcpy(static_cast<char*>(sb.mapped) + sizeof(packed.header), packed.data.data(),
               packed.data.size() * sizeof(float));
-  const Result<bool> up = submit_upload(m, sb, "light table upload", [&](VkCommandBuffer cmd) {
+  const Result<bool> up = submit_upload(m, "light table upload", [&](VkCommandBuffer cmd) {
     VkBufferCopy region{0, 0, bytes};
     vkCmdCopyBuffer(cmd, sb.buffer, dt->buffer.buffer, 1, &region);
     auto bb = vk_struct<VkBufferMemoryBarrier2>(VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2);
@@ -1457,8 +1241,8 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
   m.slot = uint32_t(m.frame_counter % m.info.frames_in_flight);
   ++m.frame_counter;
   FrameSlot& slot = m.slots[m.slot];
-  PV_CHECK(vkResetDescriptorPool(m.dev(), slot.pool, 0));
-  if (slot.adaptive_pool) PV_CHECK(vkResetDescriptorPool(m.dev(), slot.adaptive_pool, 0));
+  POLYVOL_VK_CHECK(vkResetDescriptorPool(m.dev(), slot.pool, 0));
+  if (slot.adaptive_pool) POLYVOL_VK_CHECK(vkResetDescriptorPool(m.dev(), slot.adaptive_pool, 0));
   slot.static_triangles = 0;
   slot.adaptive_draws.clear();
   m.last_slot = m.slot;
@@ -1874,14 +1658,14 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
     auto it = m.border_meshes.find(key);
     if (it == m.border_meshes.end()) {
       std::vector<uint32_t> idx = volume_mesh_border_indices(mesh_x, mesh_y);
-      Result<BufferMem> b = make_host_buffer(m.info.physical_device, m.dev(), idx.size() * sizeof(uint32_t),
+      Result<OwnedBuffer> b = OwnedBuffer::host(m.info.physical_device, m.dev(), idx.size() * sizeof(uint32_t),
                                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
       if (!b) return b.error();
       IndexMesh bm;
-      bm.buffer = b.value();
+      bm.buffer = std::move(b).value();
       bm.count = uint32_t(idx.size());
       std::memcpy(bm.buffer.mapped, idx.data(), idx.size() * sizeof(uint32_t));
-      it = m.border_meshes.emplace(key, bm).first;
+      it = m.border_meshes.emplace(key, std::move(bm)).first;
     }
     fixed_count = it->second.count;
     tiles = uint32_t(kernels::adaptive_tiles(int(mesh_x)) * kernels::adaptive_tiles(int(mesh_y)));
@@ -1895,7 +1679,7 @@ Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
     ai.descriptorPool = slot.adaptive_pool;
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = &m.adaptive_layout;
-    PV_CHECK(vkAllocateDescriptorSets(m.dev(), &ai, &as));
+    POLYVOL_VK_CHECK(vkAllocateDescriptorSets(m.dev(), &ai, &as));
     const VkDescriptorBufferInfo ab[5] = {
         lev.value(),
         {slot.draws.buffer, draw_off, sizeof(VkDrawIndirectCommand) * uint32_t(faces)},
@@ -2073,7 +1857,7 @@ Result<bool> VolumetricContext::end_accumulation(VkCommandBuffer cmd) {
     const bool ms = m.samples != VK_SAMPLE_COUNT_1_BIT;
     image_barrier(cmd, m.accum_ms.image, VK_IMAGE_ASPECT_COLOR_BIT, CA, RO, att, aw, frag | VK_PIPELINE_STAGE_2_COPY_BIT,
                   sr | (ms ? 0 : VK_ACCESS_2_TRANSFER_READ_BIT));
-    const ImageMem& lo = ms ? m.lo_res : m.accum_ms;
+    const OwnedImage& lo = ms ? m.lo_res : m.accum_ms;
     if (ms) {  // custom resolve: the average of the samples
       Result<VkDescriptorSet> rset = m.post_set(m.depth_lo.view, m.depth_lo.view, m.depth_lo.view, m.accum_ms.view);
       if (!rset) return rset.error();
@@ -2151,7 +1935,7 @@ Result<bool> VolumetricContext::apply_lighting(VkCommandBuffer cmd, const ColorT
   }
   auto it = m.apply_pipes.find(target.format);
   if (it == m.apply_pipes.end()) {
-    Result<VkPipeline> p = m.make_pipeline(fullscreen_vert_spirv, apply_lighting_frag_spirv, m.apply_pl, 3, target.format);
+    Result<VkPipeline> p = m.make_pipeline(fullscreen_vert_spirv, apply_lighting_frag_spirv, m.apply_pl, PipelineKind::apply, target.format);
     if (!p) return p.error();
     it = m.apply_pipes.emplace(target.format, p.value()).first;
   }

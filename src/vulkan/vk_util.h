@@ -1,0 +1,182 @@
+// The Vulkan toolkit shared by the volume renderer (polyvol::vulkan), the headless compute
+// helpers (compute.h), the scene renderer and the tests: one home for what each of them used to
+// write for itself.
+//
+//   vulkan_error / POLYVOL_VK_CHECK  one form of a failed call: ErrorCode::vulkan, "<call> failed:
+//                   <VkResult name>" (the VkResult is kept by name in the message).
+//   vk_struct<T>    a zeroed Vulkan struct with its sType.
+//   find_memory_type  the one memory-type finder.
+//   OwnedBuffer / OwnedImage  move-only owners of a buffer (+ memory, + mapping) and of an image
+//                   (+ memory, + default view); destroyed with their device handle, so no
+//                   destroy list is kept by hand.  The handles are public for recording.
+//   image_barrier / memory_barrier  synchronization2 barriers of one image / of all memory.
+//   GraphicsPipelineDesc / create_graphics_pipeline, create_compute_pipeline  a small builder
+//                   for dynamic-rendering pipelines (no render pass) from SPIR-V words.
+#ifndef POLYVOL_VULKAN_VK_UTIL_H
+#define POLYVOL_VULKAN_VK_UTIL_H
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "media/errors.h"
+
+namespace media::vk {
+
+// "VK_ERROR_OUT_OF_DEVICE_MEMORY" (or "VkResult(<n>)" for a code this build does not name).
+std::string to_string(VkResult r);
+// ErrorCode::vulkan, "<call> failed: <to_string(r)>".
+Error vulkan_error(std::string_view call, VkResult r);
+
+// Return vulkan_error(#call, r) from the enclosing function (returning Result<T> or Error) when
+// `call` does not return VK_SUCCESS.
+#define POLYVOL_VK_CHECK(call)                                                          \
+  do {                                                                                  \
+    if (VkResult pv_r = (call); pv_r != VK_SUCCESS) return ::media::vk::vulkan_error(#call, pv_r); \
+  } while (0)
+
+template <class T>
+T vk_struct(VkStructureType type) {
+  T t{};
+  t.sType = type;
+  return t;
+}
+
+// The first memory type allowed by type_bits that has every flag of `flags`; UINT32_MAX if none.
+uint32_t find_memory_type(VkPhysicalDevice physical, uint32_t type_bits, VkMemoryPropertyFlags flags);
+// Allocate memory for `req` of a type with `flags` (or, when fallback_any, of any allowed type if
+// none has them); ErrorCode::unsupported naming `what` when no type fits.
+Result<VkDeviceMemory> allocate_memory(VkPhysicalDevice physical, VkDevice device, const VkMemoryRequirements& req,
+                                       VkMemoryPropertyFlags flags, const char* what, bool fallback_any = false);
+
+// A buffer with its memory; host buffers are host-visible, host-coherent and persistently mapped.
+class OwnedBuffer {
+ public:
+  // A host-visible, host-coherent, mapped buffer of `size` bytes.
+  static Result<OwnedBuffer> host(VkPhysicalDevice physical, VkDevice device, VkDeviceSize size,
+                                  VkBufferUsageFlags usage);
+  // A device-local buffer (any memory type when the device offers no device-local one), not
+  // mapped; `what` names it in the out-of-memory message.
+  static Result<OwnedBuffer> device_local(VkPhysicalDevice physical, VkDevice device, VkDeviceSize size,
+                                          VkBufferUsageFlags usage, const char* what);
+
+  OwnedBuffer() = default;
+  OwnedBuffer(OwnedBuffer&& o) noexcept { *this = std::move(o); }
+  OwnedBuffer& operator=(OwnedBuffer&& o) noexcept;
+  OwnedBuffer(const OwnedBuffer&) = delete;
+  OwnedBuffer& operator=(const OwnedBuffer&) = delete;
+  ~OwnedBuffer() { reset(); }
+  void reset();
+
+  VkDevice device = VK_NULL_HANDLE;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  void* mapped = nullptr;
+  VkDeviceSize size = 0;
+};
+
+struct ImageSpec {
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  VkExtent2D extent{1, 1};
+  uint32_t layers = 1;
+  VkImageUsageFlags usage = 0;
+  VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;  // of the default view
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+  VkImageCreateFlags flags = 0;
+  // The default view: VK_IMAGE_VIEW_TYPE_MAX_ENUM picks 2D for one layer, 2D_ARRAY for more;
+  // `with_view = false` creates none (the owner makes its own views).
+  VkImageViewType view_type = VK_IMAGE_VIEW_TYPE_MAX_ENUM;
+  bool with_view = true;
+};
+
+// An optimal-tiling 2D image (one mip level) in device-local memory (any memory type when the
+// device offers no device-local one), initial layout UNDEFINED, with its default view.
+class OwnedImage {
+ public:
+  static Result<OwnedImage> create(VkPhysicalDevice physical, VkDevice device, const ImageSpec& spec);
+
+  OwnedImage() = default;
+  OwnedImage(OwnedImage&& o) noexcept { *this = std::move(o); }
+  OwnedImage& operator=(OwnedImage&& o) noexcept;
+  OwnedImage(const OwnedImage&) = delete;
+  OwnedImage& operator=(const OwnedImage&) = delete;
+  ~OwnedImage() { reset(); }
+  void reset();
+
+  VkDevice device = VK_NULL_HANDLE;
+  VkImage image = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+};
+
+// An image view of an image someone else owns.
+class OwnedView {
+ public:
+  OwnedView() = default;
+  OwnedView(VkDevice d, VkImageView v) : device(d), view(v) {}
+  OwnedView(OwnedView&& o) noexcept { *this = std::move(o); }
+  OwnedView& operator=(OwnedView&& o) noexcept {
+    if (this != &o) {
+      reset();
+      device = std::exchange(o.device, VK_NULL_HANDLE);
+      view = std::exchange(o.view, VK_NULL_HANDLE);
+    }
+    return *this;
+  }
+  OwnedView(const OwnedView&) = delete;
+  OwnedView& operator=(const OwnedView&) = delete;
+  ~OwnedView() { reset(); }
+  void reset() {
+    if (device != VK_NULL_HANDLE && view != VK_NULL_HANDLE) vkDestroyImageView(device, view, nullptr);
+    device = VK_NULL_HANDLE;
+    view = VK_NULL_HANDLE;
+  }
+
+  VkDevice device = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+};
+
+// A view of layers [base_layer, base_layer + layers) of `image`.
+Result<VkImageView> create_view(VkDevice device, VkImage image, VkImageViewType type, VkFormat format,
+                                VkImageAspectFlags aspect, uint32_t base_layer = 0, uint32_t layers = 1);
+
+// One image's layout transition / dependency (mip 0, layers [base_layer, base_layer + layers)).
+void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
+                   VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
+                   VkAccessFlags2 dst_access, uint32_t layers = VK_REMAINING_ARRAY_LAYERS, uint32_t base_layer = 0);
+// A global memory dependency.
+void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+
+Result<VkShaderModule> create_shader_module(VkDevice device, std::span<const uint32_t> spirv);
+
+// A dynamic-rendering graphics pipeline: triangle lists, fill, no culling, counter-clockwise
+// front faces, dynamic viewport and scissor (plus `extra_dynamic`); every colour attachment has
+// the format `color_format` and the blend state `blend`.  The depth-stencil state is used as given
+// (its sType is set here).
+struct GraphicsPipelineDesc {
+  std::span<const uint32_t> vert, frag;  // frag may be empty (depth only)
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  std::span<const VkVertexInputBindingDescription> vertex_bindings;
+  std::span<const VkVertexInputAttributeDescription> vertex_attributes;
+  bool depth_clamp = false;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+  uint32_t sample_mask = ~0u;  // ~0u: no mask
+  VkPipelineDepthStencilStateCreateInfo depth_stencil{};
+  VkPipelineColorBlendAttachmentState blend{};
+  uint32_t color_count = 0;
+  VkFormat color_format = VK_FORMAT_UNDEFINED;
+  VkFormat depth_format = VK_FORMAT_UNDEFINED, stencil_format = VK_FORMAT_UNDEFINED;
+  std::vector<VkDynamicState> extra_dynamic;
+};
+Result<VkPipeline> create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& desc);
+Result<VkPipeline> create_compute_pipeline(VkDevice device, std::span<const uint32_t> spirv, VkPipelineLayout layout);
+
+}  // namespace media::vk
+
+#endif  // POLYVOL_VULKAN_VK_UTIL_H
