@@ -83,10 +83,10 @@ int keep_vulkan_libraries_resident() {
   return pinned;
 }
 
-Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOptions& options) {
-  std::unique_ptr<HeadlessDevice> d(new HeadlessDevice());
-  d->log_ = std::make_unique<Log>();
+namespace {
 
+// The loader must offer instance version 1.3.
+Result<bool> check_loader_version() {
   uint32_t loader_version = VK_API_VERSION_1_0;
   if (auto enumerate = reinterpret_cast<PFN_vkEnumerateInstanceVersion>(
           vkGetInstanceProcAddr(VK_NULL_HANDLE, "vkEnumerateInstanceVersion"))) {
@@ -96,23 +96,38 @@ Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOpt
     return Error{ErrorCode::unsupported,
                  "the Vulkan loader offers instance version " + version_string(loader_version) + ", 1.3 is required"};
   }
+  return true;
+}
 
+// Validation was requested: VK_LAYER_KHRONOS_validation must be installed (never a silent skip).
+Result<bool> check_validation_layer() {
+  uint32_t n = 0;
+  vkEnumerateInstanceLayerProperties(&n, nullptr);
+  std::vector<VkLayerProperties> props(n);
+  if (VkResult r = vkEnumerateInstanceLayerProperties(&n, props.data()); r != VK_SUCCESS) {
+    return vulkan_error("vkEnumerateInstanceLayerProperties", r);
+  }
+  const bool found = std::any_of(props.begin(), props.end(), [](const VkLayerProperties& p) {
+    return std::strcmp(p.layerName, "VK_LAYER_KHRONOS_validation") == 0;
+  });
+  if (!found) {
+    return Error{ErrorCode::unsupported,
+                 "validation was requested but VK_LAYER_KHRONOS_validation is not installed "
+                 "(Debian: apt-get install vulkan-validationlayers)"};
+  }
+  return true;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOptions& options) {
+  std::unique_ptr<HeadlessDevice> d(new HeadlessDevice());
+  d->log_ = std::make_unique<Log>();
+
+  if (Result<bool> r = check_loader_version(); !r) return r.error();
   std::vector<const char*> layers, extensions;
   if (options.validation) {
-    uint32_t n = 0;
-    vkEnumerateInstanceLayerProperties(&n, nullptr);
-    std::vector<VkLayerProperties> props(n);
-    if (VkResult r = vkEnumerateInstanceLayerProperties(&n, props.data()); r != VK_SUCCESS) {
-      return vulkan_error("vkEnumerateInstanceLayerProperties", r);
-    }
-    const bool found = std::any_of(props.begin(), props.end(), [](const VkLayerProperties& p) {
-      return std::strcmp(p.layerName, "VK_LAYER_KHRONOS_validation") == 0;
-    });
-    if (!found) {
-      return Error{ErrorCode::unsupported,
-                   "validation was requested but VK_LAYER_KHRONOS_validation is not installed "
-                   "(Debian: apt-get install vulkan-validationlayers)"};
-    }
+    if (Result<bool> r = check_validation_layer(); !r) return r.error();
     layers.push_back("VK_LAYER_KHRONOS_validation");
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }

@@ -1,8 +1,9 @@
 # polyvol::vulkan — the volume renderer: polygonal light volumes recorded into the
 # caller's command buffers (include/media/vulkan/volumetric.h).  Included from
 # src/vulkan/CMakeLists.txt (which found Vulkan and included cmake/EmbedSpirv.cmake).
-add_library(polyvol_vulkan STATIC volumetric.cpp volumetric_presets.cpp volume_mesh.cpp shadow_prefilter_pass.cpp
-                          vk_util.cpp)
+add_library(polyvol_vulkan STATIC volumetric.cpp volumetric_setup.cpp volumetric_resources.cpp volumetric_post.cpp
+                          volumetric_light.cpp
+                          volumetric_presets.cpp volume_mesh.cpp shadow_prefilter_pass.cpp vk_util.cpp)
 add_library(polyvol::vulkan ALIAS polyvol_vulkan)
 target_link_libraries(polyvol_vulkan PUBLIC Vulkan::Vulkan polyvol::media PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_vulkan PROPERTIES EXPORT_NAME vulkan POSITION_INDEPENDENT_CODE ON)
