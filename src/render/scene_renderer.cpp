@@ -12,6 +12,7 @@
 #include "media/half.h"
 #include "render_shaders.h"
 #include "render_structs.h"
+#include "scene_pipelines.h"
 
 namespace media::render {
 
@@ -65,56 +66,11 @@ void copy_image_to_buffer(VkCommandBuffer cb, VkImage image, VkImageAspectFlags 
   vkCmdCopyImageToBuffer(cb, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &r);
 }
 
-struct GraphicsPipelineDesc {
-  std::span<const uint32_t> vert, frag;  // frag may be empty (depth only)
-  VkPipelineLayout layout = VK_NULL_HANDLE;
-  bool color = false;
-  bool reversed_z = false;
-  bool full_vertex = false;  // position + normal + albedo, else position only
-};
-
-Result<VkPipeline> create_graphics_pipeline(VkDevice d, Garbage& g, const GraphicsPipelineDesc& desc) {
-  const VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-  const VkVertexInputAttributeDescription attrs[3] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                                                      {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
-                                                      {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 24}};
-  vk::GraphicsPipelineDesc pd;
-  pd.vert = desc.vert;
-  pd.frag = desc.frag;
-  pd.layout = desc.layout;
-  pd.vertex_bindings = {&vb, 1};
-  pd.vertex_attributes = {attrs, desc.full_vertex ? 3u : 1u};  // thin, single-sided geometry: no culling
-  pd.depth_stencil.depthTestEnable = VK_TRUE;
-  pd.depth_stencil.depthWriteEnable = VK_TRUE;
-  pd.depth_stencil.depthCompareOp = desc.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS;
-  pd.blend.colorWriteMask = 0xF;
-  pd.color_count = desc.color ? 1 : 0;
-  pd.color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
-  pd.depth_format = VK_FORMAT_D32_SFLOAT;
-  Result<VkPipeline> p = vk::create_graphics_pipeline(d, pd);
-  if (!p) return p;
-  g.items.push_back([d, pipe = p.value()] { vkDestroyPipeline(d, pipe, nullptr); });
-  return p;
-}
-
 void set_viewport(VkCommandBuffer cb, uint32_t w, uint32_t h) {
   VkViewport v{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
   VkRect2D s{{0, 0}, {w, h}};
   vkCmdSetViewport(cb, 0, 1, &v);
   vkCmdSetScissor(cb, 0, 1, &s);
-}
-
-// Writes a combined image sampler into binding `binding` of `set`.
-void write_sampler(VkDevice d, VkDescriptorSet set, uint32_t binding, VkSampler sampler, VkImageView view) {
-  VkDescriptorImageInfo ii{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkWriteDescriptorSet w{};
-  w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-  w.dstSet = set;
-  w.dstBinding = binding;
-  w.descriptorCount = 1;
-  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  w.pImageInfo = &ii;
-  vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
 }
 
 ImageRgb rgb_from_rgba16f(const std::vector<std::uint16_t>& h, int w, int ht) {
@@ -153,6 +109,7 @@ struct SceneRenderer::Impl {
     std::shared_ptr<vk::DeviceLightTable> device;
   };
   std::vector<Table> tables;
+  FramePipelines pipes;  // destroyed first (declared last); the device outlives the renderer
   Result<const Table*> table_for(const Attenuation& att, double range, double min_distance);
 };
 
@@ -398,16 +355,10 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
                                 VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1);
   if (!depth_view) return depth_view.error();
 
-  VkSampler sampler;
-  {
-    VkSamplerCreateInfo ci{};
-    ci.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO;
-    ci.magFilter = ci.minFilter = VK_FILTER_NEAREST;
-    ci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    ci.addressModeU = ci.addressModeV = ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    POLYVOL_VK_CHECK(vkCreateSampler(d, &ci, nullptr, &sampler));
-    g.items.push_back([d, sampler] { vkDestroySampler(d, sampler, nullptr); });
-  }
+  // The pipelines (SceneRenderer::Impl::pipes): made on the first frame that needs them.
+  const bool march = s.raymarch_samples > 0;
+  if (Result<bool> r = im.pipes.ensure(dev, s.shadow_reversed_z, s.reversed_z, march); !r) return r.error();
+  const VkSampler sampler = im.pipes.sampler;
 
   // Read-back buffers.
   const VkDeviceSize pixels = VkDeviceSize(W) * H;
@@ -419,39 +370,15 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     if (!*b) return b->error();
   }
 
-  // ---- pipelines ----------------------------------------------------------------------------------
-  VkPipelineLayout shadow_layout, scene_layout;
-  VkDescriptorSetLayout scene_set_layout;
+  // ---- this frame's descriptor sets ---------------------------------------------------------------
+  const VkPipelineLayout shadow_layout = im.pipes.shadow_layout, scene_layout = im.pipes.scene_layout;
+  const VkPipeline shadow_pipe = im.pipes.shadow[s.shadow_reversed_z ? 1 : 0];
+  const VkPipeline scene_pipe = im.pipes.scene[s.reversed_z ? 1 : 0];
+  vk::ComputePipeline& rb_pipe = im.pipes.readback;
+  vk::ComputePipeline& rm_pipe = im.pipes.raymarch;
   VkDescriptorPool pool;
   VkDescriptorSet scene_set;
   {
-    VkPushConstantRange pc{VK_SHADER_STAGE_VERTEX_BIT, 0, 64};
-    VkPipelineLayoutCreateInfo li{};
-    li.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-    li.pushConstantRangeCount = 1;
-    li.pPushConstantRanges = &pc;
-    POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &li, nullptr, &shadow_layout));
-    g.items.push_back([d, shadow_layout] { vkDestroyPipelineLayout(d, shadow_layout, nullptr); });
-
-    VkDescriptorSetLayoutBinding b[2]{};
-    b[0] = {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
-    b[1] = {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
-    VkDescriptorSetLayoutCreateInfo sl{};
-    sl.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-    sl.bindingCount = 2;
-    sl.pBindings = b;
-    POLYVOL_VK_CHECK(vkCreateDescriptorSetLayout(d, &sl, nullptr, &scene_set_layout));
-    g.items.push_back([d, scene_set_layout] { vkDestroyDescriptorSetLayout(d, scene_set_layout, nullptr); });
-    VkPushConstantRange spc{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 80};
-    VkPipelineLayoutCreateInfo sli{};
-    sli.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-    sli.setLayoutCount = 1;
-    sli.pSetLayouts = &scene_set_layout;
-    sli.pushConstantRangeCount = 1;
-    sli.pPushConstantRanges = &spc;
-    POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &sli, nullptr, &scene_layout));
-    g.items.push_back([d, scene_layout] { vkDestroyPipelineLayout(d, scene_layout, nullptr); });
-
     VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
     VkDescriptorPoolCreateInfo pi{};
     pi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
@@ -464,7 +391,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
     ai.descriptorPool = pool;
     ai.descriptorSetCount = 1;
-    ai.pSetLayouts = &scene_set_layout;
+    ai.pSetLayouts = &im.pipes.scene_set_layout;
     POLYVOL_VK_CHECK(vkAllocateDescriptorSets(d, &ai, &scene_set));
     VkDescriptorBufferInfo bi{light_ubo.value().handle(), 0, VK_WHOLE_SIZE};
     VkWriteDescriptorSet w{};
@@ -477,39 +404,11 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
     write_sampler(d, scene_set, 1, sampler, shadow_array_view_0);
   }
-  GraphicsPipelineDesc sd;
-  sd.vert = shadow_vert_spirv;
-  sd.layout = shadow_layout;
-  sd.reversed_z = s.shadow_reversed_z;
-  auto shadow_pipe = create_graphics_pipeline(d, g, sd);
-  if (!shadow_pipe) return shadow_pipe.error();
-  GraphicsPipelineDesc cd;
-  cd.vert = scene_vert_spirv;
-  cd.frag = scene_frag_spirv;
-  cd.layout = scene_layout;
-  cd.color = true;
-  cd.full_vertex = true;
-  cd.reversed_z = s.reversed_z;
-  auto scene_pipe = create_graphics_pipeline(d, g, cd);
-  if (!scene_pipe) return scene_pipe.error();
-
-  auto readback = vk::ComputePipeline::create(
-      dev, readback_comp_spirv, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, 16);
-  if (!readback) return readback.error();
-  vk::ComputePipeline rb_pipe = std::move(readback).value();
   write_sampler(d, rb_pipe.descriptor_set(), 0, sampler, im.ctx->accumulation_view());
   if (auto r = rb_pipe.bind(1, rb_accum.value()); !r) return r.error();
 
-  const bool march = s.raymarch_samples > 0;
-  vk::ComputePipeline rm_pipe;
   vk::Buffer rb_march, medium_ubo, frame_ubo;
   if (march) {
-    auto p = vk::ComputePipeline::create(
-        dev, raymarch_comp_spirv,
-        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-         VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
-    if (!p) return p.error();
-    rm_pipe = std::move(p).value();
     gpu::RaymarchFrame fr{};
     fr.inv_view_proj = glm::inverse(view_proj);
     fr.eye = glm::vec4(glm::vec3(scene.camera.eye), 0.0f);
@@ -640,7 +539,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
       ri.layerCount = 1;
       ri.pDepthAttachment = &da;
       vkCmdBeginRendering(cb, &ri);
-      vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipe.value());
+      vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipe);
       set_viewport(cb, nl, nl);
       const VkBuffer vb = vbuf.value().handle();
       vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
@@ -689,7 +588,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
       ri.pColorAttachments = &ca;
       ri.pDepthAttachment = &da;
       vkCmdBeginRendering(cb, &ri);
-      vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, scene_pipe.value());
+      vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, scene_pipe);
       vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, scene_layout, 0, 1, &scene_set, 0, nullptr);
       set_viewport(cb, W, H);
       const VkBuffer vb = vbuf.value().handle();
