@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "headless.h"
+#include "vk_util.h"
 #include "radiance_check.h"
 #include "media/vulkan/volumetric.h"
 
@@ -187,12 +188,30 @@ inline Caller& caller() {
   return *c;
 }
 
-inline uint32_t memory_type(VkPhysicalDevice pd, uint32_t bits, VkMemoryPropertyFlags f) {
-  VkPhysicalDeviceMemoryProperties mp;
-  vkGetPhysicalDeviceMemoryProperties(pd, &mp);
-  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i)
-    if ((bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & f) == f) return i;
-  return 0;
+// Test resources from the shared toolkit (vk_util.h): a mapped host buffer and a D32 depth image
+// (default view: 2D, or 2D array for several layers); a failure fails the test.
+inline OwnedBuffer host_buffer(Caller& c, VkDeviceSize size, VkBufferUsageFlags usage) {
+  Result<OwnedBuffer> b = OwnedBuffer::host(c.pd, c.device, size, usage);
+  EXPECT_TRUE(b.ok()) << (b.ok() ? "" : b.error().message);
+  return b.ok() ? std::move(b).value() : OwnedBuffer{};
+}
+inline OwnedImage depth_image(Caller& c, VkExtent2D e, uint32_t layers, VkImageUsageFlags usage) {
+  ImageSpec spec;
+  spec.format = VK_FORMAT_D32_SFLOAT;
+  spec.extent = e;
+  spec.layers = layers;
+  spec.usage = usage | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  spec.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
+  Result<OwnedImage> im = OwnedImage::create(c.pd, c.device, spec);
+  EXPECT_TRUE(im.ok()) << (im.ok() ? "" : im.error().message);
+  return im.ok() ? std::move(im).value() : OwnedImage{};
+}
+// The tests' layout transition: all commands, memory read/write, on both sides.
+inline void test_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
+                         VkImageLayout to) {
+  constexpr VkAccessFlags2 rw = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+  image_barrier(cmd, image, aspect, from, to, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, rw,
+                VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, rw);
 }
 
 }  // namespace media::vk::test

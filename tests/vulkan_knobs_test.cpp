@@ -29,114 +29,39 @@ using namespace media::vk;
 using namespace media::vk::test;
 
 
-struct HostBuffer {
-  VkDevice device = VK_NULL_HANDLE;
-  VkBuffer buffer = VK_NULL_HANDLE;
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-  void* mapped = nullptr;
-  HostBuffer(Caller& c, VkDeviceSize size, VkBufferUsageFlags usage) : device(c.device) {
-    VkBufferCreateInfo bi{};
-    bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
-    bi.size = size;
-    bi.usage = usage;
-    vkCreateBuffer(device, &bi, nullptr, &buffer);
-    VkMemoryRequirements mr;
-    vkGetBufferMemoryRequirements(device, buffer, &mr);
-    VkMemoryAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-    ai.allocationSize = mr.size;
-    ai.memoryTypeIndex =
-        memory_type(c.pd, mr.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-    vkAllocateMemory(device, &ai, nullptr, &memory);
-    vkBindBufferMemory(device, buffer, memory, 0);
-    vkMapMemory(device, memory, 0, VK_WHOLE_SIZE, 0, &mapped);
-  }
-  ~HostBuffer() {
-    vkDestroyBuffer(device, buffer, nullptr);
-    vkFreeMemory(device, memory, nullptr);
-  }
-};
-
-void barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to) {
-  VkImageMemoryBarrier2 b{};
-  b.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2;
-  b.srcStageMask = b.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-  b.srcAccessMask = b.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-  b.oldLayout = from;
-  b.newLayout = to;
-  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.image = image;
-  b.subresourceRange = {aspect, 0, 1, 0, VK_REMAINING_ARRAY_LAYERS};
-  VkDependencyInfo di{};
-  di.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO;
-  di.imageMemoryBarrierCount = 1;
-  di.pImageMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &di);
-}
-
 // A caller-owned D32 depth image (sampled) with per-texel contents, SHADER_READ_ONLY_OPTIMAL.
 struct DepthImage {
-  VkDevice device = VK_NULL_HANDLE;
+  OwnedImage owned;
   VkImage image = VK_NULL_HANDLE;
-  VkDeviceMemory memory = VK_NULL_HANDLE;
   VkImageView view = VK_NULL_HANDLE;
   VkExtent2D extent{};
-  DepthImage(Caller& c, VkExtent2D e, const std::vector<float>& texels) : device(c.device), extent(e) {
-    VkImageCreateInfo ii{};
-    ii.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
-    ii.imageType = VK_IMAGE_TYPE_2D;
-    ii.format = VK_FORMAT_D32_SFLOAT;
-    ii.extent = {e.width, e.height, 1};
-    ii.mipLevels = 1;
-    ii.arrayLayers = 1;
-    ii.samples = VK_SAMPLE_COUNT_1_BIT;
-    ii.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    vkCreateImage(device, &ii, nullptr, &image);
-    VkMemoryRequirements mr;
-    vkGetImageMemoryRequirements(device, image, &mr);
-    VkMemoryAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-    ai.allocationSize = mr.size;
-    ai.memoryTypeIndex = memory_type(c.pd, mr.memoryTypeBits, 0);
-    vkAllocateMemory(device, &ai, nullptr, &memory);
-    vkBindImageMemory(device, image, memory, 0);
-    VkImageViewCreateInfo vi{};
-    vi.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-    vi.image = image;
-    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
-    vi.format = VK_FORMAT_D32_SFLOAT;
-    vi.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
-    vkCreateImageView(device, &vi, nullptr, &view);
-    HostBuffer staging(c, texels.size() * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  DepthImage(Caller& c, VkExtent2D e, const std::vector<float>& texels)
+      : owned(depth_image(c, e, 1, VK_IMAGE_USAGE_SAMPLED_BIT)), image(owned.image), view(owned.view), extent(e) {
+    OwnedBuffer staging = host_buffer(c, texels.size() * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
     std::memcpy(staging.mapped, texels.data(), texels.size() * 4);
     c.submit([&](VkCommandBuffer cmd) {
-      barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
       VkBufferImageCopy r{};
       r.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
       r.imageExtent = {e.width, e.height, 1};
       vkCmdCopyBufferToImage(cmd, staging.buffer, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &r);
-      barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-              VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     });
-  }
-  ~DepthImage() {
-    vkDestroyImageView(device, view, nullptr);
-    vkDestroyImage(device, image, nullptr);
-    vkFreeMemory(device, memory, nullptr);
   }
 };
 
 // Reads an RGBA32F image in SHADER_READ_ONLY_OPTIMAL back.
 std::vector<float> read_image(Caller& c, VkImage image, VkExtent2D e) {
-  HostBuffer buf(c, VkDeviceSize(e.width) * e.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  OwnedBuffer buf = host_buffer(c, VkDeviceSize(e.width) * e.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   c.submit([&](VkCommandBuffer cmd) {
-    barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+    test_barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     VkBufferImageCopy r{};
     r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     r.imageExtent = {e.width, e.height, 1};
     vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf.buffer, 1, &r);
-    barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+    test_barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   });
   std::vector<float> out(std::size_t(e.width) * e.height * 4);

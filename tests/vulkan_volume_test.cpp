@@ -23,116 +23,37 @@ using namespace media::vk::test;
 
 // A caller-owned depth image filled with one value, left in SHADER_READ_ONLY_OPTIMAL.
 struct DepthImage {
-  VkDevice device = VK_NULL_HANDLE;
+  OwnedImage owned;
   VkImage image = VK_NULL_HANDLE;
-  VkDeviceMemory memory = VK_NULL_HANDLE;
   VkImageView view = VK_NULL_HANDLE;
-  DepthImage(Caller& c, VkExtent2D e, uint32_t layers, float value, VkImageUsageFlags usage) : device(c.device) {
-    VkImageCreateInfo ii{};
-    ii.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
-    ii.imageType = VK_IMAGE_TYPE_2D;
-    ii.format = VK_FORMAT_D32_SFLOAT;
-    ii.extent = {e.width, e.height, 1};
-    ii.mipLevels = 1;
-    ii.arrayLayers = layers;
-    ii.samples = VK_SAMPLE_COUNT_1_BIT;
-    ii.usage = usage | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    vkCreateImage(device, &ii, nullptr, &image);
-    VkMemoryRequirements mr;
-    vkGetImageMemoryRequirements(device, image, &mr);
-    VkMemoryAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-    ai.allocationSize = mr.size;
-    ai.memoryTypeIndex = memory_type(c.pd, mr.memoryTypeBits, 0);
-    vkAllocateMemory(device, &ai, nullptr, &memory);
-    vkBindImageMemory(device, image, memory, 0);
-    VkImageViewCreateInfo vi{};
-    vi.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-    vi.image = image;
-    vi.viewType = layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
-    vi.format = VK_FORMAT_D32_SFLOAT;
-    vi.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, layers};
-    vkCreateImageView(device, &vi, nullptr, &view);
+  DepthImage(Caller& c, VkExtent2D e, uint32_t layers, float value, VkImageUsageFlags usage)
+      : owned(depth_image(c, e, layers, usage)), image(owned.image), view(owned.view) {
     c.submit([&](VkCommandBuffer cmd) {
-      barrier(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
       VkClearDepthStencilValue v{value, 0};
       VkImageSubresourceRange r{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, layers};
       vkCmdClearDepthStencilImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &v, 1, &r);
-      barrier(cmd, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     });
-  }
-  void barrier(VkCommandBuffer cmd, VkImageLayout from, VkImageLayout to) const {
-    VkImageMemoryBarrier2 b{};
-    b.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2;
-    b.srcStageMask = b.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    b.srcAccessMask = b.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-    b.oldLayout = from;
-    b.newLayout = to;
-    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = image;
-    b.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, VK_REMAINING_ARRAY_LAYERS};
-    VkDependencyInfo di{};
-    di.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO;
-    di.imageMemoryBarrierCount = 1;
-    di.pImageMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &di);
-  }
-  ~DepthImage() {
-    vkDestroyImageView(device, view, nullptr);
-    vkDestroyImage(device, image, nullptr);
-    vkFreeMemory(device, memory, nullptr);
   }
 };
 
 // Reads the accumulation image (SHADER_READ_ONLY_OPTIMAL after end_accumulation) back.
 std::vector<float> read_accumulation(Caller& c, VolumetricContext& ctx, VkExtent2D e) {
-  VkBufferCreateInfo bi{};
-  bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
-  bi.size = VkDeviceSize(e.width) * e.height * 16;
-  bi.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  VkBuffer buf;
-  vkCreateBuffer(c.device, &bi, nullptr, &buf);
-  VkMemoryRequirements mr;
-  vkGetBufferMemoryRequirements(c.device, buf, &mr);
-  VkMemoryAllocateInfo ai{};
-  ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-  ai.allocationSize = mr.size;
-  ai.memoryTypeIndex =
-      memory_type(c.pd, mr.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-  VkDeviceMemory mem;
-  vkAllocateMemory(c.device, &ai, nullptr, &mem);
-  vkBindBufferMemory(c.device, buf, mem, 0);
+  OwnedBuffer buf = host_buffer(c, VkDeviceSize(e.width) * e.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   c.submit([&](VkCommandBuffer cmd) {
-    auto tr = [&](VkImageLayout a, VkImageLayout b) {
-      VkImageMemoryBarrier2 m{};
-      m.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2;
-      m.srcStageMask = m.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-      m.srcAccessMask = m.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-      m.oldLayout = a;
-      m.newLayout = b;
-      m.srcQueueFamilyIndex = m.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-      m.image = ctx.accumulation_image();
-      m.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-      VkDependencyInfo d{};
-      d.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO;
-      d.imageMemoryBarrierCount = 1;
-      d.pImageMemoryBarriers = &m;
-      vkCmdPipelineBarrier2(cmd, &d);
-    };
-    tr(VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    test_barrier(cmd, ctx.accumulation_image(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     VkBufferImageCopy r{};
     r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     r.imageExtent = {e.width, e.height, 1};
-    vkCmdCopyImageToBuffer(cmd, ctx.accumulation_image(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf, 1, &r);
-    tr(VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    vkCmdCopyImageToBuffer(cmd, ctx.accumulation_image(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf.buffer, 1, &r);
+    test_barrier(cmd, ctx.accumulation_image(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   });
   std::vector<float> out(std::size_t(e.width) * e.height * 4);
-  void* p;
-  vkMapMemory(c.device, mem, 0, VK_WHOLE_SIZE, 0, &p);
-  std::memcpy(out.data(), p, out.size() * sizeof(float));
-  vkUnmapMemory(c.device, mem);
-  vkDestroyBuffer(c.device, buf, nullptr);
-  vkFreeMemory(c.device, mem, nullptr);
+  std::memcpy(out.data(), buf.mapped, out.size() * sizeof(float));
   expect_radiance_rgba(out, e.width, "accumulation");
   return out;
 }
