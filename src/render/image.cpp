@@ -1,5 +1,7 @@
 #include "image.h"
 
+#include "media/half.h"
+
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -88,6 +90,22 @@ Result<ImageRgb> read_exr(const std::string& path) {
   } catch (const std::exception& e) {
     return Error{ErrorCode::io_read, "cannot read " + path + ": " + e.what()};
   }
+}
+
+ImageRgb rgb_from_rgba16f(const std::vector<std::uint16_t>& h, int w, int ht) {
+  ImageRgb img(w, ht);
+  for (std::size_t p = 0; p < std::size_t(w) * std::size_t(ht); ++p) {
+    for (std::size_t c = 0; c < 3; ++c) img.rgb[3 * p + c] = half_bits_to_float(h[4 * p + c]);
+  }
+  return img;
+}
+
+ImageRgb rgb_from_rgba32f(const std::vector<float>& f, int w, int ht) {
+  ImageRgb img(w, ht);
+  for (std::size_t p = 0; p < std::size_t(w) * std::size_t(ht); ++p) {
+    for (std::size_t c = 0; c < 3; ++c) img.rgb[3 * p + c] = f[4 * p + c];
+  }
+  return img;
 }
 
 }  // namespace media::render

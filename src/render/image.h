@@ -4,6 +4,7 @@
 #define POLYVOL_SRC_RENDER_IMAGE_H
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ Result<bool> write_png(const std::string& path, const ImageRgb& img, double expo
 Result<bool> write_exr(const std::string& path, const ImageRgb& img);
 // Reads an EXR written by write_exr (for tests).
 Result<ImageRgb> read_exr(const std::string& path);
+
+// The RGB of w × ht RGBA texels (binary16 bits, or floats), row-major: a GPU read-back.
+ImageRgb rgb_from_rgba16f(const std::vector<std::uint16_t>& h, int w, int ht);
+ImageRgb rgb_from_rgba32f(const std::vector<float>& f, int w, int ht);
 
 }  // namespace media::render
 

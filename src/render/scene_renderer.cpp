@@ -73,20 +73,156 @@ void set_viewport(VkCommandBuffer cb, uint32_t w, uint32_t h) {
   vkCmdSetScissor(cb, 0, 1, &s);
 }
 
-ImageRgb rgb_from_rgba16f(const std::vector<std::uint16_t>& h, int w, int ht) {
-  ImageRgb img(w, ht);
-  for (std::size_t p = 0; p < std::size_t(w) * std::size_t(ht); ++p) {
-    for (std::size_t c = 0; c < 3; ++c) img.rgb[3 * p + c] = half_bits_to_float(h[4 * p + c]);
+// One shadow map per light (each with its own size and face count).
+struct LightShadow {
+  VkImage image = VK_NULL_HANDLE;
+  uint32_t n = 0, faces = 0;
+  std::vector<VkImageView> face_views;
+  VkImageView array_view = VK_NULL_HANDLE;  // 2D array of the faces (scene shading, ray march)
+  VkImageView ctx_view = VK_NULL_HANDLE;    // 2D (simple) or 2D array (cube): for the context
+  vk::Buffer readback;
+};
+
+// What the frame's recorded stages draw into and with (SceneRenderer::render).
+struct FrameRecord {
+  const Scene& scene;
+  VkBuffer vbuf, ibuf;
+  uint32_t W, H;
+  VkImage color_img, depth_img;
+  VkImageView color_view, depth_view;
+  const std::vector<LightShadow>& ls;
+  const std::vector<ShadowProjection>& projs;
+  VkPipeline shadow_pipe, scene_pipe;
+  VkPipelineLayout shadow_layout, scene_layout;
+  VkDescriptorSet scene_set;
+  glm::mat4 view_proj;
+  float depth_clear_shadow, depth_clear_camera;
+  VkBuffer rb_noscatter, rb_depth;
+};
+
+constexpr VkDeviceSize zero = 0;
+
+// Stage "shadow_maps": every light's shadow faces, left SHADER_READ_ONLY_OPTIMAL.
+void record_shadow_maps(VkCommandBuffer cb, const FrameRecord& fr) {
+  // 1. Shadow faces (every light's).
+  for (std::size_t li = 0; li < fr.ls.size(); ++li) {
+  const VkImage shadow_img = fr.ls[li].image;
+  const uint32_t nf = fr.ls[li].faces, nl = fr.ls[li].n;
+  vk::image_barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+          VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+          VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, nf);
+  for (uint32_t f = 0; f < nf; ++f) {
+    VkRenderingAttachmentInfo da{};
+    da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+    da.imageView = fr.ls[li].face_views[f];
+    da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    da.clearValue.depthStencil = {fr.depth_clear_shadow, 0};
+    VkRenderingInfo ri{};
+    ri.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
+    ri.renderArea = {{0, 0}, {nl, nl}};
+    ri.layerCount = 1;
+    ri.pDepthAttachment = &da;
+    vkCmdBeginRendering(cb, &ri);
+    vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, fr.shadow_pipe);
+    set_viewport(cb, nl, nl);
+    const VkBuffer vb = fr.vbuf;
+    vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
+    vkCmdBindIndexBuffer(cb, fr.ibuf, 0, VK_INDEX_TYPE_UINT32);
+    const glm::mat4 m = glm::mat4(fr.projs[li].faces[f]);
+    vkCmdPushConstants(cb, fr.shadow_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, 64, &m);
+    vkCmdDrawIndexed(cb, uint32_t(fr.scene.mesh.indices.size()), 1, 0, 0, 0);
+    vkCmdEndRendering(cb);
   }
-  return img;
+  vk::image_barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_MEMORY_READ_BIT, nf);
+  }
 }
 
-ImageRgb rgb_from_rgba32f(const std::vector<float>& f, int w, int ht) {
-  ImageRgb img(w, ht);
-  for (std::size_t p = 0; p < std::size_t(w) * std::size_t(ht); ++p) {
-    for (std::size_t c = 0; c < 3; ++c) img.rgb[3 * p + c] = f[4 * p + c];
+// Stage "scene": the lit scene into the colour and depth targets.
+void record_lit_scene(VkCommandBuffer cb, const FrameRecord& fr) {
+  // 2. The lit scene.
+  vk::image_barrier(cb, fr.color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, 1);
+  vk::image_barrier(cb, fr.depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+          VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+          VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, 1);
+  {
+    VkRenderingAttachmentInfo ca{};
+    ca.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+    ca.imageView = fr.color_view;
+    ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+    VkRenderingAttachmentInfo da{};
+    da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+    da.imageView = fr.depth_view;
+    da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    da.clearValue.depthStencil = {fr.depth_clear_camera, 0};
+    VkRenderingInfo ri{};
+    ri.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
+    ri.renderArea = {{0, 0}, {fr.W, fr.H}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = 1;
+    ri.pColorAttachments = &ca;
+    ri.pDepthAttachment = &da;
+    vkCmdBeginRendering(cb, &ri);
+    vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, fr.scene_pipe);
+    vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, fr.scene_layout, 0, 1, &fr.scene_set, 0, nullptr);
+    set_viewport(cb, fr.W, fr.H);
+    const VkBuffer vb = fr.vbuf;
+    vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
+    vkCmdBindIndexBuffer(cb, fr.ibuf, 0, VK_INDEX_TYPE_UINT32);
+    struct {
+      glm::mat4 vp;
+      glm::vec4 eye;
+    } push{fr.view_proj, glm::vec4(glm::vec3(fr.scene.camera.eye), 1.0f)};
+    vkCmdPushConstants(cb, fr.scene_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 80, &push);
+    vkCmdDrawIndexed(cb, uint32_t(fr.scene.mesh.indices.size()), 1, 0, 0, 0);
+    vkCmdEndRendering(cb);
   }
-  return img;
+}
+
+// Stage "scene" read-back: the no-scatter colour, the scene depth and the shadow faces copied to
+// their buffers, the images returned to their layouts.
+void record_scene_readback(VkCommandBuffer cb, const FrameRecord& fr) {
+  // Read back the no-scatter colour, the scene depth and the shadow faces.
+  vk::image_barrier(cb, fr.color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
+  vk::image_barrier(cb, fr.depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
+  for (const LightShadow& L : fr.ls) {
+    vk::image_barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT,
+            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, L.faces);
+  }
+  copy_image_to_buffer(cb, fr.color_img, VK_IMAGE_ASPECT_COLOR_BIT, fr.W, fr.H, 1, fr.rb_noscatter);
+  copy_image_to_buffer(cb, fr.depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, fr.W, fr.H, 1, fr.rb_depth);
+  for (const LightShadow& L : fr.ls) {
+    copy_image_to_buffer(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, L.n, L.n, L.faces, L.readback.handle());
+  }
+  vk::image_barrier(cb, fr.color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, 1);
+  vk::image_barrier(cb, fr.depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, 1);
+  for (const LightShadow& L : fr.ls) {
+    vk::image_barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, L.faces);
+  }
 }
 
 }  // namespace
@@ -302,15 +438,6 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
 
   const VkImageUsageFlags depth_usage =
       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  // One shadow map per light (each with its own size and face count).
-  struct LightShadow {
-    VkImage image = VK_NULL_HANDLE;
-    uint32_t n = 0, faces = 0;
-    std::vector<VkImageView> face_views;
-    VkImageView array_view = VK_NULL_HANDLE;  // 2D array of the faces (scene shading, ray march)
-    VkImageView ctx_view = VK_NULL_HANDLE;    // 2D (simple) or 2D array (cube): for the context
-    vk::Buffer readback;
-  };
   std::vector<LightShadow> ls(lights.size());
   for (std::size_t i = 0; i < lights.size(); ++i) {
     LightShadow& L = ls[i];
@@ -512,125 +639,21 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   // One submission per pass (so that a CPU device such as lavapipe, which defers rasterisation,
   // still gets honest per-pass wall times next to the timestamp queries).
   int stage = 0;
-  const VkDeviceSize zero = 0;
+  const FrameRecord frame{scene, vbuf.value().handle(), ibuf.value().handle(), W, H, color_img, depth_img,
+                          color_view.value(), depth_view.value(), ls, projs, shadow_pipe, scene_pipe, shadow_layout,
+                          scene_layout, scene_set, view_proj, depth_clear_shadow, depth_clear_camera,
+                          rb_noscatter.value().handle(), rb_depth.value().handle()};
   auto record = [&](VkCommandBuffer cb) {
    if (stage == 0) {
     if (qpool != VK_NULL_HANDLE) vkCmdResetQueryPool(cb, qpool, 0, kQueries);
     stamp(cb, 0);
-    // 1. Shadow faces (every light's).
-    for (std::size_t li = 0; li < ls.size(); ++li) {
-    const VkImage shadow_img = ls[li].image;
-    const uint32_t nf = ls[li].faces, nl = ls[li].n;
-    vk::image_barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-            VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-            VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, nf);
-    for (uint32_t f = 0; f < nf; ++f) {
-      VkRenderingAttachmentInfo da{};
-      da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
-      da.imageView = ls[li].face_views[f];
-      da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-      da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-      da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-      da.clearValue.depthStencil = {depth_clear_shadow, 0};
-      VkRenderingInfo ri{};
-      ri.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
-      ri.renderArea = {{0, 0}, {nl, nl}};
-      ri.layerCount = 1;
-      ri.pDepthAttachment = &da;
-      vkCmdBeginRendering(cb, &ri);
-      vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipe);
-      set_viewport(cb, nl, nl);
-      const VkBuffer vb = vbuf.value().handle();
-      vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
-      vkCmdBindIndexBuffer(cb, ibuf.value().handle(), 0, VK_INDEX_TYPE_UINT32);
-      const glm::mat4 m = glm::mat4(projs[li].faces[f]);
-      vkCmdPushConstants(cb, shadow_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, 64, &m);
-      vkCmdDrawIndexed(cb, uint32_t(scene.mesh.indices.size()), 1, 0, 0, 0);
-      vkCmdEndRendering(cb);
-    }
-    vk::image_barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_MEMORY_READ_BIT, nf);
-    }
+    record_shadow_maps(cb, frame);
     stamp(cb, 1);
    }
    if (stage == 1) {
-    // 2. The lit scene.
-    vk::image_barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, 1);
-    vk::image_barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-            VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-            VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, 1);
-    {
-      VkRenderingAttachmentInfo ca{};
-      ca.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
-      ca.imageView = color_view.value();
-      ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-      ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-      ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-      ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 1.0f}};
-      VkRenderingAttachmentInfo da{};
-      da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
-      da.imageView = depth_view.value();
-      da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-      da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-      da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-      da.clearValue.depthStencil = {depth_clear_camera, 0};
-      VkRenderingInfo ri{};
-      ri.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
-      ri.renderArea = {{0, 0}, {W, H}};
-      ri.layerCount = 1;
-      ri.colorAttachmentCount = 1;
-      ri.pColorAttachments = &ca;
-      ri.pDepthAttachment = &da;
-      vkCmdBeginRendering(cb, &ri);
-      vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, scene_pipe);
-      vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, scene_layout, 0, 1, &scene_set, 0, nullptr);
-      set_viewport(cb, W, H);
-      const VkBuffer vb = vbuf.value().handle();
-      vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
-      vkCmdBindIndexBuffer(cb, ibuf.value().handle(), 0, VK_INDEX_TYPE_UINT32);
-      struct {
-        glm::mat4 vp;
-        glm::vec4 eye;
-      } push{view_proj, glm::vec4(glm::vec3(scene.camera.eye), 1.0f)};
-      vkCmdPushConstants(cb, scene_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 80, &push);
-      vkCmdDrawIndexed(cb, uint32_t(scene.mesh.indices.size()), 1, 0, 0, 0);
-      vkCmdEndRendering(cb);
-    }
+    record_lit_scene(cb, frame);
     stamp(cb, 2);
-    // Read back the no-scatter colour, the scene depth and the shadow faces.
-    vk::image_barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
-    vk::image_barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
-    for (const LightShadow& L : ls) {
-      vk::image_barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-              VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT,
-              VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, L.faces);
-    }
-    copy_image_to_buffer(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, W, H, 1, rb_noscatter.value().handle());
-    copy_image_to_buffer(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, W, H, 1, rb_depth.value().handle());
-    for (const LightShadow& L : ls) {
-      copy_image_to_buffer(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, L.n, L.n, L.faces, L.readback.handle());
-    }
-    vk::image_barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, 1);
-    vk::image_barrier(cb, depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, 1);
-    for (const LightShadow& L : ls) {
-      vk::image_barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-              VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-              VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, L.faces);
-    }
+    record_scene_readback(cb, frame);
     stamp(cb, 3);
    }
    if (stage == 2) {
