@@ -13,6 +13,7 @@
 #include "render_shaders.h"
 #include "render_structs.h"
 #include "scene_pipelines.h"
+#include "scene_stages.h"
 
 namespace media::render {
 
@@ -58,170 +59,114 @@ Result<VkImageView> create_view(vk::HeadlessDevice& dev, Garbage& g, VkImage ima
   return view;
 }
 
-void copy_image_to_buffer(VkCommandBuffer cb, VkImage image, VkImageAspectFlags aspect, uint32_t w, uint32_t h,
-                          uint32_t layers, VkBuffer buffer) {
-  VkBufferImageCopy r{};
-  r.imageSubresource = {aspect, 0, 0, layers};
-  r.imageExtent = {w, h, 1};
-  vkCmdCopyImageToBuffer(cb, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &r);
+constexpr uint32_t kQueries = 9;  // the frame's timestamps
+
+// Cascade splits as the GPU gets them (float), for the library, the scene shading and the reference.
+std::vector<float> float_splits(const ShadowProjection& pj) {
+  std::vector<float> f;
+  for (double z : pj.splits) f.push_back(float(z));
+  return f;
 }
 
-void set_viewport(VkCommandBuffer cb, uint32_t w, uint32_t h) {
-  VkViewport v{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
-  VkRect2D s{{0, 0}, {w, h}};
-  vkCmdSetViewport(cb, 0, 1, &v);
-  vkCmdSetScissor(cb, 0, 1, &s);
-}
-
-// One shadow map per light (each with its own size and face count).
-struct LightShadow {
-  VkImage image = VK_NULL_HANDLE;
-  uint32_t n = 0, faces = 0;
-  std::vector<VkImageView> face_views;
-  VkImageView array_view = VK_NULL_HANDLE;  // 2D array of the faces (scene shading, ray march)
-  VkImageView ctx_view = VK_NULL_HANDLE;    // 2D (simple) or 2D array (cube): for the context
-  vk::Buffer readback;
-};
-
-// What the frame's recorded stages draw into and with (SceneRenderer::render).
-struct FrameRecord {
-  const Scene& scene;
-  VkBuffer vbuf, ibuf;
-  uint32_t W, H;
-  VkImage color_img, depth_img;
-  VkImageView color_view, depth_view;
-  const std::vector<LightShadow>& ls;
-  const std::vector<ShadowProjection>& projs;
-  VkPipeline shadow_pipe, scene_pipe;
-  VkPipelineLayout shadow_layout, scene_layout;
-  VkDescriptorSet scene_set;
-  glm::mat4 view_proj;
-  float depth_clear_shadow, depth_clear_camera;
-  VkBuffer rb_noscatter, rb_depth;
-};
-
-constexpr VkDeviceSize zero = 0;
-
-// Stage "shadow_maps": every light's shadow faces, left SHADER_READ_ONLY_OPTIMAL.
-void record_shadow_maps(VkCommandBuffer cb, const FrameRecord& fr) {
-  // 1. Shadow faces (every light's).
-  for (std::size_t li = 0; li < fr.ls.size(); ++li) {
-  const VkImage shadow_img = fr.ls[li].image;
-  const uint32_t nf = fr.ls[li].faces, nl = fr.ls[li].n;
-  vk::image_barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-          VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-          VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, nf);
-  for (uint32_t f = 0; f < nf; ++f) {
-    VkRenderingAttachmentInfo da{};
-    da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
-    da.imageView = fr.ls[li].face_views[f];
-    da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    da.clearValue.depthStencil = {fr.depth_clear_shadow, 0};
-    VkRenderingInfo ri{};
-    ri.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
-    ri.renderArea = {{0, 0}, {nl, nl}};
-    ri.layerCount = 1;
-    ri.pDepthAttachment = &da;
-    vkCmdBeginRendering(cb, &ri);
-    vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, fr.shadow_pipe);
-    set_viewport(cb, nl, nl);
-    const VkBuffer vb = fr.vbuf;
-    vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
-    vkCmdBindIndexBuffer(cb, fr.ibuf, 0, VK_INDEX_TYPE_UINT32);
-    const glm::mat4 m = glm::mat4(fr.projs[li].faces[f]);
-    vkCmdPushConstants(cb, fr.shadow_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, 64, &m);
-    vkCmdDrawIndexed(cb, uint32_t(fr.scene.mesh.indices.size()), 1, 0, 0, 0);
-    vkCmdEndRendering(cb);
+// One shadow map per light: the image, a view per face, the 2D-array view of the faces, the
+// context's view and a read-back buffer.
+Result<std::vector<LightShadow>> create_shadow_maps(vk::HeadlessDevice& dev, Garbage& g,
+                                                   const std::vector<LightSetup>& lights,
+                                                   const std::vector<ShadowProjection>& projs,
+                                                   VkImageUsageFlags depth_usage) {
+  std::vector<LightShadow> ls(lights.size());
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    LightShadow& L = ls[i];
+    L.n = uint32_t(lights[i].shadow_size);
+    L.faces = uint32_t(projs[i].faces.size());
+    auto shadow = create_image(dev, g, VK_FORMAT_D32_SFLOAT, L.n, L.n, L.faces, depth_usage, projs[i].cube);
+    if (!shadow) return shadow.error();
+    L.image = shadow.value().image;
+    for (uint32_t f = 0; f < L.faces; ++f) {
+      auto v = create_view(dev, g, L.image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, f, 1);
+      if (!v) return v.error();
+      L.face_views.push_back(v.value());
+    }
+    auto av = create_view(dev, g, L.image, VK_IMAGE_VIEW_TYPE_2D_ARRAY, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, 0,
+                          L.faces);
+    if (!av) return av.error();
+    L.array_view = av.value();
+    // The context takes a 2D view (simple) or a 2D-array view of the six faces (cube) or of the
+    // cascades (cascaded).
+    const bool array = projs[i].cube || !projs[i].splits.empty();
+    auto cv = create_view(dev, g, L.image, array ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
+                          VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, 0, L.faces);
+    if (!cv) return cv.error();
+    L.ctx_view = cv.value();
+    auto rb = vk::Buffer::create(dev, VkDeviceSize(L.n) * L.n * L.faces * 4);
+    if (!rb) return rb.error();
+    L.readback = std::move(rb).value();
   }
-  vk::image_barrier(cb, shadow_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_MEMORY_READ_BIT, nf);
-  }
+  return ls;
 }
 
-// Stage "scene": the lit scene into the colour and depth targets.
-void record_lit_scene(VkCommandBuffer cb, const FrameRecord& fr) {
-  // 2. The lit scene.
-  vk::image_barrier(cb, fr.color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, 1);
-  vk::image_barrier(cb, fr.depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-          VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-          VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, 1);
+// A pool of `count` timestamp queries when the queue supports timestamps (its valid bits in
+// *ts_bits), else VK_NULL_HANDLE.
+Result<VkQueryPool> timestamp_pool(vk::HeadlessDevice& dev, Garbage& g, uint32_t count, uint32_t* ts_bits) {
+  const VkDevice d = dev.device();
+  *ts_bits = 0;
   {
-    VkRenderingAttachmentInfo ca{};
-    ca.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
-    ca.imageView = fr.color_view;
-    ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 1.0f}};
-    VkRenderingAttachmentInfo da{};
-    da.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
-    da.imageView = fr.depth_view;
-    da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    da.clearValue.depthStencil = {fr.depth_clear_camera, 0};
-    VkRenderingInfo ri{};
-    ri.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
-    ri.renderArea = {{0, 0}, {fr.W, fr.H}};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = 1;
-    ri.pColorAttachments = &ca;
-    ri.pDepthAttachment = &da;
-    vkCmdBeginRendering(cb, &ri);
-    vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, fr.scene_pipe);
-    vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, fr.scene_layout, 0, 1, &fr.scene_set, 0, nullptr);
-    set_viewport(cb, fr.W, fr.H);
-    const VkBuffer vb = fr.vbuf;
-    vkCmdBindVertexBuffers(cb, 0, 1, &vb, &zero);
-    vkCmdBindIndexBuffer(cb, fr.ibuf, 0, VK_INDEX_TYPE_UINT32);
-    struct {
-      glm::mat4 vp;
-      glm::vec4 eye;
-    } push{fr.view_proj, glm::vec4(glm::vec3(fr.scene.camera.eye), 1.0f)};
-    vkCmdPushConstants(cb, fr.scene_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 80, &push);
-    vkCmdDrawIndexed(cb, uint32_t(fr.scene.mesh.indices.size()), 1, 0, 0, 0);
-    vkCmdEndRendering(cb);
+    uint32_t n = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(dev.physical_device(), &n, nullptr);
+    std::vector<VkQueueFamilyProperties> qf(n);
+    vkGetPhysicalDeviceQueueFamilyProperties(dev.physical_device(), &n, qf.data());
+    if (dev.queue_family() < n) *ts_bits = qf[dev.queue_family()].timestampValidBits;
   }
+  VkQueryPool qpool = VK_NULL_HANDLE;
+  if (*ts_bits > 0) {
+    VkQueryPoolCreateInfo qi{};
+    qi.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = count;
+    POLYVOL_VK_CHECK(vkCreateQueryPool(d, &qi, nullptr, &qpool));
+    g.items.push_back([d, qpool] { vkDestroyQueryPool(d, qpool, nullptr); });
+  }
+  return qpool;
 }
 
-// Stage "scene" read-back: the no-scatter colour, the scene depth and the shadow faces copied to
-// their buffers, the images returned to their layouts.
-void record_scene_readback(VkCommandBuffer cb, const FrameRecord& fr) {
-  // Read back the no-scatter colour, the scene depth and the shadow faces.
-  vk::image_barrier(cb, fr.color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
-  vk::image_barrier(cb, fr.depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
-  for (const LightShadow& L : fr.ls) {
-    vk::image_barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT,
-            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, L.faces);
-  }
-  copy_image_to_buffer(cb, fr.color_img, VK_IMAGE_ASPECT_COLOR_BIT, fr.W, fr.H, 1, fr.rb_noscatter);
-  copy_image_to_buffer(cb, fr.depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, fr.W, fr.H, 1, fr.rb_depth);
-  for (const LightShadow& L : fr.ls) {
-    copy_image_to_buffer(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, L.n, L.n, L.faces, L.readback.handle());
-  }
-  vk::image_barrier(cb, fr.color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, 1);
-  vk::image_barrier(cb, fr.depth_img, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, 1);
-  for (const LightShadow& L : fr.ls) {
-    vk::image_barrier(cb, L.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-            VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, L.faces);
+// The context's view of each light and of its shadow map (media/vulkan/volumetric.h), with the
+// settings' edit_volume applied.
+void volume_inputs(const std::vector<LightSetup>& lights, const std::vector<ShadowProjection>& projs,
+                   const std::vector<LightShadow>& ls,
+                   const std::vector<std::shared_ptr<vk::DeviceLightTable>>& light_tables, const RenderSettings& s,
+                   std::vector<vk::ShadowMap>& smaps, std::vector<vk::Light>& vls) {
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const ShadowProjection& pj = projs[i];
+    const LightSetup& li = lights[i];
+    vk::ShadowMap& smap = smaps[i];
+    smap.kind = pj.cube ? vk::ShadowMapKind::cube : vk::ShadowMapKind::simple;
+    smap.image = ls[i].image;
+    smap.view = ls[i].ctx_view;
+    smap.extent = {ls[i].n, ls[i].n};
+    smap.light_view_proj = glm::mat4(pj.cube ? pj.light_view : pj.faces[0]);
+    smap.near_plane = float(pj.near_plane);
+    smap.far_plane = float(pj.far_plane);
+    smap.reversed_z = s.shadow_reversed_z;
+    if (!pj.splits.empty()) {
+      smap.kind = vk::ShadowMapKind::cascaded;
+      smap.cascades.count = uint32_t(pj.faces.size());
+      for (std::size_t f = 0; f < pj.faces.size(); ++f) smap.cascades.light_view_proj[f] = glm::mat4(pj.faces[f]);
+      const std::vector<float> sp = float_splits(pj);
+      for (std::size_t k = 0; k < sp.size(); ++k) smap.cascades.splits[k] = sp[k];
+    }
+    vk::Light& vl = vls[i];
+    vl.type = li.kind == LightKind::directional ? vk::LightType::directional
+                                                : (li.kind == LightKind::spot ? vk::LightType::spot : vk::LightType::omni);
+    vl.position = glm::vec3(li.position);
+    vl.direction = glm::normalize(glm::vec3(li.direction));
+    vl.intensity = glm::vec3(li.intensity);
+    vl.cos_outer = float(li.cos_outer);
+    vl.falloff = li.falloff;
+    vl.power = float(li.power);
+    vl.min_distance = float(li.min_distance);
+    vl.attenuation = li.attenuation;
+    vl.attenuation_table = light_tables[i];
+    if (s.edit_volume) s.edit_volume(smap, vl);
   }
 }
 
@@ -397,12 +342,6 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   jitter[3][0] = 2.0 * s.jitter_px.x / double(W);
   jitter[3][1] = 2.0 * s.jitter_px.y / double(H);
   const glm::mat4 view_proj = glm::mat4(jitter * scene.camera.view_proj(aspect, s.reversed_z));
-  // Cascade splits as the GPU gets them (float), for the library, the scene shading and the reference.
-  auto float_splits = [](const ShadowProjection& pj) {
-    std::vector<float> f;
-    for (double z : pj.splits) f.push_back(float(z));
-    return f;
-  };
 
   Garbage g;
   g.device = d;
@@ -438,34 +377,9 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
 
   const VkImageUsageFlags depth_usage =
       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  std::vector<LightShadow> ls(lights.size());
-  for (std::size_t i = 0; i < lights.size(); ++i) {
-    LightShadow& L = ls[i];
-    L.n = uint32_t(lights[i].shadow_size);
-    L.faces = uint32_t(projs[i].faces.size());
-    auto shadow = create_image(dev, g, VK_FORMAT_D32_SFLOAT, L.n, L.n, L.faces, depth_usage, projs[i].cube);
-    if (!shadow) return shadow.error();
-    L.image = shadow.value().image;
-    for (uint32_t f = 0; f < L.faces; ++f) {
-      auto v = create_view(dev, g, L.image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, f, 1);
-      if (!v) return v.error();
-      L.face_views.push_back(v.value());
-    }
-    auto av = create_view(dev, g, L.image, VK_IMAGE_VIEW_TYPE_2D_ARRAY, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, 0,
-                          L.faces);
-    if (!av) return av.error();
-    L.array_view = av.value();
-    // The context takes a 2D view (simple) or a 2D-array view of the six faces (cube) or of the
-    // cascades (cascaded).
-    const bool array = projs[i].cube || !projs[i].splits.empty();
-    auto cv = create_view(dev, g, L.image, array ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
-                          VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, 0, L.faces);
-    if (!cv) return cv.error();
-    L.ctx_view = cv.value();
-    auto rb = vk::Buffer::create(dev, VkDeviceSize(L.n) * L.n * L.faces * 4);
-    if (!rb) return rb.error();
-    L.readback = std::move(rb).value();
-  }
+  Result<std::vector<LightShadow>> shadows = create_shadow_maps(dev, g, lights, projs, depth_usage);
+  if (!shadows) return shadows.error();
+  std::vector<LightShadow> ls = std::move(shadows).value();
   const VkImageView shadow_array_view_0 = ls[0].array_view;
 
   auto color = create_image(dev, g, VK_FORMAT_R16G16B16A16_SFLOAT, W, H, 1,
@@ -559,23 +473,9 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
 
   // Timestamps (when the queue supports them).
   uint32_t ts_bits = 0;
-  {
-    uint32_t n = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(dev.physical_device(), &n, nullptr);
-    std::vector<VkQueueFamilyProperties> qf(n);
-    vkGetPhysicalDeviceQueueFamilyProperties(dev.physical_device(), &n, qf.data());
-    if (dev.queue_family() < n) ts_bits = qf[dev.queue_family()].timestampValidBits;
-  }
-  constexpr uint32_t kQueries = 9;
-  VkQueryPool qpool = VK_NULL_HANDLE;
-  if (ts_bits > 0) {
-    VkQueryPoolCreateInfo qi{};
-    qi.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
-    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    qi.queryCount = kQueries;
-    POLYVOL_VK_CHECK(vkCreateQueryPool(d, &qi, nullptr, &qpool));
-    g.items.push_back([d, qpool] { vkDestroyQueryPool(d, qpool, nullptr); });
-  }
+  Result<VkQueryPool> pool_r = timestamp_pool(dev, g, kQueries, &ts_bits);
+  if (!pool_r) return pool_r.error();
+  const VkQueryPool qpool = pool_r.value();
   auto stamp = [&](VkCommandBuffer cb, uint32_t i) {
     if (qpool != VK_NULL_HANDLE) vkCmdWriteTimestamp2(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, qpool, i);
   };
@@ -591,39 +491,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   sdepth.view = depth_view.value();
   std::vector<vk::ShadowMap> smaps(lights.size());
   std::vector<vk::Light> vls(lights.size());
-  for (std::size_t i = 0; i < lights.size(); ++i) {
-    const ShadowProjection& pj = projs[i];
-    const LightSetup& li = lights[i];
-    vk::ShadowMap& smap = smaps[i];
-    smap.kind = pj.cube ? vk::ShadowMapKind::cube : vk::ShadowMapKind::simple;
-    smap.image = ls[i].image;
-    smap.view = ls[i].ctx_view;
-    smap.extent = {ls[i].n, ls[i].n};
-    smap.light_view_proj = glm::mat4(pj.cube ? pj.light_view : pj.faces[0]);
-    smap.near_plane = float(pj.near_plane);
-    smap.far_plane = float(pj.far_plane);
-    smap.reversed_z = s.shadow_reversed_z;
-    if (!pj.splits.empty()) {
-      smap.kind = vk::ShadowMapKind::cascaded;
-      smap.cascades.count = uint32_t(pj.faces.size());
-      for (std::size_t f = 0; f < pj.faces.size(); ++f) smap.cascades.light_view_proj[f] = glm::mat4(pj.faces[f]);
-      const std::vector<float> sp = float_splits(pj);
-      for (std::size_t k = 0; k < sp.size(); ++k) smap.cascades.splits[k] = sp[k];
-    }
-    vk::Light& vl = vls[i];
-    vl.type = li.kind == LightKind::directional ? vk::LightType::directional
-                                                : (li.kind == LightKind::spot ? vk::LightType::spot : vk::LightType::omni);
-    vl.position = glm::vec3(li.position);
-    vl.direction = glm::normalize(glm::vec3(li.direction));
-    vl.intensity = glm::vec3(li.intensity);
-    vl.cos_outer = float(li.cos_outer);
-    vl.falloff = li.falloff;
-    vl.power = float(li.power);
-    vl.min_distance = float(li.min_distance);
-    vl.attenuation = li.attenuation;
-    vl.attenuation_table = light_tables[i];
-    if (s.edit_volume) s.edit_volume(smap, vl);
-  }
+  volume_inputs(lights, projs, ls, light_tables, s, smaps, vls);
   vk::VolumeDesc vd;
   vd.mesh_resolution = s.mesh_resolution;
   vd.depth_bias = float(s.volume_bias);
