@@ -170,6 +170,79 @@ void volume_inputs(const std::vector<LightSetup>& lights, const std::vector<Shad
   }
 }
 
+// The scene shader's light block (render_structs.h) of the first light.
+gpu::RenderLight render_light_block(const Scene& scene, const Medium& medium, const LightSetup& light,
+                                    const ShadowProjection& proj, const RenderSettings& s, const glm::mat4& view_proj,
+                                    uint32_t N, uint32_t faces) {
+  gpu::RenderLight rl{};
+  const int kind = light.kind == LightKind::directional ? RENDER_LIGHT_DIRECTIONAL
+                                                         : (light.kind == LightKind::spot ? RENDER_LIGHT_SPOT : RENDER_LIGHT_OMNI);
+  const double spot_n = light.falloff == SpotFalloff::none ? 0.0 : (light.falloff == SpotFalloff::fixed ? 1.0 : light.power);
+  rl.position = glm::vec4(glm::vec3(light.position), float(kind));
+  rl.direction = glm::vec4(glm::normalize(glm::vec3(light.direction)), float(light.cos_outer));
+  rl.intensity = glm::vec4(glm::vec3(light.intensity), float(spot_n));
+  rl.shadow = glm::vec4(float(N), float(N), 0.0f, s.shadow_reversed_z ? 1.0f : 0.0f);
+  rl.info = glm::vec4(float(faces), float(light.min_distance), float(s.surface_offset), 0.0f);
+  rl.ambient = glm::vec4(glm::vec3(scene.ambient), 0.0f);
+  rl.sigma_t = glm::vec4(glm::vec3(medium.sigma_t()), 0.0f);
+  for (uint32_t f = 0; f < faces; ++f) rl.face_view_proj[f] = glm::mat4(proj.faces[f]);
+  if (!proj.splits.empty()) {  // cascaded: the view depth d(x) = f·(x − eye), f the clip-w row
+    const glm::dmat4 vpd(view_proj);
+    const glm::dvec3 fw(vpd[0][3], vpd[1][3], vpd[2][3]);
+    rl.info.w = 1.0f;
+    rl.cascade_axis = glm::vec4(glm::vec3(fw), float(-glm::dot(fw, glm::dvec3(glm::vec3(scene.camera.eye)))));
+    const std::vector<float> sp = float_splits(proj);
+    for (std::size_t k = 0; k < sp.size(); ++k) rl.cascade_splits[k / 4][k % 4] = sp[k];
+  }
+  return rl;
+}
+
+// The shadow faces as read back, per light (FrameResult::light_shadows; shadows = the first).
+Result<bool> read_shadows(const std::vector<LightShadow>& ls, const std::vector<ShadowProjection>& projs,
+                          const RenderSettings& s, FrameResult& out) {
+  for (std::size_t li = 0; li < ls.size(); ++li) {
+    const uint32_t n = ls[li].n, nf = ls[li].faces;
+    auto sd_ = ls[li].readback.download_vector<float>(std::size_t(n) * n * nf);
+    if (!sd_) return sd_.error();
+    ShadowSet set;
+    set.reversed_z = s.shadow_reversed_z;
+    set.bias = double(float(s.volume_bias));
+    set.prefilter = s.prefilter;
+    for (float z : float_splits(projs[li])) set.cascade_splits.push_back(double(z));
+    for (uint32_t f2 = 0; f2 < nf; ++f2) {
+      ShadowFace sf;
+      sf.view_proj = glm::mat4(projs[li].faces[f2]);
+      sf.width = sf.height = int(n);
+      sf.depth.assign(sd_.value().begin() + std::ptrdiff_t(f2) * n * n,
+                      sd_.value().begin() + std::ptrdiff_t(f2 + 1) * n * n);
+      set.faces.push_back(std::move(sf));
+    }
+    out.light_shadows.push_back(std::move(set));
+  }
+  out.shadows = out.light_shadows[0];
+  return true;
+}
+
+// The GPU times of the frame's passes (FrameResult::gpu_ms) from its timestamps, when it has them.
+void read_timestamps(vk::HeadlessDevice& dev, VkQueryPool qpool, uint32_t ts_bits, bool march, FrameResult& out) {
+  const VkDevice d = dev.device();
+  if (qpool != VK_NULL_HANDLE) {
+    std::array<std::uint64_t, kQueries> ts{};
+    const uint32_t used = march ? 9 : 8;  // query 8 is written only with the baseline
+    if (vkGetQueryPoolResults(d, qpool, 0, used, sizeof(ts), ts.data(), sizeof(std::uint64_t),
+                              VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) == VK_SUCCESS) {
+      const double period_ms = double(dev.properties().limits.timestampPeriod) * 1e-6;
+      const std::uint64_t mask = ts_bits >= 64 ? ~0ull : ((1ull << ts_bits) - 1);
+      auto span_ms = [&](uint32_t a, uint32_t b) { return double((ts[b] - ts[a]) & mask) * period_ms; };
+      out.gpu_ms = {{"shadow_maps", span_ms(0, 1)},      {"scene", span_ms(1, 2)},
+                    {"readback_copies", span_ms(2, 3)},  {"volume_accumulation", span_ms(3, 4)},
+                    {"accumulation_readback", span_ms(4, 5)}, {"apply_lighting", span_ms(5, 6)},
+                    {"final_copy", span_ms(6, 7)}};
+      if (march) out.gpu_ms.push_back({"raymarch", span_ms(7, 8)});
+    }
+  }
+}
+
 }  // namespace
 
 struct SceneRenderer::Impl {
@@ -256,6 +329,56 @@ static Result<std::unique_ptr<SceneRenderer::Impl>> create_impl(
   return impl;
 }
 
+// render's checks of the settings and the lights; the lights as rendered (the settings' shadow
+// size; for a spot/omni light with another attenuation or a finite range, the range its table
+// realises) and their attenuation tables (null: inverse-square through the medium's table).
+static Result<bool> prepare_lights(SceneRenderer::Impl& im, const Scene& scene, const std::vector<LightSetup>& lights_in,
+                                   const RenderSettings& s, std::vector<LightSetup>& lights,
+                                   std::vector<std::shared_ptr<vk::DeviceLightTable>>& light_tables) {
+  if (s.width < 1 || s.height < 1 || uint32_t(s.width) > im.max_extent.width ||
+      uint32_t(s.height) > im.max_extent.height) {
+    return Error{ErrorCode::invalid_data, "render: size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                                              " exceeds the renderer's maximum extent"};
+  }
+  if (scene.mesh.indices.empty()) return Error{ErrorCode::invalid_data, "render: the scene has no triangles"};
+  if (lights_in.empty()) return Error{ErrorCode::invalid_data, "render: no light"};
+  if (s.raymarch_samples > 0 && lights_in.size() != 1) {
+    return Error{ErrorCode::invalid_data, "render: the ray-marching baseline takes exactly one light"};
+  }
+  lights = lights_in;
+  // Spot/omni lights with another attenuation (or a finite range): their tables, and the range
+  // they realise written back (the reference integrates over the same r ≤ range).
+  light_tables.assign(lights.size(), nullptr);
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    LightSetup& l = lights[i];
+    if (s.shadow_size > 0) l.shadow_size = s.shadow_size;
+    if (l.shadow_size < 2) return Error{ErrorCode::invalid_data, "render: shadow_size must be >= 2"};
+    if (l.plain_attenuation()) continue;
+    double range = l.range;
+    if (!(range < HUGE_VAL)) {  // the shadow map's reach
+      if (l.kind == LightKind::omni) {
+        range = l.far_plane * std::sqrt(3.0);
+      } else {
+        const double ts = 1.05 * std::tan(std::acos(std::clamp(l.cos_outer, -1.0, 1.0)));
+        range = l.far_plane * std::sqrt(1.0 + 2.0 * ts * ts);
+      }
+    }
+    Result<const SceneRenderer::Impl::Table*> t = im.table_for(l.attenuation, range, double(float(l.min_distance)));
+    if (!t) return t.error();
+    l.range = t.value()->table_range;
+    light_tables[i] = t.value()->device;
+  }
+  if (s.cascades < 1 || s.cascades > int(vk::max_cascades)) {
+    return Error{ErrorCode::invalid_data, "render: cascades " + std::to_string(s.cascades) + " must lie in [1, " +
+                                              std::to_string(vk::max_cascades) + "]"};
+  }
+  if (!(s.cascade_lambda >= 0.0 && s.cascade_lambda <= 1.0)) {
+    return Error{ErrorCode::invalid_data, "render: cascade_lambda " + std::to_string(s.cascade_lambda) +
+                                              " must lie in [0, 1]"};
+  }
+  return true;
+}
+
 Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice& device, const MediumLut& lut,
                                                              VkExtent2D max_extent, uint32_t max_lights,
                                                              const vk::RenderSettings& quality) {
@@ -285,47 +408,9 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   Impl& im = *impl_;
   vk::HeadlessDevice& dev = *im.dev;
   const VkDevice d = dev.device();
-  if (s.width < 1 || s.height < 1 || uint32_t(s.width) > im.max_extent.width ||
-      uint32_t(s.height) > im.max_extent.height) {
-    return Error{ErrorCode::invalid_data, "render: size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-                                              " exceeds the renderer's maximum extent"};
-  }
-  if (scene.mesh.indices.empty()) return Error{ErrorCode::invalid_data, "render: the scene has no triangles"};
-  if (lights_in.empty()) return Error{ErrorCode::invalid_data, "render: no light"};
-  if (s.raymarch_samples > 0 && lights_in.size() != 1) {
-    return Error{ErrorCode::invalid_data, "render: the ray-marching baseline takes exactly one light"};
-  }
-  std::vector<LightSetup> lights = lights_in;
-  // Spot/omni lights with another attenuation (or a finite range): their tables, and the range
-  // they realise written back (the reference integrates over the same r ≤ range).
-  std::vector<std::shared_ptr<vk::DeviceLightTable>> light_tables(lights.size());
-  for (std::size_t i = 0; i < lights.size(); ++i) {
-    LightSetup& l = lights[i];
-    if (s.shadow_size > 0) l.shadow_size = s.shadow_size;
-    if (l.shadow_size < 2) return Error{ErrorCode::invalid_data, "render: shadow_size must be >= 2"};
-    if (l.plain_attenuation()) continue;
-    double range = l.range;
-    if (!(range < HUGE_VAL)) {  // the shadow map's reach
-      if (l.kind == LightKind::omni) {
-        range = l.far_plane * std::sqrt(3.0);
-      } else {
-        const double ts = 1.05 * std::tan(std::acos(std::clamp(l.cos_outer, -1.0, 1.0)));
-        range = l.far_plane * std::sqrt(1.0 + 2.0 * ts * ts);
-      }
-    }
-    Result<const Impl::Table*> t = im.table_for(l.attenuation, range, double(float(l.min_distance)));
-    if (!t) return t.error();
-    l.range = t.value()->table_range;
-    light_tables[i] = t.value()->device;
-  }
-  if (s.cascades < 1 || s.cascades > int(vk::max_cascades)) {
-    return Error{ErrorCode::invalid_data, "render: cascades " + std::to_string(s.cascades) + " must lie in [1, " +
-                                              std::to_string(vk::max_cascades) + "]"};
-  }
-  if (!(s.cascade_lambda >= 0.0 && s.cascade_lambda <= 1.0)) {
-    return Error{ErrorCode::invalid_data, "render: cascade_lambda " + std::to_string(s.cascade_lambda) +
-                                              " must lie in [0, 1]"};
-  }
+  std::vector<LightSetup> lights;
+  std::vector<std::shared_ptr<vk::DeviceLightTable>> light_tables;
+  if (Result<bool> r = prepare_lights(im, scene, lights_in, s, lights, light_tables); !r) return r.error();
   const LightSetup& light = lights[0];
   const uint32_t W = uint32_t(s.width), H = uint32_t(s.height), N = uint32_t(light.shadow_size);
   const double aspect = double(W) / double(H);
@@ -352,26 +437,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   auto ibuf = vk::Buffer::create_from(dev, std::span<const std::uint32_t>(scene.mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   if (!ibuf) return ibuf.error();
 
-  gpu::RenderLight rl{};
-  const int kind = light.kind == LightKind::directional ? RENDER_LIGHT_DIRECTIONAL
-                                                         : (light.kind == LightKind::spot ? RENDER_LIGHT_SPOT : RENDER_LIGHT_OMNI);
-  const double spot_n = light.falloff == SpotFalloff::none ? 0.0 : (light.falloff == SpotFalloff::fixed ? 1.0 : light.power);
-  rl.position = glm::vec4(glm::vec3(light.position), float(kind));
-  rl.direction = glm::vec4(glm::normalize(glm::vec3(light.direction)), float(light.cos_outer));
-  rl.intensity = glm::vec4(glm::vec3(light.intensity), float(spot_n));
-  rl.shadow = glm::vec4(float(N), float(N), 0.0f, s.shadow_reversed_z ? 1.0f : 0.0f);
-  rl.info = glm::vec4(float(faces), float(light.min_distance), float(s.surface_offset), 0.0f);
-  rl.ambient = glm::vec4(glm::vec3(scene.ambient), 0.0f);
-  rl.sigma_t = glm::vec4(glm::vec3(im.medium.sigma_t()), 0.0f);
-  for (uint32_t f = 0; f < faces; ++f) rl.face_view_proj[f] = glm::mat4(proj.faces[f]);
-  if (!proj.splits.empty()) {  // cascaded: the view depth d(x) = f·(x − eye), f the clip-w row
-    const glm::dmat4 vpd(view_proj);
-    const glm::dvec3 fw(vpd[0][3], vpd[1][3], vpd[2][3]);
-    rl.info.w = 1.0f;
-    rl.cascade_axis = glm::vec4(glm::vec3(fw), float(-glm::dot(fw, glm::dvec3(glm::vec3(scene.camera.eye)))));
-    const std::vector<float> sp = float_splits(proj);
-    for (std::size_t k = 0; k < sp.size(); ++k) rl.cascade_splits[k / 4][k % 4] = sp[k];
-  }
+  const gpu::RenderLight rl = render_light_block(scene, im.medium, light, proj, s, view_proj, N, faces);
   auto light_ubo = vk::Buffer::create_from(dev, std::span<const gpu::RenderLight>(&rl, 1), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   if (!light_ubo) return light_ubo.error();
 
@@ -611,47 +677,14 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     auto dd = rb_depth.value().download_vector<float>(pixels);
     if (!dd) return dd.error();
     out.view.depth = std::move(dd).value();
-    for (std::size_t li = 0; li < ls.size(); ++li) {
-      const uint32_t n = ls[li].n, nf = ls[li].faces;
-      auto sd_ = ls[li].readback.download_vector<float>(std::size_t(n) * n * nf);
-      if (!sd_) return sd_.error();
-      ShadowSet set;
-      set.reversed_z = s.shadow_reversed_z;
-      set.bias = double(float(s.volume_bias));
-      set.prefilter = s.prefilter;
-      for (float z : float_splits(projs[li])) set.cascade_splits.push_back(double(z));
-      for (uint32_t f2 = 0; f2 < nf; ++f2) {
-        ShadowFace sf;
-        sf.view_proj = glm::mat4(projs[li].faces[f2]);
-        sf.width = sf.height = int(n);
-        sf.depth.assign(sd_.value().begin() + std::ptrdiff_t(f2) * n * n,
-                        sd_.value().begin() + std::ptrdiff_t(f2 + 1) * n * n);
-        set.faces.push_back(std::move(sf));
-      }
-      out.light_shadows.push_back(std::move(set));
-    }
-    out.shadows = out.light_shadows[0];
+    if (Result<bool> r = read_shadows(ls, projs, s, out); !r) return r.error();
   }
   out.view.view_proj = view_proj;
   out.view.eye = glm::dvec3(glm::vec3(scene.camera.eye));
   out.view.width = s.width;
   out.view.height = s.height;
   out.view.reversed_z = s.reversed_z;
-  if (qpool != VK_NULL_HANDLE) {
-    std::array<std::uint64_t, kQueries> ts{};
-    const uint32_t used = march ? 9 : 8;  // query 8 is written only with the baseline
-    if (vkGetQueryPoolResults(d, qpool, 0, used, sizeof(ts), ts.data(), sizeof(std::uint64_t),
-                              VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) == VK_SUCCESS) {
-      const double period_ms = double(dev.properties().limits.timestampPeriod) * 1e-6;
-      const std::uint64_t mask = ts_bits >= 64 ? ~0ull : ((1ull << ts_bits) - 1);
-      auto span_ms = [&](uint32_t a, uint32_t b) { return double((ts[b] - ts[a]) & mask) * period_ms; };
-      out.gpu_ms = {{"shadow_maps", span_ms(0, 1)},      {"scene", span_ms(1, 2)},
-                    {"readback_copies", span_ms(2, 3)},  {"volume_accumulation", span_ms(3, 4)},
-                    {"accumulation_readback", span_ms(4, 5)}, {"apply_lighting", span_ms(5, 6)},
-                    {"final_copy", span_ms(6, 7)}};
-      if (march) out.gpu_ms.push_back({"raymarch", span_ms(7, 8)});
-    }
-  }
+  read_timestamps(dev, qpool, ts_bits, march, out);
   return out;
 }
 
