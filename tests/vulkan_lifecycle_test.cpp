@@ -121,10 +121,8 @@ TEST(VulkanLifecycle, WrongUsageIsAnErrorNotACrash) {
     ASSERT_EQ(vkCreateImage(d, &ii, nullptr, &img), VK_SUCCESS);
     VkMemoryRequirements mr;
     vkGetImageMemoryRequirements(d, img, &mr);
-    VkPhysicalDeviceMemoryProperties mp;
-    vkGetPhysicalDeviceMemoryProperties(dev->physical_device(), &mp);
-    uint32_t type = 0;
-    while (type < mp.memoryTypeCount && !(mr.memoryTypeBits & (1u << type))) ++type;
+    const uint32_t type = dev->find_memory_type(mr.memoryTypeBits, 0);  // the first allowed type
+    ASSERT_NE(type, UINT32_MAX);
     VkMemoryAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
     ai.allocationSize = mr.size;
