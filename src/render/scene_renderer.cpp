@@ -243,6 +243,39 @@ void read_timestamps(vk::HeadlessDevice& dev, VkQueryPool qpool, uint32_t ts_bit
   }
 }
 
+// The scene pass's set (from a pool of its own, freed with the frame): the light block and the
+// first light's shadow faces.
+Result<VkDescriptorSet> scene_descriptor_set(VkDevice d, Garbage& g, const FramePipelines& pipes, VkBuffer light_ubo,
+                                             VkImageView shadow_view) {
+  VkDescriptorPool pool;
+  VkDescriptorSet scene_set;
+  VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
+  VkDescriptorPoolCreateInfo pi{};
+  pi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+  pi.maxSets = 1;
+  pi.poolSizeCount = 2;
+  pi.pPoolSizes = sizes;
+  POLYVOL_VK_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &pool));
+  g.items.push_back([d, pool] { vkDestroyDescriptorPool(d, pool, nullptr); });
+  VkDescriptorSetAllocateInfo ai{};
+  ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+  ai.descriptorPool = pool;
+  ai.descriptorSetCount = 1;
+  ai.pSetLayouts = &pipes.scene_set_layout;
+  POLYVOL_VK_CHECK(vkAllocateDescriptorSets(d, &ai, &scene_set));
+  VkDescriptorBufferInfo bi{light_ubo, 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSet w{};
+  w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+  w.dstSet = scene_set;
+  w.dstBinding = 0;
+  w.descriptorCount = 1;
+  w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+  w.pBufferInfo = &bi;
+  vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
+  write_sampler(d, scene_set, 1, pipes.sampler, shadow_view);
+  return scene_set;
+}
+
 }  // namespace
 
 struct SceneRenderer::Impl {
@@ -483,34 +516,9 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   const VkPipeline scene_pipe = im.pipes.scene[s.reversed_z ? 1 : 0];
   vk::ComputePipeline& rb_pipe = im.pipes.readback;
   vk::ComputePipeline& rm_pipe = im.pipes.raymarch;
-  VkDescriptorPool pool;
-  VkDescriptorSet scene_set;
-  {
-    VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
-    VkDescriptorPoolCreateInfo pi{};
-    pi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-    pi.maxSets = 1;
-    pi.poolSizeCount = 2;
-    pi.pPoolSizes = sizes;
-    POLYVOL_VK_CHECK(vkCreateDescriptorPool(d, &pi, nullptr, &pool));
-    g.items.push_back([d, pool] { vkDestroyDescriptorPool(d, pool, nullptr); });
-    VkDescriptorSetAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-    ai.descriptorPool = pool;
-    ai.descriptorSetCount = 1;
-    ai.pSetLayouts = &im.pipes.scene_set_layout;
-    POLYVOL_VK_CHECK(vkAllocateDescriptorSets(d, &ai, &scene_set));
-    VkDescriptorBufferInfo bi{light_ubo.value().handle(), 0, VK_WHOLE_SIZE};
-    VkWriteDescriptorSet w{};
-    w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w.dstSet = scene_set;
-    w.dstBinding = 0;
-    w.descriptorCount = 1;
-    w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    w.pBufferInfo = &bi;
-    vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
-    write_sampler(d, scene_set, 1, sampler, shadow_array_view_0);
-  }
+  Result<VkDescriptorSet> set_r = scene_descriptor_set(d, g, im.pipes, light_ubo.value().handle(), shadow_array_view_0);
+  if (!set_r) return set_r.error();
+  const VkDescriptorSet scene_set = set_r.value();
   write_sampler(d, rb_pipe.descriptor_set(), 0, sampler, im.ctx->accumulation_view());
   if (auto r = rb_pipe.bind(1, rb_accum.value()); !r) return r.error();
 
