@@ -12,50 +12,6 @@
 
 namespace media::vk {
 
-std::string to_string(VkResult r) {
-  switch (r) {
-#define POLYVOL_VK_CASE(x) \
-  case x:                  \
-    return #x;
-    POLYVOL_VK_CASE(VK_SUCCESS)
-    POLYVOL_VK_CASE(VK_NOT_READY)
-    POLYVOL_VK_CASE(VK_TIMEOUT)
-    POLYVOL_VK_CASE(VK_EVENT_SET)
-    POLYVOL_VK_CASE(VK_EVENT_RESET)
-    POLYVOL_VK_CASE(VK_INCOMPLETE)
-    POLYVOL_VK_CASE(VK_ERROR_OUT_OF_HOST_MEMORY)
-    POLYVOL_VK_CASE(VK_ERROR_OUT_OF_DEVICE_MEMORY)
-    POLYVOL_VK_CASE(VK_ERROR_INITIALIZATION_FAILED)
-    POLYVOL_VK_CASE(VK_ERROR_DEVICE_LOST)
-    POLYVOL_VK_CASE(VK_ERROR_MEMORY_MAP_FAILED)
-    POLYVOL_VK_CASE(VK_ERROR_LAYER_NOT_PRESENT)
-    POLYVOL_VK_CASE(VK_ERROR_EXTENSION_NOT_PRESENT)
-    POLYVOL_VK_CASE(VK_ERROR_FEATURE_NOT_PRESENT)
-    POLYVOL_VK_CASE(VK_ERROR_INCOMPATIBLE_DRIVER)
-    POLYVOL_VK_CASE(VK_ERROR_TOO_MANY_OBJECTS)
-    POLYVOL_VK_CASE(VK_ERROR_FORMAT_NOT_SUPPORTED)
-    POLYVOL_VK_CASE(VK_ERROR_FRAGMENTED_POOL)
-    POLYVOL_VK_CASE(VK_ERROR_UNKNOWN)
-    POLYVOL_VK_CASE(VK_ERROR_OUT_OF_POOL_MEMORY)
-    POLYVOL_VK_CASE(VK_ERROR_INVALID_EXTERNAL_HANDLE)
-    POLYVOL_VK_CASE(VK_ERROR_FRAGMENTATION)
-    POLYVOL_VK_CASE(VK_ERROR_INVALID_OPAQUE_CAPTURE_ADDRESS)
-    POLYVOL_VK_CASE(VK_PIPELINE_COMPILE_REQUIRED)
-    POLYVOL_VK_CASE(VK_ERROR_SURFACE_LOST_KHR)
-    POLYVOL_VK_CASE(VK_ERROR_NATIVE_WINDOW_IN_USE_KHR)
-    POLYVOL_VK_CASE(VK_SUBOPTIMAL_KHR)
-    POLYVOL_VK_CASE(VK_ERROR_OUT_OF_DATE_KHR)
-    POLYVOL_VK_CASE(VK_ERROR_VALIDATION_FAILED_EXT)
-#undef POLYVOL_VK_CASE
-    default:
-      return "VkResult(" + std::to_string(int(r)) + ")";
-  }
-}
-
-Error vulkan_error(std::string_view call, VkResult r) {
-  return Error{ErrorCode::vulkan, std::string(call) + " failed: " + to_string(r)};
-}
-
 namespace {
 struct MessageLog {
   mutable std::mutex mutex;
@@ -127,10 +83,10 @@ int keep_vulkan_libraries_resident() {
   return pinned;
 }
 
-Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOptions& options) {
-  std::unique_ptr<HeadlessDevice> d(new HeadlessDevice());
-  d->log_ = std::make_unique<Log>();
+namespace {
 
+// The loader must offer instance version 1.3.
+Result<bool> check_loader_version() {
   uint32_t loader_version = VK_API_VERSION_1_0;
   if (auto enumerate = reinterpret_cast<PFN_vkEnumerateInstanceVersion>(
           vkGetInstanceProcAddr(VK_NULL_HANDLE, "vkEnumerateInstanceVersion"))) {
@@ -140,23 +96,38 @@ Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOpt
     return Error{ErrorCode::unsupported,
                  "the Vulkan loader offers instance version " + version_string(loader_version) + ", 1.3 is required"};
   }
+  return true;
+}
 
+// Validation was requested: VK_LAYER_KHRONOS_validation must be installed (never a silent skip).
+Result<bool> check_validation_layer() {
+  uint32_t n = 0;
+  vkEnumerateInstanceLayerProperties(&n, nullptr);
+  std::vector<VkLayerProperties> props(n);
+  if (VkResult r = vkEnumerateInstanceLayerProperties(&n, props.data()); r != VK_SUCCESS) {
+    return vulkan_error("vkEnumerateInstanceLayerProperties", r);
+  }
+  const bool found = std::any_of(props.begin(), props.end(), [](const VkLayerProperties& p) {
+    return std::strcmp(p.layerName, "VK_LAYER_KHRONOS_validation") == 0;
+  });
+  if (!found) {
+    return Error{ErrorCode::unsupported,
+                 "validation was requested but VK_LAYER_KHRONOS_validation is not installed "
+                 "(Debian: apt-get install vulkan-validationlayers)"};
+  }
+  return true;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOptions& options) {
+  std::unique_ptr<HeadlessDevice> d(new HeadlessDevice());
+  d->log_ = std::make_unique<Log>();
+
+  if (Result<bool> r = check_loader_version(); !r) return r.error();
   std::vector<const char*> layers, extensions;
   if (options.validation) {
-    uint32_t n = 0;
-    vkEnumerateInstanceLayerProperties(&n, nullptr);
-    std::vector<VkLayerProperties> props(n);
-    if (VkResult r = vkEnumerateInstanceLayerProperties(&n, props.data()); r != VK_SUCCESS) {
-      return vulkan_error("vkEnumerateInstanceLayerProperties", r);
-    }
-    const bool found = std::any_of(props.begin(), props.end(), [](const VkLayerProperties& p) {
-      return std::strcmp(p.layerName, "VK_LAYER_KHRONOS_validation") == 0;
-    });
-    if (!found) {
-      return Error{ErrorCode::unsupported,
-                   "validation was requested but VK_LAYER_KHRONOS_validation is not installed "
-                   "(Debian: apt-get install vulkan-validationlayers)"};
-    }
+    if (Result<bool> r = check_validation_layer(); !r) return r.error();
     layers.push_back("VK_LAYER_KHRONOS_validation");
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
@@ -319,12 +290,7 @@ void HeadlessDevice::clear_validation_messages() {
 }
 
 uint32_t HeadlessDevice::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags flags) const {
-  VkPhysicalDeviceMemoryProperties mp;
-  vkGetPhysicalDeviceMemoryProperties(physical_, &mp);
-  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i) {
-    if ((type_bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & flags) == flags) return i;
-  }
-  return UINT32_MAX;
+  return vk::find_memory_type(physical_, type_bits, flags);
 }
 
 Result<bool> HeadlessDevice::submit_and_wait_impl(void (*fn)(VkCommandBuffer, void*), void* ctx) {
