@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # polyvol front door.  `make demo` and `make test` are the README's two commands.
 BUILD      ?= build
 BUILD_TYPE ?= Release

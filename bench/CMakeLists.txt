@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(benchmark CONFIG REQUIRED)
 
 # Every bench/<name>_bench.cpp is one Google Benchmark binary; each puts its baseline in the same

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A Google Benchmark reporter that prints, after the usual table, the speed ratios between each
 // benchmark and its baseline in the same run.  Benchmarks declare pairs with add_ratio().
 #ifndef POLYVOL_BENCH_RATIO_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Directional in-scatter throughput: the closed form (RGB, 3 phase terms) against
 //   (a) a bare loop of 3 exp calls on the same data (the floor any per-channel evaluation pays),
 //   (b) a trapezoidal ray march of the same integral at 1e-4 relative accuracy.

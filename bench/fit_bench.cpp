@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Phase fitting time per curve (the goal: under a second for K ≤ 3 on 1000 samples), next to
 // the cost of one evaluation pass of the data term (the floor any fit pays per iteration).
 #include <benchmark/benchmark.h>

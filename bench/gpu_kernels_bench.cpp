@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Kernel evaluations per second on the Vulkan device (compute dispatches, fp32) next to the CPU
 // evaluating the same kernels in one thread (float for HG/directional, the double
 // inscatter_point for the table path).  The device is a HeadlessDevice without validation

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Per-light point-light tables (media/light_table.h) against a re-implementation of the original
 // library's table, which lives only here:
 //   RectTable — same layout (the same 160 rows in η and the same 128 columns in s), cumulative LEFT

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Point-light in-scatter: table bake time, and per-ray cost of the two-lookup table evaluation
 // against adaptive quadrature (the double reference) and a trapezoidal ray march at equal
 // accuracy, all on the same rays in the same run.

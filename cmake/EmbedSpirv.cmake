@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # polyvol_embed_spirv — compile GLSL to SPIR-V at build time and embed it in a C++ header.
 #
 #   polyvol_embed_spirv(<target> <out_header_name>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Sanitizer build trees.  With -DPOLYVOL_SANITIZE=address,undefined (any list the
 # compiler's -fsanitize= accepts, comma- or semicolon-separated) every target of this tree is
 # compiled and linked with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Install rules, the CMake package (one export set per component) and one pkg-config file per
 # library.  Included at the end of the top-level CMakeLists.txt, once every target exists.
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # polyvol's examples, built as an engine builds against polyvol: only the installed package.
 #   cmake -S examples -B build-examples -DCMAKE_PREFIX_PATH=<polyvol's install prefix>
 #   cmake --build build-examples       # also bakes fog.exr with the installed polyvol-bake

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What an engine already has, reduced to what examples/volumetric_frame.cpp needs: an instance
 // with the validation layer (when installed) and a messenger counting its messages, a Vulkan 1.3
 // device with the features polyvol's VolumetricContext asks for, memory, images and buffers,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bake once, load at start-up.  The asset step (polyvol-bake, which CMakeLists.txt runs at build
 // time) writes a medium's table with its measured error bound; the engine loads the file at
 // start-up instead of baking (seconds at the default size) on every launch.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes the README figures of the Python bindings into a directory:
 
   presets_phase_log.png    the preset media's phase functions, log p against θ

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One frame of polyvol's Vulkan layer as an engine records it: its own instance and device, a
 // scene depth, one spotlight's shadow map, the four per-frame calls, a read-back written as PNG.
 //   volumetric_frame TABLE.exr OUT.png

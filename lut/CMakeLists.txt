@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # polyvol::lut — the LUT file format (OpenEXR; media/lut_file.h), the measured error model
 # (media/error_model.h) and the polyvol-bake CLI.  OpenEXR stays out of the public headers (they
 # live under include/media/ with the rest of the API); lut/ keeps the private ones.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-bake: bake a medium's point/spotlight in-scatter table (docs/design.md §4.3, §4.6) to an
 // OpenEXR LUT file (lut_file.h) with its measured error bound (error_model.h), or check a baked
 // file against the adaptive-quadrature reference.

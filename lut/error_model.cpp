@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The measured error model of a point-light table (sampling described in error_model.h).
 #include "media/error_model.h"
 

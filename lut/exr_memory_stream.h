@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // OpenEXR streams over memory, for writers and readers that keep OpenEXR's own file handling away
 // from the file system: a file is encoded into a MemoryOStream and then written by
 // media::io::write_file_atomic (whose writes report every failure; OpenEXR's destructors swallow

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The medium LUT file format on OpenEXR (layout, attributes and error policy in lut_file.h).
 //
 // Files are encoded and decoded through in-memory streams: the write side then goes through

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # `import polyvol`: the pybind11 extension polyvol._polyvol plus the pure-Python package.
 #
 # Build layout: ${PROJECT_BINARY_DIR}/python/polyvol/ holds _polyvol<EXT_SUFFIX> and copies of

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Regenerates docs/measurements/render-bench.md (the renderer's performance tables) with
 # `polyvol-render --bench`:
 # per quality preset × scene pass times and PSNR / relative RMSE against the CPU reference, the

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Checks that every relative link and image in the repository's Markdown files resolves to a
 file or folder of the repository, and that no file refers to the founding documents by their
 old names (they live in docs/ now).  Prints one line per broken link; exit status 1 if any.

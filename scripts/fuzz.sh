@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Builds the libFuzzer targets (tests/fuzz/) with clang + ASan + UBSan and runs each for SECONDS,
 # starting from its seed corpus (tests/fuzz/corpus/<name>/).  Fails on any crash, hang (a unit
 # slower than 10 s), out-of-memory (> 2 GiB RSS), leak or sanitizer report; the input that did it

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs polyvol's build and test dependencies from Debian 12 (bookworm) packages.
 # Idempotent: packages already present are left alone and apt is not touched at all.
 # Uses sudo only when not running as root.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs every Google Benchmark suite in <build>/bin (*_bench) and prints each one's ratio table.
 # Usage: scripts/run-benchmarks.sh [build-dir] [extra benchmark flags…]
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Builds polyvol in a second tree with AddressSanitizer + UndefinedBehaviorSanitizer on every
 # target (cmake/Sanitizers.cmake) and runs the whole C++ test suite there.  Any ASan, LSan or
 # UBSan report aborts the test process that triggered it, so ctest — and this script — fail.

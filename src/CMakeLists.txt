@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Compiled parts of polyvol.  Each subfolder owns one job (docs/design.md §2).
 
 # polyvol::io — medium JSON (nlohmann-json stays out of the public headers; header-only, so it is

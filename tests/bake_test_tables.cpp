@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The ctest fixture `test_tables` (tests/test_tables.h): bakes every shared default-size table
 // into DIR, so the tests that need them load instead of each building its own.
 //

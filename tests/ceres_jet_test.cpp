@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The kernel headers compile and differentiate correctly for ceres::Jet (used by the fitter).
 #include <ceres/jet.h>
 #include <gtest/gtest.h>

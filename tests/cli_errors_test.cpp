@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every polyvol CLI on hostile input: missing or unreadable files, corrupt or truncated
 // EXR / JSON / CSV, bad flag values and unwritable outputs must give a non-zero exit status,
 // exactly one line on stderr that starts with the tool's name and names the problem, and no

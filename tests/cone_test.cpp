@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Spotlight-cone clipping (media/kernels/cone.h) against a brute-force reference.
 //
 // Reference.  Along each ray the forward cone is {t : g(t) ≥ 0}, g = s p − c |w × a| the signed

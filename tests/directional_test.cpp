@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The closed-form directional in-scatter against adaptive quadrature of its integrand.
 #include <gtest/gtest.h>
 

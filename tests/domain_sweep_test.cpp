@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Kernel domain sweep: every kernel over its whole valid domain, extremes included.
 //
 // Two checks per kernel:

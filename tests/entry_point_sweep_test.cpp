@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Entry-point sweep: NaN, ±Inf, ±1e300 and ±1e-300 through every public entry point of the medium,
 // phase, artist, JSON, light and in-scatter APIs (the kernels' own domains are swept in
 // tests/domain_sweep_test.cpp, the table lookups in tests/point_lut_test.cpp).

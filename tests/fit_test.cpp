@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Phase-function fitting (media/fit.h): recovery of synthetic HG mixtures, Mie fog, error
 // measures, validation, the JSON fragment and speed.
 #include <gtest/gtest.h>

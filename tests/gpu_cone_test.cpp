@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU (fp32) vs C++ (double) for the exact cone clipping of kernels/cone.h
 // (clip_segment_to_cone_cs and the cos-only clip_segment_to_cone), 1.2e5 random segments.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The headless Vulkan device and the compute helpers: device choice, validation policy (the
 // messenger really records messages), error results, buffer and image round trips.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU (fp32) vs C++ (double) for the directional in-scatter of kernels/transmittance.h, over
 // optical depths 1e-4 … 1e2 and light-path optical depths 0 … 1e2, 1.2e5 random inputs.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU vs C++ for the point-light table of any attenuation model (media/light_table.h,
 // kernels/light_table_lookup.h): the table packed as fp32 (PointLightTable::pack_gpu) in a storage
 // buffer, the GLSL light_table_segment (tests/gpu/light_table.comp) against the double

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU (SPIR-V, fp32) vs C++ (double) for every phase function and sampling kernel of
 // kernels/phase.h and kernels/phase_sampling.h, over 1.2e5 random inputs each.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU vs C++ for the point-light in-scatter through the medium-only table (media/point_lut.h,
 // kernels/point_inscatter.h): the table uploaded as a sampler2DArray, the GLSL
 // medium_inscatter_point (tests/gpu/medium_lut.glsl) with hardware and with manual bilinear

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU vs C++ for the spotlight custom falloff ((cos φ − cos θ_o)/(1 − cos θ_o))^N: the GLSL of
 // tests/gpu/spot.comp runs kernels/spot_inscatter.h (Gauss–Legendre in s, nodes from the host) over
 // ≥ 1e5 random spotlights and rays, against media::inscatter_spot_custom_clipped in double on the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Hostile input to every parser of outside data, and the regression tests for what the
 // fuzzers (tests/fuzz/) and the reliability review found.  Each parser must reject bad input with
 // its documented error — media::Result for files and CSV, media::ValidationError for medium JSON,

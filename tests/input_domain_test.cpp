@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Inputs at the edges of their domains: overflow-free normalisation, results that would not be
 // finite refused naming the input, the unit-free clamp of the ray–light distance, media without
 // phase terms, attenuations that validate, and the spot falloff conventions of other renderers.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The file layer of src/io on what sits at a path: symbolic links, FIFOs and device nodes at an
 // output path, 250-byte file names, a full device, stale temporaries of killed writers, unbounded
 // inputs (/dev/zero, a huge sparse file), and output sets (a render's folder) written as one unit.

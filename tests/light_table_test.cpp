@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The per-light point-light table (media/light_table.h) against adaptive Gauss–Kronrod in double,
 // the attenuation models (media/attenuation.h), the h clamp, the 1/r² closed form and validation.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One default table size everywhere: the size polyvol-bake bakes, the size polyvol-shadergen's
 // header declares, and the sizes polyvol-render and polyvol-preview build are all
 // media/lut_defaults.h's (and LutOptions'), so a header generated with the defaults matches a

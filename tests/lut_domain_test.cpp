@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The point-light table over the whole documented phase domain: |g| up to 0.9999 for every phase
 // function with a g (HG, summed HG, Cornette–Shanks, Draine, tabulated), and the fixed shapes,
 // each table checked against the adaptive-quadrature reference in double

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The medium-only table's entry points against hostile input and its builder against failure:
 // non-finite and extreme coordinates through sample / lookup / inscatter_point / inscatter_spot
 // (refused or clamped, never read out of bounds, never NaN out), distances far beyond √DBL_MAX

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Medium JSON: exact round trips, strict validation with JSON paths, atomic files.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Medium construction and validation, presets, the artist mapping.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Arbitrary-precision Lorenz–Mie reference for the C++ series (include/media/mie.h).
 
 Computes Q_ext, Q_sca, Q_abs, Q_back and g of a homogeneous sphere with mpmath, independently of

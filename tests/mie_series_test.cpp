@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Lorenz–Mie series (include/media/mie.h) against an arbitrary-precision computation of its
 // own (tests/mie_reference.py, mpmath; committed as tests/mie_reference_data.h and re-run live by
 // the ctest test mie_reference_live), and the index-matched limit m → 1 (Rayleigh–Gans).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Lorenz–Mie solver (include/media/mie.h): published values (docs/references.md), an independent
 // 40-digit evaluation, limits (Rayleigh, geometric optics, anomalous diffraction), energy and
 // optical-theorem identities, size distributions, polydisperse averages, RGB reduction, errors.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Phase functions: normalisation, mean cosine, identities, published values (docs/references.md).
 #include <gtest/gtest.h>
 

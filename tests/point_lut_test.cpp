@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The medium-only point-light table: maps, sampler convention, edge limits, and the error model
 // of the point-light in-scatter against adaptive quadrature in double.
 #include <gtest/gtest.h>

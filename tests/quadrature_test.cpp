@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tests for media/quadrature.h against independent references: exact moments, closed forms, the
 // Newton–Cotes facts of docs/references.md and the a-priori error formulas.
 //

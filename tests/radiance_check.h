@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The radiance check of every image a render or Vulkan test reads back (render_fixture.h's
 // CheckedRenderer, vulkan_caller.h's accumulation reads): each colour value finite and ≥ 0,
 // exactly — the library clamps the accumulation where it becomes final, and scene colours and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The view-adaptive light-volume mesh (RenderSettings::adaptive_mesh_pixels,
 // media/kernels/adaptive_mesh.h):
 //   - the tile triangulation (its CPU mirror, volume_mesh_adaptive_indices, built from the same

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Attenuation models other than inverse-square through the Vulkan renderer (the
 // attenuation models through the flexible table), against the CPU reference at 128 × 72 with the
 // bars of render_gpu_test.cpp (PSNR ≥ 40 dB, relative RMSE ≤ 1 %, nothing above the unshadowed

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-render --bench at a small size: the JSON has every field, every number is
 // finite; the equal-error search brackets its target (on a synthetic error curve and on the real
 // ray-marching baseline against the CPU reference); the multi-light path renders k² narrow

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cascaded shadow maps for directional lights (media::vk::ShadowMapKind::cascaded,
 // scenes.h cascade_projection) against the CPU reference, which reads back the very same cascade
 // maps and selects the cascade per ray point by the same view-depth slices.  Bars as in the other

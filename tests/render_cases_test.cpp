@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Hard cases of the light-volume accounting against the CPU reference (bars as in
 // render_gpu_test.cpp: PSNR ≥ 40 dB, relative RMSE ≤ 1 %, validation silent): the camera inside
 // a spot cone and inside an omni light's volume, looking straight into the sun and at a light

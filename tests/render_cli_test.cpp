@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-render end to end: a good run writes every file with a complete report; bad inputs
 // exit non-zero with exactly one line on stderr, nothing on stdout and no file in --out.
 #include <gtest/gtest.h>

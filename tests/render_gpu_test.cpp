@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Vulkan in-scatter (polygonal light volumes, VolumetricContext) against the CPU reference
 // for every demo scene and light type, on the very same read-back shadow maps and scene depth.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pre-filtered shadow map for dense occluders (VolumeDesc::prefilter; media/
 // shadow_prefilter.h, kernels/shadow_prefilter.h):
 //   1. the C++ filter (separable) against a brute-force 2D window max/min, exactly, on random

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The demo scenes, the CPU reference's lit-interval search and the image metrics (no GPU).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Phase-function importance sampling: inverse-CDF consistency, sample == pdf, chi-square.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // media::shadergen and polyvol-shadergen: the generated GLSL compiles (glslc + spirv-val, no
 // include extension) for every preset and for media that exercise every branch of the generator;
 // its constants parse back to exactly float(value); the embedded kernels are the files on disk;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Spotlights: the three falloff modes against adaptive quadrature in double.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Default-size (2048 × 512) medium tables shared by the precision tests.
 //
 // Baking one costs ~7 s per phase term on two cores, ~11 s for a two-term spotlight table

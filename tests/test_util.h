@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared helpers for the GoogleTest suites: reference integrals over the sphere, seeded RNG,
 // relative-error comparisons.
 #ifndef POLYVOL_TESTS_TEST_UTIL_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // media/version.h against the CMake project version it is generated from (the build passes
 // project(polyvol VERSION …) as POLYVOL_PROJECT_VERSION) and against CITATION.cff's version.
 #include <gtest/gtest.h>

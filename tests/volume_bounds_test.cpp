@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // media/vulkan/volume_bounds.h: the screen rectangle render_volume scissors each light volume to.
 // It must CONTAIN every pixel any point of the light's frustum box projects to (else the scissor
 // would cut lit pixels), be the full screen when the box reaches the eye plane, and be no larger

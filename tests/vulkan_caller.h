@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The test callers of the volume renderer (tests/vulkan_*_test.cpp): an instance with the
 // validation layer and a messenger collecting every warning/error, and a device created by the
 // "engine" with exactly the features media::vk::ContextCreateInfo asks for — the library runs on a

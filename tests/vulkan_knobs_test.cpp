@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The quality knobs of the volume renderer (media/vulkan/volumetric.h RenderSettings): internal
 // resolution + depth downsampling + upsampling, internal MSAA, the temporal filter, coarse
 // meshes and the presets, each against the full-resolution, 1×, no-temporal, exact-mesh image of

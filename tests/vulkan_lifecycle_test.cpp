@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Resource hygiene of the Vulkan layer: creating and destroying a VolumetricContext (with
 // an uploaded medium) 100 times on one device leaks nothing; images created without the usage the
 // context needs are refused with an error naming the field, not recorded (WrongUsage… below).

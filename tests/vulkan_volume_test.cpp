@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // VolumetricContext on a caller-created device (lavapipe or a GPU) with validation on: analytic
 // scenes whose answer is known without a renderer (media/vulkan/volumetric.h).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Link setup of the GPU benchmarks (bench/gpu_*_bench.cpp; built only with POLYVOL_VULKAN).
 if(NOT TARGET gpu_kernels_bench)
   return()

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Doxygen INPUT_FILTER: polyvol's header comments are plain `//` comments (written to be read
 in the header; the same text is the API reference).  This turns them into Doxygen comments on
 the fly, without touching the headers:

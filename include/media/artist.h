@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The artist-facing medium: visibility, tint and albedo instead of coefficients, and back.
 //
 //   σ_t,c = (3.912 / V) · tint_c / lum(tint)      (Koschmieder: V is where contrast falls to 2 %;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Point-light attenuation models (the original GameWorks library's), validated: the C++ API over
 // kernels/attenuation.h.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Linear RGB triples.  Every coefficient in polyvol is per channel (docs/design.md §3).
 #ifndef MEDIA_COLOR_H
 #define MEDIA_COLOR_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The measured error model of a point-light table: how far inscatter_point (two lookups per
 // channel, media/point_lut.h) strays from the adaptive-quadrature reference
 // compute_point_inscatter_reference for the table's own medium.  polyvol-bake stores the result

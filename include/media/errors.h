@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol's error policy, written once (docs/style.md practice 7).
 //
 //  1. Contract violations inside kernels and internal code: MEDIA_ASSERT (debug builds only;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fitting analytic phase functions to a tabulated phase curve: a mixture of K
 // Henyey–Greenstein lobes, or the HG + Draine family of Jendersie & d'Eon 2023, by nonlinear least
 // squares (Ceres, autodiff through the same kernels as rendering: media/kernels/phase.h).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU structs, one declaration for C++ and GLSL (docs/design.md §5, docs/style.md practice 6).
 //
 // The same text compiles as C++ (namespace media::gpu, glm members, static_assert'ed layout) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // IEEE 754 binary16 conversion (round to nearest even), for fp16 tables: the CPU copy of a table
 // stored in half precision holds exactly the values a GPU R16F/R16G16B16A16F texture holds.
 #ifndef MEDIA_HALF_H

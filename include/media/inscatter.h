@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Single-scattering integrals over a Medium, per colour channel (C++ API over the kernels).
 #ifndef MEDIA_INSCATTER_H
 #define MEDIA_INSCATTER_H

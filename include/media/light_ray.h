@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The ray and light-distance checks shared by the point and spot entry points (media/point_lut.h,
 // media/spot.h, media/light_table.h).
 #ifndef MEDIA_LIGHT_RAY_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Point-light in-scatter with any attenuation model: the per-light table ("flexible path",
 // docs/design.md §4.3) and its adaptive-quadrature reference.
 //

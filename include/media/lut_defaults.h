@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The default size of the medium-only point/spot-light table (media/point_lut.h): the one source
 // of truth for LutOptions, media::shadergen::LutInfo, polyvol-bake, polyvol-shadergen,
 // polyvol-render, polyvol-preview and Python's polyvol.lut.DEFAULT_SIZE, so that a shader

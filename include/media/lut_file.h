@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The medium LUT file format: a MediumLut (media/point_lut.h) with its medium and its measured
 // error bound in one OpenEXR file, so a baked table reloads bit-exactly on the CPU and uploads to
 // the GPU without conversion.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Umbrella header: the polyvol core (no Vulkan, Ceres or I/O-library includes).
 #ifndef MEDIA_MEDIA_H
 #define MEDIA_MEDIA_H

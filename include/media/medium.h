@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A homogeneous participating medium: a list of phase terms plus absorption (docs/design.md §3).
 //
 //   σ_s,c = Σ_i σ_s,i,c,   σ_t,c = σ_s,c + σ_a,c,   p_c(μ) = Σ_i σ_s,i,c p_i(μ) / σ_s,c.

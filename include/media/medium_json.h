@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Medium ⇄ JSON.  Schema (version 1), strictly validated — unknown keys, wrong types, missing
 // fields and invalid values are errors naming the JSON path:
 //

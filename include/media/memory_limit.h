@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The memory cap of the table builders (MediumLut::build, PointLightTable): a table whose storage
 // would exceed half the machine's physical memory is refused before anything is allocated or
 // computed, with the estimate in the one-line message.  (Half: the table is copied at least once on

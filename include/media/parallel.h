@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Long computations: cooperative cancellation, and the thread pool of the table builders.
 //
 // Cancellation.  The caller owns a media::Cancel and may request() it from any thread (a signal

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Phase functions as values: the C++ API over kernels/phase.h.
 //
 // A PhaseFunction is a shape (type + parameters); a PhaseTerm adds its per-channel scattering

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Phase-curve CSV text → media::PhaseCurve (the input format of polyvol-fit --csv).
 //
 // Format: a header line "theta_deg,value" or "mu,value", then one "x,value" pair per line.

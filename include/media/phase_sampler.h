@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Importance sampling for every phase type.
 //
 // Closed-form inverse CDFs (kernels/phase_sampling.h) for isotropic, Rayleigh, HG, Mie-Hazy and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The medium-only point/spot-light table (docs/design.md §4.3, §4.6) and the point-light in-scatter
 // from two lookups per channel.  Math and parameterisation: kernels/point_light.h.
 //

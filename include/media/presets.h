@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Media with physical provenance.  Coefficients are per metre scaled by `length_unit_m` (the
 // length of one world unit in metres), so presets drop into scenes of any unit.
 #ifndef MEDIA_PRESETS_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reference quadrature in double (docs/design.md §4.5) and composite Newton–Cotes rules used by the
 // spotlight's custom falloff (docs/design.md §4.4).
 //

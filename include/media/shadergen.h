@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GLSL code generation for a medium: one self-contained GLSL header per media::Medium.
 //
 // The header holds, in this order (docs/shadergen.md has an example and the binding layout):

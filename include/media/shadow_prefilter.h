@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shadow-map pre-filter for dense occluders: its parameters, validation, a parser
 // for tools ("none", "max:2", "min:1") and the CPU filter of stored depths.  The per-texel rule is
 // kernels/shadow_prefilter.h (shared with the GPU pass); this header only loops over texels.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Spotlights (docs/design.md §4.4): a point light restricted to a cone, with three falloff modes.
 //
 // The segment [t_a, t_b] is first clipped exactly to the forward cone (kernels/cone.h).  On the

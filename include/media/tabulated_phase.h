@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A phase function given as values on a μ grid (measured or computed curves).
 //
 // The function is the piecewise-linear interpolant of (μ_j, p_j) on a strictly increasing grid

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """polyvol — physically based single scattering in homogeneous media (Python bindings).
 
 Everything is vectorised over numpy arrays with numpy broadcasting; results are float64.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """In-scatter integrals over a Medium: directional (closed form), point and spot lights
 (medium-only table or adaptive reference quadrature).  Broadcasting happens here; the C++ batch
 functions in polyvol._polyvol do the per-ray work with the GIL released."""

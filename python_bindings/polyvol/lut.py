@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The medium-only point/spot-light table (media/point_lut.h) and its OpenEXR file format
 (media/lut_file.h).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Lorenz–Mie scattering by homogeneous spheres, size distributions, polydisperse media and their
 RGB reduction, and the refractive index of water (include/media/mie.h documents conventions,
 numerics and validity).

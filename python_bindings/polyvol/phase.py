@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Phase functions p(μ) [1/sr], their samplers and pdfs (include/media/kernels/phase.h,
 phase_sampling.h, media/phase_sampler.h).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Figures with matplotlib (Agg backend unless one is already chosen): phase functions in log and
 polar form, fit-vs-data, LUT images.  Every function takes an optional ``ax`` and returns the
 Axes it drew into; :func:`save` writes a figure to PNG."""

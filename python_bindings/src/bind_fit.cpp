@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol.fit: phase-function fitting (include/media/fit.h), present when polyvol::fit (Ceres) is
 // built; otherwise polyvol.fit.available is False and fit_phase raises NotImplementedError.
 #include "common.h"

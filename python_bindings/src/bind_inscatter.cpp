@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Flat batch entry points behind polyvol.inscatter_directional / inscatter_point / inscatter_spot
 // (the Python layer broadcasts the arguments and reshapes the (N, 3) results).
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol.lut: media::MediumLut (point_lut.h), its file format (media/lut_file.h) and error model.
 #include <cstring>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol.PhaseTerm, polyvol.Medium and the presets (media/phase.h, medium.h, presets.h,
 // medium_json.h).
 #include <sstream>

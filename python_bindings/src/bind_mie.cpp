@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol.mie: the Lorenz–Mie solver, size distributions, polydisperse and RGB media, water index
 // (include/media/mie.h).  Refractive indices are passed as n, k (m = n − i k, k ≥ 0 absorbing).
 #include <complex>

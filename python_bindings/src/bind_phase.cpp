@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol.phase: the phase kernels of include/media/kernels/phase.h and phase_sampling.h,
 // vectorised with py::vectorize (numpy broadcasting, float64 results), and media::PhaseSampler.
 #include <cmath>

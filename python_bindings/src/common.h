@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared helpers of the polyvol extension module: array conversion, Rgb ⇄ numpy, error mapping.
 //
 // Conventions of the bindings (python_bindings/README.md):

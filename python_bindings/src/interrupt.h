@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Long calls that answer Ctrl-C: the work runs on a worker thread with the GIL released while the
 // calling (Python) thread waits for it, checking every 20 ms for signals (PyErr_CheckSignals, which
 // runs Python's handlers: the default SIGINT handler raises KeyboardInterrupt).  When a handler

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol._polyvol: the compiled half of `import polyvol` (the Python package wraps it).
 #include <memory>
 #include <string_view>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Phase-function fitting with Ceres (media/fit.h).  One cost function carries all N residuals
 //   r_j = sqrt(w_j) (log p_fit(μ_j) − log p_data(μ_j)),
 // with w_j the trapezoid weights in μ scaled to mean 1 (so a residual reads as a log error and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-fit: fit a mixture of Henyey–Greenstein lobes (or HG + Draine) to a phase curve and write
 // it as a polyvol medium.  The curve comes from a CSV file (theta_deg,value or mu,value; any
 // normalisation) or from Lorenz–Mie theory for water droplets at 550 nm (media/mie.h).

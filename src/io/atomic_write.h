@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The file layer of every polyvol reader and writer: whole-or-nothing writes, bounded reads, and
 // what an output path really names.
 //

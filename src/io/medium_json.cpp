@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Medium ⇄ JSON with strict validation (schema in include/media/medium_json.h).
 #include "media/medium_json.h"
 

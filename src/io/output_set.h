@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A set of files that appears in its folder as one unit (polyvol-render's images and
 // report.json): all of them from one run, or none, and never a folder left empty by a failure.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Phase-curve CSV parser (format in include/media/phase_curve_csv.h).  Moved out of polyvol-fit so
 // that it can be fuzzed (tests/fuzz/fuzz_phase_curve_csv.cpp) and tested without Ceres.
 #include "media/phase_curve_csv.h"

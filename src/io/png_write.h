@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // 8-bit sRGB PNG output (libpng): encoded in memory, then written by write_file_atomic
 // (atomic_write.h: whole or not at all, links followed, devices written through).  libpng prints
 // nothing: its error text becomes the Error's message.

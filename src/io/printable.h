@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // User text quoted in a message (a file name, a JSON key, a flag's value), shown as given: its
 // control characters escaped as C writes them (\n, \r, \t, \xHH), so that a newline in it cannot
 // split a one-line message.  Shared by the readers' messages and the CLIs' (tools/cli_parse.h).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # polyvol::mie — Lorenz–Mie solver for homogeneous spheres, size-distribution averages, RGB
 # reduction and the water refractive index.  Standard library only.
 add_library(polyvol_mie

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Lorenz–Mie series for a homogeneous sphere: coefficients, efficiencies, amplitudes.
 // Derivation, conventions and the numerical choices are documented in include/media/mie.h.
 #include "media/mie.h"

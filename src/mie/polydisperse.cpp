@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Size-distribution averages of the Mie quantities at one wavelength, and their reduction to RGB.
 #include <cmath>
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Number size distributions (log-normal, Hansen & Travis gamma) and the radius quadrature that
 // integrates Mie cross sections over them.  The rules and their error are stated in mie.h.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Complex refractive index of liquid water in the near UV, visible and near IR (see mie.h).
 #include <array>
 #include <cmath>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # polyvol_render_lib — demo scenes, the Vulkan scene renderer (shadow maps, lit scene, the volume
 # layer, the ray-marching baseline), the CPU reference renderer, metrics and image output; and
 # the polyvol-render CLI.  Not installed: a tool and test library.

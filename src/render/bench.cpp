@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-render --bench (see bench.h).
 #include "bench.h"
 

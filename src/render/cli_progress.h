@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-render's progress on stderr: the current stage and, where it is known, its percent,
 // rewritten in place on one line — only when stderr is a terminal (a log or a pipe gets nothing
 // but the final summary line).  Header-only; used by render_main.cpp.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Linear RGB float images and their output: the tonemap for PNG previews, OpenEXR for the
 // linear data (src/render/image.cpp).
 #ifndef POLYVOL_SRC_RENDER_IMAGE_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Image error metrics against a reference, over all pixels and all three channels:
 //   relative RMSE = ‖a − r‖₂ / ‖r‖₂        (dimensionless; 0.01 = 1 %),
 //   PSNR = 10 log10(peak² / MSE),  MSE = ‖a − r‖₂² / (3 W H),  peak = max over the REFERENCE

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CPU reference renderer (method in reference.h).
 #include "reference.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CPU reference renderer: the single-scattering in-scatter of one light in a homogeneous
 // medium, integrated per pixel in double from the very same shadow map(s) and scene depth that
 // the GPU rendered (read back), so the only differences left against the Vulkan images are the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared set-up of the render tests (tests/render_*_test.cpp): one validated HeadlessDevice, one
 // medium table (cached on disk between the per-test processes) and one SceneRenderer per
 // process, the GPU-vs-reference comparison, and the radiance check every rendered frame passes

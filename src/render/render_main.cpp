@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-render: renders a demo scene with the Vulkan volume layer on a headless device and
 // writes the no-scatter, in-scatter and composite images (tonemapped PNG + linear OpenEXR) and a
 // JSON report with per-pass GPU times; optionally the CPU reference (PSNR / relative RMSE) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // See scene_pipelines.h.
 #include "scene_pipelines.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scene renderer's pipelines, made once per renderer (see scene_renderer.h): the sampler, the
 // shadow and scene pipeline layouts, the shadow and scene pipelines of each depth convention, the
 // read-back and ray-marching compute passes.

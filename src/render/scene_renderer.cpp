@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Vulkan scene renderer (see scene_renderer.h).  Plain Vulkan 1.3 (dynamic rendering,
 // synchronization2); buffers and compute pipelines from src/vulkan/compute.h, the rest from vk_util.h.
 #include "scene_renderer.h"

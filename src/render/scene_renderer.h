@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Vulkan scene renderer of polyvol-render and the render tests: on a
 // HeadlessDevice it renders, in one command buffer,
 //   1. the light's shadow map(s): depth-only, D32_SFLOAT, sampled (1 face, or the 6 layers of a

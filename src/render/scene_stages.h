@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scene renderer's recorded stages (SceneRenderer::render): the shadow maps, the lit scene and
 // its read-back, over one FrameRecord of the frame's targets, pipelines and buffers.
 #ifndef POLYVOL_RENDER_SCENE_STAGES_H

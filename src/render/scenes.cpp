@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The three demo scenes (see scenes.h).  All geometry is procedural and deterministic.
 #include "scenes.h"
 

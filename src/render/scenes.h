@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Procedural demo scenes for polyvol-render: triangle meshes with a diffuse albedo per
 // vertex, a camera and one default light per light type, in the spirit of the GDC 2016 GameWorks
 // Volumetric Lighting talk (Fallout 4): light shafts through a hole in a roof, a fire-escape

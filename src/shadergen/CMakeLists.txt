@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # media::shadergen — GLSL headers for a medium: the kernels (embedded at build time from
 # include/media/kernels/, byte for byte), its constants, generated medium functions and the table
 # binding — and the polyvol-shadergen CLI.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Embeds every header of include/media/kernels/ into a C++ source as raw string literals, so that
 # media::shadergen emits the kernels byte for byte as they are on disk.  Run at build time:
 #   cmake -DKERNEL_DIR=<include/media/kernels> -DOUTPUT=<file.cpp> -P embed_kernels.cmake

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The kernel headers embedded at build time (embed_kernels.cmake generates the definitions).
 #ifndef POLYVOL_SRC_SHADERGEN_EMBEDDED_KERNELS_H
 #define POLYVOL_SRC_SHADERGEN_EMBEDDED_KERNELS_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // media::shadergen: the GLSL header of a medium (include/media/shadergen.h describes its parts).
 #include "media/shadergen.h"
 

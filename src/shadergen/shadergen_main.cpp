@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-shadergen: write the self-contained GLSL header of a medium (media/shadergen.h): the
 // kernels, the medium's constants, its generated functions and the point/spot table binding.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_executable(polyvol-media media_main.cpp)
 target_link_libraries(polyvol-media PRIVATE polyvol::media polyvol::io polyvol_cli polyvol_warnings)
 find_package(PNG REQUIRED)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // media::cli::App over CLI11 (cli_app.h): the only translation unit that includes CLI/CLI.hpp.
 #include "cli_app.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The command-line front end of the polyvol CLIs (polyvol-media, -preview, -bake, -fit,
 // -shadergen, -render): declared options bound to variables, --help, and usage errors returned
 // (never printed or exited on) so that each tool prints its own one-line message.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What every polyvol CLI main shares: the one-line failure report ("<tool>: <message>" on stderr,
 // a non-zero exit code) and --medium resolution (a preset name or a medium JSON file).
 #ifndef POLYVOL_SRC_TOOLS_CLI_COMMON_H

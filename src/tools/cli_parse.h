@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Value parsers shared by the polyvol CLIs for option values CLI11 cannot check by itself (e.g.
 // polyvol-bake --size NXxNZ).  Pure functions of the text: no I/O, no exceptions; an invalid value
 // gives an Error{parse, message} whose message quotes the text and says what is expected (the CLI

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-media: inspect media — the preset table, or one medium (preset or JSON file), with its
 // coefficients and the closed-form directional in-scatter at a few phase angles.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol-preview: a CPU preview of single scattering in a medium — a point light and a
 // spotlight in front of a dark backdrop, every pixel's in-scatter from the medium-only table
 // (two lookups per channel) plus the closed-form directional term of a dim sun — written as an

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # polyvol::vk_headless — headless Vulkan device and RAII compute helpers for tests, benchmarks
 # and tools (not exported or installed: an engine brings its own device).
 find_package(Vulkan REQUIRED)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // RAII compute helpers (see compute.h).
 #include "compute.h"
 

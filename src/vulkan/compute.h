@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Small RAII helpers for compute work on a HeadlessDevice: what the GPU-vs-CPU tests, the GPU
 // benchmarks and tools need, nothing an engine would use (engines record into their own command
 // buffers through include/media/vulkan/).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Headless Vulkan 1.3 instance + device (see headless.h).
 #include "headless.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Headless Vulkan device for tests, benchmarks and tools (not part of the engine-facing API:
 // an engine brings its own device; see include/media/vulkan/).
 //

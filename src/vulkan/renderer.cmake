@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # polyvol::vulkan — the volume renderer: polygonal light volumes recorded into the
 # caller's command buffers (include/media/vulkan/volumetric.h).  Included from
 # src/vulkan/CMakeLists.txt (which found Vulkan and included cmake/EmbedSpirv.cmake).

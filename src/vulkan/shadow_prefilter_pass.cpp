@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // See shadow_prefilter_pass.h.
 #include "shadow_prefilter_pass.h"
 

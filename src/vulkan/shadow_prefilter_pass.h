@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shadow-map pre-filter pass of render_volume (VolumeDesc::prefilter; the rule is
 // kernels/shadow_prefilter.h): two compute dispatches, along x from the caller's map into a
 // temporary, then along y into a context-owned R32_SFLOAT image that the vertices pass samples

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shared Vulkan toolkit (see vk_util.h).
 #include "vk_util.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Vulkan toolkit shared by the volume renderer (polyvol::vulkan), the headless compute
 // helpers (compute.h), the scene renderer and the tests: one home for what each of them used to
 // write for itself.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Light-volume mesh topology (see volume_mesh.h).
 #include "volume_mesh.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Index buffer of one shadow face's light-volume mesh (kernels/shadow_volume.h): the displaced
 // grid of (n_x + 2) × (n_y + 2) vertices (texel centres + frustum edges), four side walls down to
 // the near plane, and the near cap — a closed, consistently oriented (outward normals in the

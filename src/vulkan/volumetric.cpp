@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // VolumetricContext: the frame — begin_accumulation and render_volume — over the state of
 // volumetric_impl.h (media/vulkan/volumetric.h).
 #include "volumetric_impl.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // VolumetricContext's private state (media/vulkan/volumetric.h), shared by the files that
 // implement it: volumetric.cpp (the frame: begin_accumulation, render_volume),
 // volumetric_setup.cpp (creation: the pipelines by kind, the targets, the adaptive mesh's passes),

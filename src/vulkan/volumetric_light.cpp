@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // render_volume's light checks and light-block packing (see volumetric_impl.h): what a light, its
 // shadow map and its volume description become before anything is recorded.
 #include "volumetric_impl.h"

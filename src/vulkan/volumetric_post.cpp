@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // VolumetricContext attachments and post pass: rendering scopes, the stencil resolve, the
 // accumulation clamp, end_accumulation (MSAA resolve, upsample, temporal) and apply_lighting
 // (see volumetric_impl.h).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // media::vk::quality_preset (media/vulkan/volumetric.h): named RenderSettings.
 #include <string>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // VolumetricContext uploads and per-frame allocation: media, light tables, index meshes, descriptor
 // sets, the vertex arena (see volumetric_impl.h).
 #include "volumetric_impl.h"

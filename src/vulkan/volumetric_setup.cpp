@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // VolumetricContext creation: the pipelines by kind, the targets, the quality knobs' passes and the
 // adaptive mesh's passes (see volumetric_impl.h).
 #include "volumetric_impl.h"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Link setup for the reliability tests: tests/hostile_input_test.cpp (every parser of
 # outside data, and the regressions found by fuzzing and review), tests/cli_errors_test.cpp (every
 # CLI on hostile input: the executables come in as compile definitions and are built first) and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Link setup for the render tests (tests/render_*_test.cpp, built only with POLYVOL_VULKAN): the
 # scene renderer, the CPU reference and the polyvol-render CLI (src/render).
 if(TARGET polyvol_render_lib)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Link setup for the volume renderer's library tests (tests/vulkan_volume_test.cpp): they create
 # their own instance/device (validation on): polyvol::vulkan, and polyvol::vk_headless only for
 # keep_vulkan_libraries_resident (LSan in the sanitizer tree).

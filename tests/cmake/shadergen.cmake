@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Link setup for tests/shadergen_test.cpp (area: media::shadergen).  The test compiles the
 # generated GLSL with glslc and validates the SPIR-V with spirv-val, compares the embedded kernels
 # with include/media/kernels/ and runs the polyvol-shadergen CLI when it is built.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Link setup of the GPU-vs-CPU tests (tests/gpu_*_test.cpp; built only with POLYVOL_VULKAN).
 # Each test gets polyvol::vk_headless, tests/gpu/ (gpu_test_util.h) on its include path, and its
 # compute shaders from tests/gpu/ embedded as SPIR-V (cmake/EmbedSpirv.cmake).

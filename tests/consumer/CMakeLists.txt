@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A downstream project built against an installed polyvol: find_package(polyvol COMPONENTS <c>)
 # for one component, whose tiny program is <c>.cpp (run_consumer_test.cmake drives it).
 cmake_minimum_required(VERSION 3.22)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol::io from an installed polyvol: a medium to JSON and back.
 #include <media/media.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol::lut from an installed polyvol: the LUT file loader refuses bytes that are not a LUT.
 #include <media/lut_file.h>
 

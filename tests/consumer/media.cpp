@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol::media (header-only core) from an installed polyvol: a closed-form in-scatter integral.
 #include <media/media.h>
 #include <media/version.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol::mie from an installed polyvol: a water droplet's efficiencies.
 #include <media/mie.h>
 

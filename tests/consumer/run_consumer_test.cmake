@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # One component consumed from the installed prefix (install_polyvol.cmake), twice:
 #   1. CMake: find_package(polyvol COMPONENTS ${COMPONENT}) with every package the component must
 #      not need disabled (CMAKE_DISABLE_FIND_PACKAGE_<Pkg>), then build and run <component>.cpp;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol::shadergen from an installed polyvol: GLSL for a preset medium.
 #include <media/presets.h>
 #include <media/shadergen.h>

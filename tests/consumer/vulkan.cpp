@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol::vulkan from an installed polyvol: a quality preset (no device needed to link or run).
 #include <media/vulkan/volumetric.h>
 

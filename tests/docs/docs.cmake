@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Every code block of README.md, docs/**/*.md and python_bindings/README.md is compiled, and run
 # where it can run (tests/docs/README.md has the conventions).  tests/docs/snippets.py writes one
 # translation unit per harness kind; the build compiles it at -O0 (a docs typo fails the build,

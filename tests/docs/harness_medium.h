@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Harness of the fragments marked <!-- harness: medium -->: code that works on a medium and its
 // table.  It is given
 //   const media::Medium& fog        the fog preset

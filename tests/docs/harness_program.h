@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Harness of the complete programs in the Markdown files (a ```cpp block with int main() and no
 // harness comment): each block's main() becomes snippet_N::run(), and this main runs them all in
 // turn, failing with the first that returns non-zero or throws.

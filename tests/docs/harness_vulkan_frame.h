@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Harness of the fragments marked <!-- harness: vulkan_frame -->: one frame of the Vulkan layer
 // as an engine records it.  It is given what an engine has at that point:
 //   VkPhysicalDevice pd; VkDevice device; uint32_t family; VkQueue queue;  your device and queue

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Extracts the code blocks of README.md, docs/**/*.md and python_bindings/README.md so that the
 tests compile and run them (tests/docs/README.md describes the conventions).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # examples_build_and_run: installs the built polyvol into a fresh prefix, configures and builds
 # examples/ against it as an engine would (find_package only; -O0, a small table), and runs each
 # example.  The Vulkan example must exit 0 (every call succeeded, no validation message, a finite

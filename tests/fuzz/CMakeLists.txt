@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer targets, one per parser of outside data.  Built only with -DPOLYVOL_FUZZ=ON
 # and clang; meant for a tree that also sets -DPOLYVOL_SANITIZE=address,undefined (scripts/fuzz.sh
 # configures exactly that).  cmake/Sanitizers.cmake adds -fsanitize=fuzzer-no-link to every target

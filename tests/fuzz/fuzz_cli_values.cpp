@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: the CLI value parsers (src/tools/cli_parse.h) on arbitrary text.
 // Contract checked: never crashes; an accepted size has both sides in range and is exactly the
 // canonical "NXxNZ" spelling or that spelling with leading zeros; a rejection's message quotes

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: the LUT file loader (media/lut_file.h) on arbitrary bytes.
 // Contract checked: load_lut_from_memory never crashes, hangs, leaks or throws, and whatever it
 // accepts is a consistent table (sizes within the documented limits, finite texels, one channel

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: the medium JSON reader (include/media/medium_json.h) on arbitrary text.
 // Contract checked: medium_from_json either returns a Medium or throws media::ValidationError
 // (any other exception escapes and fails the run); an accepted medium writes back to JSON that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: the phase-curve CSV parser (include/media/phase_curve_csv.h) on arbitrary text.
 // Contract checked: never throws or crashes; an accepted curve has equal-sized columns of ≥ 8
 // finite samples, values ≥ 0, μ in [−1, 1] for theta input and non-decreasing μ; a rejection is a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #version 450
 // Proves that every header in include/media/kernels is valid GLSL: the same source the C++ tests
 // check.  Each kernel is called once so that glslc type-checks its body.

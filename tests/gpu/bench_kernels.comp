@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #version 450
 // Kernels timed by bench/gpu_kernels_bench.cpp: one evaluation per invocation.
 #extension GL_GOOGLE_include_directive : require

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #version 450
 // GPU side of tests/gpu_cone_test.cpp: kernels/cone.h clip_segment_to_cone(_cs) in fp32.
 #extension GL_GOOGLE_include_directive : require

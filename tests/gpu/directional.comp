@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #version 450
 // GPU side of tests/gpu_directional_test.cpp: the directional in-scatter kernels of
 // kernels/transmittance.h in fp32.

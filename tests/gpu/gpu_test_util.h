@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared setup of the GPU-vs-CPU tests (tests/gpu_*_test.cpp): one validated headless device per
 // test binary, helpers to run a compute shader over an input buffer, and the fp32 error model
 // constants the tolerances are derived from.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #version 450
 // GPU side of tests/gpu_light_table_test.cpp: the point-light table lookup of any attenuation
 // model (kernels/light_table_lookup.h, fp32) over segments (h, t0, t_begin, t_end).

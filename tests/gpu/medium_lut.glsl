@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GLSL helpers over media/gpu_structs.h for shaders that read the medium-only point/spot table:
 // the table lookup (hardware or manual bilinear), the σ_s-weighted channel sum, the medium hook
 // media_point_sigma_s_phase (kernels/point_inscatter.h) and the point-light in-scatter.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #version 450
 // GPU side of tests/gpu_phase_test.cpp: every phase function and sampling kernel of
 // include/media/kernels, evaluated in fp32 from the same headers the C++ test evaluates in double.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #version 450
 // GPU side of tests/gpu_point_test.cpp (and the point-LUT benchmark): the point-light in-scatter
 // through the medium-only table as a sampler2DArray.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #version 450
 // GPU side of tests/gpu_spot_test.cpp: the spotlight in-scatter with the custom falloff
 // ((cos φ − cos θ_o)/(1 − cos θ_o))^N over a segment already clipped to the cone (the clip is

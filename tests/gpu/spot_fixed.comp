@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #version 450
 // GPU side of tests/gpu_spot_test.cpp, fixed falloff: the three table tails G, G_sin, G_cos at
 // both ends of a segment already clipped to the cone (kernels/spot_inscatter.h

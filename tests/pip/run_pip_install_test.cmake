@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # python_pip_install: `pip install --no-build-isolation --no-deps --target <tmp> <checkout>` builds
 # the module through setup.py (its own CMake configure, python_bindings target only), offline
 # (PIP_NO_INDEX), into a temporary directory; then `import polyvol` from there alone

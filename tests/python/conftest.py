@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Shared fixtures and the independent numpy references of the polyvol binding tests.
 
 The references are written from the formulas (docs/design.md, the papers cited in the C++ headers),

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """NaN, ±inf, ±1e300 and ±1e-300 through every public entry point of the medium, phase and in-scatter
 API (the Python side of tests/entry_point_sweep_test.cpp): each call either raises a one-line
 ValidationError whose field names the argument, or returns finite values.  Plus the overflow cases

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """polyvol.fit: recovers known HG mixtures; evaluate vs numpy; errors."""
 
 import numpy as np

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """In-scatter integrals: directional closed form vs numpy, point/spot reference vs numpy
 quadrature, "lut" vs "reference", broadcasting and errors."""
 

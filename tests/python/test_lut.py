@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """polyvol.lut: table layout, texture() filtering vs a numpy bilinear sampler, files, errors."""
 
 import numpy as np

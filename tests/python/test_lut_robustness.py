@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """polyvol.lut and the table in-scatter against hostile input, failing callbacks and Ctrl-C.
 
 What could kill the interpreter (an out-of-bounds read, std::terminate) runs in a subprocess, so

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """polyvol.PhaseTerm / Medium / presets / JSON against numpy formulas and error behaviour."""
 
 import pickle

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """polyvol.mie against an independent numpy Bohren–Huffman (BHMIE) series, the Rayleigh limit,
 size-distribution closed forms and the water index."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """polyvol.phase against independent numpy formulas; normalisation, mean cosine, sampling,
 broadcasting and errors."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """polyvol.plot and the README figure script produce PNG files."""
 
 import os

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GLSL-only helpers over media/gpu_structs.h for shaders that read a medium (GpuMedium) and its
 // point/spot table (MediumLut::pack_rgba's layout as a sampler2DArray): the one GLSL definition
 // of the table fetch and of the σ_s-weighted sums, used by the renderer (src/vulkan/shaders) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // View-adaptive light-volume mesh (RenderSettings::adaptive_mesh_pixels): the tile levels, the
 // stitching rule and the triangulation of one grid cell, written once for the GPU passes
 // (src/vulkan/shaders/volume_adaptive_*.comp) and the CPU mirror (src/vulkan/volume_mesh.cpp,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every polyvol kernel, in dependency order.  Valid C++ and GLSL (include prelude.h semantics).
 #ifndef MEDIA_KERNELS_ALL_H
 #define MEDIA_KERNELS_ALL_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Point-light attenuation models of the original GameWorks library, A(r) [dimensionless].
 //
 // A point light of intensity I [power/sr] illuminates a point at distance r from it with I·A(r).

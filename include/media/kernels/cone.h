@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Spotlight cone: membership and exact clipping of a ray segment (docs/design.md §4.4).
 //
 // Cone: apex A, unit axis a, half-angle θ ∈ (0, π/2], c = cos θ, s = sin θ.  For a point x let

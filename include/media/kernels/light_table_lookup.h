@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The point-light table's lookup (media/light_table.h, the "flexible path" of docs/design.md §4.3):
 // one source for the C++ PointLightTable::lookup_segment (double) and the Vulkan renderer (GLSL,
 // fp32; src/vulkan/shaders/volume_light.glsl).  The table's build (the tails, λ and its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Phase functions p(μ) — values and pdfs (solid-angle measure).
 //
 // Convention (docs/design.md §3): μ = cos θ, θ between the direction the light travels at the

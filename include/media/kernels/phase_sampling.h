@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Importance sampling of phase functions by inverting their CDFs in μ.
 //
 // Each sample_* maps u ∈ [0, 1] to μ ∈ [-1, 1] with density 2π·p(μ) in μ (the azimuth is uniform

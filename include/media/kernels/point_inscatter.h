@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Point-light in-scatter from the medium-only tail table: the per-segment combination shared by
 // the C++ inscatter_point (media/point_lut.h) and shaders (docs/design.md §4.3; the table and its
 // maps are in kernels/point_light.h).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Point-light single scattering: geometry and the medium-only table parameterisation
 // (docs/design.md §4.3).
 //

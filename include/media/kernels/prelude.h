@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol kernel prelude: lets one source compile as C++ (float, double, ceres::Jet) and GLSL.
 //
 // Every file in include/media/kernels/ is written in the common subset of C++20 and GLSL 4.50

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Order-statistic pre-filter of a shadow face before its light volume is meshed (for dense
 // occluders), defined once for the GPU pass (src/vulkan/shaders/shadow_prefilter.comp) and the
 // CPU reference (media/shadow_prefilter.h, prefilter_shadow_depths).

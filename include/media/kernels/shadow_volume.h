@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The lit region of a shadow "face" (the polygonal light volume, docs/design.md §5), defined once
 // for the GPU mesh (src/vulkan/shaders/volume_mesh.glsl) and the CPU reference renderer.
 //

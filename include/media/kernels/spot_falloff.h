@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Spotlight angular falloff (docs/design.md §4.4), for φ the angle between the spot axis and the
 // direction from the light to the point, θ_o the cone half-angle:
 //   f(φ) = ((cos φ − cos θ_o)/(1 − cos θ_o))^N inside the cone (cos φ ≥ cos θ_o), 0 outside.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Spotlight in-scatter with an arbitrary falloff exponent (docs/design.md §4.4, "custom"): the
 // integrand in the variable where it is analytic in a strip of fixed width, and the interval.
 //

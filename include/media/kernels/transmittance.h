@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Transmittance and the closed-form directional (parallel-light) single-scattering integral.
 //
 // Homogeneous medium, per colour channel: extinction σ_t = σ_s + σ_a [1/length], eye at t = 0,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Light projections the volume renderer expects (glm only, no Vulkan): the six faces of an omni
 // light's cube shadow map, in Vulkan's cube-map convention, so a caller that renders face f with
 // cube_face_view_proj(f, …) into array layer f gets a cube map that samplerCube lookups and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Screen-space bounds of a light volume (glm only, no Vulkan): the pixels a shadow face's volume
 // mesh can cover on the viewer's screen.  render_volume scissors each light's mesh draw and its
 // full-screen stencil resolve to this rectangle, so a light costs what its volume covers instead

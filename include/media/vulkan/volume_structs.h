@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU-visible blocks of the volume renderer (media/vulkan/volumetric.h), one declaration for C++
 // and GLSL, following media/gpu_structs.h: every member is a vec4 / ivec4 / mat4 (16-byte
 // aligned), so std140 offsets equal the C++ layout of alignas(16) glm structs; static_asserts

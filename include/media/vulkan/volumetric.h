@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // polyvol's Vulkan layer: polygonal light volumes recorded into the caller's command buffers
 // (docs/design.md §5).  This is the only public header family that includes Vulkan.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The lit test of media/kernels/shadow_volume.h over the faces of `light` (a RenderLight block
 // named `light` and a sampler2DArray `shadow_faces` must be declared before including this).
 #include "media/kernels/shadow_volume.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Ray-marching baseline: N shadow-tested samples per pixel along the view ray to the
 // scene depth, midpoint rule t_k = (k + ½) Δt, Δt = t_scene/N.  Each sample's weight is the
 // single-scattering integrand of the same kernels the volume uses:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Copies a sampled RGBA image (texelFetch, level 0) into a storage buffer of vec4, row-major.
 #version 450
 layout(local_size_x = 8, local_size_y = 8) in;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU structs of the scene renderer (src/render), one declaration for C++ and GLSL in the style
 // of media/gpu_structs.h: every member a vec4/ivec4/mat4, so std140 = std430 = the C++ layout.
 #ifndef POLYVOL_RENDER_STRUCTS_H

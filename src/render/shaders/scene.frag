@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Diffuse shading from one light with the shadow-volume lit test (the same definition as the
 // light volume: media/kernels/shadow_volume.h), inverse-square + spot falloff + light-path
 // extinction for spot/omni, plus a small ambient term so shadowed surfaces read.

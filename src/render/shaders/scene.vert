@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The lit scene from the camera: world position, normal and albedo to the fragment shader.
 #version 450
 layout(location = 0) in vec3 position;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Depth-only shadow pass: one face (push constant: world → light clip).
 #version 450
 layout(location = 0) in vec3 position;

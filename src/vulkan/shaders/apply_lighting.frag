@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Compositing with dual-source blending: C = src0·1 + C_dst·src1, src0 = exposure·L_in,
 // src1 = T = e^{−σ_t s} per channel, s the eye–scene distance.
 #version 450

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // begin_accumulation: the caller's scene depth into the context's depth-stencil attachment.
 #version 450
 #extension GL_GOOGLE_include_directive : require

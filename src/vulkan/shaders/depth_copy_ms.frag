@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // begin_accumulation with internal MSAA: drawn once per sample k (the pipeline's static sample
 // mask 1 << k, push constant x = k); sample k takes the caller's full-res depth under its
 // position (standard 4× locations; 1× = the pixel centre) in the jittered low-res raster.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // begin_accumulation at an internal scale s > 1 (media/vulkan/volumetric.h, "Depth
 // downsampling"): the scene depth a low-res pixel is tested against, always one of the real
 // depths of its s × s block (never an average).  Non-finite depths propagate (the temporal

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One triangle covering the viewport (no vertex buffer).
 #version 450
 void main() {

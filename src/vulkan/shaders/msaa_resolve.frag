@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // end_accumulation with internal MSAA: the average of the accumulation's samples.
 #version 450
 #extension GL_GOOGLE_include_directive : require

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One 1D pass of the shadow-map pre-filter (kernels/shadow_prefilter.h): texel (x, y) of layer z
 // takes the order statistic of the window [i − r, i + r] (clamped) along one axis of the source;
 // render_volume runs it along x (caller's map → temporary) and then along y (temporary → the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Compile test: kernels/shadow_volume.h is valid GLSL (built by src/vulkan/renderer.cmake).
 #version 450
 #extension GL_GOOGLE_include_directive : require

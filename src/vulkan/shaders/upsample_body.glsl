@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // end_accumulation at an internal scale (media/vulkan/volumetric.h, RenderSettings): the
 // low-res (resolved) accumulation → the full-res accumulation image, by point, bilinear or
 // bilateral upsampling; with TEMPORAL also the full-res history (reprojected, neighbourhood-

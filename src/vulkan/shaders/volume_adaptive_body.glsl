@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The view-adaptive light-volume mesh (RenderSettings::adaptive_mesh_pixels; the rules are in
 // media/kernels/adaptive_mesh.h), three compute passes after volume_vertices_body.glsl has
 // written the full-resolution vertices of every face:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared by the volume renderer's shaders: descriptor set 0 (frame), the pixel ray, the scene
 // distance, and L_s(eye → t) per light type — a cumulative integral from the eye, so the
 // ± accounting of the volume faces is exact (media/vulkan/volumetric.h).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A light-volume fragment that passed the depth test: back faces add, front faces subtract
 // L_s(eye → t) at the point where the pixel-centre ray meets the fragment's triangle.
 // (Fragments behind the scene are counted in the stencil instead.)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // L_s(eye → t) for the light of set 1 (media/vulkan/volumetric.h): directional closed form,
 // omni via the medium-only table, spot via exact cone clipping + the table's G / G_sin / G_cos
 // layers.  Lights with an attenuation table (light.spot.y = 1: any attenuation model, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The light-volume mesh of one shadow face, drawn NON-indexed: draw vertex k is corner k % 3 of
 // triangle k / 3 of the index buffer (volume_mesh.h), read here as a storage buffer, and the
 // positions come from the vertex buffer the compute pass (volume_vertices_body.glsl) wrote; face

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stencil resolve: adds c·L_s(eye → scene) at the pixels whose stencil count is c
 // (VolumetricContext::Impl::resolve_stencil_count: the signed count of volume faces behind the
 // scene, +1 where the scene point is inside the lit volume, other values where depth rounding

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The largest forward depth ζ over the shadow texels [x0, x1] × [y0, y1] of face `face` (0 for an
 // empty window; `face` is ignored without VOLUME_CUBE).  Shared by the coarse mesh
 // (volume_vertices_body.glsl) and the adaptive mesh's refine pass (volume_adaptive_body.glsl):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The light-volume mesh's vertices of a light's shadow faces (kernels/shadow_volume.h), computed
 // once per render_volume before the mesh is drawn: vertex id = layer·(n_x + 2)(n_y + 2) +
 // j·(n_x + 2) + i per face, layer 0 the displaced grid (depth ζ̂ of texel (clamp(i − 1),
