@@ -210,7 +210,7 @@ TEST(RenderCli, BadInputsFailWithOneLineAndNoFiles) {
 // User text with a newline (a file name, a medium) still gives one line on stderr.
 TEST(RenderCli, MessagesQuotingUserTextStayOnOneLine) {
   const fs::path d = fresh_dir("one_line");
-  for (const char* medium : {"\"$(printf 'no\\nsuch')\"", "\"$(printf 'x\\ny.json')\""}) {
+  for (const std::string& medium : std::vector<std::string>{"\"$(printf 'no\\nsuch')\"", "\"$(printf 'x\\ny.json')\""}) {
     const CliRun r = run_cli("--scene street --light spot --medium " + medium + " --out " + d.string());
     EXPECT_NE(r.code, 0) << medium;
     EXPECT_EQ(count_lines(r.err), 1) << medium << "\nstderr: " << r.err;

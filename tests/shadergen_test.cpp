@@ -340,7 +340,10 @@ TEST(ShadergenKernels, FlattenedKernelsAreTheSourcesWithIncludesResolved) {
   ASSERT_NE(p, std::string::npos) << "prelude.h is emitted contiguously";
   for (const std::string& name : reached) {
     if (name == "all.h" || name == "prelude.h") continue;
-    const std::size_t g = flat.find(read_text(dir / name).substr(0, 40));
+    // Its first 40 characters after the licence line (the same line opens every kernel).
+    std::string head = read_text(dir / name);
+    if (head.rfind("// SPDX-License-Identifier:", 0) == 0) head = head.substr(head.find('\n') + 1);
+    const std::size_t g = flat.find(head.substr(0, 40));
     EXPECT_LT(p, g) << name;
   }
   // No include directive is left for the GLSL preprocessor.
