@@ -365,29 +365,29 @@ TEST_F(CliErrors, EndlessInputsAreRefusedAtTheCap) {
 // device gives the system's reason in one line (libpng's own messages included), a null device
 // takes the output.  Private nodes in the work folder (mknod needs root).
 TEST_F(CliErrors, DevicesAtTheOutputAreWrittenThrough) {
-  const fs::path full = work() / "full", null = work() / "null";
-  if (::mknod(full.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) != 0 ||
-      ::mknod(null.c_str(), S_IFCHR | 0600, ::makedev(1, 3)) != 0) {
-    GTEST_SKIP() << "mknod: " << std::strerror(errno);
-  }
+  // Without CAP_MKNOD (not root) the system's own /dev/full and /dev/null: a regression could then
+  // not replace them either (no write access to /dev).
+  fs::path full = work() / "full", null = work() / "null";
+  if (::mknod(full.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) != 0) full = "/dev/full";
+  if (::mknod(null.c_str(), S_IFCHR | 0600, ::makedev(1, 3)) != 0) null = "/dev/null";
   const std::string nospace = std::strerror(ENOSPC);
   const std::vector<Case> cases = {
-      {media_exe, "polyvol-media", {"--medium", "fog", "--json", "full"}, nospace},
-      {preview, "polyvol-preview", {"--width", "16", "--height", "16", "--table-x", "8", "--table-z", "8", "--out", "full"},
+      {media_exe, "polyvol-media", {"--medium", "fog", "--json", full.string()}, nospace},
+      {preview, "polyvol-preview", {"--width", "16", "--height", "16", "--table-x", "8", "--table-z", "8", "--out", full.string()},
        nospace},
-      {shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", "full"}, nospace},
-      {bake, "polyvol-bake", {"--medium", "fog", "--out", "full", "--size", "8x8", "--samples", "10", "--max-error", "100"},
+      {shadergen, "polyvol-shadergen", {"--medium", "fog", "--out", full.string()}, nospace},
+      {bake, "polyvol-bake", {"--medium", "fog", "--out", full.string(), "--size", "8x8", "--samples", "10", "--max-error", "100"},
        nospace},  // an 8 x 8 table measures ~3: the case is about the full device, not the bound
-      {fit, "polyvol-fit", {"--csv", "good.csv", "--starts", "1", "--out", "full"}, nospace},
+      {fit, "polyvol-fit", {"--csv", "good.csv", "--starts", "1", "--out", full.string()}, nospace},
   };
   EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
   if (media_exe) {
-    const Run r = run({media_exe, "polyvol-media", {"--medium", "fog", "--json", "null"}, ""});
+    const Run r = run({media_exe, "polyvol-media", {"--medium", "fog", "--json", null.string()}, ""});
     EXPECT_EQ(r.status, 0) << r.err;
   }
   if (preview) {
     const Run r = run({preview, "polyvol-preview",
-                       {"--width", "16", "--height", "16", "--table-x", "8", "--table-z", "8", "--out", "null"}, ""});
+                       {"--width", "16", "--height", "16", "--table-x", "8", "--table-z", "8", "--out", null.string()}, ""});
     EXPECT_EQ(r.status, 0) << r.err;
   }
   EXPECT_TRUE(fs::is_character_file(full));
@@ -396,7 +396,7 @@ TEST_F(CliErrors, DevicesAtTheOutputAreWrittenThrough) {
 
 // A valid 250-byte file name (NAME_MAX is 255) is writable: the temporary's name is shortened.
 TEST_F(CliErrors, ALongFileNameIsWritable) {
-  if (!media_exe) GTEST_SKIP();
+  ASSERT_NE(media_exe, nullptr) << "polyvol-media was not built";
   const std::string name(250, 'n');
   const Run r = run({media_exe, "polyvol-media", {"--medium", "fog", "--json", name}, ""});
   EXPECT_EQ(r.status, 0) << r.err;
@@ -430,7 +430,7 @@ TEST_F(CliErrors, FitRefusesOptionsThatConflict) {
 }
 
 TEST_F(CliErrors, FitKeepsTheSolverLogOffTheTerminal) {
-  if (!fit) GTEST_SKIP() << "polyvol-fit was not built";
+  ASSERT_NE(fit, nullptr) << "polyvol-fit was not built (POLYVOL_FIT, Ceres)";
   // 20 HG + Draine starts from random seeds: some trial steps leave the finite range (a logit of
   // -1e3 saturates the Draine weight), which Ceres used to report on stderr as pages of
   // "Error in evaluating the ResidualBlock" through glog.  A successful fit prints nothing there.
@@ -446,7 +446,7 @@ TEST_F(CliErrors, FitKeepsTheSolverLogOffTheTerminal) {
 }
 
 TEST_F(CliErrors, FitWritesAPhysicalDensity) {
-  if (!fit) GTEST_SKIP() << "polyvol-fit was not built";
+  ASSERT_NE(fit, nullptr) << "polyvol-fit was not built (POLYVOL_FIT, Ceres)";
   // Koschmieder (media/artist.h): a grey, non-absorbing medium of visibility V has
   // σ_s = σ_t = 3.912 / V in every channel.  The default is V = 250 world units; the JSON keeps
   // 17 digits, so the sum over the lobes matches to rounding (1e-12 allows for the lobe split).

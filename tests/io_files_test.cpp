@@ -100,19 +100,21 @@ TEST_F(IoFiles, AFifoIsWrittenThroughNotReplaced) {
 
 TEST_F(IoFiles, AFullDeviceGivesTheSystemsReasonAndStaysADevice) {
   // A private copy of /dev/full (character device 1:7): needs CAP_MKNOD (root).
-  const fs::path full = dir_ / "full";
-  if (::mknod(full.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) != 0) GTEST_SKIP() << "mknod: " << std::strerror(errno);
+  // Without CAP_MKNOD the system's /dev/full (a regression could not replace it without root).
+  fs::path full = dir_ / "full";
+  const bool private_node = ::mknod(full.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) == 0;
+  if (!private_node) full = "/dev/full";
   const auto w = io::write_file_atomic(full.string(), "data");
   ASSERT_FALSE(w.ok());
   EXPECT_NE(w.error().message.find(std::strerror(ENOSPC)), std::string::npos) << w.error().message;
   EXPECT_NE(w.error().message.find(full.string()), std::string::npos) << w.error().message;
   EXPECT_TRUE(fs::is_character_file(full));
-  EXPECT_EQ(names_in(dir_), std::set<std::string>{"full"});
+  EXPECT_EQ(names_in(dir_), private_node ? std::set<std::string>{"full"} : std::set<std::string>{});
 }
 
 TEST_F(IoFiles, ANullDeviceAcceptsEverything) {
-  const fs::path null = dir_ / "null";
-  if (::mknod(null.c_str(), S_IFCHR | 0600, ::makedev(1, 3)) != 0) GTEST_SKIP() << "mknod: " << std::strerror(errno);
+  fs::path null = dir_ / "null";
+  if (::mknod(null.c_str(), S_IFCHR | 0600, ::makedev(1, 3)) != 0) null = "/dev/null";  // not root
   ASSERT_TRUE(io::write_file_atomic(null.string(), "discarded").ok());
   EXPECT_TRUE(fs::is_character_file(null));
 }
