@@ -60,25 +60,20 @@ inline Rgb inscatter_directional(const Medium& m, double mu, double depth, doubl
 }
 
 // The float fast path a CPU renderer or benchmark uses: the medium compiled into plain arrays
-// (Jendersie–d'Eon parameters resolved once, GameWorks mode folded in) and evaluated with the
+// (as the GPU encodes them: Jendersie–d'Eon parameters resolved once, GameWorks mode folded in) and evaluated with the
 // same kernels in float.  One phase evaluation per term, shared by the three channels.
 class DirectionalInscatterF {
  public:
   explicit DirectionalInscatterF(const Medium& m) {
     for (const PhaseTerm& t : m.terms()) {
       Term c;
-      c.type = t.phase.type;
-      c.gameworks = m.mode() == PhaseMode::gameworks;
-      c.g = float(t.phase.g);
-      c.alpha = float(t.phase.alpha);
-      c.table = t.phase.table.get();
-      if (c.type == PhaseType::jendersie_deon) {
-        double ghg, gd, a, w;
-        kernels::jendersie_deon_params(t.phase.diameter_um, ghg, gd, a, w);
-        c.g = float(ghg);
-        c.g2 = float(gd);
-        c.alpha = float(a);
-        c.w = float(w);
+      // The GPU encoding: GameWorks shapes and the Jendersie–d'Eon fit resolved once, float
+      // parameters; a type without one (tabulated) is evaluated through its table.
+      if (const auto e = gpu_phase_encoding(t.phase, m.mode())) {
+        c.id = e->id;
+        c.params = e->params;
+      } else {
+        c.table = t.phase.table.get();
       }
       for (int ch = 0; ch < 3; ++ch) c.sigma_s[ch] = float(t.sigma_s[ch]);
       terms_.push_back(c);
@@ -152,52 +147,30 @@ class DirectionalInscatterF {
     require_depth("depth" + at, double(depth), Rgb(sigma_t_[0], sigma_t_[1], sigma_t_[2]));
   }
   struct Term {
-    PhaseType type = PhaseType::isotropic;
-    bool gameworks = false;
-    float g = 0, g2 = 0, alpha = 0, w = 0;
+    int id = MEDIA_GPU_PHASE_ISOTROPIC;  // MEDIA_GPU_PHASE_* (gpu_phase_encoding)
+    std::array<float, 4> params{};
     float sigma_s[3] = {0, 0, 0};
-    const TabulatedPhase* table = nullptr;
-    // The phase of m rays; one loop per type so that the kernel inlines and vectorises.
+    const TabulatedPhase* table = nullptr;  // set for a type without a GPU encoding
+    // The phase of m rays; the common kernels get a loop of their own so that they inline and
+    // vectorise.
     void phase_block(const float* mu, std::size_t m, float* p) const {
       namespace k = kernels;
-      switch (type) {
-        case PhaseType::henyey_greenstein:
-          if (!gameworks) {
-            for (std::size_t i = 0; i < m; ++i) p[i] = k::phase_hg(mu[i], g);
-            return;
-          }
-          break;
-        case PhaseType::rayleigh:
-          if (!gameworks) {
-            for (std::size_t i = 0; i < m; ++i) p[i] = k::phase_rayleigh(mu[i]);
-            return;
-          }
-          break;
-        case PhaseType::jendersie_deon:
-          for (std::size_t i = 0; i < m; ++i) {
-            p[i] = (1.0f - w) * k::phase_hg(mu[i], g) + w * k::phase_draine(mu[i], g2, alpha);
-          }
-          return;
-        default:
-          break;
+      const float g = params[0], g2 = params[1], alpha = params[2], w = params[3];
+      if (!table && id == MEDIA_GPU_PHASE_HG) {
+        for (std::size_t i = 0; i < m; ++i) p[i] = k::phase_hg(mu[i], g);
+      } else if (!table && id == MEDIA_GPU_PHASE_RAYLEIGH) {
+        for (std::size_t i = 0; i < m; ++i) p[i] = k::phase_rayleigh(mu[i]);
+      } else if (!table && id == MEDIA_GPU_PHASE_HG_DRAINE_MIX) {
+        for (std::size_t i = 0; i < m; ++i) {
+          p[i] = (1.0f - w) * k::phase_hg(mu[i], g) + w * k::phase_draine(mu[i], g2, alpha);
+        }
+      } else {
+        for (std::size_t i = 0; i < m; ++i) p[i] = phase(mu[i]);
       }
-      for (std::size_t i = 0; i < m; ++i) p[i] = phase(mu[i]);
     }
     float phase(float mu) const {
-      namespace k = kernels;
-      switch (type) {
-        case PhaseType::isotropic: return gameworks ? 1.0f : k::phase_isotropic(mu);
-        case PhaseType::rayleigh: return gameworks ? k::phase_gameworks_rayleigh(mu) : k::phase_rayleigh(mu);
-        case PhaseType::henyey_greenstein: return gameworks ? k::phase_gameworks_hg(mu, g) : k::phase_hg(mu, g);
-        case PhaseType::cornette_shanks: return k::phase_cornette_shanks(mu, g);
-        case PhaseType::draine: return k::phase_draine(mu, g, alpha);
-        case PhaseType::mie_hazy: return gameworks ? k::phase_gameworks_mie_hazy(mu) : k::phase_mie_hazy(mu);
-        case PhaseType::mie_murky: return gameworks ? k::phase_gameworks_mie_murky(mu) : k::phase_mie_murky(mu);
-        case PhaseType::jendersie_deon:
-          return (1.0f - w) * k::phase_hg(mu, g) + w * k::phase_draine(mu, g2, alpha);
-        case PhaseType::tabulated: return float(table->evaluate(double(mu)));
-      }
-      return 0.0f;
+      if (table) return float(table->evaluate(double(mu)));
+      return kernels::phase_term_evaluate(id, params[0], params[1], params[2], params[3], mu);
     }
   };
   std::vector<Term> terms_;

@@ -63,65 +63,45 @@ class WarpedPhaseTable {
   std::unique_ptr<TabulatedPhase> inner_;
 };
 
+// Samples any phase type: by its row's closed-form or exact inverse (phase_types.h `sample`), or
+// by its row's mixture (1 − w)·HG(g_hg) + w·f with f tabulated in the HG(g_warp) warp.
 class PhaseSampler {
  public:
   explicit PhaseSampler(PhaseFunction phase, int cells = 8192) : phase_(std::move(phase)) {
     phase_.validate();
     if (cells < 4) fail("cells", double(cells), "must be >= 4");
-    switch (phase_.type) {
-      case PhaseType::cornette_shanks:
-      case PhaseType::draine:
-        warp_a_ = std::make_shared<WarpedPhaseTable>(phase_, phase_.g, cells);
-        break;
-      case PhaseType::jendersie_deon: {
-        kernels::jendersie_deon_params(phase_.diameter_um, g_hg_, g_d_, alpha_, w_d_);
-        const PhaseFunction dr = PhaseFunction::draine(g_d_, alpha_);
-        warp_a_ = std::make_shared<WarpedPhaseTable>(dr, g_d_, cells);
-        break;
-      }
-      default:
-        break;
+    const PhaseTypeInfo& row = phase_type_info(phase_.type);
+    sample_ = row.sample;
+    if (!sample_) {
+      mix_ = row.mixture(phase_);
+      warp_a_ = std::make_shared<WarpedPhaseTable>(mix_.warped, mix_.g_warp, cells);
     }
   }
 
-  // μ for u ∈ [0, 1] (ValidationError "u" outside it, and for u2); jendersie_deon needs a second uniform u2 for the component choice
-  // (other types ignore it).
+  // μ for u ∈ [0, 1] (ValidationError "u" outside it, and for u2); a mixture with an HG component
+  // (jendersie_deon) needs a second uniform u2 for the component choice (other types ignore it).
   double sample(double u, double u2 = 0.5) const {
-    namespace k = kernels;
     require_closed_range("u", u, 0.0, 1.0);
     require_closed_range("u2", u2, 0.0, 1.0);
-    switch (phase_.type) {
-      case PhaseType::isotropic: return k::sample_isotropic(u);
-      case PhaseType::rayleigh: return k::sample_rayleigh(u);
-      case PhaseType::henyey_greenstein: return k::sample_hg(u, phase_.g);
-      case PhaseType::mie_hazy: return k::sample_mie_hazy(u);
-      case PhaseType::mie_murky: return k::sample_mie_murky(u);
-      case PhaseType::tabulated: return phase_.table->sample(u);
-      case PhaseType::cornette_shanks:
-      case PhaseType::draine: return warp_a_->sample(u);
-      case PhaseType::jendersie_deon:
-        return u2 < w_d_ ? warp_a_->sample(u) : k::sample_hg(u, g_hg_);
-    }
-    return 0.0;
+    if (sample_) return sample_(phase_, u);
+    if (mix_.w == 1.0) return warp_a_->sample(u);
+    return u2 < mix_.w ? warp_a_->sample(u) : kernels::sample_hg(u, mix_.g_hg);
   }
 
   double pdf(double mu) const {
     mu = checked_mu(mu);
-    switch (phase_.type) {
-      case PhaseType::cornette_shanks:
-      case PhaseType::draine: return warp_a_->pdf(mu);
-      case PhaseType::jendersie_deon:
-        return (1.0 - w_d_) * kernels::phase_hg(mu, g_hg_) + w_d_ * warp_a_->pdf(mu);
-      default: return phase_.evaluate(mu);
-    }
+    if (sample_) return phase_.evaluate(mu);
+    if (mix_.w == 1.0) return warp_a_->pdf(mu);
+    return (1.0 - mix_.w) * kernels::phase_hg(mu, mix_.g_hg) + mix_.w * warp_a_->pdf(mu);
   }
 
   const PhaseFunction& phase() const { return phase_; }
 
  private:
   PhaseFunction phase_;
+  double (*sample_)(const PhaseFunction&, double u) = nullptr;
+  PhaseMixture mix_;
   std::shared_ptr<WarpedPhaseTable> warp_a_;
-  double g_hg_ = 0, g_d_ = 0, alpha_ = 0, w_d_ = 0;
 };
 
 }  // namespace media

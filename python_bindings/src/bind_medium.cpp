@@ -38,21 +38,14 @@ double check_mu(double mu) {
 }
 
 py::dict term_params(const media::PhaseTerm& t) {
-  using media::PhaseType;
+  const media::PhaseTypeInfo& row = media::phase_type_info(t.phase.type);
   py::dict d;
-  switch (t.phase.type) {
-    case PhaseType::henyey_greenstein:
-    case PhaseType::cornette_shanks: d["g"] = t.phase.g; break;
-    case PhaseType::draine: d["g"] = t.phase.g; d["alpha"] = t.phase.alpha; break;
-    case PhaseType::jendersie_deon: d["diameter_um"] = t.phase.diameter_um; break;
-    case PhaseType::tabulated: {
-      const auto& mu = t.phase.table->mu();
-      const auto& v = t.phase.table->raw_values();
-      d["mu"] = py::array_t<double>(py::ssize_t(mu.size()), mu.data());
-      d["value"] = py::array_t<double>(py::ssize_t(v.size()), v.data());
-      break;
-    }
-    default: break;
+  for (const media::PhaseParam& q : row.params) d[py::str(std::string(q.name))] = t.phase.*q.member;
+  if (row.tabulated) {
+    const auto& mu = t.phase.table->mu();
+    const auto& v = t.phase.table->raw_values();
+    d["mu"] = py::array_t<double>(py::ssize_t(mu.size()), mu.data());
+    d["value"] = py::array_t<double>(py::ssize_t(v.size()), v.data());
   }
   return d;
 }
@@ -62,12 +55,8 @@ std::string term_repr(const media::PhaseTerm& t) {
   s.precision(6);
   s << "PhaseTerm('" << media::to_string(t.phase.type) << "', sigma_s=(" << t.sigma_s.r << ", " << t.sigma_s.g
     << ", " << t.sigma_s.b << ")";
-  switch (t.phase.type) {
-    case media::PhaseType::henyey_greenstein:
-    case media::PhaseType::cornette_shanks: s << ", g=" << t.phase.g; break;
-    case media::PhaseType::draine: s << ", g=" << t.phase.g << ", alpha=" << t.phase.alpha; break;
-    case media::PhaseType::jendersie_deon: s << ", diameter_um=" << t.phase.diameter_um; break;
-    default: break;
+  for (const media::PhaseParam& q : media::phase_type_info(t.phase.type).params) {
+    s << ", " << q.name << "=" << t.phase.*q.member;
   }
   s << ")";
   return s.str();

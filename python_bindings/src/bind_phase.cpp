@@ -34,22 +34,17 @@ inline void check_phase(media::PhaseType t, const char* name, double g, double a
 }  // namespace
 
 media::PhaseFunction phase_from_kwargs(const std::string& kind, const py::kwargs& kw, const std::string& field) {
-  using media::PhaseType;
   const auto type = media::phase_type_from_string(kind);
   if (!type) {
-    media::fail(field + ".type", kind,
-                "unknown phase type (isotropic, rayleigh, henyey_greenstein, cornette_shanks, draine, "
-                "mie_hazy, mie_murky, jendersie_deon, tabulated)");
+    std::string names;
+    for (const media::PhaseTypeInfo& r : media::phase_types()) names += (names.empty() ? "" : ", ") + std::string(r.name);
+    media::fail(field + ".type", kind, "unknown phase type (" + names + ")");
   }
+  // The keywords of this type's row: its scalar parameters, or the table's "mu" and "value".
+  const media::PhaseTypeInfo& row = media::phase_type_info(*type);
   std::set<std::string> allowed;
-  switch (*type) {
-    case PhaseType::henyey_greenstein:
-    case PhaseType::cornette_shanks: allowed = {"g"}; break;
-    case PhaseType::draine: allowed = {"g", "alpha"}; break;
-    case PhaseType::jendersie_deon: allowed = {"diameter_um"}; break;
-    case PhaseType::tabulated: allowed = {"mu", "value"}; break;
-    default: break;
-  }
+  for (const media::PhaseParam& q : row.params) allowed.emplace(q.name);
+  if (row.tabulated) allowed.insert({"mu", "value"});
   for (auto item : kw) {
     const std::string key = py::str(item.first);
     if (!allowed.count(key)) {
@@ -59,23 +54,15 @@ media::PhaseFunction phase_from_kwargs(const std::string& kind, const py::kwargs
   for (const std::string& key : allowed) {
     if (!kw.contains(key.c_str())) throw py::type_error("phase type '" + kind + "' needs the parameter '" + key + "'");
   }
-  auto num = [&](const char* key) { return kw[key].cast<double>(); };
-  media::PhaseFunction p;
-  switch (*type) {
-    case PhaseType::henyey_greenstein:
-    case PhaseType::cornette_shanks: p = media::PhaseFunction::make(*type, num("g")); break;
-    case PhaseType::draine: p = media::PhaseFunction::draine(num("g"), num("alpha")); break;
-    case PhaseType::jendersie_deon: p = media::PhaseFunction::jendersie_deon(num("diameter_um")); break;
-    case PhaseType::tabulated: {
-      darray mu = darray::ensure(kw["mu"]), val = darray::ensure(kw["value"]);
-      if (!mu || !val || mu.ndim() != 1 || val.ndim() != 1) {
-        throw py::type_error("tabulated: mu and value must be 1-d arrays of numbers");
-      }
-      std::vector<double> vm(mu.data(), mu.data() + mu.size()), vv(val.data(), val.data() + val.size());
-      p = media::PhaseFunction::tabulated(std::make_shared<media::TabulatedPhase>(vm, vv, field + ".table"));
-      break;
+  media::PhaseFunction p = media::PhaseFunction::make(*type);
+  for (const media::PhaseParam& q : row.params) p.*q.member = kw[std::string(q.name).c_str()].cast<double>();
+  if (row.tabulated) {
+    darray mu = darray::ensure(kw["mu"]), val = darray::ensure(kw["value"]);
+    if (!mu || !val || mu.ndim() != 1 || val.ndim() != 1) {
+      throw py::type_error("tabulated: mu and value must be 1-d arrays of numbers");
     }
-    default: p = media::PhaseFunction::make(*type); break;
+    std::vector<double> vm(mu.data(), mu.data() + mu.size()), vv(val.data(), val.data() + val.size());
+    p.table = std::make_shared<media::TabulatedPhase>(vm, vv, field + ".table");
   }
   p.validate(field);
   return p;

@@ -67,30 +67,20 @@ PhaseTerm term_from_json(const json& t, const std::string& path) {
   PhaseTerm term;
   term.sigma_s = rgb(required(t, path, "sigma_s"), path + ".sigma_s");
   term.phase.type = *type;
-  switch (*type) {
-    case PhaseType::henyey_greenstein:
-    case PhaseType::cornette_shanks:
-      only_keys(t, path, {"type", "sigma_s", "g"});
-      term.phase.g = number(required(t, path, "g"), path + ".g");
-      break;
-    case PhaseType::draine:
-      only_keys(t, path, {"type", "sigma_s", "g", "alpha"});
-      term.phase.g = number(required(t, path, "g"), path + ".g");
-      term.phase.alpha = number(required(t, path, "alpha"), path + ".alpha");
-      break;
-    case PhaseType::jendersie_deon:
-      only_keys(t, path, {"type", "sigma_s", "diameter_um"});
-      term.phase.diameter_um = number(required(t, path, "diameter_um"), path + ".diameter_um");
-      break;
-    case PhaseType::tabulated:
-      only_keys(t, path, {"type", "sigma_s", "mu", "value"});
-      term.phase.table = std::make_shared<TabulatedPhase>(numbers(required(t, path, "mu"), path + ".mu"),
-                                                          numbers(required(t, path, "value"), path + ".value"),
-                                                          path);
-      break;
-    default:
-      only_keys(t, path, {"type", "sigma_s"});
-      break;
+  // The keys of this type's row: its scalar parameters, or the table's "mu" and "value".
+  const PhaseTypeInfo& row = phase_type_info(*type);
+  std::set<std::string> keys = {"type", "sigma_s"};
+  for (const PhaseParam& q : row.params) keys.emplace(q.name);
+  if (row.tabulated) keys.insert({"mu", "value"});
+  only_keys(t, path, keys);
+  for (const PhaseParam& q : row.params) {
+    const std::string key(q.name);
+    term.phase.*q.member = number(required(t, path, key), path + "." + key);
+  }
+  if (row.tabulated) {
+    term.phase.table = std::make_shared<TabulatedPhase>(numbers(required(t, path, "mu"), path + ".mu"),
+                                                        numbers(required(t, path, "value"), path + ".value"),
+                                                        path);
   }
   return term;
 }
@@ -108,19 +98,11 @@ std::string to_json(const Medium& m) {
     json o;
     o["type"] = std::string(to_string(t.phase.type));
     o["sigma_s"] = rgb_json(t.sigma_s);
-    switch (t.phase.type) {
-      case PhaseType::henyey_greenstein:
-      case PhaseType::cornette_shanks: o["g"] = t.phase.g; break;
-      case PhaseType::draine:
-        o["g"] = t.phase.g;
-        o["alpha"] = t.phase.alpha;
-        break;
-      case PhaseType::jendersie_deon: o["diameter_um"] = t.phase.diameter_um; break;
-      case PhaseType::tabulated:
-        o["mu"] = t.phase.table->mu();
-        o["value"] = t.phase.table->raw_values();
-        break;
-      default: break;
+    const PhaseTypeInfo& row = phase_type_info(t.phase.type);
+    for (const PhaseParam& q : row.params) o[std::string(q.name)] = t.phase.*q.member;
+    if (row.tabulated) {
+      o["mu"] = t.phase.table->mu();
+      o["value"] = t.phase.table->raw_values();
     }
     terms.push_back(std::move(o));
   }

@@ -199,35 +199,9 @@ void validate_lut(const LutInfo& l) {
   }
 }
 
-// The GLSL call of term i's phase kernel in the medium's mode; also validates that one exists.
-std::string phase_call(const PhaseFunction& p, PhaseMode mode, const std::string& term) {
-  if (mode == PhaseMode::gameworks) {
-    switch (p.type) {
-      case PhaseType::isotropic: return "phase_gameworks_isotropic(mu)";
-      case PhaseType::rayleigh: return "phase_gameworks_rayleigh(mu)";
-      case PhaseType::henyey_greenstein: return "phase_gameworks_hg(mu, " + term + "_g)";
-      case PhaseType::mie_hazy: return "phase_gameworks_mie_hazy(mu)";
-      case PhaseType::mie_murky: return "phase_gameworks_mie_murky(mu)";
-      default: break;  // Medium rejects the others in GameWorks mode
-    }
-  }
-  switch (p.type) {
-    case PhaseType::isotropic: return "phase_isotropic(mu)";
-    case PhaseType::rayleigh: return "phase_rayleigh(mu)";
-    case PhaseType::henyey_greenstein: return "phase_hg(mu, " + term + "_g)";
-    case PhaseType::cornette_shanks: return "phase_cornette_shanks(mu, " + term + "_g)";
-    case PhaseType::draine: return "phase_draine(mu, " + term + "_g, " + term + "_alpha)";
-    case PhaseType::mie_hazy: return "phase_mie_hazy(mu)";
-    case PhaseType::mie_murky: return "phase_mie_murky(mu)";
-    case PhaseType::jendersie_deon: return "phase_jendersie_deon(mu, " + term + "_diameter_um)";
-    case PhaseType::tabulated: break;
-  }
-  return {};
-}
-
 void check_expressible(const Medium& m) {
   for (std::size_t i = 0; i < m.terms().size(); ++i) {
-    if (phase_call(m.terms()[i].phase, m.mode(), "t").empty()) {
+    if (glsl_phase_call(m.terms()[i].phase, m.mode(), "t").empty()) {
       fail("terms[" + std::to_string(i) + "].type", to_string(m.terms()[i].phase.type),
            "has no GLSL kernel (a tabulated curve exists in C++ only; fit it with polyvol-fit first)");
     }
@@ -282,17 +256,8 @@ void constants(std::string& o, const Medium& m, const std::string& p) {
     const std::string term = p + "_term" + std::to_string(i);
     o += "// term " + std::to_string(i) + ": " + std::string(to_string(t.phase.type)) + "\n";
     o += "const vec3 " + term + "_sigma_s = " + vec3_lit(t.sigma_s) + ";\n";
-    switch (t.phase.type) {
-      case PhaseType::henyey_greenstein:
-      case PhaseType::cornette_shanks: o += "const float " + term + "_g = " + lit(t.phase.g) + ";\n"; break;
-      case PhaseType::draine:
-        o += "const float " + term + "_g = " + lit(t.phase.g) + ";\n";
-        o += "const float " + term + "_alpha = " + lit(t.phase.alpha) + ";\n";
-        break;
-      case PhaseType::jendersie_deon:
-        o += "const float " + term + "_diameter_um = " + lit(t.phase.diameter_um) + ";\n";
-        break;
-      default: break;
+    for (const PhaseParam& q : phase_type_info(t.phase.type).params) {
+      o += "const float " + term + "_" + std::string(q.name) + " = " + lit(t.phase.*q.member) + ";\n";
     }
   }
   o += "\n";
@@ -316,7 +281,7 @@ void functions(std::string& o, const Medium& m, const std::string& p) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::string term = p + "_term" + std::to_string(i);
     o += "// p_" + std::to_string(i) + "(mu) [1/sr]\n";
-    o += "float " + term + "_phase(float mu) { return " + phase_call(m.terms()[i].phase, m.mode(), term) + "; }\n";
+    o += "float " + term + "_phase(float mu) { return " + glsl_phase_call(m.terms()[i].phase, m.mode(), term) + "; }\n";
   }
   o += "// sum_i sigma_s,i p_i(mu) per channel [1/(length sr)]: what the in-scatter integrals multiply.\n";
   o += "vec3 " + p + "_sigma_s_phase(float mu) {\n  vec3 s = vec3(0.0);\n";

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <utility>
 
+#include "media/gpu_medium.h"
 #include "media/half.h"
 
 namespace media::vk {
@@ -341,59 +342,7 @@ Result<SampledImage> upload_medium_lut(HeadlessDevice& device, const MediumLut& 
 }
 
 Result<gpu::GpuMedium> make_gpu_medium(const Medium& medium, const MediumLut* lut, int flags) {
-  gpu::GpuMedium g{};
-  const std::size_t nt = medium.terms().size();
-  if (nt > MEDIA_GPU_MAX_TERMS) {
-    return Error{ErrorCode::unsupported, "make_gpu_medium: " + std::to_string(nt) + " phase terms, the GPU layout holds " +
-                                             std::to_string(MEDIA_GPU_MAX_TERMS)};
-  }
-  const Rgb st = medium.sigma_t();
-  g.sigma_t = glm::vec4(float(st.r), float(st.g), float(st.b), 0.0f);
-  const bool gw = medium.mode() == PhaseMode::gameworks;
-  for (std::size_t i = 0; i < nt; ++i) {
-    const PhaseTerm& t = medium.terms()[i];
-    const PhaseFunction& p = t.phase;
-    int type = -1;
-    glm::vec4 params(0.0f);
-    switch (p.type) {
-      case PhaseType::isotropic: type = gw ? MEDIA_GPU_PHASE_GAMEWORKS_ISOTROPIC : MEDIA_GPU_PHASE_ISOTROPIC; break;
-      case PhaseType::rayleigh: type = gw ? MEDIA_GPU_PHASE_GAMEWORKS_RAYLEIGH : MEDIA_GPU_PHASE_RAYLEIGH; break;
-      case PhaseType::henyey_greenstein:
-        type = gw ? MEDIA_GPU_PHASE_GAMEWORKS_HG : MEDIA_GPU_PHASE_HG;
-        params.x = float(p.g);
-        break;
-      case PhaseType::cornette_shanks:
-        type = MEDIA_GPU_PHASE_CORNETTE_SHANKS;
-        params.x = float(p.g);
-        break;
-      case PhaseType::draine:
-        type = MEDIA_GPU_PHASE_DRAINE;
-        params = glm::vec4(float(p.g), float(p.alpha), 0.0f, 0.0f);
-        break;
-      case PhaseType::mie_hazy: type = gw ? MEDIA_GPU_PHASE_GAMEWORKS_MIE_HAZY : MEDIA_GPU_PHASE_MIE_HAZY; break;
-      case PhaseType::mie_murky: type = gw ? MEDIA_GPU_PHASE_GAMEWORKS_MIE_MURKY : MEDIA_GPU_PHASE_MIE_MURKY; break;
-      case PhaseType::jendersie_deon: {
-        double ghg, gd, a, wd;
-        kernels::jendersie_deon_params(p.diameter_um, ghg, gd, a, wd);
-        type = MEDIA_GPU_PHASE_HG_DRAINE_MIX;
-        params = glm::vec4(float(ghg), float(gd), float(a), float(wd));
-        break;
-      }
-      case PhaseType::tabulated: break;
-    }
-    if (type < 0) {
-      return Error{ErrorCode::unsupported,
-                   "make_gpu_medium: terms[" + std::to_string(i) + "] has a tabulated phase (not on the GPU yet)"};
-    }
-    g.term_sigma_s[i] = glm::vec4(float(t.sigma_s.r), float(t.sigma_s.g), float(t.sigma_s.b), float(type));
-    g.term_params[i] = params;
-  }
-  g.lut_layout = glm::ivec4(int(nt), 0, (int(nt) + 3) / 4, flags);
-  if (lut) {
-    g.lut_shape = glm::vec4(float(lut->peak_width()), float(lut->back_peak_width()), float(lut->nx()), float(lut->nz()));
-    g.lut_layout.y = lut->layers();
-  }
-  return g;
+  return gpu_medium_from(medium, lut ? std::optional(gpu_table_shape(*lut)) : std::nullopt, flags, "make_gpu_medium: medium");
 }
 
 gpu::GpuPointLight make_gpu_point_light(const PointLight& light) {

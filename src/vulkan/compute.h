@@ -162,7 +162,8 @@ std::vector<float> pack_medium_lut_rgba(const MediumLut& lut, uint32_t* layers);
 // pack + SampledImage::create (rgba32f, or rgba16f when the table is fp16: the values are
 // already binary16-exact, so the conversion is lossless).
 Result<SampledImage> upload_medium_lut(HeadlessDevice& device, const MediumLut& lut, VkFilter filter = VK_FILTER_LINEAR);
-// The GpuMedium of a medium (lut: its table's constants, or nullptr for a medium without one).
+// The GpuMedium of a medium (lut: its table's constants, or nullptr for a medium without one):
+// media::gpu_medium_from (media/gpu_medium.h), the converter the renderer's create_medium uses.
 // ErrorCode::unsupported for more than MEDIA_GPU_MAX_TERMS terms or a tabulated phase term.
 // flags: GpuMedium::lut_layout.w (e.g. MEDIA_GPU_LUT_MANUAL_BILINEAR).
 Result<gpu::GpuMedium> make_gpu_medium(const Medium& medium, const MediumLut* lut = nullptr, int flags = 0);

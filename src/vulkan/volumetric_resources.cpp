@@ -5,41 +5,10 @@
 
 #include <cstring>
 
-#include "media/kernels/phase.h"
+#include "media/gpu_medium.h"
 #include "volume_mesh.h"
 
 namespace media::vk {
-
-namespace {
-
-int gpu_phase_type(const PhaseFunction& p, PhaseMode mode, glm::vec4& params, bool& ok) {
-  params = glm::vec4(0.0f);
-  ok = true;
-  const bool gw = mode == PhaseMode::gameworks;
-  switch (p.type) {
-    case PhaseType::isotropic: return gw ? MEDIA_GPU_PHASE_GAMEWORKS_ISOTROPIC : MEDIA_GPU_PHASE_ISOTROPIC;
-    case PhaseType::rayleigh: return gw ? MEDIA_GPU_PHASE_GAMEWORKS_RAYLEIGH : MEDIA_GPU_PHASE_RAYLEIGH;
-    case PhaseType::henyey_greenstein:
-      params.x = float(p.g);
-      return gw ? MEDIA_GPU_PHASE_GAMEWORKS_HG : MEDIA_GPU_PHASE_HG;
-    case PhaseType::mie_hazy: return gw ? MEDIA_GPU_PHASE_GAMEWORKS_MIE_HAZY : MEDIA_GPU_PHASE_MIE_HAZY;
-    case PhaseType::mie_murky: return gw ? MEDIA_GPU_PHASE_GAMEWORKS_MIE_MURKY : MEDIA_GPU_PHASE_MIE_MURKY;
-    case PhaseType::cornette_shanks: params.x = float(p.g); return MEDIA_GPU_PHASE_CORNETTE_SHANKS;
-    case PhaseType::draine:
-      params.x = float(p.g);
-      params.y = float(p.alpha);
-      return MEDIA_GPU_PHASE_DRAINE;
-    case PhaseType::jendersie_deon: {
-      double ghg, gd, a, wd;
-      kernels::jendersie_deon_params(p.diameter_um, ghg, gd, a, wd);
-      params = glm::vec4(float(ghg), float(gd), float(a), float(wd));
-      return MEDIA_GPU_PHASE_HG_DRAINE_MIX;
-    }
-    default: ok = false; return 0;
-  }
-}
-
-}  // namespace
 
 Result<VkDescriptorSet> VolumetricContext::Impl::alloc_set(VkDescriptorSetLayout layout) {
   auto ai = vk_struct<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
@@ -163,13 +132,12 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
     return invalid("medium.terms", std::to_string(medium.terms().size()) +
                                        " phase terms: a scattering medium needs its table (create_medium(MediumLut))");
   }
+  // The neutral table shape: one zero texel is uploaded below.
+  const Result<gpu::GpuMedium> gm = gpu_medium_from(medium, GpuTableShape{}, MEDIA_GPU_LUT_MANUAL_BILINEAR, "medium");
+  if (!gm) return gm.error();
+  const gpu::GpuMedium& g = gm.value();
   auto dm = std::make_shared<DeviceMedium>();
   dm->medium = medium;
-  gpu::GpuMedium g{};
-  const Rgb st = medium.sigma_t();
-  g.sigma_t = glm::vec4(float(st[0]), float(st[1]), float(st[2]), 0.0f);
-  g.lut_shape = glm::vec4(1.0f, 1.0f, 1.0f, 1.0f);
-  g.lut_layout = glm::ivec4(0, 1, 0, MEDIA_GPU_LUT_MANUAL_BILINEAR);
   Result<OwnedBuffer> ub = OwnedBuffer::host(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   if (!ub) return ub.error();
   dm->ubo = std::move(ub).value();
@@ -185,28 +153,13 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
   if (!m.info.upload_queue) return invalid("info.upload_queue", "is VK_NULL_HANDLE (create_medium needs it)");
   const Medium& med = lut.medium();
   if (med.terms().empty()) return create_medium(med);
-  const int nt = lut.channels();
-  if (nt > MEDIA_GPU_MAX_TERMS) {
-    return unsupported("lut.medium.terms", std::to_string(nt) + " terms (at most " +
-                                               std::to_string(MEDIA_GPU_MAX_TERMS) + " on the GPU)");
-  }
+  const Result<gpu::GpuMedium> gm =
+      gpu_medium_from(med, gpu_table_shape(lut), MEDIA_GPU_LUT_MANUAL_BILINEAR, "lut.medium");
+  if (!gm) return gm.error();
+  const gpu::GpuMedium& g = gm.value();
   auto dm = std::make_shared<DeviceMedium>();
   dm->medium = med;
   dm->table_layers = lut.layers();
-  gpu::GpuMedium g{};
-  const Rgb st = med.sigma_t();
-  g.sigma_t = glm::vec4(float(st[0]), float(st[1]), float(st[2]), 0.0f);
-  g.lut_shape = glm::vec4(float(lut.peak_width()), float(lut.back_peak_width()), float(lut.nx()), float(lut.nz()));
-  g.lut_layout = glm::ivec4(nt, lut.layers(), lut.rgba_groups(), MEDIA_GPU_LUT_MANUAL_BILINEAR);
-  for (int i = 0; i < nt; ++i) {
-    const PhaseTerm& t = med.terms()[std::size_t(i)];
-    glm::vec4 params;
-    bool ok;
-    const int type = gpu_phase_type(t.phase, med.mode(), params, ok);
-    if (!ok) return unsupported("lut.medium.terms[" + std::to_string(i) + "].phase", "this phase type has no GPU form");
-    g.term_sigma_s[i] = glm::vec4(float(t.sigma_s[0]), float(t.sigma_s[1]), float(t.sigma_s[2]), float(type));
-    g.term_params[i] = params;
-  }
   Result<OwnedBuffer> ub = OwnedBuffer::host(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   if (!ub) return ub.error();
   dm->ubo = std::move(ub).value();
