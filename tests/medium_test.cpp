@@ -1,9 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
-// Medium construction and validation, presets, the artist mapping.
+// Medium construction and validation, presets, the artist mapping, the GPU form (gpu_medium.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
 #include "media/artist.h"
+#include "media/gpu_medium.h"
 #include "media/medium.h"
+#include "media/point_lut.h"
 #include "media/presets.h"
 #include "test_util.h"
 
@@ -141,6 +149,104 @@ TEST(Artist, VisibilityTintAlbedo) {
   a.albedo = Rgb(0.5);
   a.visibility = 0.0;
   expect_field([&] { medium_from_artist(a); }, "visibility");
+}
+
+// ---- Medium -> GpuMedium (gpu_medium.h) ----------------------------------------------------------
+
+glm::vec4 v4(const Rgb& c, float w) { return {float(c.r), float(c.g), float(c.b), w}; }
+
+// Every GPU type id and parameter slot, written out from gpu_structs.h's MEDIA_GPU_PHASE_* comments.
+TEST(GpuMedium, EncodesEveryTermAndTheTable) {
+  const double d = 10.0;
+  double ghg, gd, a, w;
+  kernels::jendersie_deon_params(d, ghg, gd, a, w);
+  const Medium m({{PhaseFunction::isotropic(), Rgb(1e-3)},
+                  {PhaseFunction::rayleigh(), Rgb(2e-3, 3e-3, 4e-3)},
+                  {PhaseFunction::henyey_greenstein(0.6), Rgb(5e-3)},
+                  {PhaseFunction::cornette_shanks(-0.3), Rgb(6e-3)},
+                  {PhaseFunction::draine(0.3, 0.7), Rgb(7e-3)},
+                  {PhaseFunction::mie_hazy(), Rgb(8e-3)},
+                  {PhaseFunction::mie_murky(), Rgb(9e-3)},
+                  {PhaseFunction::jendersie_deon(d), Rgb(1e-2)}},
+                 Rgb(1e-4, 2e-4, 3e-4));
+  const std::array<int, 8> ids = {0, 1, 2, 3, 4, 5, 6, 7};
+  const std::array<glm::vec4, 8> params = {glm::vec4(0.0f), glm::vec4(0.0f), glm::vec4(0.6f, 0, 0, 0),
+                                           glm::vec4(-0.3f, 0, 0, 0), glm::vec4(0.3f, 0.7f, 0, 0), glm::vec4(0.0f),
+                                           glm::vec4(0.0f), glm::vec4(float(ghg), float(gd), float(a), float(w))};
+  const auto g = gpu_medium_from(m, std::nullopt, 0);
+  ASSERT_TRUE(g) << g.error().message;
+  EXPECT_EQ(g.value().sigma_t, v4(m.sigma_t(), 0.0f));
+  for (std::size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(g.value().term_sigma_s[i], v4(m.terms()[i].sigma_s, float(ids[i]))) << i;
+    EXPECT_EQ(g.value().term_params[i], params[i]) << i;
+  }
+  // No table: zero shape, no table layers; terms and RGBA groups as the kernels count them.
+  EXPECT_EQ(g.value().lut_shape, glm::vec4(0.0f));
+  EXPECT_EQ(g.value().lut_layout, glm::ivec4(8, 0, 2, 0));
+  const auto t = gpu_medium_from(m, GpuTableShape{0.25, 0.5, 64, 32, 3}, MEDIA_GPU_LUT_MANUAL_BILINEAR);
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t.value().lut_shape, glm::vec4(0.25f, 0.5f, 64.0f, 32.0f));
+  EXPECT_EQ(t.value().lut_layout, glm::ivec4(8, 3, 2, MEDIA_GPU_LUT_MANUAL_BILINEAR));
+}
+
+TEST(GpuMedium, GameworksIdsAndTheVacuumsNeutralTable) {
+  const Medium gw({{PhaseFunction::isotropic(), Rgb(1e-3)},
+                   {PhaseFunction::rayleigh(), Rgb(1e-3)},
+                   {PhaseFunction::henyey_greenstein(-0.5), Rgb(1e-3)},
+                   {PhaseFunction::mie_hazy(), Rgb(1e-3)},
+                   {PhaseFunction::mie_murky(), Rgb(1e-3)}},
+                  Rgb(0.0), PhaseMode::gameworks);
+  const auto g = gpu_medium_from(gw, std::nullopt, 0);
+  ASSERT_TRUE(g);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(g.value().term_sigma_s[i].w, float(8 + i)) << i;
+  EXPECT_EQ(g.value().term_params[2], glm::vec4(-0.5f, 0, 0, 0));
+  // A medium uploaded without a table gets the neutral shape (one texel, one layer).
+  const auto v = gpu_medium_from(Medium({}, Rgb(0.5)), GpuTableShape{}, MEDIA_GPU_LUT_MANUAL_BILINEAR);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v.value().sigma_t, glm::vec4(0.5f, 0.5f, 0.5f, 0.0f));
+  EXPECT_EQ(v.value().lut_shape, glm::vec4(1.0f));
+  EXPECT_EQ(v.value().lut_layout, glm::ivec4(0, 1, 0, MEDIA_GPU_LUT_MANUAL_BILINEAR));
+}
+
+TEST(GpuMedium, RefusesWhatTheGpuCannotHoldNamingTheField) {
+  const auto nine = gpu_medium_from(Medium(std::vector<PhaseTerm>(9, {PhaseFunction::isotropic(), Rgb(1e-3)}), Rgb(0.0)),
+                                    std::nullopt, 0, "lut.medium");
+  ASSERT_FALSE(nine);
+  EXPECT_EQ(nine.error().code, ErrorCode::unsupported);
+  EXPECT_EQ(nine.error().message, "lut.medium.terms: 9 terms (at most 8 on the GPU)");
+  const auto tab = std::make_shared<TabulatedPhase>(std::vector<double>{-1.0, 1.0}, std::vector<double>{1.0, 2.0});
+  const auto t = gpu_medium_from(
+      Medium({{PhaseFunction::rayleigh(), Rgb(1e-3)}, {PhaseFunction::tabulated(tab), Rgb(1e-3)}}, Rgb(0.0)),
+      std::nullopt, 0);
+  ASSERT_FALSE(t);
+  EXPECT_EQ(t.error().code, ErrorCode::unsupported);
+  EXPECT_EQ(t.error().message, "medium.terms[1].phase: tabulated has no GPU form");
+}
+
+// phase_peak_width is MediumLut's peak-sizing rule per term: the least over a medium's terms,
+// clamped as MediumLut clamps it, is MediumLut's width for every type, both directions.
+TEST(PhaseTypes, PeakWidthPerTermIsMediumLutsRule) {
+  const auto tab = std::make_shared<TabulatedPhase>(std::vector<double>{-1.0, 0.0, 1.0}, std::vector<double>{1.0, 2.0, 9.0});
+  const std::vector<PhaseFunction> phases = {
+      PhaseFunction::isotropic(),       PhaseFunction::rayleigh(),         PhaseFunction::henyey_greenstein(0.7),
+      PhaseFunction::henyey_greenstein(-0.9), PhaseFunction::cornette_shanks(0.4), PhaseFunction::draine(-0.6, 3.0),
+      PhaseFunction::mie_hazy(),        PhaseFunction::mie_murky(),        PhaseFunction::jendersie_deon(0.05),
+      PhaseFunction::jendersie_deon(20.0), PhaseFunction::tabulated(tab)};
+  std::vector<PhaseTerm> all;
+  const auto check = [](const std::vector<PhaseTerm>& terms) {
+    const Medium m(terms, Rgb(0.0));
+    for (bool forward : {true, false}) {
+      double w = 1.0;
+      for (const PhaseTerm& t : terms) w = std::min(w, phase_peak_width(t.phase, forward));
+      EXPECT_EQ(std::clamp(w, 1e-5, 1.0), forward ? MediumLut::peak_width_for(m) : MediumLut::back_peak_width_for(m))
+          << to_string(terms.front().phase.type) << " forward " << forward;
+    }
+  };
+  for (const PhaseFunction& p : phases) {
+    check({{p, Rgb(1e-3)}});
+    all.push_back({p, Rgb(1e-3)});
+  }
+  check(all);
 }
 
 }  // namespace

@@ -2,10 +2,14 @@
 // Phase functions: normalisation, mean cosine, identities, published values (docs/references.md).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <functional>
+#include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "media/gpu_structs.h"
 #include "media/phase.h"
 #include "test_util.h"
 
@@ -172,6 +176,105 @@ TEST(Phase, Tabulated) {
   for (double m = -1.0; m <= 1.0; m += 0.013) {
     EXPECT_LT(std::abs(t.evaluate(m) - kernels::phase_hg(m, 0.41)), 2e-4) << m;
   }
+}
+
+// ---- the table of phase types (phase_types.h) -----------------------------------------------------
+
+TEST(PhaseTypes, OneRowPerEnumeratorInOrderWithUniqueNames) {
+  ASSERT_EQ(phase_types().size(), std::size_t(PhaseType::tabulated) + 1);
+  std::set<std::string_view> names;
+  for (std::size_t i = 0; i < phase_types().size(); ++i) {
+    const PhaseTypeInfo& r = phase_types()[i];
+    EXPECT_EQ(r.type, PhaseType(i));
+    EXPECT_TRUE(names.insert(r.name).second) << r.name;
+    EXPECT_EQ(to_string(r.type), r.name);
+    EXPECT_EQ(phase_type_from_string(r.name), r.type);
+    // Each row samples one way: an exact inverse or a mixture.
+    EXPECT_NE(r.sample == nullptr, r.mixture == nullptr) << r.name;
+  }
+  EXPECT_EQ(phase_type_from_string("hg"), std::nullopt);
+  EXPECT_EQ(to_string(PhaseType(99)), "unknown");
+}
+
+// The GLSL calls, written out by hand from include/media/kernels/phase.h's signatures.
+TEST(PhaseTypes, GlslCallsInBothModes) {
+  const std::vector<std::pair<PhaseFunction, std::array<const char*, 2>>> want = {
+      {PhaseFunction::isotropic(), {"phase_isotropic(mu)", "phase_gameworks_isotropic(mu)"}},
+      {PhaseFunction::rayleigh(), {"phase_rayleigh(mu)", "phase_gameworks_rayleigh(mu)"}},
+      {PhaseFunction::henyey_greenstein(0.3), {"phase_hg(mu, t_g)", "phase_gameworks_hg(mu, t_g)"}},
+      {PhaseFunction::cornette_shanks(0.3), {"phase_cornette_shanks(mu, t_g)", "phase_cornette_shanks(mu, t_g)"}},
+      {PhaseFunction::draine(0.3, 1.0), {"phase_draine(mu, t_g, t_alpha)", "phase_draine(mu, t_g, t_alpha)"}},
+      {PhaseFunction::mie_hazy(), {"phase_mie_hazy(mu)", "phase_gameworks_mie_hazy(mu)"}},
+      {PhaseFunction::mie_murky(), {"phase_mie_murky(mu)", "phase_gameworks_mie_murky(mu)"}},
+      {PhaseFunction::jendersie_deon(10.0),
+       {"phase_jendersie_deon(mu, t_diameter_um)", "phase_jendersie_deon(mu, t_diameter_um)"}},
+  };
+  for (const auto& [p, calls] : want) {
+    EXPECT_EQ(glsl_phase_call(p, PhaseMode::physical, "t"), calls[0]);
+    EXPECT_EQ(glsl_phase_call(p, PhaseMode::gameworks, "t"), calls[1]);
+  }
+  const auto tab = std::make_shared<TabulatedPhase>(std::vector<double>{-1.0, 1.0}, std::vector<double>{1.0, 1.0});
+  EXPECT_EQ(glsl_phase_call(PhaseFunction::tabulated(tab), PhaseMode::physical, "t"), "");
+}
+
+// x rounded to float and back.  Through a volatile: GCC 12's SLP vectoriser (-O3) dropped the
+// rounding of the pair double(float(g)), double(float(alpha)) written inline here (hg_0.37 kept
+// its double g; -O0 and -fno-tree-slp-vectorize round it).
+double to_float(double x) {
+  volatile float f = static_cast<float>(x);
+  return f;
+}
+
+// The GPU encoding (gpu_structs.h MEDIA_GPU_PHASE_*), evaluated by phase_term_evaluate in double,
+// is the phase with its parameters rounded to float: the same kernel on the same double inputs,
+// so equal to the last bit.  Jendersie–d'Eon: the four fitted parameters, fitted in double.
+TEST(PhaseTypes, GpuEncodingIsThePhaseWithFloatParameters) {
+  for (const Case& c : all_cases()) {
+    for (PhaseMode mode : {PhaseMode::physical, PhaseMode::gameworks}) {
+      if (mode == PhaseMode::gameworks && !c.phase.has_gameworks_shape()) continue;
+      const auto e = gpu_phase_encoding(c.phase, mode);
+      ASSERT_TRUE(e) << c.name;
+      if (c.phase.type == PhaseType::jendersie_deon) {
+        double ghg, gd, a, w;
+        kernels::jendersie_deon_params(c.phase.diameter_um, ghg, gd, a, w);
+        EXPECT_EQ(e->id, MEDIA_GPU_PHASE_HG_DRAINE_MIX);
+        EXPECT_EQ(e->params, (std::array<float, 4>{float(ghg), float(gd), float(a), float(w)})) << c.name;
+        continue;
+      }
+      PhaseFunction rounded = c.phase;
+      rounded.g = to_float(c.phase.g);
+      rounded.alpha = to_float(c.phase.alpha);
+      for (double mu = -1.0; mu <= 1.0; mu += 0.125) {
+        const double gpu = kernels::phase_term_evaluate<double>(e->id, e->params[0], e->params[1], e->params[2],
+                                                                e->params[3], mu);
+        EXPECT_EQ(gpu, rounded.evaluate(mu, mode)) << c.name << " mu " << mu << " mode " << int(mode);
+      }
+    }
+  }
+  const auto tab = std::make_shared<TabulatedPhase>(std::vector<double>{-1.0, 1.0}, std::vector<double>{1.0, 1.0});
+  EXPECT_FALSE(gpu_phase_encoding(PhaseFunction::tabulated(tab), PhaseMode::physical));
+}
+
+// Each row's parameters are checked under their own names, with the messages of the ranges.
+TEST(PhaseTypes, ValidateNamesEachParameter) {
+  const auto field_of = [](const PhaseFunction& p) -> std::string {
+    try {
+      p.validate("t");
+    } catch (const ValidationError& e) {
+      return e.field() + " | " + e.what();
+    }
+    return "valid";
+  };
+  EXPECT_EQ(field_of(PhaseFunction::henyey_greenstein(0.5)), "valid");
+  EXPECT_EQ(field_of(PhaseFunction::henyey_greenstein(1.0)).substr(0, 5), "t.g |");
+  EXPECT_EQ(field_of(PhaseFunction::cornette_shanks(-1.0)).substr(0, 5), "t.g |");
+  EXPECT_EQ(field_of(PhaseFunction::draine(2.0, -1.0)).substr(0, 5), "t.g |");  // g is checked first
+  EXPECT_EQ(field_of(PhaseFunction::draine(0.2, -1.0)).substr(0, 9), "t.alpha |");
+  const std::string d = field_of(PhaseFunction::jendersie_deon(0.0));
+  EXPECT_EQ(d.substr(0, 15), "t.diameter_um |");
+  EXPECT_NE(d.find("must lie in (0, 50] µm (the fitted range)"), std::string::npos) << d;
+  EXPECT_EQ(field_of(PhaseFunction::tabulated(nullptr)).substr(0, 9), "t.table |");
+  EXPECT_EQ(field_of(PhaseFunction::mie_murky()), "valid");
 }
 
 }  // namespace
