@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "kernels/transmittance.h"
@@ -151,26 +152,30 @@ class DirectionalInscatterF {
     std::array<float, 4> params{};
     float sigma_s[3] = {0, 0, 0};
     const TabulatedPhase* table = nullptr;  // set for a type without a GPU encoding
-    // The phase of m rays; the common kernels get a loop of their own so that they inline and
-    // vectorise.
-    void phase_block(const float* mu, std::size_t m, float* p) const {
-      namespace k = kernels;
-      const float g = params[0], g2 = params[1], alpha = params[2], w = params[3];
-      if (!table && id == MEDIA_GPU_PHASE_HG) {
-        for (std::size_t i = 0; i < m; ++i) p[i] = k::phase_hg(mu[i], g);
-      } else if (!table && id == MEDIA_GPU_PHASE_RAYLEIGH) {
-        for (std::size_t i = 0; i < m; ++i) p[i] = k::phase_rayleigh(mu[i]);
-      } else if (!table && id == MEDIA_GPU_PHASE_HG_DRAINE_MIX) {
-        for (std::size_t i = 0; i < m; ++i) {
-          p[i] = (1.0f - w) * k::phase_hg(mu[i], g) + w * k::phase_draine(mu[i], g2, alpha);
-        }
-      } else {
-        for (std::size_t i = 0; i < m; ++i) p[i] = phase(mu[i]);
+    // f(std::integral_constant<int, id>): with the id a constant, phase_term_evaluate's tests
+    // fold to the one kernel, so each type gets a loop of its own that inlines and vectorises.
+    template <class F>
+    void with_id(F&& f) const {
+      [&]<int... I>(std::integer_sequence<int, I...>) {
+        (void)((id == I ? (f(std::integral_constant<int, I>{}), true) : false) || ...);
+      }(std::make_integer_sequence<int, MEDIA_GPU_PHASE_GAMEWORKS_MIE_MURKY + 1>{});
+    }
+    // The phase of m rays.  Out of line: the thirteen loops inlined into evaluate_batch slowed
+    // its exp loops by ~10% (measured, one-term media).
+    [[gnu::noinline]] void phase_block(const float* mu, std::size_t m, float* p) const {
+      if (table) {
+        for (std::size_t i = 0; i < m; ++i) p[i] = float(table->evaluate(double(mu[i])));
+        return;
       }
+      const float p0 = params[0], p1 = params[1], p2 = params[2], p3 = params[3];  // p may alias *this
+      with_id([&](auto type) {
+        for (std::size_t i = 0; i < m; ++i) p[i] = kernels::phase_term_evaluate(type(), p0, p1, p2, p3, mu[i]);
+      });
     }
     float phase(float mu) const {
-      if (table) return float(table->evaluate(double(mu)));
-      return kernels::phase_term_evaluate(id, params[0], params[1], params[2], params[3], mu);
+      float p = 0.0f;
+      phase_block(&mu, 1, &p);
+      return p;
     }
   };
   std::vector<Term> terms_;
