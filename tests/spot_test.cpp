@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// Spotlights: the three falloff modes against adaptive quadrature in double.
+// Spotlights: the four falloff modes against adaptive quadrature in double.
 #include <gtest/gtest.h>
+
+#include <glm/trigonometric.hpp>
 
 #include "media/spot.h"
 #include "test_tables.h"
@@ -254,6 +256,156 @@ TEST(Spot, FalloffKernel) {
   EXPECT_NEAR(kernels::spot_falloff<float>(0.8f, 0.6f, 2.5f), std::pow(0.5, 2.5), 1e-6);
 }
 
+// ---- The smooth falloff of KHR_lights_punctual ---------------------------------------------------
+// f = clamp((cos φ − cos θ_o)/(cos θ_i − cos θ_o), 0, 1)² (the specification's lightAngleScale =
+// 1/(cos θ_i − cos θ_o), lightAngleOffset = −cos θ_o · lightAngleScale, the saturated value squared).
+TEST(Spot, SmoothFalloffKernel) {
+  const double co = 0.6, ci = 0.8;
+  const double scale = 1.0 / (ci - co), offset = -co * scale;  // the specification's form
+  for (double cd : {0.0, 0.55, 0.6, 0.61, 0.65, 0.7, 0.75, 0.79, 0.8, 0.85, 1.0}) {
+    const double want = cd < co ? 0.0 : std::pow(std::clamp(cd * scale + offset, 0.0, 1.0), 2.0);
+    EXPECT_NEAR(kernels::spot_falloff_smooth(cd, co, ci), want, 4e-16) << cd;  // a few roundings of O(1) terms
+  }
+  // θ_i = θ_o: a hard edge (1 inside, 0 outside); θ_i = 0: the ramp over the whole cone.
+  EXPECT_EQ(kernels::spot_falloff_smooth(0.6, co, co), 1.0);
+  EXPECT_EQ(kernels::spot_falloff_smooth(0.5999, co, co), 0.0);
+  EXPECT_EQ(kernels::spot_falloff_smooth(0.8, co, 1.0), kernels::spot_falloff(0.8, co, 2.0));
+  EXPECT_NEAR(kernels::spot_falloff_smooth<float>(0.7f, 0.6f, 0.8f), 0.25, 3e-7);  // fp32: the ramp's ε/(0.2)
+}
+
+// Random smooth spotlights (the cases above, inner half-angle uniform in (0, θ_o)): against the
+// reference, which integrates f(φ) from the geometry by adaptive Gauss–Kronrod in t (no inner-cone
+// clip: the kink is left to the adaptive bisection).  The result is the sum of up to three positive
+// pieces, so its relative error is at most the worst piece's: the full-power piece is the
+// falloff-free path (NoFalloffWithinBound: ≤ 1e-4, the table's ε_e κ), the ramp pieces the custom
+// rule (≤ 1e-6 at 17 nodes; the ramp is analytic in z on each piece).  The bar is therefore 1e-4;
+// rays that miss the inner cone (pure ramp) must meet the custom rule's 1e-6.
+TEST(Spot, SmoothFalloffWithinBound) {
+  auto g = test::rng(91);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worst = 0.0, worst_ramp = 0.0;
+  int lit = 0, ramp_only = 0, with_full = 0;
+  for (SpotCase c : cases(600, 90, medium().sigma_t().g)) {
+    c.spot.falloff = SpotFalloff::smooth;
+    c.spot.cos_inner = std::cos(u(g) * std::acos(c.spot.cos_outer));
+    const Rgb got = inscatter_spot(table_for(SpotFalloff::fixed), c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
+    const Rgb want = compute_spot_inscatter_reference(medium(), c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
+    double c0, c1, i0, i1;
+    bool full = false;
+    if (kernels::clip_segment_to_cone(glm::dvec3(0.0), c.dir, 0.0, c.t_b, c.spot.position, c.spot.axis,
+                                      c.spot.cos_outer, c0, c1) && c1 > c0) {
+      kernels::spot_smooth_split(glm::dvec3(0.0), c.dir, c0, c1, c.spot.position, c.spot.axis, c.spot.cos_outer,
+                                 c.spot.cos_inner, kernels::cone_sin_from_cos(c.spot.cos_inner), i0, i1);
+      full = i1 > i0;
+    }
+    for (int ch = 0; ch < 3; ++ch) {
+      ASSERT_TRUE(std::isfinite(got[ch]));
+      if (want[ch] > 0.0) {
+        const double e = rel_err(got[ch], want[ch]);
+        worst = std::max(worst, e);
+        if (!full) worst_ramp = std::max(worst_ramp, e);
+        ++lit;
+        (full ? with_full : ramp_only) += ch == 0;
+      } else {
+        EXPECT_EQ(got[ch], 0.0);
+      }
+    }
+  }
+  std::printf("spot smooth falloff: worst relative error %.3g (%d rays through the inner cone), %.3g ramp only (%d rays)\n",
+              worst, with_full, worst_ramp, ramp_only);
+  EXPECT_GT(with_full, 100);
+  EXPECT_GT(ramp_only, 50);
+  EXPECT_LE(worst, 1e-4);
+  EXPECT_LE(worst_ramp, 1e-6);
+}
+
+// The edge cases, each against the reference and its exact relations to the other falloffs.
+TEST(Spot, SmoothFalloffEdgeCases) {
+  const MediumLut& lut = table_for(SpotFalloff::fixed);
+  SpotLight s;
+  s.position = glm::dvec3(0.0, 0.0, 8.0);
+  s.axis = glm::dvec3(0.0, 0.0, -1.0);
+  s.cos_outer = std::cos(glm::radians(30.0));
+  s.falloff = SpotFalloff::smooth;
+  s.intensity = Rgb(2.0, 1.0, 0.5);
+  const double th_i = glm::radians(15.0);
+  // Eyes on the axis (inside the inner cone), at 22.5° from it (in the ramp), at 45° (outside);
+  // rays along the axis, across the cone and grazing it, to t_b = 20 (beyond the light's depth).
+  const glm::dvec3 eyes[3] = {{0.0, 0.0, 0.0}, {8.0 * std::tan(glm::radians(22.5)), 0.0, 0.0},
+                              {8.0 * std::tan(glm::radians(45.0)), 0.0, 0.0}};
+  const glm::dvec3 dirs[4] = {glm::normalize(glm::dvec3(0.0, 0.05, 1.0)), glm::normalize(glm::dvec3(1.0, 0.2, 0.1)),
+                              glm::normalize(glm::dvec3(-1.0, 0.1, 0.6)), glm::normalize(glm::dvec3(0.1, 1.0, 0.3))};
+  for (int e = 0; e < 3; ++e) {
+    for (const glm::dvec3& d : dirs) {
+      for (double ci : {std::cos(th_i), s.cos_outer, 1.0}) {
+        SpotLight k = s;
+        k.cos_inner = ci;
+        const Rgb got = inscatter_spot(lut, k, eyes[e], d, 0.0, 20.0);
+        const Rgb want = compute_spot_inscatter_reference(medium(), k, eyes[e], d, 0.0, 20.0);
+        for (int ch = 0; ch < 3; ++ch) {
+          if (want[ch] > 0.0) {
+            EXPECT_LE(rel_err(got[ch], want[ch]), 1e-4) << e << " " << ci;  // SmoothFalloffWithinBound's bar
+          } else {
+            EXPECT_EQ(got[ch], 0.0);
+          }
+        }
+        // θ_i = θ_o is the hard-edged cone: bit-identical to the falloff-free path.  θ_i = 0 is the
+        // ramp over the whole cone: the custom falloff with N = 2, bit-identical too.
+        SpotLight other = s;
+        other.falloff = ci == s.cos_outer ? SpotFalloff::none : SpotFalloff::custom;
+        other.power = 2.0;
+        if (ci == s.cos_outer || ci == 1.0) {
+          const Rgb same = inscatter_spot(lut, other, eyes[e], d, 0.0, 20.0);
+          for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(got[ch], same[ch]) << e << " " << ci;
+        }
+      }
+    }
+  }
+  // The eye inside the inner cone looking along the axis sees the full-power piece first.
+  double c0, c1, i0, i1;
+  s.cos_inner = std::cos(th_i);
+  ASSERT_TRUE(kernels::clip_segment_to_cone(eyes[0], dirs[0], 0.0, 20.0, s.position, s.axis, s.cos_outer, c0, c1));
+  kernels::spot_smooth_split(eyes[0], dirs[0], c0, c1, s.position, s.axis, s.cos_outer, s.cos_inner,
+                             std::sin(th_i), i0, i1);
+  EXPECT_EQ(c0, 0.0);
+  EXPECT_EQ(i0, 0.0);
+  EXPECT_GT(i1, 0.0);
+  EXPECT_LT(i1, c1);
+}
+
+// With an attenuation (a PointLightTable): the full-power piece by the table's lookups, the ramps by
+// the custom rule with A(r) r²; the bar is the table's (AttenuationModels: none ≤ 1e-4).
+TEST(Spot, SmoothFalloffWithAttenuation) {
+  const double L = 10.0;
+  const Attenuation att = Attenuation::inverse_polynomial(0.2, 0.5 / L, 1.0 / (L * L), 0.05);
+  const PointLightTable table(medium(), att, 2.0 * L);
+  auto g = test::rng(95);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worst = 0.0;
+  int lit = 0;
+  for (SpotCase c : cases(200, 96, medium().sigma_t().g, L)) {
+    c.spot.falloff = SpotFalloff::smooth;
+    c.spot.cos_inner = std::cos(u(g) * std::acos(c.spot.cos_outer));
+    c.spot.attenuation = att;
+    c.spot.range = table.range();
+    c.spot.min_distance = 1e-3;
+    const Rgb got = inscatter_spot(table, c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
+    const Rgb want = compute_spot_inscatter_reference(medium(), c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
+    // The MediumLut overload: the full-power piece by the custom rule with N = 0 (≤ 1e-6).
+    const Rgb rule = inscatter_spot(table_for(SpotFalloff::fixed), c.spot, glm::dvec3(0.0), c.dir, 0.0, c.t_b);
+    for (int ch = 0; ch < 3; ++ch) {
+      if (want[ch] > 1e-300) {
+        worst = std::max(worst, rel_err(got[ch], want[ch]));
+        EXPECT_LE(rel_err(rule[ch], want[ch]), 1e-6);
+        ++lit;
+      }
+    }
+  }
+  std::printf("spot smooth falloff, inverse polynomial, range 2L: worst relative error %.3g (%d lit)\n", worst, lit);
+  EXPECT_GT(lit, 100);
+  EXPECT_LE(worst, 1e-4);
+}
+
 TEST(Spot, RejectsBadParameters) {
   SpotLight s;
   s.cos_outer = 1.0;
@@ -271,6 +423,14 @@ TEST(Spot, RejectsBadParameters) {
     ADD_FAILURE();
   } catch (const ValidationError& e) {
     EXPECT_EQ(e.field(), "spot.nodes");
+  }
+  s.nodes = 17;
+  s.cos_inner = 0.4;  // an inner cone wider than the outer
+  try {
+    s.validate();
+    ADD_FAILURE();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "spot.cos_inner");
   }
 }
 

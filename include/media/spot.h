@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Spotlights (docs/design.md §4.4): a point light restricted to a cone, with three falloff modes.
+// Spotlights (docs/design.md §4.4): a point light restricted to a cone, with four falloff modes.
 //
 // The segment [t_a, t_b] is first clipped exactly to the forward cone (kernels/cone.h).  On the
 // clipped segment, with ŵ the unit vector from the light to the ray's closest point and a the
@@ -18,6 +18,14 @@
 //                        (kernels/spot_inscatter.h has the derivation and the error bound).
 //                        Measured in tests/spot_test.cpp: ≤ 3.3e-7 relative at 17 nodes for
 //                        N = 0…8.
+//   smooth (glTF):       KHR_lights_punctual's f = clamp((cos φ − cos θ_o)/(cos θ_i − cos θ_o), 0, 1)²
+//                        (kernels/spot_falloff.h): the clipped segment is clipped again to the
+//                        inner cone θ_i (kernels/spot_inscatter.h spot_smooth_split); the
+//                        full-power piece inside it takes the point-light path (falloff none), the
+//                        ramp pieces on either side the custom rule with N = 2 and the ramp's top
+//                        at cos θ_i, so no rule sees the kink at the inner cone.  θ_i = θ_o is the
+//                        hard-edged cone (bit-identical to none), θ_i = 0 the ramp over the cone.
+//                        docs/lights.md has the glTF mapping and the unit conversion.
 //
 // Other renderers' conventions.  Blender Cycles 3.4's spot lamp emits I cos φ inside the cone —
 // neither of these falloffs, but their combination with the same I:
@@ -62,12 +70,23 @@
 
 namespace media {
 
-enum class SpotFalloff { none, fixed, custom };
+enum class SpotFalloff { none, fixed, custom, smooth };
+
+inline const char* to_string(SpotFalloff f) {
+  switch (f) {
+    case SpotFalloff::none: return "none";
+    case SpotFalloff::fixed: return "fixed";
+    case SpotFalloff::custom: return "custom";
+    case SpotFalloff::smooth: return "smooth";
+  }
+  return "unknown";
+}
 
 struct SpotLight {
   glm::dvec3 position{0.0};
   glm::dvec3 axis{0.0, 0.0, -1.0};  // unit
   double cos_outer = 0.9;           // cos θ_o of the cone half-angle, in [1e-4, 1)
+  double cos_inner = 1.0;           // cos θ_i of the inner cone (SpotFalloff::smooth), in [cos θ_o, 1]
   Rgb intensity{1.0};
   double min_distance = 0.0;         // absolute floor of the h clamp, ≥ 0 (PointLight::min_distance)
   SpotFalloff falloff = SpotFalloff::fixed;
@@ -87,6 +106,12 @@ struct SpotLight {
     require_nonnegative("spot.min_distance", min_distance);
     require_nonnegative("spot.power", power);
     if (nodes < 1 || nodes > 64) fail("spot.nodes", double(nodes), "must lie in [1, 64]");
+    if (!(cos_inner >= cos_outer && cos_inner <= 1.0)) {
+      fail("spot.cos_inner", cos_inner, "must lie in [cos_outer, 1] (inner cone within the outer one)");
+    }
+    if (static_cast<int>(falloff) < 0 || static_cast<int>(falloff) > 3) {
+      fail("spot.falloff", double(static_cast<int>(falloff)), "is not a spot falloff");
+    }
     for (int c = 0; c < 3; ++c) require_nonnegative("spot.intensity", intensity[c]);
     attenuation.validate("spot.attenuation");
     if (!(range > 0.0) || std::isnan(range)) fail("spot.range", range, "must be > 0 (+inf: unbounded)");
@@ -102,7 +127,9 @@ struct SpotLight {
 };
 
 // Reference in double: adaptive Gauss–Kronrod in t over the clipped segment of
-// I Σ σ_s,i p_i(μ) f(φ) e^{−σ_t (t + r)}/r², falloff from the geometry directly.
+// I Σ σ_s,i p_i(μ) f(φ) e^{−σ_t (t + r)}/r², falloff from the geometry directly (the smooth
+// falloff's inner-cone crossings are cuts of the quadrature: an adaptive rule's error estimate
+// misses a kink inside a panel, by 1e-5 measured).
 Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir,
                                      double t_a, double t_b);
 
@@ -160,8 +187,8 @@ inline const quad::GaussLegendreRule& spot_gl_rule(int n) {
 // ∫_{z_a}^{z_b} Σ_i σ_s,i,c p_i(−tanh z) W(z) dz for channel c (kernels/spot_inscatter.h: nodes in
 // s = c asinh(z/c)), for the
 // clipped segment δ ∈ [δ_a, δ_b] (δ = t − t0), u = σ_t,c h, falloff exponent n.
-inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, double cos_outer, double n,
-                                   int nodes, double da, double db, double dt, bool b_inf, double u,
+inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, double cos_outer, double cos_full,
+                                   double n, int nodes, double da, double db, double dt, bool b_inf, double u,
                                    const Attenuation& att = Attenuation::inverse_square()) {
   const int kind = static_cast<int>(att.kind);
   double sa, width, e_za;
@@ -174,7 +201,7 @@ inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, 
     for (std::size_t k = 0; k < rule.x.size(); ++k) {
       double mu;
       const double sk = mid + half * rule.x[k];
-      double w = kernels::spot_custom_weight(sk, e_za, u, fr.av, fr.aw, cos_outer, n, mu);
+      double w = kernels::spot_custom_weight_ramp(sk, e_za, u, fr.av, fr.aw, cos_outer, cos_full, n, mu);
       if (w == 0.0) continue;
       w *= kernels::spot_custom_attenuation_factor(sk, fr.h, kind, att.A, att.B, att.C, att.D);
       double sp = 0.0;
@@ -184,6 +211,43 @@ inline double spot_custom_integral(const Medium& m, int c, const SpotFrame& fr, 
   }
   return sum;
 }
+
+// The custom rule's falloff for s: the exponent N and the top of the ramp, cos_full
+// (kernels/spot_falloff.h spot_falloff_ramp): 1 but for the smooth falloff (cos θ_i, N = 2).
+struct RuleFalloff {
+  double n, cos_full;
+};
+inline RuleFalloff spot_rule_falloff(const SpotLight& s) {
+  switch (s.falloff) {
+    case SpotFalloff::none: return {0.0, 1.0};
+    case SpotFalloff::fixed: return {1.0, 1.0};
+    case SpotFalloff::custom: return {s.power, 1.0};
+    case SpotFalloff::smooth: return {2.0, s.cos_inner};
+  }
+  return {0.0, 1.0};
+}
+
+// The smooth falloff over [c0, c1], already clipped to the outer cone (kernels/spot_inscatter.h
+// spot_smooth_split): the full-power piece inside the inner cone by full(i0, i1) (the point-light
+// path), the ramp pieces on either side by the custom rule.
+template <class Full>
+Rgb spot_smooth_inscatter(const Medium& m, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double c0, double c1,
+                          Full full) {
+  double i0, i1;
+  kernels::spot_smooth_split(o, v, c0, c1, s.position, s.axis, s.cos_outer, s.cos_inner,
+                             kernels::cone_sin_from_cos(s.cos_inner), i0, i1);
+  Rgb out(0.0);
+  if (i0 > c0) out += inscatter_spot_custom_clipped(m, s, o, v, c0, i0);
+  if (i1 > i0) out += full(i0, i1);
+  if (c1 > i1) out += inscatter_spot_custom_clipped(m, s, o, v, i1, c1);
+  return out;
+}
+
+// A full-power piece without a PointLightTable (the MediumLut overload): the point-light path for
+// inverse-square without range, else the custom rule with N = 0 (a hard-edged cone), which
+// carries the attenuation and the range.
+inline Rgb spot_full_power_piece(const MediumLut& lut, const SpotLight& s, glm::dvec3 o, glm::dvec3 v, double a,
+                                 double b);
 
 }  // namespace detail
 
@@ -197,7 +261,7 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
   }
   const detail::SpotFrame fr = detail::spot_frame(s, o, v);
   const Rgb st = m.sigma_t();
-  const double n = s.falloff == SpotFalloff::none ? 0.0 : (s.falloff == SpotFalloff::fixed ? 1.0 : s.power);
+  const detail::RuleFalloff rf = detail::spot_rule_falloff(s);
   const bool inv_sq = s.attenuation.kind == AttenuationKind::inverse_square;
   const double lit = s.lit_radius();
   if (std::isfinite(lit)) {  // nothing beyond the lit radius
@@ -217,7 +281,7 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
       const double dl = t - fr.t0;
       const double r = kernels::media_hypot(dl, fr.h), rh = r / fr.h;
       const double cphi = glm::dot(s.axis, (dl / r) * v + (fr.h / r) * w_hat);
-      const double fall = kernels::spot_falloff_inside(cphi, s.cos_outer, n);
+      const double fall = kernels::spot_falloff_ramp(cphi, s.cos_outer, rf.cos_full, rf.n);
       const double a = inv_sq ? 1.0 / (rh * rh) : (r <= lit ? s.attenuation.evaluate(r) * fr.h * fr.h : 0.0);
       return m.sigma_s_phase(-dl / r)[c] * fall * std::exp(-st[c] * (t + r)) * a;
     };
@@ -227,6 +291,15 @@ inline Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s,
       if (rk > fr.h && std::isfinite(rk)) {
         const double K = std::sqrt((rk - fr.h) * (rk + fr.h));
         for (double ct : {fr.t0 - K, fr.t0 + K}) {
+          if (ct > c0 && ct < c1) cuts.push_back(ct);
+        }
+      }
+    }
+    // The smooth falloff's kink at the inner cone (a cut only: the integrand stays the geometry's).
+    if (s.falloff == SpotFalloff::smooth && s.cos_inner > s.cos_outer && s.cos_inner < 1.0) {
+      double i0, i1;
+      if (kernels::clip_segment_to_cone(o, v, c0, c1, s.position, s.axis, s.cos_inner, i0, i1)) {
+        for (double ct : {i0, i1}) {
           if (ct > c0 && ct < c1) cuts.push_back(ct);
         }
       }
@@ -257,6 +330,7 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
   validate_ray(o, v, c0, c1);
   const detail::SpotFrame fr = detail::spot_frame(s, o, v);
   const double h = fr.h;
+  const detail::RuleFalloff rf = detail::spot_rule_falloff(s);
   if (!s.plain()) {
     // Another attenuation or a finite range: the pieces within the lit radius, split at the kink
     // (kernels/spot_inscatter.h), each by the rule with the factor A(r) r².
@@ -275,11 +349,10 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
       for (int c = 0; c < 3; ++c) {
         const double ea = std::exp(-st[c] * ((fr.t0 + da) + ra));
         if (ea == 0.0 || s.intensity[c] == 0.0) continue;
-        out[c] += checked_product(
-            "spot.intensity", s.intensity[c],
-            ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, s.falloff == SpotFalloff::fixed ? 1.0 : s.power,
-                                              s.nodes, da, db, dt, b_inf, st[c] * h, s.attenuation),
-            h);
+        out[c] += checked_product("spot.intensity", s.intensity[c],
+                                  ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, rf.cos_full, rf.n, s.nodes,
+                                                                    da, db, dt, b_inf, st[c] * h, s.attenuation),
+                                  h);
       }
     }
     return out;
@@ -292,8 +365,8 @@ inline Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, gl
   for (int c = 0; c < 3; ++c) {
     const double ea = std::exp(-st[c] * (c0 + ra));
     if (ea == 0.0 || s.intensity[c] == 0.0) continue;
-    const double integral =
-        detail::spot_custom_integral(m, c, fr, s.cos_outer, s.power, s.nodes, da, db, c1 - c0, b_inf, st[c] * h);
+    const double integral = detail::spot_custom_integral(m, c, fr, s.cos_outer, rf.cos_full, rf.n, s.nodes, da, db,
+                                                         c1 - c0, b_inf, st[c] * h);
     out[c] = checked_product("spot.intensity", s.intensity[c], ea * integral, h);
   }
   return out;
@@ -307,6 +380,11 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
   if (!kernels::clip_segment_to_cone(o, v, t_a, t_b, s.position, s.axis, s.cos_outer, c0, c1) || !(c1 > c0)) {
     return Rgb(0.0);
   }
+  if (s.falloff == SpotFalloff::smooth) {
+    return detail::spot_smooth_inscatter(lut.medium(), s, o, v, c0, c1, [&](double a, double b) {
+      return detail::spot_full_power_piece(lut, s, o, v, a, b);
+    });
+  }
   if (!s.plain()) {
     if (s.falloff == SpotFalloff::none) {
       fail("spot.attenuation", double(static_cast<int>(s.attenuation.kind)),
@@ -315,13 +393,7 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
     }
     return inscatter_spot_custom_clipped(lut.medium(), s, o, v, c0, c1);
   }
-  if (s.falloff == SpotFalloff::none) {
-    PointLight p;
-    p.position = s.position;
-    p.intensity = s.intensity;
-    p.min_distance = s.min_distance;
-    return inscatter_point(lut, p, o, v, c0, c1);
-  }
+  if (s.falloff == SpotFalloff::none) return detail::spot_full_power_piece(lut, s, o, v, c0, c1);
   const Medium& m = lut.medium();
   const detail::SpotFrame fr = detail::spot_frame(s, o, v);
   const double h = fr.h;
@@ -371,7 +443,8 @@ inline Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 o
       // Ill-conditioned (grazing the cone edge, or a short segment): the custom rule with N = 1.
       const double ea = std::exp(-st[c] * (c0 + ra));  // 0: so is the integrand (and u may be huge)
       l = ea == 0.0 ? 0.0
-                    : ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, s.nodes, da, db, c1 - c0, b_inf, u);
+                    : ea * detail::spot_custom_integral(m, c, fr, s.cos_outer, 1.0, 1.0, s.nodes, da, db, c1 - c0,
+                                                        b_inf, u);
     }
     out[c] = checked_product("spot.intensity", s.intensity[c], l, h);
   }
@@ -394,17 +467,33 @@ inline Rgb inscatter_spot(const PointLightTable& table, const SpotLight& s_in, g
   if (!kernels::clip_segment_to_cone(o, v, t_a, t_b, s.position, s.axis, s.cos_outer, c0, c1) || !(c1 > c0)) {
     return Rgb(0.0);
   }
-  if (s.falloff == SpotFalloff::none) {
-    double t0, h;
-    kernels::point_light_geometry(o, v, s.position, t0, h);
-    return table.lookup_segment(s.intensity, clamped_light_distance(h, s.position, o, s.min_distance, "spot"), t0, c0, c1);
-  }
+  double t0, h;
+  kernels::point_light_geometry(o, v, s.position, t0, h);
+  h = clamped_light_distance(h, s.position, o, s.min_distance, "spot");
+  auto full_power = [&](double a, double b) { return table.lookup_segment(s.intensity, h, t0, a, b); };
+  if (s.falloff == SpotFalloff::none) return full_power(c0, c1);
+  if (s.falloff == SpotFalloff::smooth) return detail::spot_smooth_inscatter(table.medium(), s, o, v, c0, c1, full_power);
   // fixed (N = 1) and custom: the custom rule with the attenuation factor and the table's range.
   if (s.falloff == SpotFalloff::fixed) {
     s.falloff = SpotFalloff::custom;
     s.power = 1.0;
   }
   return inscatter_spot_custom_clipped(table.medium(), s, o, v, c0, c1);
+}
+
+inline Rgb detail::spot_full_power_piece(const MediumLut& lut, const SpotLight& s, glm::dvec3 o, glm::dvec3 v,
+                                         double a, double b) {
+  if (s.plain()) {
+    PointLight p;
+    p.position = s.position;
+    p.intensity = s.intensity;
+    p.min_distance = s.min_distance;
+    return inscatter_point(lut, p, o, v, a, b);
+  }
+  SpotLight hard = s;
+  hard.falloff = SpotFalloff::custom;
+  hard.power = 0.0;
+  return inscatter_spot_custom_clipped(lut.medium(), hard, o, v, a, b);
 }
 
 }  // namespace media

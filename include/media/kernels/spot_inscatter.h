@@ -43,6 +43,7 @@
 
 #include "prelude.h"
 #include "attenuation.h"
+#include "cone.h"
 #include "spot_falloff.h"
 
 MEDIA_BEGIN_KERNELS
@@ -112,8 +113,10 @@ MEDIA_KERNEL int spot_custom_interval(Real delta_a, Real delta_b, Real dt, bool 
 
 // The integrand in s, W(z(s)) dz/ds, and the phase argument μ = −tanh z.  sech and tanh come
 // from e^{−|z|}, which cannot overflow (cosh and tanh would, in float, beyond |z| ≈ 44).
-MEDIA_KERNEL Real spot_custom_weight(Real s, Real e_za, Real u, Real a_dot_v, Real a_dot_w, Real cos_outer,
-                                     Real n, MEDIA_OUT(Real) mu) {
+// cos_full: where the falloff's ramp reaches 1 (kernels/spot_falloff.h spot_falloff_ramp: 1 for
+// the fixed and custom falloffs, cos θ_i for the smooth one).
+MEDIA_KERNEL Real spot_custom_weight_ramp(Real s, Real e_za, Real u, Real a_dot_v, Real a_dot_w, Real cos_outer,
+                                          Real cos_full, Real n, MEDIA_OUT(Real) mu) {
   Real q = exp(s / Real(MEDIA_SPOT_S_SCALE));
   Real z = Real(0.5 * MEDIA_SPOT_S_SCALE) * (q - Real(1) / q);  // c sinh(s/c)
   Real dz_ds = Real(0.5) * (q + Real(1) / q);                    // cosh(s/c)
@@ -124,10 +127,43 @@ MEDIA_KERNEL Real spot_custom_weight(Real s, Real e_za, Real u, Real a_dot_v, Re
   if (z < Real(0)) th = -th;
   mu = -th;
   Real cos_phi = a_dot_v * th + a_dot_w * sech;
-  Real f = spot_falloff_inside(cos_phi, cos_outer, n);
+  Real f = spot_falloff_ramp(cos_phi, cos_outer, cos_full, n);
   // u (e^z − e^{z_a}) ≥ 0 on the interval; z ≤ z_a + 40 keeps e^z finite in float for z_a ≤ 48.
   // (c sinh(s/c) near s = 0 loses only absolute accuracy ~1e-7, harmless for the integrand.)
   return f * exp(-u * (exp(z) - e_za)) * sech * dz_ds;
+}
+
+// The fixed and custom falloffs' weight: the ramp up to the axis.
+MEDIA_KERNEL Real spot_custom_weight(Real s, Real e_za, Real u, Real a_dot_v, Real a_dot_w, Real cos_outer,
+                                     Real n, MEDIA_OUT(Real) mu) {
+  return spot_custom_weight_ramp(s, e_za, u, a_dot_v, a_dot_w, cos_outer, Real(1), n, mu);
+}
+
+// ---- The smooth (KHR_lights_punctual) falloff -------------------------------------------------
+// f = clamp((cos φ − cos θ_o)/(cos θ_i − cos θ_o), 0, 1)² is 1 inside the inner cone and a
+// polynomial in cos φ between the cones; along the ray it has a kink (a jump of df/dt) where the
+// ray crosses the inner cone, which Gauss–Legendre across it would resolve only like n⁻².  The
+// inner cone is convex like the outer (kernels/cone.h), so it cuts the segment [c0, c1] already
+// clipped to the outer cone into at most three pieces
+//   [c0, i0]   ramp: the custom rule with spot_custom_weight_ramp(…, cos θ_i, N = 2) — analytic
+//              there (cos φ = (a·v) tanh z + (a·ŵ) sech z), so it converges geometrically;
+//   [i0, i1]   full power: the point-light path (its table lookups at i0 and i1);
+//   [i1, c1]   ramp again,
+// each possibly empty.  spot_smooth_split returns i0 ≤ i1 in [c0, c1]: the full-power piece, or
+// i0 = i1 = c1 (none: θ_i = 0, or the ray misses the inner cone).  θ_i = θ_o (cos_inner ≤
+// cos_outer) gives [c0, c1] whole: the hard-edged cone, exactly the falloff-free path.
+MEDIA_KERNEL void spot_smooth_split(MEDIA_VEC3 origin, MEDIA_VEC3 dir, Real c0, Real c1, MEDIA_VEC3 apex,
+                                    MEDIA_VEC3 axis, Real cos_outer, Real cos_inner, Real sin_inner,
+                                    MEDIA_OUT(Real) i0, MEDIA_OUT(Real) i1) {
+  i0 = c0;
+  i1 = c1;
+  if (cos_inner <= cos_outer) return;
+  bool hit = cos_inner < Real(1) && sin_inner > Real(0) &&
+             clip_segment_to_cone_cs(origin, dir, c0, c1, apex, axis, cos_inner, sin_inner, i0, i1) && i1 > i0;
+  if (!hit) {
+    i0 = c1;
+    i1 = c1;
+  }
 }
 
 // ---- Attenuation models other than inverse-square (media/attenuation.h) -----------------------
