@@ -7,8 +7,12 @@
 //   inverse_square      A(r) = 1/r²                        (physical; the default; not clamped)
 //   polynomial          A(r) = clamp(1 − (A + B r + C r²), 0, 1)
 //   inverse_polynomial  A(r) = clamp(1/(A + B r + C r²) + D, 0, 1)
+//   windowed_inverse_square
+//                       A(r) = clamp(1 − (r/A)⁴, 0, 1)/r²   (glTF KHR_lights_punctual's `range`
+//                       A: the specification's window, unsquared; docs/lights.md)
 // A, B, C, D are the original's "attenuation factors" (B in 1/length, C in 1/length², A and D
-// dimensionless).  Only the polynomial models read them; the others ignore them.
+// dimensionless).  Only the polynomial models read them, and the windowed model A (a length, the
+// range); the others ignore them.
 //
 // Accepted ranges (checked by validate(), which every constructor here, SpotLight, PointLightTable
 // and the GPU renderer run — the one place: an attenuation it accepts builds a PointLightTable for
@@ -19,6 +23,8 @@
 //                        B or C > 0 and stays 0 beyond.
 //   inverse_polynomial:  A, B, C ≥ 0 and not all 0, D ≥ 0 — so A(r) ≥ 0 needs no lower clamp;
 //                        the clamp to 1 is active for r < clamp_radius().
+//   windowed_inverse_square: 0 < A ≤ 1e30 (the range; B, C, D ignored) — A(r) reaches 0 at
+//                        cutoff_radius() = A and stays 0 beyond, like the polynomial's.
 // Negative coefficients (an attenuation that grows with r, or a second zero crossing) are
 // rejected rather than given a meaning the original never documented.
 #ifndef MEDIA_ATTENUATION_H
@@ -39,6 +45,7 @@ enum class AttenuationKind {
   inverse_square = MEDIA_ATTENUATION_INVERSE_SQUARE,
   polynomial = MEDIA_ATTENUATION_POLYNOMIAL,
   inverse_polynomial = MEDIA_ATTENUATION_INVERSE_POLYNOMIAL,
+  windowed_inverse_square = MEDIA_ATTENUATION_WINDOWED_INVERSE_SQUARE,
 };
 
 inline std::string_view to_string(AttenuationKind k) {
@@ -47,6 +54,7 @@ inline std::string_view to_string(AttenuationKind k) {
     case AttenuationKind::inverse_square: return "inverse_square";
     case AttenuationKind::polynomial: return "polynomial";
     case AttenuationKind::inverse_polynomial: return "inverse_polynomial";
+    case AttenuationKind::windowed_inverse_square: return "windowed_inverse_square";
   }
   return "unknown";
 }
@@ -62,6 +70,10 @@ struct Attenuation {
   }
   static Attenuation inverse_polynomial(double a, double b, double c, double d) {
     return make(AttenuationKind::inverse_polynomial, a, b, c, d);
+  }
+  // glTF's `range` window over inverse-square: A(r) = clamp(1 − (r/range)⁴, 0, 1)/r².
+  static Attenuation windowed_inverse_square(double range) {
+    return make(AttenuationKind::windowed_inverse_square, range, 0, 0, 0);
   }
 
   // Throws ValidationError naming `field`.A/B/C/D (see the ranges above).
@@ -84,6 +96,10 @@ struct Attenuation {
         require_coefficient(f + ".D", D);
         if (A == 0.0 && B == 0.0 && C == 0.0) fail(f + ".A", A, "A, B and C must not all be 0");
         return;
+      case AttenuationKind::windowed_inverse_square:
+        require_coefficient(f + ".A", A);
+        if (!(A > 0.0)) fail(f + ".A", A, "is the window's range and must be > 0");
+        return;
     }
     fail(f + ".kind", double(static_cast<int>(kind)), "is not an attenuation model");
   }
@@ -98,9 +114,10 @@ struct Attenuation {
   }
 
   // Polynomial model: the radius r0 > 0 where A + B r + C r² = 1, i.e. A(r) = 0 for r ≥ r0;
-  // written 2(1 − A)/(B + √(B² + 4C(1 − A))) so that C → 0 loses nothing.  +∞ when B = C = 0 and
-  // for the other models (they never reach 0).
+  // written 2(1 − A)/(B + √(B² + 4C(1 − A))) so that C → 0 loses nothing.  The windowed model: its
+  // range A.  +∞ when B = C = 0 and for the other models (they never reach 0).
   double cutoff_radius() const {
+    if (kind == AttenuationKind::windowed_inverse_square) return A;
     if (kind != AttenuationKind::polynomial || (B == 0.0 && C == 0.0)) {
       return std::numeric_limits<double>::infinity();
     }

@@ -463,6 +463,10 @@ class PointLightTable {
         return std::clamp(((r0_ - R_) + R_minus_r) * (att_.B + att_.C * (r + r0_)), 0.0, 1.0);
       }
       case AttenuationKind::inverse_polynomial: return att_.evaluate(r);
+      case AttenuationKind::windowed_inverse_square: {
+        const double R_minus_r = 0.5 * dp_exit * (1.0 - g.h * g.h / (g.p_exit * p));  // as the polynomial's
+        return kernels::attenuation_window_gap(r, r0_, (r0_ - R_) + R_minus_r) / (r * r);
+      }
     }
     return 1.0;
   }
@@ -475,7 +479,8 @@ class PointLightTable {
     const double e2 = eq * eq;
     const double mu = (1.0 - e2) / (1.0 + e2);
     const double p = g.h * eq;
-    const double dp_exit = att_.kind == AttenuationKind::polynomial ? p * std::expm1(eta_minus_q) : 0.0;
+    const bool cut = att_.kind == AttenuationKind::polynomial || att_.kind == AttenuationKind::windowed_inverse_square;
+    const double dp_exit = cut ? p * std::expm1(eta_minus_q) : 0.0;
     return m.sigma_s_phase(mu) * (atten(g, r, p, dp_exit) * r);
   }
 

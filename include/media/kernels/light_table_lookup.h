@@ -334,7 +334,8 @@ MEDIA_KERNEL void light_table_gauss2(Real m0, Real m1, Real m2, Real m3, MEDIA_O
 // F(p') = A_s(r') r'/p' at the path coordinate p' of a row (r' = (p' + h²/p')/2,
 // Δp'_exit = p_η − p'): A_s is A's smooth branch (1 on the inverse polynomial's clamped piece,
 // else the unclamped formula; the polynomial through its factored form (r0 − r)(B + C(r + r0))
-// with R − r = Δp'_exit (1 − h²/(p_η p'))/2, no cancellation at the cut-off); and d log F/dp'.
+// with R − r = Δp'_exit (1 − h²/(p_η p'))/2, no cancellation at the cut-off, the windowed
+// inverse square likewise through r0 − r); and d log F/dp'.
 MEDIA_KERNEL Real light_table_smooth_factor(MEDIA_LT_IN(MEDIA_LT(LightTableShape)) shape, Real h, Real p_exit,
                                             bool clamped, Real pp, Real dpp_exit, MEDIA_OUT(Real) dlogf) {
   Real hp = h / pp;
@@ -351,6 +352,14 @@ MEDIA_KERNEL Real light_table_smooth_factor(MEDIA_LT_IN(MEDIA_LT(LightTableShape
       a = ((shape.cutoff - shape.range) + r_minus) * (shape.att_b + shape.att_c * (r + shape.cutoff));
       dla = -(shape.att_b + Real(2) * shape.att_c * r) / a;
     }
+  } else if (shape.kind == MEDIA_ATTENUATION_WINDOWED_INVERSE_SQUARE) {
+    // The window (1 − (r/a)⁴)/r², a = cutoff, through a − r' = (a − R) + (R − r') as the
+    // polynomial's (no cancellation at the range); d log/dr = −4q³/(a (1 − q⁴)) − 2/r.
+    Real r_minus = Real(0.5) * dpp_exit * (Real(1) - h * h / (p_exit * pp));  // R − r'
+    Real q = r / shape.cutoff;
+    Real win = attenuation_window_gap(r, shape.cutoff, (shape.cutoff - shape.range) + r_minus);
+    a = win / (r * r);
+    dla = (win > Real(0) ? Real(-4) * q * q * q / (shape.cutoff * win) : Real(0)) - Real(2) / r;
   } else if (shape.kind == MEDIA_ATTENUATION_INVERSE_POLYNOMIAL) {
     if (!clamped && shape.clamped_everywhere == 0) {
       Real poly = shape.att_a + r * (shape.att_b + shape.att_c * r);

@@ -184,6 +184,7 @@ MEDIA_KERNEL Real spot_custom_attenuation_factor(Real s, Real h, int kind, Real 
   Real z = Real(0.5 * MEDIA_SPOT_S_SCALE) * (q - Real(1) / q);
   Real e = exp(-abs(z));
   Real r = h * Real(0.5) * (Real(1) / e + e);  // h cosh z
+  if (kind == MEDIA_ATTENUATION_WINDOWED_INVERSE_SQUARE) return attenuation_window(r, a);  // A r² = the window
   return attenuation(kind, r, a, b, c, d) * r * r;
 }
 
