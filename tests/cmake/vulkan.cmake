@@ -34,6 +34,13 @@ foreach(test IN ITEMS gpu_device_test gpu_phase_test gpu_directional_test gpu_co
   endif()
 endforeach()
 
+# KHR_lights_punctual's light model in GLSL (tests/gpu_khr_test.cpp).
+if(TARGET gpu_khr_test)
+  polyvol_embed_spirv(gpu_khr_test gpu_khr_test_shaders.h SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/khr.comp)
+  target_link_libraries(gpu_khr_test PRIVATE polyvol::vk_headless)
+  target_include_directories(gpu_khr_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
+endif()
+
 # The spotlight custom-falloff GPU test (tests/gpu_spot_test.cpp).
 if(TARGET gpu_spot_test)
   polyvol_embed_spirv(gpu_spot_test gpu_spot_test_shaders.h
