@@ -34,6 +34,58 @@ double srgb_oetf(double x) {
 
 }  // namespace
 
+namespace {
+
+// What the exposure rule reads of an image (image.h auto_exposure); log_average = 0: no light.
+struct LuminanceStats {
+  double log_average = 0.0, low = 0.0, high = 0.0;
+};
+
+LuminanceStats luminance_stats(const ImageRgb& img) {
+  std::vector<double> y;
+  y.reserve(img.rgb.size() / 3);
+  for (std::size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+    const double l = 0.2126 * double(img.rgb[i]) + 0.7152 * double(img.rgb[i + 1]) + 0.0722 * double(img.rgb[i + 2]);
+    if (std::isfinite(l)) y.push_back(std::max(l, 0.0));
+  }
+  LuminanceStats s;
+  if (y.empty()) return s;
+  std::vector<double> sorted = y;
+  std::sort(sorted.begin(), sorted.end());
+  auto rank = [&](double p) { return sorted[std::min(sorted.size() - 1, std::size_t(p * double(sorted.size() - 1) + 0.5))]; };
+  s.high = rank(0.99);
+  const double floor = 1e-4 * s.high;
+  if (!(floor > 0.0)) return s;
+  s.low = std::max(rank(0.01), floor);
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (double l : y) {
+    if (l >= floor) sum += std::log(l), ++n;
+  }
+  s.log_average = std::exp(sum / double(n));  // n ≥ 1: the percentile pixel itself
+  return s;
+}
+
+double estimated_key(const LuminanceStats& s) {
+  if (!(s.high > s.low)) return kExposureKey;
+  const double lo = std::log2(s.low), hi = std::log2(s.high);
+  const double e = std::clamp((2.0 * std::log2(s.log_average) - lo - hi) / (hi - lo), -1.0, 1.0);
+  return kExposureKey * std::pow(4.0, e);
+}
+
+}  // namespace
+
+double auto_exposure_key(const ImageRgb& img) {
+  const LuminanceStats s = luminance_stats(img);
+  return s.log_average > 0.0 ? estimated_key(s) : kExposureKey;
+}
+
+double auto_exposure(const ImageRgb& img, double key) {
+  const LuminanceStats s = luminance_stats(img);
+  if (!(s.log_average > 0.0)) return 1.0;
+  return (key > 0.0 ? key : estimated_key(s)) / s.log_average;
+}
+
 std::vector<unsigned char> tonemap_srgb8(const ImageRgb& img, double exposure) {
   std::vector<unsigned char> out(img.rgb.size());
   for (std::size_t i = 0; i < img.rgb.size(); ++i) {

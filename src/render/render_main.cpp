@@ -400,7 +400,9 @@ int run(const Options& o) {
   if (!frame_r) throw Failure{1, frame_r.error().message};
   const media::render::FrameResult frame = std::move(frame_r).value();
   const double render_s = seconds_since(t_render);
-  const double exposure = o.exposure > 0.0 ? o.exposure : scene.exposure;
+  // PNG exposure: --exposure, else adapted to the final composite (image.h auto_exposure), the same
+  // for every PNG of the set so that they compare.
+  const double exposure = o.exposure > 0.0 ? o.exposure : media::render::auto_exposure(frame.final_image);
 
   std::optional<ImageRgb> reference;
   media::render::ReferenceStats ref_stats;
@@ -437,6 +439,9 @@ int run(const Options& o) {
                         {"lut_size", lut ? nlohmann::json{lut_nx, lut_nz} : nlohmann::json(nullptr)},
                         {"triangles", scene.mesh.triangle_count()},
                         {"exposure", exposure},
+                        {"exposure_source", o.exposure > 0.0 ? nlohmann::json("--exposure")
+                                                             : nlohmann::json({{"adapted_to", "final"},
+                                                                               {"key", media::render::auto_exposure_key(frame.final_image)}})},
                         {"tonemap", "PNG: ACES filmic fit (Narkowicz 2015) of exposure * linear, then the sRGB OETF; "
                                     "EXR: linear float RGB"},
                         {"validation", o.validation}};
@@ -556,7 +561,7 @@ int main(int argc, char** argv) {
                  "spot/omni attenuation: none | inverse_square | polynomial:A,B,C | inverse_polynomial:A,B,C,D "
                  "(media/attenuation.h; others than inverse_square render through the light's point-light table)")
       .show_default();
-  app.option("--exposure", o.exposure, "PNG exposure (default: the scene's)").positive();
+  app.option("--exposure", o.exposure, "PNG exposure (default: adapted to the final image, src/render/image.h)").positive();
   app.option("--prefilter", o.prefilter,
                  "shadow-map pre-filter for dense occluders: none | max:R (farthest occluder of each (2R+1)^2 "
                  "window: lit volume contains the exact one) | min:R (nearest: contained in it); R in 1..8")
