@@ -61,13 +61,8 @@ TEST(GpuKhr, LightModelMatchesCppDouble) {
   const std::size_t n = 20000;
   std::mt19937_64 rng(2020);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
-  auto unit = [&] {
-    for (;;) {
-      glm::dvec3 v(2 * uni(rng) - 1, 2 * uni(rng) - 1, 2 * uni(rng) - 1);
-      const double l = glm::length(v);
-      if (l > 0.1 && l <= 1) return v / l;
-    }
-  };
+  std::normal_distribution<double> gauss(0.0, 1.0);  // a normalised Gaussian triple is uniform on the sphere
+  auto unit = [&] { return glm::normalize(glm::dvec3(gauss(rng), gauss(rng), gauss(rng))); };
   std::vector<Item> in(n);
   for (std::size_t i = 0; i < n; ++i) {
     const glm::dvec3 apex(10 * uni(rng) - 5, 10 * uni(rng) - 5, 10 * uni(rng) - 5), axis = unit();

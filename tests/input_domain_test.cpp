@@ -24,12 +24,7 @@ using test::rel_err;
 
 template <class F>
 std::string error_field(F&& f) {
-  try {
-    f();
-  } catch (const ValidationError& e) {
-    return e.field();
-  }
-  return "(no error)";
+  return test::thrown_field(f);
 }
 
 MediumLut small_lut(const Medium& m, bool spot_layers = true) {

@@ -22,16 +22,6 @@ namespace {
 using test::rel_err;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-template <class F>
-std::string error_field(F&& f) {
-  try {
-    f();
-  } catch (const ValidationError& e) {
-    return e.field();
-  }
-  return "";
-}
-
 // The specification's text: max(min(1 − (d/range)⁴, 1), 0)/d², in long double (64-bit mantissa):
 // its own cancellation near d = range costs 4·2^-64/(1 − q⁴) relative, ≤ 1.2e-16 for q ≤ 0.999.
 double spec_window(double d, double range) {
@@ -70,8 +60,8 @@ TEST(KhrRange, KernelIsTheSpecificationsWindow) {
 
 TEST(KhrRange, Validation) {
   for (double bad : {0.0, -1.0, kInf, std::nan("")}) {
-    EXPECT_EQ(error_field([&] { Attenuation::windowed_inverse_square(bad); }), "attenuation.A") << bad;
-    EXPECT_EQ(error_field([&] { khr::attenuation_from_gltf(bad); }), "KHR_lights_punctual.range") << bad;
+    EXPECT_EQ(test::thrown_field([&] { Attenuation::windowed_inverse_square(bad); }), "attenuation.A") << bad;
+    EXPECT_EQ(test::thrown_field([&] { khr::attenuation_from_gltf(bad); }), "KHR_lights_punctual.range") << bad;
   }
 }
 
@@ -234,23 +224,23 @@ TEST(KhrLights, UnitsAndMapping) {
 
 TEST(KhrLights, BadValuesNameTheField) {
   const glm::dvec3 c(1.0), o(0.0), dn(0, 0, -1);
-  EXPECT_EQ(error_field([&] { khr::spot_from_gltf(c, 1.0, {}, 0.7, 0.5, o, dn); }),
+  EXPECT_EQ(test::thrown_field([&] { khr::spot_from_gltf(c, 1.0, {}, 0.7, 0.5, o, dn); }),
             "KHR_lights_punctual.spot.innerConeAngle");
-  EXPECT_EQ(error_field([&] { khr::spot_from_gltf(c, 1.0, {}, -0.1, 0.5, o, dn); }),
+  EXPECT_EQ(test::thrown_field([&] { khr::spot_from_gltf(c, 1.0, {}, -0.1, 0.5, o, dn); }),
             "KHR_lights_punctual.spot.innerConeAngle");
-  EXPECT_EQ(error_field([&] { khr::spot_from_gltf(c, 1.0, {}, 0.0, 2.0, o, dn); }),
+  EXPECT_EQ(test::thrown_field([&] { khr::spot_from_gltf(c, 1.0, {}, 0.0, 2.0, o, dn); }),
             "KHR_lights_punctual.spot.outerConeAngle");
-  EXPECT_EQ(error_field([&] { khr::spot_from_gltf(c, 1.0, {}, 0.0, 0.0, o, dn); }),
+  EXPECT_EQ(test::thrown_field([&] { khr::spot_from_gltf(c, 1.0, {}, 0.0, 0.0, o, dn); }),
             "KHR_lights_punctual.spot.outerConeAngle");
-  EXPECT_EQ(error_field([&] { khr::spot_from_gltf(c, -1.0, {}, 0.1, 0.5, o, dn); }), "KHR_lights_punctual.intensity");
-  EXPECT_EQ(error_field([&] { khr::spot_from_gltf(glm::dvec3(1, std::nan(""), 1), 1.0, {}, 0.1, 0.5, o, dn); }),
+  EXPECT_EQ(test::thrown_field([&] { khr::spot_from_gltf(c, -1.0, {}, 0.1, 0.5, o, dn); }), "KHR_lights_punctual.intensity");
+  EXPECT_EQ(test::thrown_field([&] { khr::spot_from_gltf(glm::dvec3(1, std::nan(""), 1), 1.0, {}, 0.1, 0.5, o, dn); }),
             "KHR_lights_punctual.color");
-  EXPECT_EQ(error_field([&] { khr::spot_from_gltf(c, 1.0, 0.0, 0.1, 0.5, o, dn); }), "KHR_lights_punctual.range");
-  EXPECT_EQ(error_field([&] { khr::spot_from_gltf(c, 1.0, {}, 0.1, 0.5, o, glm::dvec3(0)); }),
+  EXPECT_EQ(test::thrown_field([&] { khr::spot_from_gltf(c, 1.0, 0.0, 0.1, 0.5, o, dn); }), "KHR_lights_punctual.range");
+  EXPECT_EQ(test::thrown_field([&] { khr::spot_from_gltf(c, 1.0, {}, 0.1, 0.5, o, glm::dvec3(0)); }),
             "KHR_lights_punctual.direction.length");
-  EXPECT_EQ(error_field([&] { khr::point_from_gltf(c, 1.0, {}, glm::dvec3(kInf, 0, 0)); }),
+  EXPECT_EQ(test::thrown_field([&] { khr::point_from_gltf(c, 1.0, {}, glm::dvec3(kInf, 0, 0)); }),
             "KHR_lights_punctual.position");
-  EXPECT_EQ(error_field([&] { khr::directional_from_gltf(c, kInf, dn); }), "KHR_lights_punctual.intensity");
+  EXPECT_EQ(test::thrown_field([&] { khr::directional_from_gltf(c, kInf, dn); }), "KHR_lights_punctual.intensity");
   // θ_i = θ_o (the specification asks inner < outer): accepted as the hard-edged cone.
   EXPECT_EQ(khr::spot_from_gltf(c, 1.0, {}, 0.5, 0.5, o, dn).cos_inner, std::cos(0.5));
 }

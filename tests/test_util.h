@@ -15,10 +15,22 @@
 #include <sstream>
 #include <string>
 
+#include "media/errors.h"
 #include "media/kernels/prelude.h"
 #include "media/quadrature.h"
 
 namespace media::test {
+
+// The field a ValidationError from f() names, or "(no error)" when f() does not throw one.
+template <class F>
+std::string thrown_field(F&& f) {
+  try {
+    f();
+  } catch (const ValidationError& e) {
+    return e.field();
+  }
+  return "(no error)";
+}
 
 // 2π ∫_{-1}^{1} f(μ) dμ by adaptive Gauss–Kronrod in double, with breakpoints at μ = 0.9, 0.99,
 // 0.999 so forward peaks of width (1 − g)² are found without relying on luck.
