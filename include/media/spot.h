@@ -138,14 +138,16 @@ Rgb compute_spot_inscatter_reference(const Medium& m, const SpotLight& s, glm::d
 Rgb inscatter_spot_custom_clipped(const Medium& m, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double c0,
                                   double c1);
 
-// The spotlight in-scatter through the table (fixed needs a 3-layer table).  With another
-// attenuation or a finite range: fixed and custom by the custom rule (above); none fails (it needs
-// a PointLightTable, the overload below).
+// The spotlight in-scatter through the table (fixed needs a 3-layer table; smooth: its full-power
+// piece through the table's point layer, its ramps by the custom rule).  With another attenuation
+// or a finite range: fixed, custom and smooth by the custom rule (above; smooth's full-power piece
+// with N = 0); none fails (it needs a PointLightTable, the overload below).
 Rgb inscatter_spot(const MediumLut& lut, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double t_a,
                    double t_b);
 // The spotlight in-scatter of any attenuation: none through `table` (its lookups at the clipped
 // ends, h clamped by kernels::light_distance_clamp and then to the table's h_min), fixed and custom by the custom
-// rule with the table's range.  s.attenuation must be the table's (ValidationError
+// rule with the table's range, smooth by both (the full-power piece by the lookups, the ramps by
+// the rule).  s.attenuation must be the table's (ValidationError
 // "spot.attenuation" otherwise); s.range is replaced by table.range().
 Rgb inscatter_spot(const PointLightTable& table, const SpotLight& s, glm::dvec3 origin, glm::dvec3 dir, double t_a,
                    double t_b);
