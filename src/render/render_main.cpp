@@ -99,10 +99,10 @@ std::vector<std::string> split_list(const std::string& s) {
 
 media::Medium medium_from(const std::string& name);
 
-// --attenuation none | inverse_square | polynomial:A,B,C | inverse_polynomial:A,B,C,D
+// --attenuation none | inverse_square | polynomial:A,B,C | inverse_polynomial:A,B,C,D | windowed_inverse_square:RANGE
 // (media/attenuation.h; validated there).
 media::Attenuation attenuation_from(const std::string& text) {
-  const std::string usage = " (none, inverse_square, polynomial:A,B,C or inverse_polynomial:A,B,C,D)";
+  const std::string usage = " (none, inverse_square, polynomial:A,B,C, inverse_polynomial:A,B,C,D or windowed_inverse_square:RANGE)";
   const std::size_t colon = text.find(':');
   const std::string model = text.substr(0, colon);
   std::vector<double> k;
@@ -124,6 +124,7 @@ media::Attenuation attenuation_from(const std::string& text) {
     if (model == "inverse_square" && colon == std::string::npos) return media::Attenuation::inverse_square();
     if (model == "polynomial" && k.size() == 3) return media::Attenuation::polynomial(k[0], k[1], k[2]);
     if (model == "inverse_polynomial" && k.size() == 4) return media::Attenuation::inverse_polynomial(k[0], k[1], k[2], k[3]);
+    if (model == "windowed_inverse_square" && k.size() == 1) return media::Attenuation::windowed_inverse_square(k[0]);
   } catch (const media::ValidationError& e) {
     throw Failure{2, std::string("bad --attenuation '") + text + "': " + e.what()};
   }
@@ -558,7 +559,7 @@ int main(int argc, char** argv) {
       .show_default();
   app.option("--lut-size", o.lut_size, "medium table size NXxNZ").show_default();
   app.option("--attenuation", o.attenuation,
-                 "spot/omni attenuation: none | inverse_square | polynomial:A,B,C | inverse_polynomial:A,B,C,D "
+                 "spot/omni attenuation: none | inverse_square | polynomial:A,B,C | inverse_polynomial:A,B,C,D | windowed_inverse_square:RANGE "
                  "(media/attenuation.h; others than inverse_square render through the light's point-light table)")
       .show_default();
   app.option("--exposure", o.exposure, "PNG exposure (default: adapted to the final image, src/render/image.h)").positive();
