@@ -14,6 +14,7 @@ packages=(
   glslc spirv-tools libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
   python3-dev python3-numpy python3-pytest python3-matplotlib python3-mpmath pybind11-dev
   clang libclang-rt-14-dev llvm-14 ninja-build
+  libtinygltf-dev libstb-dev assimp-testmodels
 )
 
 missing=()

@@ -144,7 +144,7 @@ foreach(src IN LISTS polyvol_test_sources)
 endforeach()
 
 # Per-area link setup for the tests of each area (tests/cmake/<area>.cmake, owned by that area).
-foreach(area shadergen vulkan render render_lib reliability)
+foreach(area shadergen vulkan render render_lib reliability gltf)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/${area}.cmake OPTIONAL)
 endforeach()
 

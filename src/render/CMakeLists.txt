@@ -25,3 +25,4 @@ polyvol_embed_spirv(polyvol_render_lib render_shaders.h
 add_executable(polyvol-render render_main.cpp)
 target_link_libraries(polyvol-render PRIVATE polyvol_render_lib polyvol_cli nlohmann_json::nlohmann_json polyvol_warnings)
 install(TARGETS polyvol-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+include(${CMAKE_CURRENT_SOURCE_DIR}/gltf.cmake)  # glTF scenes: the loader library and the --scene FILE options
