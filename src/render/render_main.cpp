@@ -25,6 +25,7 @@
 #include "output_set.h"
 #include "bench.h"
 #include "cli_progress.h"
+#include "gltf_cli.h"
 #include "headless.h"
 #include "image.h"
 #include "media/lut_file.h"
@@ -81,6 +82,7 @@ struct Options {
   std::string preset, bench_json, parts = "table,equal-error,emitters,temporal", emitters = "16,64";
   bool scene_given = false, size_given = false;
   int sweep_max = 4096, frames = 8, repeat = 1;
+  media::render::gltf::SceneOptions scene_options;  // --camera, --sun; a glTF --scene (gltf_scene.h)
 };
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -160,7 +162,7 @@ void refuse_meaningless_options(const media::cli::App& app, const Options& o) {
     return;
   }
   for (const char* name : {"--out", "--reference", "--raymarch", "--reversed-z", "--shadow-size", "--cascades",
-                           "--attenuation", "--exposure", "--prefilter", "--adaptive-mesh", "--bias"}) {
+                           "--attenuation", "--exposure", "--prefilter", "--adaptive-mesh", "--bias", "--camera", "--sun"}) {
     if (given(name)) throw Failure{2, std::string(name) + " means nothing with --bench (it renders its own settings)"};
   }
   if (given("--json") && o.bench_json.empty()) throw Failure{2, "--json needs a FILE with --bench"};
@@ -195,7 +197,7 @@ std::string summary_line(const Options& o, const nlohmann::json& report, double 
   char buf[512];
   std::snprintf(buf, sizeof buf, "%s (%dx%d, %s / %s, medium %s, preset %s; table baked in %.2f s, frame %.2f s",
                 o.out.c_str(), report["size"][0].get<int>(), report["size"][1].get<int>(), o.scene.c_str(),
-                o.light.c_str(), report["medium"].get<std::string>().c_str(),
+                report["light"].get<std::string>().c_str(), report["medium"].get<std::string>().c_str(),
                 report["settings"]["quality_preset"]["name"].get<std::string>().c_str(),
                 report["cpu_s"]["lut_bake"].get<double>(), report["cpu_s"]["gpu_frame_wall"].get<double>());
   std::string line = buf;
@@ -329,10 +331,15 @@ media::Medium medium_from(const std::string& name) {
 
 int run(const Options& o) {
   // ---- validate everything first ----------------------------------------------------------------
-  auto scene_opt = media::render::make_scene(o.scene);
-  if (!scene_opt) throw Failure{2, "unknown scene '" + o.scene + "' (one of: dusty-room, street, forest)"};
-  media::render::Scene scene = std::move(*scene_opt);
-  auto kind = media::render::light_kind_from_string(o.light);
+  media::render::gltf::SceneChoice choice;  // a built-in scene or a glTF file, with --camera/--light/--sun
+  try {
+    choice = media::render::gltf::choose_scene(o.scene, o.light, o.medium, o.scene_options);
+  } catch (const media::render::gltf::SceneError& e) {
+    throw Failure{2, e.what()};
+  }
+  media::render::Scene scene = std::move(choice.scene);
+  for (const std::string& note : choice.notes) std::cerr << "polyvol-render: " << note << "\n";
+  auto kind = media::render::light_kind_from_string(choice.light);
   if (!kind) throw Failure{2, "unknown light '" + o.light + "' (one of: directional, spot, omni)"};
   if (o.cascades > 1 && *kind != media::render::LightKind::directional) {
     throw Failure{2, "--cascades " + std::to_string(o.cascades) + " needs --light directional (cascaded shadow maps "
@@ -345,7 +352,7 @@ int run(const Options& o) {
   scene.light(*kind).attenuation = attenuation;
   const media::Result<media::ShadowPrefilter> prefilter = media::parse_shadow_prefilter(o.prefilter);
   if (!prefilter) throw Failure{2, "bad --prefilter '" + o.prefilter + "': " + prefilter.error().message};
-  const media::Medium medium = medium_from(o.medium);
+  const media::Medium medium = medium_from(choice.medium);
   const media::render::bench::QualityPreset preset = render_preset(o.preset);
   int width = 0, height = 0, lut_nx = 0, lut_nz = 0;
   if (!parse_size(o.size, width, height, 1, 8192)) {
@@ -412,7 +419,7 @@ int run(const Options& o) {
 
   // ---- report -----------------------------------------------------------------------------------
   report["scene"] = scene.name;
-  report["light"] = o.light;
+  report["light"] = choice.light;
   report["medium"] = medium.name().empty() ? o.medium : medium.name();
   report["size"] = {width, height};
   report["device"] = dev->device_name();
@@ -513,7 +520,7 @@ int main(int argc, char** argv) {
   media::cli::App app{"polyvol-render: render a demo scene's light shafts with polygonal light volumes (Vulkan, headless) "
                "and write PNG/EXR images and a JSON report."};
   Options o;
-  app.option("--scene", o.scene, "dusty-room | street | forest (--bench: only this scene; default all)")
+  app.option("--scene", o.scene, "dusty-room | street | forest | FILE.gltf | FILE.glb (--bench: only this built-in scene; default all)")
       .show_default();
   app.option("--light", o.light, "directional | spot | omni").show_default();
   app.option("--medium", o.medium, "a preset name (polyvol-media lists them) or a medium JSON file")
@@ -571,12 +578,14 @@ int main(int argc, char** argv) {
   app.option("--threads", o.threads, "CPU threads for the table bake and the reference (0: all)")
       .range(0, 1024);
   app.flag("--validation", o.validation, "enable the Vulkan validation layers and report their messages");
+  media::render::gltf::add_scene_options(app, o.scene_options);
   if (const media::cli::ParseOutcome p = app.parse(argc, argv); p.kind != media::cli::ParseOutcome::Kind::run) {
     if (p.kind == media::cli::ParseOutcome::Kind::help) return p.exit_code;
     std::cerr << "polyvol-render: " << media::cli::one_line(p.message) << "\n";
     return 2;
   }
   o.json = app.count("--json") > 0;
+  media::render::gltf::note_given(app, o.scene_options);
   o.scene_given = app.count("--scene") > 0;
   o.size_given = app.count("--size") > 0;
   try {
