@@ -24,12 +24,18 @@ build: configure
 install-build: deps
 	@$(MAKE) --no-print-directory build
 
-# The main job: the media presets table, then the default scene (dusty-room, a spotlight in fog)
-# rendered with the Vulkan polygonal light volumes (lavapipe when there is no GPU) into
-# build/demo/render/ (noscatter, inscatter, final .png/.exr, report.json), and the CPU preview.
+# The main job: the media presets table; Crytek Sponza (scenes/sponza/, CC BY 3.0: LICENSE.txt
+# there) with the sun through the open roof making shafts between the first-floor arches, into
+# build/demo/sponza/; then the procedural dusty-room (a spotlight in fog) into build/demo/render/
+# (noscatter, inscatter, final .png/.exr, report.json each) — the Vulkan polygonal light volumes,
+# lavapipe when there is no GPU; then the CPU preview.
+SPONZA_VIEW = --scene scenes/sponza/sponza.glb --sun 0,-1,0.57 --camera -10,5,3.3,6,4.4,2.4,70 \
+              --medium scenes/sponza/dust.json
 demo: install-build
 	$(BUILD)/bin/polyvol-media
 	mkdir -p $(BUILD)/demo
+	$(BUILD)/bin/polyvol-render $(SPONZA_VIEW) --size 640x360 --out $(BUILD)/demo/sponza
+	@echo "polyvol-render: Sponza in $(BUILD)/demo/sponza (final.png, inscatter.png, noscatter.png, *.exr)"
 	$(BUILD)/bin/polyvol-render --scene dusty-room --light spot --medium fog --size 640x360 --out $(BUILD)/demo/render
 	@echo "polyvol-render: images in $(BUILD)/demo/render (noscatter.png, inscatter.png, final.png, *.exr)"
 	@cat $(BUILD)/demo/render/report.json
