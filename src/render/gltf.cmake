@@ -7,6 +7,7 @@ add_library(polyvol_gltf STATIC
   ${CMAKE_CURRENT_LIST_DIR}/tinygltf_impl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_loader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_schema.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/shadow_edges.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_scene.cpp)
 target_include_directories(polyvol_gltf SYSTEM PRIVATE ${POLYVOL_TINYGLTF_INCLUDE})
 # Every file including tiny_gltf.h sees the same configuration (its inline constructor differs).
