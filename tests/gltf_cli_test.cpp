@@ -26,29 +26,6 @@ CliRun render(const std::string& args, const fs::path& dir) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, std::string(std::istreambuf_iterator<char>(f), {})};
 }
 
-// A 10 m floor at y = 0 and a 1 m box above it; a spot "lamp" at (0, 4, 0) looking down; a camera
-// "view" at (0, 2, 8) looking down −z.
-std::string write_room(const fs::path& dir) {
-  polyvol_test::BinBuilder bin;
-  nlohmann::json j;
-  const float floor_v[12] = {-5, 0, 5, 5, 0, 5, 5, 0, -5, -5, 0, -5};
-  const std::uint32_t floor_i[6] = {0, 1, 2, 0, 2, 3};
-  const float box_v[9] = {0, 1, 0, 1, 1, 0, 0, 1, -1};  // one triangle facing up at y = 1 (its winding: +y)
-  const int fp = polyvol_test::add_accessor(j, bin, floor_v, sizeof floor_v, 5126, "VEC3", 4);
-  const int fi = polyvol_test::add_accessor(j, bin, floor_i, sizeof floor_i, 5125, "SCALAR", 6);
-  const int bp = polyvol_test::add_accessor(j, bin, box_v, sizeof box_v, 5126, "VEC3", 3);
-  j["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", fp}}}, {"indices", fi}}, {{"attributes", {{"POSITION", bp}}}}}}}};
-  const double s = std::sqrt(0.5);
-  j["cameras"] = {{{"type", "perspective"}, {"name", "view"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.05}}}}};
-  j["extensions"]["KHR_lights_punctual"]["lights"] = {
-      {{"type", "spot"}, {"name", "lamp"}, {"intensity", 683.0 * 20}, {"spot", {{"outerConeAngle", 0.6}}}}};
-  j["nodes"] = {{{"mesh", 0}},
-                {{"translation", {0, 2, 8}}, {"camera", 0}},
-                {{"translation", {0, 4, 0}}, {"rotation", {-s, 0, 0, s}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}}};
-  j["scenes"] = {{{"nodes", {0, 1, 2}}}};
-  return polyvol_test::write_glb(dir, "room", j, bin);
-}
-
 struct GltfCli : ::testing::Test {
   fs::path dir = polyvol_test::fresh_dir("gltf_cli");
   void TearDown() override { fs::remove_all(dir); }
@@ -56,7 +33,7 @@ struct GltfCli : ::testing::Test {
 };
 
 TEST_F(GltfCli, RendersTheFileLightAndCamera) {
-  const std::string room = write_room(dir);
+  const std::string room = polyvol_test::write_room(dir);
   const CliRun a = render("--scene " + room + small + "--light lamp --camera view --out " + (dir / "a").string(), dir);
   ASSERT_EQ(a.code, 0) << a.err;
   std::ifstream fa(dir / "a" / "report.json");
@@ -69,13 +46,12 @@ TEST_F(GltfCli, RendersTheFileLightAndCamera) {
 }
 
 TEST_F(GltfCli, BadOptionsAndFilesFailWithOneLine) {
-  const std::string room = write_room(dir);
+  const std::string room = polyvol_test::write_room(dir);
   const std::string broken = R"({"asset": {"version": "2.0"}, "scene": "x"})";
   polyvol_test::write_bytes(dir / "broken.gltf", broken.data(), broken.size());
   const std::pair<std::string, std::string> cases[] = {
       {"--scene " + room + " --light nope", "--light 'nope': no light of that name"},
       {"--scene " + room + " --light 3", "--light 3: no light of that index"},
-      {"--scene " + room + " --light omni", "has no omni light"},
       {"--scene " + room + " --camera nope", "--camera 'nope': no camera of that name"},
       {"--scene " + room + " --camera 1,2,3", "expected ex,ey,ez,tx,ty,tz,fov"},
       {"--scene " + room + " --sun 0,0,0", "--sun '0,0,0': the direction is zero"},

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -88,6 +89,37 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
+}
+
+// A 10 m floor at y = 0 and a triangle at y = 1 above it; a camera "view" at (0, 2, 8) looking
+// down −z; the three KHR_lights_punctual types: spot "lamp" at (0, 4, 0) looking down (inner 0.3,
+// outer 0.6 rad), point "bulb" at (1, 2.5, −1) with range 12, directional "sun" (through a
+// two-level node hierarchy).
+inline std::string write_room(const std::filesystem::path& dir) {
+  polyvol_test::BinBuilder bin;
+  nlohmann::json j;
+  const float floor_v[12] = {-5, 0, 5, 5, 0, 5, 5, 0, -5, -5, 0, -5};
+  const std::uint32_t floor_i[6] = {0, 1, 2, 0, 2, 3};
+  const float box_v[9] = {0, 1, 0, 1, 1, 0, 0, 1, -1};  // one triangle facing up at y = 1 (its winding: +y)
+  const int fp = polyvol_test::add_accessor(j, bin, floor_v, sizeof floor_v, 5126, "VEC3", 4);
+  const int fi = polyvol_test::add_accessor(j, bin, floor_i, sizeof floor_i, 5125, "SCALAR", 6);
+  const int bp = polyvol_test::add_accessor(j, bin, box_v, sizeof box_v, 5126, "VEC3", 3);
+  j["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", fp}}}, {"indices", fi}}, {{"attributes", {{"POSITION", bp}}}}}}}};
+  const double s = std::sqrt(0.5);
+  j["cameras"] = {{{"type", "perspective"}, {"name", "view"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.05}}}}};
+  j["extensions"]["KHR_lights_punctual"]["lights"] = {
+      {{"type", "spot"}, {"name", "lamp"}, {"intensity", 683.0 * 20}, {"spot", {{"innerConeAngle", 0.3}, {"outerConeAngle", 0.6}}}},
+      {{"type", "point"}, {"name", "bulb"}, {"intensity", 683.0 * 10}, {"range", 12.0}},
+      {{"type", "directional"}, {"name", "sun"}, {"color", {1.0, 0.9, 0.8}}, {"intensity", 683.0 * 3}}};
+  j["nodes"] = {{{"mesh", 0}},
+                {{"translation", {0, 2, 8}}, {"camera", 0}},
+                {{"translation", {0, 4, 0}}, {"rotation", {-s, 0, 0, s}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
+                {{"translation", {1, 2.5, -1}}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}},
+                // the sun: a parent rotation −60° about x under a child rotation 20° about y
+                {{"rotation", {-0.5, 0, 0, std::sqrt(0.75)}}, {"children", {4}}},
+                {{"rotation", {0, std::sin(0.1745329), 0, std::cos(0.1745329)}}, {"extensions", {{"KHR_lights_punctual", {{"light", 2}}}}}}};
+  j["scenes"] = {{{"nodes", {0, 1, 2, 3, 5}}}};
+  return polyvol_test::write_glb(dir, "room", j, bin);
 }
 
 }  // namespace polyvol_test
