@@ -10,6 +10,7 @@ add_library(polyvol_gltf STATIC
   ${CMAKE_CURRENT_LIST_DIR}/shadow_edges.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_scene.cpp)
 target_include_directories(polyvol_gltf SYSTEM PRIVATE ${POLYVOL_TINYGLTF_INCLUDE})
+target_include_directories(polyvol_gltf PRIVATE ${PROJECT_SOURCE_DIR}/src/tools)  # cli_parse.h one_line (header only)
 # Every file including tiny_gltf.h sees the same configuration (its inline constructor differs).
 target_compile_definitions(polyvol_gltf PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
 target_include_directories(polyvol_gltf PUBLIC ${CMAKE_CURRENT_LIST_DIR})

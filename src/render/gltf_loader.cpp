@@ -2,6 +2,7 @@
 // glTF 2.0 loader (see gltf_loader.h): TinyGLTF parses, this file validates and flattens.
 #include "gltf_loader.h"
 
+#include "cli_parse.h"
 #include "gltf_schema.h"
 
 #include <tiny_gltf.h>
@@ -25,19 +26,6 @@ struct Bad {
 
 constexpr int kMaxDepth = 1024;                 // node nesting (no real file comes close)
 constexpr std::uint64_t kMaxNodeVisits = 200'000;  // node instances after instancing
-
-std::string one_line(std::string s) {
-  for (char& c : s) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  while (!s.empty() && s.back() == ' ') s.pop_back();
-  std::string out;
-  for (char c : s) {
-    if (c == ' ' && !out.empty() && out.back() == ' ') continue;
-    out += c;
-  }
-  return out;
-}
 
 std::string num(double v) {
   std::ostringstream o;
@@ -454,7 +442,7 @@ void load_into(const std::string& path, const LoadOptions& options, GltfScene& o
   } catch (const std::exception& e) {  // nlohmann's type errors on wrong JSON types
     throw Bad{std::string("malformed glTF: ") + e.what()};
   }
-  if (!ok) throw Bad{one_line(err.empty() ? "TinyGLTF failed without a message" : err)};
+  if (!ok) throw Bad{err.empty() ? "TinyGLTF failed without a message" : err};
   for (const std::string& e : m.extensionsRequired) {
     if (!harmless_required(e)) throw Bad{"requires extension " + e + ", which is not supported"};
   }
@@ -481,11 +469,13 @@ Result<GltfScene> load_gltf(const std::string& path, const LoadOptions& options)
   try {
     load_into(path, options, out);
   } catch (const Bad& b) {
-    return Error{ErrorCode::invalid_data, path + ": " + b.what};
+    std::string m = media::cli::one_line(path + ": " + b.what);  // names from the file may hold newlines
+    while (!m.empty() && m.back() == ' ') m.pop_back();              // TinyGLTF ends its lines with one
+    return Error{ErrorCode::invalid_data, m};
   } catch (const std::bad_alloc&) {
     return Error{ErrorCode::invalid_data, path + ": out of memory while loading"};
   } catch (const std::exception& e) {
-    return Error{ErrorCode::invalid_data, path + ": " + one_line(e.what())};
+    return Error{ErrorCode::invalid_data, media::cli::one_line(path + ": " + e.what())};
   }
   return out;
 }
