@@ -176,8 +176,11 @@ SceneChoice scene_from_gltf(const GltfScene& g, const std::string& light, const 
   Scene& s = c.scene;
   s.name = g.file;
   s.mesh = g.mesh;
-  s.ambient = Rgb(0.02);
-  s.exposure = 2.0;
+  // A sky's fill light in the shadows (radiance = albedo · ambient there) and the PNG exposure:
+  // chosen on Sponza under the default 3 W/m² sun, so that the sunlit floor does not clip and the
+  // shadowed vaults stay readable.
+  s.ambient = Rgb(0.06);
+  s.exposure = 1.5;
   // The camera: the file's first, else one looking at the bounds' centre from above a corner.
   glm::dvec3 lo, hi;
   s.mesh.bounds(lo, hi);
