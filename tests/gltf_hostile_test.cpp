@@ -143,6 +143,13 @@ TEST_F(GltfHostileWritten, BrokenReferencesAndValues) {
                  "node 0: its world transform overflows");
   expect_outcome(write("zeroquat", [](nlohmann::json& j) { j["nodes"][0]["rotation"] = {0, 0, 0, 0}; }),
                  "node 0: rotation quaternion has zero length");
+  expect_outcome(write("far", [](nlohmann::json& j) { j["nodes"][0]["translation"] = {0, 0, 2e7}; }),
+                 "beyond 1e+07 m");
+  expect_outcome(write("bright", [](nlohmann::json& j) {
+                   j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"intensity", 1e300}}};
+                   j["nodes"][0]["extensions"]["KHR_lights_punctual"]["light"] = 0;
+                 }),
+                 "intensity 1e+300 is not in [0, 1e+10]");
   expect_outcome(write("badmesh", [](nlohmann::json& j) { j["nodes"][0]["mesh"] = 3; }), "mesh 3 does not exist");
   expect_outcome(write("badnode", [](nlohmann::json& j) { j["scenes"][0]["nodes"] = {5}; }), "node 5 does not exist");
   expect_outcome(write("badaccessor", [](nlohmann::json& j) { j["accessors"][0]["count"] = 4; }),

@@ -195,6 +195,11 @@ TEST_F(GltfLoader, SceneChoiceByIndexNameAndKind) {
   EXPECT_DOUBLE_EQ(c.scene.directional.intensity.y, 5.0);
   o.sun = "0,0,0";
   EXPECT_THROW(g::choose_scene(path, "spot", "fog", o), g::SceneError);
+  o.sun = "0,-1,0,1e300";  // an irradiance the float pipeline would turn into inf
+  EXPECT_THROW(g::choose_scene(path, "spot", "fog", o), g::SceneError);
+  o.sun.clear();
+  o.camera = "1e300,0,0,0,0,0,60";
+  EXPECT_THROW(g::choose_scene(path, "spot", "fog", o), g::SceneError);
 }
 
 }  // namespace

@@ -25,6 +25,10 @@ struct Bad {
 };
 
 constexpr int kMaxDepth = 1024;                 // node nesting (no real file comes close)
+// Beyond these the float GPU pipeline overflows or loses the scene (squared distances of 1e7 m
+// stay far inside float; photometric intensities of real sources stay below ~1e9 cd or lux).
+constexpr double kMaxCoordinate = 1e7;   // |world coordinate| [m]
+constexpr double kMaxIntensity = 1e10;   // cd or lux
 constexpr std::uint64_t kMaxNodeVisits = 200'000;  // node instances after instancing
 
 std::string num(double v) {
@@ -304,9 +308,9 @@ class Flattener {
     std::vector<glm::dvec3> wp(pos.size());
     for (std::size_t i = 0; i < pos.size(); ++i) {
       wp[i] = glm::dvec3(world * glm::dvec4(pos[i], 1.0));
-      const glm::vec3 f(wp[i]);
-      if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z)) {
-        throw Bad{where + ": vertex " + std::to_string(i) + " leaves the float range in world space"};
+      if (!(glm::all(glm::lessThanEqual(glm::abs(wp[i]), glm::dvec3(kMaxCoordinate))))) {
+        throw Bad{where + ": vertex " + std::to_string(i) + " lies at (" + num(wp[i].x) + ", " + num(wp[i].y) + ", " +
+                  num(wp[i].z) + "), beyond " + num(kMaxCoordinate) + " m"};
       }
     }
     TriangleMesh& mesh = out_.mesh;
@@ -350,6 +354,9 @@ class Flattener {
     GltfCamera g;
     g.name = name;
     g.eye = glm::dvec3(world * glm::dvec4(0, 0, 0, 1));
+    if (!glm::all(glm::lessThanEqual(glm::abs(g.eye), glm::dvec3(kMaxCoordinate)))) {
+      throw Bad{"camera '" + name + "': its position lies beyond " + num(kMaxCoordinate) + " m"};
+    }
     g.forward = unit_or_throw(glm::dvec3(world * glm::dvec4(0, 0, -1, 0)), "camera '" + name + "'");
     g.up = unit_or_throw(glm::dvec3(world * glm::dvec4(0, 1, 0, 0)), "camera '" + name + "'");
     g.yfov = p.yfov;
@@ -382,7 +389,9 @@ class Flattener {
       }
       g.color = Rgb(l.color[0], l.color[1], l.color[2]);
     }
-    if (!(l.intensity >= 0.0 && std::isfinite(l.intensity))) throw Bad{name + ": intensity " + num(l.intensity) + " is not >= 0"};
+    if (!(l.intensity >= 0.0 && l.intensity <= kMaxIntensity)) {
+      throw Bad{name + ": intensity " + num(l.intensity) + " is not in [0, " + num(kMaxIntensity) + "]"};
+    }
     g.intensity = l.intensity;
     if (!(l.range >= 0.0 && std::isfinite(l.range))) throw Bad{name + ": range " + num(l.range) + " is not > 0"};
     g.range = l.range == 0.0 ? HUGE_VAL : l.range;  // TinyGLTF's 0 = absent = infinite
@@ -395,6 +404,9 @@ class Flattener {
       g.outer_cone = out;
     }
     g.position = glm::dvec3(world * glm::dvec4(0, 0, 0, 1));
+    if (!glm::all(glm::lessThanEqual(glm::abs(g.position), glm::dvec3(kMaxCoordinate)))) {
+      throw Bad{name + ": its position lies beyond " + num(kMaxCoordinate) + " m"};
+    }
     g.direction = unit_or_throw(glm::dvec3(world * glm::dvec4(0, 0, -1, 0)), name);
     out_.lights.push_back(g);
   }

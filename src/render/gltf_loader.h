@@ -22,7 +22,9 @@
 // naming the file and the problem (load_gltf's Error, code invalid_data or io) and never
 // crashes, hangs or yields garbage: indices, accessor, bufferView, buffer, mesh, material, camera,
 // light and node references in range; accessors inside their bufferView and buffer; no sparse
-// accessors; every position, normal, transform and light parameter finite; no node its own
+// accessors; every position, normal, transform and light parameter finite, world coordinates
+// within 1e7 m and light intensities within 1e10 cd or lux (so nothing overflows the float GPU
+// pipeline into inf); no node its own
 // ancestor; a bounded total (max_triangles) however often nodes are instanced; required
 // extensions we do not implement (e.g. KHR_draco_mesh_compression) refused by name.
 #ifndef POLYVOL_SRC_RENDER_GLTF_LOADER_H

@@ -15,6 +15,9 @@ constexpr double kDefaultSunIrradiance = 3.0;  // W/m², the built-in scenes' su
 // The widest spot cone whose one perspective shadow map stays usable (its half-angle
 // atan(1.05 tan θ_o) must stay below 90°, and near it the texels stretch without bound).
 constexpr double kMaxSpotOuterDeg = 80.0;
+// The range of --camera coordinates and --sun irradiances (the loader's bounds for files).
+constexpr double kMaxCoordinate = 1e7;   // m
+constexpr double kMaxIrradiance = 1e7;   // W/m²
 
 std::vector<double> numbers(const std::string& text, const std::string& flag) {
   std::vector<double> out;
@@ -123,7 +126,9 @@ LightSetup parse_sun(const std::string& text) {
   const glm::dvec3 d(v[0], v[1], v[2]);
   if (!(glm::length(d) > 1e-9)) throw SceneError("--sun '" + text + "': the direction is zero");
   const double e = v.size() == 4 ? v[3] : kDefaultSunIrradiance;
-  if (!(e >= 0.0)) throw SceneError("--sun '" + text + "': the irradiance " + std::to_string(e) + " is negative");
+  if (!(e >= 0.0 && e <= kMaxIrradiance)) {
+    throw SceneError("--sun '" + text + "': the irradiance " + std::to_string(e) + " is not in [0, 1e7] W/m^2");
+  }
   LightSetup l = default_sun();
   l.direction = glm::normalize(d);
   l.intensity = Rgb(e);
@@ -161,6 +166,9 @@ void apply_camera(Scene& scene, const std::vector<GltfCamera>& cameras, const st
   }
   const std::vector<double> v = numbers(camera, "--camera");
   if (v.size() != 7) throw SceneError("--camera '" + camera + "': expected ex,ey,ez,tx,ty,tz,fov (fov in degrees)");
+  for (int i = 0; i < 6; ++i) {
+    if (std::abs(v[std::size_t(i)]) > kMaxCoordinate) throw SceneError("--camera '" + camera + "': coordinates beyond 1e7 m");
+  }
   const glm::dvec3 eye(v[0], v[1], v[2]), target(v[3], v[4], v[5]);
   if (!(glm::length(target - eye) > 1e-9)) throw SceneError("--camera '" + camera + "': the target is the eye");
   if (!(v[6] > 0.0 && v[6] < 180.0)) throw SceneError("--camera '" + camera + "': fov " + std::to_string(v[6]) + " is not in (0, 180) degrees");
