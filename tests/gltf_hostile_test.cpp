@@ -182,6 +182,21 @@ TEST_F(GltfHostileWritten, BrokenReferencesAndValues) {
                  "node instances");
 }
 
+// The triangle bound counts instances before anything is allocated: 4 instances of one triangle
+// against a bound of 3 (the default, 4 M, works the same; a test of it would allocate ~430 MB).
+TEST_F(GltfHostileWritten, TriangleBoundAfterInstancing) {
+  const std::string path = write("instances", [](nlohmann::json& j) {
+    j["nodes"] = {{{"children", {1, 1, 1, 1}}}, {{"mesh", 0}}};
+  });
+  media::render::gltf::LoadOptions lo;
+  lo.max_triangles = 4;
+  EXPECT_TRUE(media::render::gltf::load_gltf(path, lo));
+  lo.max_triangles = 3;
+  const auto g = media::render::gltf::load_gltf(path, lo);
+  ASSERT_FALSE(g);
+  EXPECT_NE(g.error().message.find("more than 3 triangles after instancing"), std::string::npos) << g.error().message;
+}
+
 TEST_F(GltfHostileWritten, TruncatedAndGarbageFiles) {
   const std::string glb = write("whole", [](nlohmann::json&) {}, true);
   expect_outcome(glb, "");

@@ -2,7 +2,10 @@
 # polyvol_gltf — glTF 2.0 scenes for polyvol-render (src/render/gltf_loader.h: the loader with
 # KHR_lights_punctual; gltf_scene.h: the --scene FILE.gltf|FILE.glb options and the Scene built
 # from a file).  TinyGLTF (libtinygltf-dev, header only) is compiled into it without images.
-find_path(POLYVOL_TINYGLTF_INCLUDE tiny_gltf.h REQUIRED)
+find_path(POLYVOL_TINYGLTF_INCLUDE tiny_gltf.h)
+if(NOT POLYVOL_TINYGLTF_INCLUDE)
+  message(FATAL_ERROR "tiny_gltf.h not found: install libtinygltf-dev (make deps, scripts/install-deps.sh)")
+endif()
 add_library(polyvol_gltf STATIC
   ${CMAKE_CURRENT_LIST_DIR}/tinygltf_impl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_loader.cpp

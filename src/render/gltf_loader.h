@@ -79,7 +79,8 @@ struct GltfScene {
 struct LoadOptions {
   // The most triangles (after instancing) a scene may have: beyond it the file is refused
   // (a few small meshes instanced through a deep node graph can otherwise ask for billions).
-  std::uint64_t max_triangles = 20'000'000;
+  // 4 M: ~430 MB of vertices (three per triangle), 15× Sponza.
+  std::uint64_t max_triangles = 4'000'000;
 };
 
 // Loads FILE (.gltf or .glb, by its extension).  Errors are one line starting with the file name.
