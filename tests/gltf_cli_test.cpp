@@ -34,12 +34,14 @@ struct GltfCli : ::testing::Test {
 
 TEST_F(GltfCli, RendersTheFileLightAndCamera) {
   const std::string room = polyvol_test::write_room(dir);
-  const CliRun a = render("--scene " + room + small + "--light lamp --camera view --out " + (dir / "a").string(), dir);
+  const CliRun a = render("--scene " + room + small + "--light lamp --camera view --reference --out " + (dir / "a").string(), dir);
   ASSERT_EQ(a.code, 0) << a.err;
   std::ifstream fa(dir / "a" / "report.json");
   const nlohmann::json ra = nlohmann::json::parse(fa);
   EXPECT_EQ(ra["light"], "spot");
   EXPECT_EQ(ra["settings"]["triangles"], 3);
+  // --reference reports the error near shadow edges (src/render/shadow_edges.h).
+  EXPECT_TRUE(ra["reference"]["shadow_edges"]["pixels"].is_number()) << ra["reference"].dump();
   // The spot's shadow map as fitted to a file's scene (gltf_scene.h fit_shadow_range).
   EXPECT_EQ(ra["settings"]["shadow_size"], 512);
   // (--sun, --camera eye,target,fov and --light by index/kind: gltf_loader_test, through choose_scene.)

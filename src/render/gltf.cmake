@@ -17,7 +17,7 @@ target_include_directories(polyvol_gltf PRIVATE ${PROJECT_SOURCE_DIR}/src/tools)
 # Every file including tiny_gltf.h sees the same configuration (its inline constructor differs).
 target_compile_definitions(polyvol_gltf PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
 target_include_directories(polyvol_gltf PUBLIC ${CMAKE_CURRENT_LIST_DIR})
-target_link_libraries(polyvol_gltf PUBLIC polyvol_render_lib PRIVATE nlohmann_json::nlohmann_json polyvol_warnings)
+target_link_libraries(polyvol_gltf PUBLIC polyvol_render_lib nlohmann_json::nlohmann_json PRIVATE polyvol_warnings)
 set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 if(TARGET polyvol-render)
   target_sources(polyvol-render PRIVATE ${CMAKE_CURRENT_LIST_DIR}/gltf_cli.cpp)

@@ -468,12 +468,7 @@ int run(const Options& o) {
     r["seconds"] = ref_stats.seconds;
     r["threads"] = ref_stats.threads;
     r["lit_intervals"] = ref_stats.lit_intervals;
-    const media::render::EdgeError edge = media::render::compare_on_mask(  // shadow_edges.h
-        frame.inscatter, *reference, media::render::shadow_edge_mask(frame.light, frame.shadows, frame.view, 2));
-    r["shadow_edges"] = {{"pixels", edge.pixels},
-                         {"psnr_db_global_peak", number_or_null(edge.psnr_global_peak_db)},
-                         {"relative_rmse", number_or_null(edge.error.relative_rmse)},
-                         {"metric", "the pixels within 2 of a lit/unlit transition of the visible surfaces"}};
+    r["shadow_edges"] = media::render::shadow_edge_report(frame.light, frame.shadows, frame.view, frame.inscatter, *reference);
     r["metric"] = "inscatter vs CPU reference; PSNR peak = the reference's max channel value; "
                   "relative RMSE = |a - r|_2 / |r|_2 over all pixels and channels";
     report["reference"] = r;

@@ -69,4 +69,14 @@ EdgeError compare_on_mask(const ImageRgb& a, const ImageRgb& reference, const st
   return e;
 }
 
+nlohmann::json shadow_edge_report(const LightSetup& light, const ShadowSet& shadows, const ReferenceView& view,
+                                  const ImageRgb& gpu, const ImageRgb& reference) {
+  const EdgeError e = compare_on_mask(gpu, reference, shadow_edge_mask(light, shadows, view, 2));
+  auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"pixels", e.pixels},
+          {"psnr_db_global_peak", value(e.psnr_global_peak_db)},
+          {"relative_rmse", value(e.error.relative_rmse)},
+          {"metric", "the in-scatter over the pixels within 2 of a lit/unlit transition of the visible surfaces"}};
+}
+
 }  // namespace media::render

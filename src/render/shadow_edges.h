@@ -9,6 +9,7 @@
 #ifndef POLYVOL_SRC_RENDER_SHADOW_EDGES_H
 #define POLYVOL_SRC_RENDER_SHADOW_EDGES_H
 
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "image.h"
@@ -31,6 +32,11 @@ struct EdgeError {
 
 // compare_images over the pixels of `mask` (a 0-pixel mask: pixels = 0, the rest default).
 EdgeError compare_on_mask(const ImageRgb& a, const ImageRgb& reference, const std::vector<char>& mask);
+
+// The report of polyvol-render --reference: {pixels, psnr_db_global_peak, relative_rmse, metric}
+// for radius 2 (null for a value that is not finite).
+nlohmann::json shadow_edge_report(const LightSetup& light, const ShadowSet& shadows, const ReferenceView& view,
+                                  const ImageRgb& gpu, const ImageRgb& reference);
 
 }  // namespace media::render
 
