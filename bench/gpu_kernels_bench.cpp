@@ -14,6 +14,7 @@
 #include "bench_ratio.h"
 #include "compute.h"
 #include "gpu_kernels_bench_shaders.h"
+#include "media/vulkan/light.h"
 #include "media/kernels/all.h"
 #include "media/point_lut.h"
 
@@ -160,7 +161,7 @@ void BM_gpu_point_lut(benchmark::State& state) {
   const PointSetup& s = point_setup();
   struct Block {
     gpu::GpuMedium medium;
-    gpu::GpuPointLight light;
+    gpu::GpuLight light;
   };
   auto gm = vk::make_gpu_medium(s.medium, &s.lut, int(state.range(0)) ? MEDIA_GPU_LUT_MANUAL_BILINEAR : 0);
   auto img = vk::upload_medium_lut(*d, s.lut);
@@ -176,7 +177,7 @@ void BM_gpu_point_lut(benchmark::State& state) {
     return;
   }
   vk::Buffer u = std::move(ubo).value();
-  const Block b{gm.value(), vk::make_gpu_point_light(s.light)};
+  const Block b{gm.value(), vk::pack_gpu_light(vk::core_light(s.light), glm::dvec3(0.0), 0.0, false)};
   (void)u.upload(&b, sizeof(b));
   vk::ComputePipeline p = std::move(pipe).value();
   (void)p.bind(0, in.value());

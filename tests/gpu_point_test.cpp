@@ -50,6 +50,7 @@
 #include "gpu_point_test_shaders.h"
 #include "gpu_test_util.h"
 #include "media/point_lut.h"
+#include "media/vulkan/light.h"
 
 namespace media {
 namespace {
@@ -63,7 +64,7 @@ struct RayIn {
 };
 struct Block {
   gpu::GpuMedium medium;
-  gpu::GpuPointLight light;
+  gpu::GpuLight light;
 };
 
 Medium test_medium() {
@@ -215,7 +216,7 @@ TEST(GpuPoint, MatchesCppThroughTheSameTable) {
   for (int manual = 0; manual < 2; ++manual) {
     auto g = vk::make_gpu_medium(medium, &lut, manual ? MEDIA_GPU_LUT_MANUAL_BILINEAR : 0);
     POLYVOL_ASSERT_OK(g);
-    Block b{g.value(), vk::make_gpu_point_light(light)};
+    Block b{g.value(), vk::pack_gpu_light(vk::core_light(light), glm::dvec3(0.0), 0.0, false)};
     vk::Buffer& u = const_cast<vk::Buffer&>(ubo.value());
     POLYVOL_ASSERT_OK(u.upload(&b, sizeof(b)));
     POLYVOL_ASSERT_OK(p.dispatch_with(uint32_t(n), uint32_t((n + 63) / 64)));

@@ -39,6 +39,7 @@
 #include "gpu_spot_test_shaders.h"
 #include "gpu_test_util.h"
 #include "media/spot.h"
+#include "media/vulkan/light.h"
 
 namespace media {
 namespace {
@@ -196,15 +197,12 @@ TEST(GpuSpot, CustomFalloffMatchesCpp) {
   const std::size_t n = 100000;
   const std::vector<Case> cases = make_cases(n, m);
   std::vector<RayIn> rays(n);
-  std::vector<gpu::GpuSpotLight> lights(n);
+  std::vector<gpu::GpuLight> lights(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Case& c = cases[i];
     rays[i] = RayIn{{f32(c.o.x), f32(c.o.y), f32(c.o.z), f32(c.c0)}, {f32(c.v.x), f32(c.v.y), f32(c.v.z), f32(c.c1)}};
-    gpu::GpuSpotLight& l = lights[i];
-    l.position = glm::vec4(glm::vec3(c.spot.position), f32(c.spot.min_distance));
-    l.axis = glm::vec4(glm::vec3(c.spot.axis), f32(c.spot.cos_outer));
-    l.intensity = glm::vec4(glm::vec3(c.spot.intensity), f32(std::sqrt(1 - c.spot.cos_outer * c.spot.cos_outer)));
-    l.falloff = glm::vec4(float(MEDIA_GPU_FALLOFF_CUSTOM), f32(c.spot.power), float(c.spot.nodes), 0.0f);
+    // The renderer's packing (origin 0: the rays' own origins are absolute here).
+    lights[i] = vk::pack_gpu_light(vk::core_light(c.spot), glm::dvec3(0.0), 0.0, false);
   }
   const quad::GaussLegendreRule& rule = detail::spot_gl_rule(17);
   std::vector<float> rule_xw;
@@ -220,7 +218,7 @@ TEST(GpuSpot, CustomFalloffMatchesCpp) {
   POLYVOL_ASSERT_OK(out);
   auto ubo = vk::Buffer::create(dev, sizeof(gpu::GpuMedium), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   POLYVOL_ASSERT_OK(ubo);
-  auto lb = vk::Buffer::create_from(dev, std::span<const gpu::GpuSpotLight>(lights));
+  auto lb = vk::Buffer::create_from(dev, std::span<const gpu::GpuLight>(lights));
   POLYVOL_ASSERT_OK(lb);
   auto rb = vk::Buffer::create_from(dev, std::span<const float>(rule_xw));
   POLYVOL_ASSERT_OK(rb);
@@ -375,17 +373,13 @@ TEST(GpuSpot, FixedFalloffTablePathMatchesCpp) {
   const std::size_t n = 100000;
   std::vector<Case> cases = make_cases(n, m);
   std::vector<RayIn> rays(n);
-  std::vector<gpu::GpuSpotLight> lights(n);
+  std::vector<gpu::GpuLight> lights(n);
   for (std::size_t i = 0; i < n; ++i) {
     Case& c = cases[i];
     c.spot.falloff = SpotFalloff::fixed;
     c.spot.power = 1.0;
     rays[i] = RayIn{{f32(c.o.x), f32(c.o.y), f32(c.o.z), f32(c.c0)}, {f32(c.v.x), f32(c.v.y), f32(c.v.z), f32(c.c1)}};
-    gpu::GpuSpotLight& l = lights[i];
-    l.position = glm::vec4(glm::vec3(c.spot.position), f32(c.spot.min_distance));
-    l.axis = glm::vec4(glm::vec3(c.spot.axis), f32(c.spot.cos_outer));
-    l.intensity = glm::vec4(glm::vec3(c.spot.intensity), f32(std::sqrt(1 - c.spot.cos_outer * c.spot.cos_outer)));
-    l.falloff = glm::vec4(float(MEDIA_GPU_FALLOFF_FIXED), 1.0f, 0.0f, 0.0f);
+    lights[i] = vk::pack_gpu_light(vk::core_light(c.spot), glm::dvec3(0.0), 0.0, false);
   }
   auto gm = vk::make_gpu_medium(m, &lut, MEDIA_GPU_LUT_MANUAL_BILINEAR);
   POLYVOL_ASSERT_OK(gm);
@@ -399,7 +393,7 @@ TEST(GpuSpot, FixedFalloffTablePathMatchesCpp) {
   POLYVOL_ASSERT_OK(ubo);
   const gpu::GpuMedium gmv = gm.value();
   POLYVOL_ASSERT_OK(const_cast<vk::Buffer&>(ubo.value()).upload(&gmv, sizeof(gmv)));
-  auto lb = vk::Buffer::create_from(dev, std::span<const gpu::GpuSpotLight>(lights));
+  auto lb = vk::Buffer::create_from(dev, std::span<const gpu::GpuLight>(lights));
   POLYVOL_ASSERT_OK(lb);
   auto pipe = vk::ComputePipeline::create(dev, spot_fixed_comp_spirv,
                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,

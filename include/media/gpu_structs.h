@@ -14,12 +14,14 @@
 //   GpuMedium            coefficients, phase terms, and the medium-only point/spot table's
 //                        constants (peak widths, size, channel count): what a point-light or
 //                        spotlight LUT lookup needs;
-//   GpuPointLight, GpuSpotLight, GpuDirectionalLight;
+//   GpuLight             every light kind in one layout: the renderer's per-light block embeds
+//                        it and the GPU kernel tests read it (both packed by
+//                        media::vk::pack_gpu_light, media/vulkan/light.h);
 //   GpuLightTable        the header of a packed PointLightTable (any attenuation model);
 //   phase_term_evaluate  Σ-free evaluation of one phase term from its GPU encoding (a kernel in
 //                        the C++/GLSL common subset, so C++ tests check it equals the C++
 //                        PhaseFunction::evaluate).
-// The C++ builders (from Medium, MediumLut, PointLight) are in src/vulkan/compute.h.
+// The C++ builders: GpuMedium in src/vulkan/compute.h, GpuLight in media/vulkan/light.h.
 #ifndef MEDIA_GPU_STRUCTS_H
 #define MEDIA_GPU_STRUCTS_H
 
@@ -44,7 +46,12 @@
 #define MEDIA_GPU_PHASE_GAMEWORKS_MIE_HAZY 11
 #define MEDIA_GPU_PHASE_GAMEWORKS_MIE_MURKY 12
 
-// Spotlight falloff modes (GpuSpotLight::falloff.x).
+// Light kinds (GpuLight::params.x).
+#define MEDIA_GPU_LIGHT_DIRECTIONAL 0
+#define MEDIA_GPU_LIGHT_SPOT 1
+#define MEDIA_GPU_LIGHT_OMNI 2
+
+// Spotlight falloff modes (GpuLight::params.y).
 #define MEDIA_GPU_FALLOFF_NONE 0
 #define MEDIA_GPU_FALLOFF_FIXED 1
 #define MEDIA_GPU_FALLOFF_CUSTOM 2
@@ -83,27 +90,22 @@ MEDIA_GPU_STRUCT(GpuMedium) {
   MEDIA_GPU_VEC4 term_params[MEDIA_GPU_MAX_TERMS];   // per type, see MEDIA_GPU_PHASE_*
 };
 
-// A point light of radiant intensity I (per channel), h clamped by kernels::light_distance_clamp
-// (≥ min_distance and ≥ 1e-6 of the light's distance from the ray origin).
-MEDIA_GPU_STRUCT(GpuPointLight) {
-  MEDIA_GPU_VEC4 position;   // xyz: world position; w: min_distance
-  MEDIA_GPU_VEC4 intensity;  // rgb: I; a: 0
-};
-
-// A spotlight: a point light restricted to the cone of half-angle θ around `axis`.
-MEDIA_GPU_STRUCT(GpuSpotLight) {
-  MEDIA_GPU_VEC4 position;   // xyz: apex; w: min_distance
-  MEDIA_GPU_VEC4 axis;       // xyz: unit axis; w: cos θ
-  MEDIA_GPU_VEC4 intensity;  // rgb: I on the axis; a: sin θ (both given: kernels/cone.h trap 6)
-  MEDIA_GPU_VEC4 falloff;    // x: MEDIA_GPU_FALLOFF_*, y: exponent N (custom), z: panels (custom),
-                             // w: 0
-};
-
-// A directional light travelling along `direction` with irradiance E.
-MEDIA_GPU_STRUCT(GpuDirectionalLight) {
-  MEDIA_GPU_VEC4 direction;   // xyz: unit direction the light travels, l; w: 0
-  MEDIA_GPU_VEC4 irradiance;  // rgb: E; a: 1 for light-path extinction from the entry plane
-                              // (kernels/transmittance.h inscatter_directional_extinct), else 0
+// A light of any kind.  Point and spot lights: radiant intensity I (per channel), h clamped by
+// kernels::light_distance_clamp (h_eff = max(h, min_distance, 1e-6 |P − o|)); a spotlight is a
+// point light restricted to the cone of half-angle θ_o around `axis`; a directional light travels
+// along `axis` with irradiance E.
+MEDIA_GPU_STRUCT(GpuLight) {
+  MEDIA_GPU_VEC4 position;   // xyz: position (spot, omni; the renderer's is eye-relative);
+                             // w: min_distance, the clamp's absolute floor
+  MEDIA_GPU_VEC4 axis;       // xyz: unit spot axis / the direction a directional light travels;
+                             // w: cos θ_o (spot)
+  MEDIA_GPU_VEC4 intensity;  // rgb: I (spot, omni) or E (directional); a: sin θ_o (spot; both
+                             // given: kernels/cone.h trap 6)
+  MEDIA_GPU_VEC4 spot;       // x: spot falloff exponent N (custom; 1 otherwise), y: 1 when the light has
+                             // an attenuation table, zw: 0
+  MEDIA_GPU_IVEC4 params;    // x: MEDIA_GPU_LIGHT_*, y: MEDIA_GPU_FALLOFF_* (spot), z: shadow faces
+                             // (the renderer's), w: Gauss–Legendre nodes (spot custom and fixed's
+                             // fallback rule)
 };
 
 // A point-light table of any attenuation model (media/light_table.h PointLightTable::pack_gpu):
@@ -137,10 +139,8 @@ static_assert(sizeof(GpuMedium) == 48 + 32 * MEDIA_GPU_MAX_TERMS);
 static_assert(offsetof(GpuMedium, lut_shape) == 16 && offsetof(GpuMedium, lut_layout) == 32);
 static_assert(offsetof(GpuMedium, term_sigma_s) == 48);
 static_assert(offsetof(GpuMedium, term_params) == 48 + 16 * MEDIA_GPU_MAX_TERMS);
-static_assert(sizeof(GpuPointLight) == 32 && offsetof(GpuPointLight, intensity) == 16);
-static_assert(sizeof(GpuSpotLight) == 64 && offsetof(GpuSpotLight, axis) == 16 &&
-              offsetof(GpuSpotLight, intensity) == 32 && offsetof(GpuSpotLight, falloff) == 48);
-static_assert(sizeof(GpuDirectionalLight) == 32 && offsetof(GpuDirectionalLight, irradiance) == 16);
+static_assert(sizeof(GpuLight) == 80 && offsetof(GpuLight, axis) == 16 && offsetof(GpuLight, intensity) == 32 &&
+              offsetof(GpuLight, spot) == 48 && offsetof(GpuLight, params) == 64);
 static_assert(sizeof(GpuLightTable) == 16 * 12 && offsetof(GpuLightTable, config) == 16 * 7 &&
               offsetof(GpuLightTable, same) == 16 * 11);
 }  // namespace media::gpu

@@ -51,6 +51,7 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
 
 #include "attenuation.h"
 #include "kernels/cone.h"
@@ -76,20 +77,23 @@ struct SpotLight {
   Attenuation attenuation = Attenuation::inverse_square();  // A(r) (media/attenuation.h)
   double range = HUGE_VAL;  // the lit region r ≤ range (> 0; +∞: unbounded)
 
-  void validate() const {
-    require_finite_vec3("spot.position", position);
-    require_finite_vec3("spot.axis", axis);
+  // Throws ValidationError naming `field`.position, .axis, .cos_outer, … (the GPU light's checks
+  // are these, as "light.…": media/vulkan/light.h).
+  void validate(std::string_view field = "spot") const {
+    const std::string f(field);
+    require_finite_vec3(f + ".position", position);
+    require_finite_vec3(f + ".axis", axis);
     const double al = kernels::media_length(axis);
-    if (!(std::abs(al - 1.0) < 1e-6)) fail("spot.axis.length", al, "must be a unit vector");
+    if (!(std::abs(al - 1.0) < 1e-6)) fail(f + ".axis.length", al, "must be a unit vector");
     if (!(cos_outer >= 1e-4 && cos_outer < 1.0)) {
-      fail("spot.cos_outer", cos_outer, "must lie in [1e-4, 1) (half-angle below 90 degrees, cone not degenerate)");
+      fail(f + ".cos_outer", cos_outer, "must lie in [1e-4, 1) (half-angle below 90 degrees, cone not degenerate)");
     }
-    require_nonnegative("spot.min_distance", min_distance);
-    require_nonnegative("spot.power", power);
-    if (nodes < 1 || nodes > 64) fail("spot.nodes", double(nodes), "must lie in [1, 64]");
-    for (int c = 0; c < 3; ++c) require_nonnegative("spot.intensity", intensity[c]);
-    attenuation.validate("spot.attenuation");
-    if (!(range > 0.0) || std::isnan(range)) fail("spot.range", range, "must be > 0 (+inf: unbounded)");
+    require_nonnegative(f + ".min_distance", min_distance);
+    require_nonnegative(f + ".power", power);
+    if (nodes < 1 || nodes > 64) fail(f + ".nodes", double(nodes), "must lie in [1, 64]");
+    for (int c = 0; c < 3; ++c) require_nonnegative(f + ".intensity", intensity[c]);
+    attenuation.validate(f + ".attenuation");
+    if (!(range > 0.0) || std::isnan(range)) fail(f + ".range", range, "must be > 0 (+inf: unbounded)");
   }
   // The radius beyond which nothing is lit: range, or the polynomial's cut-off if nearer.
   double lit_radius() const { return std::min(range, attenuation.cutoff_radius()); }

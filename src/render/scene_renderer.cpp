@@ -183,7 +183,11 @@ gpu::RenderLight render_light_block(const Scene& scene, const Medium& medium, co
   rl.direction = glm::vec4(glm::normalize(glm::vec3(light.direction)), float(light.cos_outer));
   rl.intensity = glm::vec4(glm::vec3(light.intensity), float(spot_n));
   rl.shadow = glm::vec4(float(N), float(N), 0.0f, s.shadow_reversed_z ? 1.0f : 0.0f);
-  rl.info = glm::vec4(float(faces), float(light.min_distance), float(s.surface_offset), 0.0f);
+  // The surface light's r clamp: the light's min_distance with the volume renderer's floor
+  // (media::vk::gpu_distance_floor), so that a surface point at the light stays finite.
+  const Rgb st = medium.sigma_t();
+  const double r_min = std::max(light.min_distance, vk::gpu_distance_floor(std::max({st.r, st.g, st.b})));
+  rl.info = glm::vec4(float(faces), float(r_min), float(s.surface_offset), 0.0f);
   rl.ambient = glm::vec4(glm::vec3(scene.ambient), 0.0f);
   rl.sigma_t = glm::vec4(glm::vec3(medium.sigma_t()), 0.0f);
   for (uint32_t f = 0; f < faces; ++f) rl.face_view_proj[f] = glm::mat4(proj.faces[f]);
@@ -314,10 +318,14 @@ Result<const SceneRenderer::Impl::Table*> SceneRenderer::Impl::table_for(const A
   t.range = range;
   t.min_distance = min_distance;
   try {
-    // The table's h clamp no coarser than the light's (min_distance, which the reference and the
-    // inverse-square path use): rays aimed at the light then see the same parallel ray.
+    // The table's h clamp: the light's absolute floor min_distance (which the reference and the
+    // inverse-square path use: rays aimed at the light then see the same parallel ray), kept within
+    // [1e-6, 1e-3] of the lit radius R.  With min_distance = 0 (the default: the relative clamp
+    // 1e-6 |P − eye| only) that is 1e-6 R, the relative clamp of an eye at the table's range — a
+    // rule in units of the scene, so a scaled scene gets the scaled table.
     PointLightTableOptions opt;
-    opt.h_min = std::min(min_distance, 1e-3 * std::min(range, att.cutoff_radius()));
+    const double lit = std::min(range, att.cutoff_radius());
+    opt.h_min = std::clamp(min_distance, 1e-6 * lit, 1e-3 * lit);
     const PointLightTable table(medium, att, range, opt);
     t.table_range = table.range();
     auto dt = ctx->create_light_table(table);

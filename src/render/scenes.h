@@ -88,7 +88,10 @@ struct LightSetup {
   double power = 1.0;                          // spot, custom falloff
   int shadow_size = 256;                       // texels per side (per cube face for omni)
   double near_plane = 0.1, far_plane = 100.0;  // spot / omni shadow depth range
-  double min_distance = 1e-3;                  // ray–light distance clamp (spot, omni)
+  // spot, omni: the absolute floor of the ray–light distance clamp, ≥ 0 (media::vk::Light::
+  // min_distance); 0, the core's default: the relative clamp only (kernels::light_distance_clamp),
+  // the same picture at every scene scale.
+  double min_distance = 0.0;
   // spot, omni: A(r) (media/attenuation.h).  Anything but inverse_square, or a finite range,
   // renders through a PointLightTable (media::vk::Light::attenuation_table).
   Attenuation attenuation = Attenuation::inverse_square();

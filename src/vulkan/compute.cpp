@@ -396,11 +396,4 @@ Result<gpu::GpuMedium> make_gpu_medium(const Medium& medium, const MediumLut* lu
   return g;
 }
 
-gpu::GpuPointLight make_gpu_point_light(const PointLight& light) {
-  gpu::GpuPointLight g{};
-  g.position = glm::vec4(glm::vec3(light.position), float(light.min_distance));
-  g.intensity = glm::vec4(float(light.intensity.r), float(light.intensity.g), float(light.intensity.b), 0.0f);
-  return g;
-}
-
 }  // namespace media::vk

@@ -17,8 +17,8 @@
 // The objects keep a pointer to their HeadlessDevice, which must outlive them.
 //
 // LUT helpers: pack_medium_lut_rgba / upload_medium_lut turn a MediumLut into the sampler2DArray
-// layout described in media/gpu_structs.h, and make_gpu_medium / make_gpu_point_light fill the
-// GPU structs.
+// layout described in media/gpu_structs.h, and make_gpu_medium fills the GPU medium (a light's
+// GPU form: media::vk::pack_gpu_light, media/vulkan/light.h).
 #ifndef POLYVOL_VULKAN_COMPUTE_H
 #define POLYVOL_VULKAN_COMPUTE_H
 
@@ -166,7 +166,6 @@ Result<SampledImage> upload_medium_lut(HeadlessDevice& device, const MediumLut& 
 // ErrorCode::unsupported for more than MEDIA_GPU_MAX_TERMS terms or a tabulated phase term.
 // flags: GpuMedium::lut_layout.w (e.g. MEDIA_GPU_LUT_MANUAL_BILINEAR).
 Result<gpu::GpuMedium> make_gpu_medium(const Medium& medium, const MediumLut* lut = nullptr, int flags = 0);
-gpu::GpuPointLight make_gpu_point_light(const PointLight& light);
 
 // ---- template definitions ------------------------------------------------------------------------
 

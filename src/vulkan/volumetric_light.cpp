@@ -16,8 +16,6 @@ namespace media::vk {
 
 namespace {
 
-
-
 // Whether two media give the same in-scatter (what a table built for one would serve the other
 // with): σ_t, σ_s and Σ σ_s,i p_i(μ) at a few μ, to 1e-9 relative.
 bool same_medium(const Medium& a, const Medium& b) {
@@ -92,7 +90,7 @@ static Result<bool> setup_cascades(const ShadowCascades& c, const glm::mat4& vie
     return invalid("viewer.view_proj", "cascades need a perspective viewer (its clip-w row is zero or not finite)");
   }
   faces = int(c.count);
-  lb.params.z = faces;
+  lb.core.params.z = faces;
   lb.cascade_axis = glm::vec4(glm::vec3(f), float(c.count));
   for (uint32_t k = 0; k <= c.count; ++k) lb.cascade_splits[k / 4][k % 4] = c.splits[k];
   return true;
@@ -155,16 +153,34 @@ Result<bool> check_light(const VolumetricContext::Impl& m, VkCommandBuffer cmd, 
   if (std::string why = shadow_prefilter_problem(volume.prefilter, "volume.prefilter"); !why.empty()) {
     return Error{ErrorCode::invalid_data, why};
   }
-  for (int c = 0; c < 3; ++c) {
-    if (!(light.intensity[c] >= 0.0f) || !std::isfinite(light.intensity[c])) {
-      return invalid("light.intensity", "must be finite and >= 0");
+  return true;
+}
+
+// The attenuation table of a spot or omni light: it must match the light and the frame's medium;
+// inverse_square needs none (the medium-only table), anything else one.
+static Result<bool> check_attenuation_table(const VolumetricContext::Impl& m, const Light& light) {
+  if (const DeviceLightTable* t = light.attenuation_table.get(); t) {
+    if (t->context != &m) return invalid("light.attenuation_table", "was created by another VolumetricContext");
+    if (!same_attenuation(t->attenuation, light.attenuation)) {
+      return invalid("light.attenuation_table", "was built for attenuation " + describe(t->attenuation) +
+                                                    ", the light has " + describe(light.attenuation));
     }
+    if (!same_medium(t->medium, m.medium->medium)) {
+      return invalid("light.attenuation_table",
+                     "was built for a different medium than begin_accumulation's (sigma_t " +
+                         std::to_string(t->medium.sigma_t()[1]) + " vs " +
+                         std::to_string(m.medium->medium.sigma_t()[1]) + " in green, or its phase terms)");
+    }
+  } else if (light.attenuation.kind != AttenuationKind::inverse_square) {
+    return invalid("light.attenuation_table", "is null: attenuation " + describe(light.attenuation) +
+                                                  " needs a table (VolumetricContext::create_light_table)");
   }
   return true;
 }
 
-// The light block (volume_structs.h) of a checked light: its kind, position or direction, spot
-// cone and falloff rule, attenuation table flag, mesh grid; the faces' projections and windings.
+// The light block (volume_structs.h) of a checked call: the light's rules are the core types'
+// (core_light), its GPU form pack_gpu_light's (media/vulkan/light.h); here the shadow faces'
+// projections and windings, the spot rule's nodes, the mesh grid.
 Result<bool> pack_light(const VolumetricContext::Impl& m, const ShadowMap& shadow, const Light& light,
                         const VolumeDesc& volume, LightPlan& p) {
   const Medium& med = m.medium->medium;
@@ -173,95 +189,47 @@ Result<bool> pack_light(const VolumetricContext::Impl& m, const ShadowMap& shado
   int& faces = p.faces;
   glm::dmat4* face_proj = p.face_proj;
   const uint32_t mesh_x = p.mesh_x, mesh_y = p.mesh_y;
+  CoreLight core;
+  try {
+    core = core_light(light);
+  } catch (const ValidationError& e) {
+    return Error{ErrorCode::invalid_data, e.what()};
+  }
+  const bool local = light.type != LightType::directional;
+  if (local) {
+    if (Result<bool> r = check_attenuation_table(m, light); !r) return r;
+  }
+  const Rgb st = med.sigma_t();
+  lb.core = pack_gpu_light(core, eye, gpu_distance_floor(std::max({st.r, st.g, st.b})),
+                           local && light.attenuation_table != nullptr);
+  face_proj[0] = glm::dmat4(shadow.light_view_proj);
   if (light.type == LightType::directional) {
-    const glm::dvec3 l(light.direction);
-    if (!(kernels::media_length(l) > 0.0)) return invalid("light.direction", "must be finite and non-zero");
-    const glm::dvec3 ln = kernels::media_normalize(l);
-    lb.params = glm::ivec4(MEDIA_VOLUME_LIGHT_DIRECTIONAL, 0, 1, 0);
-    lb.axis = glm::vec4(glm::vec3(ln), 0.0f);
-    face_proj[0] = glm::dmat4(shadow.light_view_proj);
     if (shadow.kind == ShadowMapKind::cascaded) {
       if (Result<bool> r = setup_cascades(shadow.cascades, m.viewer.view_proj, lb, face_proj, faces); !r) return r;
     }
     // μ = −v·l varies per pixel: the GPU evaluates σ_s p(μ) from the medium's terms.
+  } else if (light.type == LightType::spot) {
+    if (light.falloff == SpotFalloff::fixed && !med.terms().empty() && m.medium->table_layers < 3 &&
+        !light.attenuation_table) {
+      return invalid("light.falloff", "fixed needs a 3-layer table (LutOptions::spot_layers)");
+    }
+    // The Gauss–Legendre rule of media/spot.h's custom path (and of fixed's fallback).
+    const quad::GaussLegendreRule rule = quad::gauss_legendre(light.nodes);
+    for (int k = 0; k < light.nodes; ++k) {
+      lb.gl_rule[k / 2][2 * (k % 2)] = float(rule.x[std::size_t(k)]);
+      lb.gl_rule[k / 2][2 * (k % 2) + 1] = float(rule.w[std::size_t(k)]);
+    }
   } else {
-    // Attenuation: inverse_square through the medium-only table, anything through the light's
-    // attenuation table (which must match the light and the frame's medium).
-    try {
-      light.attenuation.validate("light.attenuation");
-    } catch (const ValidationError& e) {
-      return Error{ErrorCode::invalid_data, e.what()};
+    if (!(shadow.near_plane > 0.0f && shadow.far_plane > shadow.near_plane)) {
+      return invalid("shadow_map.near_plane", "need 0 < near_plane < far_plane");
     }
-    if (const DeviceLightTable* t = light.attenuation_table.get(); t) {
-      if (t->context != &m) return invalid("light.attenuation_table", "was created by another VolumetricContext");
-      if (!same_attenuation(t->attenuation, light.attenuation)) {
-        return invalid("light.attenuation_table", "was built for attenuation " + describe(t->attenuation) +
-                                                      ", the light has " + describe(light.attenuation));
-      }
-      if (!same_medium(t->medium, m.medium->medium)) {
-        return invalid("light.attenuation_table",
-                       "was built for a different medium than begin_accumulation's (sigma_t " +
-                           std::to_string(t->medium.sigma_t()[1]) + " vs " +
-                           std::to_string(m.medium->medium.sigma_t()[1]) + " in green, or its phase terms)");
-      }
-    } else if (light.attenuation.kind != AttenuationKind::inverse_square) {
-      return invalid("light.attenuation_table", "is null: attenuation " + describe(light.attenuation) +
-                                                    " needs a table (VolumetricContext::create_light_table)");
-    }
-    if (!(light.min_distance > 0.0f)) return invalid("light.min_distance", "must be > 0");
-    for (int i = 0; i < 3; ++i) {
-      if (!std::isfinite(light.position[i])) return invalid("light.position", "must be finite");
-    }
-    const glm::dvec3 rel = glm::dvec3(light.position) - eye;
-    lb.position = glm::vec4(glm::vec3(rel), light.min_distance);
-    if (light.type == LightType::spot) {
-      if (!(light.cos_outer >= 1e-4f && light.cos_outer < 1.0f)) {
-        return invalid("light.cos_outer", std::to_string(light.cos_outer) + " must lie in [1e-4, 1)");
-      }
-      if (!(kernels::media_length(glm::dvec3(light.direction)) > 0.0)) {
-        return invalid("light.direction", "must be finite and non-zero");
-      }
-      if (light.falloff == SpotFalloff::custom && !(light.power >= 0.0f && std::isfinite(light.power))) {
-        return invalid("light.power", "must be finite and >= 0");
-      }
-      if (light.falloff != SpotFalloff::none && (light.nodes < 1 || light.nodes > MEDIA_VOLUME_MAX_NODES)) {
-        return invalid("light.nodes", std::to_string(light.nodes) + " must lie in [1, 64]");
-      }
-      if (light.falloff == SpotFalloff::fixed && !med.terms().empty() && m.medium->table_layers < 3 &&
-          !light.attenuation_table) {
-        return invalid("light.falloff", "fixed needs a 3-layer table (LutOptions::spot_layers)");
-      }
-      const glm::dvec3 ax = kernels::media_normalize(glm::dvec3(light.direction));
-      const double co = light.cos_outer;
-      lb.axis = glm::vec4(glm::vec3(ax), float(co));
-      lb.intensity.a = float(std::sqrt((1.0 - co) * (1.0 + co)));
-      const int falloff = light.falloff == SpotFalloff::none    ? MEDIA_GPU_FALLOFF_NONE
-                          : light.falloff == SpotFalloff::fixed ? MEDIA_GPU_FALLOFF_FIXED
-                                                                : MEDIA_GPU_FALLOFF_CUSTOM;
-      lb.params = glm::ivec4(MEDIA_VOLUME_LIGHT_SPOT, falloff, 1, light.nodes);
-      lb.spot = glm::vec4(light.falloff == SpotFalloff::custom ? light.power : 1.0f, 0.0f, 0.0f, 0.0f);
-      // The Gauss–Legendre rule of media/spot.h's custom path (and of fixed's fallback).
-      const quad::GaussLegendreRule rule = quad::gauss_legendre(light.nodes);
-      for (int k = 0; k < light.nodes; ++k) {
-        lb.gl_rule[k / 2][2 * (k % 2)] = float(rule.x[std::size_t(k)]);
-        lb.gl_rule[k / 2][2 * (k % 2) + 1] = float(rule.w[std::size_t(k)]);
-      }
-      face_proj[0] = glm::dmat4(shadow.light_view_proj);
-    } else {
-      if (!(shadow.near_plane > 0.0f && shadow.far_plane > shadow.near_plane)) {
-        return invalid("shadow_map.near_plane", "need 0 < near_plane < far_plane");
-      }
-      faces = 6;
-      lb.params = glm::ivec4(MEDIA_VOLUME_LIGHT_OMNI, 0, 6, 0);
-      for (int f = 0; f < 6; ++f) {
-        face_proj[f] = cube_face_view_proj(f, glm::dmat4(shadow.light_view_proj), shadow.near_plane, shadow.far_plane,
-                                           shadow.reversed_z);
-      }
+    faces = 6;
+    lb.core.params.z = 6;
+    for (int f = 0; f < 6; ++f) {
+      face_proj[f] = cube_face_view_proj(f, glm::dmat4(shadow.light_view_proj), shadow.near_plane, shadow.far_plane,
+                                         shadow.reversed_z);
     }
   }
-  lb.intensity = glm::vec4(light.intensity, lb.intensity.a);
-  // The attenuation table flag (checked above; the spot branch has written lb.spot.x).
-  if (light.type != LightType::directional && light.attenuation_table) lb.spot.y = 1.0f;
   lb.shadow = glm::vec4(float(mesh_x), float(mesh_y), volume.depth_bias, shadow.reversed_z ? 1.0f : 0.0f);
   lb.texels = glm::ivec4(int(shadow.extent.width), int(shadow.extent.height), p.coarse ? 1 : 0, 0);
   const glm::dmat4 vp(m.viewer.view_proj);

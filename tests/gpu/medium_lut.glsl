@@ -16,7 +16,7 @@
 
 // The point-light in-scatter over [t_a, t_b] (t_b = ∞ when b_inf), the GLSL twin of the C++
 // media::inscatter_point: the same kernels, only the lookups differ (κ limit 2, 8 panels).
-vec3 medium_inscatter_point(GpuPointLight light, vec3 o, vec3 v, float t_a, float t_b, bool b_inf) {
+vec3 medium_inscatter_point(GpuLight light, vec3 o, vec3 v, float t_a, float t_b, bool b_inf) {
   float h, ya, yb, pa, pb, dy;
   point_segment_geometry(o, v, light.position.xyz, light.position.w, t_a, t_b, b_inf, h, ya, yb, pa, pb, dy);
   float w = medium.lut_shape.x, wb = medium.lut_shape.y;

@@ -13,7 +13,7 @@ struct Ray {
 };
 layout(std430, binding = 0) readonly buffer In { Ray v[]; } inp;
 layout(std430, binding = 1) writeonly buffer Out { vec4 v[]; } outp;
-layout(std140, binding = 2) uniform MediumBlock { GpuMedium medium; GpuPointLight light; };
+layout(std140, binding = 2) uniform MediumBlock { GpuMedium medium; GpuLight light; };
 layout(binding = 3) uniform sampler2DArray medium_lut;
 layout(push_constant) uniform Push { uint n; } pc;
 

@@ -18,7 +18,7 @@ struct Ray {
 layout(std430, binding = 0) readonly buffer In { Ray v[]; } inp;
 layout(std430, binding = 1) writeonly buffer Out { vec4 v[]; } outp;
 layout(std140, binding = 2) uniform MediumBlock { GpuMedium medium; };
-layout(std430, binding = 3) readonly buffer Lights { GpuSpotLight v[]; } lights;
+layout(std430, binding = 3) readonly buffer Lights { GpuLight v[]; } lights;
 layout(std430, binding = 4) readonly buffer Rule { vec2 v[]; } rule;  // (x_k, w_k)
 layout(push_constant) uniform Push { uint n; uint nodes; } pc;
 
@@ -28,7 +28,7 @@ void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i >= pc.n) return;
   Ray r = inp.v[i];
-  GpuSpotLight s = lights.v[i];
+  GpuLight s = lights.v[i];
   vec3 result = vec3(0.0);
   float c0 = r.origin.w, c1 = r.dir.w;
   if (c1 > c0) {
@@ -51,7 +51,7 @@ void main() {
         float mid = sa + float(2 * p + 1) * half_width;
         for (uint k = 0u; k < pc.nodes; ++k) {
           float mu;
-          float wz = spot_custom_weight(mid + half_width * rule.v[k].x, eza, u, av, aw, s.axis.w, s.falloff.y, mu);
+          float wz = spot_custom_weight(mid + half_width * rule.v[k].x, eza, u, av, aw, s.axis.w, s.spot.x, mu);
           if (wz != 0.0) sum += rule.v[k].y * half_width * media_point_sigma_s_phase(c, mu) * wz;
         }
       }

@@ -17,7 +17,7 @@ struct Ray {
 layout(std430, binding = 0) readonly buffer In { Ray v[]; } inp;
 layout(std430, binding = 1) writeonly buffer Out { vec4 v[]; } outp;
 layout(std140, binding = 2) uniform MediumBlock { GpuMedium medium; };
-layout(std430, binding = 3) readonly buffer Lights { GpuSpotLight v[]; } lights;
+layout(std430, binding = 3) readonly buffer Lights { GpuLight v[]; } lights;
 layout(binding = 4) uniform sampler2DArray medium_lut;
 layout(push_constant) uniform Push { uint n; } pc;
 
@@ -27,7 +27,7 @@ void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i >= pc.n) return;
   Ray r = inp.v[i];
-  GpuSpotLight s = lights.v[i];
+  GpuLight s = lights.v[i];
   vec3 v = r.dir.xyz;
   float t_a = r.origin.w, t_b = r.dir.w;
   float h, ya, yb, pa, pb, dy;

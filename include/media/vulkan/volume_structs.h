@@ -18,10 +18,6 @@
 #define MEDIA_GPU_MAT4 mat4
 #endif
 
-// VolumeLightBlock::params.x
-#define MEDIA_VOLUME_LIGHT_DIRECTIONAL 0
-#define MEDIA_VOLUME_LIGHT_SPOT 1
-#define MEDIA_VOLUME_LIGHT_OMNI 2
 #define MEDIA_VOLUME_MAX_FACES 6
 #define MEDIA_VOLUME_MAX_NODES 64  // SpotLight::nodes ∈ [1, 64]
 // VolumeFrameBlock::knobs
@@ -62,13 +58,9 @@ MEDIA_GPU_STRUCT(VolumeFrameBlock) {
 // Per light (set 1, binding 0).
 MEDIA_GPU_STRUCT(VolumeLightBlock) {
   MEDIA_GPU_MAT4 ndc_to_rel[MEDIA_VOLUME_MAX_FACES];  // face NDC → eye-relative world (homogeneous)
-  MEDIA_GPU_VEC4 position;        // xyz: eye-relative light position (spot, omni); w: min_distance
-  MEDIA_GPU_VEC4 axis;            // xyz: unit spot axis / directional travel direction; w: cos θ_o
-  MEDIA_GPU_VEC4 intensity;       // rgb: I (spot, omni) or E (directional); a: sin θ_o
-  MEDIA_GPU_VEC4 spot;            // x: falloff exponent N (custom; fixed uses 1), y: 1 when the
-                                  // light has an attenuation table (set 1, binding 4), zw: 0
-  MEDIA_GPU_IVEC4 params;         // x: MEDIA_VOLUME_LIGHT_*, y: MEDIA_GPU_FALLOFF_*, z: faces,
-                                  // w: Gauss–Legendre nodes (spot custom, and fixed's fallback)
+  // The light (media::vk::pack_gpu_light): position eye-relative, params.z the faces drawn, the
+  // attenuation table (spot.y = 1) at set 1, binding 4.
+  GpuLight core;
   MEDIA_GPU_VEC4 shadow;          // x: n_x, y: n_y texels, z: depth bias (forward units),
                                   // w: 1 for a reversed-Z shadow map
   // Gauss–Legendre rule on [−1, 1] for params.w nodes (media::quad::gauss_legendre):
@@ -95,8 +87,8 @@ static_assert(offsetof(VolumeFrameBlock, dist_a) == 64 && offsetof(VolumeFrameBl
 static_assert(offsetof(VolumeFrameBlock, ray_dir) == 144 && offsetof(VolumeFrameBlock, viewport) == 192);
 static_assert(sizeof(VolumeLightBlock) == 64 * MEDIA_VOLUME_MAX_FACES + 16 * 7 + 8 * MEDIA_VOLUME_MAX_NODES + 16 * 3);
 static_assert(offsetof(VolumeLightBlock, cascade_axis) == 64 * MEDIA_VOLUME_MAX_FACES + 16 * 7 + 8 * MEDIA_VOLUME_MAX_NODES);
-static_assert(offsetof(VolumeLightBlock, position) == 64 * MEDIA_VOLUME_MAX_FACES);
-static_assert(offsetof(VolumeLightBlock, params) == 64 * MEDIA_VOLUME_MAX_FACES + 64);
+static_assert(offsetof(VolumeLightBlock, core) == 64 * MEDIA_VOLUME_MAX_FACES);
+static_assert(offsetof(VolumeLightBlock, shadow) == 64 * MEDIA_VOLUME_MAX_FACES + 80);
 static_assert(offsetof(VolumeLightBlock, gl_rule) == 64 * MEDIA_VOLUME_MAX_FACES + 96);
 }  // namespace media::gpu
 #endif

@@ -76,6 +76,7 @@
 #include "media/point_lut.h"
 #include "media/shadow_prefilter.h"
 #include "media/spot.h"
+#include "media/vulkan/light.h"
 #include "media/vulkan/shadow_faces.h"
 
 namespace media::vk {
@@ -266,42 +267,7 @@ struct ShadowMap {
   ShadowCascades cascades{};  // cascaded only (see above)
 };
 
-enum class LightType { directional, spot, omni };
-// A PointLightTable uploaded to the device (VolumetricContext::create_light_table).
-class DeviceLightTable;
-struct Light {
-  LightType type = LightType::spot;
-  glm::vec3 position{0.0f};           // spot, omni
-  glm::vec3 direction{0.0f, -1.0f, 0.0f};  // directional: the direction light travels; spot: the axis
-  glm::vec3 intensity{1.0f};          // directional: irradiance E; spot/omni: intensity I
-  float cos_outer = 0.9f;             // spot: cos θ_o in [1e-4, 1)
-  // spot: none, fixed (linear in cos φ; a 3-layer table), custom (exponent `power`), each as
-  // media::inscatter_spot computes it (media/spot.h, kernels/spot_inscatter.h).
-  SpotFalloff falloff = SpotFalloff::fixed;
-  float power = 1.0f;                 // spot, custom falloff exponent N >= 0
-  int nodes = 17;                     // spot: Gauss–Legendre nodes of the custom rule (and of fixed's
-                                      // fallback), 1…64; SpotLight::nodes (quality knob)
-  // spot, omni: A(r) (media/attenuation.h).  inverse_square (the default) takes the medium-only
-  // table of create_medium and needs nothing else; any other model needs attenuation_table.
-  Attenuation attenuation = Attenuation::inverse_square();
-  // spot, omni: the light's PointLightTable (create_light_table), built for this attenuation and
-  // the frame's medium; required unless attenuation is inverse_square (then optional: it makes
-  // the light's range the table's).  With a table the lit region is also bounded by the table's
-  // range() (r ≤ range, the light volume still bounds it too), and
-  //   omni, spot falloff none   take the table's lookups at the segment's ends (one source with
-  //                             the C++ PointLightTable::lookup_segment, kernels/light_table_lookup.h);
-  //   spot fixed and custom     the custom rule with A(r) r² at its nodes (fixed: N = 1),
-  //                             clipped to the range and split at the attenuation's kink
-  //                             (media/spot.h, inscatter_spot(const PointLightTable&, …)).
-  // Errors (ErrorCode::invalid_data): "light.attenuation_table" when it is null for another
-  // model, was created by another context, or was built for another attenuation or medium.
-  std::shared_ptr<DeviceLightTable> attenuation_table;
-  float min_distance = 1e-3f;         // absolute floor of the clamp of the ray–light distance h:
-                                      // h_eff = max(h, min_distance, 1e-6 |P − eye|)
-                                      // (kernels::light_distance_clamp), > 0
-};
-// Light types and shadow maps: directional and spot take a simple map, omni a cube map;
-// directional lights may take a cascaded one instead.
+// The light (Light, LightType, DeviceLightTable) and its rules: media/vulkan/light.h.
 
 struct VolumeDesc {
   // Vertices per shadow-map side (x; y in proportion), 2 … the map's width; 0 = the context's

@@ -65,7 +65,7 @@ int outcode(vec4 c) {
 
 void main() {
   int tx = adaptive_tiles(nx()), ty = adaptive_tiles(ny());
-  int tiles = tx * ty, faces = light.params.z;
+  int tiles = tx * ty, faces = light.core.params.z;
   int row = nx() + 2, per_face = 2 * row * (ny() + 2);
   int id = int(gl_GlobalInvocationID.x);
 #if defined(ADAPTIVE_LEVELS)

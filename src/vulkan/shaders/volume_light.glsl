@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // L_s(eye → t) for the light of set 1 (media/vulkan/volumetric.h): directional closed form,
 // omni via the medium-only table, spot via exact cone clipping + the table's G / G_sin / G_cos
-// layers.  Lights with an attenuation table (light.spot.y = 1: any attenuation model, the
+// layers.  Lights with an attenuation table (light.core.spot.y = 1: any attenuation model, the
 // light's range): omni and spot without falloff through the point-light table's lookup
 // (kernels/light_table_lookup.h), spot fixed and custom by the custom rule with the factor
 // A(r) r² (kernels/spot_inscatter.h), clipped to the table's range.  Include after
@@ -32,7 +32,7 @@ float media_light_table_data(int index) { return light_table.data[index]; }
 vec3 point_segment(vec3 v, float t_a, float t_b) {
   if (!(t_b > t_a)) return vec3(0.0);
   float h, ya, yb, pa, pb, dy;
-  point_segment_geometry(vec3(0.0), v, light.position.xyz, light.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
+  point_segment_geometry(vec3(0.0), v, light.core.position.xyz, light.core.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
   float w = medium.lut_shape.x, wb = medium.lut_shape.y;
   float wz = point_lut_depth_width(w, wb);
   float xa = point_lut_x_from_y(ya, w, wb), xb = point_lut_x_from_y(yb, w, wb);
@@ -48,13 +48,13 @@ vec3 point_segment(vec3 v, float t_a, float t_b) {
     if (!point_combine(sa, sb, MEDIA_VOLUME_KAPPA_LIMIT, l)) {
       l = point_direct_segment(c, u, point_xi_from_y(ya), point_xi_width(ya, yb, dy, false), ea, 8);
     }
-    out_l[c] = light.intensity[c] * l / h;
+    out_l[c] = light.core.intensity[c] * l / h;
   }
   return out_l;
 }
 
 // ---- Attenuation tables -------------------------------------------------------------------------
-bool light_has_table() { return light.spot.y > 0.5; }
+bool light_has_table() { return light.core.spot.y > 0.5; }
 
 LightTableShape light_table_shape() {
   GpuLightTable g = light_table.header;
@@ -67,17 +67,17 @@ LightTableShape light_table_shape() {
 vec3 table_segment(vec3 v, float t_a, float t_b) {
   if (!(t_b > t_a)) return vec3(0.0);
   float t0, h;
-  point_light_geometry(vec3(0.0), v, light.position.xyz, t0, h);
-  h = light_distance_clamp(h, media_length(light.position.xyz), light.position.w);
-  return light.intensity.rgb * light_table_segment(light_table_shape(), h, t0, t_a, t_b, true);
+  point_light_geometry(vec3(0.0), v, light.core.position.xyz, t0, h);
+  h = light_distance_clamp(h, media_length(light.core.position.xyz), light.core.position.w);
+  return light.core.intensity.rgb * light_table_segment(light_table_shape(), h, t0, t_a, t_b, true);
 }
 
 // The spot frame of media/spot.h (detail::spot_frame): a·v and a·ŵ, ŵ the unit vector from the
 // light to the ray's closest point (any unit vector ⊥ v for a ray through the light).
 void spot_frame(vec3 v, out float av, out float aw) {
-  vec3 w_hat = spot_w_hat(vec3(0.0), v, light.position.xyz);
-  av = dot(light.axis.xyz, v);
-  aw = dot(light.axis.xyz, w_hat);
+  vec3 w_hat = spot_w_hat(vec3(0.0), v, light.core.position.xyz);
+  av = dot(light.core.axis.xyz, v);
+  aw = dot(light.core.axis.xyz, w_hat);
 }
 
 // Gauss–Legendre node k ∈ [0, nodes) on [−1, 1] and its weight, from the light block
@@ -94,7 +94,7 @@ float spot_custom_integral(int c, float av, float aw, float co, float n, float d
                            float u, int att_kind, vec4 att) {
   float sa, width, e_za;
   int panels = spot_custom_interval(da, db, dt, false, h, u, sa, width, e_za);
-  int nodes = light.params.w;
+  int nodes = light.core.params.w;
   float half_width = 0.5 * width / float(panels);
   float sum = 0.0;
   for (int p = 0; p < panels; ++p) {
@@ -118,19 +118,19 @@ float spot_custom_integral(int c, float av, float aw, float co, float n, float d
 //  - custom falloff N: the custom rule;
 //  - either with an attenuation table (media/spot.h inscatter_spot_custom_clipped with an
 //    attenuation): the custom rule on the pieces within the table's range, split at the inverse
-//    polynomial's clamp radius, each with A(r) r² at the nodes (fixed: N = 1, light.spot.x).
+//    polynomial's clamp radius, each with A(r) r² at the nodes (fixed: N = 1, light.core.spot.x).
 // One function with ONE call of spot_custom_integral: the driver inlines every call site, and
 // each site of that rule (with its phase evaluation) was ~15 % of the shader's compile time.
 vec3 spot_segment(vec3 v, float t_a, float t_b) {
   if (!(t_b > t_a)) return vec3(0.0);
   float h, ya, yb, pa, pb, dy;
-  point_segment_geometry(vec3(0.0), v, light.position.xyz, light.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
-  float t0 = dot(light.position.xyz, v);
+  point_segment_geometry(vec3(0.0), v, light.core.position.xyz, light.core.position.w, t_a, t_b, false, h, ya, yb, pa, pb, dy);
+  float t0 = dot(light.core.position.xyz, v);
   float av, aw;
   spot_frame(v, av, aw);
-  float co = light.axis.w;
+  float co = light.core.axis.w;
   bool table = light_has_table();
-  bool tails = !table && light.params.y != MEDIA_GPU_FALLOFF_CUSTOM;
+  bool tails = !table && light.core.params.y != MEDIA_GPU_FALLOFF_CUSTOM;
   vec3 out_l = vec3(0.0);
   bool rule[3] = bool[3](true, true, true);  // channels left to the custom rule
   if (tails) {
@@ -159,7 +159,7 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
       }
       float l;
       if (spot_fixed_combine(val[0], mag[0], val[1], mag[1], MEDIA_VOLUME_KAPPA_LIMIT, l)) {
-        out_l[c] = light.intensity[c] * l / h;
+        out_l[c] = light.core.intensity[c] * l / h;
         rule[c] = false;
       }
     }
@@ -177,7 +177,7 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
     att_kind = g.config.x;
     att = g.att;
   }
-  float n = tails ? 1.0 : light.spot.x;
+  float n = tails ? 1.0 : light.core.spot.x;
   for (int k = 0; k < np; ++k) {
     float dk = d[k], dk1 = d[k + 1];
     // The segment's own Δt where the piece keeps both of its ends (always without a table).
@@ -190,7 +190,7 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
       if (ea == 0.0) continue;
       float q = spot_custom_integral(c, av, aw, co, n, dk, dk1, dt, h, st * h, att_kind, att);
       // (The tails' fallback keeps its own product order, ea·∫ first.)
-      out_l[c] += tails ? light.intensity[c] * (ea * q) / h : light.intensity[c] * ea * q / h;
+      out_l[c] += tails ? light.core.intensity[c] * (ea * q) / h : light.core.intensity[c] * ea * q / h;
     }
   }
   return out_l;
@@ -199,27 +199,27 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
 // Directional light: L(0 → t), or with `slice` L(t_a → clamp(t, t_a, t_b)) (a cascade's slice,
 // below).  One call site of the phase sum for both (every call site is compiled separately).
 vec3 directional_inscatter(vec3 v, float t, bool slice, float ta, float tb) {
-  float mu = -dot(v, light.axis.xyz);  // μ = −v·l (docs/design.md §4.2)
+  float mu = -dot(v, light.core.axis.xyz);  // μ = −v·l (docs/design.md §4.2)
   vec3 l;
   for (int c = 0; c < 3; ++c) {
     float p = media_point_sigma_s_phase(c, mu);
     l[c] = slice ? inscatter_directional_slice(p, medium.sigma_t[c], t, ta, tb)
                  : inscatter_directional(p, medium.sigma_t[c], t);
   }
-  return light.intensity.rgb * l;
+  return light.core.intensity.rgb * l;
 }
 
 // L_s(eye → t) along the unit pixel ray v, omni and spot lights.  One call site per segment rule
 // (the driver inlines every call: two sites of a rule would compile it twice).
 vec3 local_light_inscatter(vec3 v, float t) {
-  int type = light.params.x;
+  int type = light.core.params.x;
   float c0 = 0.0, c1 = t;
-  if (type != MEDIA_VOLUME_LIGHT_OMNI &&
-      !clip_segment_to_cone_cs(vec3(0.0), v, 0.0, t, light.position.xyz, light.axis.xyz, light.axis.w,
-                               light.intensity.a, c0, c1)) {
+  if (type != MEDIA_GPU_LIGHT_OMNI &&
+      !clip_segment_to_cone_cs(vec3(0.0), v, 0.0, t, light.core.position.xyz, light.core.axis.xyz, light.core.axis.w,
+                               light.core.intensity.a, c0, c1)) {
     return vec3(0.0);
   }
-  if (type == MEDIA_VOLUME_LIGHT_OMNI || light.params.y == MEDIA_GPU_FALLOFF_NONE) {
+  if (type == MEDIA_GPU_LIGHT_OMNI || light.core.params.y == MEDIA_GPU_FALLOFF_NONE) {
     return light_has_table() ? table_segment(v, c0, c1) : point_segment(v, c0, c1);
   }
   return spot_segment(v, c0, c1);
@@ -240,7 +240,7 @@ float cascade_ray_distance(vec3 v, float d) {
 }
 
 vec3 volume_inscatter(vec3 v, float t, int cascade) {
-  if (light.params.x != MEDIA_VOLUME_LIGHT_DIRECTIONAL) return local_light_inscatter(v, t);
+  if (light.core.params.x != MEDIA_GPU_LIGHT_DIRECTIONAL) return local_light_inscatter(v, t);
   bool slice = light.cascade_axis.w > 0.0;
   float ta = 0.0, tb = 0.0;
   if (slice) {

@@ -43,7 +43,7 @@ void main() {
   int row = nx + 2;
   int per_layer = row * (ny + 2);
   int id = int(gl_GlobalInvocationID.x);
-  if (id >= 2 * per_layer * light.params.z) return;
+  if (id >= 2 * per_layer * light.core.params.z) return;
   int face = id / (2 * per_layer);
   int rem = id - face * 2 * per_layer;
   int layer = rem / per_layer;
