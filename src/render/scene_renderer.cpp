@@ -445,215 +445,246 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const LightSetup& 
   return render(scene, std::vector<LightSetup>{light_in}, s);
 }
 
-Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<LightSetup>& lights_in,
-                                          const RenderSettings& s) {
-  Impl& im = *impl_;
-  vk::HeadlessDevice& dev = *im.dev;
-  const VkDevice d = dev.device();
+namespace {
+
+// One frame's state, filled stage by stage (SceneRenderer::render).  The Garbage is declared
+// first, so that it is destroyed last (after the buffers; it waits for the device).
+struct Frame {
+  Garbage g;
   std::vector<LightSetup> lights;
   std::vector<std::shared_ptr<vk::DeviceLightTable>> light_tables;
-  if (Result<bool> r = prepare_lights(im, scene, lights_in, s, lights, light_tables); !r) return r.error();
-  const LightSetup& light = lights[0];
-  const uint32_t W = uint32_t(s.width), H = uint32_t(s.height), N = uint32_t(light.shadow_size);
-  const double aspect = double(W) / double(H);
-  const bool cascaded = s.cascades > 1 || s.cascaded_api;  // for the directional lights
   std::vector<ShadowProjection> projs;
-  for (const LightSetup& l : lights) {
-    projs.push_back(cascaded && l.kind == LightKind::directional
-                        ? cascade_projection(scene, l, aspect, s.shadow_reversed_z, s.cascades, s.cascade_lambda)
-                        : shadow_projection(scene, l, s.shadow_reversed_z));
+  uint32_t W = 0, H = 0;
+  glm::mat4 view_proj{1.0f};
+  bool march = false;
+  vk::Buffer vbuf, ibuf, light_ubo;
+  std::vector<LightShadow> ls;
+  Image color, depth;
+  VkImageView color_view = VK_NULL_HANDLE, depth_view = VK_NULL_HANDLE;
+  vk::Buffer rb_noscatter, rb_final, rb_accum, rb_depth, rb_march, medium_ubo, frame_ubo;
+  VkDescriptorSet scene_set = VK_NULL_HANDLE;
+  VkQueryPool qpool = VK_NULL_HANDLE;
+  uint32_t ts_bits = 0;
+  vk::Viewer viewer;
+};
+
+// Stage "plan": the lights as rendered (prepare_lights), their shadow projections, the camera.
+Result<bool> plan_frame(SceneRenderer::Impl& im, const Scene& scene, const std::vector<LightSetup>& lights_in,
+                        const RenderSettings& s, Frame& f) {
+  if (Result<bool> r = prepare_lights(im, scene, lights_in, s, f.lights, f.light_tables); !r) return r.error();
+  f.W = uint32_t(s.width);
+  f.H = uint32_t(s.height);
+  const double aspect = double(f.W) / double(f.H);
+  const bool cascaded = s.cascades > 1 || s.cascaded_api;  // for the directional lights
+  for (const LightSetup& l : f.lights) {
+    f.projs.push_back(cascaded && l.kind == LightKind::directional
+                          ? cascade_projection(scene, l, aspect, s.shadow_reversed_z, s.cascades, s.cascade_lambda)
+                          : shadow_projection(scene, l, s.shadow_reversed_z));
   }
-  const ShadowProjection& proj = projs[0];
-  const uint32_t faces = uint32_t(proj.faces.size());
   glm::dmat4 jitter(1.0);
-  jitter[3][0] = 2.0 * s.jitter_px.x / double(W);
-  jitter[3][1] = 2.0 * s.jitter_px.y / double(H);
-  const glm::mat4 view_proj = glm::mat4(jitter * scene.camera.view_proj(aspect, s.reversed_z));
+  jitter[3][0] = 2.0 * s.jitter_px.x / double(f.W);
+  jitter[3][1] = 2.0 * s.jitter_px.y / double(f.H);
+  f.view_proj = glm::mat4(jitter * scene.camera.view_proj(aspect, s.reversed_z));
+  f.march = s.raymarch_samples > 0;
+  f.viewer.view_proj = f.view_proj;
+  f.viewer.eye = glm::vec3(scene.camera.eye);
+  f.viewer.extent = {f.W, f.H};
+  f.viewer.reversed_z = s.reversed_z;
+  return true;
+}
 
-  Garbage g;
-  g.device = d;
+template <class T>
+Result<bool> take(Result<T> r, T& out) {
+  if (!r) return r.error();
+  out = std::move(r).value();
+  return true;
+}
 
-  // ---- resources --------------------------------------------------------------------------------
-  auto vbuf = vk::Buffer::create_from(dev, std::span<const Vertex>(scene.mesh.vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-  if (!vbuf) return vbuf.error();
-  auto ibuf = vk::Buffer::create_from(dev, std::span<const std::uint32_t>(scene.mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-  if (!ibuf) return ibuf.error();
-
-  const gpu::RenderLight rl = render_light_block(scene, im.medium, light, proj, s, view_proj, N, faces);
-  auto light_ubo = vk::Buffer::create_from(dev, std::span<const gpu::RenderLight>(&rl, 1), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-  if (!light_ubo) return light_ubo.error();
-
+// Stage "resources": the mesh, the scene's light block, the shadow maps, the colour and depth
+// targets, the pipelines (made once) and the read-back buffers.
+Result<bool> create_frame_resources(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s, Frame& f) {
+  vk::HeadlessDevice& dev = *im.dev;
+  Garbage& g = f.g;
+  const uint32_t W = f.W, H = f.H;
+  for (Result<bool> r :
+       {take(vk::Buffer::create_from(dev, std::span<const Vertex>(scene.mesh.vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT),
+             f.vbuf),
+        take(vk::Buffer::create_from(dev, std::span<const std::uint32_t>(scene.mesh.indices),
+                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT),
+             f.ibuf)}) {
+    if (!r) return r;
+  }
+  const gpu::RenderLight rl = render_light_block(scene, im.medium, f.lights[0], f.projs[0], s, f.view_proj,
+                                                 uint32_t(f.lights[0].shadow_size), uint32_t(f.projs[0].faces.size()));
+  if (Result<bool> r = take(vk::Buffer::create_from(dev, std::span<const gpu::RenderLight>(&rl, 1),
+                                                    VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
+                            f.light_ubo);
+      !r) {
+    return r;
+  }
   const VkImageUsageFlags depth_usage =
       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  Result<std::vector<LightShadow>> shadows = create_shadow_maps(dev, g, lights, projs, depth_usage);
-  if (!shadows) return shadows.error();
-  std::vector<LightShadow> ls = std::move(shadows).value();
-  const VkImageView shadow_array_view_0 = ls[0].array_view;
-
-  auto color = create_image(dev, g, VK_FORMAT_R16G16B16A16_SFLOAT, W, H, 1,
-                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
-                                VK_IMAGE_USAGE_SAMPLED_BIT,
-                            false);
-  if (!color) return color.error();
-  auto color_view = create_view(dev, g, color.value().image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                VK_IMAGE_ASPECT_COLOR_BIT, 0, 1);
-  if (!color_view) return color_view.error();
-  auto depth = create_image(dev, g, VK_FORMAT_D32_SFLOAT, W, H, 1, depth_usage, false);
-  if (!depth) return depth.error();
-  auto depth_view = create_view(dev, g, depth.value().image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_D32_SFLOAT,
-                                VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1);
-  if (!depth_view) return depth_view.error();
-
-  // The pipelines (SceneRenderer::Impl::pipes): made on the first frame that needs them.
-  const bool march = s.raymarch_samples > 0;
-  if (Result<bool> r = im.pipes.ensure(dev, s.shadow_reversed_z, s.reversed_z, march); !r) return r.error();
-  const VkSampler sampler = im.pipes.sampler;
-
-  // Read-back buffers.
-  const VkDeviceSize pixels = VkDeviceSize(W) * H;
-  auto rb_noscatter = vk::Buffer::create(dev, pixels * 8);
-  auto rb_final = vk::Buffer::create(dev, pixels * 8);
-  auto rb_accum = vk::Buffer::create(dev, pixels * 16);
-  auto rb_depth = vk::Buffer::create(dev, pixels * 4);
-  for (auto* b : {&rb_noscatter, &rb_final, &rb_accum, &rb_depth}) {
-    if (!*b) return b->error();
+  if (Result<bool> r = take(create_shadow_maps(dev, g, f.lights, f.projs, depth_usage), f.ls); !r) return r;
+  const VkImageUsageFlags color_usage =
+      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+  if (Result<bool> r = take(create_image(dev, g, VK_FORMAT_R16G16B16A16_SFLOAT, W, H, 1, color_usage, false), f.color);
+      !r) {
+    return r;
   }
+  if (Result<bool> r = take(create_view(dev, g, f.color.image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                        VK_IMAGE_ASPECT_COLOR_BIT, 0, 1),
+                            f.color_view);
+      !r) {
+    return r;
+  }
+  if (Result<bool> r = take(create_image(dev, g, VK_FORMAT_D32_SFLOAT, W, H, 1, depth_usage, false), f.depth); !r) {
+    return r;
+  }
+  if (Result<bool> r = take(create_view(dev, g, f.depth.image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_D32_SFLOAT,
+                                        VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1),
+                            f.depth_view);
+      !r) {
+    return r;
+  }
+  // The pipelines (SceneRenderer::Impl::pipes): made on the first frame that needs them.
+  if (Result<bool> r = im.pipes.ensure(dev, s.shadow_reversed_z, s.reversed_z, f.march); !r) return r.error();
+  const VkDeviceSize pixels = VkDeviceSize(W) * H;
+  for (Result<bool> r : {take(vk::Buffer::create(dev, pixels * 8), f.rb_noscatter),
+                         take(vk::Buffer::create(dev, pixels * 8), f.rb_final),
+                         take(vk::Buffer::create(dev, pixels * 16), f.rb_accum),
+                         take(vk::Buffer::create(dev, pixels * 4), f.rb_depth)}) {
+    if (!r) return r;
+  }
+  return true;
+}
 
-  // ---- this frame's descriptor sets ---------------------------------------------------------------
-  const VkPipelineLayout shadow_layout = im.pipes.shadow_layout, scene_layout = im.pipes.scene_layout;
-  const VkPipeline shadow_pipe = im.pipes.shadow[s.shadow_reversed_z ? 1 : 0];
-  const VkPipeline scene_pipe = im.pipes.scene[s.reversed_z ? 1 : 0];
-  vk::ComputePipeline& rb_pipe = im.pipes.readback;
-  vk::ComputePipeline& rm_pipe = im.pipes.raymarch;
-  Result<VkDescriptorSet> set_r = scene_descriptor_set(d, g, im.pipes, light_ubo.value().handle(), shadow_array_view_0);
-  if (!set_r) return set_r.error();
-  const VkDescriptorSet scene_set = set_r.value();
-  write_sampler(d, rb_pipe.descriptor_set(), 0, sampler, im.ctx->accumulation_view());
-  if (auto r = rb_pipe.bind(1, rb_accum.value()); !r) return r.error();
-
-  vk::Buffer rb_march, medium_ubo, frame_ubo;
-  if (march) {
+// Stage "bindings": the scene pass's set, the read-back and ray-march pipelines' bindings, the
+// timestamp pool.
+Result<bool> bind_frame(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s, Frame& f) {
+  vk::HeadlessDevice& dev = *im.dev;
+  const VkDevice d = dev.device();
+  const VkSampler sampler = im.pipes.sampler;
+  const VkImageView shadow_array_view_0 = f.ls[0].array_view;
+  if (Result<bool> r = take(scene_descriptor_set(d, f.g, im.pipes, f.light_ubo.handle(), shadow_array_view_0),
+                            f.scene_set);
+      !r) {
+    return r;
+  }
+  write_sampler(d, im.pipes.readback.descriptor_set(), 0, sampler, im.ctx->accumulation_view());
+  if (auto r = im.pipes.readback.bind(1, f.rb_accum); !r) return r.error();
+  if (f.march) {
+    vk::ComputePipeline& rm_pipe = im.pipes.raymarch;
     gpu::RaymarchFrame fr{};
-    fr.inv_view_proj = glm::inverse(view_proj);
+    fr.inv_view_proj = glm::inverse(f.view_proj);
     fr.eye = glm::vec4(glm::vec3(scene.camera.eye), 0.0f);
-    fr.extent = glm::ivec4(int(W), int(H), s.raymarch_samples, 0);
-    auto mu = vk::Buffer::create_from(dev, std::span<const gpu::GpuMedium>(&im.gpu_medium, 1), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-    auto fu = vk::Buffer::create_from(dev, std::span<const gpu::RaymarchFrame>(&fr, 1), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-    auto out = vk::Buffer::create(dev, pixels * 16);
-    if (!mu) return mu.error();
-    if (!fu) return fu.error();
-    if (!out) return out.error();
-    medium_ubo = std::move(mu).value();
-    frame_ubo = std::move(fu).value();
-    rb_march = std::move(out).value();
-    for (auto r : {rm_pipe.bind(0, light_ubo.value()), rm_pipe.bind(2, medium_ubo), rm_pipe.bind(3, frame_ubo),
-                   rm_pipe.bind(5, rb_march)}) {
+    fr.extent = glm::ivec4(int(f.W), int(f.H), s.raymarch_samples, 0);
+    for (Result<bool> r :
+         {take(vk::Buffer::create_from(dev, std::span<const gpu::GpuMedium>(&im.gpu_medium, 1),
+                                       VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
+               f.medium_ubo),
+          take(vk::Buffer::create_from(dev, std::span<const gpu::RaymarchFrame>(&fr, 1), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
+               f.frame_ubo),
+          take(vk::Buffer::create(dev, VkDeviceSize(f.W) * f.H * 16), f.rb_march)}) {
+      if (!r) return r;
+    }
+    for (auto r : {rm_pipe.bind(0, f.light_ubo), rm_pipe.bind(2, f.medium_ubo), rm_pipe.bind(3, f.frame_ubo),
+                   rm_pipe.bind(5, f.rb_march)}) {
       if (!r) return r.error();
     }
     write_sampler(d, rm_pipe.descriptor_set(), 1, sampler, shadow_array_view_0);
-    write_sampler(d, rm_pipe.descriptor_set(), 4, sampler, depth_view.value());
+    write_sampler(d, rm_pipe.descriptor_set(), 4, sampler, f.depth_view);
   }
-
   // Timestamps (when the queue supports them).
-  uint32_t ts_bits = 0;
-  Result<VkQueryPool> pool_r = timestamp_pool(dev, g, kQueries, &ts_bits);
-  if (!pool_r) return pool_r.error();
-  const VkQueryPool qpool = pool_r.value();
-  auto stamp = [&](VkCommandBuffer cb, uint32_t i) {
-    if (qpool != VK_NULL_HANDLE) vkCmdWriteTimestamp2(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, qpool, i);
-  };
+  return take(timestamp_pool(dev, f.g, kQueries, &f.ts_bits), f.qpool);
+}
 
-  // ---- the frame ----------------------------------------------------------------------------------
-  vk::Viewer viewer;
-  viewer.view_proj = view_proj;
-  viewer.eye = glm::vec3(scene.camera.eye);
-  viewer.extent = {W, H};
-  viewer.reversed_z = s.reversed_z;
+// Stage "volume": the volume layer of the frame — begin_accumulation, each light's
+// render_volume, end_accumulation — and the accumulation's read-back.
+Result<bool> record_volume(SceneRenderer::Impl& im, VkCommandBuffer cb, const RenderSettings& s, Frame& f) {
   vk::SceneDepth sdepth;
-  sdepth.image = depth.value().image;
-  sdepth.view = depth_view.value();
-  std::vector<vk::ShadowMap> smaps(lights.size());
-  std::vector<vk::Light> vls(lights.size());
-  volume_inputs(lights, projs, ls, light_tables, s, smaps, vls);
+  sdepth.image = f.depth.image;
+  sdepth.view = f.depth_view;
+  std::vector<vk::ShadowMap> smaps(f.lights.size());
+  std::vector<vk::Light> vls(f.lights.size());
+  volume_inputs(f.lights, f.projs, f.ls, f.light_tables, s, smaps, vls);
   vk::VolumeDesc vd;
   vd.mesh_resolution = s.mesh_resolution;
   vd.depth_bias = float(s.volume_bias);
   vd.prefilter = s.prefilter;
-  vk::ColorTarget target;
-  target.image = color.value().image;
-  target.view = color_view.value();
+  vk::FrameOptions fo;
+  fo.previous = im.has_previous ? &im.previous : nullptr;
+  fo.reset_history = s.reset_history;
+  Result<bool> result = im.ctx->begin_accumulation(cb, sdepth, f.viewer, im.device_medium, fo);
+  const bool begun = result.ok();
+  for (std::size_t li = 0; li < f.ls.size() && result; ++li) result = im.ctx->render_volume(cb, smaps[li], vls[li], vd);
+  // Close the frame even after a rejected render_volume (the context stays usable).
+  if (begun) {
+    Result<bool> ended = im.ctx->end_accumulation(cb);
+    if (result) result = ended;
+  }
+  return result;
+}
 
-  const VkImage color_img = color.value().image, depth_img = depth.value().image;
-  const float depth_clear_shadow = s.shadow_reversed_z ? 0.0f : 1.0f;
-  const float depth_clear_camera = s.reversed_z ? 0.0f : 1.0f;
+// Stages 0–4 recorded and submitted one by one (so that a CPU device such as lavapipe, which
+// defers rasterisation, still gets honest per-pass wall times next to the timestamp queries):
+// shadow maps; the lit scene and its read-back; the volume layer and its read-back; apply_lighting
+// and the final copy; the ray-marching baseline.
+Result<std::vector<PassTime>> run_stages(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s,
+                                         Frame& f) {
+  vk::HeadlessDevice& dev = *im.dev;
+  const FrameRecord frame{scene, f.vbuf.handle(), f.ibuf.handle(), f.W, f.H, f.color.image, f.depth.image,
+                          f.color_view, f.depth_view, f.ls, f.projs, im.pipes.shadow[s.shadow_reversed_z ? 1 : 0],
+                          im.pipes.scene[s.reversed_z ? 1 : 0], im.pipes.shadow_layout, im.pipes.scene_layout,
+                          f.scene_set, f.view_proj, s.shadow_reversed_z ? 0.0f : 1.0f, s.reversed_z ? 0.0f : 1.0f,
+                          f.rb_noscatter.handle(), f.rb_depth.handle()};
+  auto stamp = [&](VkCommandBuffer cb, uint32_t i) {
+    if (f.qpool != VK_NULL_HANDLE) vkCmdWriteTimestamp2(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, f.qpool, i);
+  };
   Result<bool> layer_result = true;
-  // One submission per pass (so that a CPU device such as lavapipe, which defers rasterisation,
-  // still gets honest per-pass wall times next to the timestamp queries).
   int stage = 0;
-  const FrameRecord frame{scene, vbuf.value().handle(), ibuf.value().handle(), W, H, color_img, depth_img,
-                          color_view.value(), depth_view.value(), ls, projs, shadow_pipe, scene_pipe, shadow_layout,
-                          scene_layout, scene_set, view_proj, depth_clear_shadow, depth_clear_camera,
-                          rb_noscatter.value().handle(), rb_depth.value().handle()};
   auto record = [&](VkCommandBuffer cb) {
-   if (stage == 0) {
-    if (qpool != VK_NULL_HANDLE) vkCmdResetQueryPool(cb, qpool, 0, kQueries);
-    stamp(cb, 0);
-    record_shadow_maps(cb, frame);
-    stamp(cb, 1);
-   }
-   if (stage == 1) {
-    record_lit_scene(cb, frame);
-    stamp(cb, 2);
-    record_scene_readback(cb, frame);
-    stamp(cb, 3);
-   }
-   if (stage == 2) {
-    // 3. The volume layer.
-    vk::FrameOptions fo;
-    fo.previous = im.has_previous ? &im.previous : nullptr;
-    fo.reset_history = s.reset_history;
-    if (layer_result) layer_result = im.ctx->begin_accumulation(cb, sdepth, viewer, im.device_medium, fo);
-    const bool begun = layer_result.ok();
-    for (std::size_t li = 0; li < ls.size() && layer_result; ++li) {
-      layer_result = im.ctx->render_volume(cb, smaps[li], vls[li], vd);
+    if (stage == 0) {
+      if (f.qpool != VK_NULL_HANDLE) vkCmdResetQueryPool(cb, f.qpool, 0, kQueries);
+      stamp(cb, 0);
+      record_shadow_maps(cb, frame);
+      stamp(cb, 1);
+    } else if (stage == 1) {
+      record_lit_scene(cb, frame);
+      stamp(cb, 2);
+      record_scene_readback(cb, frame);
+      stamp(cb, 3);
+    } else if (stage == 2) {
+      layer_result = record_volume(im, cb, s, f);
+      stamp(cb, 4);
+      vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT);
+      const glm::ivec4 ext(int(f.W), int(f.H), 0, 0);
+      if (layer_result) im.pipes.readback.record(cb, (f.W + 7) / 8, (f.H + 7) / 8, 1, &ext, 16);
+      vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT,
+                         VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT);
+      stamp(cb, 5);
+    } else if (stage == 3) {
+      vk::ColorTarget target;
+      target.image = f.color.image;
+      target.view = f.color_view;
+      if (layer_result) layer_result = im.ctx->apply_lighting(cb, target, vk::PostDesc{});
+      stamp(cb, 6);
+      vk::image_barrier(cb, f.color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                        VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                        VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
+      copy_image_to_buffer(cb, f.color.image, VK_IMAGE_ASPECT_COLOR_BIT, f.W, f.H, 1, f.rb_final.handle());
+      stamp(cb, 7);
+    } else {
+      if (f.march) im.pipes.raymarch.record(cb, (f.W + 7) / 8, (f.H + 7) / 8, 1);
+      stamp(cb, 8);
     }
-    // Close the frame even after a rejected render_volume (the context stays usable).
-    if (begun) {
-      Result<bool> ended = im.ctx->end_accumulation(cb);
-      if (layer_result) layer_result = ended;
-    }
-    stamp(cb, 4);
     vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT);
-    const glm::ivec4 ext(int(W), int(H), 0, 0);
-    if (layer_result) rb_pipe.record(cb, (W + 7) / 8, (H + 7) / 8, 1, &ext, 16);
-    vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT,
-                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT);
-    stamp(cb, 5);
-   }
-   if (stage == 3) {
-    if (layer_result) layer_result = im.ctx->apply_lighting(cb, target, vk::PostDesc{});
-    stamp(cb, 6);
-    vk::image_barrier(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
-            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
-    copy_image_to_buffer(cb, color_img, VK_IMAGE_ASPECT_COLOR_BIT, W, H, 1, rb_final.value().handle());
-    stamp(cb, 7);
-   }
-   if (stage == 4) {
-    // 4. The ray-marching baseline.
-    if (march) {
-      rm_pipe.record(cb, (W + 7) / 8, (H + 7) / 8, 1);
-    }
-    stamp(cb, 8);
-   }
-    vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                   VK_ACCESS_2_HOST_READ_BIT);
+                       VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
   };
   static const char* const stage_names[5] = {"shadow_maps", "scene+readback", "volume_accumulation+readback",
-                                                 "apply_lighting+readback", "raymarch"};
+                                             "apply_lighting+readback", "raymarch"};
   std::vector<PassTime> wall;
-  for (stage = 0; stage < (march ? 5 : 4); ++stage) {
+  for (stage = 0; stage < (f.march ? 5 : 4); ++stage) {
     if (!s.volume && (stage == 2 || stage == 3)) {
       wall.push_back({stage_names[stage], 0.0});
       continue;
@@ -661,48 +692,68 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     const auto t0 = std::chrono::steady_clock::now();
     if (auto r = dev.submit_and_wait(record); !r) return r.error();
     if (!layer_result) return layer_result.error();
-    wall.push_back({stage_names[stage], std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
+    wall.push_back(
+        {stage_names[stage], std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
   }
+  return wall;
+}
 
-  // ---- read back ----------------------------------------------------------------------------------
+// Stage "read back": the frame's images, depth, shadow faces and GPU times into a FrameResult.
+Result<FrameResult> read_frame(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s, Frame& f,
+                               std::vector<PassTime> wall) {
   FrameResult out;
   if (s.volume) {
-    im.previous = viewer;
+    im.previous = f.viewer;
     im.has_previous = true;
   }
-  out.light = light;
-  out.lights = lights;
-  out.wall_ms = wall;
+  out.light = f.lights[0];
+  out.lights = f.lights;
+  out.wall_ms = std::move(wall);
   if (s.volume) out.mesh_triangles = im.ctx->mesh_triangles();
-  {
-    auto h = rb_noscatter.value().download_vector<std::uint16_t>(pixels * 4);
-    if (!h) return h.error();
-    out.noscatter = rgb_from_rgba16f(h.value(), s.width, s.height);
-    if (s.volume) {
-      auto f = rb_final.value().download_vector<std::uint16_t>(pixels * 4);
-      if (!f) return f.error();
-      out.final_image = rgb_from_rgba16f(f.value(), s.width, s.height);
-      auto a = rb_accum.value().download_vector<float>(pixels * 4);
-      if (!a) return a.error();
-      out.inscatter = rgb_from_rgba32f(a.value(), s.width, s.height);
-    }
-    if (march) {
-      auto m = rb_march.download_vector<float>(pixels * 4);
-      if (!m) return m.error();
-      out.raymarch = rgb_from_rgba32f(m.value(), s.width, s.height);
-    }
-    auto dd = rb_depth.value().download_vector<float>(pixels);
-    if (!dd) return dd.error();
-    out.view.depth = std::move(dd).value();
-    if (Result<bool> r = read_shadows(ls, projs, s, out); !r) return r.error();
+  const std::size_t pixels = std::size_t(f.W) * f.H;
+  auto h = f.rb_noscatter.download_vector<std::uint16_t>(pixels * 4);
+  if (!h) return h.error();
+  out.noscatter = rgb_from_rgba16f(h.value(), s.width, s.height);
+  if (s.volume) {
+    auto fin = f.rb_final.download_vector<std::uint16_t>(pixels * 4);
+    if (!fin) return fin.error();
+    out.final_image = rgb_from_rgba16f(fin.value(), s.width, s.height);
+    auto a = f.rb_accum.download_vector<float>(pixels * 4);
+    if (!a) return a.error();
+    out.inscatter = rgb_from_rgba32f(a.value(), s.width, s.height);
   }
-  out.view.view_proj = view_proj;
+  if (f.march) {
+    auto m = f.rb_march.download_vector<float>(pixels * 4);
+    if (!m) return m.error();
+    out.raymarch = rgb_from_rgba32f(m.value(), s.width, s.height);
+  }
+  auto dd = f.rb_depth.download_vector<float>(pixels);
+  if (!dd) return dd.error();
+  out.view.depth = std::move(dd).value();
+  if (Result<bool> r = read_shadows(f.ls, f.projs, s, out); !r) return r.error();
+  out.view.view_proj = f.view_proj;
   out.view.eye = glm::dvec3(glm::vec3(scene.camera.eye));
   out.view.width = s.width;
   out.view.height = s.height;
   out.view.reversed_z = s.reversed_z;
-  read_timestamps(dev, qpool, ts_bits, march, out);
+  read_timestamps(*im.dev, f.qpool, f.ts_bits, f.march, out);
   return out;
+}
+
+}  // namespace
+
+// The frame's named stages: plan, resources, bindings, the recorded passes (run_stages), read back.
+Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<LightSetup>& lights_in,
+                                          const RenderSettings& s) {
+  Impl& im = *impl_;
+  Frame f;
+  f.g.device = im.dev->device();
+  if (Result<bool> r = plan_frame(im, scene, lights_in, s, f); !r) return r.error();
+  if (Result<bool> r = create_frame_resources(im, scene, s, f); !r) return r.error();
+  if (Result<bool> r = bind_frame(im, scene, s, f); !r) return r.error();
+  Result<std::vector<PassTime>> wall = run_stages(im, scene, s, f);
+  if (!wall) return wall.error();
+  return read_frame(im, scene, s, f, std::move(wall).value());
 }
 
 }  // namespace media::render
