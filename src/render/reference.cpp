@@ -210,26 +210,19 @@ std::vector<std::pair<double, double>> cascade_lit_intervals(const std::vector<L
   return merged;
 }
 
+// The light as the GPU renders it (volume_light), read as a spot / point light whatever its kind.
 SpotLight to_spot(const LightSetup& l) {
-  SpotLight s;
-  s.position = glm::dvec3(glm::vec3(l.position));
-  s.axis = glm::normalize(glm::dvec3(glm::vec3(l.direction)));
-  s.cos_outer = double(float(l.cos_outer));
-  s.intensity = Rgb(glm::vec3(l.intensity));
-  s.min_distance = double(float(l.min_distance));
-  s.falloff = l.falloff;
-  s.power = double(float(l.power));
-  s.attenuation = l.attenuation;
+  vk::Light vl = volume_light(l);
+  vl.type = vk::LightType::spot;
+  SpotLight s = vk::core_light(vl).spot;
   s.range = l.range;
   return s;
 }
 
 PointLight to_point(const LightSetup& l) {
-  PointLight p;
-  p.position = glm::dvec3(glm::vec3(l.position));
-  p.intensity = Rgb(glm::vec3(l.intensity));
-  p.min_distance = double(float(l.min_distance));
-  return p;
+  vk::Light vl = volume_light(l);
+  vl.type = vk::LightType::omni;
+  return vk::core_light(vl).point;
 }
 
 Rgb reference_segment(const Medium& m, const LightSetup& light, glm::dvec3 o, glm::dvec3 v, double a, double b) {

@@ -156,16 +156,7 @@ void volume_inputs(const std::vector<LightSetup>& lights, const std::vector<Shad
       for (std::size_t k = 0; k < sp.size(); ++k) smap.cascades.splits[k] = sp[k];
     }
     vk::Light& vl = vls[i];
-    vl.type = li.kind == LightKind::directional ? vk::LightType::directional
-                                                : (li.kind == LightKind::spot ? vk::LightType::spot : vk::LightType::omni);
-    vl.position = glm::vec3(li.position);
-    vl.direction = glm::normalize(glm::vec3(li.direction));
-    vl.intensity = glm::vec3(li.intensity);
-    vl.cos_outer = float(li.cos_outer);
-    vl.falloff = li.falloff;
-    vl.power = float(li.power);
-    vl.min_distance = float(li.min_distance);
-    vl.attenuation = li.attenuation;
+    vl = volume_light(li);
     vl.attenuation_table = light_tables[i];
     if (s.edit_volume) s.edit_volume(smap, vl);
   }
@@ -500,6 +491,13 @@ Result<bool> take(Result<T> r, T& out) {
   return true;
 }
 
+// A w × h render target and its 2D view.
+Result<bool> create_target(vk::HeadlessDevice& dev, Garbage& g, VkFormat format, VkImageAspectFlags aspect, uint32_t w,
+                           uint32_t h, VkImageUsageFlags usage, Image& image, VkImageView& view) {
+  if (Result<bool> r = take(create_image(dev, g, format, w, h, 1, usage, false), image); !r) return r;
+  return take(create_view(dev, g, image.image, VK_IMAGE_VIEW_TYPE_2D, format, aspect, 0, 1), view);
+}
+
 // Stage "resources": the mesh, the scene's light block, the shadow maps, the colour and depth
 // targets, the pipelines (made once) and the read-back buffers.
 Result<bool> create_frame_resources(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s, Frame& f) {
@@ -527,22 +525,13 @@ Result<bool> create_frame_resources(SceneRenderer::Impl& im, const Scene& scene,
   if (Result<bool> r = take(create_shadow_maps(dev, g, f.lights, f.projs, depth_usage), f.ls); !r) return r;
   const VkImageUsageFlags color_usage =
       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-  if (Result<bool> r = take(create_image(dev, g, VK_FORMAT_R16G16B16A16_SFLOAT, W, H, 1, color_usage, false), f.color);
+  if (Result<bool> r = create_target(dev, g, VK_FORMAT_R16G16B16A16_SFLOAT, VK_IMAGE_ASPECT_COLOR_BIT, W, H, color_usage,
+                                      f.color, f.color_view);
       !r) {
     return r;
   }
-  if (Result<bool> r = take(create_view(dev, g, f.color.image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                        VK_IMAGE_ASPECT_COLOR_BIT, 0, 1),
-                            f.color_view);
-      !r) {
-    return r;
-  }
-  if (Result<bool> r = take(create_image(dev, g, VK_FORMAT_D32_SFLOAT, W, H, 1, depth_usage, false), f.depth); !r) {
-    return r;
-  }
-  if (Result<bool> r = take(create_view(dev, g, f.depth.image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_D32_SFLOAT,
-                                        VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1),
-                            f.depth_view);
+  if (Result<bool> r = create_target(dev, g, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, W, H, depth_usage, f.depth,
+                                      f.depth_view);
       !r) {
     return r;
   }

@@ -472,6 +472,21 @@ ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, 
   return p;
 }
 
+vk::Light volume_light(const LightSetup& li) {
+  vk::Light vl;
+  vl.type = li.kind == LightKind::directional ? vk::LightType::directional
+                                              : (li.kind == LightKind::spot ? vk::LightType::spot : vk::LightType::omni);
+  vl.position = glm::vec3(li.position);
+  vl.direction = glm::normalize(glm::vec3(li.direction));
+  vl.intensity = glm::vec3(li.intensity);
+  vl.cos_outer = float(li.cos_outer);
+  vl.falloff = li.falloff;
+  vl.power = float(li.power);
+  vl.min_distance = float(li.min_distance);
+  vl.attenuation = li.attenuation;
+  return vl;
+}
+
 std::vector<std::string> scene_names() { return {"dusty-room", "street", "forest"}; }
 
 std::vector<LightSetup> spot_grid(const LightSetup& big, int count, bool split_shadow, bool tangent) {

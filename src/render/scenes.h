@@ -23,6 +23,7 @@
 #include "media/attenuation.h"
 #include "media/color.h"
 #include "media/spot.h"
+#include "media/vulkan/light.h"
 
 namespace media::render {
 
@@ -105,6 +106,12 @@ struct LightSetup {
            (attenuation.kind == AttenuationKind::inverse_square && !(range < HUGE_VAL));
   }
 };
+
+// The light as the volume renderer takes it (media::vk::Light: float members; the scene renderer
+// adds the attenuation table): the one conversion of a LightSetup's light.  The CPU reference
+// takes its core form, media::vk::core_light(volume_light(l)) (reference.h to_spot / to_point),
+// so the reference and the GPU see the same light, checked by the same rules.
+vk::Light volume_light(const LightSetup& l);
 
 struct Scene {
   std::string name;
