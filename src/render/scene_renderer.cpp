@@ -162,30 +162,28 @@ void volume_inputs(const std::vector<LightSetup>& lights, const std::vector<Shad
   }
 }
 
-// The scene shader's light block (render_structs.h) of the first light.
+// The scene shader's light block (render_structs.h) of the first light.  Throws ValidationError
+// for a light core_light refuses.
 gpu::RenderLight render_light_block(const Scene& scene, const Medium& medium, const LightSetup& light,
                                     const ShadowProjection& proj, const RenderSettings& s, const glm::mat4& view_proj,
                                     uint32_t N, uint32_t faces) {
   gpu::RenderLight rl{};
-  const int kind = light.kind == LightKind::directional ? RENDER_LIGHT_DIRECTIONAL
-                                                         : (light.kind == LightKind::spot ? RENDER_LIGHT_SPOT : RENDER_LIGHT_OMNI);
-  const double spot_n = light.falloff == SpotFalloff::none ? 0.0 : (light.falloff == SpotFalloff::fixed ? 1.0 : light.power);
-  rl.position = glm::vec4(glm::vec3(light.position), float(kind));
-  rl.direction = glm::vec4(glm::normalize(glm::vec3(light.direction)), float(light.cos_outer));
-  rl.intensity = glm::vec4(glm::vec3(light.intensity), float(spot_n));
-  rl.shadow = glm::vec4(float(N), float(N), 0.0f, s.shadow_reversed_z ? 1.0f : 0.0f);
-  // The surface light's r clamp: the light's min_distance with the volume renderer's floor
-  // (media::vk::gpu_distance_floor), so that a surface point at the light stays finite.
+  // The light as the volume renderer packs it, in world space; the surface light's r clamp is
+  // the volume's h clamp floor (media::vk::gpu_distance_floor), so that a surface point at the
+  // light stays finite.
   const Rgb st = medium.sigma_t();
-  const double r_min = std::max(light.min_distance, vk::gpu_distance_floor(std::max({st.r, st.g, st.b})));
-  rl.info = glm::vec4(float(faces), float(r_min), float(s.surface_offset), 0.0f);
+  rl.core = vk::pack_gpu_light(vk::core_light(volume_light(light)), glm::dvec3(0.0),
+                               vk::gpu_distance_floor(std::max({st.r, st.g, st.b})), false);
+  rl.core.params.z = int(faces);
+  rl.shadow = glm::vec4(float(N), float(N), 0.0f, s.shadow_reversed_z ? 1.0f : 0.0f);
+  rl.info = glm::vec4(float(s.surface_offset), 0.0f, 0.0f, 0.0f);
   rl.ambient = glm::vec4(glm::vec3(scene.ambient), 0.0f);
   rl.sigma_t = glm::vec4(glm::vec3(medium.sigma_t()), 0.0f);
   for (uint32_t f = 0; f < faces; ++f) rl.face_view_proj[f] = glm::mat4(proj.faces[f]);
   if (!proj.splits.empty()) {  // cascaded: the view depth d(x) = f·(x − eye), f the clip-w row
     const glm::dmat4 vpd(view_proj);
     const glm::dvec3 fw(vpd[0][3], vpd[1][3], vpd[2][3]);
-    rl.info.w = 1.0f;
+    rl.info.y = 1.0f;
     rl.cascade_axis = glm::vec4(glm::vec3(fw), float(-glm::dot(fw, glm::dvec3(glm::vec3(scene.camera.eye)))));
     const std::vector<float> sp = float_splits(proj);
     for (std::size_t k = 0; k < sp.size(); ++k) rl.cascade_splits[k / 4][k % 4] = sp[k];
@@ -512,8 +510,13 @@ Result<bool> create_frame_resources(SceneRenderer::Impl& im, const Scene& scene,
              f.ibuf)}) {
     if (!r) return r;
   }
-  const gpu::RenderLight rl = render_light_block(scene, im.medium, f.lights[0], f.projs[0], s, f.view_proj,
-                                                 uint32_t(f.lights[0].shadow_size), uint32_t(f.projs[0].faces.size()));
+  gpu::RenderLight rl;
+  try {
+    rl = render_light_block(scene, im.medium, f.lights[0], f.projs[0], s, f.view_proj,
+                            uint32_t(f.lights[0].shadow_size), uint32_t(f.projs[0].faces.size()));
+  } catch (const ValidationError& e) {  // the light's rules (media::vk::core_light)
+    return Error{ErrorCode::invalid_data, e.what()};
+  }
   if (Result<bool> r = take(vk::Buffer::create_from(dev, std::span<const gpu::RenderLight>(&rl, 1),
                                                     VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
                             f.light_ubo);

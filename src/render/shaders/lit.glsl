@@ -23,8 +23,8 @@ bool face_lit(int f, vec3 x) {
 }
 
 bool point_lit(vec3 x) {
-  int n = int(light.info.x);
-  if (light.info.w > 0.0) {  // cascaded: the cascade of x's view-depth slice decides
+  int n = light.core.params.z;
+  if (light.info.y > 0.0) {  // cascaded: the cascade of x's view-depth slice decides
     float d = dot(light.cascade_axis.xyz, x) + light.cascade_axis.w;
     for (int f = 0; f < n; ++f) {
       if (d >= light.cascade_splits[f / 4][f % 4] && d < light.cascade_splits[(f + 1) / 4][(f + 1) % 4]) return face_lit(f, x);
@@ -37,19 +37,27 @@ bool point_lit(vec3 x) {
   return false;
 }
 
+// The spot falloff exponent of the surface light and the ray march: 0 (a hard cone) without
+// falloff, else N (1 for fixed).
+float light_falloff_exponent() {
+  return light.core.params.y == MEDIA_GPU_FALLOFF_NONE ? 0.0 : light.core.spot.x;
+}
+
 // The light's irradiance direction and value at x (no shadow): `to_light` unit, returns E·(1/r²
 // falloff etc.) per channel, before the cosine.
 vec3 light_irradiance(vec3 x, out vec3 to_light) {
-  int kind = int(light.position.w);
-  if (kind == RENDER_LIGHT_DIRECTIONAL) {
-    to_light = -light.direction.xyz;
-    return light.intensity.rgb;
+  int kind = light.core.params.x;
+  if (kind == MEDIA_GPU_LIGHT_DIRECTIONAL) {
+    to_light = -light.core.axis.xyz;
+    return light.core.intensity.rgb;
   }
-  vec3 d = light.position.xyz - x;
-  float r2 = max(dot(d, d), light.info.y * light.info.y);
+  vec3 d = light.core.position.xyz - x;
+  float r2 = max(dot(d, d), light.core.position.w * light.core.position.w);
   float r = sqrt(r2);
   to_light = d / r;
-  vec3 e = light.intensity.rgb / r2 * exp(-light.sigma_t.rgb * r);
-  if (kind == RENDER_LIGHT_SPOT) e *= spot_falloff(dot(-to_light, light.direction.xyz), light.direction.w, light.intensity.w);
+  vec3 e = light.core.intensity.rgb / r2 * exp(-light.sigma_t.rgb * r);
+  if (kind == MEDIA_GPU_LIGHT_SPOT) {
+    e *= spot_falloff(dot(-to_light, light.core.axis.xyz), light.core.axis.w, light_falloff_exponent());
+  }
   return e;
 }

@@ -42,23 +42,25 @@ void main() {
   vec3 v = (x_end - eye) / max(t_end, 1e-30);
   int n = frame.extent.z;
   float dt = t_end / float(n);
-  int kind = int(light.position.w);
+  int kind = light.core.params.x;
   vec3 st = medium.sigma_t.rgb;
   vec3 sum = vec3(0.0);
   for (int k = 0; k < n; ++k) {
     float t = (float(k) + 0.5) * dt;
     vec3 x = eye + t * v;
     if (!point_lit(x)) continue;
-    if (kind == RENDER_LIGHT_DIRECTIONAL) {
-      sum += sigma_s_phase(-dot(v, light.direction.xyz)) * exp(-st * t);
+    if (kind == MEDIA_GPU_LIGHT_DIRECTIONAL) {
+      sum += sigma_s_phase(-dot(v, light.core.axis.xyz)) * exp(-st * t);
     } else {
-      vec3 dl = x - light.position.xyz;
-      float r2 = max(dot(dl, dl), light.info.y * light.info.y);
+      vec3 dl = x - light.core.position.xyz;
+      float r2 = max(dot(dl, dl), light.core.position.w * light.core.position.w);
       float r = sqrt(r2);
       vec3 w = dl / r;
-      float f = kind == RENDER_LIGHT_SPOT ? spot_falloff(dot(w, light.direction.xyz), light.direction.w, light.intensity.w) : 1.0;
+      float f = kind == MEDIA_GPU_LIGHT_SPOT ? spot_falloff(dot(w, light.core.axis.xyz), light.core.axis.w,
+                                                            light_falloff_exponent())
+                                             : 1.0;
       sum += sigma_s_phase(-dot(v, w)) * (f / r2) * exp(-st * (t + r));
     }
   }
-  result[p.y * frame.extent.x + p.x] = vec4(sum * light.intensity.rgb * dt, 1.0);
+  result[p.y * frame.extent.x + p.x] = vec4(sum * light.core.intensity.rgb * dt, 1.0);
 }

@@ -6,10 +6,6 @@
 
 #include "media/gpu_structs.h"
 
-#define RENDER_LIGHT_DIRECTIONAL 0
-#define RENDER_LIGHT_SPOT 1
-#define RENDER_LIGHT_OMNI 2
-
 #ifdef __cplusplus
 #include <glm/mat4x4.hpp>
 #define RENDER_MAT4 glm::mat4
@@ -21,16 +17,16 @@ MEDIA_GPU_BEGIN
 
 // The light of a frame with its shadow faces (lit test: media/kernels/shadow_volume.h).
 MEDIA_GPU_STRUCT(RenderLight) {
-  MEDIA_GPU_VEC4 position;   // xyz: position (spot, omni); w: RENDER_LIGHT_*
-  MEDIA_GPU_VEC4 direction;  // xyz: direction light travels (directional) / unit axis (spot); w: cos θ_o
-  MEDIA_GPU_VEC4 intensity;  // rgb: E (directional) or I; w: spot falloff exponent N (0: hard cone)
+  GpuLight core;             // the light in world space (media::vk::pack_gpu_light, the volume
+                             // renderer's packing): kind, position, axis, I or E, falloff; w of
+                             // the position: the r clamp of the surface light; params.z: faces
   MEDIA_GPU_VEC4 shadow;     // x: n_x, y: n_y (per face), z: depth bias (forward units), w: 1 = reversed-Z
-  MEDIA_GPU_VEC4 info;       // x: face count, y: min_distance, z: surface normal offset,
-                             // w: 1 = cascaded directional (face f = cascade f), 0 otherwise
+  MEDIA_GPU_VEC4 info;       // x: surface normal offset, y: 1 = cascaded directional (face f =
+                             // cascade f), 0 otherwise; zw: 0
   MEDIA_GPU_VEC4 ambient;    // rgb: ambient radiance factor (times albedo)
   MEDIA_GPU_VEC4 sigma_t;    // rgb: the medium's σ_t (light-path extinction of spot/omni surface light)
   RENDER_MAT4 face_view_proj[6];  // world → light clip per face
-  // Cascaded (info.w = 1): view depth d(x) = dot(cascade_axis.xyz, x) + cascade_axis.w (the
+  // Cascaded (info.y = 1): view depth d(x) = dot(cascade_axis.xyz, x) + cascade_axis.w (the
   // camera's w_clip − w_clip(eye)); x belongs to cascade f where split f ≤ d < split f + 1,
   // split k = cascade_splits[k / 4][k % 4] (media::vk::ShadowCascades).
   MEDIA_GPU_VEC4 cascade_axis;
@@ -47,7 +43,7 @@ MEDIA_GPU_STRUCT(RaymarchFrame) {
 MEDIA_GPU_END
 
 #ifdef __cplusplus
-static_assert(sizeof(media::gpu::RenderLight) == 7 * 16 + 6 * 64 + 3 * 16);
+static_assert(sizeof(media::gpu::RenderLight) == 80 + 4 * 16 + 6 * 64 + 3 * 16);
 static_assert(sizeof(media::gpu::RaymarchFrame) == 64 + 32);
 #endif
 

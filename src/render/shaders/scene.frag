@@ -22,6 +22,6 @@ void main() {
   vec3 e = light_irradiance(world_position, to_light);
   float cos_theta = dot(n, to_light);
   vec3 direct = vec3(0.0);
-  if (cos_theta > 0.0 && point_lit(world_position + light.info.z * n)) direct = e * cos_theta;
+  if (cos_theta > 0.0 && point_lit(world_position + light.info.x * n)) direct = e * cos_theta;
   color = vec4(surface_albedo * (direct * MEDIA_INV_PI + light.ambient.rgb), 1.0);
 }
