@@ -345,11 +345,4 @@ Result<gpu::GpuMedium> make_gpu_medium(const Medium& medium, const MediumLut* lu
   return gpu_medium_from(medium, lut ? std::optional(gpu_table_shape(*lut)) : std::nullopt, flags, "make_gpu_medium: medium");
 }
 
-gpu::GpuPointLight make_gpu_point_light(const PointLight& light) {
-  gpu::GpuPointLight g{};
-  g.position = glm::vec4(glm::vec3(light.position), float(light.min_distance));
-  g.intensity = glm::vec4(float(light.intensity.r), float(light.intensity.g), float(light.intensity.b), 0.0f);
-  return g;
-}
-
 }  // namespace media::vk
