@@ -22,7 +22,7 @@
 namespace vk = media::vk;
 
 // polyvol's calls return a media::Result: ok(), or error().message naming the call and field.
-static bool succeeded(const media::Result<bool>& r, const char* what) {
+static bool succeeded(const media::Result<void>& r, const char* what) {
   if (!r) std::fprintf(stderr, "volumetric_frame: %s: %s\n", what, r.error().message.c_str());
   return r.ok();
 }

@@ -454,7 +454,7 @@ Result<std::string> encode(const MediumLut& lut, const LutFileInfo& info, const 
 
 }  // namespace
 
-Result<bool> save_lut(const MediumLut& lut, const std::string& path, const LutFileInfo& info) {
+Result<void> save_lut(const MediumLut& lut, const std::string& path, const LutFileInfo& info) {
   try {
     auto bytes = encode(lut, info, path);
     if (!bytes) return bytes.error();

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
       }
     }
     const media::MediumLut lut = media::MediumLut::build(s.medium, s.options);
-    const media::Result<bool> w = media::save_lut(lut, path, media::LutFileInfo{});
+    const media::Result<void> w = media::save_lut(lut, path, media::LutFileInfo{});
     if (!w.ok()) {
       std::fprintf(stderr, "bake_test_tables: %s\n", w.error().message.c_str());
       ++failures;

@@ -305,7 +305,7 @@ TEST_F(VulkanKnobs, InternalResolutionDepthDownsampleAndUpsampling) {
         rs.internal_scale = s;
         rs.depth_downsample = d;
         rs.upsample = u;
-        const Result<bool> up = r.ctx->update_settings(rs);
+        const Result<void> up = r.ctx->update_settings(rs);
         ASSERT_TRUE(up) << up.error().message;
         const std::vector<float> img = render(r, Scene());
         if (d == first.depth_downsample && u == first.upsample) {
@@ -335,7 +335,7 @@ TEST_F(VulkanKnobs, UpdateSettingsChangesOnlyThePerFrameKnobs) {
   Rig r = make_rig({128, 72}, base);
   ASSERT_TRUE(r.ctx);
   auto refused = [&](RenderSettings rs, const std::string& field) {
-    const Result<bool> up = r.ctx->update_settings(rs);
+    const Result<void> up = r.ctx->update_settings(rs);
     ASSERT_FALSE(up) << field;
     EXPECT_EQ(up.error().code, ErrorCode::invalid_data);
     EXPECT_NE(up.error().message.find(field), std::string::npos) << up.error().message;
@@ -374,7 +374,7 @@ TEST_F(VulkanKnobs, UpdateSettingsChangesOnlyThePerFrameKnobs) {
   c.submit([&](VkCommandBuffer cmd) {
     SceneDepth sd{depth.image, depth.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_FORMAT_D32_SFLOAT};
     ASSERT_TRUE(r.ctx->begin_accumulation(cmd, sd, sc.viewer(), r.dm));
-    const Result<bool> up = r.ctx->update_settings(base);
+    const Result<void> up = r.ctx->update_settings(base);
     ASSERT_FALSE(up);
     EXPECT_NE(up.error().message.find("update_settings"), std::string::npos) << up.error().message;
     ASSERT_TRUE(r.ctx->end_accumulation(cmd));

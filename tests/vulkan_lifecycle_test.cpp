@@ -29,6 +29,7 @@
 #ifdef POLYVOL_TEST_ASAN
 #include <sanitizer/lsan_interface.h>
 #endif
+#include "media/light_table.h"
 #include "media/point_lut.h"
 #include "media/vulkan/volumetric.h"
 
@@ -223,6 +224,78 @@ TEST(VulkanLifecycle, WrongUsageIsAnErrorNotACrash) {
   for (VkDeviceMemory m : {bad_mem, good_mem}) vkFreeMemory(d, m, nullptr);
   const std::vector<std::string> msgs = dev->validation_messages();
   EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
+}
+
+// Handles outlive their context and the device: ~VolumetricContext frees the resources of the
+// handles still held, so dropping a DeviceMedium or DeviceLightTable afterwards — here after the
+// device too, the order that used to call vkDestroyImage on a destroyed device and crash — frees
+// nothing; a second context refuses the released medium with an error naming it.
+TEST(VulkanLifecycle, HandlesReleasedAfterTheirContextAndDevice) {
+  auto dev_r = vk::HeadlessDevice::create();
+  ASSERT_TRUE(dev_r.ok()) << dev_r.error().message;
+  std::unique_ptr<vk::HeadlessDevice> dev = std::move(dev_r).value();
+  LutOptions o;
+  o.nx = 32;
+  o.nz = 8;
+  o.spot_layers = false;
+  const Medium medium({{PhaseFunction::henyey_greenstein(0.37), Rgb(0.01, 0.02, 0.03)}}, Rgb(0.001));
+  const MediumLut lut = MediumLut::build(medium, o);
+  vk::ContextCreateInfo ci;
+  ci.physical_device = dev->physical_device();
+  ci.device = dev->device();
+  ci.queue_family = dev->queue_family();
+  ci.upload_queue = dev->queue();
+  ci.max_extent = VkExtent2D{32, 18};
+  ci.enabled_features = &dev->enabled_features();
+  std::shared_ptr<vk::DeviceMedium> dm, vacuum;
+  std::shared_ptr<vk::DeviceLightTable> table;
+  {
+    auto ctx = vk::VolumetricContext::create(ci);
+    ASSERT_TRUE(ctx.ok()) << ctx.error().message;
+    auto m = (*ctx)->create_medium(lut);
+    ASSERT_TRUE(m.has_value()) << m.error().message;
+    dm = *m;
+    auto v = (*ctx)->create_medium(Medium({}, Rgb(0.01)));
+    ASSERT_TRUE(v.has_value()) << v.error().message;
+    vacuum = *v;
+    auto t = (*ctx)->create_light_table(PointLightTable(medium, Attenuation::polynomial(0.5, 0.1, 0.01), 10.0,
+                                                        PointLightTableOptions{8, 8}));
+    ASSERT_TRUE(t.has_value()) << t.error().message;
+    table = *t;
+    vkDeviceWaitIdle(dev->device());
+  }  // the context goes first, the handles stay held
+  {
+    auto ctx2 = vk::VolumetricContext::create(ci);
+    ASSERT_TRUE(ctx2.ok()) << ctx2.error().message;
+    Result<void> begun;
+    const Result<void> sub = dev->submit_and_wait([&](VkCommandBuffer cmd) {
+      vk::Viewer viewer;
+      viewer.extent = ci.max_extent;
+      begun = (*ctx2)->begin_accumulation(cmd, vk::SceneDepth{}, viewer, dm);
+    });
+    ASSERT_TRUE(sub.ok()) << sub.error().message;
+    ASSERT_FALSE(begun.ok());
+    EXPECT_EQ(begun.error().code, ErrorCode::invalid_data);
+    EXPECT_EQ(begun.error().message.rfind("medium: was released", 0), 0u) << begun.error().message;
+  }
+  const std::vector<std::string> msgs = dev->validation_messages();
+  EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
+  dev.reset();  // then the device
+  dm.reset();   // and only now the handles: nothing left to free, no call on the dead device
+  vacuum.reset();
+  table.reset();
+  SUCCEED();
+}
+
+// A failed Vulkan call keeps its VkResult for the caller (Error::vk_result), besides its name in
+// the message.
+TEST(VulkanLifecycle, VulkanErrorKeepsTheVkResult) {
+  const Error e = vk::vulkan_error("vkAllocateMemory", VK_ERROR_OUT_OF_DEVICE_MEMORY);
+  EXPECT_EQ(e.code, ErrorCode::vulkan);
+  EXPECT_EQ(e.vk_result, VK_ERROR_OUT_OF_DEVICE_MEMORY);
+  EXPECT_EQ(e.message, "vkAllocateMemory failed: VK_ERROR_OUT_OF_DEVICE_MEMORY");
+  const Result<void> r = e;
+  EXPECT_EQ(r.error().vk_result, VK_ERROR_OUT_OF_DEVICE_MEMORY);
 }
 
 }  // namespace

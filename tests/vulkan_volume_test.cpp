@@ -860,7 +860,7 @@ TEST_F(VulkanVolume, ErrorsNameTheField) {
     // another medium, or by another context.
     light.attenuation = Attenuation::polynomial(0.2, 0.1, 0.01);
     auto expect_table_error = [&](const char* what, const char* detail) {
-      const Result<bool> e = ctx.value()->render_volume(cmd, sm, light);
+      const Result<void> e = ctx.value()->render_volume(cmd, sm, light);
       ASSERT_FALSE(e) << what;
       EXPECT_EQ(e.error().code, ErrorCode::invalid_data) << what;
       EXPECT_NE(e.error().message.find("light.attenuation_table"), std::string::npos) << what << ": " << e.error().message;
@@ -890,7 +890,7 @@ TEST_F(VulkanVolume, ErrorsNameTheField) {
     light.attenuation_table.reset();
     light.attenuation.B = -1.0;  // invalid coefficients: the validation error, not a throw
     {
-      const Result<bool> e = ctx.value()->render_volume(cmd, sm, light);
+      const Result<void> e = ctx.value()->render_volume(cmd, sm, light);
       ASSERT_FALSE(e);
       EXPECT_NE(e.error().message.find("light.attenuation.B"), std::string::npos) << e.error().message;
     }

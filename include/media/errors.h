@@ -6,14 +6,17 @@
 //  2. Bad user parameters (NaN, negative coefficients, |g| ≥ 1, empty or unsorted tables,
 //     degenerate cones, mismatched sizes): rejected where the object is built by throwing
 //     media::ValidationError, whose message names the field and the offending value.
-//  3. I/O and (later) Vulkan failures: functions return media::Result<T>, a value or an Error
-//     {code, message}; nothing is thrown across that boundary and no partial file is left behind.
+//  3. I/O and Vulkan failures: functions return media::Result<T>, a value or an Error
+//     {code, message, vk_result}, and Result<void> where there is no value; nothing is thrown
+//     across that boundary and no partial file is left behind.
 #ifndef MEDIA_ERRORS_H
 #define MEDIA_ERRORS_H
 
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -145,28 +148,68 @@ enum class ErrorCode {
 struct Error {
   ErrorCode code;
   std::string message;
+  // ErrorCode::vulkan: the failed call's VkResult (an int32 enumeration; compare it with the
+  // VK_ERROR_* constants, e.g. vk_result == VK_ERROR_OUT_OF_DEVICE_MEMORY); 0 (VK_SUCCESS) for
+  // every other code.
+  std::int32_t vk_result = 0;
 };
 
-// A value or an Error, in the spirit of vk-bootstrap's Result.
+// A value or an Error, in the spirit of vk-bootstrap's Result and std::expected:
+//   if (!r) return r.error();      // ok() / has_value() / explicit bool
+//   use(*r); r->member();          // operator* / operator-> / value()
+// Reading the value of an error (value(), *, ->) throws std::runtime_error with its message.
+// Result<void> is the form of a call that returns nothing but may fail: `return {};` is success.
 template <class T>
 class Result {
  public:
+  using value_type = T;
   Result(T value) : v_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
   Result(Error error) : v_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
   bool ok() const noexcept { return std::holds_alternative<T>(v_); }
+  bool has_value() const noexcept { return ok(); }
   explicit operator bool() const noexcept { return ok(); }
+  T& value() & {
+    check();
+    return std::get<T>(v_);
+  }
   const T& value() const& {
-    if (!ok()) throw std::runtime_error(error().message);
+    check();
     return std::get<T>(v_);
   }
   T&& value() && {
-    if (!ok()) throw std::runtime_error(error().message);
+    check();
     return std::get<T>(std::move(v_));
   }
+  T& operator*() & { return value(); }
+  const T& operator*() const& { return value(); }
+  T&& operator*() && { return std::move(*this).value(); }
+  T* operator->() { return &value(); }
+  const T* operator->() const { return &value(); }
   const Error& error() const& { return std::get<Error>(v_); }
 
  private:
+  void check() const {
+    if (!ok()) throw std::runtime_error(error().message);
+  }
   std::variant<T, Error> v_;
+};
+
+template <>
+class Result<void> {
+ public:
+  using value_type = void;
+  Result() = default;  // success
+  Result(Error error) : e_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
+  bool ok() const noexcept { return !e_.has_value(); }
+  bool has_value() const noexcept { return ok(); }
+  explicit operator bool() const noexcept { return ok(); }
+  void value() const {
+    if (!ok()) throw std::runtime_error(e_->message);
+  }
+  const Error& error() const& { return *e_; }
+
+ private:
+  std::optional<Error> e_;
 };
 
 }  // namespace media

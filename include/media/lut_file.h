@@ -88,7 +88,7 @@ struct LoadedLut {
 };
 
 // Writes `lut` to `path` (atomically; see above).  Returns true or an Error.
-Result<bool> save_lut(const MediumLut& lut, const std::string& path, const LutFileInfo& info);
+Result<void> save_lut(const MediumLut& lut, const std::string& path, const LutFileInfo& info);
 // Reads and validates a LUT file.
 Result<LoadedLut> load_lut(const std::string& path);
 // The same for a file's bytes already in memory (an archive member, a network buffer, a fuzzer's

@@ -39,7 +39,7 @@ Medium medium_from_json(std::string_view text);
 // stream such as /dev/zero once it has delivered that much), naming the limit.
 inline constexpr std::uint64_t medium_file_max_bytes = std::uint64_t(64) << 20;  // 64 MiB of JSON
 Result<Medium> load_medium(const std::string& path);
-Result<bool> save_medium(const Medium& m, const std::string& path);
+Result<void> save_medium(const Medium& m, const std::string& path);
 
 }  // namespace media
 

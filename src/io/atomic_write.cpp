@@ -87,7 +87,7 @@ int open_in_place(const std::string& path) {
   return fd;
 }
 
-Result<bool> write_in_place(const std::string& shown, const std::string& path, std::string_view bytes) {
+Result<void> write_in_place(const std::string& shown, const std::string& path, std::string_view bytes) {
   const int fd = open_in_place(path);
   if (fd < 0) return Error{ErrorCode::io_open, "cannot write " + shown + ": " + reason(errno)};
   const bool wrote = write_all(fd, bytes) >= 0;
@@ -95,7 +95,7 @@ Result<bool> write_in_place(const std::string& shown, const std::string& path, s
   const bool closed = ::close(fd) == 0;
   if (!wrote) return write_error(shown, err);
   if (!closed) return write_error(shown, errno);
-  return true;
+  return {};
 }
 
 }  // namespace
@@ -168,36 +168,36 @@ void remove_stale_temporaries(const std::string& path) {
   }
 }
 
-Result<bool> commit_temporary(const std::string& tmp, const std::string& path) {
+Result<void> commit_temporary(const std::string& tmp, const std::string& path) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     std::remove(tmp.c_str());
     return write_error(path, err);
   }
-  return true;
+  return {};
 }
 
-Result<bool> check_writable(const std::string& path) {
+Result<void> check_writable(const std::string& path) {
   auto target = resolve_output(path);
   if (!target) return target.error();
   if (target.value().write_through) {
     // A FIFO is not probed: closing a probe would end the stream for its reader.
     struct stat st {};
-    if (::stat(target.value().path.c_str(), &st) == 0 && S_ISFIFO(st.st_mode)) return true;
+    if (::stat(target.value().path.c_str(), &st) == 0 && S_ISFIFO(st.st_mode)) return {};
     const int fd = open_in_place(target.value().path);
     if (fd < 0) return Error{ErrorCode::io_open, "cannot write " + path + ": " + reason(errno)};
     ::close(fd);
-    return true;
+    return {};
   }
   const std::string tmp = temporary_path_for(target.value().path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd < 0) return Error{ErrorCode::io_open, "cannot create " + path + ": " + reason(errno)};
   ::close(fd);
   ::unlink(tmp.c_str());
-  return true;
+  return {};
 }
 
-Result<bool> write_file_atomic(const std::string& path, std::string_view bytes) {
+Result<void> write_file_atomic(const std::string& path, std::string_view bytes) {
   auto resolved = resolve_output(path);
   if (!resolved) return resolved.error();
   const OutputTarget& target = resolved.value();

@@ -49,10 +49,10 @@ Result<OutputTarget> resolve_output(const std::string& path);
 // missing or read-only folder (a probe temporary is created and removed), a device that cannot
 // be opened.  A FIFO is not probed (closing the probe would end its reader's stream).  Leaves
 // nothing behind.
-Result<bool> check_writable(const std::string& path);
+Result<void> check_writable(const std::string& path);
 
 // Writes `bytes` to `path` as described above.
-Result<bool> write_file_atomic(const std::string& path, std::string_view bytes);
+Result<void> write_file_atomic(const std::string& path, std::string_view bytes);
 
 // The temporary that process `pid` uses for its n-th write of the regular file `path` (already
 // resolved): "<folder>/<name or shortened name>.tmp-<pid>-<n>".  For writers that must hand a
@@ -61,7 +61,7 @@ std::string temporary_path_for(const std::string& path, pid_t pid, unsigned n);
 // A fresh temporary of this process for `path` (already resolved).
 std::string temporary_path_for(const std::string& path);
 // Renames tmp over path (removing tmp on failure).
-Result<bool> commit_temporary(const std::string& tmp, const std::string& path);
+Result<void> commit_temporary(const std::string& tmp, const std::string& path);
 // Removes, next to `path`, the temporaries "<name>.tmp-<pid>-<n>" (files or folders) of
 // processes that no longer exist.  Never fails; leaves anything it cannot identify alone.
 void remove_stale_temporaries(const std::string& path);

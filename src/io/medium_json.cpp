@@ -182,7 +182,7 @@ Result<Medium> load_medium(const std::string& path) {
   }
 }
 
-Result<bool> save_medium(const Medium& m, const std::string& path) {
+Result<void> save_medium(const Medium& m, const std::string& path) {
   return io::write_file_atomic(path, to_json(m));
 }
 

@@ -86,12 +86,12 @@ Result<OutputSet> OutputSet::create(const std::string& dir, std::string manifest
 
 std::string OutputSet::path(const std::string& name) const { return (fs::path(staging_) / name).string(); }
 
-Result<bool> OutputSet::commit() {
+Result<void> OutputSet::commit() {
   if (done_) return Error{ErrorCode::invalid_data, "output set for " + dir_ + ": already committed"};
   if (!in_place_) {
     if (std::rename(staging_.c_str(), dir_.c_str()) == 0) {
       done_ = true;
-      return true;
+      return {};
     }
     // Someone made the folder meanwhile: move the files in one by one instead.
     if (errno != EEXIST && errno != ENOTEMPTY) return cannot_write(dir_, std::strerror(errno));
@@ -99,7 +99,7 @@ Result<bool> OutputSet::commit() {
   return commit_in_place();
 }
 
-Result<bool> OutputSet::commit_in_place() {
+Result<void> OutputSet::commit_in_place() {
   const fs::path dir(dir_), staging(staging_);
   std::set<std::string> staged;
   std::error_code ec;
@@ -118,11 +118,11 @@ Result<bool> OutputSet::commit_in_place() {
     if (fs::is_regular_file(fs::symlink_status(dir / name, ec))) fs::remove(dir / name, ec);
   }
   // 3. The new files, then 4. the manifest, each by one rename.
-  auto move_in = [&](const std::string& name) -> Result<bool> {
+  auto move_in = [&](const std::string& name) -> Result<void> {
     if (std::rename((staging / name).c_str(), (dir / name).c_str()) != 0) {
       return cannot_write((dir / name).string(), std::strerror(errno));
     }
-    return true;
+    return {};
   };
   for (const std::string& name : staged) {
     if (name == manifest_) continue;
@@ -133,7 +133,7 @@ Result<bool> OutputSet::commit_in_place() {
   }
   fs::remove_all(staging, ec);
   done_ = true;
-  return true;
+  return {};
 }
 
 }  // namespace media::io

@@ -39,11 +39,11 @@ class OutputSet {
   // Where to write the set's file `name` (a plain file name) before the commit.
   std::string path(const std::string& name) const;
   // Moves every file written into the staging folder into place, as described above.
-  Result<bool> commit();
+  Result<void> commit();
 
  private:
   OutputSet(std::string dir, std::string staging, std::string manifest, bool in_place);
-  Result<bool> commit_in_place();
+  Result<void> commit_in_place();
 
   std::string dir_, staging_, manifest_;
   bool in_place_ = false;  // staged inside an existing folder

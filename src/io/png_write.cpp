@@ -44,7 +44,7 @@ void flush_nothing(png_structp) {}
 
 }  // namespace
 
-Result<bool> write_png_rgb8(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
+Result<void> write_png_rgb8(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
   if (width <= 0 || height <= 0 || rgb.size() != std::size_t(width) * std::size_t(height) * 3) {
     return Error{ErrorCode::invalid_data, "png: image size does not match its data"};
   }

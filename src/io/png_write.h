@@ -14,7 +14,7 @@
 namespace media::io {
 
 // rgb: width*height*3 bytes, rows top to bottom.
-Result<bool> write_png_rgb8(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
+Result<void> write_png_rgb8(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
 
 }  // namespace media::io
 

@@ -43,11 +43,11 @@ std::vector<unsigned char> tonemap_srgb8(const ImageRgb& img, double exposure) {
   return out;
 }
 
-Result<bool> write_png(const std::string& path, const ImageRgb& img, double exposure) {
+Result<void> write_png(const std::string& path, const ImageRgb& img, double exposure) {
   return io::write_png_rgb8(path, img.width, img.height, tonemap_srgb8(img, exposure));
 }
 
-Result<bool> write_exr(const std::string& path, const ImageRgb& img) {
+Result<void> write_exr(const std::string& path, const ImageRgb& img) {
   if (img.width <= 0 || img.height <= 0 || img.rgb.size() != std::size_t(img.width) * std::size_t(img.height) * 3) {
     return Error{ErrorCode::invalid_data, "exr: image size does not match its data"};
   }

@@ -29,9 +29,9 @@ struct ImageRgb {
 std::vector<unsigned char> tonemap_srgb8(const ImageRgb& img, double exposure);
 
 // Atomic writes (temporary + rename; nothing partial on failure).
-Result<bool> write_png(const std::string& path, const ImageRgb& img, double exposure);
+Result<void> write_png(const std::string& path, const ImageRgb& img, double exposure);
 // OpenEXR, 32-bit float R, G, B channels, ZIP compression, scanline.
-Result<bool> write_exr(const std::string& path, const ImageRgb& img);
+Result<void> write_exr(const std::string& path, const ImageRgb& img);
 // Reads an EXR written by write_exr (for tests).
 Result<ImageRgb> read_exr(const std::string& path);
 

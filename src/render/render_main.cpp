@@ -482,7 +482,7 @@ int run(const Options& o) {
   // ---- files (staged, then moved into --out as one set; report.json last) ----------------------------
   progress.stage("writing " + o.out);
   std::vector<std::string> files;
-  auto check = [&](const media::Result<bool>& r) {
+  auto check = [&](const media::Result<void>& r) {
     if (!r) throw Failure{1, r.error().message};
   };
   auto image = [&](const std::string& stem, const ImageRgb& img) {

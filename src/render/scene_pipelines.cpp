@@ -68,7 +68,7 @@ FramePipelines::~FramePipelines() {
   if (sampler != VK_NULL_HANDLE) vkDestroySampler(device, sampler, nullptr);
 }
 
-Result<bool> FramePipelines::create_layouts(VkDevice d) {
+Result<void> FramePipelines::create_layouts(VkDevice d) {
   device = d;
   VkSamplerCreateInfo ci{};
   ci.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO;
@@ -98,13 +98,13 @@ Result<bool> FramePipelines::create_layouts(VkDevice d) {
   sli.pushConstantRangeCount = 1;
   sli.pPushConstantRanges = &spc;
   POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &sli, nullptr, &scene_layout));
-  return true;
+  return {};
 }
 
-Result<bool> FramePipelines::ensure(vk::HeadlessDevice& dev, bool shadow_reversed_z, bool reversed_z, bool march) {
+Result<void> FramePipelines::ensure(vk::HeadlessDevice& dev, bool shadow_reversed_z, bool reversed_z, bool march) {
   const VkDevice d = dev.device();
   if (device == VK_NULL_HANDLE) {
-    if (Result<bool> r = create_layouts(d); !r) return r;
+    if (Result<void> r = create_layouts(d); !r) return r;
   }
   if (VkPipeline& p = shadow[shadow_reversed_z ? 1 : 0]; p == VK_NULL_HANDLE) {
     GraphicsPipelineDesc sd;
@@ -141,7 +141,7 @@ Result<bool> FramePipelines::ensure(vk::HeadlessDevice& dev, bool shadow_reverse
     if (!rm) return rm.error();
     raymarch = std::move(rm).value();
   }
-  return true;
+  return {};
 }
 
 }  // namespace media::render

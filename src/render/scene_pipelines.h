@@ -27,8 +27,8 @@ struct FramePipelines {
   FramePipelines& operator=(const FramePipelines&) = delete;
   ~FramePipelines();
   // Makes what `shadow_reversed_z`, `reversed_z` and `march` need and does not have yet.
-  Result<bool> ensure(vk::HeadlessDevice& dev, bool shadow_reversed_z, bool reversed_z, bool march);
-  Result<bool> create_layouts(VkDevice d);
+  Result<void> ensure(vk::HeadlessDevice& dev, bool shadow_reversed_z, bool reversed_z, bool march);
+  Result<void> create_layouts(VkDevice d);
 };
 
 // Writes a combined image sampler (SHADER_READ_ONLY_OPTIMAL) into binding `binding` of `set`.

@@ -199,7 +199,7 @@ gpu::RenderLight render_light_block(const Scene& scene, const Medium& medium, co
 }
 
 // The shadow faces as read back, per light (FrameResult::light_shadows; shadows = the first).
-Result<bool> read_shadows(const std::vector<LightShadow>& ls, const std::vector<ShadowProjection>& projs,
+Result<void> read_shadows(const std::vector<LightShadow>& ls, const std::vector<ShadowProjection>& projs,
                           const RenderSettings& s, FrameResult& out) {
   for (std::size_t li = 0; li < ls.size(); ++li) {
     const uint32_t n = ls[li].n, nf = ls[li].faces;
@@ -221,7 +221,7 @@ Result<bool> read_shadows(const std::vector<LightShadow>& ls, const std::vector<
     out.light_shadows.push_back(std::move(set));
   }
   out.shadows = out.light_shadows[0];
-  return true;
+  return {};
 }
 
 // The GPU times of the frame's passes (FrameResult::gpu_ms) from its timestamps, when it has them.
@@ -366,7 +366,7 @@ static Result<std::unique_ptr<SceneRenderer::Impl>> create_impl(
 // render's checks of the settings and the lights; the lights as rendered (the settings' shadow
 // size; for a spot/omni light with another attenuation or a finite range, the range its table
 // realises) and their attenuation tables (null: inverse-square through the medium's table).
-static Result<bool> prepare_lights(SceneRenderer::Impl& im, const Scene& scene, const std::vector<LightSetup>& lights_in,
+static Result<void> prepare_lights(SceneRenderer::Impl& im, const Scene& scene, const std::vector<LightSetup>& lights_in,
                                    const RenderSettings& s, std::vector<LightSetup>& lights,
                                    std::vector<std::shared_ptr<vk::DeviceLightTable>>& light_tables) {
   if (s.width < 1 || s.height < 1 || uint32_t(s.width) > im.max_extent.width ||
@@ -410,7 +410,7 @@ static Result<bool> prepare_lights(SceneRenderer::Impl& im, const Scene& scene, 
     return Error{ErrorCode::invalid_data, "render: cascade_lambda " + std::to_string(s.cascade_lambda) +
                                               " must lie in [0, 1]"};
   }
-  return true;
+  return {};
 }
 
 Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice& device, const MediumLut& lut,
@@ -444,7 +444,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   const VkDevice d = dev.device();
   std::vector<LightSetup> lights;
   std::vector<std::shared_ptr<vk::DeviceLightTable>> light_tables;
-  if (Result<bool> r = prepare_lights(im, scene, lights_in, s, lights, light_tables); !r) return r.error();
+  if (Result<void> r = prepare_lights(im, scene, lights_in, s, lights, light_tables); !r) return r.error();
   const LightSetup& light = lights[0];
   const uint32_t W = uint32_t(s.width), H = uint32_t(s.height), N = uint32_t(light.shadow_size);
   const double aspect = double(W) / double(H);
@@ -498,7 +498,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
 
   // The pipelines (SceneRenderer::Impl::pipes): made on the first frame that needs them.
   const bool march = s.raymarch_samples > 0;
-  if (Result<bool> r = im.pipes.ensure(dev, s.shadow_reversed_z, s.reversed_z, march); !r) return r.error();
+  if (Result<void> r = im.pipes.ensure(dev, s.shadow_reversed_z, s.reversed_z, march); !r) return r.error();
   const VkSampler sampler = im.pipes.sampler;
 
   // Read-back buffers.
@@ -578,7 +578,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   const VkImage color_img = color.value().image, depth_img = depth.value().image;
   const float depth_clear_shadow = s.shadow_reversed_z ? 0.0f : 1.0f;
   const float depth_clear_camera = s.reversed_z ? 0.0f : 1.0f;
-  Result<bool> layer_result = true;
+  Result<void> layer_result;
   // One submission per pass (so that a CPU device such as lavapipe, which defers rasterisation,
   // still gets honest per-pass wall times next to the timestamp queries).
   int stage = 0;
@@ -611,7 +611,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     }
     // Close the frame even after a rejected render_volume (the context stays usable).
     if (begun) {
-      Result<bool> ended = im.ctx->end_accumulation(cb);
+      Result<void> ended = im.ctx->end_accumulation(cb);
       if (layer_result) layer_result = ended;
     }
     stamp(cb, 4);
@@ -686,7 +686,7 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
     auto dd = rb_depth.value().download_vector<float>(pixels);
     if (!dd) return dd.error();
     out.view.depth = std::move(dd).value();
-    if (Result<bool> r = read_shadows(ls, projs, s, out); !r) return r.error();
+    if (Result<void> r = read_shadows(ls, projs, s, out); !r) return r.error();
   }
   out.view.view_proj = view_proj;
   out.view.eye = glm::dvec3(glm::vec3(scene.camera.eye));

@@ -19,24 +19,24 @@ Result<Buffer> Buffer::create(HeadlessDevice& device, VkDeviceSize bytes, VkBuff
   return b;
 }
 
-Result<bool> Buffer::upload(const void* data, VkDeviceSize bytes, VkDeviceSize offset) {
+Result<void> Buffer::upload(const void* data, VkDeviceSize bytes, VkDeviceSize offset) {
   if (!buf_.mapped || offset + bytes > buf_.size) {
     return Error{ErrorCode::unsupported, "Buffer::upload: " + std::to_string(bytes) + " bytes at offset " +
                                              std::to_string(offset) + " exceed the buffer's " +
                                              std::to_string(buf_.size)};
   }
   std::memcpy(static_cast<char*>(buf_.mapped) + offset, data, bytes);
-  return true;
+  return {};
 }
 
-Result<bool> Buffer::download(void* data, VkDeviceSize bytes, VkDeviceSize offset) const {
+Result<void> Buffer::download(void* data, VkDeviceSize bytes, VkDeviceSize offset) const {
   if (!buf_.mapped || offset + bytes > buf_.size) {
     return Error{ErrorCode::unsupported, "Buffer::download: " + std::to_string(bytes) + " bytes at offset " +
                                              std::to_string(offset) + " exceed the buffer's " +
                                              std::to_string(buf_.size)};
   }
   std::memcpy(data, static_cast<const char*>(buf_.mapped) + offset, bytes);
-  return true;
+  return {};
 }
 
 // ---- SampledImage --------------------------------------------------------------------------------
@@ -97,7 +97,7 @@ Result<SampledImage> SampledImage::create(HeadlessDevice& device, const ImageDes
   }
   VkImage image = img.img_.image;
   VkBuffer src = st.handle();
-  Result<bool> copied = device.submit_and_wait([&](VkCommandBuffer cb) {
+  Result<void> copied = device.submit_and_wait([&](VkCommandBuffer cb) {
     image_barrier(cb, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                   VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                   desc.layers);
@@ -123,9 +123,7 @@ Result<SampledImage> SampledImage::create(HeadlessDevice& device, const ImageDes
   si.minLod = 0.0f;
   si.maxLod = 0.0f;
   si.unnormalizedCoordinates = VK_FALSE;
-  if (VkResult r = vkCreateSampler(d, &si, nullptr, &img.sampler_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateSampler", r);
-  }
+  POLYVOL_VK_CHECK(vkCreateSampler(d, &si, nullptr, &img.sampler_));
   return img;
 }
 
@@ -165,9 +163,7 @@ Result<ComputePipeline> ComputePipeline::create(HeadlessDevice& device, std::spa
   mi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
   mi.codeSize = spirv.size_bytes();
   mi.pCode = spirv.data();
-  if (VkResult r = vkCreateShaderModule(d, &mi, nullptr, &p.module_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateShaderModule", r);
-  }
+  POLYVOL_VK_CHECK(vkCreateShaderModule(d, &mi, nullptr, &p.module_));
 
   std::vector<VkDescriptorSetLayoutBinding> lb(p.bindings_.size());
   std::vector<VkDescriptorPoolSize> sizes;
@@ -189,9 +185,7 @@ Result<ComputePipeline> ComputePipeline::create(HeadlessDevice& device, std::spa
   li.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
   li.bindingCount = uint32_t(lb.size());
   li.pBindings = lb.data();
-  if (VkResult r = vkCreateDescriptorSetLayout(d, &li, nullptr, &p.set_layout_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateDescriptorSetLayout", r);
-  }
+  POLYVOL_VK_CHECK(vkCreateDescriptorSetLayout(d, &li, nullptr, &p.set_layout_));
   VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes};
   VkPipelineLayoutCreateInfo pli{};
   pli.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
@@ -199,9 +193,7 @@ Result<ComputePipeline> ComputePipeline::create(HeadlessDevice& device, std::spa
   pli.pSetLayouts = &p.set_layout_;
   pli.pushConstantRangeCount = push_constant_bytes > 0 ? 1u : 0u;
   pli.pPushConstantRanges = &range;
-  if (VkResult r = vkCreatePipelineLayout(d, &pli, nullptr, &p.layout_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreatePipelineLayout", r);
-  }
+  POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &p.layout_));
   VkComputePipelineCreateInfo ci{};
   ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
   ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
@@ -209,26 +201,20 @@ Result<ComputePipeline> ComputePipeline::create(HeadlessDevice& device, std::spa
   ci.stage.module = p.module_;
   ci.stage.pName = "main";
   ci.layout = p.layout_;
-  if (VkResult r = vkCreateComputePipelines(d, VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateComputePipelines", r);
-  }
+  POLYVOL_VK_CHECK(vkCreateComputePipelines(d, VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline_));
   if (!sizes.empty()) {
     VkDescriptorPoolCreateInfo dpi{};
     dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
     dpi.maxSets = 1;
     dpi.poolSizeCount = uint32_t(sizes.size());
     dpi.pPoolSizes = sizes.data();
-    if (VkResult r = vkCreateDescriptorPool(d, &dpi, nullptr, &p.pool_); r != VK_SUCCESS) {
-      return vulkan_error("vkCreateDescriptorPool", r);
-    }
+    POLYVOL_VK_CHECK(vkCreateDescriptorPool(d, &dpi, nullptr, &p.pool_));
     VkDescriptorSetAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
     ai.descriptorPool = p.pool_;
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = &p.set_layout_;
-    if (VkResult r = vkAllocateDescriptorSets(d, &ai, &p.set_); r != VK_SUCCESS) {
-      return vulkan_error("vkAllocateDescriptorSets", r);
-    }
+    POLYVOL_VK_CHECK(vkAllocateDescriptorSets(d, &ai, &p.set_));
   }
   return p;
 }
@@ -266,7 +252,7 @@ void ComputePipeline::reset() {
   device_ = nullptr;
 }
 
-Result<bool> ComputePipeline::bind(uint32_t binding, const Buffer& buffer) {
+Result<void> ComputePipeline::bind(uint32_t binding, const Buffer& buffer) {
   if (binding >= bindings_.size() || (bindings_[binding] != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER &&
                                       bindings_[binding] != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)) {
     return Error{ErrorCode::invalid_data,
@@ -281,10 +267,10 @@ Result<bool> ComputePipeline::bind(uint32_t binding, const Buffer& buffer) {
   w.descriptorType = bindings_[binding];
   w.pBufferInfo = &bi;
   vkUpdateDescriptorSets(device_->device(), 1, &w, 0, nullptr);
-  return true;
+  return {};
 }
 
-Result<bool> ComputePipeline::bind(uint32_t binding, const SampledImage& image) {
+Result<void> ComputePipeline::bind(uint32_t binding, const SampledImage& image) {
   if (binding >= bindings_.size() || bindings_[binding] != VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER) {
     return Error{ErrorCode::invalid_data,
                  "ComputePipeline::bind: binding " + std::to_string(binding) + " is not a combined image sampler"};
@@ -298,7 +284,7 @@ Result<bool> ComputePipeline::bind(uint32_t binding, const SampledImage& image) 
   w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   w.pImageInfo = &ii;
   vkUpdateDescriptorSets(device_->device(), 1, &w, 0, nullptr);
-  return true;
+  return {};
 }
 
 void ComputePipeline::record(VkCommandBuffer cb, uint32_t gx, uint32_t gy, uint32_t gz, const void* push,
@@ -313,7 +299,7 @@ void ComputePipeline::record(VkCommandBuffer cb, uint32_t gx, uint32_t gy, uint3
                  VK_ACCESS_2_HOST_READ_BIT);
 }
 
-Result<bool> ComputePipeline::dispatch(uint32_t gx, uint32_t gy, uint32_t gz, const void* push, uint32_t push_bytes) {
+Result<void> ComputePipeline::dispatch(uint32_t gx, uint32_t gy, uint32_t gz, const void* push, uint32_t push_bytes) {
   if (push_bytes != push_bytes_ && push) {
     return Error{ErrorCode::invalid_data, "ComputePipeline::dispatch: push constants of " + std::to_string(push_bytes) +
                                               " bytes, the layout declares " + std::to_string(push_bytes_)};

@@ -51,16 +51,16 @@ class Buffer {
 
   // Copy bytes in/out of the mapping (unsupported error if the range exceeds size()).  Call
   // download only after the work that wrote the buffer has completed (dispatch() waits).
-  Result<bool> upload(const void* data, VkDeviceSize bytes, VkDeviceSize offset = 0);
-  Result<bool> download(void* data, VkDeviceSize bytes, VkDeviceSize offset = 0) const;
+  Result<void> upload(const void* data, VkDeviceSize bytes, VkDeviceSize offset = 0);
+  Result<void> download(void* data, VkDeviceSize bytes, VkDeviceSize offset = 0) const;
   template <class T>
-  Result<bool> upload(std::span<const T> data, VkDeviceSize offset = 0) {
+  Result<void> upload(std::span<const T> data, VkDeviceSize offset = 0) {
     return upload(data.data(), data.size_bytes(), offset);
   }
   template <class T>
   Result<std::vector<T>> download_vector(std::size_t count, VkDeviceSize offset = 0) const {
     std::vector<T> v(count);
-    Result<bool> r = download(v.data(), count * sizeof(T), offset);
+    Result<void> r = download(v.data(), count * sizeof(T), offset);
     if (!r) return r.error();
     return v;
   }
@@ -123,17 +123,17 @@ class ComputePipeline {
 
   // Write binding `binding` of the set (whole buffer / the image with its sampler).  Not while a
   // dispatch using the set is in flight.
-  Result<bool> bind(uint32_t binding, const Buffer& buffer);
-  Result<bool> bind(uint32_t binding, const SampledImage& image);
+  Result<void> bind(uint32_t binding, const Buffer& buffer);
+  Result<void> bind(uint32_t binding, const SampledImage& image);
 
   // Bind pipeline + set, push constants, dispatch, then a compute-write → host-read barrier.
   void record(VkCommandBuffer cb, uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1,
               const void* push = nullptr, uint32_t push_bytes = 0) const;
   // record() into a fresh command buffer, submit, wait.
-  Result<bool> dispatch(uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1, const void* push = nullptr,
+  Result<void> dispatch(uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1, const void* push = nullptr,
                         uint32_t push_bytes = 0);
   template <class P>
-  Result<bool> dispatch_with(const P& push, uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1) {
+  Result<void> dispatch_with(const P& push, uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1) {
     return dispatch(groups_x, groups_y, groups_z, &push, uint32_t(sizeof(P)));
   }
 
@@ -175,7 +175,7 @@ Result<Buffer> Buffer::create_from(HeadlessDevice& device, std::span<const T> da
   Result<Buffer> b = create(device, data.size_bytes() > 0 ? data.size_bytes() : 4, usage);
   if (!b) return b;
   Buffer buf = std::move(b).value();
-  Result<bool> r = buf.upload(data);
+  Result<void> r = buf.upload(data);
   if (!r) return r.error();
   return buf;
 }

@@ -87,7 +87,7 @@ int keep_vulkan_libraries_resident() {
 namespace {
 
 // The loader must offer instance version 1.3.
-Result<bool> check_loader_version() {
+Result<void> check_loader_version() {
   uint32_t loader_version = VK_API_VERSION_1_0;
   if (auto enumerate = reinterpret_cast<PFN_vkEnumerateInstanceVersion>(
           vkGetInstanceProcAddr(VK_NULL_HANDLE, "vkEnumerateInstanceVersion"))) {
@@ -97,17 +97,15 @@ Result<bool> check_loader_version() {
     return Error{ErrorCode::unsupported,
                  "the Vulkan loader offers instance version " + version_string(loader_version) + ", 1.3 is required"};
   }
-  return true;
+  return {};
 }
 
 // Validation was requested: VK_LAYER_KHRONOS_validation must be installed (never a silent skip).
-Result<bool> check_validation_layer() {
+Result<void> check_validation_layer() {
   uint32_t n = 0;
   vkEnumerateInstanceLayerProperties(&n, nullptr);
   std::vector<VkLayerProperties> props(n);
-  if (VkResult r = vkEnumerateInstanceLayerProperties(&n, props.data()); r != VK_SUCCESS) {
-    return vulkan_error("vkEnumerateInstanceLayerProperties", r);
-  }
+  POLYVOL_VK_CHECK(vkEnumerateInstanceLayerProperties(&n, props.data()));
   const bool found = std::any_of(props.begin(), props.end(), [](const VkLayerProperties& p) {
     return std::strcmp(p.layerName, "VK_LAYER_KHRONOS_validation") == 0;
   });
@@ -116,7 +114,7 @@ Result<bool> check_validation_layer() {
                  "validation was requested but VK_LAYER_KHRONOS_validation is not installed "
                  "(Debian: apt-get install vulkan-validationlayers)"};
   }
-  return true;
+  return {};
 }
 
 }  // namespace
@@ -125,10 +123,10 @@ Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOpt
   std::unique_ptr<HeadlessDevice> d(new HeadlessDevice());
   d->log_ = std::make_unique<Log>();
 
-  if (Result<bool> r = check_loader_version(); !r) return r.error();
+  if (Result<void> r = check_loader_version(); !r) return r.error();
   std::vector<const char*> layers, extensions;
   if (options.validation) {
-    if (Result<bool> r = check_validation_layer(); !r) return r.error();
+    if (Result<void> r = check_validation_layer(); !r) return r.error();
     layers.push_back("VK_LAYER_KHRONOS_validation");
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
@@ -156,9 +154,7 @@ Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOpt
   ici.ppEnabledLayerNames = layers.data();
   ici.enabledExtensionCount = uint32_t(extensions.size());
   ici.ppEnabledExtensionNames = extensions.data();
-  if (VkResult r = vkCreateInstance(&ici, nullptr, &d->instance_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateInstance", r);
-  }
+  POLYVOL_VK_CHECK(vkCreateInstance(&ici, nullptr, &d->instance_));
   if (options.validation) {
     auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(d->instance_, "vkCreateDebugUtilsMessengerEXT"));
@@ -170,13 +166,9 @@ Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOpt
 
   // Pick the physical device.
   uint32_t count = 0;
-  if (VkResult r = vkEnumeratePhysicalDevices(d->instance_, &count, nullptr); r != VK_SUCCESS) {
-    return vulkan_error("vkEnumeratePhysicalDevices", r);
-  }
+  POLYVOL_VK_CHECK(vkEnumeratePhysicalDevices(d->instance_, &count, nullptr));
   std::vector<VkPhysicalDevice> devices(count);
-  if (VkResult r = vkEnumeratePhysicalDevices(d->instance_, &count, devices.data()); r != VK_SUCCESS) {
-    return vulkan_error("vkEnumeratePhysicalDevices", r);
-  }
+  POLYVOL_VK_CHECK(vkEnumeratePhysicalDevices(d->instance_, &count, devices.data()));
   std::string wanted = options.device_name;
   if (const char* env = std::getenv("POLYVOL_VK_DEVICE"); env && *env) wanted = env;
   int best_rank = -1;
@@ -250,9 +242,7 @@ Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOpt
   dci.pNext = &d->enabled2_;
   dci.queueCreateInfoCount = 1;
   dci.pQueueCreateInfos = &qci;
-  if (VkResult r = vkCreateDevice(d->physical_, &dci, nullptr, &d->device_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateDevice", r);
-  }
+  POLYVOL_VK_CHECK(vkCreateDevice(d->physical_, &dci, nullptr, &d->device_));
   keep_vulkan_libraries_resident();
   vkGetDeviceQueue(d->device_, d->queue_family_, 0, &d->queue_);
 
@@ -260,9 +250,7 @@ Result<std::unique_ptr<HeadlessDevice>> HeadlessDevice::create(const HeadlessOpt
   pci.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
   pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
   pci.queueFamilyIndex = d->queue_family_;
-  if (VkResult r = vkCreateCommandPool(d->device_, &pci, nullptr, &d->pool_); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateCommandPool", r);
-  }
+  POLYVOL_VK_CHECK(vkCreateCommandPool(d->device_, &pci, nullptr, &d->pool_));
   return d;
 }
 
@@ -294,16 +282,14 @@ uint32_t HeadlessDevice::find_memory_type(uint32_t type_bits, VkMemoryPropertyFl
   return vk::find_memory_type(physical_, type_bits, flags);
 }
 
-Result<bool> HeadlessDevice::submit_and_wait_impl(void (*fn)(VkCommandBuffer, void*), void* ctx) {
+Result<void> HeadlessDevice::submit_and_wait_impl(void (*fn)(VkCommandBuffer, void*), void* ctx) {
   VkCommandBufferAllocateInfo ai{};
   ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
   ai.commandPool = pool_;
   ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
   ai.commandBufferCount = 1;
   VkCommandBuffer cb = VK_NULL_HANDLE;
-  if (VkResult r = vkAllocateCommandBuffers(device_, &ai, &cb); r != VK_SUCCESS) {
-    return vulkan_error("vkAllocateCommandBuffers", r);
-  }
+  POLYVOL_VK_CHECK(vkAllocateCommandBuffers(device_, &ai, &cb));
   struct Cleanup {
     VkDevice dev;
     VkCommandPool pool;
@@ -317,24 +303,20 @@ Result<bool> HeadlessDevice::submit_and_wait_impl(void (*fn)(VkCommandBuffer, vo
   VkCommandBufferBeginInfo bi{};
   bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  if (VkResult r = vkBeginCommandBuffer(cb, &bi); r != VK_SUCCESS) return vulkan_error("vkBeginCommandBuffer", r);
+  POLYVOL_VK_CHECK(vkBeginCommandBuffer(cb, &bi));
   fn(cb, ctx);
-  if (VkResult r = vkEndCommandBuffer(cb); r != VK_SUCCESS) return vulkan_error("vkEndCommandBuffer", r);
+  POLYVOL_VK_CHECK(vkEndCommandBuffer(cb));
   VkFenceCreateInfo fi{};
   fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
-  if (VkResult r = vkCreateFence(device_, &fi, nullptr, &cleanup.fence); r != VK_SUCCESS) {
-    return vulkan_error("vkCreateFence", r);
-  }
+  POLYVOL_VK_CHECK(vkCreateFence(device_, &fi, nullptr, &cleanup.fence));
   VkSubmitInfo si{};
   si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
   si.commandBufferCount = 1;
   si.pCommandBuffers = &cb;
-  if (VkResult r = vkQueueSubmit(queue_, 1, &si, cleanup.fence); r != VK_SUCCESS) return vulkan_error("vkQueueSubmit", r);
+  POLYVOL_VK_CHECK(vkQueueSubmit(queue_, 1, &si, cleanup.fence));
   // 10 minutes: far beyond any test dispatch, short of hanging CI forever.
-  if (VkResult r = vkWaitForFences(device_, 1, &cleanup.fence, VK_TRUE, 600ull * 1000000000ull); r != VK_SUCCESS) {
-    return vulkan_error("vkWaitForFences", r);
-  }
-  return true;
+  POLYVOL_VK_CHECK(vkWaitForFences(device_, 1, &cleanup.fence, VK_TRUE, 600ull * 1000000000ull));
+  return {};
 }
 
 }  // namespace media::vk

@@ -77,14 +77,14 @@ class HeadlessDevice {
   // Convenience: record with `record`, submit to queue(), wait for completion (fence).
   // Returns an Error on any Vulkan failure.
   template <class F>
-  Result<bool> submit_and_wait(F&& record);
+  Result<void> submit_and_wait(F&& record);
 
   // Memory-type index for the given type bits and property flags, or UINT32_MAX.
   uint32_t find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags flags) const;
 
  private:
   HeadlessDevice() = default;
-  Result<bool> submit_and_wait_impl(void (*fn)(VkCommandBuffer, void*), void* ctx);
+  Result<void> submit_and_wait_impl(void (*fn)(VkCommandBuffer, void*), void* ctx);
 
   VkInstance instance_ = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
@@ -103,7 +103,7 @@ class HeadlessDevice {
 };
 
 template <class F>
-Result<bool> HeadlessDevice::submit_and_wait(F&& record) {
+Result<void> HeadlessDevice::submit_and_wait(F&& record) {
   auto thunk = [](VkCommandBuffer cb, void* ctx) { (*static_cast<std::remove_reference_t<F>*>(ctx))(cb); };
   return submit_and_wait_impl(thunk, &record);
 }

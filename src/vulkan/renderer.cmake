@@ -3,8 +3,9 @@
 # caller's command buffers (include/media/vulkan/volumetric.h).  Included from
 # src/vulkan/CMakeLists.txt (which found Vulkan and included cmake/EmbedSpirv.cmake).
 add_library(polyvol_vulkan volumetric.cpp volumetric_setup.cpp volumetric_resources.cpp volumetric_post.cpp
-                          volumetric_light.cpp
-                          volumetric_presets.cpp volume_mesh.cpp shadow_prefilter_pass.cpp vk_util.cpp)
+                          volumetric_light.cpp volumetric_presets.cpp
+                          volume_pipelines.cpp post_pass.cpp adaptive_mesh_pass.cpp shadow_prefilter_pass.cpp uploads.cpp
+                          volume_mesh.cpp vk_util.cpp)
 add_library(polyvol::vulkan ALIAS polyvol_vulkan)
 target_link_libraries(polyvol_vulkan PUBLIC Vulkan::Vulkan polyvol::media PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_vulkan PROPERTIES EXPORT_NAME vulkan POSITION_INDEPENDENT_CODE ON)

@@ -24,7 +24,7 @@ struct PfPair {
 };
 
 struct PfSlot {
-  VkDescriptorPool pool = VK_NULL_HANDLE;
+  OwnedDescriptorPool pool;
   uint64_t frame = UINT64_MAX;
   uint32_t used = 0;
   std::vector<PfPair> pairs;
@@ -42,23 +42,13 @@ void barrier(VkCommandBuffer cmd, VkImage image, uint32_t layers, VkImageLayout 
 struct ShadowPrefilterPass::Impl {
   VkPhysicalDevice pd = VK_NULL_HANDLE;
   VkDevice dev = VK_NULL_HANDLE;
-  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-  VkPipelineLayout layout = VK_NULL_HANDLE;
-  VkPipeline pipe_2d = VK_NULL_HANDLE, pipe_array = VK_NULL_HANDLE;
+  OwnedSetLayout set_layout;
+  OwnedPipelineLayout layout;
+  OwnedPipeline pipe_2d, pipe_array;
   uint32_t max_lights = 0;
   std::vector<PfSlot> slots;
 
-  ~Impl() {
-    if (!dev) return;
-    for (PfSlot& s : slots) {
-      if (s.pool) vkDestroyDescriptorPool(dev, s.pool, nullptr);
-    }
-    for (VkPipeline p : {pipe_2d, pipe_array}) if (p) vkDestroyPipeline(dev, p, nullptr);
-    if (layout) vkDestroyPipelineLayout(dev, layout, nullptr);
-    if (set_layout) vkDestroyDescriptorSetLayout(dev, set_layout, nullptr);
-  }
-
-  Result<bool> make(PfImage& m, VkExtent2D extent, uint32_t layers) {
+  Result<void> make(PfImage& m, VkExtent2D extent, uint32_t layers) {
     ImageSpec spec;
     spec.format = VK_FORMAT_R32_SFLOAT;
     spec.extent = extent;
@@ -72,7 +62,7 @@ struct ShadowPrefilterPass::Impl {
         create_view(dev, m.image.image, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_R32_SFLOAT, VK_IMAGE_ASPECT_COLOR_BIT, 0, 1);
     if (!v) return v.error();
     m.view_2d = OwnedView(dev, v.value());
-    return true;
+    return {};
   }
 };
 
@@ -91,38 +81,27 @@ Result<std::unique_ptr<ShadowPrefilterPass>> ShadowPrefilterPass::create(VkPhysi
   if ((fp.optimalTilingFeatures & need) != need) {
     return Error{ErrorCode::unsupported, "volume.prefilter: the device offers no R32_SFLOAT storage image"};
   }
-  VkDescriptorSetLayoutBinding b[2] = {
-      {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
-      {1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}};
-  VkDescriptorSetLayoutCreateInfo li{};
-  li.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-  li.bindingCount = 2;
-  li.pBindings = b;
-  POLYVOL_VK_CHECK(vkCreateDescriptorSetLayout(dev, &li, nullptr, &m->set_layout));
-  VkPushConstantRange pc{VK_SHADER_STAGE_COMPUTE_BIT, 0, 32};
-  VkPipelineLayoutCreateInfo pli{};
-  pli.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-  pli.setLayoutCount = 1;
-  pli.pSetLayouts = &m->set_layout;
-  pli.pushConstantRangeCount = 1;
-  pli.pPushConstantRanges = &pc;
-  POLYVOL_VK_CHECK(vkCreatePipelineLayout(dev, &pli, nullptr, &m->layout));
-  Result<VkPipeline> p2 = create_compute_pipeline(dev, shadow_prefilter_2d_comp_spirv, m->layout);
+  const VkDescriptorType types[2] = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
+  Result<OwnedSetLayout> sl = create_set_layout(dev, types, VK_SHADER_STAGE_COMPUTE_BIT);
+  if (!sl) return sl.error();
+  m->set_layout = std::move(sl).value();
+  const VkDescriptorSetLayout set_layout = m->set_layout.get();
+  Result<OwnedPipelineLayout> pl = create_pipeline_layout(dev, {&set_layout, 1}, VK_SHADER_STAGE_COMPUTE_BIT, 32);
+  if (!pl) return pl.error();
+  m->layout = std::move(pl).value();
+  Result<OwnedPipeline> p2 = owned(dev, create_compute_pipeline(dev, shadow_prefilter_2d_comp_spirv, m->layout.get()));
   if (!p2) return p2.error();
-  m->pipe_2d = p2.value();
-  Result<VkPipeline> pa = create_compute_pipeline(dev, shadow_prefilter_comp_spirv, m->layout);
+  m->pipe_2d = std::move(p2).value();
+  Result<OwnedPipeline> pa = owned(dev, create_compute_pipeline(dev, shadow_prefilter_comp_spirv, m->layout.get()));
   if (!pa) return pa.error();
-  m->pipe_array = pa.value();
+  m->pipe_array = std::move(pa).value();
   m->slots.resize(slots);
   for (PfSlot& s : m->slots) {
-    VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * max_lights},
-                                     {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2 * max_lights}};
-    VkDescriptorPoolCreateInfo pi{};
-    pi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-    pi.maxSets = 2 * max_lights;
-    pi.poolSizeCount = 2;
-    pi.pPoolSizes = sizes;
-    POLYVOL_VK_CHECK(vkCreateDescriptorPool(dev, &pi, nullptr, &s.pool));
+    const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * max_lights},
+                                           {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2 * max_lights}};
+    Result<OwnedDescriptorPool> pool = create_descriptor_pool(dev, 2 * max_lights, sizes);
+    if (!pool) return pool.error();
+    s.pool = std::move(pool).value();
     s.pairs.resize(max_lights);
   }
   return std::unique_ptr<ShadowPrefilterPass>(new ShadowPrefilterPass(std::move(m)));
@@ -136,7 +115,7 @@ Result<VkImageView> ShadowPrefilterPass::record(VkCommandBuffer cmd, uint32_t sl
   if (slot >= m.slots.size()) return Error{ErrorCode::invalid_data, "shadow prefilter: frame slot out of range"};
   PfSlot& s = m.slots[slot];
   if (s.frame != frame) {  // the slot's previous frame has completed ("Frames in flight")
-    POLYVOL_VK_CHECK(vkResetDescriptorPool(m.dev, s.pool, 0));
+    POLYVOL_VK_CHECK(vkResetDescriptorPool(m.dev, s.pool.get(), 0));
     s.frame = frame;
     s.used = 0;
   }
@@ -149,16 +128,15 @@ Result<VkImageView> ShadowPrefilterPass::record(VkCommandBuffer cmd, uint32_t sl
     }
     p.extent = {0, 0};
     p.layers = 0;
-    if (Result<bool> r = m.make(p.tmp, extent, layers); !r) return r.error();
-    if (Result<bool> r = m.make(p.out, extent, layers); !r) return r.error();
+    if (Result<void> r = m.make(p.tmp, extent, layers); !r) return r.error();
+    if (Result<void> r = m.make(p.out, extent, layers); !r) return r.error();
     p.extent = extent;
     p.layers = layers;
   }
   VkDescriptorSet sets[2];
-  VkDescriptorSetLayout layouts[2] = {m.set_layout, m.set_layout};
-  VkDescriptorSetAllocateInfo ai{};
-  ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-  ai.descriptorPool = s.pool;
+  VkDescriptorSetLayout layouts[2] = {m.set_layout.get(), m.set_layout.get()};
+  auto ai = vk_struct<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
+  ai.descriptorPool = s.pool.get();
   ai.descriptorSetCount = 2;
   ai.pSetLayouts = layouts;
   POLYVOL_VK_CHECK(vkAllocateDescriptorSets(m.dev, &ai, sets));
@@ -187,17 +165,17 @@ Result<VkImageView> ShadowPrefilterPass::record(VkCommandBuffer cmd, uint32_t sl
   const int push[8] = {int(extent.width), int(extent.height), int(layers), filter.radius, 0, larger, 0, 0};
   const uint32_t gx = (extent.width + 7u) / 8u, gy = (extent.height + 7u) / 8u;
   // Along x: the caller's map → tmp.
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, src_array ? m.pipe_array : m.pipe_2d);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.layout, 0, 1, &sets[0], 0, nullptr);
-  vkCmdPushConstants(cmd, m.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, src_array ? m.pipe_array.get() : m.pipe_2d.get());
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.layout.get(), 0, 1, &sets[0], 0, nullptr);
+  vkCmdPushConstants(cmd, m.layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
   vkCmdDispatch(cmd, gx, gy, layers);
   barrier(cmd, p.tmp.image.image, layers, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   // Along y: tmp → out.
   const int push_y[8] = {push[0], push[1], push[2], push[3], 1, larger, 0, 0};
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.pipe_array);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.layout, 0, 1, &sets[1], 0, nullptr);
-  vkCmdPushConstants(cmd, m.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push_y, push_y);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.pipe_array.get());
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.layout.get(), 0, 1, &sets[1], 0, nullptr);
+  vkCmdPushConstants(cmd, m.layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push_y, push_y);
   vkCmdDispatch(cmd, gx, gy, layers);
   barrier(cmd, p.out.image.image, layers, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);

@@ -47,7 +47,7 @@ std::string to_string(VkResult r) {
 }
 
 Error vulkan_error(std::string_view call, VkResult r) {
-  return Error{ErrorCode::vulkan, std::string(call) + " failed: " + to_string(r)};
+  return Error{ErrorCode::vulkan, std::string(call) + " failed: " + to_string(r), int32_t(r)};
 }
 
 uint32_t find_memory_type(VkPhysicalDevice physical, uint32_t type_bits, VkMemoryPropertyFlags flags) {
@@ -356,6 +356,85 @@ Result<VkPipeline> create_compute_pipeline(VkDevice device, std::span<const uint
   VkPipeline p = VK_NULL_HANDLE;
   POLYVOL_VK_CHECK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &p));
   return p;
+}
+
+Result<OwnedSetLayout> create_set_layout(VkDevice device, std::span<const VkDescriptorType> types,
+                                         VkShaderStageFlags stages) {
+  std::vector<VkDescriptorSetLayoutBinding> b(types.size());
+  for (uint32_t i = 0; i < types.size(); ++i) b[i] = {i, types[i], 1, stages, nullptr};
+  auto li = vk_struct<VkDescriptorSetLayoutCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
+  li.bindingCount = uint32_t(b.size());
+  li.pBindings = b.data();
+  VkDescriptorSetLayout l = VK_NULL_HANDLE;
+  POLYVOL_VK_CHECK(vkCreateDescriptorSetLayout(device, &li, nullptr, &l));
+  return OwnedSetLayout(device, l);
+}
+
+Result<OwnedPipelineLayout> create_pipeline_layout(VkDevice device, std::span<const VkDescriptorSetLayout> sets,
+                                                   VkShaderStageFlags push_stages, uint32_t push_bytes) {
+  const VkPushConstantRange pc{push_stages, 0, push_bytes};
+  auto pli = vk_struct<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
+  pli.setLayoutCount = uint32_t(sets.size());
+  pli.pSetLayouts = sets.data();
+  pli.pushConstantRangeCount = push_bytes ? 1u : 0u;
+  pli.pPushConstantRanges = push_bytes ? &pc : nullptr;
+  VkPipelineLayout l = VK_NULL_HANDLE;
+  POLYVOL_VK_CHECK(vkCreatePipelineLayout(device, &pli, nullptr, &l));
+  return OwnedPipelineLayout(device, l);
+}
+
+Result<OwnedDescriptorPool> create_descriptor_pool(VkDevice device, uint32_t max_sets,
+                                                   std::span<const VkDescriptorPoolSize> sizes) {
+  auto pi = vk_struct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
+  pi.maxSets = max_sets;
+  pi.poolSizeCount = uint32_t(sizes.size());
+  pi.pPoolSizes = sizes.data();
+  VkDescriptorPool p = VK_NULL_HANDLE;
+  POLYVOL_VK_CHECK(vkCreateDescriptorPool(device, &pi, nullptr, &p));
+  return OwnedDescriptorPool(device, p);
+}
+
+Result<OwnedPipeline> owned(VkDevice device, Result<VkPipeline> pipeline) {
+  if (!pipeline) return pipeline.error();
+  return OwnedPipeline(device, *pipeline);
+}
+
+Result<VkDescriptorSet> allocate_set(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout) {
+  auto ai = vk_struct<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
+  ai.descriptorPool = pool;
+  ai.descriptorSetCount = 1;
+  ai.pSetLayouts = &layout;
+  VkDescriptorSet s = VK_NULL_HANDLE;
+  POLYVOL_VK_CHECK(vkAllocateDescriptorSets(device, &ai, &s));
+  return s;
+}
+
+void set_viewport(VkCommandBuffer cmd, float w, float h, VkExtent2D scissor) {
+  VkViewport v{0.0f, 0.0f, w, h, 0.0f, 1.0f};
+  VkRect2D sc{{0, 0}, scissor};
+  vkCmdSetViewport(cmd, 0, 1, &v);
+  vkCmdSetScissor(cmd, 0, 1, &sc);
+}
+
+void begin_color_rendering(VkCommandBuffer cmd, std::initializer_list<VkImageView> views, VkExtent2D extent,
+                           bool load) {
+  VkRenderingAttachmentInfo ca[2]{};
+  uint32_t n = 0;
+  for (VkImageView v : views) {
+    ca[n] = vk_struct<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
+    ca[n].imageView = v;
+    ca[n].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    ca[n].loadOp = load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    ca[n].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    ++n;
+  }
+  auto ri = vk_struct<VkRenderingInfo>(VK_STRUCTURE_TYPE_RENDERING_INFO);
+  ri.renderArea = {{0, 0}, extent};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = n;
+  ri.pColorAttachments = ca;
+  vkCmdBeginRendering(cmd, &ri);
+  set_viewport(cmd, float(extent.width), float(extent.height), extent);
 }
 
 }  // namespace media::vk

@@ -4,9 +4,12 @@
 // write for itself.
 //
 //   vulkan_error / POLYVOL_VK_CHECK  one form of a failed call: ErrorCode::vulkan, "<call> failed:
-//                   <VkResult name>" (the VkResult is kept by name in the message).
+//                   <VkResult name>", the VkResult itself kept in Error::vk_result.
 //   vk_struct<T>    a zeroed Vulkan struct with its sType.
 //   find_memory_type  the one memory-type finder.
+//   DeviceHandle (OwnedPipeline, OwnedPipelineLayout, OwnedSetLayout, OwnedDescriptorPool,
+//                   OwnedSampler, OwnedCommandPool)  move-only owners of one device-level handle,
+//                   with create_set_layout / create_pipeline_layout / create_descriptor_pool.
 //   OwnedBuffer / OwnedImage  move-only owners of a buffer (+ memory, + mapping) and of an image
 //                   (+ memory, + default view); destroyed with their device handle, so no
 //                   destroy list is kept by hand.  The handles are public for recording.
@@ -19,6 +22,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <initializer_list>
 #include <span>
 #include <string>
 #include <string_view>
@@ -31,14 +35,20 @@ namespace media::vk {
 
 // "VK_ERROR_OUT_OF_DEVICE_MEMORY" (or "VkResult(<n>)" for a code this build does not name).
 std::string to_string(VkResult r);
-// ErrorCode::vulkan, "<call> failed: <to_string(r)>".
+// ErrorCode::vulkan, "<call> failed: <to_string(r)>", vk_result = r.
 Error vulkan_error(std::string_view call, VkResult r);
 
-// Return vulkan_error(#call, r) from the enclosing function (returning Result<T> or Error) when
-// `call` does not return VK_SUCCESS.
-#define POLYVOL_VK_CHECK(call)                                                          \
-  do {                                                                                  \
-    if (VkResult pv_r = (call); pv_r != VK_SUCCESS) return ::media::vk::vulkan_error(#call, pv_r); \
+// The function name of a call's text: "vkCreateSampler(d, &si, …)" → "vkCreateSampler".
+constexpr std::string_view call_name(std::string_view call) { return call.substr(0, call.find('(')); }
+
+// Return vulkan_error(<the call's function name>, r) from the enclosing function (returning
+// Result<T> or Error) when `call` does not return VK_SUCCESS: "vkCreateSampler failed:
+// VK_ERROR_OUT_OF_HOST_MEMORY", vk_result = the VkResult.
+#define POLYVOL_VK_CHECK(call)                                                                       \
+  do {                                                                                               \
+    if (VkResult pv_r = (call); pv_r != VK_SUCCESS) {                                                \
+      return ::media::vk::vulkan_error(::media::vk::call_name(#call), pv_r);                         \
+    }                                                                                                \
   } while (0)
 
 template <class T>
@@ -142,6 +152,63 @@ class OwnedView {
   VkImageView view = VK_NULL_HANDLE;
 };
 
+// A move-only owner of one device-level handle (a pipeline, a layout, a pool, a sampler),
+// destroyed with its device by Destroy; no destroy list is kept by hand.
+template <class Handle, void (*Destroy)(VkDevice, Handle)>
+class DeviceHandle {
+ public:
+  DeviceHandle() = default;
+  DeviceHandle(VkDevice d, Handle h) : device(d), handle(h) {}
+  DeviceHandle(DeviceHandle&& o) noexcept { *this = std::move(o); }
+  DeviceHandle& operator=(DeviceHandle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      device = std::exchange(o.device, VK_NULL_HANDLE);
+      handle = std::exchange(o.handle, VK_NULL_HANDLE);
+    }
+    return *this;
+  }
+  DeviceHandle(const DeviceHandle&) = delete;
+  DeviceHandle& operator=(const DeviceHandle&) = delete;
+  ~DeviceHandle() { reset(); }
+  void reset() {
+    if (device != VK_NULL_HANDLE && handle != VK_NULL_HANDLE) Destroy(device, handle);
+    device = VK_NULL_HANDLE;
+    handle = VK_NULL_HANDLE;
+  }
+  Handle get() const { return handle; }
+  explicit operator bool() const { return handle != VK_NULL_HANDLE; }
+
+  VkDevice device = VK_NULL_HANDLE;
+  Handle handle = VK_NULL_HANDLE;
+};
+namespace destroy {
+inline void pipeline(VkDevice d, VkPipeline h) { vkDestroyPipeline(d, h, nullptr); }
+inline void pipeline_layout(VkDevice d, VkPipelineLayout h) { vkDestroyPipelineLayout(d, h, nullptr); }
+inline void set_layout(VkDevice d, VkDescriptorSetLayout h) { vkDestroyDescriptorSetLayout(d, h, nullptr); }
+inline void descriptor_pool(VkDevice d, VkDescriptorPool h) { vkDestroyDescriptorPool(d, h, nullptr); }
+inline void sampler(VkDevice d, VkSampler h) { vkDestroySampler(d, h, nullptr); }
+inline void command_pool(VkDevice d, VkCommandPool h) { vkDestroyCommandPool(d, h, nullptr); }
+}  // namespace destroy
+using OwnedPipeline = DeviceHandle<VkPipeline, destroy::pipeline>;
+using OwnedPipelineLayout = DeviceHandle<VkPipelineLayout, destroy::pipeline_layout>;
+using OwnedSetLayout = DeviceHandle<VkDescriptorSetLayout, destroy::set_layout>;
+using OwnedDescriptorPool = DeviceHandle<VkDescriptorPool, destroy::descriptor_pool>;
+using OwnedSampler = DeviceHandle<VkSampler, destroy::sampler>;
+using OwnedCommandPool = DeviceHandle<VkCommandPool, destroy::command_pool>;
+
+// A set layout whose binding i has types[i] (one descriptor each) for `stages`.
+Result<OwnedSetLayout> create_set_layout(VkDevice device, std::span<const VkDescriptorType> types,
+                                         VkShaderStageFlags stages);
+// A pipeline layout of `sets` with at most one push-constant range (`push_bytes` = 0: none).
+Result<OwnedPipelineLayout> create_pipeline_layout(VkDevice device, std::span<const VkDescriptorSetLayout> sets,
+                                                   VkShaderStageFlags push_stages = 0, uint32_t push_bytes = 0);
+// A descriptor pool of `max_sets` sets with the given sizes.
+Result<OwnedDescriptorPool> create_descriptor_pool(VkDevice device, uint32_t max_sets,
+                                                   std::span<const VkDescriptorPoolSize> sizes);
+// A graphics / compute pipeline owned (create_graphics_pipeline / create_compute_pipeline).
+Result<OwnedPipeline> owned(VkDevice device, Result<VkPipeline> pipeline);
+
 // A view of layers [base_layer, base_layer + layers) of `image`.
 Result<VkImageView> create_view(VkDevice device, VkImage image, VkImageViewType type, VkFormat format,
                                 VkImageAspectFlags aspect, uint32_t base_layer = 0, uint32_t layers = 1);
@@ -153,6 +220,16 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect
 // A global memory dependency.
 void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                     VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+
+// One set of `layout` from `pool`.
+Result<VkDescriptorSet> allocate_set(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout);
+
+// Viewport (0, 0, w, h, depth 0…1) and scissor {0, 0, scissor}.
+void set_viewport(VkCommandBuffer cmd, float w, float h, VkExtent2D scissor);
+// Dynamic rendering into colour attachments `views` (COLOR_ATTACHMENT_OPTIMAL, stored; loaded
+// when `load`, else don't-care) over `extent`, with the viewport and scissor of `extent`.
+void begin_color_rendering(VkCommandBuffer cmd, std::initializer_list<VkImageView> views, VkExtent2D extent,
+                           bool load = false);
 
 Result<VkShaderModule> create_shader_module(VkDevice device, std::span<const uint32_t> spirv);
 

@@ -10,10 +10,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "media/kernels/adaptive_mesh.h"
 #include "media/quadrature.h"
 #include "media/vulkan/volume_bounds.h"
-#include "volume_mesh.h"
 
 namespace media::vk {
 
@@ -25,7 +23,7 @@ VkImage VolumetricContext::accumulation_image() const { return impl_->accum.imag
 VkImageView VolumetricContext::accumulation_view() const { return impl_->accum.view; }
 VkImage VolumetricContext::internal_image() const {
   if (!impl_->internal) return impl_->accum.image;
-  return impl_->samples != VK_SAMPLE_COUNT_1_BIT ? impl_->lo_res.image : impl_->accum_ms.image;
+  return impl_->samples != VK_SAMPLE_COUNT_1_BIT ? impl_->post->lo_res.image : impl_->post->accum_ms.image;
 }
 VkExtent2D VolumetricContext::internal_extent() const {
   return impl_->internal ? impl_->lo_extent : impl_->viewer.extent;
@@ -35,13 +33,8 @@ const RenderSettings& VolumetricContext::settings() const { return impl_->settin
 uint64_t VolumetricContext::mesh_triangles() const {
   const Impl& m = *impl_;
   if (m.slots.empty()) return 0;
-  const FrameSlot& s = m.slots[m.last_slot];
-  uint64_t n = s.static_triangles;
-  for (const auto& [off, faces] : s.adaptive_draws) {
-    const auto* cmd = reinterpret_cast<const VkDrawIndirectCommand*>(static_cast<const char*>(s.draws.mapped) + off);
-    for (int f = 0; f < faces; ++f) n += cmd[f].vertexCount / 3;
-  }
-  return n;
+  const uint64_t n = m.slots[m.last_slot].static_triangles;
+  return m.adaptive ? n + m.adaptive->triangles(m.last_slot) : n;
 }
 
 // The frame block of a viewer projection `vp` over a W × H pixel grid (pixel → NDC 2p/W − 1).
@@ -78,12 +71,15 @@ static bool valid_viewer_matrix(const Viewer& v) {
 }
 
 // begin_accumulation's argument checks (nothing recorded or changed on failure).
-static Result<bool> check_frame(const VolumetricContext::Impl& m, VkCommandBuffer cmd, const SceneDepth& depth,
+static Result<void> check_frame(const VolumetricContext::Impl& m, VkCommandBuffer cmd, const SceneDepth& depth,
                                 const Viewer& viewer, const std::shared_ptr<DeviceMedium>& medium,
                                 const FrameOptions& options) {
   if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
   if (m.in_frame) return invalid("begin_accumulation", "called twice without end_accumulation");
   if (!medium) return invalid("medium", "is null");
+  if (!medium->context) {
+    return invalid("medium", "was released: the VolumetricContext that created it has been destroyed");
+  }
   if (!depth.image || !depth.view) return invalid("scene_depth.view", "is VK_NULL_HANDLE");
   if (!sampleable_layout(depth.layout)) return invalid("scene_depth.layout", "must be a layout the shader can sample");
   if (!(depth.usage & VK_IMAGE_USAGE_SAMPLED_BIT)) {
@@ -107,7 +103,7 @@ static Result<bool> check_frame(const VolumetricContext::Impl& m, VkCommandBuffe
       return invalid("options.previous.extent", "must be non-zero and within max_extent");
     }
   }
-  return true;
+  return {};
 }
 
 // A frame set: the frame block at `off` of the slot's uniforms, the medium, binding 3 = `depth_view`
@@ -115,13 +111,14 @@ static Result<bool> check_frame(const VolumetricContext::Impl& m, VkCommandBuffe
 static Result<VkDescriptorSet> write_frame_set(VolumetricContext::Impl& m, const FrameSlot& slot,
                                               const DeviceMedium& medium, const SceneDepth& depth, VkDeviceSize off,
                                               VkImageView depth_view, VkImageLayout depth_layout) {
-  Result<VkDescriptorSet> set = m.alloc_set(m.frame_layout);
+  Result<VkDescriptorSet> set = m.alloc_set(m.pipes.frame_layout.get());
   if (!set) return set.error();
   VkDescriptorBufferInfo bfr{m.ubo.buffer, slot.ubo_offset + off, sizeof(gpu::VolumeFrameBlock)};
   VkDescriptorBufferInfo bmed{medium.ubo.buffer, 0, sizeof(gpu::GpuMedium)};
-  VkDescriptorImageInfo ilut{m.nearest, medium.lut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkDescriptorImageInfo idep{m.nearest, depth_view, depth_layout};
-  VkDescriptorImageInfo ifull{m.nearest, depth.view, depth.layout};
+  const VkSampler nearest = m.pipes.nearest.get();
+  VkDescriptorImageInfo ilut{nearest, medium.lut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkDescriptorImageInfo idep{nearest, depth_view, depth_layout};
+  VkDescriptorImageInfo ifull{nearest, depth.view, depth.layout};
   VkWriteDescriptorSet w[5]{};
   for (uint32_t i = 0; i < 5; ++i) {
     w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
@@ -145,23 +142,10 @@ static void record_frame_start(VolumetricContext::Impl& m, VkCommandBuffer cmd, 
   image_barrier(cmd, depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, depth.layout, depth.layout,
                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  const VkImage color = m.internal ? m.accum_ms.image : m.accum.image;
-  const VkImage ds = m.internal ? m.ds_ms.image : m.ds.image;
-  if (m.internal) {  // the downsampled depth, then readable by the depth copy and the passes
-    image_barrier(cmd, m.depth_lo.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-    m.begin_color(cmd, {m.depth_lo.view}, m.lo_extent);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.down_pipe);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.volume_pl, 0, 1, &m.frame_set, 0, nullptr);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
-    vkCmdEndRendering(cmd);
-    image_barrier(cmd, m.depth_lo.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  }
+  const VkImage color = m.internal ? m.post->accum_ms.image : m.accum.image;
+  const VkImage ds = m.internal ? m.post->ds_ms.image : m.ds.image;
+  const VkPipelineLayout volume_pl = m.pipes.volume_pl.get();
+  if (m.internal) m.post->record_depth_downsample(cmd, volume_pl, m.frame_set, m.lo_extent);
   image_barrier(cmd, color, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                 VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
@@ -173,37 +157,31 @@ static void record_frame_start(VolumetricContext::Impl& m, VkCommandBuffer cmd, 
                 VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
   m.begin_rendering(cmd, true);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.volume_pl, 0, 1, &m.frame_set, 0, nullptr);
-  if (m.copy_ms_pipes.empty()) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.copy_pipe);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, volume_pl, 0, 1, &m.frame_set, 0, nullptr);
+  // With MSAA one draw per sample (the post pass's); otherwise one.
+  if (!(m.internal && m.post->record_depth_copies(cmd, volume_pl))) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.pipes[VolumePipeline::depth_copy]);
     vkCmdDraw(cmd, 3, 1, 0, 0);
-  } else {  // one draw per sample: each sample's depth is the full-res depth under it
-    for (uint32_t k = 0; k < m.copy_ms_pipes.size(); ++k) {
-      const glm::ivec4 push(int(k), 0, 0, 0);
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.copy_ms_pipes[k]);
-      vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push),
-                         &push);
-      vkCmdDraw(cmd, 3, 1, 0, 0);
-    }
   }
   vkCmdEndRendering(cmd);
 }
 
-Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const SceneDepth& depth, const Viewer& viewer,
+Result<void> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const SceneDepth& depth, const Viewer& viewer,
                                                    const std::shared_ptr<DeviceMedium>& medium,
                                                    const FrameOptions& options) {
   Impl& m = *impl_;
-  if (Result<bool> r = check_frame(m, cmd, depth, viewer, medium, options); !r) return r;
+  if (Result<void> r = check_frame(m, cmd, depth, viewer, medium, options); !r) return r;
   const glm::dmat4 vp(viewer.view_proj);
   const bool use_prev = m.settings.temporal && options.previous && !options.reset_history;
 
   m.slot = uint32_t(m.frame_counter % m.info.frames_in_flight);
   ++m.frame_counter;
   FrameSlot& slot = m.slots[m.slot];
-  POLYVOL_VK_CHECK(vkResetDescriptorPool(m.dev(), slot.pool, 0));
-  if (slot.adaptive_pool) POLYVOL_VK_CHECK(vkResetDescriptorPool(m.dev(), slot.adaptive_pool, 0));
+  POLYVOL_VK_CHECK(vkResetDescriptorPool(m.dev(), slot.pool.get(), 0));
+  if (m.adaptive) {
+    if (Result<void> r = m.adaptive->begin_frame(m.slot); !r) return r;
+  }
   slot.static_triangles = 0;
-  slot.adaptive_draws.clear();
   m.last_slot = m.slot;
   slot.medium = medium;
   slot.tables.clear();
@@ -228,9 +206,8 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
     // The sub-pixel cell this frame's low-res samples take: the jitter sequence (temporal) or the
     // cell at the block centre (s/2, rounded down-right).  Low-res sample P is then the ray of
     // full-res pixel centre sP + k + 0.5, i.e. the unjittered low-res position P + 0.5 + o.
-    m.cell = m.settings.temporal ? m.cells[m.jitter_index % m.cells.size()] : glm::ivec2(s / 2);
-    if (m.settings.temporal) ++m.jitter_index;
-    const glm::dvec2 o = (glm::dvec2(m.cell) + 0.5) / double(s) - 0.5;
+    const glm::ivec2 cell = m.post->next_cell(m.settings.temporal, s);
+    const glm::dvec2 o = (glm::dvec2(cell) + 0.5) / double(s) - 0.5;
     const double Wl = W / s, Hl = H / s;
     glm::dmat4 jit(1.0);  // NDC shift −2o/(W/s): jittered raster position = unjittered − o
     jit[3][0] = -2.0 * o.x / Wl;
@@ -239,16 +216,16 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
     m.raster_view_proj = jit * vp;
     m.raster_size = glm::dvec2(Wl, Hl);
     const int flags = (m.settings.temporal ? MEDIA_VOLUME_FLAG_TEMPORAL : 0);
-    m.history_valid = use_prev && m.have_history;
+    const bool history_valid = use_prev && m.post->have_history();
     for (gpu::VolumeFrameBlock* b : {&fb, &lb}) {
       b->internal = glm::vec4(float(s), m.settings.bilateral_sigma, float(o.x), float(o.y));
       b->knobs = glm::ivec4(m.settings.temporal ? MEDIA_VOLUME_DOWNSAMPLE_NEAREST : int(m.settings.depth_downsample),
-                            int(m.settings.upsample), int(m.samples), flags | (m.history_valid ? MEDIA_VOLUME_FLAG_HISTORY : 0));
-      b->cell = glm::ivec4(m.cell.x, m.cell.y, int(viewer.extent.width), int(viewer.extent.height));
+                            int(m.settings.upsample), int(m.samples), flags | (history_valid ? MEDIA_VOLUME_FLAG_HISTORY : 0));
+      b->cell = glm::ivec4(cell.x, cell.y, int(viewer.extent.width), int(viewer.extent.height));
       b->temporal = glm::vec4(m.settings.temporal_blend, m.settings.temporal_depth_tolerance, 0.0f, 0.0f);
       b->post.y = m.settings.temporal_clip_margin;
     }
-    if (m.history_valid) {
+    if (history_valid) {
       const Viewer& pv = *options.previous;
       glm::dmat4 vinv(1.0);
       vinv[0][0] = 2.0 / W;
@@ -272,24 +249,25 @@ Result<bool> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
   if (!fs) return fs.error();
   m.full_set = m.frame_set = fs.value();
   if (m.internal) {
-    Result<VkDescriptorSet> ls = write_frame_set(m, slot, *medium, depth, m.frame_stride, m.depth_lo.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    Result<VkDescriptorSet> ls = write_frame_set(m, slot, *medium, depth, m.frame_stride, m.post->depth_lo.view,
+                                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     if (!ls) return ls.error();
     m.frame_set = ls.value();
   }
   record_frame_start(m, cmd, depth);
   m.in_frame = true;
   m.ended = false;
-  return true;
+  return {};
 }
 
 namespace {
 
 // What the light's passes record from: its set, its vertices, its mesh (static or adaptive).
 struct LightDraw {
-  VkDescriptorSet ls = VK_NULL_HANDLE, as = VK_NULL_HANDLE;
+  VkDescriptorSet ls = VK_NULL_HANDLE;
   VkDescriptorBufferInfo verts{};
-  VkDeviceSize draw_off = 0;
-  uint32_t vertex_count = 0, tiles = 0, fixed_count = 0, cap = 0, mesh_count = 0;
+  uint32_t vertex_count = 0, mesh_count = 0;
+  AdaptiveMeshPass::Light adaptive;  // with the adaptive mesh
 };
 
 
@@ -297,7 +275,7 @@ struct LightDraw {
 
 // The light's uniforms, vertex arena region, set (its shadow map — pre-filtered when asked —, mesh
 // and attenuation table) and, with the adaptive mesh, the passes' set and draw region.
-static Result<bool> prepare_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const ShadowMap& shadow,
+static Result<void> prepare_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const ShadowMap& shadow,
                                   const Light& light, const VolumeDesc& volume, const LightPlan& p, LightDraw& d) {
   const gpu::VolumeLightBlock& lb = p.lb;
   const bool adaptive = p.adaptive;
@@ -310,13 +288,14 @@ static Result<bool> prepare_light(VolumetricContext::Impl& m, VkCommandBuffer cm
   d.vertex_count = vertex_count;
   Result<VkDescriptorBufferInfo> verts = m.alloc_vertices(VkDeviceSize(vertex_count) * 16u);
   if (!verts) return verts.error();
-  Result<VkDescriptorSet> set = m.alloc_set(m.light_layout);
+  Result<VkDescriptorSet> set = m.alloc_set(m.pipes.light_layout.get());
   if (!set) return set.error();
   VkDescriptorSet& ls = d.ls;
   ls = set.value();
   d.verts = verts.value();
   VkDescriptorBufferInfo bl{m.ubo.buffer, off, sizeof(gpu::VolumeLightBlock)};
-  VkDescriptorImageInfo ish{m.nearest, shadow.view, shadow.layout};
+  const VkSampler nearest = m.pipes.nearest.get();
+  VkDescriptorImageInfo ish{nearest, shadow.view, shadow.layout};
   // VolumeDesc::prefilter: the caller's map → the pass's filtered image (shadow_prefilter_pass.h),
   // which the vertices pass then samples at binding 1 instead (none: nothing recorded here).
   if (volume.prefilter.kind != ShadowPrefilterKind::none) {
@@ -330,11 +309,11 @@ static Result<bool> prepare_light(VolumetricContext::Impl& m, VkCommandBuffer cm
                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     const bool array = shadow.kind == ShadowMapKind::cube || shadow.kind == ShadowMapKind::cascaded;
-    Result<VkImageView> fv = m.prefilter->record(cmd, m.slot, m.frame_counter, m.nearest, shadow.view, shadow.layout,
+    Result<VkImageView> fv = m.prefilter->record(cmd, m.slot, m.frame_counter, nearest, shadow.view, shadow.layout,
                                                  array, shadow.extent, uint32_t(faces), volume.prefilter,
                                                  shadow.reversed_z);
     if (!fv) return fv.error();
-    ish = VkDescriptorImageInfo{m.nearest, fv.value(), VK_IMAGE_LAYOUT_GENERAL};
+    ish = VkDescriptorImageInfo{nearest, fv.value(), VK_IMAGE_LAYOUT_GENERAL};
   }
   Result<IndexMesh*> mesh = m.mesh(mesh_x, mesh_y);
   if (!mesh) return mesh.error();
@@ -342,57 +321,24 @@ static Result<bool> prepare_light(VolumetricContext::Impl& m, VkCommandBuffer cm
   // The adaptive mesh (RenderSettings::adaptive_mesh_pixels): per face a region of `cap` indices
   // (the full mesh's count bounds every level assignment) that the passes fill, and its draw
   // command; the mesh draw reads that region at binding 3 instead of the static mesh.
-  VkDescriptorSet& as = d.as;
-  VkDeviceSize& draw_off = d.draw_off;
-  uint32_t& tiles = d.tiles;
-  uint32_t& fixed_count = d.fixed_count;
   const uint32_t cap = mesh.value()->count;
-  d.cap = d.mesh_count = cap;
+  d.mesh_count = cap;
   if (adaptive) {
-    if (Result<bool> r = m.init_adaptive(); !r) return r;
-    auto key = std::make_pair(mesh_x, mesh_y);
-    auto it = m.border_meshes.find(key);
-    if (it == m.border_meshes.end()) {
-      std::vector<uint32_t> idx = volume_mesh_border_indices(mesh_x, mesh_y);
-      Result<OwnedBuffer> b = OwnedBuffer::host(m.info.physical_device, m.dev(), idx.size() * sizeof(uint32_t),
-                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-      if (!b) return b.error();
-      IndexMesh bm;
-      bm.buffer = std::move(b).value();
-      bm.count = uint32_t(idx.size());
-      std::memcpy(bm.buffer.mapped, idx.data(), idx.size() * sizeof(uint32_t));
-      it = m.border_meshes.emplace(key, std::move(bm)).first;
+    if (!m.adaptive) {
+      Result<std::unique_ptr<AdaptiveMeshPass>> pass =
+          AdaptiveMeshPass::create(m.info.physical_device, m.dev(), m.props.limits, m.pipes.frame_layout.get(),
+                                   m.pipes.light_layout.get(), uint32_t(m.slots.size()), m.info.max_lights_per_frame);
+      if (!pass) return pass.error();
+      m.adaptive = std::move(pass).value();
     }
-    fixed_count = it->second.count;
-    tiles = uint32_t(kernels::adaptive_tiles(int(mesh_x)) * kernels::adaptive_tiles(int(mesh_y)));
-    Result<VkDescriptorBufferInfo> lev = m.alloc_vertices(VkDeviceSize(faces) * tiles * 4u);
-    if (!lev) return lev.error();
-    Result<VkDescriptorBufferInfo> gen = m.alloc_vertices(VkDeviceSize(faces) * cap * 4u);
-    if (!gen) return gen.error();
-    bidx = gen.value();
-    draw_off = m.draws_stride * m.lights_this_frame;
-    auto ai = vk_struct<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
-    ai.descriptorPool = slot.adaptive_pool;
-    ai.descriptorSetCount = 1;
-    ai.pSetLayouts = &m.adaptive_layout;
-    POLYVOL_VK_CHECK(vkAllocateDescriptorSets(m.dev(), &ai, &as));
-    const VkDescriptorBufferInfo ab[5] = {
-        lev.value(),
-        {slot.draws.buffer, draw_off, sizeof(VkDrawIndirectCommand) * uint32_t(faces)},
-        {it->second.buffer.buffer, 0, VkDeviceSize(fixed_count) * sizeof(uint32_t)},
-        gen.value(),
-        {m.ubo.buffer, slot.ubo_offset + (m.internal ? m.frame_stride : 0), sizeof(gpu::VolumeFrameBlock)}};
-    VkWriteDescriptorSet aw[5]{};
-    for (uint32_t i = 0; i < 5; ++i) {
-      aw[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      aw[i].dstSet = as;
-      aw[i].dstBinding = i;
-      aw[i].descriptorCount = 1;
-      aw[i].descriptorType = i == 4 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      aw[i].pBufferInfo = &ab[i];
-    }
-    vkUpdateDescriptorSets(m.dev(), 5, aw, 0, nullptr);
-    slot.adaptive_draws.emplace_back(draw_off, faces);
+    const VkDescriptorBufferInfo frame_block{m.ubo.buffer, slot.ubo_offset + (m.internal ? m.frame_stride : 0),
+                                             sizeof(gpu::VolumeFrameBlock)};
+    Result<AdaptiveMeshPass::Light> al =
+        m.adaptive->prepare(m.slot, m.lights_this_frame, mesh_x, mesh_y, faces, cap, frame_block,
+                            [&m](VkDeviceSize size) { return m.alloc_vertices(size); });
+    if (!al) return al.error();
+    d.adaptive = *al;
+    bidx = d.adaptive.indices;
   } else {
     slot.static_triangles += uint64_t(faces) * (cap / 3u);
   }
@@ -419,7 +365,7 @@ static Result<bool> prepare_light(VolumetricContext::Impl& m, VkCommandBuffer cm
   vkUpdateDescriptorSets(m.dev(), 5, w, 0, nullptr);
   if (table) slot.tables.push_back(light.attenuation_table);  // alive while the frame may be in flight
   ++m.lights_this_frame;
-  return true;
+  return {};
 }
 
 // The light's passes: vertices (and the adaptive mesh's levels, refinement and indices), then per
@@ -427,57 +373,25 @@ static Result<bool> prepare_light(VolumetricContext::Impl& m, VkCommandBuffer cm
 static void record_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const ShadowMap& shadow, const LightPlan& p,
                          const LightDraw& d) {
   const bool adaptive = p.adaptive;
-  const uint32_t mesh_x = p.mesh_x, mesh_y = p.mesh_y;
   const int faces = p.faces;
   const glm::dmat4* face_proj = p.face_proj;
   const VkFrontFace* front = p.front;
   const VkDescriptorBufferInfo& verts = d.verts;
-  const VkDescriptorSet ls = d.ls, as = d.as;
-  const VkDeviceSize draw_off = d.draw_off;
-  const uint32_t vertex_count = d.vertex_count, tiles = d.tiles, fixed_count = d.fixed_count, cap = d.cap;
-  FrameSlot& slot = m.slots[m.slot];
+  const VkDescriptorSet ls = d.ls;
+  const uint32_t vertex_count = d.vertex_count;
+  const VkPipelineLayout volume_pl = m.pipes.volume_pl.get();
+  const bool layered = shadow.kind == ShadowMapKind::cube || shadow.kind == ShadowMapKind::cascaded;
   // The mesh's vertices: the shadow map (caller's writes → our compute reads) → the arena.
   image_barrier(cmd, shadow.image, VK_IMAGE_ASPECT_DEPTH_BIT, shadow.layout, shadow.layout,
                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   VkDescriptorSet sets[2] = {m.frame_set, ls};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
-                    shadow.kind == ShadowMapKind::cube || shadow.kind == ShadowMapKind::cascaded ? m.vertices_cube_pipe
-                                                                                                : m.vertices_pipe);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.volume_pl, 0, 2, sets, 0, nullptr);
+                    m.pipes[layered ? VolumePipeline::vertices_cube : VolumePipeline::vertices]);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, volume_pl, 0, 2, sets, 0, nullptr);
   vkCmdDispatch(cmd, (vertex_count + 63u) / 64u, 1, 1);
-  if (adaptive) {  // levels → (refined vertices, indices): shaders/volume_adaptive_body.glsl
-    auto cb = vk_struct<VkMemoryBarrier2>(VK_STRUCTURE_TYPE_MEMORY_BARRIER_2);
-    cb.srcStageMask = cb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    cb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-    cb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-    auto cd = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
-    cd.memoryBarrierCount = 1;
-    cd.pMemoryBarriers = &cb;
-    struct {
-      glm::ivec4 n;
-      glm::vec4 f;
-    } push{glm::ivec4(int(fixed_count), int(cap), 0, 0), glm::vec4(m.settings.adaptive_mesh_pixels, 0.0f, 0.0f, 0.0f)};
-    VkDescriptorSet asets[3] = {m.frame_set, ls, as};
-    vkCmdPipelineBarrier2(cmd, &cd);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.levels_pipe);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.adaptive_pl, 0, 3, asets, 0, nullptr);
-    vkCmdPushConstants(cmd, m.adaptive_pl, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
-    vkCmdDispatch(cmd, (uint32_t(faces) * tiles + 63u) / 64u, 1, 1);
-    vkCmdPipelineBarrier2(cmd, &cd);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
-                      shadow.kind == ShadowMapKind::cube || shadow.kind == ShadowMapKind::cascaded ? m.refine_cube_pipe
-                                                                                                  : m.refine_pipe);
-    vkCmdDispatch(cmd, (uint32_t(faces) * mesh_x * mesh_y + 63u) / 64u, 1, 1);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.indices_pipe);
-    vkCmdDispatch(cmd, (uint32_t(faces) * (tiles + fixed_count / 3u) + 63u) / 64u, 1, 1);
-    // (and the host: mesh_triangles reads the draw commands once the frame has completed)
-    cb.dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT |
-                      VK_PIPELINE_STAGE_2_HOST_BIT;
-    cb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT |
-                       VK_ACCESS_2_HOST_READ_BIT;
-    vkCmdPipelineBarrier2(cmd, &cd);
-  }
+  // levels → (refined vertices, indices): shaders/volume_adaptive_body.glsl
+  if (adaptive) m.adaptive->record(cmd, m.frame_set, ls, d.adaptive, layered, m.settings.adaptive_mesh_pixels);
   auto vb = vk_struct<VkBufferMemoryBarrier2>(VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2);
   vb.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
   vb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
@@ -503,8 +417,8 @@ static void record_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const 
   vkCmdPipelineBarrier2(cmd, &di);
 
   m.begin_rendering(cmd, false);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.volume_pl, 0, 2, sets, 0, nullptr);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.mesh_pipe);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, volume_pl, 0, 2, sets, 0, nullptr);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.pipes[VolumePipeline::volume_mesh]);
   vkCmdSetDepthCompareOp(cmd, m.viewer.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS);
   // Non-indexed: vertex k of the draw is corner k % 3 of triangle k / 3 (volume_mesh.vert reads
   // the index buffer itself, so each triangle's provoking vertex can carry its exact plane).
@@ -534,16 +448,15 @@ static void record_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const 
     if (rects[f].empty()) continue;
     if (per_face_resolve) scissor(rects[f]);
     if (!mesh_bound) {  // back from the resolve pipeline (static depth state): re-set
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.mesh_pipe);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.pipes[VolumePipeline::volume_mesh]);
       vkCmdSetDepthCompareOp(cmd, m.viewer.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS);
       mesh_bound = true;
     }
     glm::ivec4 push(f, 0, 0, 0);
-    vkCmdPushConstants(cmd, m.volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+    vkCmdPushConstants(cmd, volume_pl, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
     vkCmdSetFrontFace(cmd, front[f]);
     if (adaptive) {
-      vkCmdDrawIndirect(cmd, slot.draws.buffer, draw_off + sizeof(VkDrawIndirectCommand) * uint32_t(f), 1,
-                        sizeof(VkDrawIndirectCommand));
+      AdaptiveMeshPass::draw(cmd, d.adaptive, f);
     } else {
       vkCmdDraw(cmd, d.mesh_count, 1, 0, 0);
     }
@@ -556,23 +469,23 @@ static void record_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const 
   vkCmdEndRendering(cmd);
 }
 
-Result<bool> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowMap& shadow, const Light& light,
+Result<void> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowMap& shadow, const Light& light,
                                               const VolumeDesc& volume) {
   Impl& m = *impl_;
   LightPlan plan;
-  if (Result<bool> r = check_light(m, cmd, shadow, light, volume, plan); !r) return r;
-  if (Result<bool> r = pack_light(m, shadow, light, volume, plan); !r) return r;
+  if (Result<bool> r = check_light(m, cmd, shadow, light, volume, plan); !r) return r.error();
+  if (Result<bool> r = pack_light(m, shadow, light, volume, plan); !r) return r.error();
   const Medium& med = m.medium->medium;
   // A medium without phase terms (a vacuum, a pure absorber) scatters nothing: L_s = 0 for every
   // light, so the validated light's volume is skipped (apply_lighting still applies T).
   if (med.terms().empty()) {
     ++m.lights_this_frame;
-    return true;
+    return {};
   }
   LightDraw draw;
-  if (Result<bool> r = prepare_light(m, cmd, shadow, light, volume, plan, draw); !r) return r;
+  if (Result<void> r = prepare_light(m, cmd, shadow, light, volume, plan, draw); !r) return r;
   record_light(m, cmd, shadow, plan, draw);
-  return true;
+  return {};
 }
 
 }  // namespace media::vk

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // VolumetricContext's private state (media/vulkan/volumetric.h), shared by the files that
 // implement it: volumetric.cpp (the frame: begin_accumulation, render_volume),
-// volumetric_setup.cpp (creation: the pipelines by kind, the targets, the adaptive mesh's passes),
-// volumetric_resources.cpp (uploads: media, light tables, index meshes, per-frame allocation) and
-// volumetric_post.cpp (the attachments and the post pass: resolve, upsample, temporal, apply) and
-// volumetric_light.cpp (the light checks and the light block).
+// volumetric_setup.cpp (creation and settings), volumetric_resources.cpp (the handles: media,
+// light tables; index meshes, per-frame allocation), volumetric_post.cpp (the attachments,
+// end_accumulation, apply_lighting) and volumetric_light.cpp (the light checks and the light
+// block).  The passes that own their resources live in their own files (see Impl below).
 #ifndef POLYVOL_VULKAN_VOLUMETRIC_IMPL_H
 #define POLYVOL_VULKAN_VOLUMETRIC_IMPL_H
 
@@ -19,8 +19,12 @@
 #include "media/gpu_structs.h"
 #include "media/vulkan/volume_structs.h"
 #include "media/vulkan/volumetric.h"
+#include "adaptive_mesh_pass.h"
+#include "post_pass.h"
 #include "shadow_prefilter_pass.h"
+#include "uploads.h"
 #include "vk_util.h"
+#include "volume_pipelines.h"
 
 namespace media::vk {
 
@@ -77,30 +81,60 @@ inline bool sampleable_layout(VkImageLayout l) {
 
 inline glm::mat4 to_float(const glm::dmat4& m) { return glm::mat4(m); }
 
-constexpr VkFormat accum_format = VK_FORMAT_R32G32B32A32_SFLOAT;
-constexpr VkFormat depth_lo_format = VK_FORMAT_R32_SFLOAT;
 
-// ---- DeviceMedium -------------------------------------------------------------------------------
+// ---- Handles ------------------------------------------------------------------------------------
 
+// The device resources of a handle belong to the context that created it: ~Impl releases those
+// of every handle still alive (release()), so a handle may be dropped after its context — and
+// after the device, once the context is gone — without touching either.  A released handle holds
+// nothing (context = null); a frame refuses it with an error naming it.
 class DeviceMedium {
  public:
+  const void* context = nullptr;  // the Impl that created it; null once released
   Medium medium;
   int table_layers = 1;
   OwnedImage lut;
   OwnedBuffer ubo;
+  void release() {
+    lut.reset();
+    ubo.reset();
+    context = nullptr;
+  }
 };
-
-// ---- DeviceLightTable ---------------------------------------------------------------------------
 
 // A PointLightTable in a device-local storage buffer { GpuLightTable header; float data[]; },
 // with what render_volume checks a light against.
 class DeviceLightTable {
  public:
-  const void* context = nullptr;  // the Impl that created it
+  const void* context = nullptr;  // the Impl that created it; null once released
   Attenuation attenuation;
   double range = 0.0;
   Medium medium;
   OwnedBuffer buffer;
+  void release() {
+    buffer.reset();
+    context = nullptr;
+  }
+};
+
+// The handles a context has handed out and not yet seen dropped (weak: the caller owns them).
+template <class H>
+class HandleRegistry {
+ public:
+  void add(const std::shared_ptr<H>& h) {
+    std::erase_if(live_, [](const std::weak_ptr<H>& w) { return w.expired(); });
+    live_.push_back(h);
+  }
+  // Frees the device resources of every handle still alive (the context is going away).
+  void release_all() {
+    for (const std::weak_ptr<H>& w : live_) {
+      if (std::shared_ptr<H> h = w.lock()) h->release();
+    }
+    live_.clear();
+  }
+
+ private:
+  std::vector<std::weak_ptr<H>> live_;
 };
 
 // ---- Impl ---------------------------------------------------------------------------------------
@@ -113,20 +147,14 @@ struct VertexArena {
   VkDeviceSize used = 0;
 };
 
+// The per-frame resources of one frame in flight.
 struct FrameSlot {
-  VkDescriptorPool pool = VK_NULL_HANDLE;
+  OwnedDescriptorPool pool;  // the frame's sets (frame, light, post, apply)
   VkDeviceSize ubo_offset = 0;
   std::shared_ptr<DeviceMedium> medium;  // kept alive while the slot may be in flight
   std::vector<std::shared_ptr<DeviceLightTable>> tables;  // the lights' tables, likewise
   VertexArena vertices;
-  // The adaptive mesh (RenderSettings::adaptive_mesh_pixels; created on first use): the draw
-  // commands the GPU writes (host-visible: mesh_triangles reads them back), one
-  // MEDIA_VOLUME_MAX_FACES block per light, the pool of the passes' sets, and this frame's
-  // statistics (triangles of static meshes; offsets and face counts of the adaptive draws).
-  OwnedBuffer draws;
-  VkDescriptorPool adaptive_pool = VK_NULL_HANDLE;
-  uint64_t static_triangles = 0;
-  std::vector<std::pair<VkDeviceSize, int>> adaptive_draws;
+  uint64_t static_triangles = 0;  // of this frame's static meshes (mesh_triangles)
 };
 
 struct IndexMesh {
@@ -134,99 +162,63 @@ struct IndexMesh {
   uint32_t count = 0;
 };
 
-// The graphics pipelines' fixed-function state (Impl::make_pipeline).
-enum class PipelineKind {
-  depth_copy,          // writes depth (compare ALWAYS), no colour
-  volume_mesh,         // light-volume faces: depth clamp, depth test, signed stencil count, additive
-  stencil_resolve,     // stencil EQUAL the dynamic reference, zeroed where it passes; additive
-  apply,               // dual-source blend onto the caller's target
-  depth_downsample,    // colour-only full-screen passes without blending
-  msaa_resolve,
-  upsample,            // upsample / temporal filter
-  accumulation_clamp,  // blend MAX with zero
-};
-
+// The context's state by owner: the pipelines (volume_pipelines.h), the full-resolution targets
+// and the per-frame resources here, the passes that own theirs (post_pass.h for the quality knobs,
+// adaptive_mesh_pass.h, shadow_prefilter_pass.h), the upload path (uploads.h) and the handles it
+// has handed out; then the state of the frame being recorded.  Members are destroyed in reverse
+// order: the passes before the pipelines and layouts they were created with.
 class VolumetricContext::Impl {
  public:
   ContextCreateInfo info;
   VkPhysicalDeviceProperties props{};
   VkFormat ds_format = VK_FORMAT_UNDEFINED;
-  VkSampler nearest = VK_NULL_HANDLE;
-  VkDescriptorSetLayout frame_layout = VK_NULL_HANDLE, light_layout = VK_NULL_HANDLE, apply_layout = VK_NULL_HANDLE;
-  VkPipelineLayout volume_pl = VK_NULL_HANDLE, apply_pl = VK_NULL_HANDLE;
-  VkPipeline copy_pipe = VK_NULL_HANDLE, mesh_pipe = VK_NULL_HANDLE, resolve_pipe = VK_NULL_HANDLE,
-             clamp_pipe = VK_NULL_HANDLE,
-             vertices_pipe = VK_NULL_HANDLE, vertices_cube_pipe = VK_NULL_HANDLE;
-  std::map<VkFormat, VkPipeline> apply_pipes;
-  OwnedImage accum, ds;
-  OwnedBuffer ubo;
-  OwnedBuffer dummy_table;  // binding 4 of a light without an attenuation table (a zero header)
-  VkDeviceSize frame_stride = 0, light_stride = 0, slot_stride = 0;
-  std::vector<FrameSlot> slots;
-  std::map<std::pair<uint32_t, uint32_t>, IndexMesh> meshes;
-  // The adaptive mesh's passes (shaders/volume_adaptive_body.glsl), created on first use.
-  std::map<std::pair<uint32_t, uint32_t>, IndexMesh> border_meshes;  // volume_mesh_border_indices
-  VkDescriptorSetLayout adaptive_layout = VK_NULL_HANDLE;
-  VkPipelineLayout adaptive_pl = VK_NULL_HANDLE;
-  VkPipeline levels_pipe = VK_NULL_HANDLE, refine_pipe = VK_NULL_HANDLE, refine_cube_pipe = VK_NULL_HANDLE,
-             indices_pipe = VK_NULL_HANDLE;
-  VkDeviceSize draws_stride = 0;
-  uint32_t last_slot = 0;
-  std::unique_ptr<ShadowPrefilterPass> prefilter;  // VolumeDesc::prefilter, created on first use
-  VkCommandPool upload_pool = VK_NULL_HANDLE;
-
-  // Quality knobs (RenderSettings).  `internal`: the volume passes render into the internal
-  // targets (accum_ms / ds_ms at ceil(W/s) × ceil(H/s), `samples` each) and end_accumulation
-  // resolves / upsamples / filters into `accum`; otherwise they render into accum / ds directly.
+  // Quality knobs (RenderSettings).  `internal`: the volume passes render into the post pass's
+  // internal targets and end_accumulation resolves / upsamples / filters into `accum`; otherwise
+  // they render into accum / ds directly.
   RenderSettings settings;
   bool internal = false;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
-  OwnedImage depth_lo, accum_ms, ds_ms, lo_res, history[2];
-  VkDescriptorSetLayout post_layout = VK_NULL_HANDLE;
-  VkPipelineLayout post_pl = VK_NULL_HANDLE;
-  VkPipeline down_pipe = VK_NULL_HANDLE, resolve_ms_pipe = VK_NULL_HANDLE, upsample_pipe = VK_NULL_HANDLE;
-  std::vector<VkPipeline> copy_ms_pipes;  // one per sample (static sample masks)
-  std::vector<glm::ivec2> cells;          // jitter sequence (temporal)
-  uint32_t jitter_index = 0, history_cur = 0;
-  bool have_history = false, history_ready[2] = {false, false}, history_valid = false;
-  glm::ivec2 cell{0};
-  Viewer previous;
+
+  VolumePipelines pipes;
+  OwnedImage accum, ds;  // at max_extent
+  // Per-frame uniforms: per slot the full-res frame block, the internal one, then one light block
+  // per light (strides aligned for uniform-buffer offsets).
+  OwnedBuffer ubo;
+  VkDeviceSize frame_stride = 0, light_stride = 0, slot_stride = 0;
+  std::vector<FrameSlot> slots;
+  OwnedBuffer dummy_table;  // binding 4 of a light without an attenuation table (a zero header)
+  std::map<std::pair<uint32_t, uint32_t>, IndexMesh> meshes;  // static index meshes by grid
+  std::unique_ptr<PostPass> post;                  // `internal` only
+  std::unique_ptr<AdaptiveMeshPass> adaptive;      // RenderSettings::adaptive_mesh_pixels, on first use
+  std::unique_ptr<ShadowPrefilterPass> prefilter;  // VolumeDesc::prefilter, on first use
+  Uploads uploads;
+  HandleRegistry<DeviceMedium> media;             // create_medium's handles, released by ~Impl
+  HandleRegistry<DeviceLightTable> light_tables;  // create_light_table's, likewise
+
+  // Frame state.
+  uint64_t frame_counter = 0;
+  bool in_frame = false, ended = false;
+  uint32_t slot = 0, last_slot = 0, lights_this_frame = 0;
+  VkDescriptorSet frame_set = VK_NULL_HANDLE;  // of the volume passes (internal block with the knobs)
+  VkDescriptorSet full_set = VK_NULL_HANDLE;   // of the full-res block (end / apply)
+  Viewer viewer;
+  std::shared_ptr<DeviceMedium> medium;
   VkExtent2D lo_extent{0, 0};  // this frame's internal extent
   // The volume passes' raster transform of this frame: world → clip (jittered with the knobs) and
   // the viewport size it maps NDC onto (W/s × H/s with the knobs); render_volume's scissor.
   glm::dmat4 raster_view_proj{1.0};
   glm::dvec2 raster_size{0.0};
-  VkDescriptorSet full_set = VK_NULL_HANDLE;  // frame set of the full-res block (end / apply)
-
-  // Frame state.
-  uint64_t frame_counter = 0;
-  bool in_frame = false, ended = false;
-  uint32_t slot = 0, lights_this_frame = 0;
-  VkDescriptorSet frame_set = VK_NULL_HANDLE;
-  Viewer viewer;
-  std::shared_ptr<DeviceMedium> medium;
 
   VkDevice dev() const { return info.device; }
   ~Impl();
-  Result<bool> init();
-  Result<VkPipeline> make_pipeline(std::span<const uint32_t> vs, std::span<const uint32_t> fs, VkPipelineLayout layout,
-                                   PipelineKind kind, VkFormat color_format,
-                                   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT,
-                                   uint32_t sample_mask = ~0u, uint32_t color_count = 1);
-  Result<VkPipeline> make_compute_pipeline(std::span<const uint32_t> cs, VkPipelineLayout layout = VK_NULL_HANDLE);
-  Result<bool> init_adaptive();
+  Result<void> init();
   Result<VkDescriptorSet> alloc_set(VkDescriptorSetLayout layout);
   Result<VkDescriptorBufferInfo> alloc_vertices(VkDeviceSize size);
   Result<IndexMesh*> mesh(uint32_t nx, uint32_t ny);
   void begin_rendering(VkCommandBuffer cmd, bool clear);
   void set_viewport(VkCommandBuffer cmd);
-  void set_viewport(VkCommandBuffer cmd, float w, float h, VkExtent2D scissor);
-  void begin_color(VkCommandBuffer cmd, std::initializer_list<VkImageView> views, VkExtent2D extent,
-                   bool load = false);
   void resolve_stencil_count(VkCommandBuffer cmd, int face);
   void clamp_accumulation(VkCommandBuffer cmd);
-  Result<bool> init_knobs();
-  Result<VkDescriptorSet> post_set(VkImageView b0, VkImageView b1, VkImageView b2, VkImageView b3);
 };
 
 // What render_volume derives from a light and its shadow map before recording anything: the mesh

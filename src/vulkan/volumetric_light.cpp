@@ -115,9 +115,6 @@ Result<bool> check_light(const VolumetricContext::Impl& m, VkCommandBuffer cmd, 
     return invalid("shadow_map.extent", std::to_string(shadow.extent.width) + "x" +
                                             std::to_string(shadow.extent.height) + ": at least 2x2 texels");
   }
-  if (shadow.kind == ShadowMapKind::dual_paraboloid) {
-    return unsupported("shadow_map.kind", "dual_paraboloid (not polygonal; use a cube map for omni lights)");
-  }
   if ((light.type == LightType::omni) != (shadow.kind == ShadowMapKind::cube)) {
     return invalid("shadow_map.kind", "omni lights take a cube map, directional and spot lights a simple one");
   }

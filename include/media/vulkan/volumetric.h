@@ -58,8 +58,22 @@
 // descriptor sets; begin_accumulation reuses those of the frame frames_in_flight calls earlier,
 // so the caller must have waited for that frame's work (the usual per-frame fence).
 //
-// Errors: creation and the per-frame calls return Result (ErrorCode::vulkan / invalid_data /
-// unsupported) naming the failing call or field; nothing is thrown across this boundary.
+// Lifetimes and release order.  The caller owns the VkDevice and outlives everything here:
+//   1. wait for the GPU work that uses the context (vkDeviceWaitIdle or the frames' fences);
+//   2. destroy the VolumetricContext — it frees its own resources AND those of every handle it
+//      returned that is still held (DeviceMedium, DeviceLightTable);
+//   3. destroy the device.
+// Handles may be dropped in any order relative to the context and the device: one dropped
+// before the context frees its resources then (a frame in flight keeps it alive until its slot
+// comes round again), one dropped after the context frees nothing.  A handle whose context is
+// gone is empty: begin_accumulation refuses such a medium (invalid_data "medium: was released
+// …") and render_volume such a table ("light.attenuation_table").  Destroying the device before
+// the context is the one order that cannot be checked (the context's destructor needs the
+// device).
+//
+// Errors: creation and the per-frame calls return Result (Result<void> where there is no value;
+// ErrorCode::vulkan / invalid_data / unsupported) naming the failing call or field — a failed
+// Vulkan call's VkResult is in Error::vk_result; nothing is thrown across this boundary.
 #ifndef MEDIA_VULKAN_VOLUMETRIC_H
 #define MEDIA_VULKAN_VOLUMETRIC_H
 
@@ -211,7 +225,7 @@ struct SceneDepth {
 };
 
 // A light's shadow map (depth, sampled).
-enum class ShadowMapKind { simple, dual_paraboloid, cube, cascaded };
+enum class ShadowMapKind { simple, cube, cascaded };
 
 // Cascaded shadow maps of a DIRECTIONAL light (ShadowMapKind::cascaded; docs/renderer.md
 // "Cascaded shadow maps").  Cascade i covers the view-depth slice [splits[i], splits[i+1]) of
@@ -248,7 +262,6 @@ struct ShadowMap {
   // shadow_faces.h; not a CUBE view: the mesh fetches texels by index); cascaded: a 2D-ARRAY
   // view, layer k = cascade k.  Depth aspect only.
   // render_volume records a compute dispatch (outside any render pass) before its draws.
-  // dual_paraboloid: not supported (its volume is not polygonal; kernels/shadow_volume.h).
   VkImageView view = VK_NULL_HANDLE;
   // A layout a compute shader may sample in (the mesh vertices are built by a compute pass):
   // SHADER_READ_ONLY_OPTIMAL,
@@ -349,8 +362,8 @@ class VolumetricContext {
   static Result<std::unique_ptr<VolumetricContext>> create(const ContextCreateInfo& info);
   ~VolumetricContext();
 
-  // Uploads `lut` (and its medium's constants) once; the handle stays valid until destroyed
-  // with the context or by destroy_medium.
+  // Uploads `lut` (and its medium's constants) once; the handle holds its device resources until
+  // it is dropped or this context is destroyed, whichever comes first ("Lifetimes" above).
   Result<std::shared_ptr<DeviceMedium>> create_medium(const MediumLut& lut);
   // A medium WITHOUT phase terms (a vacuum, a pure absorber: σ_s = 0) needs no table: its
   // constants only.  render_volume validates each light and draws nothing for it (L_in = 0
@@ -368,12 +381,12 @@ class VolumetricContext {
   // Copies the scene depth into the context's depth attachment, clears the accumulation target
   // and the stencil, writes the frame's constants.  The scene depth must stay valid (and in its
   // layout) until apply_lighting has been recorded and executed.
-  Result<bool> begin_accumulation(VkCommandBuffer cmd, const SceneDepth& depth, const Viewer& viewer,
+  Result<void> begin_accumulation(VkCommandBuffer cmd, const SceneDepth& depth, const Viewer& viewer,
                                   const std::shared_ptr<DeviceMedium>& medium, const FrameOptions& options = {});
-  Result<bool> render_volume(VkCommandBuffer cmd, const ShadowMap& shadow, const Light& light,
+  Result<void> render_volume(VkCommandBuffer cmd, const ShadowMap& shadow, const Light& light,
                              const VolumeDesc& volume = {});
-  Result<bool> end_accumulation(VkCommandBuffer cmd);
-  Result<bool> apply_lighting(VkCommandBuffer cmd, const ColorTarget& target, const PostDesc& post = {});
+  Result<void> end_accumulation(VkCommandBuffer cmd);
+  Result<void> apply_lighting(VkCommandBuffer cmd, const ColorTarget& target, const PostDesc& post = {});
 
   // The accumulated in-scatter (RGBA32F, linear, every value ≥ 0: clamped by end_accumulation;
   // alpha unused) after end_accumulation, in SHADER_READ_ONLY_OPTIMAL: for read-back in tests
@@ -393,7 +406,7 @@ class VolumetricContext {
   // msaa_samples and temporal size the context's targets and pipelines: a different value returns
   // invalid_data naming the field ("settings.internal_scale: 4 differs from the context's 2 …");
   // so does any value create() would refuse.  On error the settings are unchanged.
-  Result<bool> update_settings(const RenderSettings& settings);
+  Result<void> update_settings(const RenderSettings& settings);
   // Triangles of the light-volume meshes drawn by the most recent begin/end_accumulation frame,
   // summed over its lights and faces (statistics).  With the adaptive mesh the counts are the
   // GPU's own draw commands, read from host-visible memory: call once that frame's command
