@@ -51,13 +51,7 @@ Result<std::unique_ptr<PostPass>> PostPass::create(VkPhysicalDevice pd, const Vo
   const VkImageUsageFlags ca = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
   auto img = [&](OwnedImage& out, VkFormat f, VkExtent2D e, VkImageUsageFlags u, VkImageAspectFlags a,
                  VkSampleCountFlagBits n) -> Result<void> {
-    ImageSpec spec;
-    spec.format = f;
-    spec.extent = e;
-    spec.usage = u;
-    spec.aspect = a;
-    spec.samples = n;
-    Result<OwnedImage> r = OwnedImage::create(pd, d, spec);
+    Result<OwnedImage> r = make_image(pd, d, f, e, 1, u, a, n);
     if (!r) return r.error();
     out = std::move(r).value();
     return {};

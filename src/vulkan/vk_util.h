@@ -125,6 +125,20 @@ class OwnedImage {
   VkImageView view = VK_NULL_HANDLE;
 };
 
+// OwnedImage::create of a `layers`-layer image with its default view.
+inline Result<OwnedImage> make_image(VkPhysicalDevice pd, VkDevice dev, VkFormat format, VkExtent2D extent,
+                                     uint32_t layers, VkImageUsageFlags usage, VkImageAspectFlags aspect,
+                                     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT) {
+  ImageSpec spec;
+  spec.format = format;
+  spec.extent = extent;
+  spec.layers = layers;
+  spec.usage = usage;
+  spec.aspect = aspect;
+  spec.samples = samples;
+  return OwnedImage::create(pd, dev, spec);
+}
+
 // An image view of an image someone else owns.
 class OwnedView {
  public:

@@ -60,19 +60,6 @@ inline Error unsupported(const std::string& field, const std::string& why) {
 
 inline VkDeviceSize align_up(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
 
-inline Result<OwnedImage> make_image(VkPhysicalDevice pd, VkDevice dev, VkFormat format, VkExtent2D extent, uint32_t layers,
-                              VkImageUsageFlags usage, VkImageAspectFlags aspect,
-                              VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT) {
-  ImageSpec spec;
-  spec.format = format;
-  spec.extent = extent;
-  spec.layers = layers;
-  spec.usage = usage;
-  spec.aspect = aspect;
-  spec.samples = samples;
-  return OwnedImage::create(pd, dev, spec);
-}
-
 inline bool sampleable_layout(VkImageLayout l) {
   return l == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL || l == VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL ||
          l == VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL || l == VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL ||
