@@ -53,9 +53,9 @@ double auto_exposure(const ImageRgb& img, double key = 0.0);
 double auto_exposure_key(const ImageRgb& img);
 
 // Atomic writes (temporary + rename; nothing partial on failure).
-Result<bool> write_png(const std::string& path, const ImageRgb& img, double exposure);
+Result<void> write_png(const std::string& path, const ImageRgb& img, double exposure);
 // OpenEXR, 32-bit float R, G, B channels, ZIP compression, scanline.
-Result<bool> write_exr(const std::string& path, const ImageRgb& img);
+Result<void> write_exr(const std::string& path, const ImageRgb& img);
 // Reads an EXR written by write_exr (for tests).
 Result<ImageRgb> read_exr(const std::string& path);
 

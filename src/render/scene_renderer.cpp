@@ -192,7 +192,7 @@ gpu::RenderLight render_light_block(const Scene& scene, const Medium& medium, co
 }
 
 // The shadow faces as read back, per light (FrameResult::light_shadows; shadows = the first).
-Result<bool> read_shadows(const std::vector<LightShadow>& ls, const std::vector<ShadowProjection>& projs,
+Result<void> read_shadows(const std::vector<LightShadow>& ls, const std::vector<ShadowProjection>& projs,
                           const RenderSettings& s, FrameResult& out) {
   for (std::size_t li = 0; li < ls.size(); ++li) {
     const uint32_t n = ls[li].n, nf = ls[li].faces;
@@ -214,7 +214,7 @@ Result<bool> read_shadows(const std::vector<LightShadow>& ls, const std::vector<
     out.light_shadows.push_back(std::move(set));
   }
   out.shadows = out.light_shadows[0];
-  return true;
+  return {};
 }
 
 // The GPU times of the frame's passes (FrameResult::gpu_ms) from its timestamps, when it has them.
@@ -363,7 +363,7 @@ static Result<std::unique_ptr<SceneRenderer::Impl>> create_impl(
 // render's checks of the settings and the lights; the lights as rendered (the settings' shadow
 // size; for a spot/omni light with another attenuation or a finite range, the range its table
 // realises) and their attenuation tables (null: inverse-square through the medium's table).
-static Result<bool> prepare_lights(SceneRenderer::Impl& im, const Scene& scene, const std::vector<LightSetup>& lights_in,
+static Result<void> prepare_lights(SceneRenderer::Impl& im, const Scene& scene, const std::vector<LightSetup>& lights_in,
                                    const RenderSettings& s, std::vector<LightSetup>& lights,
                                    std::vector<std::shared_ptr<vk::DeviceLightTable>>& light_tables) {
   if (s.width < 1 || s.height < 1 || uint32_t(s.width) > im.max_extent.width ||
@@ -407,7 +407,7 @@ static Result<bool> prepare_lights(SceneRenderer::Impl& im, const Scene& scene, 
     return Error{ErrorCode::invalid_data, "render: cascade_lambda " + std::to_string(s.cascade_lambda) +
                                               " must lie in [0, 1]"};
   }
-  return true;
+  return {};
 }
 
 Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice& device, const MediumLut& lut,
@@ -458,9 +458,9 @@ struct Frame {
 };
 
 // Stage "plan": the lights as rendered (prepare_lights), their shadow projections, the camera.
-Result<bool> plan_frame(SceneRenderer::Impl& im, const Scene& scene, const std::vector<LightSetup>& lights_in,
+Result<void> plan_frame(SceneRenderer::Impl& im, const Scene& scene, const std::vector<LightSetup>& lights_in,
                         const RenderSettings& s, Frame& f) {
-  if (Result<bool> r = prepare_lights(im, scene, lights_in, s, f.lights, f.light_tables); !r) return r.error();
+  if (Result<void> r = prepare_lights(im, scene, lights_in, s, f.lights, f.light_tables); !r) return r.error();
   f.W = uint32_t(s.width);
   f.H = uint32_t(s.height);
   const double aspect = double(f.W) / double(f.H);
@@ -479,30 +479,30 @@ Result<bool> plan_frame(SceneRenderer::Impl& im, const Scene& scene, const std::
   f.viewer.eye = glm::vec3(scene.camera.eye);
   f.viewer.extent = {f.W, f.H};
   f.viewer.reversed_z = s.reversed_z;
-  return true;
+  return {};
 }
 
 template <class T>
-Result<bool> take(Result<T> r, T& out) {
+Result<void> take(Result<T> r, T& out) {
   if (!r) return r.error();
   out = std::move(r).value();
-  return true;
+  return {};
 }
 
 // A w × h render target and its 2D view.
-Result<bool> create_target(vk::HeadlessDevice& dev, Garbage& g, VkFormat format, VkImageAspectFlags aspect, uint32_t w,
+Result<void> create_target(vk::HeadlessDevice& dev, Garbage& g, VkFormat format, VkImageAspectFlags aspect, uint32_t w,
                            uint32_t h, VkImageUsageFlags usage, Image& image, VkImageView& view) {
-  if (Result<bool> r = take(create_image(dev, g, format, w, h, 1, usage, false), image); !r) return r;
+  if (Result<void> r = take(create_image(dev, g, format, w, h, 1, usage, false), image); !r) return r;
   return take(create_view(dev, g, image.image, VK_IMAGE_VIEW_TYPE_2D, format, aspect, 0, 1), view);
 }
 
 // Stage "resources": the mesh, the scene's light block, the shadow maps, the colour and depth
 // targets, the pipelines (made once) and the read-back buffers.
-Result<bool> create_frame_resources(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s, Frame& f) {
+Result<void> create_frame_resources(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s, Frame& f) {
   vk::HeadlessDevice& dev = *im.dev;
   Garbage& g = f.g;
   const uint32_t W = f.W, H = f.H;
-  for (Result<bool> r :
+  for (Result<void> r :
        {take(vk::Buffer::create_from(dev, std::span<const Vertex>(scene.mesh.vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT),
              f.vbuf),
         take(vk::Buffer::create_from(dev, std::span<const std::uint32_t>(scene.mesh.indices),
@@ -517,7 +517,7 @@ Result<bool> create_frame_resources(SceneRenderer::Impl& im, const Scene& scene,
   } catch (const ValidationError& e) {  // the light's rules (media::vk::core_light)
     return Error{ErrorCode::invalid_data, e.what()};
   }
-  if (Result<bool> r = take(vk::Buffer::create_from(dev, std::span<const gpu::RenderLight>(&rl, 1),
+  if (Result<void> r = take(vk::Buffer::create_from(dev, std::span<const gpu::RenderLight>(&rl, 1),
                                                     VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
                             f.light_ubo);
       !r) {
@@ -525,39 +525,39 @@ Result<bool> create_frame_resources(SceneRenderer::Impl& im, const Scene& scene,
   }
   const VkImageUsageFlags depth_usage =
       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  if (Result<bool> r = take(create_shadow_maps(dev, g, f.lights, f.projs, depth_usage), f.ls); !r) return r;
+  if (Result<void> r = take(create_shadow_maps(dev, g, f.lights, f.projs, depth_usage), f.ls); !r) return r;
   const VkImageUsageFlags color_usage =
       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-  if (Result<bool> r = create_target(dev, g, VK_FORMAT_R16G16B16A16_SFLOAT, VK_IMAGE_ASPECT_COLOR_BIT, W, H, color_usage,
+  if (Result<void> r = create_target(dev, g, VK_FORMAT_R16G16B16A16_SFLOAT, VK_IMAGE_ASPECT_COLOR_BIT, W, H, color_usage,
                                       f.color, f.color_view);
       !r) {
     return r;
   }
-  if (Result<bool> r = create_target(dev, g, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, W, H, depth_usage, f.depth,
+  if (Result<void> r = create_target(dev, g, VK_FORMAT_D32_SFLOAT, VK_IMAGE_ASPECT_DEPTH_BIT, W, H, depth_usage, f.depth,
                                       f.depth_view);
       !r) {
     return r;
   }
   // The pipelines (SceneRenderer::Impl::pipes): made on the first frame that needs them.
-  if (Result<bool> r = im.pipes.ensure(dev, s.shadow_reversed_z, s.reversed_z, f.march); !r) return r.error();
+  if (Result<void> r = im.pipes.ensure(dev, s.shadow_reversed_z, s.reversed_z, f.march); !r) return r.error();
   const VkDeviceSize pixels = VkDeviceSize(W) * H;
-  for (Result<bool> r : {take(vk::Buffer::create(dev, pixels * 8), f.rb_noscatter),
+  for (Result<void> r : {take(vk::Buffer::create(dev, pixels * 8), f.rb_noscatter),
                          take(vk::Buffer::create(dev, pixels * 8), f.rb_final),
                          take(vk::Buffer::create(dev, pixels * 16), f.rb_accum),
                          take(vk::Buffer::create(dev, pixels * 4), f.rb_depth)}) {
     if (!r) return r;
   }
-  return true;
+  return {};
 }
 
 // Stage "bindings": the scene pass's set, the read-back and ray-march pipelines' bindings, the
 // timestamp pool.
-Result<bool> bind_frame(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s, Frame& f) {
+Result<void> bind_frame(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s, Frame& f) {
   vk::HeadlessDevice& dev = *im.dev;
   const VkDevice d = dev.device();
   const VkSampler sampler = im.pipes.sampler;
   const VkImageView shadow_array_view_0 = f.ls[0].array_view;
-  if (Result<bool> r = take(scene_descriptor_set(d, f.g, im.pipes, f.light_ubo.handle(), shadow_array_view_0),
+  if (Result<void> r = take(scene_descriptor_set(d, f.g, im.pipes, f.light_ubo.handle(), shadow_array_view_0),
                             f.scene_set);
       !r) {
     return r;
@@ -570,7 +570,7 @@ Result<bool> bind_frame(SceneRenderer::Impl& im, const Scene& scene, const Rende
     fr.inv_view_proj = glm::inverse(f.view_proj);
     fr.eye = glm::vec4(glm::vec3(scene.camera.eye), 0.0f);
     fr.extent = glm::ivec4(int(f.W), int(f.H), s.raymarch_samples, 0);
-    for (Result<bool> r :
+    for (Result<void> r :
          {take(vk::Buffer::create_from(dev, std::span<const gpu::GpuMedium>(&im.gpu_medium, 1),
                                        VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
                f.medium_ubo),
@@ -592,7 +592,7 @@ Result<bool> bind_frame(SceneRenderer::Impl& im, const Scene& scene, const Rende
 
 // Stage "volume": the volume layer of the frame — begin_accumulation, each light's
 // render_volume, end_accumulation — and the accumulation's read-back.
-Result<bool> record_volume(SceneRenderer::Impl& im, VkCommandBuffer cb, const RenderSettings& s, Frame& f) {
+Result<void> record_volume(SceneRenderer::Impl& im, VkCommandBuffer cb, const RenderSettings& s, Frame& f) {
   vk::SceneDepth sdepth;
   sdepth.image = f.depth.image;
   sdepth.view = f.depth_view;
@@ -606,12 +606,12 @@ Result<bool> record_volume(SceneRenderer::Impl& im, VkCommandBuffer cb, const Re
   vk::FrameOptions fo;
   fo.previous = im.has_previous ? &im.previous : nullptr;
   fo.reset_history = s.reset_history;
-  Result<bool> result = im.ctx->begin_accumulation(cb, sdepth, f.viewer, im.device_medium, fo);
+  Result<void> result = im.ctx->begin_accumulation(cb, sdepth, f.viewer, im.device_medium, fo);
   const bool begun = result.ok();
   for (std::size_t li = 0; li < f.ls.size() && result; ++li) result = im.ctx->render_volume(cb, smaps[li], vls[li], vd);
   // Close the frame even after a rejected render_volume (the context stays usable).
   if (begun) {
-    Result<bool> ended = im.ctx->end_accumulation(cb);
+    Result<void> ended = im.ctx->end_accumulation(cb);
     if (result) result = ended;
   }
   return result;
@@ -632,7 +632,7 @@ Result<std::vector<PassTime>> run_stages(SceneRenderer::Impl& im, const Scene& s
   auto stamp = [&](VkCommandBuffer cb, uint32_t i) {
     if (f.qpool != VK_NULL_HANDLE) vkCmdWriteTimestamp2(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, f.qpool, i);
   };
-  Result<bool> layer_result = true;
+  Result<void> layer_result;
   int stage = 0;
   auto record = [&](VkCommandBuffer cb) {
     if (stage == 0) {
@@ -722,7 +722,7 @@ Result<FrameResult> read_frame(SceneRenderer::Impl& im, const Scene& scene, cons
   auto dd = f.rb_depth.download_vector<float>(pixels);
   if (!dd) return dd.error();
   out.view.depth = std::move(dd).value();
-  if (Result<bool> r = read_shadows(f.ls, f.projs, s, out); !r) return r.error();
+  if (Result<void> r = read_shadows(f.ls, f.projs, s, out); !r) return r.error();
   out.view.view_proj = f.view_proj;
   out.view.eye = glm::dvec3(glm::vec3(scene.camera.eye));
   out.view.width = s.width;
@@ -740,9 +740,9 @@ Result<FrameResult> SceneRenderer::render(const Scene& scene, const std::vector<
   Impl& im = *impl_;
   Frame f;
   f.g.device = im.dev->device();
-  if (Result<bool> r = plan_frame(im, scene, lights_in, s, f); !r) return r.error();
-  if (Result<bool> r = create_frame_resources(im, scene, s, f); !r) return r.error();
-  if (Result<bool> r = bind_frame(im, scene, s, f); !r) return r.error();
+  if (Result<void> r = plan_frame(im, scene, lights_in, s, f); !r) return r.error();
+  if (Result<void> r = create_frame_resources(im, scene, s, f); !r) return r.error();
+  if (Result<void> r = bind_frame(im, scene, s, f); !r) return r.error();
   Result<std::vector<PassTime>> wall = run_stages(im, scene, s, f);
   if (!wall) return wall.error();
   return read_frame(im, scene, s, f, std::move(wall).value());

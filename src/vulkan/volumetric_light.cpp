@@ -53,7 +53,7 @@ bool same_attenuation(const Attenuation& a, const Attenuation& b) {
 
 // Cascaded directional shadow maps (ShadowMapKind::cascaded; volumetric.h): validates the
 // cascades and fills the light block's face matrices, view axis and splits.
-static Result<bool> setup_cascades(const ShadowCascades& c, const glm::mat4& viewer_view_proj, gpu::VolumeLightBlock& lb,
+static Result<void> setup_cascades(const ShadowCascades& c, const glm::mat4& viewer_view_proj, gpu::VolumeLightBlock& lb,
                                    glm::dmat4* face_proj, int& faces) {
   auto num = [](double x) {
     char buf[32];
@@ -93,11 +93,11 @@ static Result<bool> setup_cascades(const ShadowCascades& c, const glm::mat4& vie
   lb.core.params.z = faces;
   lb.cascade_axis = glm::vec4(glm::vec3(f), float(c.count));
   for (uint32_t k = 0; k <= c.count; ++k) lb.cascade_splits[k / 4][k % 4] = c.splits[k];
-  return true;
+  return {};
 }
 
 // render_volume's checks of the call, the shadow map and the volume; the mesh grid.
-Result<bool> check_light(const VolumetricContext::Impl& m, VkCommandBuffer cmd, const ShadowMap& shadow,
+Result<void> check_light(const VolumetricContext::Impl& m, VkCommandBuffer cmd, const ShadowMap& shadow,
                          const Light& light, const VolumeDesc& volume, LightPlan& p) {
   if (!m.in_frame) return invalid("render_volume", "called outside begin_accumulation/end_accumulation");
   if (!cmd) return invalid("cmd", "is VK_NULL_HANDLE");
@@ -112,9 +112,6 @@ Result<bool> check_light(const VolumetricContext::Impl& m, VkCommandBuffer cmd, 
   if (shadow.extent.width < 2 || shadow.extent.height < 2) {
     return invalid("shadow_map.extent", std::to_string(shadow.extent.width) + "x" +
                                             std::to_string(shadow.extent.height) + ": at least 2x2 texels");
-  }
-  if (shadow.kind == ShadowMapKind::dual_paraboloid) {
-    return unsupported("shadow_map.kind", "dual_paraboloid (not polygonal; use a cube map for omni lights)");
   }
   if ((light.type == LightType::omni) != (shadow.kind == ShadowMapKind::cube)) {
     return invalid("shadow_map.kind", "omni lights take a cube map, directional and spot lights a simple one");
@@ -153,12 +150,12 @@ Result<bool> check_light(const VolumetricContext::Impl& m, VkCommandBuffer cmd, 
   if (std::string why = shadow_prefilter_problem(volume.prefilter, "volume.prefilter"); !why.empty()) {
     return Error{ErrorCode::invalid_data, why};
   }
-  return true;
+  return {};
 }
 
 // The attenuation table of a spot or omni light: it must match the light and the frame's medium;
 // inverse_square needs none (the medium-only table), anything else one.
-static Result<bool> check_attenuation_table(const VolumetricContext::Impl& m, const Light& light) {
+static Result<void> check_attenuation_table(const VolumetricContext::Impl& m, const Light& light) {
   if (const DeviceLightTable* t = light.attenuation_table.get(); t) {
     if (t->context != &m) return invalid("light.attenuation_table", "was created by another VolumetricContext");
     if (!same_attenuation(t->attenuation, light.attenuation)) {
@@ -175,13 +172,13 @@ static Result<bool> check_attenuation_table(const VolumetricContext::Impl& m, co
     return invalid("light.attenuation_table", "is null: attenuation " + describe(light.attenuation) +
                                                   " needs a table (VolumetricContext::create_light_table)");
   }
-  return true;
+  return {};
 }
 
 // The light block (volume_structs.h) of a checked call: the light's rules are the core types'
 // (core_light), its GPU form pack_gpu_light's (media/vulkan/light.h); here the shadow faces'
 // projections and windings, the spot rule's nodes, the mesh grid.
-Result<bool> pack_light(const VolumetricContext::Impl& m, const ShadowMap& shadow, const Light& light,
+Result<void> pack_light(const VolumetricContext::Impl& m, const ShadowMap& shadow, const Light& light,
                         const VolumeDesc& volume, LightPlan& p) {
   const Medium& med = m.medium->medium;
   const glm::dvec3 eye(m.viewer.eye);
@@ -197,7 +194,7 @@ Result<bool> pack_light(const VolumetricContext::Impl& m, const ShadowMap& shado
   }
   const bool local = light.type != LightType::directional;
   if (local) {
-    if (Result<bool> r = check_attenuation_table(m, light); !r) return r;
+    if (Result<void> r = check_attenuation_table(m, light); !r) return r;
   }
   const Rgb st = med.sigma_t();
   lb.core = pack_gpu_light(core, eye, gpu_distance_floor(std::max({st.r, st.g, st.b})),
@@ -205,7 +202,7 @@ Result<bool> pack_light(const VolumetricContext::Impl& m, const ShadowMap& shado
   face_proj[0] = glm::dmat4(shadow.light_view_proj);
   if (light.type == LightType::directional) {
     if (shadow.kind == ShadowMapKind::cascaded) {
-      if (Result<bool> r = setup_cascades(shadow.cascades, m.viewer.view_proj, lb, face_proj, faces); !r) return r;
+      if (Result<void> r = setup_cascades(shadow.cascades, m.viewer.view_proj, lb, face_proj, faces); !r) return r;
     }
     // μ = −v·l varies per pixel: the GPU evaluates σ_s p(μ) from the medium's terms.
   } else if (light.type == LightType::spot) {
@@ -245,7 +242,7 @@ Result<bool> pack_light(const VolumetricContext::Impl& m, const ShadowMap& shado
     if (m.viewer.reversed_z) s = -s;
     front[f] = s > 0.0 ? VK_FRONT_FACE_COUNTER_CLOCKWISE : VK_FRONT_FACE_CLOCKWISE;
   }
-  return true;
+  return {};
 }
 
 }  // namespace media::vk
