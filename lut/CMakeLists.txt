@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # polyvol::lut — the LUT file format (OpenEXR; media/lut_file.h), the measured error model
-# (media/error_model.h) and the polyvol-bake CLI.  OpenEXR stays out of the public headers (they
+# (media/error_model.h); polyvol-bake (src/tools/) is its CLI.  OpenEXR stays out of the public headers (they
 # live under include/media/ with the rest of the API); lut/ keeps the private ones.
 find_package(OpenEXR CONFIG REQUIRED)
 
@@ -11,9 +11,3 @@ target_link_libraries(polyvol_lut
   PUBLIC polyvol::media polyvol::io
   PRIVATE OpenEXR::OpenEXR $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_lut PROPERTIES EXPORT_NAME lut POSITION_INDEPENDENT_CODE ON)
-
-if(POLYVOL_TOOLS)
-  add_executable(polyvol-bake bake_main.cpp)
-  target_link_libraries(polyvol-bake PRIVATE polyvol::lut polyvol_cli polyvol_warnings)
-  install(TARGETS polyvol-bake RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()

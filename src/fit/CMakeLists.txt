@@ -7,10 +7,3 @@ add_library(polyvol_fit fit.cpp)
 add_library(polyvol::fit ALIAS polyvol_fit)
 target_link_libraries(polyvol_fit PUBLIC polyvol::media PRIVATE Ceres::ceres $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_fit PROPERTIES EXPORT_NAME fit POSITION_INDEPENDENT_CODE ON)
-
-# polyvol-fit: the technical artist's CLI (CSV or Lorenz–Mie water droplets in, medium JSON out).
-if(POLYVOL_TOOLS)
-  add_executable(polyvol-fit fit_main.cpp)
-  target_link_libraries(polyvol-fit PRIVATE polyvol::fit polyvol::mie polyvol::io polyvol_cli polyvol_warnings)
-  install(TARGETS polyvol-fit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()

@@ -1,7 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # polyvol_render_lib — demo scenes, the Vulkan scene renderer (shadow maps, lit scene, the volume
-# layer, the ray-marching baseline), the CPU reference renderer, metrics and image output; and
-# the polyvol-render CLI.  Not installed: a tool and test library.
+# layer, the ray-marching baseline), the CPU reference renderer, metrics and image output (polyvol-render, src/tools/, is its CLI).  Not installed: a tool and test library.
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
@@ -21,7 +20,3 @@ polyvol_embed_spirv(polyvol_render_lib render_shaders.h
           ${CMAKE_CURRENT_SOURCE_DIR}/shaders/raymarch.comp
           ${CMAKE_CURRENT_SOURCE_DIR}/shaders/readback.comp
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
-
-add_executable(polyvol-render render_main.cpp)
-target_link_libraries(polyvol-render PRIVATE polyvol_render_lib polyvol_cli nlohmann_json::nlohmann_json polyvol_warnings)
-install(TARGETS polyvol-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # media::shadergen — GLSL headers for a medium: the kernels (embedded at build time from
 # include/media/kernels/, byte for byte), its constants, generated medium functions and the table
-# binding — and the polyvol-shadergen CLI.
+# binding (polyvol-shadergen, src/tools/, is its CLI).
 
 # The kernel set is globbed, not listed: a header added to include/media/kernels/ re-runs the
 # configure step (CONFIGURE_DEPENDS) and is embedded; editing one re-runs the embedding.
@@ -24,9 +24,3 @@ target_link_libraries(polyvol_shadergen PUBLIC polyvol::media polyvol::io PRIVAT
 set_target_properties(polyvol_shadergen PROPERTIES EXPORT_NAME shadergen POSITION_INDEPENDENT_CODE ON)
 # Installed and exported as the component `shadergen` by cmake/polyvolInstall.cmake; the public
 # header installs with include/media.
-
-if(POLYVOL_TOOLS)
-  add_executable(polyvol-shadergen shadergen_main.cpp)
-  target_link_libraries(polyvol-shadergen PRIVATE polyvol::shadergen polyvol_cli polyvol_warnings)
-  install(TARGETS polyvol-shadergen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()

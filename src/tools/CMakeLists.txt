@@ -1,4 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
+# Every polyvol command-line tool (as pbrt-v4 keeps its executables in cmd/), each a main on the
+# shared front end polyvol_cli (cli_app.h, cli_parse.h, cli_common.h) linked to the libraries it
+# drives.  A tool whose library is not built (POLYVOL_FIT, POLYVOL_VULKAN off) is skipped.
 add_executable(polyvol-media media_main.cpp)
 target_link_libraries(polyvol-media PRIVATE polyvol::media polyvol::io polyvol_cli polyvol_warnings)
 find_package(PNG REQUIRED)
@@ -6,4 +9,23 @@ add_executable(polyvol-preview preview_main.cpp ../io/png_write.cpp)
 target_include_directories(polyvol-preview PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
 target_link_libraries(polyvol-preview PRIVATE polyvol::media polyvol::io polyvol_cli PNG::PNG polyvol_warnings)
 
-install(TARGETS polyvol-media polyvol-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(polyvol-bake bake_main.cpp)
+target_link_libraries(polyvol-bake PRIVATE polyvol::lut polyvol_cli polyvol_warnings)
+
+add_executable(polyvol-shadergen shadergen_main.cpp)
+target_link_libraries(polyvol-shadergen PRIVATE polyvol::shadergen polyvol_cli polyvol_warnings)
+
+set(polyvol_tools polyvol-media polyvol-preview polyvol-bake polyvol-shadergen)
+# polyvol-fit: the technical artist's CLI (CSV or Lorenz–Mie water droplets in, medium JSON out).
+if(TARGET polyvol_fit)
+  add_executable(polyvol-fit fit_main.cpp)
+  target_link_libraries(polyvol-fit PRIVATE polyvol::fit polyvol::mie polyvol::io polyvol_cli polyvol_warnings)
+  list(APPEND polyvol_tools polyvol-fit)
+endif()
+if(TARGET polyvol_render_lib)
+  add_executable(polyvol-render render_main.cpp)
+  target_link_libraries(polyvol-render PRIVATE polyvol_render_lib polyvol_cli nlohmann_json::nlohmann_json polyvol_warnings)
+  list(APPEND polyvol_tools polyvol-render)
+endif()
+
+install(TARGETS ${polyvol_tools} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -19,8 +19,8 @@
 #include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/presets.h"
-#include "../src/io/atomic_write.h"
-#include "../src/tools/cli_common.h"
+#include "../io/atomic_write.h"
+#include "cli_common.h"
 
 namespace {
 
