@@ -57,6 +57,11 @@ constexpr const char* shadergen = POLYVOL_SHADERGEN_EXE;
 #else
 constexpr const char* shadergen = nullptr;
 #endif
+#ifdef POLYVOL_RENDER_EXE
+constexpr const char* render = POLYVOL_RENDER_EXE;
+#else
+constexpr const char* render = nullptr;
+#endif
 
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
@@ -197,6 +202,10 @@ TEST_F(CliErrors, MissingAndUnreadableInputs) {
       {preview, "polyvol-preview", {"--medium", w("missing.json")}, "missing.json"},
       {preview, "polyvol-preview", {"--medium", w("adir")}, "Is a directory"},
       {shadergen, "polyvol-shadergen", {"--medium", w("missing.json"), "--out", w("o.glsl")}, "missing.json"},
+      // polyvol-render resolves --medium with the shared front end too (cli_common.h): a folder
+      // is reported as the file system's error, not as an unknown preset name.
+      {render, "polyvol-render", {"--medium", w("missing.json"), "--out", w("r")}, "missing.json"},
+      {render, "polyvol-render", {"--medium", w("adir"), "--out", w("r")}, "Is a directory"},
   };
   if (::geteuid() != 0) {  // root reads mode-000 files
     write_bytes(work() / "locked.json", read_bytes(work() / "fog.json"));
@@ -232,6 +241,8 @@ TEST_F(CliErrors, CorruptOrTruncatedFiles) {
       {preview, "polyvol-preview", {"--medium", w("deep.json")}, "polyvol_medium"},
       {shadergen, "polyvol-shadergen", {"--medium", w("truncated.json"), "--out", w("o.glsl")}, "parse error"},
       {shadergen, "polyvol-shadergen", {"--medium", w("deep.json"), "--out", w("o.glsl")}, "polyvol_medium"},
+      {render, "polyvol-render", {"--medium", w("truncated.json"), "--out", w("r")}, "parse error"},
+      {render, "polyvol-render", {"--medium", w("garbage.bin"), "--out", w("r")}, "parse error"},
   };
   EXPECT_GT(check_all(cases), 0) << "no CLI of these cases was built";
 }

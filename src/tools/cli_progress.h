@@ -2,8 +2,8 @@
 // polyvol-render's progress on stderr: the current stage and, where it is known, its percent,
 // rewritten in place on one line — only when stderr is a terminal (a log or a pipe gets nothing
 // but the final summary line).  Header-only; used by render_main.cpp.
-#ifndef POLYVOL_SRC_RENDER_CLI_PROGRESS_H
-#define POLYVOL_SRC_RENDER_CLI_PROGRESS_H
+#ifndef POLYVOL_SRC_TOOLS_CLI_PROGRESS_H
+#define POLYVOL_SRC_TOOLS_CLI_PROGRESS_H
 
 #include <unistd.h>
 
@@ -65,4 +65,4 @@ class CliProgress {
 
 }  // namespace media::render
 
-#endif  // POLYVOL_SRC_RENDER_CLI_PROGRESS_H
+#endif  // POLYVOL_SRC_TOOLS_CLI_PROGRESS_H

@@ -16,10 +16,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <regex>
+#include <tuple>
+#include <utility>
 #include <string>
 
 #include "cli_app.h"
+#include "cli_common.h"
 #include "cli_parse.h"
 #include "atomic_write.h"
 #include "output_set.h"
@@ -27,10 +29,7 @@
 #include "cli_progress.h"
 #include "headless.h"
 #include "image.h"
-#include "media/lut_file.h"
 #include "media/lut_defaults.h"
-#include "media/medium_json.h"
-#include "media/presets.h"
 #include "metrics.h"
 #include "reference.h"
 #include "scene_renderer.h"
@@ -40,22 +39,23 @@ namespace {
 
 using media::render::ImageRgb;
 using Clock = std::chrono::steady_clock;
-
-struct Failure {
-  int code;
-  std::string message;
-};
+using media::cli::Failure;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-bool parse_size(const std::string& s, int& w, int& h, int lo, int hi) {
-  static const std::regex re(R"(^([0-9]{1,5})x([0-9]{1,5})$)");
-  std::smatch m;
-  if (!std::regex_match(s, m, re)) return false;
-  w = std::stoi(m[1]);
-  h = std::stoi(m[2]);
-  return w >= lo && w <= hi && h >= lo && h <= hi;
+// --size WxH (each in 1..8192) and --lut-size NXxNZ (each in 8..8192) through the shared parser
+// (cli_parse.h); a bad value names the option, the text and the form expected.
+std::pair<int, int> size_from(const std::string& option, const std::string& text, const char* form, int lo, int hi) {
+  const auto size = media::cli::parse_size(text, lo, hi);
+  if (!size) {
+    throw Failure{"bad " + option + " " + media::cli::quote(text) + " (expected " + form + ", each in " +
+                      std::to_string(lo) + ".." + std::to_string(hi) + ")",
+                  2};
+  }
+  return size.value();
 }
+std::pair<int, int> image_size(const std::string& text) { return size_from("--size", text, "WxH", 1, 8192); }
+std::pair<int, int> table_size(const std::string& text) { return size_from("--lut-size", text, "NXxNZ", 8, 8192); }
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -97,8 +97,6 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-media::Medium medium_from(const std::string& name);
-
 // --attenuation none | inverse_square | polynomial:A,B,C | inverse_polynomial:A,B,C,D
 // (media/attenuation.h; validated there).
 media::Attenuation attenuation_from(const std::string& text) {
@@ -115,7 +113,7 @@ media::Attenuation attenuation_from(const std::string& text) {
       } catch (...) {
         used = 0;
       }
-      if (used != c.size() || !std::isfinite(v)) throw Failure{2, "bad --attenuation coefficient '" + c + "'" + usage};
+      if (used != c.size() || !std::isfinite(v)) throw Failure{"bad --attenuation coefficient '" + c + "'" + usage, 2};
       k.push_back(v);
     }
   }
@@ -125,9 +123,9 @@ media::Attenuation attenuation_from(const std::string& text) {
     if (model == "polynomial" && k.size() == 3) return media::Attenuation::polynomial(k[0], k[1], k[2]);
     if (model == "inverse_polynomial" && k.size() == 4) return media::Attenuation::inverse_polynomial(k[0], k[1], k[2], k[3]);
   } catch (const media::ValidationError& e) {
-    throw Failure{2, std::string("bad --attenuation '") + text + "': " + e.what()};
+    throw Failure{std::string("bad --attenuation '") + text + "': " + e.what(), 2};
   }
-  throw Failure{2, "bad --attenuation '" + text + "'" + usage};
+  throw Failure{"bad --attenuation '" + text + "'" + usage, 2};
 }
 
 // A FILE the run will write at its end, checked before any work: its folder exists and is
@@ -137,11 +135,11 @@ void check_writable_file(const std::string& flag, const std::string& path) {
   std::error_code ec;
   const fs::path p(path);
   const fs::path parent = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  if (fs::is_directory(p, ec)) throw Failure{2, flag + " '" + path + "' is a directory (expected a file to write)"};
+  if (fs::is_directory(p, ec)) throw Failure{flag + " '" + path + "' is a directory (expected a file to write)", 2};
   if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK | X_OK) != 0) {
-    throw Failure{2, flag + " '" + path + "': its directory is not writable"};
+    throw Failure{flag + " '" + path + "': its directory is not writable", 2};
   }
-  if (fs::exists(p, ec) && ::access(p.c_str(), W_OK) != 0) throw Failure{2, flag + " '" + path + "' is not writable"};
+  if (fs::exists(p, ec) && ::access(p.c_str(), W_OK) != 0) throw Failure{flag + " '" + path + "' is not writable", 2};
 }
 
 // Options that mean something only with another: the --bench knobs without --bench, and the
@@ -150,20 +148,20 @@ void refuse_meaningless_options(const media::cli::App& app, const Options& o) {
   auto given = [&](const char* name) { return app.count(name) > 0; };
   if (!o.bench) {
     for (const char* name : {"--parts", "--emitters", "--sweep-max", "--frames", "--repeat"}) {
-      if (given(name)) throw Failure{2, std::string(name) + " needs --bench"};
+      if (given(name)) throw Failure{std::string(name) + " needs --bench", 2};
     }
     if (!o.bench_json.empty()) {
-      throw Failure{2, "--json '" + o.bench_json + "': --json FILE needs --bench (a render's --json takes no value: "
-                       "it prints report.json)"};
+      throw Failure{"--json '" + o.bench_json + "': --json FILE needs --bench (a render's --json takes no value: "
+                       "it prints report.json)", 2};
     }
-    if (given("--cascade-lambda") && o.cascades <= 1) throw Failure{2, "--cascade-lambda needs --cascades N > 1"};
+    if (given("--cascade-lambda") && o.cascades <= 1) throw Failure{"--cascade-lambda needs --cascades N > 1", 2};
     return;
   }
   for (const char* name : {"--out", "--reference", "--raymarch", "--reversed-z", "--shadow-size", "--cascades",
                            "--attenuation", "--exposure", "--prefilter", "--adaptive-mesh", "--bias"}) {
-    if (given(name)) throw Failure{2, std::string(name) + " means nothing with --bench (it renders its own settings)"};
+    if (given(name)) throw Failure{std::string(name) + " means nothing with --bench (it renders its own settings)", 2};
   }
-  if (given("--json") && o.bench_json.empty()) throw Failure{2, "--json needs a FILE with --bench"};
+  if (given("--json") && o.bench_json.empty()) throw Failure{"--json needs a FILE with --bench", 2};
 }
 
 // A render's --preset: the library's defaults ("full", also when not given) or one of
@@ -173,7 +171,7 @@ media::render::bench::QualityPreset render_preset(const std::string& name) {
   if (auto p = bench::preset_by_name(name.empty() ? "full" : name)) return *p;
   std::string names;
   for (const auto& k : bench::known_presets()) names += (names.empty() ? "" : ", ") + k.name;
-  throw Failure{2, "unknown --preset '" + name + "' (one of: " + names + ")"};
+  throw Failure{"unknown --preset '" + name + "' (one of: " + names + ")", 2};
 }
 
 // The medium's table, or none for a medium without phase terms (a vacuum, a pure absorber: it
@@ -214,23 +212,21 @@ std::string summary_line(const Options& o, const nlohmann::json& report, double 
   return line + buf;
 }
 
-// polyvol-render --bench: see src/render/bench.h.  Prints the Markdown tables; --json FILE writes
-// the full result.
-int run_bench(const Options& o) {
+// polyvol-render --bench's options as bench::BenchOptions (src/render/bench.h), all validated.
+media::render::bench::BenchOptions bench_options(const Options& o, const std::string& preset) {
   namespace bench = media::render::bench;
   bench::BenchOptions bo;
-  const std::string preset = o.preset.empty() ? "all" : o.preset;
   if (preset != "all") {
     auto p = bench::preset_by_name(preset);
     if (!p) {
       std::string names;
       for (const auto& k : bench::known_presets()) names += (names.empty() ? "" : ", ") + k.name;
-      throw Failure{2, "unknown --preset '" + preset + "' (available now: " + names + ", or all)"};
+      throw Failure{"unknown --preset '" + preset + "' (available now: " + names + ", or all)", 2};
     }
     bo.presets = {*p};
   }
   if (o.scene_given) {
-    if (!media::render::make_scene(o.scene)) throw Failure{2, "unknown scene '" + o.scene + "' (one of: dusty-room, street, forest)"};
+    if (!media::render::make_scene(o.scene)) throw Failure{"unknown scene '" + o.scene + "' (one of: dusty-room, street, forest)", 2};
     bo.scenes = {o.scene};
     bo.emitter_scene = o.scene;
     bo.temporal_scene = o.scene;
@@ -238,12 +234,9 @@ int run_bench(const Options& o) {
   }
   bo.cascade_lambda = o.cascade_lambda;
   auto kind = media::render::light_kind_from_string(o.light);
-  if (!kind) throw Failure{2, "unknown light '" + o.light + "' (one of: directional, spot, omni)"};
+  if (!kind) throw Failure{"unknown light '" + o.light + "' (one of: directional, spot, omni)", 2};
   bo.light = *kind;
-  const std::string size = o.size_given ? o.size : "960x540";
-  if (!parse_size(size, bo.width, bo.height, 1, 8192)) throw Failure{2, "bad --size '" + size + "' (expected WxH, each in 1..8192)"};
-  int lut_nx = 0, lut_nz = 0;
-  if (!parse_size(o.lut_size, lut_nx, lut_nz, 8, 8192)) throw Failure{2, "bad --lut-size '" + o.lut_size + "' (expected NXxNZ, each in 8..8192)"};
+  std::tie(bo.width, bo.height) = image_size(o.size_given ? o.size : "960x540");
   bo.table = bo.equal_error = bo.emitters = bo.temporal = bo.cascades = bo.mesh = false;
   for (const std::string& p : split_list(o.parts)) {
     if (p == "table") bo.table = true;
@@ -252,7 +245,7 @@ int run_bench(const Options& o) {
     else if (p == "temporal") bo.temporal = true;
     else if (p == "cascades") bo.cascades = true;
     else if (p == "mesh") bo.mesh = true;
-    else throw Failure{2, "bad --parts entry '" + p + "' (table, equal-error, emitters, temporal, cascades, mesh)"};
+    else throw Failure{"bad --parts entry '" + p + "' (table, equal-error, emitters, temporal, cascades, mesh)", 2};
   }
   bo.emitter_counts.clear();
   for (const std::string& c : split_list(o.emitters)) {
@@ -264,15 +257,34 @@ int run_bench(const Options& o) {
     }
     int k = 1;
     while (k * k < n) ++k;
-    if (n < 1 || n > 256 || k * k != n) throw Failure{2, "bad --emitters entry '" + c + "' (perfect squares 1..256)"};
+    if (n < 1 || n > 256 || k * k != n) throw Failure{"bad --emitters entry '" + c + "' (perfect squares 1..256)", 2};
     bo.emitter_counts.push_back(n);
   }
   bo.sweep_max = o.sweep_max;
   bo.temporal_frames = o.frames;
   bo.repeat = o.repeat;
   bo.threads = o.threads;
+  return bo;
+}
+
+// The headless device of a run (validation layers on request).
+std::unique_ptr<media::vk::HeadlessDevice> make_device(bool validation) {
+  media::vk::HeadlessOptions ho;
+  ho.validation = validation;
+  auto dev_r = media::vk::HeadlessDevice::create(ho);
+  if (!dev_r) throw Failure{dev_r.error().message, 1};
+  return std::move(dev_r).value();
+}
+
+// polyvol-render --bench: see src/render/bench.h.  Prints the Markdown tables; --json FILE writes
+// the full result.
+int run_bench(const Options& o) {
+  namespace bench = media::render::bench;
+  const std::string preset = o.preset.empty() ? "all" : o.preset;
+  bench::BenchOptions bo = bench_options(o, preset);
+  const auto [lut_nx, lut_nz] = table_size(o.lut_size);
   if (!o.bench_json.empty()) check_writable_file("--json", o.bench_json);
-  const media::Medium medium = medium_from(o.medium);
+  const media::Medium medium = media::cli::resolve_medium(o.medium);
 
   const auto t_bake = Clock::now();
   media::LutOptions lo;
@@ -281,11 +293,7 @@ int run_bench(const Options& o) {
   lo.threads = o.threads;
   const media::MediumLut lut = media::MediumLut::build(medium, lo);
   const double bake_s = seconds_since(t_bake);
-  media::vk::HeadlessOptions ho;
-  ho.validation = o.validation;
-  auto dev_r = media::vk::HeadlessDevice::create(ho);
-  if (!dev_r) throw Failure{1, dev_r.error().message};
-  auto dev = std::move(dev_r).value();
+  auto dev = make_device(o.validation);
   uint32_t max_lights = 1;
   for (int n : bo.emitter_counts) max_lights = std::max(max_lights, uint32_t(n));
   const VkExtent2D extent{uint32_t(bo.width), uint32_t(bo.height)};
@@ -302,6 +310,7 @@ int run_bench(const Options& o) {
   r["lut_bake_s"] = bake_s;
   r["bench_s"] = seconds_since(t0);
   if (o.validation) r["validation_messages"] = dev->validation_messages();
+  const std::string size = o.size_given ? o.size : "960x540";
   r["command"] = "polyvol-render --bench --preset " + preset + " --size " + size +
                  (o.scene_given ? " --scene " + o.scene : std::string()) + " --light " + o.light + " --medium " +
                  o.medium + " --lut-size " + o.lut_size + " --parts " + o.parts + " --emitters " + o.emitters +
@@ -310,203 +319,235 @@ int run_bench(const Options& o) {
                  (bo.cascades ? " --cascade-lambda " + std::to_string(o.cascade_lambda) : std::string());
   std::cout << bench::markdown(r);
   if (!o.bench_json.empty()) {
-    if (auto w = media::io::write_file_atomic(o.bench_json, r.dump(2) + "\n"); !w) throw Failure{1, w.error().message};
+    if (auto w = media::io::write_file_atomic(o.bench_json, r.dump(2) + "\n"); !w) throw Failure{w.error().message, 1};
   }
   return 0;
 }
 
-media::Medium medium_from(const std::string& name) {
-  if (auto p = media::presets::by_name(name)) return *p;
-  if (name.ends_with(".json") || std::filesystem::is_regular_file(name)) {
-    auto r = media::load_medium(name);
-    if (!r) throw Failure{2, "medium: " + r.error().message};
-    return r.value();
-  }
-  std::string names;
-  for (const std::string& n : media::presets::names()) names += (names.empty() ? "" : ", ") + n;
-  throw Failure{2, "unknown medium '" + name + "' (a preset: " + names + "; or a medium .json file)"};
-}
+// A render's inputs, every one validated before any work (render_job).
+struct RenderJob {
+  media::render::Scene scene;
+  media::render::LightKind light{};
+  media::ShadowPrefilter prefilter{};
+  media::Medium medium;
+  media::render::bench::QualityPreset preset;
+  int width = 0, height = 0, lut_nx = 0, lut_nz = 0;
+};
 
-int run(const Options& o) {
-  // ---- validate everything first ----------------------------------------------------------------
+RenderJob render_job(const Options& o) {
+  RenderJob job;
   auto scene_opt = media::render::make_scene(o.scene);
-  if (!scene_opt) throw Failure{2, "unknown scene '" + o.scene + "' (one of: dusty-room, street, forest)"};
-  media::render::Scene scene = std::move(*scene_opt);
+  if (!scene_opt) throw Failure{"unknown scene '" + o.scene + "' (one of: dusty-room, street, forest)", 2};
+  job.scene = std::move(*scene_opt);
   auto kind = media::render::light_kind_from_string(o.light);
-  if (!kind) throw Failure{2, "unknown light '" + o.light + "' (one of: directional, spot, omni)"};
-  if (o.cascades > 1 && *kind != media::render::LightKind::directional) {
-    throw Failure{2, "--cascades " + std::to_string(o.cascades) + " needs --light directional (cascaded shadow maps "
-                     "are for directional lights)"};
+  if (!kind) throw Failure{"unknown light '" + o.light + "' (one of: directional, spot, omni)", 2};
+  job.light = *kind;
+  if (o.cascades > 1 && job.light != media::render::LightKind::directional) {
+    throw Failure{"--cascades " + std::to_string(o.cascades) + " needs --light directional (cascaded shadow maps "
+                  "are for directional lights)", 2};
   }
   const media::Attenuation attenuation = attenuation_from(o.attenuation);
-  if (attenuation.kind != media::AttenuationKind::inverse_square && *kind == media::render::LightKind::directional) {
-    throw Failure{2, "--attenuation " + o.attenuation + " needs --light spot or omni"};
+  if (attenuation.kind != media::AttenuationKind::inverse_square && job.light == media::render::LightKind::directional) {
+    throw Failure{"--attenuation " + o.attenuation + " needs --light spot or omni", 2};
   }
-  scene.light(*kind).attenuation = attenuation;
+  job.scene.light(job.light).attenuation = attenuation;
   const media::Result<media::ShadowPrefilter> prefilter = media::parse_shadow_prefilter(o.prefilter);
-  if (!prefilter) throw Failure{2, "bad --prefilter '" + o.prefilter + "': " + prefilter.error().message};
-  const media::Medium medium = medium_from(o.medium);
-  const media::render::bench::QualityPreset preset = render_preset(o.preset);
-  int width = 0, height = 0, lut_nx = 0, lut_nz = 0;
-  if (!parse_size(o.size, width, height, 1, 8192)) {
-    throw Failure{2, "bad --size '" + o.size + "' (expected WxH, each in 1..8192)"};
-  }
-  if (!parse_size(o.lut_size, lut_nx, lut_nz, 8, 8192)) {
-    throw Failure{2, "bad --lut-size '" + o.lut_size + "' (expected NXxNZ, each in 8..8192)"};
-  }
+  if (!prefilter) throw Failure{"bad --prefilter '" + o.prefilter + "': " + prefilter.error().message, 2};
+  job.prefilter = prefilter.value();
+  job.medium = media::cli::resolve_medium(o.medium);
+  job.preset = render_preset(o.preset);
+  std::tie(job.width, job.height) = image_size(o.size);
+  std::tie(job.lut_nx, job.lut_nz) = table_size(o.lut_size);
+  return job;
+}
+
+// The --out folder's staged set (src/io/output_set.h): the files appear in --out as one set,
+// report.json last.
+media::io::OutputSet output_set(const std::string& out) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (o.out.empty()) throw Failure{2, "--out DIR is required"};
-  if (fs::exists(o.out, ec) && !fs::is_directory(o.out, ec)) throw Failure{2, "--out '" + o.out + "' is not a directory"};
-  // The files are staged and appear in --out as one set, report.json last (src/io/output_set.h).
-  auto set_r = media::io::OutputSet::create(o.out, "report.json");
-  if (!set_r) throw Failure{2, "--out: " + set_r.error().message};
-  media::io::OutputSet out_set = std::move(set_r).value();
+  if (out.empty()) throw Failure{"--out DIR is required", 2};
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw Failure{"--out '" + out + "' is not a directory", 2};
+  auto set_r = media::io::OutputSet::create(out, "report.json");
+  if (!set_r) throw Failure{"--out: " + set_r.error().message, 2};
+  return std::move(set_r).value();
+}
 
-  // ---- render -----------------------------------------------------------------------------------
-  nlohmann::json report;
-  media::render::CliProgress progress;
+// What a render produced, for its report and files.
+struct Rendered {
+  media::render::FrameResult frame;
+  media::render::RenderSettings settings;
+  std::optional<ImageRgb> reference;
+  media::render::ReferenceStats ref_stats;
+  double bake_s = 0.0, render_s = 0.0, exposure = 0.0;
+  bool has_table = false;
+};
+
+Rendered render(const Options& o, const RenderJob& job, media::vk::HeadlessDevice& dev,
+                media::render::CliProgress& progress) {
+  Rendered out;
   const auto t_bake = Clock::now();
-  const std::optional<media::MediumLut> lut = bake_table(medium, lut_nx, lut_nz, o.threads, progress);
-  const double bake_s = seconds_since(t_bake);
+  const std::optional<media::MediumLut> lut = bake_table(job.medium, job.lut_nx, job.lut_nz, o.threads, progress);
+  out.bake_s = seconds_since(t_bake);
+  out.has_table = lut.has_value();
 
-  media::vk::HeadlessOptions ho;
-  ho.validation = o.validation;
-  auto dev_r = media::vk::HeadlessDevice::create(ho);
-  if (!dev_r) throw Failure{1, dev_r.error().message};
-  auto dev = std::move(dev_r).value();
-  media::vk::RenderSettings quality = preset.quality;
+  media::vk::RenderSettings quality = job.preset.quality;
   quality.adaptive_mesh_pixels = float(o.adaptive_mesh);
-  progress.stage("rendering on " + dev->device_name());
-  const VkExtent2D extent{uint32_t(width), uint32_t(height)};
-  auto renderer_r = lut ? media::render::SceneRenderer::create(*dev, *lut, extent, 64, quality)
-                        : media::render::SceneRenderer::create(*dev, medium, extent, 64, quality);
-  if (!renderer_r) throw Failure{1, renderer_r.error().message};
+  progress.stage("rendering on " + dev.device_name());
+  const VkExtent2D extent{uint32_t(job.width), uint32_t(job.height)};
+  auto renderer_r = lut ? media::render::SceneRenderer::create(dev, *lut, extent, 64, quality)
+                        : media::render::SceneRenderer::create(dev, job.medium, extent, 64, quality);
+  if (!renderer_r) throw Failure{renderer_r.error().message, 1};
   auto renderer = std::move(renderer_r).value();
-  media::render::RenderSettings rs;
-  rs.width = width;
-  rs.height = height;
-  rs.light = *kind;
+  media::render::RenderSettings& rs = out.settings;
+  rs.width = job.width;
+  rs.height = job.height;
+  rs.light = job.light;
   rs.reversed_z = o.reversed_z;
   rs.raymarch_samples = o.raymarch;
   rs.shadow_size = o.shadow_size;
   rs.volume_bias = o.bias;
-  rs.prefilter = prefilter.value();
+  rs.prefilter = job.prefilter;
   rs.cascades = o.cascades;
   rs.cascade_lambda = o.cascade_lambda;
-  media::render::bench::apply(preset, rs);
+  media::render::bench::apply(job.preset, rs);
   const auto t_render = Clock::now();
-  auto frame_r = renderer->render(scene, rs);
-  if (!frame_r) throw Failure{1, frame_r.error().message};
-  const media::render::FrameResult frame = std::move(frame_r).value();
-  const double render_s = seconds_since(t_render);
-  const double exposure = o.exposure > 0.0 ? o.exposure : scene.exposure;
+  auto frame_r = renderer->render(job.scene, rs);
+  if (!frame_r) throw Failure{frame_r.error().message, 1};
+  out.frame = std::move(frame_r).value();
+  out.render_s = seconds_since(t_render);
+  out.exposure = o.exposure > 0.0 ? o.exposure : job.scene.exposure;
 
-  std::optional<ImageRgb> reference;
-  media::render::ReferenceStats ref_stats;
   if (o.reference) {
     progress.stage("CPU reference");
-    reference = media::render::render_reference(medium, frame.light, frame.shadows, frame.view, o.threads, &ref_stats,
-                                                HUGE_VAL, [&](double f) { progress.fraction(f); });
+    out.reference = media::render::render_reference(job.medium, out.frame.light, out.frame.shadows, out.frame.view,
+                                                    o.threads, &out.ref_stats, HUGE_VAL,
+                                                    [&](double f) { progress.fraction(f); });
   }
+  return out;
+}
 
-  // ---- report -----------------------------------------------------------------------------------
-  report["scene"] = scene.name;
+// Per-pass times as {pass: ms}.
+nlohmann::json pass_times(const std::vector<media::render::PassTime>& passes) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& p : passes) j[p.pass] = p.ms;
+  return j;
+}
+
+nlohmann::json settings_json(const Options& o, const RenderJob& job, const Rendered& r) {
+  const media::render::FrameResult& frame = r.frame;
+  nlohmann::json splits = nlohmann::json::array();
+  for (double d : frame.shadows.cascade_splits) splits.push_back(number_or_null(d));
+  return {{"quality_preset", media::render::bench::to_json(job.preset)},
+          {"reversed_z", o.reversed_z},
+          {"shadow_size", frame.light.shadow_size},
+          {"shadow_faces", frame.shadows.faces.size()},
+          {"cascades", o.cascades},
+          {"cascade_lambda", o.cascade_lambda},
+          {"cascade_splits", splits},
+          {"volume_bias", o.bias},
+          {"prefilter", media::to_string(job.prefilter)},
+          {"attenuation", o.attenuation},
+          {"light_range", number_or_null(frame.light.range)},
+          {"mesh_resolution", r.settings.mesh_resolution},
+          {"adaptive_mesh_pixels", o.adaptive_mesh},
+          {"volume_mesh_triangles", frame.mesh_triangles},
+          {"lut_size", r.has_table ? nlohmann::json{job.lut_nx, job.lut_nz} : nlohmann::json(nullptr)},
+          {"triangles", job.scene.mesh.triangle_count()},
+          {"exposure", r.exposure},
+          {"tonemap", "PNG: ACES filmic fit (Narkowicz 2015) of exposure * linear, then the sRGB OETF; "
+                      "EXR: linear float RGB"},
+          {"validation", o.validation}};
+}
+
+nlohmann::json report_json(const Options& o, const RenderJob& job, const Rendered& r,
+                           const media::vk::HeadlessDevice& dev) {
+  const media::render::FrameResult& frame = r.frame;
+  nlohmann::json report;
+  report["scene"] = job.scene.name;
   report["light"] = o.light;
-  report["medium"] = medium.name().empty() ? o.medium : medium.name();
-  report["size"] = {width, height};
-  report["device"] = dev->device_name();
-  report["settings"] = {{"quality_preset", media::render::bench::to_json(preset)},
-                        {"reversed_z", o.reversed_z},
-                        {"shadow_size", frame.light.shadow_size},
-                        {"shadow_faces", frame.shadows.faces.size()},
-                        {"cascades", o.cascades},
-                        {"cascade_lambda", o.cascade_lambda},
-                        {"cascade_splits", [&] {
-                           nlohmann::json a = nlohmann::json::array();
-                           for (double d : frame.shadows.cascade_splits) a.push_back(number_or_null(d));
-                           return a;
-                         }()},
-                        {"volume_bias", o.bias},
-                        {"prefilter", media::to_string(prefilter.value())},
-                        {"attenuation", o.attenuation},
-                        {"light_range", number_or_null(frame.light.range)},
-                        {"mesh_resolution", rs.mesh_resolution},
-                        {"adaptive_mesh_pixels", o.adaptive_mesh},
-                        {"volume_mesh_triangles", frame.mesh_triangles},
-                        {"lut_size", lut ? nlohmann::json{lut_nx, lut_nz} : nlohmann::json(nullptr)},
-                        {"triangles", scene.mesh.triangle_count()},
-                        {"exposure", exposure},
-                        {"tonemap", "PNG: ACES filmic fit (Narkowicz 2015) of exposure * linear, then the sRGB OETF; "
-                                    "EXR: linear float RGB"},
-                        {"validation", o.validation}};
-  nlohmann::json gpu = nlohmann::json::object();
-  for (const auto& p : frame.gpu_ms) gpu[p.pass] = p.ms;
+  report["medium"] = job.medium.name().empty() ? o.medium : job.medium.name();
+  report["size"] = {job.width, job.height};
+  report["device"] = dev.device_name();
+  report["settings"] = settings_json(o, job, r);
+  const nlohmann::json gpu = pass_times(frame.gpu_ms);
   report["gpu_ms"] = gpu.empty() ? nlohmann::json(nullptr) : gpu;
-  nlohmann::json wall = nlohmann::json::object();
+  nlohmann::json wall = pass_times(frame.wall_ms);
   double wall_total = 0.0;
-  for (const auto& p : frame.wall_ms) {
-    wall[p.pass] = p.ms;
-    wall_total += p.ms;
-  }
+  for (const auto& p : frame.wall_ms) wall_total += p.ms;
   wall["total"] = wall_total;
   report["wall_ms"] = wall;
   report["timing_note"] = "gpu_ms: timestamp queries per pass; wall_ms: submit-to-fence wall time of each pass's own "
                           "submission (on a CPU device such as lavapipe, which defers rasterisation past the "
                           "timestamps, only wall_ms is meaningful per pass)";
-  report["cpu_s"] = {{"lut_bake", bake_s}, {"gpu_frame_wall", render_s}};
-  if (reference) {
-    nlohmann::json r = error_json(media::render::compare_images(frame.inscatter, *reference));
-    r["seconds"] = ref_stats.seconds;
-    r["threads"] = ref_stats.threads;
-    r["lit_intervals"] = ref_stats.lit_intervals;
-    r["metric"] = "inscatter vs CPU reference; PSNR peak = the reference's max channel value; "
+  report["cpu_s"] = {{"lut_bake", r.bake_s}, {"gpu_frame_wall", r.render_s}};
+  if (r.reference) {
+    nlohmann::json e = error_json(media::render::compare_images(frame.inscatter, *r.reference));
+    e["seconds"] = r.ref_stats.seconds;
+    e["threads"] = r.ref_stats.threads;
+    e["lit_intervals"] = r.ref_stats.lit_intervals;
+    e["metric"] = "inscatter vs CPU reference; PSNR peak = the reference's max channel value; "
                   "relative RMSE = |a - r|_2 / |r|_2 over all pixels and channels";
-    report["reference"] = r;
+    report["reference"] = e;
   }
   if (o.raymarch > 0) {
-    nlohmann::json r;
-    r["samples"] = o.raymarch;
+    nlohmann::json m;
+    m["samples"] = o.raymarch;
     for (const auto& p : frame.gpu_ms) {
-      if (p.pass == "raymarch") r["gpu_ms"] = p.ms;
+      if (p.pass == "raymarch") m["gpu_ms"] = p.ms;
     }
     for (const auto& p : frame.wall_ms) {
-      if (p.pass == "raymarch") r["wall_ms"] = p.ms;
+      if (p.pass == "raymarch") m["wall_ms"] = p.ms;
     }
-    r["against"] = reference ? "reference" : "volume";
-    r["error"] = error_json(media::render::compare_images(frame.raymarch, reference ? *reference : frame.inscatter));
-    report["raymarch"] = r;
+    m["against"] = r.reference ? "reference" : "volume";
+    m["error"] = error_json(media::render::compare_images(frame.raymarch, r.reference ? *r.reference : frame.inscatter));
+    report["raymarch"] = m;
   }
-  if (o.validation) report["validation_messages"] = dev->validation_messages();
+  if (o.validation) report["validation_messages"] = dev.validation_messages();
+  return report;
+}
 
-  // ---- files (staged, then moved into --out as one set; report.json last) ----------------------------
-  progress.stage("writing " + o.out);
+// The images (PNG + EXR each) and report.json, staged and then moved into --out as one set
+// (report.json last).  Returns report.json's text.
+std::string write_outputs(const Options& o, const Rendered& r, nlohmann::json& report, media::io::OutputSet& out_set) {
   std::vector<std::string> files;
-  auto check = [&](const media::Result<bool>& r) {
-    if (!r) throw Failure{1, r.error().message};
+  auto check = [&](const media::Result<bool>& w) {
+    if (!w) throw Failure{w.error().message, 1};
   };
   auto image = [&](const std::string& stem, const ImageRgb& img) {
-    check(media::render::write_png(out_set.path(stem + ".png"), img, exposure));
+    check(media::render::write_png(out_set.path(stem + ".png"), img, r.exposure));
     check(media::render::write_exr(out_set.path(stem + ".exr"), img));
     files.push_back(stem + ".png");
     files.push_back(stem + ".exr");
   };
-  image("noscatter", frame.noscatter);
-  image("inscatter", frame.inscatter);
-  image("final", frame.final_image);
-  if (reference) image("reference", *reference);
-  if (o.raymarch > 0) image("raymarch", frame.raymarch);
+  image("noscatter", r.frame.noscatter);
+  image("inscatter", r.frame.inscatter);
+  image("final", r.frame.final_image);
+  if (r.reference) image("reference", *r.reference);
+  if (o.raymarch > 0) image("raymarch", r.frame.raymarch);
   files.push_back("report.json");
   report["files"] = files;
   const std::string text = report.dump(2) + "\n";
   check(media::io::write_file_atomic(out_set.path("report.json"), text));
   check(out_set.commit());
-  progress.clear();
-  if (o.json) std::cout << text;
-  std::cerr << "polyvol-render: " << summary_line(o, report, seconds_since(t_bake)) << "\n";
-  return 0;
+  return text;
 }
 
+int run(const Options& o) {
+  const RenderJob job = render_job(o);  // everything validated before any work
+  media::io::OutputSet out_set = output_set(o.out);
+  media::render::CliProgress progress;
+  const auto t_start = Clock::now();
+  auto dev = make_device(o.validation);
+  const Rendered r = render(o, job, *dev, progress);
+  nlohmann::json report = report_json(o, job, r, *dev);
+  progress.stage("writing " + o.out);
+  const std::string text = write_outputs(o, r, report, out_set);
+  progress.clear();
+  if (o.json) std::cout << text;
+  std::cerr << "polyvol-render: " << summary_line(o, report, seconds_since(t_start)) << "\n";
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -524,7 +565,7 @@ int main(int argc, char** argv) {
   app.option("--raymarch", o.raymarch, "also run the ray-marching baseline with N samples per pixel")
       .range(1, 65536);
   app.flag("--bench", o.bench,
-               "issue-6 measurements: per preset x scene times and error, ray march at equal error, emitter "
+               "renderer measurements: per preset x scene times and error, ray march at equal error, emitter "
                "scaling, temporal sequences; prints Markdown tables (src/render/bench.h)");
   app.option("--preset", o.preset,
              "quality preset: full (the library's defaults; a render's default), low, medium, high or ultra "
@@ -581,13 +622,11 @@ int main(int argc, char** argv) {
   o.size_given = app.count("--size") > 0;
   try {
     refuse_meaningless_options(app, o);
-    if (!o.bench && o.out.empty()) throw Failure{2, "--out is required"};  // CLI11's RequiredError wording
+    if (!o.bench && o.out.empty()) throw Failure{"--out is required", 2};  // CLI11's RequiredError wording
     return o.bench ? run_bench(o) : run(o);
   } catch (const Failure& f) {
-    std::cerr << "polyvol-render: " << media::cli::one_line(f.message) << "\n";
-    return f.code;
+    return media::cli::report("polyvol-render", f);
   } catch (const std::exception& e) {
-    std::cerr << "polyvol-render: " << media::cli::one_line(e.what()) << "\n";
-    return 1;
+    return media::cli::report("polyvol-render", Failure{e.what(), 1});
   }
 }

@@ -25,7 +25,7 @@ endif()
 if(TARGET cli_errors_test)
   target_link_libraries(cli_errors_test PRIVATE polyvol::lut)
   polyvol_test_runs_clis(cli_errors_test BAKE polyvol-bake FIT polyvol-fit MEDIA polyvol-media PREVIEW polyvol-preview
-                         SHADERGEN polyvol-shadergen)
+                         SHADERGEN polyvol-shadergen RENDER polyvol-render)
 endif()
 
 # tests/io_files_test.cpp: the file layer (src/io/atomic_write.h, output_set.h, png_write.h) and
