@@ -6,7 +6,8 @@ find_package(PNG REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
 
 add_library(polyvol_render_lib STATIC
-  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp scene_pipelines.cpp scene_stages.cpp bench.cpp
+  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp scene_pipelines.cpp scene_stages.cpp
+  bench.cpp bench_parts.cpp bench_temporal.cpp bench_markdown.cpp
   ${PROJECT_SOURCE_DIR}/src/io/png_write.cpp)
 target_include_directories(polyvol_render_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/io ${PROJECT_SOURCE_DIR}/lut)
 target_link_libraries(polyvol_render_lib

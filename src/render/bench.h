@@ -11,7 +11,8 @@
 //                spot_grid), volume-pass time ratio to the single light;
 //   temporal     a moving-camera sequence (per-frame error against a per-frame reference) and a
 //                static jittered sequence (flicker = mean |I_k − I_{k−1}| / mean |I_ref|), with
-//                the temporal filter off — and on, once the library has the knob;
+//                the temporal filter off, and on (the library's temporal preset, and that
+//                preset with the filter off);
 //   mesh         (not in the default --parts) mesh options on dense occluders: shadow-map
 //                pre-filters and coarser meshes vs the exact mesh (see BenchOptions::mesh);
 //   cascades     (not in the default --parts) the scene's sun with 1, 2, 4 … cascaded shadow maps
@@ -36,11 +37,10 @@
 
 namespace media::render::bench {
 
-// A quality preset as the bench sweeps it.  The knobs mirror the settings the library is getting
-// (internal resolution + upsampling, MSAA, temporal filter, mesh resolution; presets low / medium
-// / high / ultra via media::vk::quality_preset(name)).  Until the library has them only "full" —
-// the current full-resolution path — exists; apply() sets what RenderSettings can carry today
-// (mesh_resolution) and the others are recorded in the JSON but have no effect yet.
+// A quality preset as the bench sweeps it: the library's quality settings (internal resolution +
+// upsampling, MSAA, temporal filter, mesh divisor, adaptive mesh), which the renderer is created
+// with — "full" (the defaults) and media::vk::quality_preset's low / medium / high / ultra — and
+// the per-frame mesh resolution, which apply() sets in RenderSettings.
 struct QualityPreset {
   std::string name = "full";
   vk::RenderSettings quality{};  // ContextCreateInfo::settings (defaults: the original full path)
