@@ -11,3 +11,9 @@ target_link_libraries(polyvol_lut
   PUBLIC polyvol::media polyvol::io
   PRIVATE OpenEXR::OpenEXR $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_lut PROPERTIES EXPORT_NAME lut POSITION_INDEPENDENT_CODE ON)
+
+# lut/exr_memory_stream.h (OpenEXR streams over memory), private to the build: shared with the
+# renderer's image I/O (src/render/image.cpp) by this target, never installed.
+add_library(polyvol_lut_exr INTERFACE)
+target_include_directories(polyvol_lut_exr INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(polyvol_lut_exr INTERFACE OpenEXR::OpenEXR)

@@ -29,7 +29,7 @@
 #include <utility>
 #include <vector>
 
-#include "../src/io/atomic_write.h"
+#include "atomic_write.h"
 #include "exr_memory_stream.h"
 #include "media/half.h"
 #include "media/medium_json.h"

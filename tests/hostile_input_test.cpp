@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "../src/tools/cli_parse.h"
+#include "cli_parse.h"
 #include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/phase_curve_csv.h"

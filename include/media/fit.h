@@ -29,17 +29,11 @@
 #include "color.h"
 #include "parallel.h"
 #include "phase.h"
+#include "phase_curve.h"
 
 namespace media {
 
-// A phase curve p(μ) in any normalisation.  Valid: equal sizes, at least 8 samples, μ finite,
-// strictly increasing, in [−1, 1]; values finite and ≥ 0, at least 8 of them > 0.
-struct PhaseCurve {
-  std::vector<double> mu;
-  std::vector<double> value;
-};
-
-// Throws ValidationError naming the field.
+// Whether `curve` is valid (media/phase_curve.h); throws ValidationError naming the field.
 void validate(const PhaseCurve& curve);
 
 struct FitOptions {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Umbrella header: the polyvol core (no Vulkan, Ceres or I/O-library includes).
+// Umbrella header: the header-only polyvol core, polyvol::media (no Vulkan, Ceres or I/O-library
+// includes; the medium JSON reader, media/medium_json.h, is polyvol::io's).
 #ifndef MEDIA_MEDIA_H
 #define MEDIA_MEDIA_H
 #include "artist.h"
@@ -8,7 +9,6 @@
 #include "inscatter.h"
 #include "kernels/all.h"
 #include "medium.h"
-#include "medium_json.h"
 #include "phase.h"
 #include "phase_sampler.h"
 #include "presets.h"

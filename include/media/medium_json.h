@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// Medium ⇄ JSON.  Schema (version 1), strictly validated — unknown keys, wrong types, missing
-// fields and invalid values are errors naming the JSON path:
+// Medium ⇄ JSON, compiled in polyvol::io (src/io/medium_json.cpp; not part of the header-only
+// core's umbrella media.h).  Schema (version 1), strictly validated — unknown keys, wrong types,
+// missing fields and invalid values are errors naming the JSON path:
 //
 //   {
 //     "polyvol_medium": 1,                      required, the schema version

@@ -4,10 +4,8 @@
 # drives.  A tool whose library is not built (POLYVOL_FIT, POLYVOL_VULKAN off) is skipped.
 add_executable(polyvol-media media_main.cpp)
 target_link_libraries(polyvol-media PRIVATE polyvol::media polyvol::io polyvol_cli polyvol_warnings)
-find_package(PNG REQUIRED)
-add_executable(polyvol-preview preview_main.cpp ../io/png_write.cpp)
-target_include_directories(polyvol-preview PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
-target_link_libraries(polyvol-preview PRIVATE polyvol::media polyvol::io polyvol_cli PNG::PNG polyvol_warnings)
+add_executable(polyvol-preview preview_main.cpp)
+target_link_libraries(polyvol-preview PRIVATE polyvol::media polyvol::io polyvol_cli polyvol_png polyvol_warnings)
 
 add_executable(polyvol-bake bake_main.cpp)
 target_link_libraries(polyvol-bake PRIVATE polyvol::lut polyvol_cli polyvol_warnings)

@@ -19,7 +19,7 @@
 #include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/presets.h"
-#include "../io/atomic_write.h"
+#include "atomic_write.h"
 #include "cli_common.h"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "../io/atomic_write.h"
+#include "atomic_write.h"
 #include "cli_parse.h"
 #include "media/medium_json.h"
 #include "media/presets.h"

@@ -14,7 +14,7 @@
 #include <system_error>
 #include <utility>
 
-#include "../io/printable.h"
+#include "printable.h"
 #include "media/errors.h"
 
 namespace media::cli {

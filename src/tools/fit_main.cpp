@@ -17,7 +17,7 @@
 
 #include "cli_app.h"
 #include "cli_common.h"
-#include "../io/atomic_write.h"
+#include "atomic_write.h"
 #include "cli_parse.h"
 #include "media/artist.h"
 #include "media/fit.h"

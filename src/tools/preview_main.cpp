@@ -14,6 +14,7 @@
 #include "cli_app.h"
 #include "cli_common.h"
 #include "media/media.h"
+#include "media/medium_json.h"
 #include "media/point_lut.h"
 #include "media/spot.h"
 #include "png_write.h"

@@ -14,9 +14,9 @@
 #include "media/medium_json.h"
 #include "media/point_lut.h"
 #include "media/presets.h"
-#include "../tools/cli_common.h"
+#include "cli_common.h"
 #include "media/shadergen.h"
-#include "../io/atomic_write.h"
+#include "atomic_write.h"
 
 namespace {
 

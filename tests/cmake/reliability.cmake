@@ -6,7 +6,7 @@
 # tests/fuzz/ (POLYVOL_FUZZ), the sanitizer tree in cmake/Sanitizers.cmake.
 if(TARGET hostile_input_test)
   find_package(OpenEXR CONFIG REQUIRED)
-  target_link_libraries(hostile_input_test PRIVATE polyvol::lut OpenEXR::OpenEXR)
+  target_link_libraries(hostile_input_test PRIVATE polyvol::lut polyvol_cli OpenEXR::OpenEXR)
 endif()
 
 # GCC 12 at -O3 reports -Wrestrict, -Warray-bounds and -Wstringop-overflow inside libstdc++ for
@@ -31,7 +31,5 @@ endif()
 # tests/io_files_test.cpp: the file layer (src/io/atomic_write.h, output_set.h, png_write.h) and
 # every reader's size cap, the LUT reader's included.
 if(TARGET io_files_test)
-  find_package(PNG REQUIRED)
-  target_sources(io_files_test PRIVATE ${PROJECT_SOURCE_DIR}/src/io/png_write.cpp)
-  target_link_libraries(io_files_test PRIVATE polyvol::lut PNG::PNG)
+  target_link_libraries(io_files_test PRIVATE polyvol::lut polyvol_png)
 endif()

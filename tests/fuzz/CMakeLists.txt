@@ -27,7 +27,7 @@ polyvol_fuzzer(lut_file polyvol::lut)
 polyvol_fuzzer(medium_json polyvol::io)
 polyvol_fuzzer(phase_curve_csv polyvol::io)
 polyvol_fuzzer(cli_values polyvol::media)
-target_include_directories(fuzz_cli_values PRIVATE ${PROJECT_SOURCE_DIR}/src/tools)
+target_link_libraries(fuzz_cli_values PRIVATE polyvol_cli)
 
 get_property(polyvol_fuzzers GLOBAL PROPERTY POLYVOL_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${polyvol_fuzzers})

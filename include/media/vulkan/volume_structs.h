@@ -9,7 +9,7 @@
 #ifndef MEDIA_VULKAN_VOLUME_STRUCTS_H
 #define MEDIA_VULKAN_VOLUME_STRUCTS_H
 
-#include "../gpu_structs.h"
+#include "media/gpu_structs.h"
 
 #ifdef __cplusplus
 #include <glm/mat4x4.hpp>
