@@ -10,7 +10,7 @@ foreach(src IN LISTS polyvol_bench_sources)
     continue()  # built only with POLYVOL_FIT (Ceres)
   endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE polyvol::media polyvol::io benchmark::benchmark polyvol_warnings)
+  target_link_libraries(${name} PRIVATE polyvol::media polyvol::io polyvol::lut benchmark::benchmark polyvol_warnings)
 endforeach()
 
 if(TARGET fit_bench)

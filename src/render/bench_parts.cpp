@@ -95,24 +95,18 @@ void table_and_equal_error(Run& run, json& table, json& equal) {
 // same pixels as one" isolates the per-light cost).  screen_coverage_ratio = Σ over lights of
 // the pixels each one's reference lights (> 1e-6 of the brightest), over the big light's.
 json emitters(Run& run) {
-  const BenchOptions& o = run.o;
-  const Medium& medium = run.medium;
-  SceneRenderer& renderer = *run.renderer;
-  const RenderSettings& base = run.base;
-  const int repeat = run.repeat;
-  auto log = [&](const std::string& s) { run.log(s); };
-  auto sc = make_scene(o.emitter_scene);
-  if (!sc) throw std::runtime_error("unknown scene '" + o.emitter_scene + "'");
+  auto sc = make_scene(run.o.emitter_scene);
+  if (!sc) throw std::runtime_error("unknown scene '" + run.o.emitter_scene + "'");
   const LightSetup big = sc->spot;
-  RenderSettings rs = base;
-  apply(o.presets.empty() ? QualityPreset{} : o.presets.front(), rs);
+  RenderSettings rs = run.base;
+  apply(run.o.presets.empty() ? QualityPreset{} : run.o.presets.front(), rs);
   json rows = json::array();
   struct Case {
     int count;
     bool split, tangent;
   };
   std::vector<Case> cases{{1, false, false}};
-  for (int c : o.emitter_counts) {
+  for (int c : run.o.emitter_counts) {
     if (c == 1) continue;
     cases.push_back({c, false, false});
     cases.push_back({c, true, false});
@@ -138,14 +132,14 @@ json emitters(Run& run) {
       const std::vector<LightSetup> lights =
           c.count == 1 ? std::vector<LightSetup>{big} : spot_grid(big, c.count, c.split, c.tangent);
       if (lights.empty()) throw std::runtime_error("emitter count " + std::to_string(c.count) + " is not a perfect square");
-      log("emitters (" + view_name + "): " + std::to_string(c.count) + (c.split ? " (split shadow maps)" : "") +
+      run.log("emitters (" + view_name + "): " + std::to_string(c.count) + (c.split ? " (split shadow maps)" : "") +
           (c.tangent ? " (tangent cones)" : ""));
-      const FrameResult f = render_min(renderer, *scene, lights, rs, repeat, volume_ms);
+      const FrameResult f = render_min(*run.renderer, *scene, lights, rs, run.repeat, volume_ms);
       const double vol = volume_ms(f);
       if (c.count == 1) single = vol;
       long long texels = 0;
       for (const LightSetup& l : f.lights) texels += (long long)l.shadow_size * l.shadow_size;
-      json row = {{"scene", o.emitter_scene},
+      json row = {{"scene", run.o.emitter_scene},
                   {"view", view_name},
                   {"lights", c.count},
                   {"shadow_size", f.lights.front().shadow_size},
@@ -157,12 +151,12 @@ json emitters(Run& run) {
                   {"volume_wall_ms", num(volume_wall_ms(f))},
                   {"shadow_maps_ms", num(shadow_maps_ms(f))},
                   {"ratio_to_single", num(vol / single)}};
-      if (o.emitter_reference) {
+      if (run.o.emitter_reference) {
         ImageRgb sum(f.view.width, f.view.height);
         double ref_s = 0.0, lit_px = 0.0;
         for (std::size_t i = 0; i < f.lights.size(); ++i) {
           ReferenceStats st;
-          const ImageRgb one = render_reference(medium, f.lights[i], f.light_shadows[i], f.view, o.threads, &st);
+          const ImageRgb one = render_reference(run.medium, f.lights[i], f.light_shadows[i], f.view, run.o.threads, &st);
           ref_s += st.seconds;
           double peak = 0.0;
           for (double v : one.rgb) peak = std::max(peak, v);
@@ -187,31 +181,25 @@ json emitters(Run& run) {
 
 // The scene's sun with 1, 2, 4 … cascades and one map of the largest set's texels (bench.h).
 json cascades(Run& run) {
-  const BenchOptions& o = run.o;
-  const Medium& medium = run.medium;
-  SceneRenderer& renderer = *run.renderer;
-  const RenderSettings& base = run.base;
-  const int repeat = run.repeat;
-  auto log = [&](const std::string& s) { run.log(s); };
   json rows = json::array();
-  RenderSettings rs = base;
+  RenderSettings rs = run.base;
   rs.light = LightKind::directional;
-  rs.cascade_lambda = o.cascade_lambda;
-  apply(o.presets.empty() ? QualityPreset{} : o.presets.front(), rs);
-  for (const std::string& scene_name : o.cascade_scenes) {
+  rs.cascade_lambda = run.o.cascade_lambda;
+  apply(run.o.presets.empty() ? QualityPreset{} : run.o.presets.front(), rs);
+  for (const std::string& scene_name : run.o.cascade_scenes) {
     auto sc = make_scene(scene_name);
     if (!sc) throw std::runtime_error("unknown scene '" + scene_name + "'");
     const LightSetup sun = sc->directional;
     // The fine reference: one map of cascade_truth_size² texels, CPU reference only.
     RenderSettings ts = rs;
-    ts.shadow_size = o.cascade_truth_size;
+    ts.shadow_size = run.o.cascade_truth_size;
     ts.volume = false;
-    log("cascades: " + scene_name + ": fine reference (one " + std::to_string(o.cascade_truth_size) + "² map)");
-    const FrameResult tf = render_or_throw(renderer, *sc, {sun}, ts);
+    run.log("cascades: " + scene_name + ": fine reference (one " + std::to_string(run.o.cascade_truth_size) + "² map)");
+    const FrameResult tf = render_or_throw(*run.renderer, *sc, {sun}, ts);
     double truth_s = 0.0;
-    const ImageRgb truth = reference_of(medium, tf, o.threads, &truth_s);
+    const ImageRgb truth = reference_of(run.medium, tf, run.o.threads, &truth_s);
     const ImageRgb truth_near =
-        render_reference(medium, tf.light, tf.shadows, tf.view, o.threads, nullptr, o.cascade_near_depth);
+        render_reference(run.medium, tf.light, tf.shadows, tf.view, run.o.threads, nullptr, run.o.cascade_near_depth);
     const glm::dmat4 one_map(shadow_projection(*sc, sun, false).faces[0]);
     auto texel_area = [](const glm::dmat4& m, int n) {
       const double sx = 1.0 / glm::length(glm::dvec3(m[0][0], m[1][0], m[2][0]));
@@ -219,12 +207,12 @@ json cascades(Run& run) {
       return (2.0 * sx / n) * (2.0 * sy / n);
     };
     int most = 1;
-    for (int n : o.cascade_counts) most = std::max(most, n);
+    for (int n : run.o.cascade_counts) most = std::max(most, n);
     struct Case {
       int cascades, shadow_size;
     };
     std::vector<Case> cases;
-    for (int n : o.cascade_counts) cases.push_back({n, sun.shadow_size});
+    for (int n : run.o.cascade_counts) cases.push_back({n, sun.shadow_size});
     // One map with the texel count of the largest cascade set (n maps of N² = one (√n N)²).
     if (most > 1) cases.push_back({1, int(std::lround(std::sqrt(double(most)) * sun.shadow_size))});
     double single = std::numeric_limits<double>::quiet_NaN();
@@ -232,15 +220,15 @@ json cascades(Run& run) {
       RenderSettings cs = rs;
       cs.cascades = c.cascades;
       cs.shadow_size = c.shadow_size;
-      log("cascades: " + std::to_string(c.cascades) + " x " + std::to_string(c.shadow_size) + "²");
-      const FrameResult f = render_min(renderer, *sc, {sun}, cs, repeat, volume_ms);
+      run.log("cascades: " + std::to_string(c.cascades) + " x " + std::to_string(c.shadow_size) + "²");
+      const FrameResult f = render_min(*run.renderer, *sc, {sun}, cs, run.repeat, volume_ms);
       double ref_s = 0.0;
-      const ImageRgb ref = reference_of(medium, f, o.threads, &ref_s);
+      const ImageRgb ref = reference_of(run.medium, f, run.o.threads, &ref_s);
       const ImageError own = compare_images(f.inscatter, ref);
       const ImageError fine = compare_images(f.inscatter, truth);
       const ImageError disc = compare_images(ref, truth);
       const ImageError near = compare_images(
-          render_reference(medium, f.light, f.shadows, f.view, o.threads, nullptr, o.cascade_near_depth), truth_near);
+          render_reference(run.medium, f.light, f.shadows, f.view, run.o.threads, nullptr, run.o.cascade_near_depth), truth_near);
       const double vol = volume_ms(f);
       if (c.cascades == 1 && c.shadow_size == sun.shadow_size) single = vol;
       json splits = json::array();
@@ -268,19 +256,13 @@ json cascades(Run& run) {
     }
   }
   return {{"rows", rows},
-                     {"truth_shadow_size", o.cascade_truth_size},
-                     {"near_view_depth", o.cascade_near_depth},
+                     {"truth_shadow_size", run.o.cascade_truth_size},
+                     {"near_view_depth", run.o.cascade_near_depth},
                      {"lambda", rs.cascade_lambda}};
 }
 
 // The light-volume mesh options on dense occluders (BenchOptions::mesh).
 json mesh(Run& run) {
-  const BenchOptions& o = run.o;
-  const Medium& medium = run.medium;
-  SceneRenderer& renderer = *run.renderer;
-  const RenderSettings& base = run.base;
-  const int repeat = run.repeat;
-  auto log = [&](const std::string& s) { run.log(s); };
   json rows = json::array();
   struct Variant {
     std::string name;
@@ -305,25 +287,25 @@ json mesh(Run& run) {
     q.quality.adaptive_mesh_pixels = v.adaptive_pixels;
     adaptive_renderers[v.adaptive_pixels] = run.make(q);
   }
-  for (const auto& [scene_name, kind] : o.mesh_cases) {
+  for (const auto& [scene_name, kind] : run.o.mesh_cases) {
     auto sc = make_scene(scene_name);
     if (!sc) throw std::runtime_error("unknown scene '" + scene_name + "'");
     const LightSetup light = sc->light(kind);
-    RenderSettings rs = base;
+    RenderSettings rs = run.base;
     rs.light = kind;
-    apply(o.presets.empty() ? QualityPreset{} : o.presets.front(), rs);
+    apply(run.o.presets.empty() ? QualityPreset{} : run.o.presets.front(), rs);
     ImageRgb exact;
     double exact_ms = std::numeric_limits<double>::quiet_NaN();
     for (const Variant& v : variants) {
       RenderSettings vs = rs;
       vs.prefilter = v.prefilter;
       if (v.mesh_divisor > 1) vs.mesh_resolution = std::max(2, light.shadow_size / v.mesh_divisor);
-      SceneRenderer* r = v.adaptive_pixels > 0.0f ? adaptive_renderers[v.adaptive_pixels].get() : &renderer;
+      SceneRenderer* r = v.adaptive_pixels > 0.0f ? adaptive_renderers[v.adaptive_pixels].get() : run.renderer;
       if (!r) continue;  // recorded in "errors"
-      log("mesh: " + scene_name + " " + std::string(to_string(kind)) + ": " + v.name);
-      const FrameResult f = render_min(*r, *sc, {light}, vs, repeat, volume_ms);
+      run.log("mesh: " + scene_name + " " + std::string(to_string(kind)) + ": " + v.name);
+      const FrameResult f = render_min(*r, *sc, {light}, vs, run.repeat, volume_ms);
       ReferenceStats st;
-      const ImageRgb ref = render_reference(medium, f.light, f.shadows, f.view, o.threads, &st);
+      const ImageRgb ref = render_reference(run.medium, f.light, f.shadows, f.view, run.o.threads, &st);
       if (v.name == "exact") exact = ref;
       const ImageError own = compare_images(f.inscatter, ref);
       const ImageError bias = compare_images(f.inscatter, exact);

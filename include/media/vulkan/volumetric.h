@@ -70,13 +70,19 @@
 #include <memory>
 #include <string_view>
 
-#include "media/attenuation.h"
-#include "media/errors.h"
-#include "media/light_table.h"
-#include "media/point_lut.h"
-#include "media/shadow_prefilter.h"
-#include "media/spot.h"
+#include "media/attenuation.h"       // Attenuation (a Light member)
+#include "media/errors.h"            // Result
+#include "media/shadow_prefilter.h"  // ShadowPrefilter (a VolumeDesc member)
+#include "media/spot.h"              // SpotFalloff (a Light member)
 #include "media/vulkan/shadow_faces.h"
+
+namespace media {
+// Taken by reference only: a caller that builds or reads one includes its header
+// (media/medium.h, media/point_lut.h, media/light_table.h).
+class Medium;
+class MediumLut;
+class PointLightTable;
+}  // namespace media
 
 namespace media::vk {
 
