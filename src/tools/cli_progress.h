@@ -13,7 +13,7 @@
 #include <cstdio>
 #include <string>
 
-namespace media::render {
+namespace media::cli {
 
 class CliProgress {
  public:
@@ -63,6 +63,6 @@ class CliProgress {
   std::chrono::steady_clock::time_point last_{};
 };
 
-}  // namespace media::render
+}  // namespace media::cli
 
 #endif  // POLYVOL_SRC_TOOLS_CLI_PROGRESS_H

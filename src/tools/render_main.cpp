@@ -177,7 +177,7 @@ media::render::bench::QualityPreset render_preset(const std::string& name) {
 // The medium's table, or none for a medium without phase terms (a vacuum, a pure absorber: it
 // scatters nothing, the renderer needs only its extinction).
 std::optional<media::MediumLut> bake_table(const media::Medium& medium, int nx, int nz, int threads,
-                                           media::render::CliProgress& progress) {
+                                           media::cli::CliProgress& progress) {
   if (medium.terms().empty()) return std::nullopt;
   media::LutOptions lo;
   lo.nx = nx;
@@ -384,7 +384,7 @@ struct Rendered {
 };
 
 Rendered render(const Options& o, const RenderJob& job, media::vk::HeadlessDevice& dev,
-                media::render::CliProgress& progress) {
+                media::cli::CliProgress& progress) {
   Rendered out;
   const auto t_bake = Clock::now();
   const std::optional<media::MediumLut> lut = bake_table(job.medium, job.lut_nx, job.lut_nz, o.threads, progress);
@@ -536,7 +536,7 @@ std::string write_outputs(const Options& o, const Rendered& r, nlohmann::json& r
 int run(const Options& o) {
   const RenderJob job = render_job(o);  // everything validated before any work
   media::io::OutputSet out_set = output_set(o.out);
-  media::render::CliProgress progress;
+  media::cli::CliProgress progress;
   const auto t_start = Clock::now();
   auto dev = make_device(o.validation);
   const Rendered r = render(o, job, *dev, progress);
