@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The LUT file format (media/lut_file.h) and the polyvol-bake CLI (lut/bake_main.cpp).
+// The LUT file format (media/lut_file.h) and the polyvol-bake CLI (src/tools/bake_main.cpp).
 //
 // Small tables (16×16, 1–3 terms) keep this fast.  Invariants tested: a save/load round trip is
 // bit-exact in f32 and f16 (data, every attribute, the medium); the file is the documented
