@@ -16,9 +16,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <tuple>
 #include <utility>
-#include <string>
 
 #include "cli_app.h"
 #include "cli_common.h"
