@@ -1,18 +1,16 @@
 # SPDX-License-Identifier: Apache-2.0
 # polyvol_render_lib — demo scenes, the Vulkan scene renderer (shadow maps, lit scene, the volume
-# layer, the ray-marching baseline), the CPU reference renderer, metrics and image output; and
-# the polyvol-render CLI.  Not installed: a tool and test library.
+# layer, the ray-marching baseline), the CPU reference renderer, metrics and image output (polyvol-render, src/tools/, is its CLI).  Not installed: a tool and test library.
 find_package(OpenEXR CONFIG REQUIRED)
-find_package(PNG REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
 
 add_library(polyvol_render_lib STATIC
-  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp scene_pipelines.cpp scene_stages.cpp bench.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/png_write.cpp)
-target_include_directories(polyvol_render_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/io ${PROJECT_SOURCE_DIR}/lut)
+  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp scene_pipelines.cpp scene_stages.cpp
+  bench.cpp bench_parts.cpp bench_temporal.cpp bench_markdown.cpp)
+target_include_directories(polyvol_render_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(polyvol_render_lib
   PUBLIC polyvol::media polyvol::io polyvol::lut polyvol::vk_headless polyvol::vulkan nlohmann_json::nlohmann_json
-  PRIVATE OpenEXR::OpenEXR PNG::PNG polyvol_warnings)
+  PRIVATE polyvol_png polyvol_lut_exr OpenEXR::OpenEXR polyvol_warnings)
 target_include_directories(polyvol_render_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 polyvol_embed_spirv(polyvol_render_lib render_shaders.h
   SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow.vert
@@ -22,7 +20,4 @@ polyvol_embed_spirv(polyvol_render_lib render_shaders.h
           ${CMAKE_CURRENT_SOURCE_DIR}/shaders/readback.comp
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 
-add_executable(polyvol-render render_main.cpp)
-target_link_libraries(polyvol-render PRIVATE polyvol_render_lib polyvol_cli nlohmann_json::nlohmann_json polyvol_warnings)
-install(TARGETS polyvol-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-include(${CMAKE_CURRENT_SOURCE_DIR}/gltf.cmake)  # glTF scenes: the loader library and the --scene FILE options
+include(${CMAKE_CURRENT_SOURCE_DIR}/gltf.cmake)  # glTF scenes: the loader library (polyvol-render links it: src/tools)
