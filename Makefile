@@ -6,7 +6,7 @@ JOBS       ?= $(shell nproc)
 PYTHON     ?= /usr/bin/python3
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build install-build demo test docs bench sanitize fuzz clean
+.PHONY: all deps configure build install-build demo test check docs bench sanitize fuzz clean
 
 # Plain `make`: configure and build with what is installed (installs nothing; `make deps` does).
 all: build
@@ -43,6 +43,12 @@ test: install-build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	JOBS=$(JOBS) POLYVOL_TEST_TABLES_FROM=$(BUILD)/test_tables bash scripts/test-sanitizers.sh build-asan
 	JOBS=$(JOBS) bash scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
+
+# The inner loop: the fast tests of an already built tree (every test not labelled `slow`;
+# tests/CMakeLists.txt says which are and why), in under 3 minutes on two cores.  Builds nothing:
+# run `make build` (or build the targets you changed) first.
+check:
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE slow
 
 bench: install-build
 	bash scripts/run-benchmarks.sh $(BUILD)

@@ -4,7 +4,7 @@
 #   cmake --build build-examples       # also bakes fog.exr with the installed polyvol-bake
 #   build-examples/lut_at_startup build-examples/fog.exr
 #   build-examples/volumetric_frame build-examples/fog.exr frame.png
-# The test examples_build_and_run (tests/examples/) does exactly this from a temporary install.
+# The test examples_build_and_run (tests/install/examples/) does exactly this from a temporary install.
 cmake_minimum_required(VERSION 3.22)
 project(polyvol_examples LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)

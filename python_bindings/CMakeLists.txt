@@ -76,10 +76,10 @@ if(POLYVOL_TESTS)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_bindings PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 600)
+    TIMEOUT 600 LABELS "python;slow")  # kind and speed: tests/CMakeLists.txt
 
   # `pip install --no-build-isolation` of the checkout into a temporary directory, imported from
-  # there (tests/pip/run_pip_install_test.cmake).  The minimal module configuration keeps it short:
+  # there (tests/install/pip/run_pip_install_test.cmake).  The minimal module configuration keeps it short:
   # no Ceres (polyvol.fit reports itself unavailable), -O0 and no LTO; the compiler (and its
   # launcher, if this tree has one) are this tree's.  Its CMake tree persists in the build directory, so only
   # the first run compiles the module.
@@ -91,6 +91,6 @@ if(POLYVOL_TESTS)
   add_test(NAME python_pip_install
            COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python_EXECUTABLE} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DWORK_DIR=${PROJECT_BINARY_DIR}/pip_install_test "-DCMAKE_ARGS=${polyvol_pip_args}"
-                   -P ${PROJECT_SOURCE_DIR}/tests/pip/run_pip_install_test.cmake)
-  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 900)
+                   -P ${PROJECT_SOURCE_DIR}/tests/install/pip/run_pip_install_test.cmake)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 900 LABELS "install;slow")
 endif()

@@ -15,18 +15,20 @@
 #                            lifecycle test run under ASan + LSan + UBSan too.  Should LSan report
 #                            inside Mesa, list the driver's libraries (never a polyvol frame) in
 #                            scripts/sanitizers/lsan-mesa.supp, which is then used.
-#   POLYVOL_TEST_TABLES_FROM the directory of default-size test tables (tests/test_tables.h) to use;
-#                            `make test` passes the plain tree's build/test_tables, so this tree
-#                            loads the tables the plain tree baked and checked instead of baking them
-#                            again under ASan (~5x slower).  Default: BUILD_DIR/test_tables (baked here).
-#   POLYVOL_TEST_SCALE       fraction of the statistical sweeps' random inputs (tests/test_util.h;
-#                            default 0.1 here: the domain sweep's 1e7 inputs per kernel become 1e6;
-#                            same generators and assertions; the plain tree runs them all).
+#   POLYVOL_TEST_TABLES_FROM the directory of default-size test tables (tests/support/test_tables.h)
+#                            to use; `make test` passes the plain tree's build/test_tables, so this
+#                            tree loads the tables the plain tree baked and checked instead of baking
+#                            them again under ASan (~5x slower).  Default: BUILD_DIR/test_tables
+#                            (baked here).
+#   POLYVOL_TEST_SCALE       fraction of the statistical sweeps' random inputs
+#                            (tests/support/test_util.h; default 0.1 here: the domain sweep's 1e7
+#                            inputs per kernel become 1e6; same generators and assertions; the
+#                            plain tree runs them all).
 #   POLYVOL_SANITIZE_EXCLUDE an extra ctest -E regex.  Default: none — the whole suite runs.
-# Left out: the Python bindings (CPython is not an ASan build), the benchmarks, and the
-# install_and_consume*, examples_build_and_run and python_pip_install tests (they check packaging,
-# not memory safety, and what they build is built without sanitizer flags).  The plain `make test`
-# tree runs those.
+# Left out: the Python bindings (CPython is not an ASan build), the benchmarks, and the tests
+# labelled `install` (install_and_consume*, examples_build_and_run, python_pip_install: they check
+# packaging, not memory safety, and what they build is built without sanitizer flags).  The plain
+# `make test` tree runs those.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -76,9 +78,9 @@ fi
 status=0
 # ctest orders by the costs of the previous run (Testing/Temporary/CTestCostData.txt), longest
 # first, so -j keeps every core busy to the end.
-EXCLUDE='^(install_and_consume|python_pip_install|examples_build_and_run)'
-[ -n "${POLYVOL_SANITIZE_EXCLUDE:-}" ] && EXCLUDE="$EXCLUDE|$POLYVOL_SANITIZE_EXCLUDE"
-(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$EXCLUDE") || status=$?
+EXCLUDE=()
+[ -n "${POLYVOL_SANITIZE_EXCLUDE:-}" ] && EXCLUDE=(-E "$POLYVOL_SANITIZE_EXCLUDE")
+(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -LE '^install$' "${EXCLUDE[@]}") || status=$?
 t2=$(date +%s)
 echo "test-sanitizers: build $((t1 - t0)) s, tests $((t2 - t1)) s, total $((t2 - t0)) s ($BUILD, ${CXX:-c++}, POLYVOL_TEST_SCALE=$POLYVOL_TEST_SCALE)"
 exit $status

@@ -38,6 +38,7 @@ if(POLYVOL_TESTS)
            COMMAND ${GLSLC} --target-env=vulkan1.2 -I ${PROJECT_SOURCE_DIR}/include
                    ${polyvol_volume_shader_dir}/shadow_volume_compile.comp
                    -o ${CMAKE_CURRENT_BINARY_DIR}/shadow_volume_compile.spv)
+  set_tests_properties(vulkan_shadow_volume_glsl_compile PROPERTIES LABELS glsl)  # its kind (tests/CMakeLists.txt)
 endif()
 
 # Installed and exported as the component `vulkan` by cmake/polyvolInstall.cmake (its package

@@ -1,13 +1,18 @@
 # SPDX-License-Identifier: Apache-2.0
 # Every code block of README.md, docs/**/*.md and python_bindings/README.md is compiled, and run
-# where it can run (tests/docs/README.md has the conventions).  tests/docs/snippets.py writes one
+# where it can run (docs/examples.md has the conventions).  tests/docs/snippets.py writes one
 # translation unit per harness kind; the build compiles it at -O0 (a docs typo fails the build,
 # pointing at the Markdown line through #line), the docs_snippets_* tests run the result.
-if(NOT POLYVOL_PYTHON3)  # the extractor is a Python script (tests/CMakeLists.txt finds python3)
-  message(WARNING "python3 not found: the docs' code blocks are not checked")
+if(NOT POLYVOL_PYTHON3)  # the extractor and the link checker are Python scripts (tests/CMakeLists.txt)
+  message(WARNING "python3 not found: the docs' code blocks and links are not checked")
   return()
 endif()
-set(polyvol_docs_dir ${CMAKE_CURRENT_SOURCE_DIR}/docs)
+set(polyvol_docs_dir ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Every relative link in the Markdown files resolves; nothing names the founding documents'
+# old locations (scripts/check-links.py).
+add_test(NAME docs_links
+         COMMAND ${POLYVOL_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check-links.py ${PROJECT_SOURCE_DIR})
 file(GLOB_RECURSE polyvol_docs_md CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
 list(APPEND polyvol_docs_md ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/python_bindings/README.md)
 
@@ -32,6 +37,7 @@ foreach(entry IN LISTS polyvol_doc_kinds)
   target_link_libraries(docs_snippets_${kind} PRIVATE ${lib})
   add_test(NAME docs_snippets_${kind} COMMAND docs_snippets_${kind})
   set_tests_properties(docs_snippets_${kind} PROPERTIES TIMEOUT 60)
+  polyvol_label_tests(docs_snippets_${kind})
 endforeach()
 
 # Python blocks: run, each in a fresh interpreter and an empty directory, with the built module.
@@ -41,7 +47,9 @@ if(POLYVOL_PYTHON)
                    ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(docs_snippets_python PROPERTIES TIMEOUT 120
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  polyvol_label_tests(docs_snippets_python)
 endif()
 # Shell blocks: syntax only (they install packages and build; the other tests run the tools).
 add_test(NAME docs_snippets_shell COMMAND ${POLYVOL_PYTHON3} ${polyvol_docs_dir}/snippets.py
                                           ${PROJECT_SOURCE_DIR} shell)
+polyvol_label_tests(docs_links docs_snippets_shell)

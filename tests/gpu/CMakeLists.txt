@@ -1,10 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
-# Link setup of the GPU-vs-CPU tests (tests/gpu_*_test.cpp; built only with POLYVOL_VULKAN).
-# Each test gets polyvol::vk_headless, tests/gpu/ (gpu_test_util.h) on its include path, and its
-# compute shaders from tests/gpu/ embedded as SPIR-V (cmake/EmbedSpirv.cmake).
-if(NOT TARGET polyvol::vk_headless)
-  return()
-endif()
+# The GPU-vs-CPU tests (gpu_*_test.cpp; built only with POLYVOL_VULKAN): the shared GLSL kernels
+# run in compute shaders on a validated headless device against the C++ kernels.  Each test gets
+# polyvol::vk_headless, its compute shaders from this folder embedded as SPIR-V
+# (cmake/EmbedSpirv.cmake), and support/gpu_test_util.h; one ctest test per file.
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
 
 set(polyvol_gpu_test_shaders
@@ -21,24 +19,14 @@ foreach(i RANGE ${n})
   math(EXPR b "2 * ${i} + 1")
   list(GET polyvol_gpu_test_shaders ${a} test)
   list(GET polyvol_gpu_test_shaders ${b} shader)
-  if(TARGET ${test})
-    polyvol_embed_spirv(${test} ${test}_shaders.h SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/${shader})
-  endif()
+  polyvol_gtest(${test} ONE_PROCESS)
+  target_link_libraries(${test} PRIVATE polyvol::vk_headless)
+  polyvol_embed_spirv(${test} ${test}_shaders.h SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/${shader})
 endforeach()
 
-foreach(test IN ITEMS gpu_device_test gpu_phase_test gpu_directional_test gpu_cone_test gpu_point_test
-                      gpu_light_table_test)
-  if(TARGET ${test})
-    target_link_libraries(${test} PRIVATE polyvol::vk_headless)
-    target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
-  endif()
-endforeach()
-
-# The spotlight custom-falloff GPU test (tests/gpu_spot_test.cpp).
-if(TARGET gpu_spot_test)
-  polyvol_embed_spirv(gpu_spot_test gpu_spot_test_shaders.h
-    SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/spot.comp ${CMAKE_CURRENT_SOURCE_DIR}/gpu/spot_fixed.comp
-    INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
-  target_link_libraries(gpu_spot_test PRIVATE polyvol::vk_headless)
-  target_include_directories(gpu_spot_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
-endif()
+# The spotlight custom-falloff GPU test.
+polyvol_gtest(gpu_spot_test ONE_PROCESS)
+target_link_libraries(gpu_spot_test PRIVATE polyvol::vk_headless)
+polyvol_embed_spirv(gpu_spot_test gpu_spot_test_shaders.h
+  SHADERS ${CMAKE_CURRENT_SOURCE_DIR}/spot.comp ${CMAKE_CURRENT_SOURCE_DIR}/spot_fixed.comp
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR})

@@ -76,7 +76,7 @@ TEST(GpuDirectional, MatchesCppDouble) {
     const double fmin2 = std::ldexp(1.0, -125);  // 2·FLT_MIN
     const bool flushed = std::exp(-tl) < fmin2 || sp * std::exp(-tl) < fmin2 || ref[2] < fmin2;
     for (int s = 0; s < 4; ++s) {
-      double e = gpu_test::rel(out[i * 4 + std::size_t(s)], ref[s]);
+      double e = test::rel_err(out[i * 4 + std::size_t(s)], ref[s]);
       if (s == 2 && flushed) {
         ++n_flushed;
         const double scale = std::max(sp, 1.0) * k::optical_segment_integral(st * kk, d) * fmin2 * (1 + 1e-6);

@@ -115,7 +115,7 @@ TEST(GpuPhase, MatchesCppDouble) {
     const float* o = &out[i * kSlots];
     const double kb = hg_kappa(mu, g);
     const double hg_b = (6 * kb + 22) * eps_f;
-    auto relc = [&](int s, double ref, double bound) { st[s].add(gpu_test::rel(o[s], ref), bound); };
+    auto relc = [&](int s, double ref, double bound) { st[s].add(test::rel_err(o[s], ref), bound); };
     auto absc = [&](int s, double ref, double bound) { st[s].add(std::abs(o[s] - ref), bound); };
     relc(0, k::phase_isotropic(mu), eps_f);
     relc(1, k::phase_rayleigh(mu), 4 * eps_f);
@@ -141,7 +141,7 @@ TEST(GpuPhase, MatchesCppDouble) {
         sens += std::abs((up - dn) / (2 * hstep) * p[j] / ref);
       }
       const double lobe_b = (6 * std::max(hg_kappa(mu, p[0]), hg_kappa(mu, p[1])) + 36) * eps_f;
-      const double e = gpu_test::rel(o[7], k::phase_jendersie_deon(mu, d));
+      const double e = test::rel_err(o[7], k::phase_jendersie_deon(mu, d));
       if (d >= 5) {
         st[7].add(e, lobe_b + 40 * eps_f * sens);
       } else {
@@ -222,7 +222,7 @@ TEST(GpuPhase, TermEncodingMatchesPhaseFunction) {
       for (double mu : {-1.0, -0.3, 0.2, 0.97}) {
         const double want = t[i].phase.evaluate(mu, mode);
         const double got = k::phase_term_evaluate(int(s.w), double(p.x), double(p.y), double(p.z), double(p.w), mu);
-        EXPECT_LT(gpu_test::rel(got, want), 1e-6) << i << " " << mu;  // float-rounded parameters
+        EXPECT_LT(test::rel_err(got, want), 1e-6) << i << " " << mu;  // float-rounded parameters
       }
     }
   }

@@ -257,9 +257,9 @@ TEST(GpuPoint, MatchesCppThroughTheSameTable) {
           const double ea = (36 + 8 * q.tau_a) * eps_f + q.j_a * qq, eb = (36 + 8 * q.tau_b) * eps_f + q.j_b * qq;
           bound = (q.s_a * ea + q.s_b * eb) / (q.s_a - q.s_b) + geo;
         }
-        if (q.ambiguous) bound += gpu_test::rel(q.l_lookup, q.l_direct) + (220 + 8 * q.tau_a) * eps_f;
+        if (q.ambiguous) bound += test::rel_err(q.l_lookup, q.l_direct) + (220 + 8 * q.tau_a) * eps_f;
         const double got = gpu[manual][i * 4 + std::size_t(c)];
-        double e = gpu_test::rel(got, cpu[c]);
+        double e = test::rel_err(got, cpu[c]);
         // fp32 range: where E_a or S_a fall below 2·FLT_MIN the GPU may flush denormals (Vulkan
         // allows it): checked in absolute terms, |δL| ≤ I·2 FLT_MIN/h (as in gpu_directional_test).
         const double fmin2 = std::ldexp(1.0, -125);
@@ -277,9 +277,9 @@ TEST(GpuPoint, MatchesCppThroughTheSameTable) {
                       "%.3g, S_a %.3g, S_b %.3g, kappa_h %.3g)\n",
                       i, c, e, bound, int(q.direct), q.tau_a, q.tau_b, q.s_a, q.s_b, q.kappa_h);
         }
-        if (with_ref) max_err_ref[manual] = std::max(max_err_ref[manual], gpu_test::rel(got, ref[c]));
+        if (with_ref) max_err_ref[manual] = std::max(max_err_ref[manual], test::rel_err(got, ref[c]));
       }
-      if (with_ref) max_err_ref[2] = std::max(max_err_ref[2], gpu_test::rel(cpu[c], ref[c]));
+      if (with_ref) max_err_ref[2] = std::max(max_err_ref[2], test::rel_err(cpu[c], ref[c]));
     }
   }
   const char* names[2] = {"hardware bilinear", "manual bilinear"};

@@ -265,7 +265,7 @@ TEST(GpuSpot, CustomFalloffMatchesCpp) {
         EXPECT_LE(std::abs(got - cpu[c]), fmin2) << i;
         continue;
       }
-      const double e = gpu_test::rel(got, cpu[c]);
+      const double e = test::rel_err(got, cpu[c]);
       if (e > 1e-3 && c == 0 && std::getenv("POLYVOL_DEBUG_SPOT")) {
         const detail::SpotFrame fr = detail::spot_frame(cs.spot, cs.o, cs.v);
         std::printf("  ray %zu err %.3g N %g cos %.6f t0 %.6g h %.6g c0 %.6g c1 %.6g av %.6f aw %.6f |P| %.6g\n", i, e,
@@ -289,8 +289,8 @@ TEST(GpuSpot, CustomFalloffMatchesCpp) {
         }
       }
       if (with_ref) {
-        max_ref_gpu = std::max(max_ref_gpu, gpu_test::rel(got, ref[c]));
-        max_ref_cpu = std::max(max_ref_cpu, gpu_test::rel(cpu[c], ref[c]));
+        max_ref_gpu = std::max(max_ref_gpu, test::rel_err(got, ref[c]));
+        max_ref_cpu = std::max(max_ref_cpu, test::rel_err(cpu[c], ref[c]));
       }
     }
   }
@@ -445,7 +445,7 @@ TEST(GpuSpot, FixedFalloffTablePathMatchesCpp) {
       double num = 0.0;
       for (int e = 0; e < 2; ++e) num += f.mag[e] * (36 + 8 * f.tau[e]) * eps_f + f.d[e] * q;
       const double b = scale * num / f.value + geo + 30 * eps_f;
-      const double e = gpu_test::rel(got, f.value);
+      const double e = test::rel_err(got, f.value);
       ++compared;
       max_err = std::max(max_err, e);
       max_ratio = std::max(max_ratio, e / b);

@@ -24,11 +24,12 @@
 #include <string>
 #include <vector>
 
-#include "../src/tools/cli_parse.h"
+#include "cli_parse.h"
 #include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/phase_curve_csv.h"
 #include "media/presets.h"
+#include "test_util.h"
 
 namespace media {
 namespace {
@@ -37,12 +38,7 @@ namespace fs = std::filesystem;
 
 bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == std::string::npos; }
 
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_bytes;  // (test_util.h)
 
 class TempDir : public ::testing::Test {
  protected:

@@ -22,7 +22,7 @@
 #include <random>
 #include <vector>
 
-#include "../src/vulkan/volume_mesh.h"
+#include "volume_mesh.h"
 #include "media/kernels/adaptive_mesh.h"
 #include "render_fixture.h"
 

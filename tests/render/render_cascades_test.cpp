@@ -31,12 +31,7 @@ mr::RenderSettings settings(int cascades) {
 
 void expect_match(const std::string& what, const fx::Comparison& c) {
   std::printf("%s: %s\n", what.c_str(), fx::describe(c).c_str());
-  EXPECT_GT(c.error.peak, 0.0) << what << ": no in-scatter in the reference";
-  EXPECT_GE(c.error.psnr_db, 40.0) << what << ": " << fx::describe(c);
-  EXPECT_LE(c.error.relative_rmse, 0.01) << what << ": " << fx::describe(c);
-  EXPECT_EQ(c.over_bound, 0) << what << ": values above the unshadowed in-scatter, worst " << c.over_bound_first;
-  const auto msgs = fx::device().validation_messages();
-  EXPECT_TRUE(msgs.empty()) << what << ": " << msgs.size() << " validation messages, first: " << msgs[0];
+  fx::expect_matches_reference(what, c);
 }
 
 fx::Comparison render_cascaded(const mr::Scene& scene, int cascades) {

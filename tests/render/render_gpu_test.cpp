@@ -37,12 +37,7 @@ TEST_P(SceneLight, VolumeMatchesTheReference) {
   const fx::Comparison c = fx::render_and_compare(scene, scene.light(kind), s);
   std::printf("%s / %s: %s\n", name.c_str(), std::string(mr::to_string(kind)).c_str(), fx::describe(c).c_str());
   for (const auto& p : c.frame.gpu_ms) std::printf("  gpu %-22s %8.3f ms\n", p.pass.c_str(), p.ms);
-  EXPECT_GT(c.error.peak, 0.0) << "the reference sees no in-scatter: the test would prove nothing";
-  EXPECT_GE(c.error.psnr_db, 40.0) << fx::describe(c);
-  EXPECT_LE(c.error.relative_rmse, 0.01) << fx::describe(c);
-  EXPECT_EQ(c.over_bound, 0) << "values above the unshadowed in-scatter, worst " << c.over_bound_first;
-  EXPECT_TRUE(fx::device().validation_messages().empty())
-      << fx::device().validation_messages().size() << " messages, first: " << fx::device().validation_messages()[0];
+  fx::expect_matches_reference(name + " / " + std::string(mr::to_string(kind)), c);
 }
 
 std::string param_name(const ::testing::TestParamInfo<SceneLight::ParamType>& info) {

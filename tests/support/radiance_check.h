@@ -12,7 +12,7 @@
 #include <cmath>
 #include <cstddef>
 
-namespace polyvol_test {
+namespace media::test {
 
 // values: rows of `width` texels of `stride` floats, the first `channels` of each checked.
 inline void expect_radiance(const float* values, std::size_t count, std::size_t stride, std::size_t channels,
@@ -30,6 +30,6 @@ inline void expect_radiance(const float* values, std::size_t count, std::size_t 
                 << px % width << ", " << px / width << ") channel " << worst % stride;
 }
 
-}  // namespace polyvol_test
+}  // namespace media::test
 
 #endif  // POLYVOL_TESTS_RADIANCE_CHECK_H

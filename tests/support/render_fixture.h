@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-// Shared set-up of the render tests (tests/render_*_test.cpp): one validated HeadlessDevice, one
-// medium table (cached on disk between the per-test processes) and one SceneRenderer per
-// process, the GPU-vs-reference comparison, and the radiance check every rendered frame passes
-// (CheckedRenderer).  Header-only; test code (GoogleTest), not part of the tool.
-#ifndef POLYVOL_SRC_RENDER_RENDER_FIXTURE_H
-#define POLYVOL_SRC_RENDER_RENDER_FIXTURE_H
+// Shared set-up of the render tests (tests/render/render_*_test.cpp): the process-wide validated
+// HeadlessDevice (test_device.h), one medium table (cached on disk between the per-test
+// processes) and one SceneRenderer per process, the GPU-vs-reference comparison, and the radiance
+// check every rendered frame passes (CheckedRenderer).  Header-only.
+#ifndef POLYVOL_TESTS_RENDER_FIXTURE_H
+#define POLYVOL_TESTS_RENDER_FIXTURE_H
 
 #include <gtest/gtest.h>
 
@@ -13,6 +13,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "headless.h"
 #include "media/lut_file.h"
@@ -21,6 +22,7 @@
 #include "radiance_check.h"
 #include "reference.h"
 #include "scene_renderer.h"
+#include "test_device.h"
 
 namespace media::render::fixture {
 
@@ -47,20 +49,13 @@ inline const MediumLut& test_lut() {
   return lut;
 }
 
-inline vk::HeadlessDevice& device() {
-  static std::unique_ptr<vk::HeadlessDevice> dev = [] {
-    auto r = vk::HeadlessDevice::create();
-    if (!r) throw std::runtime_error(r.error().message);
-    return std::move(r).value();
-  }();
-  return *dev;
-}
+using ::media::test::device;  // throws when there is none
 
 inline constexpr VkExtent2D kMaxExtent{256, 256};
 
-// Every read-back image of a frame holds radiance (tests/radiance_check.h).
+// Every read-back image of a frame holds radiance (radiance_check.h).
 inline void expect_radiance(const ImageRgb& img, const char* name) {
-  polyvol_test::expect_radiance(img.rgb.data(), img.rgb.size(), 3, 3, std::size_t(std::max(img.width, 1)), name);
+  ::media::test::expect_radiance(img.rgb.data(), img.rgb.size(), 3, 3, std::size_t(std::max(img.width, 1)), name);
 }
 
 inline void expect_radiance(const FrameResult& f) {
@@ -154,6 +149,20 @@ inline std::string describe(const Comparison& c) {
   return buf;
 }
 
+// The bar of a GPU render against the reference (the error budget behind it: render_gpu_test.cpp):
+// in-scatter in the reference (else the comparison proves nothing), PSNR ≥ 40 dB, relative RMSE
+// ≤ 1 %, no pixel above the unshadowed in-scatter, and the validation layer silent since the last
+// clear_validation_messages().
+inline void expect_matches_reference(const std::string& what, const Comparison& c) {
+  EXPECT_GT(c.error.peak, 0.0) << what << ": no in-scatter in the reference";
+  EXPECT_GE(c.error.psnr_db, 40.0) << what << ": " << describe(c);
+  EXPECT_LE(c.error.relative_rmse, 0.01) << what << ": " << describe(c);
+  EXPECT_EQ(c.over_bound, 0) << what << ": values above the unshadowed in-scatter, worst " << c.over_bound_first;
+  const std::vector<std::string> msgs = device().validation_messages();
+  EXPECT_TRUE(msgs.empty()) << what << ": " << msgs.size() << " validation messages, first: "
+                            << (msgs.empty() ? "" : msgs.front());
+}
+
 }  // namespace media::render::fixture
 
-#endif  // POLYVOL_SRC_RENDER_RENDER_FIXTURE_H
+#endif  // POLYVOL_TESTS_RENDER_FIXTURE_H

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Shared helpers for the GoogleTest suites: reference integrals over the sphere, seeded RNG,
-// relative-error comparisons.
+// THE relative error of every test (rel_err), the sweeps' repetition scale, whole-file reads and
+// writes, and shell quoting for the tests that run the CLIs.
 #ifndef POLYVOL_TESTS_TEST_UTIL_H
 #define POLYVOL_TESTS_TEST_UTIL_H
 
@@ -34,6 +35,7 @@ double sphere_integral(F&& f, double rel_tol = 1e-12) {
   return 2.0 * MEDIA_PI * s;
 }
 
+// |got − want| / |want|, or |got| where want = 0.
 inline double rel_err(double got, double want) {
   if (want == 0.0) return std::abs(got);
   return std::abs(got - want) / std::abs(want);
@@ -74,6 +76,19 @@ inline std::string read_bytes(const std::filesystem::path& p) {
 inline void write_bytes(const std::filesystem::path& p, const std::string& bytes) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+// `s` as one sh word: in single quotes, each ' written '\''.
+inline std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q.append("'\\''");
+    } else {
+      q.push_back(c);
+    }
+  }
+  return q + "'";
 }
 
 }  // namespace media::test

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The test callers of the volume renderer (tests/vulkan_*_test.cpp): an instance with the
+// The test callers of the volume renderer (tests/vulkan/vulkan_*_test.cpp): an instance with the
 // validation layer and a messenger collecting every warning/error, and a device created by the
 // "engine" with exactly the features media::vk::ContextCreateInfo asks for — the library runs on a
 // caller's device, not on polyvol's own HeadlessDevice.  One process-wide caller (caller()).
@@ -8,15 +8,20 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "headless.h"
 #include "vk_util.h"
 #include "radiance_check.h"
+#include "media/medium.h"
+#include "media/point_lut.h"
 #include "media/vulkan/volumetric.h"
 
 namespace media::vk::test {
@@ -177,7 +182,7 @@ struct Caller {
 // Every accumulation a test reads back (RGBA32F rows; alpha unused) holds radiance
 // (radiance_check.h).
 inline void expect_radiance_rgba(const std::vector<float>& rgba, uint32_t width, const char* what) {
-  polyvol_test::expect_radiance(rgba.data(), rgba.size(), 4, 3, width, what);
+  ::media::test::expect_radiance(rgba.data(), rgba.size(), 4, 3, width, what);
 }
 
 inline Caller& caller() {
@@ -190,22 +195,27 @@ inline Caller& caller() {
 }
 
 // Test resources from the shared toolkit (vk_util.h): a mapped host buffer and a D32 depth image
-// (default view: 2D, or 2D array for several layers); a failure fails the test.
+// (default view: 2D, or 2D array for several layers; with exactly `usage`, or, on the caller's
+// device, `usage` and TRANSFER_DST for the tests' clears); a failure fails the test.
 inline OwnedBuffer host_buffer(Caller& c, VkDeviceSize size, VkBufferUsageFlags usage) {
   Result<OwnedBuffer> b = OwnedBuffer::host(c.pd, c.device, size, usage);
   EXPECT_TRUE(b.ok()) << (b.ok() ? "" : b.error().message);
   return b.ok() ? std::move(b).value() : OwnedBuffer{};
 }
-inline OwnedImage depth_image(Caller& c, VkExtent2D e, uint32_t layers, VkImageUsageFlags usage) {
+inline OwnedImage depth_image(VkPhysicalDevice pd, VkDevice device, VkExtent2D e, uint32_t layers,
+                              VkImageUsageFlags usage) {
   ImageSpec spec;
   spec.format = VK_FORMAT_D32_SFLOAT;
   spec.extent = e;
   spec.layers = layers;
-  spec.usage = usage | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  spec.usage = usage;
   spec.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
-  Result<OwnedImage> im = OwnedImage::create(c.pd, c.device, spec);
+  Result<OwnedImage> im = OwnedImage::create(pd, device, spec);
   EXPECT_TRUE(im.ok()) << (im.ok() ? "" : im.error().message);
   return im.ok() ? std::move(im).value() : OwnedImage{};
+}
+inline OwnedImage depth_image(Caller& c, VkExtent2D e, uint32_t layers, VkImageUsageFlags usage) {
+  return depth_image(c.pd, c.device, e, layers, usage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
 }
 // The tests' layout transition: all commands, memory read/write, on both sides.
 inline void test_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
@@ -213,6 +223,60 @@ inline void test_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags 
   constexpr VkAccessFlags2 rw = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
   image_barrier(cmd, image, aspect, from, to, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, rw,
                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, rw);
+}
+
+// Reads an RGBA32F image in SHADER_READ_ONLY_OPTIMAL back (and leaves it in that layout).
+inline std::vector<float> read_image(Caller& c, VkImage image, VkExtent2D e) {
+  OwnedBuffer buf = host_buffer(c, VkDeviceSize(e.width) * e.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  c.submit([&](VkCommandBuffer cmd) {
+    test_barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    VkBufferImageCopy r{};
+    r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    r.imageExtent = {e.width, e.height, 1};
+    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf.buffer, 1, &r);
+    test_barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  });
+  std::vector<float> out(std::size_t(e.width) * e.height * 4);
+  std::memcpy(out.data(), buf.mapped, out.size() * sizeof(float));
+  return out;
+}
+
+// A Vulkan perspective projection (depth 0 at the near plane, 1 at the far one; or reversed, 1 at
+// near and 0 at far), right-handed view space looking down −z, framebuffer y down.
+inline glm::dmat4 perspective_vk(double fovy, double aspect, double n, double f, bool reversed = false) {
+  const double t = 1.0 / std::tan(0.5 * fovy);
+  glm::dmat4 m(0.0);
+  m[0][0] = t / aspect;
+  m[1][1] = -t;  // y down in the framebuffer: world up → row 0 at the top
+  if (!reversed) {
+    m[2][2] = f / (n - f);
+    m[3][2] = f * n / (n - f);
+  } else {
+    m[2][2] = n / (f - n);
+    m[3][2] = f * n / (f - n);
+  }
+  m[2][3] = -1.0;
+  return m;
+}
+
+// The volume renderer tests' medium (HG 0.37 + Rayleigh, coloured absorption) and its small
+// directional-only table (64 × 16; the GPU is compared with the CPU through this same table).
+inline Medium test_medium() {
+  return Medium({{PhaseFunction::henyey_greenstein(0.37), Rgb(0.013, 0.021, 0.034)},
+                 {PhaseFunction::rayleigh(), Rgb(0.004, 0.006, 0.011)}},
+                Rgb(0.002, 0.003, 0.0017));
+}
+inline const MediumLut& small_lut() {
+  static const MediumLut lut = [] {
+    LutOptions o;
+    o.nx = 64;
+    o.nz = 16;
+    o.spot_layers = false;
+    return MediumLut::build(test_medium(), o);
+  }();
+  return lut;
 }
 
 }  // namespace media::vk::test

@@ -58,19 +58,8 @@ constexpr const char* shadergen = POLYVOL_SHADERGEN_EXE;
 constexpr const char* shadergen = nullptr;
 #endif
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q.append("'\\''");
-    } else {
-      q.push_back(c);
-    }
-  }
-  return q + "'";
-}
-
 using test::read_bytes;
+using test::shell_quote;
 using test::write_bytes;
 
 // Every path under `dir`, recursively (so temporaries inside sub-folders count too).

@@ -16,9 +16,9 @@
 #include <sstream>
 #include <string>
 
-#include "../src/io/atomic_write.h"
-#include "../src/io/output_set.h"
-#include "../src/io/png_write.h"
+#include "atomic_write.h"
+#include "output_set.h"
+#include "png_write.h"
 #include "media/lut_file.h"
 #include "media/medium_json.h"
 #include "media/phase_curve_csv.h"

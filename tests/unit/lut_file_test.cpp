@@ -44,6 +44,7 @@
 #include "media/half.h"
 #include "media/medium_json.h"
 #include "media/presets.h"
+#include "test_util.h"
 
 namespace media {
 namespace {
@@ -75,17 +76,8 @@ MediumLut small_lut(const Medium& m, LutPrecision p, bool spot_layers, int nx = 
   return MediumLut::build(m, o);
 }
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-}
+using test::read_bytes;  // (test_util.h)
+using test::write_bytes;
 
 std::set<std::string> entries(const fs::path& dir) {
   std::set<std::string> s;
@@ -661,18 +653,7 @@ constexpr const char* bake_exe = POLYVOL_BAKE_EXE;
 constexpr const char* bake_exe = nullptr;
 #endif
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q.append("'\\''");
-    } else {
-      q.push_back(c);
-    }
-  }
-  q.push_back('\'');
-  return q;
-}
+using test::shell_quote;
 
 std::vector<std::string> lines(const std::string& s) {
   std::vector<std::string> out;

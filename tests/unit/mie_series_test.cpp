@@ -13,13 +13,14 @@
 #include "media/mie.h"
 #include "media/quadrature.h"
 #include "mie_reference_data.h"
+#include "test_util.h"
 
 namespace media::mie {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double rel(double got, double want) { return std::abs(got - want) / std::abs(want); }
+using media::test::rel_err;  // (test_util.h)
 
 std::string name(double n, double k, double x) {
   return "m = " + format_value(n) + " - " + format_value(k) + "i, x = " + format_value(x);
@@ -36,12 +37,12 @@ TEST(MieSeries, MatchesArbitraryPrecisionTable) {
   for (const mie_reference::Row& r : mie_reference::kRows) {
     SCOPED_TRACE(name(r.n, r.k, r.x));
     const Efficiencies e = compute_efficiencies({r.n, r.k}, r.x);
-    EXPECT_LT(rel(e.q_ext, r.q_ext), tol) << e.q_ext << " vs " << r.q_ext;
-    EXPECT_LT(rel(e.q_sca, r.q_sca), tol) << e.q_sca << " vs " << r.q_sca;
-    EXPECT_LT(rel(e.q_back, r.q_back), tol) << e.q_back << " vs " << r.q_back;
-    EXPECT_LT(rel(e.g, r.g), tol) << e.g << " vs " << r.g;
+    EXPECT_LT(rel_err(e.q_ext, r.q_ext), tol) << e.q_ext << " vs " << r.q_ext;
+    EXPECT_LT(rel_err(e.q_sca, r.q_sca), tol) << e.q_sca << " vs " << r.q_sca;
+    EXPECT_LT(rel_err(e.q_back, r.q_back), tol) << e.q_back << " vs " << r.q_back;
+    EXPECT_LT(rel_err(e.g, r.g), tol) << e.g << " vs " << r.g;
     if (r.k > 0.0) {
-      EXPECT_LT(rel(e.q_abs, r.q_abs), tol) << e.q_abs << " vs " << r.q_abs;
+      EXPECT_LT(rel_err(e.q_abs, r.q_abs), tol) << e.q_abs << " vs " << r.q_abs;
     } else {
       EXPECT_EQ(e.q_abs, 0.0);
     }
@@ -52,7 +53,7 @@ TEST(MieSeries, MatchesArbitraryPrecisionTable) {
 // (mpmath, 21 digits; scattnlay prints 0.17073085166).  One term short gave 0.17073085344.
 TEST(MieSeries, BackscatterAtTwoPiIsConverged) {
   const Efficiencies e = compute_efficiencies({1.5, 0.1}, 2.0 * kPi);
-  EXPECT_LT(rel(e.q_back, 0.170730851663851467209), 1e-10) << format_value(e.q_back);
+  EXPECT_LT(rel_err(e.q_back, 0.170730851663851467209), 1e-10) << format_value(e.q_back);
 }
 
 // m = 1 exactly: the sphere is not there.  Every coefficient is exactly 0, so Q = 0, and g = 0,
@@ -130,19 +131,19 @@ TEST(MieSeries, NearlyIndexMatchedSphereIsRayleighGans) {
       for (int j = 0; j <= 40; ++j) mu.push_back(std::cos(kPi * j / 40.0));
       const SphereScattering s = compute_sphere(m, x, mu);
       const double tol = 1e-9 + 4.0 * dm * x;  // O(|m − 1| x) corrections, for 1e-9 at x = 20
-      EXPECT_LT(rel(s.q.q_sca / (dm * dm), rg.q_sca_over_dm2), tol);
-      EXPECT_LT(rel(s.q.g, rg.g), tol);
+      EXPECT_LT(rel_err(s.q.q_sca / (dm * dm), rg.q_sca_over_dm2), tol);
+      EXPECT_LT(rel_err(s.q.g, rg.g), tol);
       double p_max = 0.0;
       for (double c : mu) p_max = std::max(p_max, rg_unnormalised(x, c) / rg.norm);
       for (std::size_t j = 0; j < mu.size(); ++j) {
         EXPECT_NEAR(s.phase[j], rg_unnormalised(x, mu[j]) / rg.norm, tol * p_max) << "mu = " << mu[j];
       }
       if (m.k > 0.0) {
-        EXPECT_LT(rel(s.q.q_abs, 8.0 / 3.0 * m.k * x), tol);
-        EXPECT_LT(rel(s.q.q_ext, s.q.q_abs + s.q.q_sca), 1e-12);
+        EXPECT_LT(rel_err(s.q.q_abs, 8.0 / 3.0 * m.k * x), tol);
+        EXPECT_LT(rel_err(s.q.q_ext, s.q.q_abs + s.q.q_sca), 1e-12);
       } else {
         EXPECT_EQ(s.q.q_abs, 0.0);
-        EXPECT_LT(rel(s.q.q_ext, s.q.q_sca), 1e-9);  // optical theorem, with nothing to spare
+        EXPECT_LT(rel_err(s.q.q_ext, s.q.q_sca), 1e-9);  // optical theorem, with nothing to spare
       }
     }
   }

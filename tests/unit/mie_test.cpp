@@ -14,6 +14,7 @@
 #include "media/errors.h"
 #include "media/mie.h"
 #include "media/quadrature.h"
+#include "test_util.h"
 
 namespace media::mie {
 namespace {
@@ -29,7 +30,7 @@ const double kBhX = 2.0 * kPi * 0.525 / 0.6328;
 using Rule = media::quad::GaussLegendreRule;
 Rule gauss_legendre(int n) { return media::quad::gauss_legendre(n); }
 
-double rel(double got, double want) { return std::abs(got - want) / std::abs(want); }
+using media::test::rel_err;  // (test_util.h)
 
 // Published numbers are rounded to the digits shown: the computed value must round to them, i.e.
 // lie within half a unit in the last printed place (plus 1e-12 for our own rounding).
@@ -111,20 +112,20 @@ TEST(MieReference, AgreesWithExtendedPrecision) {
     SCOPED_TRACE("x = " + format_value(c.x));
     const Coefficients co = compute_coefficients(c.m, c.x, c.n);
     const Efficiencies e = efficiencies_from(co);
-    EXPECT_LT(rel(e.q_ext, c.q_ext), tol);
-    EXPECT_LT(rel(e.q_sca, c.q_sca), tol);
+    EXPECT_LT(rel_err(e.q_ext, c.q_ext), tol);
+    EXPECT_LT(rel_err(e.q_sca, c.q_sca), tol);
     if (c.q_abs == 0.0) {
       EXPECT_EQ(e.q_abs, 0.0);
     } else {
       // 1.16e-7 out of Q_ext ≈ 2: Q_ext − Q_sca would only be good to ~2e-9 relative here.
-      EXPECT_LT(rel(e.q_abs, c.q_abs), tol);
+      EXPECT_LT(rel_err(e.q_abs, c.q_abs), tol);
     }
-    EXPECT_LT(rel(e.q_back, c.q_back), tol);
-    EXPECT_LT(rel(e.g, c.g), tol);
+    EXPECT_LT(rel_err(e.q_back, c.q_back), tol);
+    EXPECT_LT(rel_err(e.g, c.g), tol);
     const double mu[] = {0.3, -0.7};
     const Amplitudes s = amplitudes_from(co, mu);
-    EXPECT_LT(rel(0.5 * (std::norm(s.s1[0]) + std::norm(s.s2[0])), c.s11_03), tol);
-    EXPECT_LT(rel(0.5 * (std::norm(s.s1[1]) + std::norm(s.s2[1])), c.s11_m07), tol);
+    EXPECT_LT(rel_err(0.5 * (std::norm(s.s1[0]) + std::norm(s.s2[0])), c.s11_03), tol);
+    EXPECT_LT(rel_err(0.5 * (std::norm(s.s1[1]) + std::norm(s.s2[1])), c.s11_m07), tol);
     EXPECT_LT(std::abs(s.s1[1] - c.s1_m07) / std::abs(c.s1_m07), tol);
   }
 }
@@ -145,13 +146,13 @@ TEST(MieLimits, Rayleigh) {
       const double bar = 3.0 * x * x;
       const double mu[] = {1.0, 0.61, 0.0, -0.37, -1.0};
       const SphereScattering s = compute_sphere(m, x, mu);
-      EXPECT_LT(rel(s.q.q_sca, 8.0 / 3.0 * std::pow(x, 4) * std::norm(K)), bar);
+      EXPECT_LT(rel_err(s.q.q_sca, 8.0 / 3.0 * std::pow(x, 4) * std::norm(K)), bar);
       if (m.k > 0.0) {
-        EXPECT_LT(rel(s.q.q_abs, -4.0 * x * K.imag()), bar);
+        EXPECT_LT(rel_err(s.q.q_abs, -4.0 * x * K.imag()), bar);
       }
       EXPECT_LT(std::abs(s.q.g), x * x);
       for (std::size_t j = 0; j < 5; ++j) {
-        EXPECT_LT(rel(s.phase[j], 3.0 * (1.0 + mu[j] * mu[j]) / (16.0 * kPi)), bar) << "mu = " << mu[j];
+        EXPECT_LT(rel_err(s.phase[j], 3.0 * (1.0 + mu[j] * mu[j]) / (16.0 * kPi)), bar) << "mu = " << mu[j];
       }
     }
   }
@@ -166,10 +167,10 @@ TEST(MieLimits, TinySizeParameterStaysExact) {
   const std::complex<double> K = (mm - 1.0) / (mm + 2.0);
   const double mu[] = {1.0, 0.0, -1.0};
   const SphereScattering s = compute_sphere(m, x, mu);
-  EXPECT_LT(rel(s.q.q_sca, 8.0 / 3.0 * std::pow(x, 4) * std::norm(K)), 1e-12);
-  EXPECT_LT(rel(s.q.q_abs, -4.0 * x * K.imag()), 1e-12);
+  EXPECT_LT(rel_err(s.q.q_sca, 8.0 / 3.0 * std::pow(x, 4) * std::norm(K)), 1e-12);
+  EXPECT_LT(rel_err(s.q.q_abs, -4.0 * x * K.imag()), 1e-12);
   for (std::size_t j = 0; j < 3; ++j) {
-    EXPECT_LT(rel(s.phase[j], 3.0 * (1.0 + mu[j] * mu[j]) / (16.0 * kPi)), 1e-12);
+    EXPECT_LT(rel_err(s.phase[j], 3.0 * (1.0 + mu[j] * mu[j]) / (16.0 * kPi)), 1e-12);
   }
   // Far more terms than needed: χ_n overflows, the surplus a_n, b_n (~x^{2n+1}) are 0, not NaN.
   const Efficiencies e = efficiencies_from(compute_coefficients(m, x, 200));
@@ -210,7 +211,7 @@ TEST(MieLimits, LargeSphereExtinctionParadox) {
     }
     EXPECT_TRUE(std::isfinite(s.q.g) && std::isfinite(s.q.q_back) && std::isfinite(s.q.q_abs));
     // Optical theorem at N ≈ 1e4 terms.
-    EXPECT_LT(rel(4.0 / 1e8 * s.s1[0].real(), s.q.q_ext), 1e-12);
+    EXPECT_LT(rel_err(4.0 / 1e8 * s.s1[0].real(), s.q.q_ext), 1e-12);
 #ifdef NDEBUG
     EXPECT_LT(seconds, 1.0) << "x = 1e4 with 1000 angles (measured ~0.05 s at -O2)";
 #else
@@ -282,11 +283,11 @@ TEST(MieIdentities, OpticalTheoremBackscatterAndEnergyBalance) {
     const double mu[] = {1.0, -1.0};
     const SphereScattering s = compute_sphere(sp.m, sp.x, mu);
     const double x2 = sp.x * sp.x;
-    EXPECT_LT(rel(4.0 / x2 * s.s1[0].real(), s.q.q_ext), 1e-12);
+    EXPECT_LT(rel_err(4.0 / x2 * s.s1[0].real(), s.q.q_ext), 1e-12);
     EXPECT_LT(std::abs(s.s1[0] - s.s2[0]), 1e-12 * std::abs(s.s1[0]));
-    EXPECT_LT(rel(4.0 / x2 * std::norm(s.s1[1]), s.q.q_back), 1e-11);
+    EXPECT_LT(rel_err(4.0 / x2 * std::norm(s.s1[1]), s.q.q_back), 1e-11);
     EXPECT_LT(std::abs(s.s1[1] + s.s2[1]), 1e-12 * std::abs(s.s1[0]));
-    EXPECT_LT(rel(s.q.q_sca + s.q.q_abs, s.q.q_ext), 1e-12);
+    EXPECT_LT(rel_err(s.q.q_sca + s.q.q_abs, s.q.q_ext), 1e-12);
     EXPECT_GE(s.q.q_abs, 0.0);
     EXPECT_GT(s.q.q_sca, 0.0);
   }
@@ -299,7 +300,7 @@ TEST(MieIdentities, NonAbsorbingSphereDoesNotAbsorb) {
     for (double n : {0.75, 1.33, 2.0}) {
       const Efficiencies e = compute_efficiencies({n, 0.0}, x);
       EXPECT_EQ(e.q_abs, 0.0) << "n = " << n << ", x = " << x;
-      EXPECT_LT(rel(e.q_ext, e.q_sca), 1e-13) << "n = " << n << ", x = " << x;
+      EXPECT_LT(rel_err(e.q_ext, e.q_sca), 1e-13) << "n = " << n << ", x = " << x;
     }
   }
 }
@@ -314,14 +315,14 @@ TEST(MieIdentities, WiscombeTermCountIsConverged) {
     const Coefficients c2 = compute_coefficients(sp.m, sp.x, c1.size() + 40);
     EXPECT_EQ(c1.size(), series_terms(sp.x));
     const Efficiencies e1 = efficiencies_from(c1), e2 = efficiencies_from(c2);
-    EXPECT_LT(rel(e1.q_sca, e2.q_sca), 1e-13);
+    EXPECT_LT(rel_err(e1.q_sca, e2.q_sca), 1e-13);
     EXPECT_NEAR(e1.g, e2.g, 2e-12);
-    EXPECT_LT(rel(e1.q_ext, e2.q_ext), 1e-7);
-    EXPECT_LT(rel(e1.q_back, e2.q_back), 2e-5);
+    EXPECT_LT(rel_err(e1.q_ext, e2.q_ext), 1e-7);
+    EXPECT_LT(rel_err(e1.q_back, e2.q_back), 2e-5);
     // The term count of mie.h is chosen for 1e-10 in Q_ext, Q_sca, Q_back and g (truncation
     // ≲ 1e-12, measured): 40 more terms change none of them by more than that.
-    EXPECT_LT(rel(e1.q_ext, e2.q_ext), 1e-12);
-    EXPECT_LT(rel(e1.q_back, e2.q_back), 1e-12);
+    EXPECT_LT(rel_err(e1.q_ext, e2.q_ext), 1e-12);
+    EXPECT_LT(rel_err(e1.q_back, e2.q_back), 1e-12);
     EXPECT_LT(std::abs(e1.g - e2.g), 1e-12 * std::abs(e2.g));
   }
 }
@@ -381,7 +382,7 @@ TEST(SizeDistribution, PdfMatchesPublishedForms) {
     for (double r : {0.5, 2.0, 3.7, 6.1, 11.0}) {
       const double c = std::pow(a * b, (2.0 * b - 1.0) / b) / std::tgamma((1.0 - 2.0 * b) / b);
       const double want = c * std::pow(r, (1.0 - 3.0 * b) / b) * std::exp(-r / (a * b));
-      EXPECT_LT(rel(number_density_pdf(g, r), want), 1e-12) << "b = " << b << ", r = " << r;
+      EXPECT_LT(rel_err(number_density_pdf(g, r), want), 1e-12) << "b = " << b << ", r = " << r;
     }
   }
   const Gamma g{3.7, 0.13};
@@ -390,7 +391,7 @@ TEST(SizeDistribution, PdfMatchesPublishedForms) {
     const double s = std::log(1.63);
     const double z = std::log(r / 0.42) / s;
     const double want = std::exp(-0.5 * z * z) / (std::sqrt(2.0 * kPi) * r * s);
-    EXPECT_LT(rel(number_density_pdf(l, r), want), 1e-13) << "r = " << r;
+    EXPECT_LT(rel_err(number_density_pdf(l, r), want), 1e-13) << "r = " << r;
   }
   EXPECT_EQ(number_density_pdf(g, 0.0), 0.0);
 }
@@ -415,8 +416,8 @@ TEST(SizeDistribution, QuadratureReproducesMoments) {
       s4 += n.weight * n.radius_um * n.radius_um * (n.radius_um - r_eff) * (n.radius_um - r_eff);
     }
     EXPECT_NEAR(s0, 1.0, 3e-12);
-    EXPECT_LT(rel(r_eff, effective_radius(d)), 1e-9);
-    EXPECT_LT(rel(s4 / (r_eff * r_eff * s2), effective_variance(d)), 1e-7);
+    EXPECT_LT(rel_err(r_eff, effective_radius(d)), 1e-9);
+    EXPECT_LT(rel_err(s4 / (r_eff * r_eff * s2), effective_variance(d)), 1e-7);
   }
 }
 
@@ -442,12 +443,12 @@ TEST(Polydisperse, NarrowDistributionIsMonodisperse) {
     const BulkScattering b = compute_polydisperse(c.d, m, lambda, 1e9, mu);
     double area = 0.0;
     for (const RadiusNode& n : radius_quadrature(c.d, lambda)) area += n.weight * kPi * n.radius_um * n.radius_um;
-    EXPECT_LT(rel(b.c_sca_um2 / area, mono.q.q_sca), c.tol);
-    EXPECT_LT(rel(b.c_ext_um2 / area, mono.q.q_ext), c.tol);
+    EXPECT_LT(rel_err(b.c_sca_um2 / area, mono.q.q_sca), c.tol);
+    EXPECT_LT(rel_err(b.c_ext_um2 / area, mono.q.q_ext), c.tol);
     EXPECT_NEAR(b.g, mono.q.g, c.tol);
-    for (std::size_t j = 0; j < 5; ++j) EXPECT_LT(rel(b.phase[j], mono.phase[j]), c.tol) << "mu = " << mu[j];
+    for (std::size_t j = 0; j < 5; ++j) EXPECT_LT(rel_err(b.phase[j], mono.phase[j]), c.tol) << "mu = " << mu[j];
     // Units: σ [1/m] = N [1/m³] · C [µm²] · 1e-12.
-    EXPECT_LT(rel(b.sigma_s, 1e9 * b.c_sca_um2 * 1e-12), 1e-15);
+    EXPECT_LT(rel_err(b.sigma_s, 1e9 * b.c_sca_um2 * 1e-12), 1e-15);
     EXPECT_EQ(b.sigma_a, 0.0);
   }
 }
@@ -471,8 +472,8 @@ TEST(Polydisperse, PhaseIsNormalisedAndMeanCosineIsG) {
     }
     EXPECT_NEAR(norm, 1.0, 1e-12);
     EXPECT_NEAR(mean, b.g, 1e-12);
-    EXPECT_LT(rel(b.sigma_t, b.sigma_s + b.sigma_a), 1e-15);
-    EXPECT_LT(rel(b.c_ext_um2, b.c_sca_um2 + b.c_abs_um2), 1e-12);
+    EXPECT_LT(rel_err(b.sigma_t, b.sigma_s + b.sigma_a), 1e-15);
+    EXPECT_LT(rel_err(b.c_ext_um2, b.c_sca_um2 + b.c_abs_um2), 1e-12);
   }
 }
 
@@ -496,15 +497,15 @@ TEST(Polydisperse, RadiusQuadratureIsConverged) {
     const BulkScattering a = compute_polydisperse(d, c.m, 0.55, 1e9, mu);
     const BulkScattering b = compute_polydisperse(d, c.m, 0.55, 1e9, mu, fine);
     EXPECT_GT(b.n_nodes, a.n_nodes);
-    EXPECT_LT(rel(a.c_sca_um2, b.c_sca_um2), c.c_bar);
+    EXPECT_LT(rel_err(a.c_sca_um2, b.c_sca_um2), c.c_bar);
     if (c.m.k > 0.0) {
-      EXPECT_LT(rel(a.c_abs_um2, b.c_abs_um2), c.abs_bar);
+      EXPECT_LT(rel_err(a.c_abs_um2, b.c_abs_um2), c.abs_bar);
     } else {
       EXPECT_EQ(a.c_abs_um2, 0.0);
     }
     EXPECT_NEAR(a.g, b.g, c.c_bar);
     for (std::size_t j = 0; j < mu.size(); ++j) {
-      EXPECT_LT(rel(a.phase[j], b.phase[j]), c.phase_bar) << "mu = " << mu[j];
+      EXPECT_LT(rel_err(a.phase[j], b.phase[j]), c.phase_bar) << "mu = " << mu[j];
     }
   }
 }
@@ -565,9 +566,9 @@ TEST(Rgb, BandAverageIsScatteringWeighted) {
       sa += ch.weights[j] / wsum * b.sigma_a;
       sg += ch.weights[j] / wsum * b.sigma_s * b.g;
     }
-    EXPECT_LT(rel(rgb.sigma_s[c], ss), 1e-13);
-    EXPECT_LT(rel(rgb.sigma_a[c], sa), 1e-13);
-    EXPECT_LT(rel(rgb.g[c], sg / ss), 1e-13);
+    EXPECT_LT(rel_err(rgb.sigma_s[c], ss), 1e-13);
+    EXPECT_LT(rel_err(rgb.sigma_a[c], sa), 1e-13);
+    EXPECT_LT(rel_err(rgb.g[c], sg / ss), 1e-13);
     double norm = 0.0, mean = 0.0;
     for (std::size_t j = 0; j < r.x.size(); ++j) {
       norm += 2.0 * kPi * r.w[j] * rgb.phase[c][j];
@@ -600,14 +601,14 @@ TEST(Rgb, SmallParticlesAreRayleigh) {
     const double k = 2.0 * kPi / lambdas[c];
     const double xe2 = k * k * r_g * r_g * std::exp(14.0 * s * s);
     const double want = N * 1e-12 * 8.0 * kPi / 3.0 * std::pow(k, 4) * K2 * r6;
-    EXPECT_LT(rel(rgb.sigma_s[c], want), xe2) << "channel " << c;
+    EXPECT_LT(rel_err(rgb.sigma_s[c], want), xe2) << "channel " << c;
     EXPECT_EQ(rgb.sigma_a[c], 0.0);
     EXPECT_LT(std::abs(rgb.g[c]), xe2);
-    EXPECT_LT(rel(rgb.phase[c][0] / rgb.phase[c][1], 2.0), 2.0 * xe2);
+    EXPECT_LT(rel_err(rgb.phase[c][0] / rgb.phase[c][1], 2.0), 2.0 * xe2);
   }
   const RgbScattering box = compute_rgb(d, index, N, mu, default_rgb_bands());
-  EXPECT_LT(rel(box.sigma_s[2] / box.sigma_s[0], std::pow(680.0 / 440.0, 4)), 2e-2);
-  EXPECT_LT(rel(box.sigma_s[1] / box.sigma_s[0], std::pow(680.0 / 550.0, 4)), 2e-2);
+  EXPECT_LT(rel_err(box.sigma_s[2] / box.sigma_s[0], std::pow(680.0 / 440.0, 4)), 2e-2);
+  EXPECT_LT(rel_err(box.sigma_s[1] / box.sigma_s[0], std::pow(680.0 / 550.0, 4)), 2e-2);
 }
 
 TEST(Rgb, DefaultBands) {
@@ -637,11 +638,11 @@ TEST(Water, RefractiveIndex) {
   EXPECT_GT(water_refractive_index(0.44).n, water_refractive_index(0.55).n);
   EXPECT_GT(water_refractive_index(0.55).n, water_refractive_index(0.68).n);
   // Hale & Querry's table at its nodes, and log-linear in between.
-  EXPECT_LT(rel(water_refractive_index(0.55).k, 1.96e-9), 1e-13);
-  EXPECT_LT(rel(water_refractive_index(0.70).k, 3.35e-8), 1e-13);
-  EXPECT_LT(rel(water_refractive_index(0.5625).k, std::sqrt(1.96e-9 * 3.60e-9)), 1e-13);
-  EXPECT_LT(rel(water_refractive_index(0.25).k, 3.35e-8), 1e-13);
-  EXPECT_LT(rel(water_refractive_index(1.0).k, 2.89e-6), 1e-13);
+  EXPECT_LT(rel_err(water_refractive_index(0.55).k, 1.96e-9), 1e-13);
+  EXPECT_LT(rel_err(water_refractive_index(0.70).k, 3.35e-8), 1e-13);
+  EXPECT_LT(rel_err(water_refractive_index(0.5625).k, std::sqrt(1.96e-9 * 3.60e-9)), 1e-13);
+  EXPECT_LT(rel_err(water_refractive_index(0.25).k, 3.35e-8), 1e-13);
+  EXPECT_LT(rel_err(water_refractive_index(1.0).k, 2.89e-6), 1e-13);
 }
 
 // ---- Bad input --------------------------------------------------------------------------------------

@@ -52,50 +52,7 @@ struct DepthImage {
   }
 };
 
-// Reads an RGBA32F image in SHADER_READ_ONLY_OPTIMAL back.
-std::vector<float> read_image(Caller& c, VkImage image, VkExtent2D e) {
-  OwnedBuffer buf = host_buffer(c, VkDeviceSize(e.width) * e.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-  c.submit([&](VkCommandBuffer cmd) {
-    test_barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-    VkBufferImageCopy r{};
-    r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    r.imageExtent = {e.width, e.height, 1};
-    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf.buffer, 1, &r);
-    test_barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-  });
-  std::vector<float> out(std::size_t(e.width) * e.height * 4);
-  std::memcpy(out.data(), buf.mapped, out.size() * sizeof(float));
-  return out;
-}
 
-glm::dmat4 perspective_vk(double fovy, double aspect, double n, double f) {
-  const double t = 1.0 / std::tan(0.5 * fovy);
-  glm::dmat4 m(0.0);
-  m[0][0] = t / aspect;
-  m[1][1] = -t;
-  m[2][2] = f / (n - f);
-  m[3][2] = f * n / (n - f);
-  m[2][3] = -1.0;
-  return m;
-}
-
-Medium test_medium() {
-  return Medium({{PhaseFunction::henyey_greenstein(0.37), Rgb(0.013, 0.021, 0.034)},
-                 {PhaseFunction::rayleigh(), Rgb(0.004, 0.006, 0.011)}},
-                Rgb(0.002, 0.003, 0.0017));
-}
-const MediumLut& small_lut() {
-  static MediumLut lut = [] {
-    LutOptions o;
-    o.nx = 64;
-    o.nz = 16;
-    o.spot_layers = false;
-    return MediumLut::build(test_medium(), o);
-  }();
-  return lut;
-}
 
 // The scene: a directional light's box (shadow map: stripes of occluders at forward depth 0.43
 // between lit columns, so the volume has light shafts), seen by a perspective viewer; the scene

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "headless.h"
+#include "vulkan_caller.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define POLYVOL_TEST_ASAN 1
@@ -108,41 +109,13 @@ TEST(VulkanLifecycle, WrongUsageIsAnErrorNotACrash) {
   VkDevice d = dev->device();
   const VkExtent2D ext{32, 16};
   // A depth image usable only as an attachment (no SAMPLED bit), and a sampled one.
-  auto make_depth = [&](VkImageUsageFlags usage, VkImage& img, VkDeviceMemory& mem, VkImageView& view) {
-    VkImageCreateInfo ii{};
-    ii.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
-    ii.imageType = VK_IMAGE_TYPE_2D;
-    ii.format = VK_FORMAT_D32_SFLOAT;
-    ii.extent = {ext.width, ext.height, 1};
-    ii.mipLevels = 1;
-    ii.arrayLayers = 1;
-    ii.samples = VK_SAMPLE_COUNT_1_BIT;
-    ii.tiling = VK_IMAGE_TILING_OPTIMAL;
-    ii.usage = usage;
-    ASSERT_EQ(vkCreateImage(d, &ii, nullptr, &img), VK_SUCCESS);
-    VkMemoryRequirements mr;
-    vkGetImageMemoryRequirements(d, img, &mr);
-    const uint32_t type = dev->find_memory_type(mr.memoryTypeBits, 0);  // the first allowed type
-    ASSERT_NE(type, UINT32_MAX);
-    VkMemoryAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-    ai.allocationSize = mr.size;
-    ai.memoryTypeIndex = type;
-    ASSERT_EQ(vkAllocateMemory(d, &ai, nullptr, &mem), VK_SUCCESS);
-    ASSERT_EQ(vkBindImageMemory(d, img, mem, 0), VK_SUCCESS);
-    VkImageViewCreateInfo vi{};
-    vi.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-    vi.image = img;
-    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
-    vi.format = VK_FORMAT_D32_SFLOAT;
-    vi.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
-    ASSERT_EQ(vkCreateImageView(d, &vi, nullptr, &view), VK_SUCCESS);
-  };
-  VkImage bad_img = VK_NULL_HANDLE, good_img = VK_NULL_HANDLE;
-  VkDeviceMemory bad_mem = VK_NULL_HANDLE, good_mem = VK_NULL_HANDLE;
-  VkImageView bad_view = VK_NULL_HANDLE, good_view = VK_NULL_HANDLE;
-  make_depth(VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, bad_img, bad_mem, bad_view);
-  make_depth(VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, good_img, good_mem, good_view);
+  const VkPhysicalDevice pd = dev->physical_device();
+  vk::OwnedImage bad = vk::test::depth_image(pd, d, ext, 1, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
+  vk::OwnedImage good =
+      vk::test::depth_image(pd, d, ext, 1, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
+  ASSERT_TRUE(bad.image && good.image);
+  const VkImage bad_img = bad.image, good_img = good.image;
+  const VkImageView bad_view = bad.view, good_view = good.view;
   LutOptions o;
   o.nx = 64;
   o.nz = 16;
@@ -218,9 +191,8 @@ TEST(VulkanLifecycle, WrongUsageIsAnErrorNotACrash) {
     vkEndCommandBuffer(cmd);
     vkDestroyCommandPool(d, pool, nullptr);  // never submitted
   }
-  for (VkImageView v : {bad_view, good_view}) vkDestroyImageView(d, v, nullptr);
-  for (VkImage i : {bad_img, good_img}) vkDestroyImage(d, i, nullptr);
-  for (VkDeviceMemory m : {bad_mem, good_mem}) vkFreeMemory(d, m, nullptr);
+  bad.reset();
+  good.reset();
   const std::vector<std::string> msgs = dev->validation_messages();
   EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
 }

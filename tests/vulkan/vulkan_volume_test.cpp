@@ -42,57 +42,14 @@ struct DepthImage {
 
 // Reads the accumulation image (SHADER_READ_ONLY_OPTIMAL after end_accumulation) back.
 std::vector<float> read_accumulation(Caller& c, VolumetricContext& ctx, VkExtent2D e) {
-  OwnedBuffer buf = host_buffer(c, VkDeviceSize(e.width) * e.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-  c.submit([&](VkCommandBuffer cmd) {
-    test_barrier(cmd, ctx.accumulation_image(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-    VkBufferImageCopy r{};
-    r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    r.imageExtent = {e.width, e.height, 1};
-    vkCmdCopyImageToBuffer(cmd, ctx.accumulation_image(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf.buffer, 1, &r);
-    test_barrier(cmd, ctx.accumulation_image(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-  });
-  std::vector<float> out(std::size_t(e.width) * e.height * 4);
-  std::memcpy(out.data(), buf.mapped, out.size() * sizeof(float));
+  std::vector<float> out = read_image(c, ctx.accumulation_image(), e);
   expect_radiance_rgba(out, e.width, "accumulation");
   return out;
-}
-
-glm::dmat4 perspective_vk(double fovy, double aspect, double n, double f, bool reversed) {
-  const double t = 1.0 / std::tan(0.5 * fovy);
-  glm::dmat4 m(0.0);
-  m[0][0] = t / aspect;
-  m[1][1] = -t;  // y down in the framebuffer: world up → row 0 at the top
-  if (!reversed) {
-    m[2][2] = f / (n - f);
-    m[3][2] = f * n / (n - f);
-  } else {
-    m[2][2] = n / (f - n);
-    m[3][2] = f * n / (f - n);
-  }
-  m[2][3] = -1.0;
-  return m;
 }
 
 const VkExtent2D kExtent{128, 72};
 constexpr double kEps = 5.9604644775390625e-8;  // fp32 unit roundoff 2^-24
 
-Medium test_medium() {
-  return Medium({{PhaseFunction::henyey_greenstein(0.37), Rgb(0.013, 0.021, 0.034)},
-                 {PhaseFunction::rayleigh(), Rgb(0.004, 0.006, 0.011)}},
-                Rgb(0.002, 0.003, 0.0017));
-}
-const MediumLut& small_lut() {
-  static MediumLut lut = [] {
-    LutOptions o;
-    o.nx = 64;
-    o.nz = 16;
-    o.spot_layers = false;
-    return MediumLut::build(test_medium(), o);
-  }();
-  return lut;
-}
 // The spot/omni table (3 layers).  256 × 64 is far below the default 2048 × 512: the GPU is
 // compared with the CPU through this same table (fp32 bars), and the table's own error against
 // the double-precision reference is measured separately (spot_lut_error below).
