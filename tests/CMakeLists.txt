@@ -149,6 +149,13 @@ target_precompile_headers(polyvol_test_pch PRIVATE
   <cstring> <filesystem> <fstream> <functional> <limits> <map> <memory> <mutex> <numeric> <optional>
   <random> <set> <sstream> <string> <string_view> <thread> <tuple> <utility> <vector>)
 
+# polyvol_gtest_not_built(<name> <why>): <name>.cpp of the calling folder is known but not built in
+# this configuration (a library it needs is off).
+function(polyvol_gtest_not_built name why)
+  set_property(GLOBAL APPEND PROPERTY POLYVOL_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+  message(STATUS "polyvol: ${name} not built: ${why}")
+endfunction()
+
 # polyvol_gtest(<name> [TABLES] [ONE_PROCESS | NO_TEST]): the GoogleTest executable <name> from
 # <name>.cpp of the calling folder, linked with the core libraries (the folder adds more), with
 # support/ and the folder on its include path, labelled with the folder's kind.
@@ -161,6 +168,7 @@ function(polyvol_gtest name)
   cmake_parse_arguments(arg "TABLES;ONE_PROCESS;NO_TEST" "" "" ${ARGN})
   get_filename_component(kind ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   add_executable(${name} ${name}.cpp)
+  set_property(GLOBAL APPEND PROPERTY POLYVOL_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_include_directories(${name} PRIVATE ${polyvol_tests_dir}/support ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE polyvol::media polyvol::io GTest::gtest_main polyvol_warnings)
   set_property(GLOBAL APPEND PROPERTY POLYVOL_TEST_TARGETS ${name})
@@ -204,21 +212,37 @@ function(polyvol_gtest name)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_file})
 endfunction()
 
-add_subdirectory(unit)
-add_subdirectory(reliability)
+# The folders this configuration builds: tools/ only with POLYVOL_TOOLS (it runs the CLIs), the
+# Vulkan kinds only with POLYVOL_VULKAN.
+set(polyvol_configured_kinds unit reliability)
 if(POLYVOL_TOOLS)
-  add_subdirectory(tools)  # runs the CLIs, built only with POLYVOL_TOOLS
+  list(APPEND polyvol_configured_kinds tools)
 endif()
 if(POLYVOL_VULKAN)
-  add_subdirectory(gpu)
-  add_subdirectory(vulkan)
+  list(APPEND polyvol_configured_kinds gpu vulkan)
   if(TARGET polyvol_render_lib)
-    add_subdirectory(render)
+    list(APPEND polyvol_configured_kinds render)
   endif()
 endif()
-add_subdirectory(glsl)
-add_subdirectory(docs)
-add_subdirectory(install)
+list(APPEND polyvol_configured_kinds glsl docs install)
+foreach(kind IN LISTS polyvol_configured_kinds)
+  add_subdirectory(${kind})
+endforeach()
+
+# Every GoogleTest file is named by its folder's CMakeLists.txt: a *_test.cpp outside the folders,
+# or in a configured folder but not named there, would otherwise never build nor run.
+get_property(polyvol_test_sources GLOBAL PROPERTY POLYVOL_TEST_SOURCES)
+file(GLOB_RECURSE polyvol_test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(f IN LISTS polyvol_test_files)
+  get_filename_component(dir ${f} DIRECTORY)
+  get_filename_component(kind ${dir} NAME)
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${f})
+  if(dir STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+    message(FATAL_ERROR "${rel}: a test belongs in the folder of its kind (tests/CMakeLists.txt lists them)")
+  elseif(kind IN_LIST polyvol_configured_kinds AND NOT f IN_LIST polyvol_test_sources)
+    message(FATAL_ERROR "${rel}: not named in tests/${kind}/CMakeLists.txt (polyvol_gtest)")
+  endif()
+endforeach()
 
 # Every test of the tree carries exactly one kind label (and at most `slow`): a test added without
 # one would silently fall out of the selections made by label (support/check_labels.py).

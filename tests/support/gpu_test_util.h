@@ -1,21 +1,28 @@
 // SPDX-License-Identifier: Apache-2.0
-// Shared setup of the GPU-vs-CPU tests (tests/gpu/gpu_*_test.cpp): the process-wide validated
-// headless device (test_device.h), a helper to run a compute shader over an input buffer, and the
-// fp32 error model constants the tolerances are derived from (relative errors: test_util.h's
-// rel_err).
+// Shared setup of the GPU-vs-CPU tests (tests/gpu/gpu_*_test.cpp): one validated headless device per
+// test binary (also the render tests' device: render_fixture.h), helpers to run a compute shader
+// over an input buffer, and the fp32 error model constants the tolerances are derived from
+// (relative errors: test_util.h's rel_err).
+//
+// Device choice: HeadlessDevice picks a discrete/integrated GPU over a CPU device (Mesa's
+// lavapipe); POLYVOL_VK_DEVICE=<substring of the name> overrides (e.g. POLYVOL_VK_DEVICE=llvmpipe).
+// Validation: always on; a missing VK_LAYER_KHRONOS_validation fails the test (never a skip), and
+// every test ends with EXPECT_NO_VALIDATION_MESSAGES().
 #ifndef POLYVOL_TESTS_GPU_TEST_UTIL_H
 #define POLYVOL_TESTS_GPU_TEST_UTIL_H
 
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <span>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "compute.h"
 #include "headless.h"
-#include "test_device.h"
 #include "test_util.h"
 
 namespace media::gpu_test {
@@ -23,14 +30,47 @@ namespace media::gpu_test {
 // fp32 unit roundoff 2^-24 (half an ulp of 1).
 inline constexpr double eps_f = 5.9604644775390625e-8;
 
-using ::media::test::device;
-using ::media::test::device_error;
-using ::media::test::device_ptr;
+// The process-wide device (created on first use; validation on), or nullptr with
+// device_error() saying why.
+inline std::string& device_error() {
+  static std::string e;
+  return e;
+}
+inline vk::HeadlessDevice* device_ptr() {
+  static std::unique_ptr<vk::HeadlessDevice> dev = [] {
+    Result<std::unique_ptr<vk::HeadlessDevice>> r = vk::HeadlessDevice::create();
+    if (!r) {
+      device_error() = r.error().message;
+      return std::unique_ptr<vk::HeadlessDevice>();
+    }
+    std::unique_ptr<vk::HeadlessDevice> d = std::move(r).value();
+    std::printf("[gpu] device: %s, subTexelPrecisionBits = %u, maintenance4 = %d\n", d->device_name().c_str(),
+                d->subtexel_precision_bits(), int(d->maintenance4_enabled()));
+    return d;
+  }();
+  return dev.get();
+}
+// The device; throws (the test fails with the reason) when there is none.
+inline vk::HeadlessDevice& device() {
+  if (!device_ptr()) throw std::runtime_error("no Vulkan device: " + device_error());
+  return *device_ptr();
+}
+
+// First statement of every GPU test: fails (never skips) without a validated Vulkan 1.3 device.
+#define POLYVOL_REQUIRE_DEVICE() \
+  ASSERT_NE(::media::gpu_test::device_ptr(), nullptr) << "no Vulkan device: " << ::media::gpu_test::device_error()
 
 #define POLYVOL_ASSERT_OK(expr)                                                   \
   do {                                                                          \
     const auto& polyvol_r_ = (expr);                                            \
     ASSERT_TRUE(polyvol_r_.ok()) << #expr << ": " << polyvol_r_.error().message; \
+  } while (0)
+
+#define EXPECT_NO_VALIDATION_MESSAGES()                                                             \
+  do {                                                                                              \
+    const std::vector<std::string> polyvol_msgs_ = ::media::gpu_test::device().validation_messages(); \
+    EXPECT_TRUE(polyvol_msgs_.empty()) << polyvol_msgs_.size() << " validation message(s), first: "   \
+                                       << (polyvol_msgs_.empty() ? "" : polyvol_msgs_.front());       \
   } while (0)
 
 // Runs `spirv` (bindings: 0 = input storage buffer, 1 = output storage buffer, then `extra`) over

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Shared set-up of the render tests (tests/render/render_*_test.cpp): the process-wide validated
-// HeadlessDevice (test_device.h), one medium table (cached on disk between the per-test
+// HeadlessDevice (gpu_test_util.h's), one medium table (cached on disk between the per-test
 // processes) and one SceneRenderer per process, the GPU-vs-reference comparison, and the radiance
 // check every rendered frame passes (CheckedRenderer).  Header-only.
 #ifndef POLYVOL_TESTS_RENDER_FIXTURE_H
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "gpu_test_util.h"
 #include "headless.h"
 #include "media/lut_file.h"
 #include "media/presets.h"
@@ -22,7 +23,6 @@
 #include "radiance_check.h"
 #include "reference.h"
 #include "scene_renderer.h"
-#include "test_device.h"
 
 namespace media::render::fixture {
 
@@ -49,7 +49,7 @@ inline const MediumLut& test_lut() {
   return lut;
 }
 
-using ::media::test::device;  // throws when there is none
+using ::media::gpu_test::device;  // throws when there is none
 
 inline constexpr VkExtent2D kMaxExtent{256, 256};
 

@@ -17,9 +17,11 @@ polyvol_gtest(ceres_jet_test)
 find_package(Ceres CONFIG REQUIRED)
 target_link_libraries(ceres_jet_test PRIVATE Ceres::ceres)
 
-if(TARGET polyvol::fit)  # POLYVOL_FIT (Ceres)
+if(TARGET polyvol::fit)
   polyvol_gtest(fit_test)
   target_link_libraries(fit_test PRIVATE polyvol::fit polyvol::mie)
+else()
+  polyvol_gtest_not_built(fit_test "POLYVOL_FIT is off (Ceres)")
 endif()
 
 polyvol_gtest(mie_test)
