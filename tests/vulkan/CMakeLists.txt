@@ -21,7 +21,8 @@ target_link_libraries(vulkan_lifecycle_test PRIVATE polyvol::vulkan polyvol::vk_
 add_test(NAME vulkan_lifecycle_test COMMAND vulkan_lifecycle_test --gtest_filter=-*HundredContexts*)
 add_test(NAME vulkan_lifecycle_test_leaks COMMAND vulkan_lifecycle_test --gtest_filter=*HundredContexts*)
 set_tests_properties(vulkan_lifecycle_test PROPERTIES TIMEOUT 1800 COST 20)
-set_tests_properties(vulkan_lifecycle_test_leaks PROPERTIES TIMEOUT 1800 COST ${polyvol_test_cost_vulkan_lifecycle_test})
+set_tests_properties(vulkan_lifecycle_test_leaks PROPERTIES TIMEOUT 1800
+                     COST ${polyvol_test_cost_vulkan_lifecycle_test})
 polyvol_label_tests(vulkan_lifecycle_test vulkan_lifecycle_test_leaks)
 if(POLYVOL_SANITIZE MATCHES "address")
   set_tests_properties(vulkan_lifecycle_test_leaks PROPERTIES
