@@ -1,9 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // Point-light in-scatter: table bake time, and per-ray cost of the two-lookup table evaluation
 // against adaptive quadrature (the double reference) and a trapezoidal ray march at equal
-// accuracy, all on the same rays in the same run.
+// accuracy, all on the same rays in the same run.  Side by side (BM_Table*, BM_PerLight*): bytes,
+// worst relative error on the rays, bake time on one core and on all, and lookup cost per ray of
+// the old default (2048×512 bilinear), the default (lut_defaults.h, Catmull–Rom), and the
+// original library's per-light rectangle-rule table at equal bytes (512 angles × 128 samples
+// along the ray of cumulative left sums, rebuilt per light).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <utility>
@@ -136,6 +142,25 @@ const media::MediumLut& table() {
   return lut;
 }
 
+// The tables side by side: 0 the old default (2048×512, bilinear), 1 the default (Catmull–Rom),
+// 2 the default size with bilinear filtering.
+media::LutOptions table_options(int config) {
+  media::LutOptions o;
+  o.spot_layers = false;
+  if (config == 0) {
+    o.nx = 2048;
+    o.nz = 512;
+  }
+  if (config != 1) o.filter = media::LutFilter::bilinear;
+  return o;
+}
+const media::MediumLut& table_config(int config) {
+  static const media::MediumLut luts[3] = {media::MediumLut::build(medium(), table_options(0)),
+                                           media::MediumLut::build(medium(), table_options(1)),
+                                           media::MediumLut::build(medium(), table_options(2))};
+  return luts[config];
+}
+
 double max_rel(const std::vector<media::Rgb>& got) {
   double w = 0.0;
   for (std::size_t i = 0; i < got.size(); ++i) {
@@ -160,6 +185,135 @@ void BM_PointLut(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kRays);
 }
 BENCHMARK(BM_PointLut);
+
+double max_rel(const std::vector<media::Rgb>& got);
+
+// Bake (Arg 1 = threads, 0 = all) and lookups of table config Arg 0 (table_options).
+void BM_TableBake(benchmark::State& state) {
+  media::LutOptions o = table_options(int(state.range(0)));
+  o.threads = int(state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(media::MediumLut::build(medium(), o).data().data());
+  const double terms = double(medium().terms().size());
+  state.counters["bytes_per_term_layer"] = 4.0 * o.nx * o.nz;
+  state.counters["ms_per_term_layer"] =
+      benchmark::Counter(terms * 1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TableBake)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({1, 0})->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// The per-texel adaptive rule the shared-node builder replaced (compute_point_tails, one texel at
+// a time), timed on a 64 × 16 subgrid of the old 2048 × 512 table and extrapolated to it.
+void BM_TableBakeOldRule(benchmark::State& state) {
+  const media::MediumLut& shape = table_config(0);
+  std::vector<std::pair<double, double>> uy;
+  for (int iz = 0; iz + 1 < 512; iz += 32) {
+    for (int ix = 0; ix + 1 < 2048; ix += 32) {
+      const double y = shape.y_from_x(double(ix) / 2047.0);
+      uy.emplace_back(media::kernels::point_lut_u_from_zy(double(iz) / 511.0, y, shape.depth_width()), y);
+    }
+  }
+  double t[2];
+  for (auto _ : state) {
+    for (const auto& [u, y] : uy) {
+      media::compute_point_tails(medium(), 1, u, y, t);
+      benchmark::DoNotOptimize(t[0]);
+    }
+  }
+  state.counters["est_2048x512_one_core_s"] = benchmark::Counter(
+      double(uy.size()) / (2048.0 * 512.0), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TableBakeOldRule)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_TableLookup(benchmark::State& state) {
+  const media::MediumLut& lut = table_config(int(state.range(0)));
+  std::vector<media::Rgb> out(kRays);
+  for (auto _ : state) {
+    for (int i = 0; i < kRays; ++i) {
+      const Ray& r = rays()[std::size_t(i)];
+      out[std::size_t(i)] = media::inscatter_point(lut, r.light, glm::dvec3(0.0), r.dir, 0.0, r.tb);
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["max_rel_err"] = max_rel(out);
+  state.counters["bytes_per_term_layer"] = 4.0 * lut.nx() * lut.nz();
+  state.SetItemsProcessed(state.iterations() * kRays);
+}
+BENCHMARK(BM_TableLookup)->Arg(0)->Arg(1)->Arg(2);
+
+// The original library's per-light table: for one light, 512 angles γ ∈ [0, π] between the view
+// ray and the eye→light direction × 128 distances t ∈ [0, t_max] (t_max = 2|P| + the longest ray
+// of the set), each entry the cumulative left rectangle sum of σ_s p(μ) e^{−σ_t (t + r)}/r² in t;
+// lookups are bilinear in (γ, t).  One float per entry and channel: 256 KB per channel, the
+// default table's bytes per term and layer.  Built per light (the cost per frame and light).
+struct PerLightTable {
+  static constexpr int na = 512, nt = 128;
+  double t_max = 0.0;
+  std::vector<float> data;  // [channel][angle][t]
+};
+
+PerLightTable build_per_light(const media::PointLight& light, double t_max) {
+  PerLightTable tab;
+  tab.t_max = t_max;
+  tab.data.assign(std::size_t(3) * PerLightTable::na * PerLightTable::nt, 0.0f);
+  const media::Medium& m = medium();
+  const media::Rgb st = m.sigma_t();
+  const double d = glm::length(light.position), dt = t_max / (PerLightTable::nt - 1);
+  for (int a = 0; a < PerLightTable::na; ++a) {
+    const double g = MEDIA_PI * a / (PerLightTable::na - 1);
+    const double t0 = d * std::cos(g), h = std::max(d * std::sin(g), light.min_distance);
+    double sum[3] = {0, 0, 0};
+    for (int j = 0; j < PerLightTable::nt; ++j) {
+      for (int c = 0; c < 3; ++c) tab.data[(std::size_t(c) * PerLightTable::na + a) * PerLightTable::nt + j] = float(sum[c]);
+      const double t = j * dt, dl = t - t0, r2 = h * h + dl * dl, rr = std::sqrt(r2);
+      const media::Rgb sp = m.sigma_s_phase(-dl / rr);
+      for (int c = 0; c < 3; ++c) sum[c] += dt * sp[c] * std::exp(-st[c] * (t + rr)) / r2;
+    }
+  }
+  return tab;
+}
+
+media::Rgb per_light_lookup(const PerLightTable& tab, const media::PointLight& light, glm::dvec3 v, double t_b) {
+  const double d = glm::length(light.position);
+  const double g = std::acos(std::clamp(glm::dot(v, light.position) / d, -1.0, 1.0));
+  const double fa = g / MEDIA_PI * (PerLightTable::na - 1), ft = std::min(t_b / tab.t_max, 1.0) * (PerLightTable::nt - 1);
+  const int a0 = std::min(int(fa), PerLightTable::na - 2), j0 = std::min(int(ft), PerLightTable::nt - 2);
+  const double wa = fa - a0, wt = ft - j0;
+  media::Rgb out(0.0);
+  for (int c = 0; c < 3; ++c) {
+    auto at = [&](int a, int j) { return double(tab.data[(std::size_t(c) * PerLightTable::na + a) * PerLightTable::nt + j]); };
+    out[c] = light.intensity[c] * ((1 - wa) * ((1 - wt) * at(a0, j0) + wt * at(a0, j0 + 1)) +
+                                   wa * ((1 - wt) * at(a0 + 1, j0) + wt * at(a0 + 1, j0 + 1)));
+  }
+  return out;
+}
+
+double per_light_t_max(const Ray& r) { return 2.0 * glm::length(r.light.position) + r.tb; }
+
+void BM_PerLightBake(benchmark::State& state) {
+  const Ray& r = rays()[0];
+  for (auto _ : state) benchmark::DoNotOptimize(build_per_light(r.light, per_light_t_max(r)).data.data());
+  state.counters["bytes_per_channel"] = 4.0 * PerLightTable::na * PerLightTable::nt;
+}
+BENCHMARK(BM_PerLightBake)->Unit(benchmark::kMillisecond);
+
+void BM_PerLightLookup(benchmark::State& state) {
+  static const std::vector<PerLightTable> tabs = [] {
+    std::vector<PerLightTable> t;
+    for (const Ray& r : rays()) t.push_back(build_per_light(r.light, per_light_t_max(r)));
+    return t;
+  }();
+  std::vector<media::Rgb> out(kRays);
+  for (auto _ : state) {
+    for (int i = 0; i < kRays; ++i) {
+      const Ray& r = rays()[std::size_t(i)];
+      out[std::size_t(i)] = per_light_lookup(tabs[std::size_t(i)], r.light, r.dir, r.tb);
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["max_rel_err"] = max_rel(out);
+  state.SetItemsProcessed(state.iterations() * kRays);
+}
+BENCHMARK(BM_PerLightLookup);
 
 void BM_PointQuadrature(benchmark::State& state) {
   std::vector<media::Rgb> out(kRays);
@@ -232,6 +386,10 @@ int main(int argc, char** argv) {
                            "bake speed-up, all threads vs one (256x64)");
   polyvol_bench::add_ratio("BM_Bake/512/0/iterations:1", "BM_Bake/512/1/iterations:1",
                            "bake speed-up, all threads vs one (512x128)");
+  polyvol_bench::add_ratio("BM_TableBake/1/1/iterations:1", "BM_TableBake/0/1/iterations:1",
+                           "bake speed-up, default vs old default 2048x512, one core");
+  polyvol_bench::add_ratio("BM_TableLookup/1", "BM_TableLookup/0",
+                           "lookup cost per ray, default (Catmull-Rom) vs 2048x512 bilinear");
   polyvol_bench::add_ratio("BM_SpotTexelsJoint", "BM_SpotTexelsPerLayer",
                            "spot-table texels (3 layers x 2 terms): one shared subdivision vs per layer and term");
   return polyvol_bench::run(argc, argv);

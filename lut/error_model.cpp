@@ -38,16 +38,20 @@ Sample uniform_sample(std::mt19937_64& g, double st_max) {
   return s;
 }
 
-// A targeted sample: a ray whose first endpoint reads the table at a random cell (ix, iz) — at
-// the cell's centre half the time (where bilinear interpolation errs most), else anywhere in it —
+// A targeted sample: a ray whose first endpoint reads the table at a random cell (ix, iz) — half
+// the time where the table's filter errs most in the cell, else anywhere in it —
 // for the channel of largest σ_t, and whose second endpoint lies 1 to 64 columns further on.
 // Built in the table's own coordinates: u = σ_t h and y_a from (x, z), then the geometry
 // δ(y) = h (y − 1/y)/2 (the inverse of y = (δ + r)/h) with the light at the origin and the eye at
 // the first endpoint.
 Sample targeted_sample(std::mt19937_64& g, const MediumLut& lut, double st_max) {
   const int nx = lut.nx(), nz = lut.nz();
-  const bool centre = unit(g) < 0.5;
-  const double fx = centre ? 0.5 : unit(g), fz = centre ? 0.5 : unit(g);
+  const bool worst = unit(g) < 0.5;
+  // Bilinear interpolation's error t(1 − t) f''/2 peaks at the cell's centre; Catmull–Rom's,
+  // t(1 − t)(1 − 2t) f'''/6 for a cubic, vanishes there and peaks at t = 1/2 ± √3/6.
+  const double off = lut.filter() == LutFilter::catmull_rom ? std::sqrt(3.0) / 6.0 : 0.0;
+  auto at_worst = [&] { return 0.5 + (unit(g) < 0.5 ? -off : off); };
+  const double fx = worst ? at_worst() : unit(g), fz = worst ? at_worst() : unit(g);
   const int ix = std::min(int(unit(g) * (nx - 1)), nx - 2), iz = std::min(int(unit(g) * (nz - 1)), nz - 2);
   const int span = 1 + int(unit(g) * 64.0);
   const double xa = (ix + fx) / (nx - 1), xb = std::min((ix + fx + span) / (nx - 1), 1.0 - 0.25 / (nx - 1));

@@ -46,6 +46,7 @@ constexpr const char* attr_nx = "polyvol.nx";
 constexpr const char* attr_nz = "polyvol.nz";
 constexpr const char* attr_layers = "polyvol.layers";
 constexpr const char* attr_precision = "polyvol.precision";
+constexpr const char* attr_filter = "polyvol.filter";
 constexpr const char* attr_error_bound = "polyvol.error_bound";
 constexpr const char* attr_error_samples = "polyvol.error_samples";
 
@@ -219,8 +220,15 @@ Result<LoadedLut> decode(std::string_view bytes, const std::string& path) {
   auto version = get_attr<int>(h, attr_version, "an int", where);
   if (!version) return version.error();
   if (version.value() != lut_format_version) {
+    // An older table was baked for another parameterisation or filter: its texels cannot be
+    // reinterpreted, only re-baked from the medium it carries.
+    const std::string how = version.value() < lut_format_version
+                                ? "; re-bake it from its medium: polyvol-bake --medium MEDIUM.json --out FILE (this build's "
+                                  "default size and filter)"
+                                : "";
     return invalid(where, std::string(attr_version) + " = " + std::to_string(version.value()) +
-                              ": unsupported (this build reads version " + std::to_string(lut_format_version) + ")");
+                              ": unsupported (this build reads version " + std::to_string(lut_format_version) + ")" +
+                              how);
   }
   auto param = get_attr<std::string>(h, attr_param, "a string", where);
   if (!param) return param.error();
@@ -275,6 +283,17 @@ Result<LoadedLut> decode(std::string_view bytes, const std::string& path) {
     return invalid(where, std::string(attr_precision) + " = \"" + precision_s.value() + "\": must be \"f32\" or \"f16\"");
   }
   const Imf::PixelType pixel = precision == LutPrecision::f16 ? Imf::HALF : Imf::FLOAT;
+  auto filter_s = get_attr<std::string>(h, attr_filter, "a string", where);
+  if (!filter_s) return filter_s.error();
+  LutFilter filter;
+  if (filter_s.value() == to_string(LutFilter::catmull_rom)) {
+    filter = LutFilter::catmull_rom;
+  } else if (filter_s.value() == to_string(LutFilter::bilinear)) {
+    filter = LutFilter::bilinear;
+  } else {
+    return invalid(where, std::string(attr_filter) + " = \"" + filter_s.value() +
+                              "\": must be \"catmull_rom\" or \"bilinear\"");
+  }
 
   // Medium, and its terms against the channels.
   auto medium_s = get_attr<std::string>(h, attr_medium, "a string", where);
@@ -381,7 +400,7 @@ Result<LoadedLut> decode(std::string_view bytes, const std::string& path) {
     }
   }
   try {
-    return LoadedLut{MediumLut(std::move(medium), nx.value(), nz.value(), layers.value(), precision, std::move(data)),
+    return LoadedLut{MediumLut(std::move(medium), nx.value(), nz.value(), layers.value(), precision, std::move(data), filter),
                      info};
   } catch (const std::exception& e) {
     return invalid(where, e.what());
@@ -429,6 +448,7 @@ Result<std::string> encode(const MediumLut& lut, const LutFileInfo& info, const 
     h.insert(attr_nz, Imf::IntAttribute(lut.nz()));
     h.insert(attr_layers, Imf::IntAttribute(lut.layers()));
     h.insert(attr_precision, Imf::StringAttribute(std::string(to_string(lut.precision()))));
+    h.insert(attr_filter, Imf::StringAttribute(std::string(to_string(lut.filter()))));
     h.insert(attr_error_bound, Imf::DoubleAttribute(info.error_bound));
     h.insert(attr_error_samples, Imf::IntAttribute(info.error_samples));
 

@@ -11,7 +11,7 @@
 //    rays passing close to the light (σ_t h down to 1e-7) over long segments, where a strongly
 //    backward lobe's mass lies beyond both ends (the direct path): max ≤ 1.5 bound + 1e-7.  The
 //    bound is a sample maximum, so an independent sample can exceed it; but half its rays sit in
-//    the table's cells (at the centres, where bilinear interpolation errs most), which pins the
+//    the table's cells (where the table's filter errs most in a cell), which pins the
 //    maximum near the table's ceiling: the independent maxima measure 0.3–1.1× the bound over
 //    these media.  1.5× leaves room for that and still fails a bound that misses a region (the
 //    uniform-only sampler's was exceeded 1500×, the close rays' direct path once erred by 93 %);

@@ -156,7 +156,7 @@ void standard_attributes(Imf::Header& h, const MediumLut& lut, const LutFileInfo
   auto put = [&](const char* name, const Imf::Attribute& a) {
     if (!omit.count(name)) h.insert(name, a);
   };
-  put("polyvol.format_version", Imf::IntAttribute(1));
+  put("polyvol.format_version", Imf::IntAttribute(lut_format_version));
   put("polyvol.parameterisation", Imf::StringAttribute(std::string(lut_parameterisation)));
   put("polyvol.peak_width", Imf::DoubleAttribute(lut.peak_width()));
   put("polyvol.back_peak_width", Imf::DoubleAttribute(lut.back_peak_width()));
@@ -165,6 +165,7 @@ void standard_attributes(Imf::Header& h, const MediumLut& lut, const LutFileInfo
   put("polyvol.nz", Imf::IntAttribute(lut.nz()));
   put("polyvol.layers", Imf::IntAttribute(lut.layers()));
   put("polyvol.precision", Imf::StringAttribute(lut.precision() == LutPrecision::f16 ? "f16" : "f32"));
+  put("polyvol.filter", Imf::StringAttribute(std::string(to_string(lut.filter()))));
   put("polyvol.error_bound", Imf::DoubleAttribute(info.error_bound));
   put("polyvol.error_samples", Imf::IntAttribute(info.error_samples));
 }
@@ -224,7 +225,7 @@ void expect_invalid(const Result<LoadedLut>& r, const std::string& mentions, Err
 const char* const all_attributes[] = {
     "polyvol.format_version", "polyvol.parameterisation", "polyvol.peak_width", "polyvol.back_peak_width",
     "polyvol.medium",         "polyvol.nx",               "polyvol.nz",         "polyvol.layers",
-    "polyvol.precision",      "polyvol.error_bound",      "polyvol.error_samples"};
+    "polyvol.precision",      "polyvol.error_bound",      "polyvol.error_samples",    "polyvol.filter"};
 
 // ---- round trips ---------------------------------------------------------------------------------
 
@@ -281,7 +282,8 @@ TEST_F(LutFile, FileIsTheDocumentedOpenExrLayout) {
     EXPECT_EQ(n, 2);
     ASSERT_NE(h.channels().findChannel("term0"), nullptr);
     ASSERT_NE(h.channels().findChannel("term1"), nullptr);
-    EXPECT_EQ(h.typedAttribute<Imf::IntAttribute>("polyvol.format_version").value(), 1);
+    EXPECT_EQ(h.typedAttribute<Imf::IntAttribute>("polyvol.format_version").value(), lut_format_version);
+    EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("polyvol.filter").value(), std::string(to_string(lut.filter())));
     EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("polyvol.parameterisation").value(),
               std::string(lut_parameterisation));
     EXPECT_EQ(h.typedAttribute<Imf::DoubleAttribute>("polyvol.peak_width").value(),
@@ -344,7 +346,8 @@ TEST_F(LutFile, RejectsEachMistypedAttribute) {
   for (const char* name : all_attributes) {
     SCOPED_TRACE(name);
     const std::string n = name;
-    const bool is_string = n == "polyvol.parameterisation" || n == "polyvol.medium" || n == "polyvol.precision";
+    const bool is_string = n == "polyvol.parameterisation" || n == "polyvol.medium" || n == "polyvol.precision" ||
+                           n == "polyvol.filter";
     const bool is_double = n == "polyvol.peak_width" || n == "polyvol.back_peak_width" || n == "polyvol.error_bound";
     std::function<void(Forged&)> change;
     if (is_string) {
@@ -360,10 +363,26 @@ TEST_F(LutFile, RejectsEachMistypedAttribute) {
 
 TEST_F(LutFile, RejectsUnsupportedVersion) {
   const MediumLut lut = small_lut(two_term_medium(), LutPrecision::f32, false);
-  for (int v : {0, 2, -1}) {
+  for (int v : {0, lut_format_version + 1, -1}) {
     expect_invalid(forge_and_load(lut, path("v.exr"), set_attr("polyvol.format_version", Imf::IntAttribute(v))),
                    "polyvol.format_version = " + std::to_string(v));
   }
+}
+
+TEST_F(LutFile, RefusesAnOlderVersionWithHowToRebake) {
+  // A version-1 file (the bilinear-era map z = √k/(1 + √k), no polyvol.filter) holds texels at
+  // other (u, y) than this build reads: it must be refused, and the message must say how to get
+  // a table this build reads (re-bake from the medium the file carries).
+  const MediumLut lut = small_lut(two_term_medium(), LutPrecision::f32, false);
+  const auto r = forge_and_load(lut, path("old.exr"), set_attr("polyvol.format_version", Imf::IntAttribute(1)));
+  expect_invalid(r, "polyvol.format_version = 1");
+  expect_invalid(r, "re-bake it from its medium: polyvol-bake --medium");
+}
+
+TEST_F(LutFile, RejectsUnknownFilter) {
+  const MediumLut lut = small_lut(two_term_medium(), LutPrecision::f32, false);
+  expect_invalid(forge_and_load(lut, path("f.exr"), set_attr("polyvol.filter", Imf::StringAttribute("bicubic"))),
+                 "polyvol.filter = \"bicubic\": must be");
 }
 
 TEST_F(LutFile, RejectsUnsupportedParameterisation) {

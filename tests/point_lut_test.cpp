@@ -3,6 +3,7 @@
 // of the point-light in-scatter against adaptive quadrature in double.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -125,6 +126,117 @@ TEST(PointLut, JointTailsMatchTheScalarRule) {
   EXPECT_THROW(compute_point_tails(single, 2, 3.0, 0.4, &t), std::invalid_argument);
 }
 
+// T(u, y) of one phase term and layer by adaptive Gauss–Kronrod in q (the q form of
+// kernels/point_light.h, a variable independent of the builder's ξ offsets): geometric intervals
+// (ratio 16) from q = 1e-16 (1 + y) to Q = 1e12, and beyond Q the constant far tail
+// p(−1) w(π/2) ∫_Q^∞ 2 e^{−uq}/(y + q)² dq ≤ 2 p(−1) e^{−uQ}/(y + Q), whose neglected change of p
+// over Y > Q is O(1/Q²).
+double tail_by_q(const PhaseFunction& p, int layer, double u, double y) {
+  auto f = [&](double q) {
+    const double Y = y + q, mu = (1.0 - Y * Y) / (1.0 + Y * Y);
+    const double w = layer == lut_layer_one ? 1.0 : layer == lut_layer_sin ? -mu : 2.0 * Y / (1.0 + Y * Y);
+    return p.evaluate(mu) * w * std::exp(-u * q) * 2.0 / (1.0 + Y * Y);
+  };
+  double sum = 0.0, lo = 0.0;
+  for (double hi = 1e-16 * (1.0 + y); lo < 1e12; lo = hi, hi *= 16.0) {
+    sum += quad::gauss_kronrod(f, lo, hi, 1e-11, 1e-300, 4000).value;
+  }
+  const double w_end = layer == lut_layer_cos ? 0.0 : 1.0;
+  return sum + 2.0 * p.evaluate(-1.0) * w_end * std::exp(-u * lo) / (y + lo);
+}
+
+TEST(PointLut, BakedTexelsMatchIndependentQuadrature) {
+  // Texels of small tables (rows from u = 0 to the k ≈ 6e4 next to the u = ∞
+  // edge, columns from the forward pole to y ≈ 1e5) against tail_by_q, for near-delta lobes both
+  // ways, a Draine α = 250 lobe and a two-term medium on all three layers.  The builder's
+  // composite 8-point rule on ratio-2 panels errs < 1e-12 per panel (compute_point_column_tails);
+  // the reference meets 1e-11 per interval; both sum ≤ 100 positive parts, and the few-ε·p_max
+  // rounding of the phase near its peak (|g| = 0.9999: p spans 13 decades) is what is left:
+  // 1e-8 relative is 1e4× below the table's own 1e-4 bound and 1e4× above that rounding.  The sin
+  // and cos layers change sign, so they are held to 1e-8 of the layer-0 tail (|w| ≤ 1).  Before
+  // the shared-node builder, the per-texel adaptive rule missed up to 3.4e-4 of HG 0.9999's tail
+  // next to the u = ∞ edge.
+  const Medium media[] = {Medium({{PhaseFunction::henyey_greenstein(0.9999), Rgb(0.05)}}, Rgb(0.0)),
+                          Medium({{PhaseFunction::henyey_greenstein(-0.9999), Rgb(0.05)}}, Rgb(0.0)),
+                          Medium({{PhaseFunction::draine(0.8, 250.0), Rgb(0.05)}}, Rgb(0.0)),
+                          Medium({{PhaseFunction::henyey_greenstein(0.9), Rgb(0.02)}, {PhaseFunction::rayleigh(), Rgb(0.01)}},
+                                 Rgb(0.001))};
+  for (std::size_t mi = 0; mi < std::size(media); ++mi) {
+    const Medium& m = media[mi];
+    const bool spot = m.terms().size() > 1;
+    LutOptions o;
+    o.nx = 8;
+    o.nz = 256;
+    o.spot_layers = spot;
+    o.threads = 1;
+    const MediumLut lut = MediumLut::build(m, o);
+    double worst = 0.0;
+    for (int ix = 0; ix + 1 < o.nx; ++ix) {
+      const double y = lut.y_from_x(double(ix) / (o.nx - 1));
+      for (int iz : {0, 128, 254}) {
+        const double u = kernels::point_lut_u_from_zy(double(iz) / (o.nz - 1), y, lut.depth_width());
+        const double env = kernels::point_lut_envelope(u, y, lut.depth_width());
+        for (int c = 0; c < lut.channels(); ++c) {
+          const PhaseFunction& p = m.terms()[std::size_t(c)].phase;
+          const double one = tail_by_q(p, lut_layer_one, u, y);
+          for (int layer = 0; layer < lut.layers(); ++layer) {
+            const double want = layer == 0 ? one : tail_by_q(p, layer, u, y);
+            const double got = double(lut.texel(layer, ix, iz, c)) * env;
+            // fp32 storage adds 2^-24 of the texel.
+            const double e = std::abs(got - want) / std::abs(one);
+            worst = std::max(worst, e);
+            EXPECT_LE(e, 1e-8 + 0x1p-24 * std::abs(want / one))
+                << "medium " << mi << " ix " << ix << " iz " << iz << " layer " << layer << " y " << y << " u " << u;
+          }
+        }
+      }
+    }
+    std::printf("medium %zu: worst texel error %.3g\n", mi, worst);
+  }
+}
+
+TEST(PointLut, CubicFilterIsExactForQuadraticsAndThirdOrder) {
+  // kernels::lut_cubic_weights (shared with the shaders): Catmull–Rom reproduces quadratics
+  // exactly, and the cubic extrapolation beyond an edge keeps that in the edge cells; a smooth
+  // function converges at third order (the error falls ≥ 6× per halving of the spacing; 8× in
+  // the limit).  Bilinear (the filter before) errs on the quadratic by h²/4 · |f''|/2 per cell.
+  const Medium m({{PhaseFunction::isotropic(), Rgb(0.1)}}, Rgb(0.0));
+  auto quad2 = [](double i, double j) { return 3.0 + 0.5 * i - 0.25 * j + 0.125 * i * i - 0.0625 * i * j + j * j; };
+  std::vector<float> d;
+  for (int j = 0; j < 8; ++j) {
+    for (int i = 0; i < 8; ++i) d.push_back(float(quad2(i, j)));  // exact in float (multiples of 1/16 < 2^8)
+  }
+  const MediumLut lut(m, 8, 8, 1, LutPrecision::f32, d);
+  ASSERT_EQ(lut.filter(), LutFilter::catmull_rom);
+  for (double x : {0.0, 0.03, 0.1, 0.5, 0.77, 0.95, 1.0}) {
+    for (double z : {0.0, 0.07, 0.42, 0.9, 0.99, 1.0}) {
+      double v;
+      lut.lookup(0, x, z, &v);
+      EXPECT_NEAR(v, quad2(7 * x, 7 * z), 1e-12) << x << " " << z;
+    }
+  }
+  auto f = [](double x, double z) { return std::exp(std::sin(3.0 * x) + z * z); };
+  double prev = 0.0;
+  for (int n : {16, 32, 64}) {
+    std::vector<float> dd;
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) dd.push_back(float(f(double(i) / (n - 1), double(j) / (n - 1))));
+    }
+    const MediumLut t(m, n, n, 1, LutPrecision::f32, dd);
+    double worst = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      const double x = (k % 20 + 0.5) / 20.0, z = (k / 20 + 0.5) / 20.0;
+      double v;
+      t.lookup(0, x, z, &v);
+      worst = std::max(worst, std::abs(v - f(x, z)));
+    }
+    if (prev > 0.0) {
+      EXPECT_GT(prev / worst, 6.0) << n;
+    }
+    prev = worst;
+  }
+}
+
 TEST(PointLut, InfiniteLineWithoutExtinction) {
   // docs/references.md: no extinction, inverse square, infinite line at distance h: ∫ dt/r² = π/h.
   // Isotropic phase with σ_s → 0 (σ_t = 1e-12): L = I σ_s/(4π) · π/h.
@@ -183,30 +295,39 @@ MediumLut to_f16(const MediumLut& f32) {
   return MediumLut(f32.medium(), f32.nx(), f32.nz(), f32.layers(), LutPrecision::f16, std::move(d));
 }
 
-// The error model: ≥ 1e4 random rays over media with forward lobes up to g = 0.95, backward
-// lobes to g = −0.9, Draine α up to 250 (fog), and optical depths 1e-4 to 1e2, at the default
-// size.  The bars are the stated bounds (fp32 1e-4, fp16 2e-3); the measured worst cases are
-// printed and recorded in docs/measurements/core.md.  (A g = −0.95 backward lobe reaches 1.3e-4 at
-// this size: the far backward peak's mass sets a u-scale of 1/w_b that the z axis resolves
-// coarsely; noted in the same file.)
+// The error model: 2 × 1e4 random rays over media with forward lobes up to g = 0.9999, backward
+// lobes to g = −0.9999, Draine α = 250, Jendersie–d'Eon fog of 2, 12 and 20 µm, and optical
+// depths 1e-4 to 1e2, at the default size (media/lut_defaults.h) with the default Catmull–Rom
+// filter.  The bars are the stated bounds (fp32 1e-4, fp16 2e-3); the measured worst cases are
+// printed.
 TEST(PointLut, ErrorModelAtDefaultSize) {
-  // The five media (forward lobes to g = 0.95, backward to −0.9, Draine α = 250 fog, absorption)
-  // are tests/test_tables.h's point-* tables, baked once per ctest run (the test_tables fixture).
-  const char* keys[] = {"point-hg095", "point-hgm09", "point-hg-rayleigh", "point-fog", "point-draine-murky"};
+  // The five original media (forward lobes to g = 0.95, backward to −0.9, Draine α = 250 fog,
+  // absorption) and the five of the whole documented domain's extremes are tests/test_tables.h's
+  // point-* tables, baked once per ctest run (the test_tables fixture).
+  const char* keys[] = {"point-hg095",   "point-hgm09",    "point-hg-rayleigh", "point-fog", "point-draine-murky",
+                        "point-hg09999", "point-hgm09999", "point-draine250",   "point-jd2", "point-jd20"};
   double worst32 = 0.0, worst16 = 0.0;
   std::uint64_t seed = 100;
   for (const char* key : keys) {
     const MediumLut& lut = test::table(key);
-    const Medium& m = lut.medium();
     ASSERT_EQ(lut.nx(), LutOptions{}.nx);
     ASSERT_EQ(lut.nz(), LutOptions{}.nz);
     const ErrorStats e32 = measure(lut, 2000, seed);
-    const ErrorStats e16 = measure(to_f16(lut), 2000, seed);
-    ++seed;
     worst32 = std::max(worst32, e32.worst);
-    worst16 = std::max(worst16, e16.worst);
-    EXPECT_LE(e32.worst, 1e-4) << m.name();
-    EXPECT_LE(e16.worst, 2e-3) << m.name();
+    EXPECT_LE(e32.worst, 1e-4) << key;
+    // fp16 holds R to 2^-11 only in its normal range [2^-14, 65504]: the near-delta lobes' R spans
+    // 13 decades (p(1)/p(−1) ≈ 8e12 at |g| = 0.9999) and leaves it, so their fp16 tables are
+    // measured only where every texel is a normal half (printed otherwise).
+    const auto [lo, hi] = std::minmax_element(lut.data().begin(), lut.data().end());
+    if (*lo >= 0x1p-14f && *hi <= 65504.0f) {
+      const ErrorStats e16 = measure(to_f16(lut), 2000, seed);
+      worst16 = std::max(worst16, e16.worst);
+      EXPECT_LE(e16.worst, 2e-3) << key;
+    } else {
+      std::printf("%s: R spans [%.3g, %.3g], outside fp16's normal range: fp16 not measured\n", key, double(*lo),
+                  double(*hi));
+    }
+    ++seed;
   }
   std::printf("point LUT %dx%d: worst relative error fp32 %.3g, fp16 %.3g over %d rays\n", LutOptions{}.nx,
               LutOptions{}.nz, worst32, worst16, 2000 * int(std::size(keys)));

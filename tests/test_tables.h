@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// Default-size (2048 × 512) medium tables shared by the precision tests.
+// Default-size (media/lut_defaults.h) medium tables shared by the precision tests.
 //
-// Baking one costs ~7 s per phase term on two cores, ~11 s for a two-term spotlight table
-// (point_lut.h: adaptive Gauss–Kronrod tail integrals per texel, every layer and term of a texel
-// on one subdivision), ~5× that under ASan + UBSan, and several tests need
-// the same ones.  So the tables are baked ONCE per ctest run by `bake_test_tables` (the ctest
+// Baking one costs ~50 ms per phase term and layer on one core (point_lut.h: one shared set of
+// quadrature nodes per column), ~5× that under ASan + UBSan, and several tests need the same
+// ones.  So the tables are baked ONCE per ctest run by `bake_test_tables` (the ctest
 // fixture `test_tables`, tests/CMakeLists.txt) into $POLYVOL_TEST_TABLES/<key>.exr with the
 // product's own LUT file format (media/lut_file.h: lossless, so a loaded table is bit-identical to
 // the baked one), and the tests load them.  The sanitizer tree points POLYVOL_TEST_TABLES at the
@@ -69,6 +68,14 @@ inline const std::vector<TableSpec>& table_specs() {
                          {PhaseFunction::rayleigh(), Rgb(0.002, 0.004, 0.009)}},
                         Rgb(0.001, 0.0, 0.004)),
                  spot});
+    // point_lut_test.cpp, PointLut.ErrorModelAtDefaultSize, the extended media: near-delta lobes
+    // both ways, a Draine α = 250 lobe, Jendersie–d'Eon fog droplets of 2 and 20 µm.
+    s.push_back({"point-hg09999", Medium({{PhaseFunction::henyey_greenstein(0.9999), Rgb(0.05)}}, Rgb(0.0)), point});
+    s.push_back({"point-hgm09999", Medium({{PhaseFunction::henyey_greenstein(-0.9999), Rgb(0.05)}}, Rgb(0.0)), point});
+    s.push_back({"point-draine250", Medium({{PhaseFunction::draine(0.8, 250.0), Rgb(0.04, 0.05, 0.06)}}, Rgb(0.01)),
+                 point});
+    s.push_back({"point-jd2", Medium({{PhaseFunction::jendersie_deon(2.0), Rgb(0.05)}}, Rgb(0.0)), point});
+    s.push_back({"point-jd20", Medium({{PhaseFunction::jendersie_deon(20.0), Rgb(0.05)}}, Rgb(0.002)), point});
     // domain_sweep_test.cpp, DomainSweep.PointLightDefaultTableWithinStatedBound.
     s.push_back({"point-hg083",
                  Medium({{PhaseFunction::henyey_greenstein(0.83), Rgb(0.02, 0.03, 0.05)}}, Rgb(0.001, 0.002, 0.003)),

@@ -13,8 +13,9 @@
 //    σ_t = 0); the eye at the origin, a unit-intensity point light uniform in the cube [−L, L]³
 //    with min_distance = 1e-3·L, a uniformly random unit view direction, t_a = 0 and t_b uniform
 //    in [0, 2L];
-//  - samples 1, 5, 9, …, texel-targeted rays: the first endpoint reads a random cell of the table (its
-//    centre half the time, where bilinear interpolation errs most; else anywhere in it) for the
+//  - samples 1, 5, 9, …, texel-targeted rays: the first endpoint reads a random cell of the table (half
+//    the time where its filter errs most: the centre for bilinear, t = 1/2 ± √3/6 per axis for
+//    Catmull–Rom, whose cubic error vanishes at the centre; else anywhere in it) for the
 //    channel of largest σ_t, the second endpoint 1 to 64 columns further on — every cell equally
 //    likely, so the narrow peaks and the small optical scales a scene ray rarely hits (a strongly
 //    backward lobe's mass at u ~ w_b) are measured too;

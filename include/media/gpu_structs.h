@@ -51,6 +51,7 @@
 
 // GpuMedium::lut_layout.w flags.
 #define MEDIA_GPU_LUT_MANUAL_BILINEAR 1      // filter with texelFetch + fp32 weights (docs/gpu.md)
+#define MEDIA_GPU_LUT_CATMULL_ROM 2          // the table's filter is Catmull–Rom (MediumLut::filter())
 
 #ifdef __cplusplus
 #include <cstddef>

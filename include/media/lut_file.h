@@ -3,7 +3,7 @@
 // error bound in one OpenEXR file, so a baked table reloads bit-exactly on the CPU and uploads to
 // the GPU without conversion.
 //
-// Layout (format version 1): a single-part scanline OpenEXR image, ZIP-compressed (lossless),
+// Layout (format version 2): a single-part scanline OpenEXR image, ZIP-compressed (lossless),
 //   width  = nx, height = nz × layers: the layers are stacked vertically, so image row
 //            layer·nz + iz holds texels (ix = 0 … nx−1, iz) of that layer (the data window starts
 //            at (0, 0); the display window equals it);
@@ -13,7 +13,8 @@
 // Row-major image order is exactly MediumLut::data()'s [layer][iz][ix][term] layout.
 //
 // Header attributes (all required; the loader validates every one):
-//   polyvol.format_version   int     1
+//   polyvol.format_version   int     2 (a version-1 file, from before the cubic filter and the graded
+//                                    z map, is refused with the polyvol-bake command that re-bakes it)
 //   polyvol.parameterisation string  lut_parameterisation below: the (x, z) ↔ (u, y) map and the
 //                                    stored quantity R = T/F of media/kernels/point_light.h
 //   polyvol.peak_width       double  the map's w, = MediumLut::peak_width_for(medium) (to 1e-12)
@@ -22,6 +23,7 @@
 //   polyvol.nx, polyvol.nz   int     table size, = image width and height / layers
 //   polyvol.layers           int     1 (point lights) or 3 (also the spotlight sin ξ, cos ξ layers)
 //   polyvol.precision        string  "f32" | "f16", = every channel's pixel type
+//   polyvol.filter           string  "catmull_rom" | "bilinear": how lookups filter it (LutFilter)
 //   polyvol.error_bound      double  measured max relative in-scatter error (media/error_model.h)
 //   polyvol.error_samples    int     number of random rays behind error_bound (≥ 0)
 // Other attributes (OpenEXR's own, or a tool's) are ignored.
@@ -58,14 +60,15 @@
 namespace media {
 
 // The format version this build writes and reads.
-inline constexpr int lut_format_version = 1;
+inline constexpr int lut_format_version = 2;
 
 // Identifies the table parameterisation of media/kernels/point_light.h.  A file whose
 // polyvol.parameterisation differs is rejected: change this string (the "-vN" tag) whenever the
 // map or the stored quantity changes, so stale tables cannot be misread.
 inline constexpr std::string_view lut_parameterisation =
-    "point-tail-v3: x = [ln(1+q/w) - ln(1+(1-q)/w_b) + ln(1+1/w_b)] / [ln(1+1/w) + ln(1+1/w_b)], "
-    "q = y/(1+y); z = sqrt(k)/(1+sqrt(k)), k = u(w_z+y), w_z = w+(1-w_b)/sqrt(w_b); R = T/F, F = 2/((1+y)(1+k))";
+    "point-tail-v4: x = [ln(1+q/w) - ln(1+(1-q)/w_b) + ln(1+1/w_b)] / [ln(1+1/w) + ln(1+1/w_b)], "
+    "q = y/(1+y); z = t/(1+t), sqrt(k) = t^2/(1+t), k = u(w_z+y), w_z = w+(1-w_b)/sqrt(w_b); "
+    "R = T/F, F = 2/((1+y)(1+k))";
 
 inline constexpr int lut_file_max_size = lut_max_size;  // nx, nz upper limit (media/point_lut.h's)
 inline constexpr int lut_file_max_terms = lut_max_terms;

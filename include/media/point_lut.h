@@ -7,14 +7,15 @@
 // term of the medium, so one lookup per colour channel fetches every term (on the GPU the
 // channels pack into RGBA array layers).  Layout of data(): [layer][iz][ix][term], row-major.
 //
-// Error model (tests/point_lut_test.cpp measures it over ≥ 1e4 random rays, lights and media;
-// docs/measurements/core.md has the table of error against size):
-// bilinear interpolation of the smooth R = T/F is O(Δ²); the default 2048×512 table is within
+// Error model (tests/point_lut_test.cpp measures it over 2e4 random rays, lights and media):
+// Catmull–Rom interpolation (the default LutFilter) of the smooth R = T/F is O(Δ³), bilinear
+// O(Δ²); the default 384×168 table (lut_defaults.h, 252 KB per term and layer in fp32) is within
 // the stated bounds (≤ 1e-4 relative in fp32, ≤ 2e-3 in fp16) of the in-scatter for that test's
-// media (forward lobes to g = 0.95, backward to −0.9); fp16 storage adds ≤ 2^-11 per texel.
-// Lobes toward |g| = 0.9999 err more at a given size (HG −0.9999: 1.5e-2 at 256×64, 2.9e-3 at
-// 512×128; tests/lut_domain_test.cpp sweeps them): what a table honours is the bound its bake
-// measured (media/error_model.h), which polyvol-bake stores and --check re-measures.  The
+// media (HG lobes to |g| = 0.9999 both ways, Draine α = 250, Jendersie–d'Eon fog of 2–20 µm);
+// fp16 storage adds ≤ 2^-11 per texel.  Bilinear needs 16× the texels for less (2048×512:
+// ~1e-4 on the milder media only).  Mixtures of two near-delta poles and other sizes err more
+// (tests/lut_domain_test.cpp sweeps them): what a table honours is the bound its bake measured
+// (media/error_model.h), which polyvol-bake stores and --check re-measures.  The
 // two-lookup difference E_a T_a − E_b T_b can cancel when the
 // segment carries a small part of the tail from its start (a short segment far from the light);
 // its exact amplification κ = E_a T_a / (E_a T_a − E_b T_b) is known after the lookups, and
@@ -30,6 +31,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -52,12 +54,17 @@ namespace media {
 enum class LutPrecision { f32, f16 };
 inline std::string_view to_string(LutPrecision p) { return p == LutPrecision::f16 ? "f16" : "f32"; }
 
+// How lookups filter the table: Catmull–Rom (4×4 texels, third order, the default: 16× fewer
+// texels than bilinear for the same error) or bilinear (2×2 texels, the GPU's texture()).
+enum class LutFilter { bilinear, catmull_rom };
+inline std::string_view to_string(LutFilter f) { return f == LutFilter::bilinear ? "bilinear" : "catmull_rom"; }
+
 enum LutLayer : int { lut_layer_one = 0, lut_layer_sin = 1, lut_layer_cos = 2 };
 
 // Limits of a table (the LUT file format, media/lut_file.h, holds the same): nx, nz ∈ [8, lut_max_size],
 // 1 … lut_max_terms phase terms.  MediumLut::build also caps the work: nx·nz ≤ lut_max_texels
-// (16× the default 2048×512; the build takes ≈ 40 µs per texel per core for one term and three
-// layers, so the cap is ≈ 10 min on one core) and the memory (4 bytes per layer, texel and term) at
+// (the build takes ≈ 1 µs per texel per core for one term and three layers, so the cap is
+// ≈ 20 s on one core) and the memory (4 bytes per layer, texel and term) at
 // half the physical memory (media/memory_limit.h).  Every limit is checked before any work.
 inline constexpr int lut_max_size = 16384;
 inline constexpr int lut_max_terms = 256;
@@ -69,10 +76,11 @@ struct LutOptions {
   LutPrecision precision = LutPrecision::f32;
   bool spot_layers = true;      // also build the sin ξ and cos ξ layers (spotlight fixed falloff)
   int threads = 0;              // 0: std::thread::hardware_concurrency()
-  // Called with the fraction done, on the calling thread, after each row it completes (and with 1
+  // Called with the fraction done, on the calling thread, after each column it completes (and with 1
   // at the end).  It may throw: the build then stops its workers, joins them and rethrows.
   std::function<void(double)> progress;
-  const Cancel* cancel = nullptr;  // polled once per texel; once requested, build throws Cancelled
+  const Cancel* cancel = nullptr;  // polled once per column; once requested, build throws Cancelled
+  LutFilter filter = LutFilter::catmull_rom;  // how lookup() (and the GPU) filter the table
 };
 
 struct PointLight {
@@ -105,13 +113,15 @@ class MediumLut {
   static void check_build(const Medium& medium, const LutOptions& options);
   // Adopts existing data (e.g. loaded from a file); validates sizes (the limits above but the work
   // caps) and finiteness.
-  MediumLut(Medium medium, int nx, int nz, int layers, LutPrecision precision, std::vector<float> data);
+  MediumLut(Medium medium, int nx, int nz, int layers, LutPrecision precision, std::vector<float> data,
+            LutFilter filter = LutFilter::catmull_rom);
 
   int nx() const { return nx_; }
   int nz() const { return nz_; }
   int layers() const { return layers_; }
   int channels() const { return int(medium_.terms().size()); }
   LutPrecision precision() const { return precision_; }
+  LutFilter filter() const { return filter_; }
   const Medium& medium() const { return medium_; }
   const std::vector<float>& data() const { return data_; }
 
@@ -147,11 +157,17 @@ class MediumLut {
   // outside [0, 1], ±∞ included, reads the edge (clamp-to-edge); NaN has no texel and is refused
   // (ValidationError "lut.sample.s" / "lut.sample.t"), as is a layer outside [0, layers()).
   void sample(int layer, double s, double t, double* out) const;
-  // R_layer(x, z) at unit-range parameters (x, z) ∈ [0, 1]² (maps through lut_uv_from_unit); the
-  // same clamping and refusals ("lut.lookup.x" / "lut.lookup.z").
+  // R_layer(x, z) at unit-range parameters (x, z) ∈ [0, 1]² through filter(): bilinear as
+  // sample() (maps through lut_uv_from_unit), or Catmull–Rom (kernels::lut_cubic_weights per
+  // axis at x (nx − 1), z (nz − 1)); the same clamping and refusals ("lut.lookup.x" /
+  // "lut.lookup.z", "lut.sample.layer").
   void lookup(int layer, double x, double z, double* out) const {
     if (std::isnan(x)) fail("lut.lookup.x", x, "must not be NaN");
     if (std::isnan(z)) fail("lut.lookup.z", z, "must not be NaN");
+    if (filter_ == LutFilter::catmull_rom) {
+      lookup_cubic(layer, x, z, out);
+      return;
+    }
     sample(layer, kernels::lut_uv_from_unit(x, double(nx_)), kernels::lut_uv_from_unit(z, double(nz_)), out);
   }
 
@@ -169,12 +185,14 @@ class MediumLut {
   double y_from_x(double x) const;
 
   // κ above which the direct Gauss–Legendre path replaces the two lookups.
-  double conditioning_limit() const { return 2.0; }
+  double conditioning_limit() const { return MEDIA_POINT_KAPPA_LIMIT; }
 
  private:
   Medium medium_;
   int nx_ = 0, nz_ = 0, layers_ = 0;
   LutPrecision precision_ = LutPrecision::f32;
+  LutFilter filter_ = LutFilter::catmull_rom;
+  void lookup_cubic(int layer, double x, double z, double* out) const;
   static double peak_widths(const Medium& m, bool forward);
   double peak_width_ = 1.0, back_peak_width_ = 1.0;
   std::vector<float> data_;
@@ -191,6 +209,14 @@ double compute_point_tail(const PhaseFunction& p, PhaseMode mode, int layer, dou
 // exponential and each phase value are evaluated once per node for all of them.  What
 // MediumLut::build runs per texel.
 void compute_point_tails(const Medium& m, int layers, double u, double y, double* out);
+
+// The tails of one table column y at many optical scales at once: out[r · layers · terms + layer ·
+// terms + term] = T(us[r], y) to ≈ 1e-9 relative (what compute_point_tails gives, see
+// detail::ColumnRule), for y ≥ 0 finite and us[r] ≥ 0 finite.  w and w_b are the table's peak
+// widths (MediumLut::peak_width_for): they set the finest panels.  What MediumLut::build runs per
+// column: the phase values are shared by every row, each row costs one exp per node.
+void compute_point_column_tails(const Medium& m, int layers, double y, double w, double wb,
+                                std::span<const double> us, double* out);
 
 // The point-light in-scatter over [t_a, t_b] by adaptive Gauss–Kronrod in t, in double (arguments
 // as inscatter_point's; its integrand underflows to 0 where σ_s/r² does, ~1e154 units away).
@@ -348,6 +374,114 @@ inline void compute_point_tails(const Medium& m, int layers, double u, double y,
   }
 }
 
+namespace detail {
+
+// One column's shared quadrature of T(u, y) = ∫_0^Θ p(−sin ξ') w(ξ') e^{−u D(φ)} dφ over the offset
+// φ = ξ' − ξ(y) ∈ [0, Θ], Θ = π/2 − ξ(y) = 2 atan(1/y), with the exponent's factor
+//   D(φ) = y(ξ') − y = sin(φ/2)/(sin(θ/2) sin(Θ/2)),   θ = Θ − φ   (no cancellation at either end).
+// The integrand's features all sit at the two ends of [0, Θ]: the exponential's decay scale
+// 2/(u (1 + y²)) and the forward lobe (half-width ≈ 2w in ξ around ξ = −π/2) at φ = 0, the
+// backward lobe (≈ 2 w_b around ξ = π/2) and the e^{−2u/θ} onset at θ = 0.  So the panels are
+// geometric (ratio 2) from each end to the middle Θ/2, 8-point Gauss–Legendre each, down to the
+// finest scale any row needs: φ_0 = min(2/(u_max (1 + y²)), α_y + 2w)/2 at the start (α_y =
+// ξ(y) + π/2) and θ_0 = min(w_b, u_min/10) at the end (u_min the smallest positive u: below θ_0
+// the exponential is ≤ e^{−20}, or the backward lobe is flat).  An 8-point rule on a ratio-2
+// panel of e^{−c φ} or of a lobe of width ≥ the panel's start errs by < 1e-12 of the panel's
+// value.  Nodes are stored in increasing D, so a row stops at the first node with u D > 60
+// (e^{−60} ≈ 1e-26: below 1e-12 of T even where a backward lobe's peak p(−1) exceeds the
+// start's phase value 1e13-fold, |g| ≤ 0.9999).
+struct ColumnRule {
+  std::vector<double> d;       // D at each node, increasing
+  std::vector<double> values;  // per node, per layer and term: GL weight · p · w(ξ')
+};
+
+inline ColumnRule column_rule(const Medium& m, int layers, double y, double w, double wb, double u_min,
+                              double u_max) {
+  static const quad::GaussLegendreRule gl = quad::gauss_legendre(8);
+  const std::vector<PhaseTerm>& terms = m.terms();
+  const std::size_t nt = terms.size(), per = std::size_t(layers) * nt;
+  const double big_theta = 2.0 * std::atan2(1.0, y), half = 0.5 * big_theta;
+  const double alpha_y = 2.0 * std::atan(y), s_half = std::sin(half);
+  double phi0 = 0.5 * (alpha_y + 2.0 * w);
+  if (u_max > 0.0) phi0 = std::min(phi0, 1.0 / (u_max * (1.0 + y * y)));
+  phi0 = std::min(phi0, half);
+  double theta0 = wb;
+  if (u_min > 0.0 && u_min < HUGE_VAL) theta0 = std::min(theta0, 0.1 * u_min);
+  theta0 = std::min(std::max(theta0, 1e-300), half);
+  // Panels as (lo, hi) in φ from the start and in θ from the end; each end's list ascends.
+  std::vector<double> ends_phi = {0.0}, ends_theta = {0.0};
+  for (double a = phi0; a < half; a *= 2.0) ends_phi.push_back(a);
+  ends_phi.push_back(half);
+  for (double a = theta0; a < half; a *= 2.0) ends_theta.push_back(a);
+  ends_theta.push_back(half);
+  ColumnRule r;
+  r.d.reserve(8 * (ends_phi.size() + ends_theta.size()));
+  r.values.reserve(r.d.capacity() * per);
+  const PhaseMode mode = m.mode();
+  auto node = [&](double phi, double theta, double weight) {
+    // ξ' = π/2 − θ: μ = −sin ξ' = −cos θ; sin ξ' = cos θ, cos ξ' = sin θ.  Near the start the
+    // forward pole is at α = α_y + φ: μ = cos α there (the same value, formed from the small side).
+    const double mu = phi < half ? std::cos(alpha_y + phi) : -std::cos(theta);
+    r.d.push_back(std::sin(0.5 * phi) / (std::sin(0.5 * theta) * s_half));
+    const double st = -mu, ct = std::sin(theta);
+    for (std::size_t c = 0; c < nt; ++c) {
+      const double pv = weight * terms[c].phase.evaluate(mu, mode);
+      r.values.push_back(pv);
+      if (layers == 3) {
+        r.values.push_back(pv * st);
+        r.values.push_back(pv * ct);
+      }
+    }
+  };
+  for (std::size_t i = 0; i + 1 < ends_phi.size(); ++i) {
+    const double mid = 0.5 * (ends_phi[i] + ends_phi[i + 1]), hw = 0.5 * (ends_phi[i + 1] - ends_phi[i]);
+    for (int k = 0; k < 8; ++k) {
+      const double phi = mid + hw * gl.x[std::size_t(k)];
+      node(phi, big_theta - phi, hw * gl.w[std::size_t(k)]);
+    }
+  }
+  for (std::size_t i = ends_theta.size() - 1; i > 0; --i) {
+    const double mid = 0.5 * (ends_theta[i] + ends_theta[i - 1]), hw = 0.5 * (ends_theta[i] - ends_theta[i - 1]);
+    for (int k = 7; k >= 0; --k) {
+      const double theta = mid + hw * gl.x[std::size_t(k)];
+      node(big_theta - theta, theta, hw * gl.w[std::size_t(k)]);
+    }
+  }
+  return r;
+}
+
+}  // namespace detail
+
+inline void compute_point_column_tails(const Medium& m, int layers, double y, double w, double wb,
+                                       std::span<const double> us, double* out) {
+  if (layers != 1 && layers != 3) fail("compute_point_column_tails.layers", double(layers), "must be 1 or 3");
+  const std::size_t nt = m.terms().size(), per = std::size_t(layers) * nt;
+  if (nt == 0 || us.empty()) return;
+  double u_min = HUGE_VAL, u_max = 0.0;
+  for (double u : us) {
+    if (u > 0.0) u_min = std::min(u_min, u);
+    u_max = std::max(u_max, u);
+  }
+  const detail::ColumnRule rule = detail::column_rule(m, layers, y, w, wb, u_min, u_max);
+  // values are stored per node as [term][layer]; out wants [layer][term].
+  std::vector<double> acc(per);
+  for (std::size_t r = 0; r < us.size(); ++r) {
+    std::fill(acc.begin(), acc.end(), 0.0);
+    const double u = us[r];
+    for (std::size_t k = 0; k < rule.d.size(); ++k) {
+      const double a = u * rule.d[k];
+      if (a > 60.0) break;
+      const double e = u > 0.0 ? std::exp(-a) : 1.0;
+      const double* v = rule.values.data() + k * per;
+      for (std::size_t j = 0; j < per; ++j) acc[j] += e * v[j];
+    }
+    double* o = out + r * per;
+    for (std::size_t c = 0; c < nt; ++c) {
+      for (int l = 0; l < layers; ++l) o[std::size_t(l) * nt + c] = acc[c * std::size_t(layers) + std::size_t(l)];
+    }
+  }
+}
+
 inline double MediumLut::peak_widths(const Medium& m, bool forward) {
   // HG-like lobes: b = (1 − |g|)² + 4|g|Y² near the peak, half-width (1 − |g|)/(2√|g|) in q.
   // Mie-Murky ((1 + μ)/2)³² ≈ e^{−32Y²}: ~0.18; Mie-Hazy ~0.35 (forward only).
@@ -438,62 +572,60 @@ inline MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
   // bisection, ~15 % of the build when it was repeated per texel).
   std::vector<double> ys(std::size_t(o.nx), HUGE_VAL);
   for (int ix = 0; ix + 1 < o.nx; ++ix) ys[std::size_t(ix)] = shape.y_from_x(double(ix) / (o.nx - 1));
-  // One work item per row of z: each texel's layers and terms come from one compute_point_tails
-  // call (the exponential and the phase values shared), the table's edges from their limits.
+  // One work item per column of x: compute_point_column_tails gives every row's layers and terms
+  // from one set of quadrature nodes (the phase values shared by the column's rows), the table's
+  // edges come from their limits.
   const PhaseMode mode = medium.mode();
   auto store = [&](int layer, int iz, int ix, int c, double r) {
     float v = float(r);
     if (o.precision == LutPrecision::f16) v = round_to_half(v);
     data[((std::size_t(layer) * o.nz + iz) * o.nx + ix) * nt + c] = v;
   };
-  auto row = [&](int iz, const Cancel& stop) {
-    std::vector<double> tails(std::size_t(layers) * nt);
-    {  // row iz, polling `stop` per texel (a texel is ~40 µs per term and layer set)
-      const double z = double(iz) / (o.nz - 1);
-      for (int ix = 0; ix < o.nx; ++ix) {
-        stop.check();
-        if (ix == o.nx - 1) {  // y = ∞: R = p(−1) w(∞) (1 + k) ψ(k)
-          const double k_factor = iz == o.nz - 1 ? 1.0 : [&] {
-            const double sk = z / (1.0 - z), k = sk * sk;  // at y = ∞, k is the coordinate
-            return (1.0 + k) * detail::psi(k);
-          }();
-          for (int layer = 0; layer < layers; ++layer) {
-            const double w_inf = layer == lut_layer_cos ? 0.0 : 1.0;
-            for (int c = 0; c < nt; ++c) {
-              store(layer, iz, ix, c, medium.terms()[std::size_t(c)].phase.evaluate(-1.0, mode) * w_inf * k_factor);
-            }
-          }
-          continue;
-        }
-        const double y = ys[std::size_t(ix)];
-        const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
-        if (iz == o.nz - 1) {  // u = ∞: Watson's lemma
-          for (int layer = 0; layer < layers; ++layer) {
-            for (int c = 0; c < nt; ++c) {
-              store(layer, iz, ix, c,
-                    medium.terms()[std::size_t(c)].phase.evaluate(-std::sin(xi), mode) * detail::tail_weight(layer, xi) *
-                        (1.0 + y) * (wz + y) / (1.0 + y * y));
-            }
-          }
-          continue;
-        }
-        const double u = kernels::point_lut_u_from_zy(z, y, wz);
-        const double env = kernels::point_lut_envelope(u, y, wz);
-        compute_point_tails(medium, layers, u, y, tails.data());
+  auto phase = [&](int c, double mu) { return medium.terms()[std::size_t(c)].phase.evaluate(mu, mode); };
+  auto column = [&](int ix, const Cancel& stop) {
+    stop.check();
+    if (ix == o.nx - 1) {  // y = ∞: R = p(−1) w(∞) (1 + k) ψ(k)
+      for (int iz = 0; iz < o.nz; ++iz) {
+        const double z = double(iz) / (o.nz - 1);
+        const double k_factor = iz == o.nz - 1 ? 1.0 : [&] {
+          const double k = kernels::point_lut_k_from_z(z);  // at y = ∞, k is the coordinate
+          return (1.0 + k) * detail::psi(k);
+        }();
         for (int layer = 0; layer < layers; ++layer) {
-          for (int c = 0; c < nt; ++c) store(layer, iz, ix, c, tails[std::size_t(layer * nt + c)] / env);
+          const double w_inf = layer == lut_layer_cos ? 0.0 : 1.0;
+          for (int c = 0; c < nt; ++c) store(layer, iz, ix, c, phase(c, -1.0) * w_inf * k_factor);
         }
+      }
+      return;
+    }
+    const double y = ys[std::size_t(ix)];
+    const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
+    for (int layer = 0; layer < layers; ++layer) {  // u = ∞: Watson's lemma
+      for (int c = 0; c < nt; ++c) {
+        store(layer, o.nz - 1, ix, c,
+              phase(c, -std::sin(xi)) * detail::tail_weight(layer, xi) * (1.0 + y) * (wz + y) / (1.0 + y * y));
+      }
+    }
+    std::vector<double> us(std::size_t(o.nz - 1));
+    for (int iz = 0; iz + 1 < o.nz; ++iz) us[std::size_t(iz)] = kernels::point_lut_u_from_zy(double(iz) / (o.nz - 1), y, wz);
+    std::vector<double> tails(us.size() * std::size_t(layers) * nt);
+    compute_point_column_tails(medium, layers, y, shape.peak_width_, shape.back_peak_width_, us, tails.data());
+    for (int iz = 0; iz + 1 < o.nz; ++iz) {
+      const double env = kernels::point_lut_envelope(us[std::size_t(iz)], y, wz);
+      const double* t = tails.data() + std::size_t(iz) * layers * nt;
+      for (int layer = 0; layer < layers; ++layer) {
+        for (int c = 0; c < nt; ++c) store(layer, iz, ix, c, t[std::size_t(layer * nt + c)] / env);
       }
     }
   };
-  parallel_for(o.nz, o.threads, row, o.cancel, o.progress);
+  parallel_for(o.nx, o.threads, column, o.cancel, o.progress);
   if (o.progress) o.progress(1.0);
-  return MediumLut(medium, o.nx, o.nz, layers, o.precision, std::move(data));
+  return MediumLut(medium, o.nx, o.nz, layers, o.precision, std::move(data), o.filter);
 }
 
 inline MediumLut::MediumLut(Medium medium, int nx, int nz, int layers, LutPrecision precision,
-                            std::vector<float> data)
-    : medium_(std::move(medium)), nx_(nx), nz_(nz), layers_(layers), precision_(precision),
+                            std::vector<float> data, LutFilter filter)
+    : medium_(std::move(medium)), nx_(nx), nz_(nz), layers_(layers), precision_(precision), filter_(filter),
       peak_width_(peak_width_for(medium_)), back_peak_width_(back_peak_width_for(medium_)), data_(std::move(data)) {
   detail::check_lut_shape(nx_, nz_, medium_.terms().size());
   if (layers_ != 1 && layers_ != 3) fail("lut.layers", double(layers_), "must be 1 or 3");
@@ -520,6 +652,24 @@ inline void MediumLut::sample(int layer, double s, double t, double* out) const 
     const double v00 = texel(layer, i0, j0, c), v10 = texel(layer, i0 + 1, j0, c);
     const double v01 = texel(layer, i0, j0 + 1, c), v11 = texel(layer, i0 + 1, j0 + 1, c);
     out[c] = (1.0 - b) * ((1.0 - a) * v00 + a * v10) + b * ((1.0 - a) * v01 + a * v11);
+  }
+}
+
+inline void MediumLut::lookup_cubic(int layer, double x, double z, double* out) const {
+  if (layer < 0 || layer >= layers_) fail("lut.sample.layer", double(layer), "must lie in [0, layers() - 1]");
+  int fx, fz;
+  double wx[4], wz[4];
+  kernels::lut_cubic_weights(x * (nx_ - 1), nx_, fx, wx[0], wx[1], wx[2], wx[3]);
+  kernels::lut_cubic_weights(z * (nz_ - 1), nz_, fz, wz[0], wz[1], wz[2], wz[3]);
+  const int nc = channels();
+  for (int c = 0; c < nc; ++c) {
+    double sum = 0.0;
+    for (int j = 0; j < 4; ++j) {
+      double row = 0.0;
+      for (int i = 0; i < 4; ++i) row += wx[i] * texel(layer, fx + i, fz + j, c);
+      sum += wz[j] * row;
+    }
+    out[c] = sum;
   }
 }
 
@@ -582,8 +732,8 @@ double composite_gauss_legendre8(F&& f, double a, double b, int panels) {
 
 inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::dvec3 o, glm::dvec3 v,
                            double t_a, double t_b) {
-  // The per-segment math is the shader-shared kernels/point_inscatter.h; only the lookups (and
-  // the medium's Σσ_s,i p_i for the direct path) are supplied here.
+  // The per-channel driver is the shader-shared kernels::point_segment_channel; only the lookups
+  // (and the medium's Σσ_s,i p_i for the direct path) are supplied here.
   const Medium& m = lut.medium();
   light.validate();
   check_point_segment(m, light.position, light.min_distance, o, v, t_a, t_b);
@@ -609,7 +759,8 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
     r_h.resize(static_cast<std::size_t>(nt));
     r_v = r_h.data();
   }
-  auto weighted = [&](int c) {
+  auto weighted = [&](int c, double x, double z) {  // the driver's lookup hook
+    lut.lookup(lut_layer_one, x, z, r_v);
     double sum = 0.0;
     for (int i = 0; i < nt; ++i) sum += m.terms()[std::size_t(i)].sigma_s[c] * r_v[std::size_t(i)];
     return sum;
@@ -619,28 +770,10 @@ inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::d
     for (const PhaseTerm& t : m.terms()) sp += t.sigma_s[c] * t.phase.evaluate(mu, m.mode());
     return sp;
   };
-  // e^{−σ_t path}; 1 in a channel without extinction (also where the path overflowed to ∞).
-  auto transmittance = [](double sigma_t, double path) {
-    return sigma_t > 0.0 ? kernels::transmittance(sigma_t, path) : 1.0;
-  };
   Rgb out(0.0);
   for (int c = 0; c < 3; ++c) {
-    const double u = st[c] * h;
-    const double ea = transmittance(st[c], pa);
-    if (ea == 0.0) continue;  // the integrand ≤ e^{−σ_t path_a} (path grows along the ray): 0
-    const double eb = b_inf ? 0.0 : transmittance(st[c], pb);
-    lut.lookup(lut_layer_one, xa, kernels::point_lut_z_from_uy(u, ya, wz), r_v);
-    const double first = kernels::point_endpoint_term(ea, u, ya, wz, weighted(c));
-    double second = 0.0;
-    if (eb > 0.0) {
-      lut.lookup(lut_layer_one, xb, kernels::point_lut_z_from_uy(u, yb, wz), r_v);
-      second = kernels::point_endpoint_term(eb, u, yb, wz, weighted(c));
-    }
-    double l;
-    if (!kernels::point_combine(first, second, lut.conditioning_limit(), l)) {
-      l = kernels::point_direct_segment(sigma_s_phase, c, u, kernels::point_xi_from_y(ya),
-                                        kernels::point_xi_width(ya, yb, dy, b_inf), ea, 8);
-    }
+    const double l =
+        kernels::point_segment_channel(weighted, sigma_s_phase, c, st[c], h, ya, yb, xa, xb, pa, pb, dy, b_inf, wz);
     out[c] = checked_product("light.intensity", light.intensity[c], l, h);
   }
   return out;

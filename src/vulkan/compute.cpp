@@ -392,6 +392,7 @@ Result<gpu::GpuMedium> make_gpu_medium(const Medium& medium, const MediumLut* lu
   if (lut) {
     g.lut_shape = glm::vec4(float(lut->peak_width()), float(lut->back_peak_width()), float(lut->nx()), float(lut->nz()));
     g.lut_layout.y = lut->layers();
+    if (lut->filter() == LutFilter::catmull_rom) g.lut_layout.w |= MEDIA_GPU_LUT_CATMULL_ROM;
   }
   return g;
 }

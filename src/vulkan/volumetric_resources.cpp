@@ -197,7 +197,9 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
   const Rgb st = med.sigma_t();
   g.sigma_t = glm::vec4(float(st[0]), float(st[1]), float(st[2]), 0.0f);
   g.lut_shape = glm::vec4(float(lut.peak_width()), float(lut.back_peak_width()), float(lut.nx()), float(lut.nz()));
-  g.lut_layout = glm::ivec4(nt, lut.layers(), lut.rgba_groups(), MEDIA_GPU_LUT_MANUAL_BILINEAR);
+  g.lut_layout = glm::ivec4(nt, lut.layers(), lut.rgba_groups(),
+                           MEDIA_GPU_LUT_MANUAL_BILINEAR |
+                               (lut.filter() == LutFilter::catmull_rom ? MEDIA_GPU_LUT_CATMULL_ROM : 0));
   for (int i = 0; i < nt; ++i) {
     const PhaseTerm& t = med.terms()[std::size_t(i)];
     glm::vec4 params;

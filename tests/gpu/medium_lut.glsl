@@ -15,7 +15,7 @@
 #include "media/glsl/medium_table.glsl"
 
 // The point-light in-scatter over [t_a, t_b] (t_b = ∞ when b_inf), the GLSL twin of the C++
-// media::inscatter_point: the same kernels, only the lookups differ (κ limit 2, 8 panels).
+// media::inscatter_point: the same driver (kernels::point_segment_channel), only the lookups differ.
 vec3 medium_inscatter_point(GpuPointLight light, vec3 o, vec3 v, float t_a, float t_b, bool b_inf) {
   float h, ya, yb, pa, pb, dy;
   point_segment_geometry(o, v, light.position.xyz, light.position.w, t_a, t_b, b_inf, h, ya, yb, pa, pb, dy);
@@ -25,18 +25,7 @@ vec3 medium_inscatter_point(GpuPointLight light, vec3 o, vec3 v, float t_a, floa
   float xb = b_inf ? 1.0 : point_lut_x_from_y(yb, w, wb);
   vec3 result = vec3(0.0);
   for (int c = 0; c < 3; ++c) {
-    float st = medium.sigma_t[c];
-    float u = st * h;
-    float ea = transmittance(st, pa);
-    float eb = b_inf ? 0.0 : transmittance(st, pb);
-    float mag;
-    float first = point_endpoint_term(ea, u, ya, wz, medium_lut_weighted(0, xa, point_lut_z_from_uy(u, ya, wz), c, mag));
-    float second = 0.0;
-    if (eb > 0.0) second = point_endpoint_term(eb, u, yb, wz, medium_lut_weighted(0, xb, point_lut_z_from_uy(u, yb, wz), c, mag));
-    float l;
-    if (!point_combine(first, second, 2.0, l)) {
-      l = point_direct_segment(c, u, point_xi_from_y(ya), point_xi_width(ya, yb, dy, b_inf), ea, 8);
-    }
+    float l = point_segment_channel(c, medium.sigma_t[c], h, ya, yb, xa, xb, pa, pb, dy, b_inf, wz);
     result[c] = light.intensity[c] * l / h;
   }
   return result;

@@ -13,7 +13,10 @@
 //    VkPhysicalDeviceLimits::subTexelPrecisionBits fraction bits (Vulkan guarantees 4; desktop
 //    GPUs use 8), an error of up to 2^-(bits+1) of the difference between neighbouring texels;
 //  - manual (GpuMedium::lut_layout.w & MEDIA_GPU_LUT_MANUAL_BILINEAR): texelFetch of the four
-//    texels and fp32 weights from x (n − 1), as MediumLut::sample does in double.
+//    texels and fp32 weights from x (n − 1), as MediumLut::sample does in double;
+//  - Catmull–Rom (lut_layout.w & MEDIA_GPU_LUT_CATMULL_ROM, a table whose MediumLut::filter() is
+//    catmull_rom; it overrides the two above): texelFetch of 4×4 texels with the weights of
+//    kernels::lut_cubic_weights, as MediumLut::lookup does in double (16 fetches per RGBA group).
 #ifndef MEDIA_GLSL_MEDIUM_TABLE
 #define MEDIA_GLSL_MEDIUM_TABLE
 
@@ -31,6 +34,19 @@ float media_point_sigma_s_phase(int channel, float mu) {
 // Table texels of array layer `layer` at unit coordinates (x, z).
 vec4 medium_lut_fetch(int layer, float x, float z) {
   float nx = medium.lut_shape.z, nz = medium.lut_shape.w;
+  if ((medium.lut_layout.w & MEDIA_GPU_LUT_CATMULL_ROM) != 0) {
+    int fx, fz;
+    vec4 wx, wz;
+    lut_cubic_weights(x * (nx - 1.0), int(nx), fx, wx.x, wx.y, wx.z, wx.w);
+    lut_cubic_weights(z * (nz - 1.0), int(nz), fz, wz.x, wz.y, wz.z, wz.w);
+    vec4 sum = vec4(0.0);
+    for (int j = 0; j < 4; ++j) {
+      vec4 row = vec4(0.0);
+      for (int i = 0; i < 4; ++i) row += wx[i] * texelFetch(MEDIA_GLSL_LUT, ivec3(fx + i, fz + j, layer), 0);
+      sum += wz[j] * row;
+    }
+    return sum;
+  }
   if ((medium.lut_layout.w & MEDIA_GPU_LUT_MANUAL_BILINEAR) != 0) {
     float fs = clamp(x * (nx - 1.0), 0.0, nx - 1.0);
     float ft = clamp(z * (nz - 1.0), 0.0, nz - 1.0);
@@ -62,6 +78,13 @@ float medium_lut_weighted(int L, float x, float z, int c, out float magnitude) {
     }
   }
   return sum;
+}
+
+// The lookup hook of kernels/point_inscatter.h's point_segment_channel: Σ_i σ_s,i,c R_i(x, z) of
+// layer 0.
+float media_point_lut_weighted(int channel, float x, float z) {
+  float magnitude;
+  return medium_lut_weighted(0, x, z, channel, magnitude);
 }
 #endif
 

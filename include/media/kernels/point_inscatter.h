@@ -13,11 +13,18 @@
 // σ_s-weighted sum Σ_i σ_s,i,c R_i to point_endpoint_term.
 //
 // Conditioning: the difference S_a − S_b amplifies the table's relative error by
-// κ = S_a/(S_a − S_b).  Where κ > limit (2 in polyvol) — a short segment carrying a small part
+// κ = S_a/(S_a − S_b).  Where κ > MEDIA_POINT_KAPPA_LIMIT (2) — a short segment carrying a small part
 // of the tail, then optically thin across (S_b ≥ S_a/2), so its integrand is smooth — the segment
 // is integrated directly by point_direct_segment: composite Gauss–Legendre (panels × 8 points) in
 // ξ of Σ_i σ_s,i,c p_i(−sin ξ) e^{−u (y(ξ) − y_a)}, times E_a.
 //
+// The segment driver point_segment_channel (below) is the whole per-channel computation, shared by
+// inscatter_point and the shaders; the table lookups come in through a hook, as
+// kernels/light_table_lookup.h reads its data:
+//   - C++: a callable weighted(int channel, Real x, Real z) → Σ_i σ_s,i,c R_i(x, z) (layer 0);
+//   - GLSL: the including shader defines
+//       float media_point_lut_weighted(int channel, float x, float z);
+//     (media/glsl/medium_table.glsl does, for a bound table).
 // The direct path needs Σ_i σ_s,i,c p_i(μ), which depends on the medium:
 //   - C++: point_direct_segment takes it as a callable sigma_s_phase(int channel, Real mu);
 //   - GLSL: the including shader defines
@@ -35,6 +42,7 @@
 
 #include "prelude.h"
 #include "point_light.h"
+#include "transmittance.h"
 
 MEDIA_BEGIN_KERNELS
 
@@ -194,6 +202,51 @@ float point_direct_segment(int channel, float u, float xi_a, float width, float 
   return e_a * total;
 }
 #undef MEDIA_POINT_SIGMA_S_PHASE
+
+// κ above which a segment is integrated directly (MediumLut::conditioning_limit), and the direct
+// path's panel count: the one definition for C++ and the shaders.
+#define MEDIA_POINT_KAPPA_LIMIT 2.0
+#define MEDIA_POINT_DIRECT_PANELS 8
+
+// The segment driver: the in-scatter of channel c over [t_a, t_b] divided by I_c/h, i.e.
+// S_a − S_b from two lookups, or the direct path where κ > MEDIA_POINT_KAPPA_LIMIT; 0 where the
+// transmittance to the start underflows (the integrand is ≤ E_a).  Inputs are the geometry of
+// point_segment_geometry (h, y_e, path_e, dy; b_inf for t_b = ∞), x_e = point_lut_x_from_y(y_e)
+// (x_b = 1 when b_inf), the channel's σ_t and the table's w_z (point_lut_depth_width).  A channel
+// without extinction has E = 1 (also where a path overflowed to ∞).
+#ifdef __cplusplus
+#define MEDIA_POINT_LUT_WEIGHTED(c, x, z) weighted(c, x, z)
+#define MEDIA_POINT_DIRECT_HOOK sigma_s_phase,
+template <typename Real, typename Weighted, typename SigmaSPhase>
+inline Real point_segment_channel(Weighted&& weighted, SigmaSPhase&& sigma_s_phase, int channel, Real sigma_t, Real h,
+                                  Real y_a, Real y_b, Real x_a, Real x_b, Real path_a, Real path_b, Real dy,
+                                  bool b_inf, Real wz)
+#else
+#define MEDIA_POINT_LUT_WEIGHTED(c, x, z) media_point_lut_weighted(c, x, z)
+#define MEDIA_POINT_DIRECT_HOOK
+float media_point_lut_weighted(int channel, float x, float z);
+float point_segment_channel(int channel, float sigma_t, float h, float y_a, float y_b, float x_a, float x_b,
+                            float path_a, float path_b, float dy, bool b_inf, float wz)
+#endif
+{
+  Real u = sigma_t * h;
+  Real e_a = sigma_t > Real(0) ? transmittance(sigma_t, path_a) : Real(1);
+  if (e_a == Real(0)) return Real(0);
+  Real e_b = b_inf ? Real(0) : (sigma_t > Real(0) ? transmittance(sigma_t, path_b) : Real(1));
+  Real first = point_endpoint_term(e_a, u, y_a, wz, MEDIA_POINT_LUT_WEIGHTED(channel, x_a, point_lut_z_from_uy(u, y_a, wz)));
+  Real second = Real(0);
+  if (e_b > Real(0)) {
+    second = point_endpoint_term(e_b, u, y_b, wz, MEDIA_POINT_LUT_WEIGHTED(channel, x_b, point_lut_z_from_uy(u, y_b, wz)));
+  }
+  Real l = Real(0);
+  if (!point_combine(first, second, Real(MEDIA_POINT_KAPPA_LIMIT), l)) {
+    l = point_direct_segment(MEDIA_POINT_DIRECT_HOOK channel, u, point_xi_from_y(y_a),
+                             point_xi_width(y_a, y_b, dy, b_inf), e_a, MEDIA_POINT_DIRECT_PANELS);
+  }
+  return l;
+}
+#undef MEDIA_POINT_LUT_WEIGHTED
+#undef MEDIA_POINT_DIRECT_HOOK
 
 MEDIA_END_KERNELS
 

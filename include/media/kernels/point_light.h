@@ -26,18 +26,22 @@
 //                                          ((1 − |g|)/(2√|g|) for HG lobes), each get a fixed
 //                                          number of texels however narrow, while the middle
 //                                          stays near-uniform in q)
-//   k = u (w_z + y),  z = √k/(1 + √k)    (the optical scale relative to the integrand's local
+//   k = u (w_z + y),  √k = t²/(1 + t),  z = t/(1 + t)
+//                                        (the optical scale relative to the integrand's local
 //                                          feature size w_z + y, w_z = w + (1 − w_b)/√w_b
 //                                          (point_lut_depth_width; = the forward peak width w
 //                                          without a backward lobe, larger with one, whose mass
-//                                          lies ~1/w_b further along the ray); √k resolves T's
-//                                          non-analytic u·log u onset at u → 0 caused by the 1/Y²
-//                                          far tail, and 1 − z ≈ k^{-1/2} keeps texels for the
-//                                          1/k approach to the u → ∞ limit)
+//                                          lies ~1/w_b further along the ray); k ≈ z⁴ near 0
+//                                          turns T's non-analytic u·log u onset at u → 0 (caused
+//                                          by the 1/Y² far tail, strong for a backward lobe) into
+//                                          z⁴ log z, smooth enough for cubic filtering, and
+//                                          1 − z ≈ k^{-1/2} keeps texels for the 1/k approach to
+//                                          the u → ∞ limit)
 // and the table stores R = T / F with the envelope F(u, y) = 2 / ((1 + y)(1 + k)), which
 // carries T's asymptotics (T → O(1/(1 + y)) as u → 0, T → f(y)/u as u → ∞ with
-// f(Y) = 2p(μ(Y)) w(Y)/(1 + Y²)).  R is smooth and O(p) on the closed square, so bilinear
-// interpolation has a near-uniform relative error (measured in tests/point_lut_test.cpp).
+// f(Y) = 2p(μ(Y)) w(Y)/(1 + Y²)).  R is smooth and O(p) on the closed square, so cubic
+// (Catmull–Rom, lut_cubic_weights) and bilinear interpolation have a near-uniform relative error
+// (measured by media/error_model.h).
 // Limits on the edges, tail weight w(ξ) ∈ {1, sin ξ, cos ξ}:
 //   z = 1: R = p(μ(y)) w(y) (1 + y)(w_z + y)/(1 + y²)   (Watson's lemma, leading term)
 //   x = 1: R = p(−1) w(π/2) (1 + k) ψ(k),  ψ(k) = ∫_0^∞ e^{−kq}/(1 + q)² dq.
@@ -92,17 +96,23 @@ MEDIA_KERNEL Real point_lut_x_from_y(Real y, Real w, Real wb) {
 // on the √k axis, instead of the backward one vanishing inside the first row.  Without a
 // backward lobe (w_b = 1) w_z = w exactly.
 MEDIA_KERNEL Real point_lut_depth_width(Real w, Real wb) { return w + (Real(1) - wb) / sqrt(wb); }
-// z = s/(1 + s), s = √(u (w + y)), formed from √u √(w + y) and, for s > 1, as 1/(1 + 1/s), so
-// that nothing overflows: z → 1 where u (w + y) exceeds the floating-point range (an optically
-// thick ray; s/(1 + s) would be ∞/∞).
+// z = t/(1 + t) with t the positive root of t² = s (1 + t), s = √(u (w + y)) (formed from
+// √u √(w + y)): t = (s + √(s (s + 4)))/2, for s > 1 as s (1 + √(1 + 4/s))/2, and z for t > 1 as
+// 1/(1 + 1/t), so that nothing overflows: z → 1 where u (w + y) exceeds the floating-point range
+// (an optically thick ray; t/(1 + t) would be ∞/∞).  The inverse: t = z/(1 − z), s = t²/(1 + t),
+// u = s²/(w + y); point_lut_k_from_z gives k = s² alone (the y = ∞ column's coordinate).
 MEDIA_KERNEL Real point_lut_z_from_uy(Real u, Real y, Real w) {
   Real s = sqrt(u) * sqrt(w + y);
-  return s > Real(1) ? Real(1) / (Real(1) + Real(1) / s) : s / (Real(1) + s);
+  Real t = s > Real(1) ? Real(0.5) * s * (Real(1) + sqrt(Real(1) + Real(4) / s))
+                       : Real(0.5) * (s + sqrt(s * (s + Real(4))));
+  return t > Real(1) ? Real(1) / (Real(1) + Real(1) / t) : t / (Real(1) + t);
 }
-MEDIA_KERNEL Real point_lut_u_from_zy(Real z, Real y, Real w) {
-  Real s = z / (Real(1) - z);
-  return s * s / (w + y);
+MEDIA_KERNEL Real point_lut_k_from_z(Real z) {
+  Real t = z / (Real(1) - z);
+  Real s = t * t / (Real(1) + t);
+  return s * s;
 }
+MEDIA_KERNEL Real point_lut_u_from_zy(Real z, Real y, Real w) { return point_lut_k_from_z(z) / (w + y); }
 // The envelope F(u, y) = 2/((1 + y)(1 + u(w + y))).
 MEDIA_KERNEL Real point_lut_envelope(Real u, Real y, Real w) {
   return Real(2) / ((Real(1) + y) * (Real(1) + u * (w + y)));
@@ -113,6 +123,43 @@ MEDIA_KERNEL Real point_lut_envelope(Real u, Real y, Real w) {
 // inverse.  Used identically by the CPU sampler and the GPU.
 MEDIA_KERNEL Real lut_uv_from_unit(Real x, Real n) { return (x * (n - Real(1)) + Real(0.5)) / n; }
 MEDIA_KERNEL Real lut_unit_from_uv(Real uv, Real n) { return (uv * n - Real(0.5)) / (n - Real(1)); }
+
+// Cubic (Catmull–Rom) filtering of an n-texel axis (n ≥ 4) at texel-space position f ∈ [0, n − 1]
+// (texel centres at integers; f = x (n − 1) for a unit-range x): the value is
+//   w0 v[first] + w1 v[first + 1] + w2 v[first + 2] + w3 v[first + 3],
+// the Catmull–Rom cubic of the cell [i0, i0 + 1] (i0 = min(⌊f⌋, n − 2)), whose outer neighbour
+// beyond an edge is the cubic extrapolation v[−1] = 4v[0] − 6v[1] + 4v[2] − v[3] (folded into the
+// four real texels' weights), so that the edge cells keep third order too (a linearly
+// extrapolated neighbour erred 30× more there, measured on the point table).  Third-order
+// accurate for a smooth function; the weights sum to 1.
+MEDIA_KERNEL void lut_cubic_weights(Real f, int n, MEDIA_OUT(int) first, MEDIA_OUT(Real) w0, MEDIA_OUT(Real) w1,
+                                    MEDIA_OUT(Real) w2, MEDIA_OUT(Real) w3) {
+  Real fc = min(max(f, Real(0)), Real(n - 1));
+  int i0 = min(int(fc), n - 2);
+  Real t = fc - Real(i0);
+  Real a = ((Real(2) - t) * t - Real(1)) * t * Real(0.5);
+  Real b = ((Real(3) * t - Real(5)) * t * t + Real(2)) * Real(0.5);
+  Real c = ((Real(4) - Real(3) * t) * t + Real(1)) * t * Real(0.5);
+  Real d = (t - Real(1)) * t * t * Real(0.5);
+  first = i0 - 1;
+  w0 = a;
+  w1 = b;
+  w2 = c;
+  w3 = d;
+  if (i0 == 0) {  // ghost v[−1] = 4v0 − 6v1 + 4v2 − v3
+    first = 0;
+    w0 = b + Real(4) * a;
+    w1 = c - Real(6) * a;
+    w2 = d + Real(4) * a;
+    w3 = -a;
+  } else if (i0 == n - 2) {  // ghost v[n] = 4v[n−1] − 6v[n−2] + 4v[n−3] − v[n−4]
+    first = n - 4;
+    w0 = -d;
+    w1 = a + Real(4) * d;
+    w2 = b - Real(6) * d;
+    w3 = c + Real(4) * d;
+  }
+}
 
 MEDIA_END_KERNELS
 

@@ -19,8 +19,6 @@ float media_light_table_data(int index) { return light_table.data[index]; }
 #include "media/kernels/spot_inscatter.h"
 #include "media/kernels/light_table_lookup.h"
 
-// MediumLut::conditioning_limit(): the κ above which a segment is integrated directly.
-#define MEDIA_VOLUME_KAPPA_LIMIT 2.0
 
 // The table fetch, σ_s-weighted sums and the medium hook (one GLSL definition, shared with the
 // GPU tests); create_medium sets the manual-bilinear flag.
@@ -28,7 +26,7 @@ float media_light_table_data(int index) { return light_table.data[index]; }
 #include "media/glsl/medium_table.glsl"
 
 // Point light (no falloff) over [t_a, t_b], t_b finite: media::inscatter_point on the GPU (the
-// per-segment combination is kernels/point_inscatter.h, shared with the C++ path).
+// per-channel driver kernels::point_segment_channel, shared with the C++ path).
 vec3 point_segment(vec3 v, float t_a, float t_b) {
   if (!(t_b > t_a)) return vec3(0.0);
   float h, ya, yb, pa, pb, dy;
@@ -38,16 +36,7 @@ vec3 point_segment(vec3 v, float t_a, float t_b) {
   float xa = point_lut_x_from_y(ya, w, wb), xb = point_lut_x_from_y(yb, w, wb);
   vec3 out_l;
   for (int c = 0; c < 3; ++c) {
-    float st = medium.sigma_t[c];
-    float u = st * h;
-    float dummy;
-    float ea = transmittance(st, pa), eb = transmittance(st, pb);
-    float sa = point_endpoint_term(ea, u, ya, wz, medium_lut_weighted(0, xa, point_lut_z_from_uy(u, ya, wz), c, dummy));
-    float sb = eb > 0.0 ? point_endpoint_term(eb, u, yb, wz, medium_lut_weighted(0, xb, point_lut_z_from_uy(u, yb, wz), c, dummy)) : 0.0;
-    float l;
-    if (!point_combine(sa, sb, MEDIA_VOLUME_KAPPA_LIMIT, l)) {
-      l = point_direct_segment(c, u, point_xi_from_y(ya), point_xi_width(ya, yb, dy, false), ea, 8);
-    }
+    float l = point_segment_channel(c, medium.sigma_t[c], h, ya, yb, xa, xb, pa, pb, dy, false, wz);
     out_l[c] = light.intensity[c] * l / h;
   }
   return out_l;
@@ -158,7 +147,7 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
         mag[e] = m_e;
       }
       float l;
-      if (spot_fixed_combine(val[0], mag[0], val[1], mag[1], MEDIA_VOLUME_KAPPA_LIMIT, l)) {
+      if (spot_fixed_combine(val[0], mag[0], val[1], mag[1], MEDIA_POINT_KAPPA_LIMIT, l)) {
         out_l[c] = light.intensity[c] * l / h;
         rule[c] = false;
       }
