@@ -171,8 +171,8 @@ double max_rel(const std::vector<media::Rgb>& got) {
   return w;
 }
 
-void BM_PointLut(benchmark::State& state) {
-  const media::MediumLut& lut = table();
+// The two-lookup in-scatter of every ray through `lut`, timed; max_rel_err on the rays.
+void time_lookups(benchmark::State& state, const media::MediumLut& lut) {
   std::vector<media::Rgb> out(kRays);
   for (auto _ : state) {
     for (int i = 0; i < kRays; ++i) {
@@ -184,9 +184,9 @@ void BM_PointLut(benchmark::State& state) {
   state.counters["max_rel_err"] = max_rel(out);
   state.SetItemsProcessed(state.iterations() * kRays);
 }
-BENCHMARK(BM_PointLut);
 
-double max_rel(const std::vector<media::Rgb>& got);
+void BM_PointLut(benchmark::State& state) { time_lookups(state, table()); }
+BENCHMARK(BM_PointLut);
 
 // Bake (Arg 1 = threads, 0 = all) and lookups of table config Arg 0 (table_options).
 void BM_TableBake(benchmark::State& state) {
@@ -226,17 +226,8 @@ BENCHMARK(BM_TableBakeOldRule)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_TableLookup(benchmark::State& state) {
   const media::MediumLut& lut = table_config(int(state.range(0)));
-  std::vector<media::Rgb> out(kRays);
-  for (auto _ : state) {
-    for (int i = 0; i < kRays; ++i) {
-      const Ray& r = rays()[std::size_t(i)];
-      out[std::size_t(i)] = media::inscatter_point(lut, r.light, glm::dvec3(0.0), r.dir, 0.0, r.tb);
-    }
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.counters["max_rel_err"] = max_rel(out);
+  time_lookups(state, lut);
   state.counters["bytes_per_term_layer"] = 4.0 * lut.nx() * lut.nz();
-  state.SetItemsProcessed(state.iterations() * kRays);
 }
 BENCHMARK(BM_TableLookup)->Arg(0)->Arg(1)->Arg(2);
 

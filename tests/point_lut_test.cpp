@@ -149,7 +149,7 @@ TEST(PointLut, BakedTexelsMatchIndependentQuadrature) {
   // Texels of small tables (rows from u = 0 to the k ≈ 6e4 next to the u = ∞
   // edge, columns from the forward pole to y ≈ 1e5) against tail_by_q, for near-delta lobes both
   // ways, a Draine α = 250 lobe and a two-term medium on all three layers.  The builder's
-  // composite 8-point rule on ratio-2 panels errs < 1e-12 per panel (compute_point_column_tails);
+  // composite 8-point rule on ratio-3 panels errs ≲ 1e-10 per panel (compute_point_column_tails);
   // the reference meets 1e-11 per interval; both sum ≤ 100 positive parts, and the few-ε·p_max
   // rounding of the phase near its peak (|g| = 0.9999: p spans 13 decades) is what is left:
   // 1e-8 relative is 1e4× below the table's own 1e-4 bound and 1e4× above that rounding.  The sin

@@ -407,8 +407,8 @@ TEST(ShadergenLiterals, ConstantsRoundTripExactly) {
     }
     expect_const(g, "medium_lut_peak_width", {media::MediumLut::peak_width_for(m)});
     expect_const(g, "medium_lut_back_peak_width", {media::MediumLut::back_peak_width_for(m)});
-    expect_const(g, "medium_lut_nx", {2048.0});
-    expect_const(g, "medium_lut_nz", {512.0});
+    expect_const(g, "medium_lut_nx", {384.0});
+    expect_const(g, "medium_lut_nz", {168.0});
     // The RGBA fetch weights: σ_s of terms 4k..4k+3 per channel, zero-padded.
     const int nt = int(m.terms().size());
     for (int k = 0; k < sg::lut_groups(nt); ++k) {

@@ -12,7 +12,15 @@
 #ifndef MEDIA_LUT_DEFAULTS_H
 #define MEDIA_LUT_DEFAULTS_H
 
+#include <string_view>
+
 namespace media {
+
+// How lookups filter the table: Catmull–Rom (4×4 texels, third order: 16× fewer texels than
+// bilinear for the same error) or bilinear (2×2 texels, the GPU's texture()).
+enum class LutFilter { bilinear, catmull_rom };
+inline std::string_view to_string(LutFilter f) { return f == LutFilter::bilinear ? "bilinear" : "catmull_rom"; }
+inline constexpr LutFilter lut_default_filter = LutFilter::catmull_rom;
 
 inline constexpr int lut_default_nx = 384;  // texels along x (ξ)
 inline constexpr int lut_default_nz = 168;  // texels along z (optical scale)

@@ -74,8 +74,8 @@ inline constexpr int lut_file_max_size = lut_max_size;  // nx, nz upper limit (m
 inline constexpr int lut_file_max_terms = lut_max_terms;
 inline constexpr int lut_file_max_expansion = 4096;  // stored pixel bytes per file byte, at most
 // load_lut reads at most this many bytes: a larger regular file is refused from its size, a
-// stream (/dev/zero, a FIFO) once it has delivered that much.  A default-size table (2048x512,
-// three layers, f32) is 12 MiB per term; 512 MiB holds an 8192x8192 single-term point table
+// stream (/dev/zero, a FIFO) once it has delivered that much.  A default-size table (384x168,
+// three layers, f32) is 0.74 MiB per term; 512 MiB holds an 8192x8192 single-term point table
 // uncompressed, more with the file's ZIP compression.
 inline constexpr std::uint64_t lut_file_max_bytes = std::uint64_t(512) << 20;
 

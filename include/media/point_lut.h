@@ -54,11 +54,6 @@ namespace media {
 enum class LutPrecision { f32, f16 };
 inline std::string_view to_string(LutPrecision p) { return p == LutPrecision::f16 ? "f16" : "f32"; }
 
-// How lookups filter the table: Catmull–Rom (4×4 texels, third order, the default: 16× fewer
-// texels than bilinear for the same error) or bilinear (2×2 texels, the GPU's texture()).
-enum class LutFilter { bilinear, catmull_rom };
-inline std::string_view to_string(LutFilter f) { return f == LutFilter::bilinear ? "bilinear" : "catmull_rom"; }
-
 enum LutLayer : int { lut_layer_one = 0, lut_layer_sin = 1, lut_layer_cos = 2 };
 
 // Limits of a table (the LUT file format, media/lut_file.h, holds the same): nx, nz ∈ [8, lut_max_size],
@@ -80,7 +75,7 @@ struct LutOptions {
   // at the end).  It may throw: the build then stops its workers, joins them and rethrows.
   std::function<void(double)> progress;
   const Cancel* cancel = nullptr;  // polled once per column; once requested, build throws Cancelled
-  LutFilter filter = LutFilter::catmull_rom;  // how lookup() (and the GPU) filter the table
+  LutFilter filter = lut_default_filter;  // how lookup() (and the GPU) filter the table
 };
 
 struct PointLight {
@@ -382,12 +377,13 @@ namespace detail {
 // The integrand's features all sit at the two ends of [0, Θ]: the exponential's decay scale
 // 2/(u (1 + y²)) and the forward lobe (half-width ≈ 2w in ξ around ξ = −π/2) at φ = 0, the
 // backward lobe (≈ 2 w_b around ξ = π/2) and the e^{−2u/θ} onset at θ = 0.  So the panels are
-// geometric (ratio 2) from each end to the middle Θ/2, 8-point Gauss–Legendre each, down to the
+// geometric (ratio 3) from each end to the middle Θ/2, 8-point Gauss–Legendre each, down to the
 // finest scale any row needs: φ_0 = min(2/(u_max (1 + y²)), α_y + 2w)/2 at the start (α_y =
 // ξ(y) + π/2) and θ_0 = min(w_b, u_min/10) at the end (u_min the smallest positive u: below θ_0
-// the exponential is ≤ e^{−20}, or the backward lobe is flat).  An 8-point rule on a ratio-2
-// panel of e^{−c φ} or of a lobe of width ≥ the panel's start errs by < 1e-12 of the panel's
-// value.  Nodes are stored in increasing D, so a row stops at the first node with u D > 60
+// the exponential is ≤ e^{−20}, or the backward lobe is flat).  The 8-point rule (exact to degree
+// 15) on a ratio-3 panel of e^{−c φ} or of a lobe of width ≥ the panel's start errs by ≲ 1e-10 of
+// the panel's value (ratio 2 costs 1.5× the nodes for no change visible in fp32 texels;
+// tests/point_lut_test.cpp bounds the texels by 1e-8 against an independent quadrature).  Nodes are stored in increasing D, so a row stops at the first node with u D > 60
 // (e^{−60} ≈ 1e-26: below 1e-12 of T even where a backward lobe's peak p(−1) exceeds the
 // start's phase value 1e13-fold, |g| ≤ 0.9999).
 struct ColumnRule {
@@ -410,9 +406,9 @@ inline ColumnRule column_rule(const Medium& m, int layers, double y, double w, d
   theta0 = std::min(std::max(theta0, 1e-300), half);
   // Panels as (lo, hi) in φ from the start and in θ from the end; each end's list ascends.
   std::vector<double> ends_phi = {0.0}, ends_theta = {0.0};
-  for (double a = phi0; a < half; a *= 2.0) ends_phi.push_back(a);
+  for (double a = phi0; a < half; a *= 3.0) ends_phi.push_back(a);
   ends_phi.push_back(half);
-  for (double a = theta0; a < half; a *= 2.0) ends_theta.push_back(a);
+  for (double a = theta0; a < half; a *= 3.0) ends_theta.push_back(a);
   ends_theta.push_back(half);
   ColumnRule r;
   r.d.reserve(8 * (ends_phi.size() + ends_theta.size()));

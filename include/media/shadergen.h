@@ -47,6 +47,7 @@ struct LutInfo {
   int layers = 3;                        // 1 (point lights only) or 3 (+ the spot sin/cos tails)
   double peak_width = 1.0;               // MediumLut::peak_width()
   double back_peak_width = 1.0;          // MediumLut::back_peak_width()
+  LutFilter filter = lut_default_filter;  // MediumLut::filter(): how the generated fetch filters
 
   // The metadata of an existing table.
   static LutInfo from(const MediumLut& lut);

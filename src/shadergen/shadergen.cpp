@@ -417,9 +417,18 @@ void lut_section(std::string& o, const Medium& m, const std::string& p, const Op
        "_lut_peak_width, " + p + "_lut_back_peak_width)); }\n";
   o += "// R = T / F of terms 4 group .. 4 group + 3 at unit-range (x, z) of one table layer.\n";
   o += "vec4 " + p + "_lut_fetch(int table_layer, int group, float x, float z) {\n";
-  o += "  vec3 c = vec3(lut_uv_from_unit(x, " + p + "_lut_nx), lut_uv_from_unit(z, " + p + "_lut_nz), float(table_layer * " +
-       p + "_lut_groups + group));\n";
-  o += "  return textureLod(" + p + "_lut, c, 0.0);\n}\n";
+  if (l.filter == LutFilter::catmull_rom) {  // the table's filter: 4x4 texelFetch, kernels::lut_cubic_weights
+    o += "  int layer = table_layer * " + p + "_lut_groups + group, fx, fz;\n  vec4 wx, wz, sum = vec4(0.0);\n";
+    o += "  lut_cubic_weights(x * (" + p + "_lut_nx - 1.0), int(" + p + "_lut_nx), fx, wx.x, wx.y, wx.z, wx.w);\n";
+    o += "  lut_cubic_weights(z * (" + p + "_lut_nz - 1.0), int(" + p + "_lut_nz), fz, wz.x, wz.y, wz.z, wz.w);\n";
+    o += "  for (int j = 0; j < 4; ++j) {\n    vec4 row = vec4(0.0);\n";
+    o += "    for (int i = 0; i < 4; ++i) row += wx[i] * texelFetch(" + p + "_lut, ivec3(fx + i, fz + j, layer), 0);\n";
+    o += "    sum += wz[j] * row;\n  }\n  return sum;\n}\n";
+  } else {
+    o += "  vec3 c = vec3(lut_uv_from_unit(x, " + p + "_lut_nx), lut_uv_from_unit(z, " + p + "_lut_nz), float(table_layer * " +
+         p + "_lut_groups + group));\n";
+    o += "  return textureLod(" + p + "_lut, c, 0.0);\n}\n";
+  }
   o += "// sum_i sigma_s,i,c R_i(x, z) for channel c (0 r, 1 g, 2 b).\n";
   o += "float " + p + "_lut_weighted_r(int table_layer, int channel, float x, float z) {\n  float s = 0.0;\n";
   for (int g = 0; g < groups; ++g) {
@@ -448,6 +457,7 @@ LutInfo LutInfo::from(const MediumLut& lut) {
   l.layers = lut.layers();
   l.peak_width = lut.peak_width();
   l.back_peak_width = lut.back_peak_width();
+  l.filter = lut.filter();
   return l;
 }
 
@@ -460,6 +470,7 @@ LutInfo LutInfo::for_medium(const Medium& medium, const LutOptions& options) {
   l.layers = options.spot_layers ? 3 : 1;
   l.peak_width = MediumLut::peak_width_for(medium);
   l.back_peak_width = MediumLut::back_peak_width_for(medium);
+  l.filter = options.filter;
   return l;
 }
 

@@ -104,4 +104,4 @@ def test_default_size_is_the_libraries():
     import inspect
     assert polyvol.lut.DEFAULT_SIZE == tuple(polyvol.lut._core.default_size)
     assert inspect.signature(polyvol.lut.build).parameters["size"].default == polyvol.lut.DEFAULT_SIZE
-    assert polyvol.lut.DEFAULT_SIZE == (2048, 512)
+    assert polyvol.lut.DEFAULT_SIZE == (384, 168)
