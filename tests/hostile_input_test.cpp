@@ -280,6 +280,7 @@ void write_claiming_header(const std::string& file, int channels,
   h.insert("polyvol.nz", Imf::IntAttribute(16384));
   h.insert("polyvol.layers", Imf::IntAttribute(3));
   h.insert("polyvol.precision", Imf::StringAttribute("f32"));
+  h.insert("polyvol.filter", Imf::StringAttribute("catmull_rom"));
   h.insert("polyvol.error_bound", Imf::DoubleAttribute(0.1));
   h.insert("polyvol.error_samples", Imf::IntAttribute(10));
   Imf::OutputFile out(file.c_str(), h);  // destroyed without writePixels: offsets stay 0
