@@ -195,8 +195,9 @@ void BM_TableBake(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(media::MediumLut::build(medium(), o).data().data());
   const double terms = double(medium().terms().size());
   state.counters["bytes_per_term_layer"] = 4.0 * o.nx * o.nz;
-  state.counters["ms_per_term_layer"] =
-      benchmark::Counter(terms * 1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  // Time (CPU where the library measures CPU time) per phase term and layer, in seconds.
+  state.counters["time_per_term_layer"] =
+      benchmark::Counter(terms, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TableBake)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({1, 0})->Unit(benchmark::kMillisecond)
     ->Iterations(1);
