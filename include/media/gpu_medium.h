@@ -25,12 +25,14 @@ struct GpuTableShape {
   double back_peak_width = 1.0;  // w_b
   int nx = 1, nz = 1;            // texels
   int layers = 1;                // table layers (1 or 3)
+  bool catmull_rom = false;      // the table is read through the Catmull–Rom filter (MediumLut::filter())
 };
 
 // The shape of a MediumLut (media/point_lut.h), or of anything with its accessors.
 template <class Lut>
 GpuTableShape gpu_table_shape(const Lut& lut) {
-  return {lut.peak_width(), lut.back_peak_width(), lut.nx(), lut.nz(), lut.layers()};
+  return {lut.peak_width(), lut.back_peak_width(), lut.nx(), lut.nz(), lut.layers(),
+          lut.filter() == LutFilter::catmull_rom};
 }
 
 // The GpuMedium of `m`: σ_t, the terms' σ_s and GPU phase encodings, and the table layout of
@@ -62,6 +64,7 @@ inline Result<gpu::GpuMedium> gpu_medium_from(const Medium& m, const std::option
   if (table) {
     g.lut_shape = glm::vec4(float(table->peak_width), float(table->back_peak_width), float(table->nx), float(table->nz));
     g.lut_layout.y = table->layers;
+    if (table->catmull_rom) g.lut_layout.w |= MEDIA_GPU_LUT_CATMULL_ROM;
   }
   return g;
 }
