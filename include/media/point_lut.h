@@ -479,31 +479,10 @@ inline void compute_point_column_tails(const Medium& m, int layers, double y, do
 }
 
 inline double MediumLut::peak_widths(const Medium& m, bool forward) {
-  // HG-like lobes: b = (1 − |g|)² + 4|g|Y² near the peak, half-width (1 − |g|)/(2√|g|) in q.
-  // Mie-Murky ((1 + μ)/2)³² ≈ e^{−32Y²}: ~0.18; Mie-Hazy ~0.35 (forward only).
+  // The narrowest lobe's half-width in q over the terms, each type's rule in its phase_types.h row
+  // (media::phase_peak_width).
   double w = 1.0;
-  auto lobe = [&](double g) {
-    if (forward ? g > 0.0 : g < 0.0) w = std::min(w, (1.0 - std::abs(g)) / (2.0 * std::sqrt(std::abs(g))));
-  };
-  for (const PhaseTerm& t : m.terms()) {
-    const PhaseFunction& p = t.phase;
-    switch (p.type) {
-      case PhaseType::henyey_greenstein:
-      case PhaseType::cornette_shanks:
-      case PhaseType::draine: lobe(p.g); break;
-      case PhaseType::mie_murky: if (forward) w = std::min(w, 0.18); break;
-      case PhaseType::mie_hazy: if (forward) w = std::min(w, 0.35); break;
-      case PhaseType::jendersie_deon: {
-        double ghg, gd, a, wd;
-        kernels::jendersie_deon_params(p.diameter_um, ghg, gd, a, wd);
-        lobe(ghg);
-        lobe(gd);
-        break;
-      }
-      case PhaseType::tabulated: lobe(p.table->mean_cosine()); break;
-      default: break;
-    }
-  }
+  for (const PhaseTerm& t : m.terms()) w = std::min(w, phase_peak_width(t.phase, forward));
   return std::clamp(w, 1e-5, 1.0);
 }
 
