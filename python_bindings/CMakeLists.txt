@@ -39,6 +39,16 @@ if(TARGET polyvol::fit)
   target_link_libraries(polyvol_python PRIVATE polyvol::fit)
   target_compile_definitions(polyvol_python PRIVATE POLYVOL_HAVE_FIT=1)
 endif()
+# polyvol.render (src/bind_render.cpp): the scene renderer and the glTF loader, where they are
+# built (POLYVOL_VULKAN with the tools, tests or benchmarks); without them the Python package
+# reports polyvol.render as unavailable.  Their static libraries go into this shared module, so
+# they are compiled position-independent.
+if(TARGET polyvol_gltf)
+  set_target_properties(polyvol_gltf polyvol_render_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_sources(polyvol_python PRIVATE src/bind_render.cpp)
+  target_link_libraries(polyvol_python PRIVATE polyvol_gltf)
+  target_compile_definitions(polyvol_python PRIVATE POLYVOL_HAVE_RENDER=1)
+endif()
 # pybind11 headers trip -Wshadow/-Wconversion; they are system headers for us.
 target_compile_options(polyvol_python PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-shadow -Wno-conversion>)
 set_target_properties(polyvol_python PROPERTIES
@@ -74,8 +84,15 @@ if(POLYVOL_TESTS)
   add_test(NAME python_bindings
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # POLYVOL_EXPECT_RENDER: tests/python/test_render.py fails (rather than skips) if polyvol.render
+  # is missing from a module that should have it.
+  if(TARGET polyvol_gltf)
+    set(polyvol_expect_render 1)
+  else()
+    set(polyvol_expect_render 0)
+  endif()
   set_tests_properties(python_bindings PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;POLYVOL_EXPECT_RENDER=${polyvol_expect_render}"
     TIMEOUT 600)
 
   # `pip install --no-build-isolation` of the checkout into a temporary directory, imported from

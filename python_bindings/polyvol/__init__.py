@@ -8,7 +8,8 @@ are in 1/length of the caller's world unit; colours are linear RGB, last axis of
 
 Submodules: ``polyvol.phase`` (phase functions, samplers), ``polyvol.lut`` (point/spot tables and
 their files), ``polyvol.mie`` (Lorenz–Mie), ``polyvol.fit`` (phase fitting), ``polyvol.plot``
-(matplotlib figures, imported on demand), ``polyvol.presets``.
+(matplotlib figures, imported on demand), ``polyvol.presets``; ``polyvol.render`` renders a scene
+(built-in or glTF) with the Vulkan renderer or the CPU reference.
 
 Bad arguments raise :class:`ValidationError` (a ``ValueError``; ``.field``/``.value``) with the
 C++ message, ``TypeError`` for wrong kinds of arguments, and ``OSError`` for I/O failures.
@@ -18,10 +19,11 @@ from . import _polyvol
 from ._polyvol import Medium, PhaseTerm, ValidationError, presets, __version__  # the CMake project version
 from . import phase, lut, mie, fit
 from ._inscatter import inscatter_directional, inscatter_point, inscatter_spot
+from ._render import render, RenderResult
 
 __all__ = [
     "Medium", "PhaseTerm", "ValidationError", "presets", "phase", "lut", "mie", "fit",
-    "inscatter_directional", "inscatter_point", "inscatter_spot", "__version__",
+    "inscatter_directional", "inscatter_point", "inscatter_spot", "render", "RenderResult", "__version__",
 ]
 
 

@@ -8,6 +8,10 @@
 
 namespace pv {
 
+#ifdef POLYVOL_HAVE_RENDER
+void bind_render(py::module_& m);  // bind_render.cpp (built with the Vulkan scene renderer)
+#endif
+
 namespace {
 PyObject* g_validation_error = nullptr;  // polyvol.ValidationError (owned by the module)
 }
@@ -92,4 +96,7 @@ PYBIND11_MODULE(_polyvol, m) {
   pv::bind_mie(mie);
   py::module_ fit = m.def_submodule("fit", "Phase-function fitting (include/media/fit.h).");
   pv::bind_fit(fit);
+#ifdef POLYVOL_HAVE_RENDER
+  pv::bind_render(m);
+#endif
 }

@@ -275,7 +275,7 @@ void pixel_ray(const ReferenceView& view, const glm::dmat4& inv, int x, int y, g
 
 ImageRgb render_reference(const Medium& m, const LightSetup& light, const ShadowSet& shadows,
                           const ReferenceView& view, int threads, ReferenceStats* stats, double view_depth_limit,
-                          const std::function<void(double)>& progress) {
+                          const std::function<void(double)>& progress, const Cancel* cancel) {
   const auto start = std::chrono::steady_clock::now();
   if (view.width <= 0 || view.height <= 0 || view.depth.size() != std::size_t(view.width) * std::size_t(view.height)) {
     fail("reference.view.depth", double(view.depth.size()), "must hold width*height depths");
@@ -302,6 +302,7 @@ ImageRgb render_reference(const Medium& m, const LightSetup& light, const Shadow
   auto worker = [&](bool caller) {
     std::uint64_t count = 0;
     for (int y = next++; y < view.height; y = next++, ++rows_done) {
+      if (cancel && cancel->requested()) break;
       if (caller && progress) progress(double(rows_done.load()) / double(view.height));
       for (int x = 0; x < view.width; ++x) {
         glm::dvec3 v;
@@ -327,6 +328,7 @@ ImageRgb render_reference(const Medium& m, const LightSetup& light, const Shadow
   for (int i = 1; i < n; ++i) pool.emplace_back(worker, false);
   worker(true);
   for (std::thread& t : pool) t.join();
+  if (cancel) cancel->check();
   if (progress) progress(1.0);
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -43,6 +43,7 @@
 
 #include "image.h"
 #include "media/medium.h"
+#include "media/parallel.h"
 #include "media/shadow_prefilter.h"
 #include "scenes.h"
 
@@ -124,9 +125,12 @@ Rgb reference_segment(const Medium& m, const LightSetup& light, glm::dvec3 o, gl
 // w_clip(eye)) is below it (e.g. the in-scatter near the eye, where cascades add texels).
 // progress (optional): called on the calling thread with the fraction of rows done, after each
 // row that thread finishes and with 1 at the end.
+// cancel (optional): polled before each row; once requested, the workers stop and it throws
+// media::Cancelled (after joining them).
 ImageRgb render_reference(const Medium& m, const LightSetup& light, const ShadowSet& shadows,
                           const ReferenceView& view, int threads = 0, ReferenceStats* stats = nullptr,
-                          double view_depth_limit = HUGE_VAL, const std::function<void(double)>& progress = {});
+                          double view_depth_limit = HUGE_VAL, const std::function<void(double)>& progress = {},
+                          const Cancel* cancel = nullptr);
 
 // The view ray of pixel (x, y) from the read-back depth: direction and length.
 void pixel_ray(const ReferenceView& view, const glm::dmat4& inv_view_proj, int x, int y, glm::dvec3& dir,
