@@ -140,7 +140,8 @@ std::variant<Output, media::Error> render_stages(const Request& q, const media::
   Output out;
   out.scene = choice.scene.name;
   out.light = choice.light;
-  out.medium = medium.name().empty() ? choice.medium : medium.name();
+  const bool object_given = q.medium || q.lut;  // then choice.medium is only the CLI's default
+  out.medium = !medium.name().empty() ? medium.name() : object_given ? std::string("(unnamed medium)") : choice.medium;
   out.notes = choice.notes;
   // The device first: a machine without one fails before the table bake.
   media::vk::HeadlessOptions ho;

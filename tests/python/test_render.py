@@ -151,7 +151,7 @@ except KeyboardInterrupt:
 
 @pytest.mark.parametrize("stage, args", [
     ("table", "'dusty-room', lut_size=(4096, 1024), size=(64, 36)"),  # ~20 s to bake uninterrupted
-    ("reference", "'dusty-room', lut_size=(64, 16), size=(192, 108), method='reference'"),  # ~1.5 s
+    ("reference", "'dusty-room', lut_size=(64, 16), size=(256, 144), method='reference'"),  # ~1 s of reference
 ])
 def test_ctrl_c_interrupts_render(stage, args):
     """KeyboardInterrupt within 0.5 s of SIGINT in the table bake and in the reference (the
@@ -175,3 +175,9 @@ def test_progress_callback_exception_stops_the_render():
     with pytest.raises(RuntimeError, match="stop here"):
         polyvol.render("dusty-room", lut_size=(64, 16), size=(W, H), method="reference", progress=progress)
     assert stages[0] == "table" and "frame" in stages and stages[-1] == "reference"
+
+
+def test_a_module_without_the_renderer_says_so(monkeypatch):
+    monkeypatch.delattr(polyvol._polyvol, "render")  # what a build without Vulkan looks like
+    with pytest.raises(NotImplementedError, match="built without the Vulkan scene renderer"):
+        polyvol.render("dusty-room")
