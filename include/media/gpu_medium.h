@@ -13,6 +13,7 @@
 
 #include "errors.h"
 #include "gpu_structs.h"
+#include "lut_defaults.h"  // LutFilter
 #include "medium.h"
 #include "phase_types.h"
 
