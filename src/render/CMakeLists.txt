@@ -7,7 +7,7 @@ find_package(PNG REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
 
 add_library(polyvol_render_lib STATIC
-  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp scene_pipelines.cpp scene_stages.cpp bench.cpp
+  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp scene_pipelines.cpp scene_stages.cpp froxels.cpp bench.cpp
   ${PROJECT_SOURCE_DIR}/src/io/png_write.cpp)
 target_include_directories(polyvol_render_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/io ${PROJECT_SOURCE_DIR}/lut)
 target_link_libraries(polyvol_render_lib
@@ -20,6 +20,9 @@ polyvol_embed_spirv(polyvol_render_lib render_shaders.h
           ${CMAKE_CURRENT_SOURCE_DIR}/shaders/scene.frag
           ${CMAKE_CURRENT_SOURCE_DIR}/shaders/raymarch.comp
           ${CMAKE_CURRENT_SOURCE_DIR}/shaders/readback.comp
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/froxel_inject.comp
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/froxel_integrate.comp
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/froxel_apply.comp
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 
 add_executable(polyvol-render render_main.cpp)

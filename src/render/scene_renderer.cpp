@@ -292,6 +292,7 @@ struct SceneRenderer::Impl {
     std::shared_ptr<vk::DeviceLightTable> device;
   };
   std::vector<Table> tables;
+  std::unique_ptr<FroxelPass> froxels;  // the froxel baseline (made on first use), its history
   FramePipelines pipes;  // destroyed first (declared last); the device outlives the renderer
   Result<const Table*> table_for(const Attenuation& att, double range, double min_distance);
 };
@@ -377,6 +378,12 @@ static Result<bool> prepare_lights(SceneRenderer::Impl& im, const Scene& scene, 
   if (lights_in.empty()) return Error{ErrorCode::invalid_data, "render: no light"};
   if (s.raymarch_samples > 0 && lights_in.size() != 1) {
     return Error{ErrorCode::invalid_data, "render: the ray-marching baseline takes exactly one light"};
+  }
+  if (s.froxels.enabled && lights_in.size() != 1) {
+    return Error{ErrorCode::invalid_data, "render: the froxel baseline takes exactly one light"};
+  }
+  if (s.froxels.enabled) {
+    if (Result<bool> r = validate_froxels(s.froxels, scene.camera.far_plane); !r) return r;
   }
   lights = lights_in;
   // Spot/omni lights with another attenuation (or a finite range): their tables, and the range
@@ -583,6 +590,14 @@ Result<bool> bind_frame(SceneRenderer::Impl& im, const Scene& scene, const Rende
     write_sampler(d, rm_pipe.descriptor_set(), 1, sampler, shadow_array_view_0);
     write_sampler(d, rm_pipe.descriptor_set(), 4, sampler, f.depth_view);
   }
+  if (s.froxels.enabled) {
+    if (!im.froxels) {
+      if (Result<bool> r = take(FroxelPass::create(dev), im.froxels); !r) return r;
+    }
+    const FroxelInputs in{sampler, shadow_array_view_0, f.depth_view, &f.light_ubo, &im.gpu_medium, f.view_proj,
+                          glm::vec3(scene.camera.eye), f.W, f.H, scene.camera.far_plane};
+    if (Result<bool> r = im.froxels->prepare(s.froxels, in, s.reset_history); !r) return r;
+  }
   // Timestamps (when the queue supports them).
   return take(timestamp_pool(dev, f.g, kQueries, &f.ts_bits), f.qpool);
 }
@@ -614,10 +629,10 @@ Result<bool> record_volume(SceneRenderer::Impl& im, VkCommandBuffer cb, const Re
   return result;
 }
 
-// Stages 0–4 recorded and submitted one by one (so that a CPU device such as lavapipe, which
+// Stages 0–5 recorded and submitted one by one (so that a CPU device such as lavapipe, which
 // defers rasterisation, still gets honest per-pass wall times next to the timestamp queries):
 // shadow maps; the lit scene and its read-back; the volume layer and its read-back; apply_lighting
-// and the final copy; the ray-marching baseline.
+// and the final copy; the ray-marching baseline; the froxel baseline (froxels.h).
 Result<std::vector<PassTime>> run_stages(SceneRenderer::Impl& im, const Scene& scene, const RenderSettings& s,
                                          Frame& f) {
   vk::HeadlessDevice& dev = *im.dev;
@@ -663,17 +678,20 @@ Result<std::vector<PassTime>> run_stages(SceneRenderer::Impl& im, const Scene& s
                         VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, 1);
       copy_image_to_buffer(cb, f.color.image, VK_IMAGE_ASPECT_COLOR_BIT, f.W, f.H, 1, f.rb_final.handle());
       stamp(cb, 7);
-    } else {
+    } else if (stage == 4) {
       if (f.march) im.pipes.raymarch.record(cb, (f.W + 7) / 8, (f.H + 7) / 8, 1);
       stamp(cb, 8);
+    } else {
+      im.froxels->record(cb);
     }
     vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
   };
-  static const char* const stage_names[5] = {"shadow_maps", "scene+readback", "volume_accumulation+readback",
-                                             "apply_lighting+readback", "raymarch"};
+  static const char* const stage_names[6] = {"shadow_maps", "scene+readback", "volume_accumulation+readback",
+                                             "apply_lighting+readback", "raymarch", "froxels"};
   std::vector<PassTime> wall;
-  for (stage = 0; stage < (f.march ? 5 : 4); ++stage) {
+  for (stage = 0; stage < 6; ++stage) {
+    if ((stage == 4 && !f.march) || (stage == 5 && !s.froxels.enabled)) continue;
     if (!s.volume && (stage == 2 || stage == 3)) {
       wall.push_back({stage_names[stage], 0.0});
       continue;
@@ -726,6 +744,11 @@ Result<FrameResult> read_frame(SceneRenderer::Impl& im, const Scene& scene, cons
   out.view.height = s.height;
   out.view.reversed_z = s.reversed_z;
   read_timestamps(*im.dev, f.qpool, f.ts_bits, f.march, out);
+  if (s.froxels.enabled) {
+    double ms = 0.0;
+    if (Result<bool> r = im.froxels->read(out.noscatter, out.froxels, out.froxels_final, ms); !r) return r.error();
+    if (!out.gpu_ms.empty()) out.gpu_ms.push_back({"froxels", ms});
+  }
   return out;
 }
 

@@ -8,6 +8,7 @@
 //   3. the volume layer: VolumetricContext::begin_accumulation, render_volume, end_accumulation,
 //      apply_lighting (in place on the colour image);
 //   4. optionally the ray-marching baseline (a compute pass, shaders/raymarch.comp),
+//   5. optionally the froxel fog baseline (three compute passes, froxels.h),
 // with a timestamp query between passes, and reads back the no-scatter colour, the in-scatter
 // accumulation, the composite, the scene depth and the shadow map(s).
 #ifndef POLYVOL_SRC_RENDER_SCENE_RENDERER_H
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "froxels.h"
 #include "headless.h"
 #include "image.h"
 #include "media/point_lut.h"
@@ -37,6 +39,8 @@ struct RenderSettings {
   ShadowPrefilter prefilter{};     // VolumeDesc::prefilter (also recorded in the read-back ShadowSet)
   double surface_offset = 0.03;    // normal offset of the surfaces' shadow test [world units]
   int raymarch_samples = 0;        // > 0: run the ray-marching baseline with N samples
+  FroxelSettings froxels{};        // enabled: run the froxel fog baseline (one light; its history
+                                   // persists across frames, reset with reset_history)
   int shadow_size = 0;             // > 0: overrides the light's shadow_size
   bool volume = true;              // false: skip the volume layer (begin/render/end_accumulation,
                                    // apply_lighting); inscatter and final_image stay empty (e.g. a
@@ -67,6 +71,8 @@ struct FrameResult {
   ImageRgb inscatter;    // the accumulation (L_in, linear)
   ImageRgb final_image;  // after apply_lighting: L_in + C_scene · T
   ImageRgb raymarch;     // the baseline's in-scatter (empty unless raymarch_samples > 0)
+  ImageRgb froxels;        // the froxel baseline's in-scatter (empty unless froxels.enabled)
+  ImageRgb froxels_final;  // its composite: froxels + noscatter · T_froxel
   ReferenceView view;    // camera + read-back scene depth (what the reference needs)
   ShadowSet shadows;     // read-back shadow faces with the matrices used
   LightSetup light;      // the light as rendered (the first one of a multi-light frame)
@@ -103,7 +109,7 @@ class SceneRenderer {
   // Several lights in one frame (the emitter-scaling benchmark): one shadow map per light, then
   // begin_accumulation, render_volume once per light, end_accumulation, apply_lighting.  The lit
   // scene's surface lighting uses lights[0] only (the in-scatter, which is what is measured, has
-  // every light).  The ray-marching baseline needs exactly one light.
+  // every light).  The ray-marching and froxel baselines need exactly one light.
   Result<FrameResult> render(const Scene& scene, const std::vector<LightSetup>& lights, const RenderSettings& settings);
 
   struct Impl;

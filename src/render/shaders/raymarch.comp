@@ -1,12 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Ray-marching baseline: N shadow-tested samples per pixel along the view ray to the
 // scene depth, midpoint rule t_k = (k + ½) Δt, Δt = t_scene/N.  Each sample's weight is the
-// single-scattering integrand of the same kernels the volume uses:
-//   directional  E Σ_i σ_s,i p_i(μ) e^{−σ_t t},                      μ = −v·l;
-//   spot / omni  I Σ_i σ_s,i p_i(μ) f(φ) e^{−σ_t (t + r)} / r²,      μ = −v·ω, ω = (x − P)/r,
-// with r clamped to ≥ min_distance, f the spot falloff (1 for omni), and the lit test of
-// media/kernels/shadow_volume.h.  Error: O(Δt) at every lit/unlit transition (the integrand
-// jumps), O(Δt²) elsewhere.
+// single-scattering integrand of the same kernels the volume uses (single_scatter.glsl) times
+// the view path's e^{−σ_t t}, with the lit test of media/kernels/shadow_volume.h.  Error: O(Δt)
+// at every lit/unlit transition (the integrand jumps), O(Δt²) elsewhere.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "media/kernels/prelude.h"
@@ -20,15 +17,7 @@ layout(std140, set = 0, binding = 3) uniform FrameBlock { RaymarchFrame frame; }
 layout(set = 0, binding = 4) uniform sampler2D scene_depth;
 layout(std430, set = 0, binding = 5) writeonly buffer Out { vec4 result[]; };
 #include "lit.glsl"
-
-vec3 sigma_s_phase(float mu) {
-  vec3 s = vec3(0.0);
-  for (int i = 0; i < medium.lut_layout.x; ++i) {
-    vec4 sp = medium.term_sigma_s[i], pr = medium.term_params[i];
-    s += sp.rgb * phase_term_evaluate(int(sp.w), pr.x, pr.y, pr.z, pr.w, mu);
-  }
-  return s;
-}
+#include "single_scatter.glsl"
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
@@ -42,23 +31,12 @@ void main() {
   vec3 v = (x_end - eye) / max(t_end, 1e-30);
   int n = frame.extent.z;
   float dt = t_end / float(n);
-  int kind = int(light.position.w);
   vec3 st = medium.sigma_t.rgb;
   vec3 sum = vec3(0.0);
   for (int k = 0; k < n; ++k) {
     float t = (float(k) + 0.5) * dt;
     vec3 x = eye + t * v;
-    if (!point_lit(x)) continue;
-    if (kind == RENDER_LIGHT_DIRECTIONAL) {
-      sum += sigma_s_phase(-dot(v, light.direction.xyz)) * exp(-st * t);
-    } else {
-      vec3 dl = x - light.position.xyz;
-      float r2 = max(dot(dl, dl), light.info.y * light.info.y);
-      float r = sqrt(r2);
-      vec3 w = dl / r;
-      float f = kind == RENDER_LIGHT_SPOT ? spot_falloff(dot(w, light.direction.xyz), light.direction.w, light.intensity.w) : 1.0;
-      sum += sigma_s_phase(-dot(v, w)) * (f / r2) * exp(-st * (t + r));
-    }
+    if (point_lit(x)) sum += light_scatter(x, v) * exp(-st * t);
   }
-  result[p.y * frame.extent.x + p.x] = vec4(sum * light.intensity.rgb * dt, 1.0);
+  result[p.y * frame.extent.x + p.x] = vec4(sum * dt, 1.0);
 }
