@@ -41,6 +41,16 @@ glm::vec3 clip_w_row(const glm::mat4& vp) { return {vp[0][3], vp[1][3], vp[2][3]
 
 }  // namespace
 
+Result<FroxelSettings> parse_froxel_grid(const std::string& text) {
+  FroxelSettings s;
+  s.enabled = true;
+  int used = 0;
+  if (std::sscanf(text.c_str(), "%dx%dx%d%n", &s.x, &s.y, &s.slices, &used) != 3 || used != int(text.size())) {
+    return bad("grid", "'" + text + "'", "must be XxYxN (e.g. 160x90x64)");
+  }
+  return s;
+}
+
 double froxel_grid_bytes(const FroxelSettings& s) {
   const double cols = double(s.x) * double(s.y);
   return cols * double(s.slices) * 16.0 * 2.0 + cols * (double(s.slices) + 1.0) * 32.0;

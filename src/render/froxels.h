@@ -45,6 +45,11 @@ struct FroxelSettings {
   double blend = 0.05;               // temporal: the new frame's weight floor, in (0, 1]
 };
 
+// "XxYxN" (e.g. "160x90x64") as an enabled FroxelSettings with that grid (the other knobs at
+// their defaults); anything else is an invalid_data error naming the text.  The ranges are
+// validate_froxels'.
+Result<FroxelSettings> parse_froxel_grid(const std::string& text);
+
 // The most device memory the grid may take (cells, history and the integrated boundaries).
 inline constexpr double kFroxelMemoryCapMiB = 512.0;
 // The grid's device memory in bytes (what kFroxelMemoryCapMiB bounds).

@@ -74,6 +74,8 @@ struct Options {
   std::string prefilter = "none";
   bool reference = false, json = false, reversed_z = false, validation = false;
   int raymarch = 0, shadow_size = 0, threads = 0, cascades = 1;
+  std::string froxels;     // --froxels XxYxN: the froxel fog baseline (src/render/froxels.h)
+  int froxel_temporal = 0;  // --froxel-temporal N: N jittered frames blended, the last reported
   double exposure = 0.0, bias = 0.0, cascade_lambda = 0.5;
   double adaptive_mesh = 0.0;  // RenderSettings::adaptive_mesh_pixels (0: off)
   // --bench
@@ -159,7 +161,7 @@ void refuse_meaningless_options(const media::cli::App& app, const Options& o) {
     if (given("--cascade-lambda") && o.cascades <= 1) throw Failure{2, "--cascade-lambda needs --cascades N > 1"};
     return;
   }
-  for (const char* name : {"--out", "--reference", "--raymarch", "--reversed-z", "--shadow-size", "--cascades",
+  for (const char* name : {"--out", "--reference", "--raymarch", "--froxels", "--froxel-temporal", "--reversed-z", "--shadow-size", "--cascades",
                            "--attenuation", "--exposure", "--prefilter", "--adaptive-mesh", "--bias"}) {
     if (given(name)) throw Failure{2, std::string(name) + " means nothing with --bench (it renders its own settings)"};
   }
@@ -395,6 +397,15 @@ int run(const Options& o) {
   rs.cascades = o.cascades;
   rs.cascade_lambda = o.cascade_lambda;
   media::render::bench::apply(preset, rs);
+  if (!o.froxels.empty()) {
+    auto fg = media::render::parse_froxel_grid(o.froxels);
+    if (!fg) throw Failure{2, fg.error().message};
+    rs.froxels = fg.value();
+    rs.froxels.temporal = o.froxel_temporal > 0;
+    for (int i = 1; i < o.froxel_temporal; ++i) {  // the history of the reported frame
+      if (auto w = renderer->render(scene, rs); !w) throw Failure{1, w.error().message};
+    }
+  }
   const auto t_render = Clock::now();
   auto frame_r = renderer->render(scene, rs);
   if (!frame_r) throw Failure{1, frame_r.error().message};
@@ -477,6 +488,18 @@ int run(const Options& o) {
     r["error"] = error_json(media::render::compare_images(frame.raymarch, reference ? *reference : frame.inscatter));
     report["raymarch"] = r;
   }
+  if (rs.froxels.enabled) {
+    nlohmann::json r{{"grid", o.froxels}, {"temporal_frames", o.froxel_temporal}};
+    for (const auto& p : frame.gpu_ms) {
+      if (p.pass == "froxels") r["gpu_ms"] = p.ms;
+    }
+    for (const auto& p : frame.wall_ms) {
+      if (p.pass == "froxels") r["wall_ms"] = p.ms;
+    }
+    r["against"] = reference ? "reference" : "volume";
+    r["error"] = error_json(media::render::compare_images(frame.froxels, reference ? *reference : frame.inscatter));
+    report["froxels"] = r;
+  }
   if (o.validation) report["validation_messages"] = dev->validation_messages();
 
   // ---- files (staged, then moved into --out as one set; report.json last) ----------------------------
@@ -496,6 +519,7 @@ int run(const Options& o) {
   image("final", frame.final_image);
   if (reference) image("reference", *reference);
   if (o.raymarch > 0) image("raymarch", frame.raymarch);
+  if (rs.froxels.enabled) image("froxels", frame.froxels);
   files.push_back("report.json");
   report["files"] = files;
   const std::string text = report.dump(2) + "\n";
@@ -523,6 +547,9 @@ int main(int argc, char** argv) {
   app.flag("--reference", o.reference, "also render the CPU reference and report PSNR / relative RMSE");
   app.option("--raymarch", o.raymarch, "also run the ray-marching baseline with N samples per pixel")
       .range(1, 65536);
+  app.option("--froxels", o.froxels, "also run the froxel fog baseline on an XxYxN grid (e.g. 160x90x64)");
+  app.option("--froxel-temporal", o.froxel_temporal, "froxels: N jittered frames blended (temporal on)")
+      .range(0, 4096);
   app.flag("--bench", o.bench,
                "issue-6 measurements: per preset x scene times and error, ray march at equal error, emitter "
                "scaling, temporal sequences; prints Markdown tables (src/render/bench.h)");
