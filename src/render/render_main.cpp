@@ -475,30 +475,21 @@ int run(const Options& o) {
                   "relative RMSE = |a - r|_2 / |r|_2 over all pixels and channels";
     report["reference"] = r;
   }
-  if (o.raymarch > 0) {
-    nlohmann::json r;
-    r["samples"] = o.raymarch;
+  // A baseline's pass times and error against the reference (or the volume layer without one).
+  auto baseline = [&](nlohmann::json r, const std::string& pass, const ImageRgb& img) {
     for (const auto& p : frame.gpu_ms) {
-      if (p.pass == "raymarch") r["gpu_ms"] = p.ms;
+      if (p.pass == pass) r["gpu_ms"] = p.ms;
     }
     for (const auto& p : frame.wall_ms) {
-      if (p.pass == "raymarch") r["wall_ms"] = p.ms;
+      if (p.pass == pass) r["wall_ms"] = p.ms;
     }
     r["against"] = reference ? "reference" : "volume";
-    r["error"] = error_json(media::render::compare_images(frame.raymarch, reference ? *reference : frame.inscatter));
-    report["raymarch"] = r;
-  }
+    r["error"] = error_json(media::render::compare_images(img, reference ? *reference : frame.inscatter));
+    report[pass] = r;
+  };
+  if (o.raymarch > 0) baseline({{"samples", o.raymarch}}, "raymarch", frame.raymarch);
   if (rs.froxels.enabled) {
-    nlohmann::json r{{"grid", o.froxels}, {"temporal_frames", o.froxel_temporal}};
-    for (const auto& p : frame.gpu_ms) {
-      if (p.pass == "froxels") r["gpu_ms"] = p.ms;
-    }
-    for (const auto& p : frame.wall_ms) {
-      if (p.pass == "froxels") r["wall_ms"] = p.ms;
-    }
-    r["against"] = reference ? "reference" : "volume";
-    r["error"] = error_json(media::render::compare_images(frame.froxels, reference ? *reference : frame.inscatter));
-    report["froxels"] = r;
+    baseline({{"grid", o.froxels}, {"temporal_frames", o.froxel_temporal}}, "froxels", frame.froxels);
   }
   if (o.validation) report["validation_messages"] = dev->validation_messages();
 
