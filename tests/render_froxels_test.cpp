@@ -55,6 +55,38 @@ double max_view_depth(const mr::FrameResult& f) {
   return z;
 }
 
+// The composite froxels_final = froxels + noscatter · T: T recovered where the scene is bright
+// enough against float noise, against the exact e^{−σ_t t} of each pixel's segment.  T is exact
+// at the boundaries of each column's centre ray; what is left is the reconstruction: linear in
+// depth between boundaries (≤ (σ_t Δ)²/8 for e^{−σ_t t} convex; σ_t = 0.033/m, Δ = far/N ≈
+// 0.63 m here: 5e-5) and bilinear across columns at a fixed view depth z, where t = z / cos θ
+// varies with the direction: ≈ σ_t z · (1/cos θ)'' h²/8 with h ≈ 0.07 rad the cell's angular size
+// and z ≤ 40 m: ≤ 1e-3.  Asserted: |ΔT| ≤ 2e-3.
+void expect_composite_transmittance(const mr::FrameResult& f) {
+  const mr::ReferenceView& v = f.view;
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(v.view_proj));
+  const media::Rgb st = fx::test_lut().medium().sigma_t();
+  double worst = 0.0;
+  int checked = 0;
+  for (int y = 0; y < v.height; ++y) {
+    for (int x = 0; x < v.width; ++x) {
+      glm::dvec3 dir;
+      double len;
+      mr::pixel_ray(v, inv, x, y, dir, len);
+      for (int c = 0; c < 3; ++c) {
+        const double scene = f.noscatter.at(x, y, c);
+        if (!(scene > 1e-3)) continue;  // float noise of (final − froxels)/scene ≤ 1e-7 · final / 1e-3
+        const double t = (double(f.froxels_final.at(x, y, c)) - f.froxels.at(x, y, c)) / scene;
+        worst = std::max(worst, std::abs(t - std::exp(-st[c] * len)));
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_LE(worst, 2e-3);
+  std::printf("composite: worst |T - exp(-sigma_t t)| %.3g over %d channel values\n", worst, checked);
+}
+
 mr::RenderSettings froxel_settings(mr::LightKind light, int gx, int gy, int slices) {
   mr::RenderSettings s;
   s.width = kW;
@@ -109,7 +141,9 @@ TEST(RenderFroxels, UnshadowedOmniConvergesAtSecondOrder) {
     s.froxels.far = far;
     s.froxels.near = far / s.froxels.slices;
     s.froxels.taps = 1;
-    err[level] = mr::compare_images(render(scene, light, s).froxels, ref).relative_rmse;
+    const mr::FrameResult fr = render(scene, light, s);
+    err[level] = mr::compare_images(fr.froxels, ref).relative_rmse;
+    if (level == 1) expect_composite_transmittance(fr);
   }
   const double order = std::log2(err[0] / err[1]);
   std::printf("unshadowed omni: relative RMSE %.4g (16x9x32), %.4g (32x18x64), observed order %.2f\n", err[0], err[1],
@@ -125,7 +159,7 @@ TEST(RenderFroxels, UnshadowedOmniConvergesAtSecondOrder) {
 // 1/blend frames are their plain mean, so K = 8 frames are 8 stratified samples per slice: that
 // depth error falls by up to 8×, while the transverse (x, y) reconstruction error, which the depth
 // jitter does not touch, stays.  So no fixed ratio follows; we assert a decrease of at least 5 %
-// (above the frame-to-frame float noise, < 1e-4 relative; measured here: 0.264 → 0.187).
+// (above the frame-to-frame float noise, < 1e-4 relative; measured here: 0.278 → 0.190).
 TEST(RenderFroxels, TemporalAccumulationLowersTheShadowedError) {
   const mr::Scene scene = *mr::make_scene("dusty-room");
   mr::RenderSettings s = froxel_settings(mr::LightKind::directional, 32, 18, 16);

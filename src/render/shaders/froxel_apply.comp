@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Froxel fog, pass 3 of 3: per pixel, the integrated in-scatter and transmittance
 // (froxel_integrate.comp) at the scene depth — bilinear across the cell columns (centres at
-// cell + ½), linear in the slice coordinate s(z) of the pixel's view depth z between the stored
+// cell + ½; linear extrapolation in the border's half cells), linear in the slice coordinate s(z) of the pixel's view depth z between the stored
 // boundaries (z past `far` reads the far boundary: no fog beyond the grid).
 // Out: result[2p] = (L_in, 1), result[2p + 1] = (T, 1); the composite is L_in + C_scene · T.
 #version 450
@@ -26,19 +26,22 @@ void main() {
   int n = frame.grid.z;
   int k0 = min(int(floor(s)), n - 1);
   float fs = s - float(k0);
+  // The pixels within half a cell of the border extrapolate linearly from the last two columns
+  // (clamping there would be constant extrapolation: a first-order error band).
   vec2 c = uv * vec2(frame.grid.xy) - 0.5;
-  ivec2 c0 = ivec2(floor(c));
-  vec2 f = c - vec2(c0);
+  ivec2 c0 = max(min(ivec2(floor(c)), frame.grid.xy - 2), ivec2(0));
+  vec2 f = mix(vec2(0.0), c - vec2(c0), greaterThan(frame.grid.xy, ivec2(1)));
   vec3 l_in = vec3(0.0), tr = vec3(0.0);
   for (int q = 0; q < 4; ++q) {
     ivec2 o = ivec2(q & 1, q >> 1);
-    ivec2 cc = clamp(c0 + o, ivec2(0), frame.grid.xy - 1);
+    ivec2 cc = min(c0 + o, frame.grid.xy - 1);
     vec2 wt = mix(1.0 - f, f, vec2(o));
     int base = 2 * (cc.y * frame.grid.x + cc.x) * (n + 1) + 2 * k0;
     l_in += wt.x * wt.y * mix(sums[base].rgb, sums[base + 2].rgb, fs);
     tr += wt.x * wt.y * mix(sums[base + 1].rgb, sums[base + 3].rgb, fs);
   }
   int o = 2 * (p.y * frame.extent.x + p.x);
-  result[o] = vec4(l_in, 1.0);
-  result[o + 1] = vec4(tr, 1.0);
+  // Extrapolation can overshoot: keep L_in ≥ 0 and T ∈ [0, 1].
+  result[o] = vec4(max(l_in, vec3(0.0)), 1.0);
+  result[o + 1] = vec4(clamp(tr, vec3(0.0), vec3(1.0)), 1.0);
 }
