@@ -5,7 +5,7 @@ find_package(OpenEXR CONFIG REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
 
 add_library(polyvol_render_lib STATIC
-  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp scene_pipelines.cpp scene_stages.cpp
+  scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp scene_pipelines.cpp scene_stages.cpp froxels.cpp
   bench.cpp bench_parts.cpp bench_temporal.cpp bench_markdown.cpp)
 target_include_directories(polyvol_render_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(polyvol_render_lib
@@ -18,6 +18,9 @@ polyvol_embed_spirv(polyvol_render_lib render_shaders.h
           ${CMAKE_CURRENT_SOURCE_DIR}/shaders/scene.frag
           ${CMAKE_CURRENT_SOURCE_DIR}/shaders/raymarch.comp
           ${CMAKE_CURRENT_SOURCE_DIR}/shaders/readback.comp
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/froxel_inject.comp
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/froxel_integrate.comp
+          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/froxel_apply.comp
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/gltf.cmake)  # glTF scenes: the loader library (polyvol-render links it: src/tools)

@@ -76,6 +76,8 @@ struct Options {
   std::string prefilter = "none";
   bool reference = false, json = false, reversed_z = false, validation = false;
   int raymarch = 0, shadow_size = 0, threads = 0, cascades = 1;
+  std::string froxels;     // --froxels XxYxN: the froxel fog baseline (src/render/froxels.h)
+  int froxel_temporal = 0;  // --froxel-temporal N: N jittered frames blended, the last reported
   double exposure = 0.0, bias = 0.0, cascade_lambda = 0.5;
   double adaptive_mesh = 0.0;  // RenderSettings::adaptive_mesh_pixels (0: off)
   // --bench
@@ -161,8 +163,9 @@ void refuse_meaningless_options(const media::cli::App& app, const Options& o) {
     if (given("--cascade-lambda") && o.cascades <= 1) throw Failure{"--cascade-lambda needs --cascades N > 1", 2};
     return;
   }
-  for (const char* name : {"--out", "--reference", "--raymarch", "--reversed-z", "--shadow-size", "--cascades",
-                           "--attenuation", "--exposure", "--prefilter", "--adaptive-mesh", "--bias", "--camera", "--sun"}) {
+  for (const char* name : {"--out", "--reference", "--raymarch", "--froxels", "--froxel-temporal", "--reversed-z",
+                           "--shadow-size", "--cascades", "--attenuation", "--exposure", "--prefilter", "--adaptive-mesh",
+                           "--bias", "--camera", "--sun"}) {
     if (given(name)) throw Failure{std::string(name) + " means nothing with --bench (it renders its own settings)", 2};
   }
   if (given("--json") && o.bench_json.empty()) throw Failure{"--json needs a FILE with --bench", 2};
@@ -423,6 +426,15 @@ Rendered render(const Options& o, const RenderJob& job, media::vk::HeadlessDevic
   rs.cascades = o.cascades;
   rs.cascade_lambda = o.cascade_lambda;
   media::render::bench::apply(job.preset, rs);
+  if (!o.froxels.empty()) {
+    auto fg = media::render::parse_froxel_grid(o.froxels);
+    if (!fg) throw Failure{fg.error().message, 2};
+    rs.froxels = fg.value();
+    rs.froxels.temporal = o.froxel_temporal > 0;
+    for (int i = 1; i < o.froxel_temporal; ++i) {  // the history of the reported frame
+      if (auto w = renderer->render(job.scene, rs); !w) throw Failure{w.error().message, 1};
+    }
+  }
   const auto t_render = Clock::now();
   auto frame_r = renderer->render(job.scene, rs);
   if (!frame_r) throw Failure{frame_r.error().message, 1};
@@ -508,18 +520,21 @@ nlohmann::json report_json(const Options& o, const RenderJob& job, const Rendere
                   "relative RMSE = |a - r|_2 / |r|_2 over all pixels and channels";
     report["reference"] = e;
   }
-  if (o.raymarch > 0) {
-    nlohmann::json m;
-    m["samples"] = o.raymarch;
+  // A baseline's pass times and error against the reference (or the volume layer without one).
+  auto baseline = [&](nlohmann::json b, const std::string& pass, const ImageRgb& img) {
     for (const auto& p : frame.gpu_ms) {
-      if (p.pass == "raymarch") m["gpu_ms"] = p.ms;
+      if (p.pass == pass) b["gpu_ms"] = p.ms;
     }
     for (const auto& p : frame.wall_ms) {
-      if (p.pass == "raymarch") m["wall_ms"] = p.ms;
+      if (p.pass == pass) b["wall_ms"] = p.ms;
     }
-    m["against"] = r.reference ? "reference" : "volume";
-    m["error"] = error_json(media::render::compare_images(frame.raymarch, r.reference ? *r.reference : frame.inscatter));
-    report["raymarch"] = m;
+    b["against"] = r.reference ? "reference" : "volume";
+    b["error"] = error_json(media::render::compare_images(img, r.reference ? *r.reference : frame.inscatter));
+    report[pass] = b;
+  };
+  if (o.raymarch > 0) baseline({{"samples", o.raymarch}}, "raymarch", frame.raymarch);
+  if (r.settings.froxels.enabled) {
+    baseline({{"grid", o.froxels}, {"temporal_frames", o.froxel_temporal}}, "froxels", frame.froxels);
   }
   if (o.validation) report["validation_messages"] = dev.validation_messages();
   return report;
@@ -543,6 +558,7 @@ std::string write_outputs(const Options& o, const Rendered& r, nlohmann::json& r
   image("final", r.frame.final_image);
   if (r.reference) image("reference", *r.reference);
   if (o.raymarch > 0) image("raymarch", r.frame.raymarch);
+  if (r.settings.froxels.enabled) image("froxels", r.frame.froxels);
   files.push_back("report.json");
   report["files"] = files;
   const std::string text = report.dump(2) + "\n";
@@ -582,6 +598,9 @@ int main(int argc, char** argv) {
   app.flag("--reference", o.reference, "also render the CPU reference and report PSNR / relative RMSE");
   app.option("--raymarch", o.raymarch, "also run the ray-marching baseline with N samples per pixel")
       .range(1, 65536);
+  app.option("--froxels", o.froxels, "also run the froxel fog baseline on an XxYxN grid (e.g. 160x90x64)");
+  app.option("--froxel-temporal", o.froxel_temporal, "froxels: N jittered frames blended (temporal on)")
+      .range(0, 4096);
   app.flag("--bench", o.bench,
                "renderer measurements: per preset x scene times and error, ray march at equal error, emitter "
                "scaling, temporal sequences; prints Markdown tables (src/render/bench.h)");
