@@ -29,10 +29,11 @@ install-build: deps
 # build/demo/sponza/; then the procedural dusty-room (a spotlight in fog) into build/demo/render/
 # (noscatter, inscatter, final .png/.exr, report.json each) — the Vulkan polygonal light volumes,
 # lavapipe when there is no GPU; then the CPU preview.
-# Its 512 x 128 table bakes in ~4 s instead of the default's ~50 s here; against the CPU reference
-# the in-scatter is within 1e-4 relative RMSE with it (docs/render.md, glTF 2.0 scenes).
+# Both use the default medium table (media/lut_defaults.h: 384 x 168, Catmull-Rom), which bakes in
+# tens of milliseconds; against the CPU reference Sponza's in-scatter is within 1e-4 relative RMSE
+# (docs/render.md, glTF 2.0 scenes).
 SPONZA_VIEW = --scene scenes/sponza/sponza.glb --sun 0,-1,0.57 --camera -10,5,3.3,6,4.4,2.4,70 \
-              --medium scenes/sponza/dust.json --lut-size 512x128
+              --medium scenes/sponza/dust.json
 demo: install-build
 	$(BUILD)/bin/polyvol-media
 	mkdir -p $(BUILD)/demo

@@ -14,9 +14,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(polyvol CONFIG REQUIRED COMPONENTS lut OPTIONAL_COMPONENTS vulkan)
 
 # Bake once: the asset step.  polyvol-bake writes the medium's table and its measured error
-# bound; the programs load it at start-up.  POLYVOL_EXAMPLES_TABLE_SIZE: 2048x512 is the
-# library's default (seconds to bake); the test uses a small one.
-set(POLYVOL_EXAMPLES_TABLE_SIZE 2048x512 CACHE STRING "Size NXxNZ of the table the build bakes")
+# bound; the programs load it at start-up.  POLYVOL_EXAMPLES_TABLE_SIZE: 384x168 is the
+# library's default (media/lut_defaults.h; tens of milliseconds to bake); the test uses a small one.
+set(POLYVOL_EXAMPLES_TABLE_SIZE 384x168 CACHE STRING "Size NXxNZ of the table the build bakes")
 find_program(POLYVOL_BAKE polyvol-bake HINTS ${PACKAGE_PREFIX_DIR}/bin ${polyvol_DIR}/../../../bin REQUIRED)
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fog.exr
   COMMAND ${POLYVOL_BAKE} --medium fog --size ${POLYVOL_EXAMPLES_TABLE_SIZE} --quiet

@@ -7,9 +7,10 @@ A :class:`MediumLut` stores R = T/F of the tail integral of every phase term of 
 spotlight in that medium.  ``data`` is a read-only float32 view of shape (layers, nz, nx, terms).
 
 Size and cost: :data:`DEFAULT_SIZE` is the C++ default (media/lut_defaults.h, the one used by
-polyvol-bake, polyvol-shadergen, polyvol-render and polyvol-preview): 2048 × 512, ≤ 1e-4 relative
-in-scatter error, ≈ 17 s of CPU per layer and term (≈ 8 s on two cores).  Pass a smaller ``size`` for speed:
-bilinear error scales with the texel size squared, so 512 × 128 (16× cheaper) errs ≈ 1.6e-3
+polyvol-bake, polyvol-shadergen, polyvol-render and polyvol-preview): 384 × 168 (252 KB per phase
+term and layer in fp32), read through a Catmull–Rom filter (``lookup``; ``sample`` is the bilinear
+texture() alone), ≤ 1e-4 relative in-scatter error in fp32 and ≤ 2e-3 in fp16, ≈ 44 ms of CPU per
+layer and term.  Catmull–Rom's error is O(Δ³) in the texel size Δ, so a smaller ``size`` errs more
 (docs/measurements/core.md has the measured table).
 """
 
