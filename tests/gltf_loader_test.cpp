@@ -150,10 +150,17 @@ TEST_F(GltfLoader, KhrLightsToRendererLights) {
   EXPECT_EQ(bulb.kind, LightKind::omni);
   expect_near3(bulb.intensity, {2.0, 1.0, 0.5}, 1e-12, "bulb W/sr");
   EXPECT_DOUBLE_EQ(bulb.range, 10.0);
+  // range: the specification's window (media/khr_lights.h), not a hard cut-off of 1/r².
+  EXPECT_EQ(bulb.attenuation.kind, media::AttenuationKind::windowed_inverse_square);
+  EXPECT_DOUBLE_EQ(bulb.attenuation.A, 10.0);
   const auto lamp = media::render::gltf::light_from_khr(g.value().lights[2]);
   EXPECT_EQ(lamp.kind, LightKind::spot);
   EXPECT_NEAR(lamp.cos_outer, std::cos(0.5), 1e-15);
   EXPECT_FALSE(std::isfinite(lamp.range));
+  // The smooth falloff between the inner (0.2 rad) and outer cones; no range: plain 1/r².
+  EXPECT_EQ(lamp.falloff, media::SpotFalloff::smooth);
+  EXPECT_NEAR(lamp.cos_inner, std::cos(0.2), 1e-15);
+  EXPECT_EQ(lamp.attenuation.kind, media::AttenuationKind::inverse_square);
 }
 
 // --light by kind, index and name; --camera by name and by eye,target,fov; the medium from extras.

@@ -52,6 +52,9 @@ TEST(LightRules, RefusalsNameTheCoreField) {
   const Case cases[] = {
       {"cos_outer 1.5", LightType::spot, [](Light& l) { l.cos_outer = 1.5f; }, "light.cos_outer"},
       {"cos_outer 0", LightType::spot, [](Light& l) { l.cos_outer = 0.0f; }, "light.cos_outer"},
+      {"cos_inner 1.5", LightType::spot, [](Light& l) { l.cos_inner = 1.5f; }, "light.cos_inner"},
+      {"cos_inner below cos_outer", LightType::spot, [](Light& l) { l.cos_inner = 0.7f; }, "light.cos_inner"},
+      {"cos_inner nan", LightType::spot, [nan](Light& l) { l.cos_inner = nan; }, "light.cos_inner"},
       {"nodes 65", LightType::spot, [](Light& l) { l.nodes = 65; }, "light.nodes"},
       {"nodes 0", LightType::spot, [](Light& l) { l.nodes = 0; }, "light.nodes"},
       {"power -1", LightType::spot, [](Light& l) { l.power = -1.0f; }, "light.power"},
@@ -96,18 +99,20 @@ TEST(LightRules, SpotAcceptsWhatTheCoreAccepts) {
   int refused = 0;
   for (int i = 0; i < 2000; ++i) {
     Light l = valid_spot();
-    l.falloff = SpotFalloff(i % 3);
-    switch (i % 5) {
+    l.falloff = SpotFalloff(i % 4);
+    switch (i % 6) {
       case 0: l.cos_outer = float(2.2 * u(g) - 1.1); break;
       case 1: l.nodes = int(80 * u(g)) - 8; break;
       case 2: l.power = float(4 * u(g) - 1); break;
       case 3: l.min_distance = float(2 * u(g) - 1); break;
+      case 4: l.cos_inner = float(0.4 * u(g) + 0.7); break;  // straddles cos_outer = 0.8 and 1
       default: l.intensity.g = float(2 * u(g) - 1); break;
     }
     SpotLight s;
     s.position = glm::dvec3(l.position);
     s.axis = kernels::media_normalize(glm::dvec3(l.direction));
     s.cos_outer = l.cos_outer;
+    s.cos_inner = l.cos_inner;
     s.intensity = Rgb(glm::dvec3(l.intensity));
     s.min_distance = l.min_distance;
     s.falloff = l.falloff;
@@ -119,6 +124,12 @@ TEST(LightRules, SpotAcceptsWhatTheCoreAccepts) {
   }
   EXPECT_GT(refused, 300);  // both outcomes exercised
   EXPECT_LT(refused, 1700);
+}
+
+// Every old light keeps its default: cos_inner is the core's (1: SpotLight's), and a light that
+// is not smooth packs nothing of it (the built-in scenes' GPU lights are unchanged).
+TEST(LightRules, DefaultCosInnerIsTheCores) {
+  EXPECT_EQ(double(Light{}.cos_inner), SpotLight{}.cos_inner);
 }
 
 // The GPU default clamp is the core's: min_distance 0, the relative clamp only.
@@ -148,6 +159,28 @@ TEST(LightPacking, SpotLayout) {
   EXPECT_EQ(f.params.y, MEDIA_GPU_FALLOFF_FIXED);
   l.falloff = SpotFalloff::none;
   EXPECT_EQ(pack_gpu_light(core_light(l), eye, 0.0, false).params.y, MEDIA_GPU_FALLOFF_NONE);
+}
+
+// The smooth falloff: its id, and the inner cone as the outer one is packed (cos as given, sin
+// = √((1 − c)(1 + c)) of the float cos in double, rounded once); N and the table flag as before.
+TEST(LightPacking, SmoothSpotLayout) {
+  Light l = valid_spot();
+  l.falloff = SpotFalloff::smooth;
+  l.cos_inner = 0.95f;
+  const gpu::GpuLight g = pack_gpu_light(core_light(l), glm::dvec3(0.0), 0.0, true);
+  const double ci = double(0.95f);
+  EXPECT_EQ(g.params, glm::ivec4(MEDIA_GPU_LIGHT_SPOT, MEDIA_GPU_FALLOFF_SMOOTH, 1, 9));
+  EXPECT_EQ(g.spot, glm::vec4(1.0f, 1.0f, 0.95f, float(std::sqrt((1.0 - ci) * (1.0 + ci)))));
+  EXPECT_EQ(g.axis.w, 0.8f);
+  // The hard-edged cone (cos_inner = cos_outer) packs the outer cone's own pair.
+  l.cos_inner = l.cos_outer;
+  const gpu::GpuLight hard = pack_gpu_light(core_light(l), glm::dvec3(0.0), 0.0, false);
+  EXPECT_EQ(hard.spot.z, hard.axis.w);
+  EXPECT_EQ(hard.spot.w, hard.intensity.a);
+  // A light of another falloff packs zw = 0 whatever its cos_inner.
+  l.falloff = SpotFalloff::fixed;
+  l.cos_inner = 0.9f;
+  EXPECT_EQ(pack_gpu_light(core_light(l), glm::dvec3(0.0), 0.0, false).spot, glm::vec4(1.0f, 0.0f, 0.0f, 0.0f));
 }
 
 TEST(LightPacking, OmniAndDirectionalLayout) {

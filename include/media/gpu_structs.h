@@ -55,6 +55,7 @@
 #define MEDIA_GPU_FALLOFF_NONE 0
 #define MEDIA_GPU_FALLOFF_FIXED 1
 #define MEDIA_GPU_FALLOFF_CUSTOM 2
+#define MEDIA_GPU_FALLOFF_SMOOTH 3           // KHR_lights_punctual's: spot.z = cos θ_i, spot.w = sin θ_i
 
 // GpuMedium::lut_layout.w flags.
 #define MEDIA_GPU_LUT_MANUAL_BILINEAR 1      // filter with texelFetch + fp32 weights (docs/gpu.md)
@@ -102,7 +103,8 @@ MEDIA_GPU_STRUCT(GpuLight) {
   MEDIA_GPU_VEC4 intensity;  // rgb: I (spot, omni) or E (directional); a: sin θ_o (spot; both
                              // given: kernels/cone.h trap 6)
   MEDIA_GPU_VEC4 spot;       // x: spot falloff exponent N (custom; 1 otherwise), y: 1 when the light has
-                             // an attenuation table, zw: 0
+                             // an attenuation table, z: cos θ_i, w: sin θ_i (smooth falloff; both
+                             // given as for the outer cone; 0 otherwise)
   MEDIA_GPU_IVEC4 params;    // x: MEDIA_GPU_LIGHT_*, y: MEDIA_GPU_FALLOFF_* (spot), z: shadow faces
                              // (the renderer's), w: Gauss–Legendre nodes (spot custom and fixed's
                              // fallback rule)

@@ -4,6 +4,7 @@
 
 #include "cli_parse.h"
 #include "gltf_schema.h"
+#include "media/khr_lights.h"
 
 #include <tiny_gltf.h>
 
@@ -12,6 +13,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -494,20 +496,39 @@ Result<GltfScene> load_gltf(const std::string& path, const LoadOptions& options)
 
 LightSetup light_from_khr(const KhrLight& k) {
   LightSetup l;
-  const Rgb radiometric = k.color * (k.intensity / kLumensPerWatt);
-  l.intensity = radiometric;
-  l.position = k.position;
-  l.direction = k.direction;
+  const std::optional<double> range = std::isfinite(k.range) ? std::optional<double>(k.range) : std::nullopt;
   switch (k.type) {
-    case KhrLightType::directional: l.kind = LightKind::directional; break;
-    case KhrLightType::point: l.kind = LightKind::omni; break;
-    case KhrLightType::spot:
-      l.kind = LightKind::spot;
-      l.cos_outer = std::cos(k.outer_cone);
-      l.falloff = SpotFalloff::none;
+    case KhrLightType::directional: {
+      const khr::GltfDirectionalLight d = khr::directional_from_gltf(k.color, k.intensity, k.direction);
+      l.kind = LightKind::directional;
+      l.intensity = d.irradiance;
+      l.direction = d.direction;
       break;
+    }
+    case KhrLightType::point: {
+      const khr::GltfPointLight p = khr::point_from_gltf(k.color, k.intensity, range, k.position);
+      l.kind = LightKind::omni;
+      l.position = p.light.position;
+      l.intensity = p.light.intensity;
+      l.attenuation = p.attenuation;
+      l.range = p.range;
+      break;
+    }
+    case KhrLightType::spot: {
+      const SpotLight s =
+          khr::spot_from_gltf(k.color, k.intensity, range, k.inner_cone, k.outer_cone, k.position, k.direction);
+      l.kind = LightKind::spot;
+      l.position = s.position;
+      l.direction = s.axis;
+      l.intensity = s.intensity;
+      l.cos_outer = s.cos_outer;
+      l.cos_inner = s.cos_inner;
+      l.falloff = s.falloff;
+      l.attenuation = s.attenuation;
+      l.range = s.range;
+      break;
+    }
   }
-  if (k.type != KhrLightType::directional) l.range = k.range;
   return l;
 }
 

@@ -39,6 +39,7 @@
 
 #include "media/color.h"
 #include "media/errors.h"
+#include "media/khr_lights.h"
 #include "scenes.h"
 
 namespace media::render::gltf {
@@ -90,16 +91,14 @@ Result<GltfScene> load_gltf(const std::string& path, const LoadOptions& options 
 // meets polyvol's.  Units: the photometric intensity (lux for directional, candela for point and
 // spot) times the colour, divided by 683 lm/W (the luminous efficacy at 555 nm, which defines the
 // candela), gives the radiometric irradiance E [W/m²] or intensity I [W/sr] polyvol integrates.
-// Cone: the spot's outer cone angle; polyvol's spot has no inner cone yet, so the spot is a hard
-// cone of the outer angle (SpotFalloff::none) — the specification's smooth ramp between inner and
-// outer cones belongs to the core's falloff and plugs in here.  Range: the lit region r ≤ range
-// with the inverse-square law (the specification's windowed falloff likewise belongs to the core's
-// attenuation).  Point lights become omni lights.  Shadow-map fields keep LightSetup's defaults
-// (gltf_scene.h fits them to the scene).
+// The light model is the core's (media/khr_lights.h spot_from_gltf, point_from_gltf,
+// directional_from_gltf, which also check the values): a spot gets the smooth falloff between its
+// inner and outer cones (SpotFalloff::smooth, cos_inner/cos_outer), a `range` the windowed
+// inverse square (AttenuationKind::windowed_inverse_square, LightSetup::range = range), no range
+// plain inverse square.  Point lights become omni lights.  Shadow-map fields keep LightSetup's
+// defaults (gltf_scene.h fits them to the scene).  Throws ValidationError naming the
+// KHR_lights_punctual field for values outside the extension's domain.
 LightSetup light_from_khr(const KhrLight& light);
-
-// The luminous efficacy used above [lm/W].
-inline constexpr double kLumensPerWatt = 683.0;
 
 }  // namespace media::render::gltf
 

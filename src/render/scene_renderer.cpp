@@ -176,7 +176,12 @@ gpu::RenderLight render_light_block(const Scene& scene, const Medium& medium, co
                                vk::gpu_distance_floor(std::max({st.r, st.g, st.b})), false);
   rl.core.params.z = int(faces);
   rl.shadow = glm::vec4(float(N), float(N), 0.0f, s.shadow_reversed_z ? 1.0f : 0.0f);
-  rl.info = glm::vec4(float(s.surface_offset), 0.0f, 0.0f, 0.0f);
+  rl.info = glm::vec4(float(s.surface_offset), 0.0f, float(int(light.attenuation.kind)), 0.0f);
+  // The surface light's A(r) and lit region are the volume's: the light's attenuation, and the
+  // range its table realises (plain inverse square: unbounded).
+  if (!light.plain_attenuation()) rl.info.w = float(std::min(light.range, light.attenuation.cutoff_radius()));
+  const Attenuation& a = light.attenuation;
+  rl.attenuation = glm::vec4(float(a.A), float(a.B), float(a.C), float(a.D));
   rl.ambient = glm::vec4(glm::vec3(scene.ambient), 0.0f);
   rl.sigma_t = glm::vec4(glm::vec3(medium.sigma_t()), 0.0f);
   for (uint32_t f = 0; f < faces; ++f) rl.face_view_proj[f] = glm::mat4(proj.faces[f]);

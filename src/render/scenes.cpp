@@ -481,6 +481,7 @@ vk::Light volume_light(const LightSetup& li) {
   vl.intensity = glm::vec3(li.intensity);
   vl.cos_outer = float(li.cos_outer);
   vl.falloff = li.falloff;
+  vl.cos_inner = float(li.cos_inner);
   vl.power = float(li.power);
   vl.min_distance = float(li.min_distance);
   vl.attenuation = li.attenuation;

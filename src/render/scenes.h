@@ -86,6 +86,8 @@ struct LightSetup {
   Rgb intensity{1.0};
   double cos_outer = 0.9;                      // spot
   SpotFalloff falloff = SpotFalloff::fixed;    // spot
+  double cos_inner = 1.0;                      // spot, smooth falloff: cos θ_i in [cos_outer, 1]
+                                               // (media::SpotLight::cos_inner)
   double power = 1.0;                          // spot, custom falloff
   int shadow_size = 256;                       // texels per side (per cube face for omni)
   double near_plane = 0.1, far_plane = 100.0;  // spot / omni shadow depth range

@@ -36,9 +36,13 @@ struct Light {
                                       // (finite, non-zero; normalised here)
   glm::vec3 intensity{1.0f};          // directional: irradiance E; spot/omni: intensity I (finite, ≥ 0)
   float cos_outer = 0.9f;             // spot: cos θ_o in [1e-4, 1)
-  // spot: none, fixed (linear in cos φ; a 3-layer table), custom (exponent `power`), each as
-  // media::inscatter_spot computes it (media/spot.h, kernels/spot_inscatter.h).
+  // spot: none, fixed (linear in cos φ; a 3-layer table), custom (exponent `power`), smooth
+  // (KHR_lights_punctual's, between cos_inner and cos_outer), each as media::inscatter_spot computes it (media/spot.h, kernels/spot_inscatter.h).
   SpotFalloff falloff = SpotFalloff::fixed;
+  // spot, smooth falloff: cos θ_i of the inner cone, in [cos_outer, 1] (SpotLight::cos_inner):
+  // full power inside it, the squared ramp to the outer cone; = cos_outer is the hard-edged cone.
+  // The default 1 is SpotLight's (the ramp over the whole cone); other falloffs ignore it.
+  float cos_inner = 1.0f;
   float power = 1.0f;                 // spot, custom falloff exponent N >= 0
   int nodes = 17;                     // spot: Gauss–Legendre nodes of the custom rule (and of fixed's
                                       // fallback), 1…64; SpotLight::nodes (quality knob)
@@ -104,6 +108,7 @@ inline CoreLight core_light(const Light& l) {
     s.position = glm::dvec3(l.position);
     s.axis = unit(l.direction);
     s.cos_outer = double(l.cos_outer);
+    s.cos_inner = double(l.cos_inner);
     s.intensity = intensity;
     s.min_distance = double(l.min_distance);
     s.falloff = l.falloff;
@@ -155,7 +160,8 @@ inline double gpu_distance_floor(double sigma_t_max) {
 // The GpuLight of `c`: positions relative to `origin` (the renderer's eye; formed in double),
 // min_distance raised to `h_floor` (gpu_distance_floor; 0: unchanged), params.z = 1 face (the
 // renderer sets its omni light's 6 and a cascaded light's count), spot.y = 1 with an attenuation
-// table (spot, omni).
+// table (spot, omni), spot.zw = cos θ_i, sin θ_i (smooth falloff only: every other light packs
+// as before).
 inline gpu::GpuLight pack_gpu_light(const CoreLight& c, const glm::dvec3& origin, double h_floor, bool has_table) {
   gpu::GpuLight g{};
   if (c.type == LightType::directional) {
@@ -178,11 +184,17 @@ inline gpu::GpuLight pack_gpu_light(const CoreLight& c, const glm::dvec3& origin
   const double co = s.cos_outer;
   g.axis = glm::vec4(glm::vec3(s.axis), float(co));
   g.intensity.a = float(std::sqrt((1.0 - co) * (1.0 + co)));
-  const int falloff = s.falloff == SpotFalloff::none    ? MEDIA_GPU_FALLOFF_NONE
-                      : s.falloff == SpotFalloff::fixed ? MEDIA_GPU_FALLOFF_FIXED
-                                                        : MEDIA_GPU_FALLOFF_CUSTOM;
+  const int falloff = s.falloff == SpotFalloff::none     ? MEDIA_GPU_FALLOFF_NONE
+                      : s.falloff == SpotFalloff::fixed  ? MEDIA_GPU_FALLOFF_FIXED
+                      : s.falloff == SpotFalloff::custom ? MEDIA_GPU_FALLOFF_CUSTOM
+                                                         : MEDIA_GPU_FALLOFF_SMOOTH;
   g.params = glm::ivec4(MEDIA_GPU_LIGHT_SPOT, falloff, 1, s.nodes);
   if (s.falloff == SpotFalloff::custom) g.spot.x = float(s.power);
+  if (s.falloff == SpotFalloff::smooth) {  // the inner cone as the outer: cos and sin, sin in double
+    const double ci = s.cos_inner;
+    g.spot.z = float(ci);
+    g.spot.w = float(std::sqrt((1.0 - ci) * (1.0 + ci)));
+  }
   return g;
 }
 

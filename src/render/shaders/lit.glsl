@@ -2,6 +2,8 @@
 // The lit test of media/kernels/shadow_volume.h over the faces of `light` (a RenderLight block
 // named `light` and a sampler2DArray `shadow_faces` must be declared before including this).
 #include "media/kernels/shadow_volume.h"
+#include "media/kernels/attenuation.h"
+#include "media/kernels/spot_falloff.h"
 
 bool face_lit(int f, vec3 x) {
   vec4 c = light.face_view_proj[f] * vec4(x, 1.0);
@@ -43,7 +45,32 @@ float light_falloff_exponent() {
   return light.core.params.y == MEDIA_GPU_FALLOFF_NONE ? 0.0 : light.core.spot.x;
 }
 
-// The light's irradiance direction and value at x (no shadow): `to_light` unit, returns E·(1/r²
+// The spot falloff at cos φ (the volume's: kernels/spot_falloff.h), 0 outside the cone.
+float light_spot_falloff(float cos_phi) {
+  if (light.core.params.y == MEDIA_GPU_FALLOFF_SMOOTH) {
+    return spot_falloff_smooth(cos_phi, light.core.axis.w, light.core.spot.z);
+  }
+  return spot_falloff(cos_phi, light.core.axis.w, light_falloff_exponent());
+}
+
+// Plain inverse square without a range: the surface light divides by r² itself (bit for bit as
+// before the attenuation models), else light_attenuation.
+bool light_plain_attenuation() {
+  return int(light.info.z) == MEDIA_ATTENUATION_INVERSE_SQUARE && light.info.w == 0.0;
+}
+
+// A(r) of a spot/omni light at r (clamped, > 0), 0 beyond its lit radius: the attenuation
+// kernel of the volume's table (kernels/attenuation.h); plain inverse square as 1/r² of the
+// squared distance itself (r2, what the scene shaders have always divided by).
+float light_attenuation(float r, float r2) {
+  int kind = int(light.info.z);
+  if (light.info.w > 0.0 && r > light.info.w) return 0.0;
+  if (kind == MEDIA_ATTENUATION_INVERSE_SQUARE) return 1.0 / r2;
+  vec4 a = light.attenuation;
+  return attenuation(kind, r, a.x, a.y, a.z, a.w);
+}
+
+// The light's irradiance direction and value at x (no shadow): `to_light` unit, returns E·(A(r)
 // falloff etc.) per channel, before the cosine.
 vec3 light_irradiance(vec3 x, out vec3 to_light) {
   int kind = light.core.params.x;
@@ -55,9 +82,9 @@ vec3 light_irradiance(vec3 x, out vec3 to_light) {
   float r2 = max(dot(d, d), light.core.position.w * light.core.position.w);
   float r = sqrt(r2);
   to_light = d / r;
-  vec3 e = light.core.intensity.rgb / r2 * exp(-light.sigma_t.rgb * r);
-  if (kind == MEDIA_GPU_LIGHT_SPOT) {
-    e *= spot_falloff(dot(-to_light, light.core.axis.xyz), light.core.axis.w, light_falloff_exponent());
-  }
+  vec3 e = light_plain_attenuation()
+               ? light.core.intensity.rgb / r2 * exp(-light.sigma_t.rgb * r)
+               : light.core.intensity.rgb * light_attenuation(r, r2) * exp(-light.sigma_t.rgb * r);
+  if (kind == MEDIA_GPU_LIGHT_SPOT) e *= light_spot_falloff(dot(-to_light, light.core.axis.xyz));
   return e;
 }

@@ -4,7 +4,8 @@
 // single-scattering integrand of the same kernels the volume uses:
 //   directional  E Σ_i σ_s,i p_i(μ) e^{−σ_t t},                      μ = −v·l;
 //   spot / omni  I Σ_i σ_s,i p_i(μ) f(φ) e^{−σ_t (t + r)} / r²,      μ = −v·ω, ω = (x − P)/r,
-// with r clamped to ≥ min_distance, f the spot falloff (1 for omni), and the lit test of
+// with r clamped to ≥ min_distance, f the spot falloff (1 for omni; the smooth one too), 1/r² the
+// light's A(r) where it has another attenuation or a range (lit.glsl), and the lit test of
 // media/kernels/shadow_volume.h.  Error: O(Δt) at every lit/unlit transition (the integrand
 // jumps), O(Δt²) elsewhere.
 #version 450
@@ -56,10 +57,8 @@ void main() {
       float r2 = max(dot(dl, dl), light.core.position.w * light.core.position.w);
       float r = sqrt(r2);
       vec3 w = dl / r;
-      float f = kind == MEDIA_GPU_LIGHT_SPOT ? spot_falloff(dot(w, light.core.axis.xyz), light.core.axis.w,
-                                                            light_falloff_exponent())
-                                             : 1.0;
-      sum += sigma_s_phase(-dot(v, w)) * (f / r2) * exp(-st * (t + r));
+      float f = kind == MEDIA_GPU_LIGHT_SPOT ? light_spot_falloff(dot(w, light.core.axis.xyz)) : 1.0;
+      sum += sigma_s_phase(-dot(v, w)) * (light_plain_attenuation() ? f / r2 : f * light_attenuation(r, r2)) * exp(-st * (t + r));
     }
   }
   result[p.y * frame.extent.x + p.x] = vec4(sum * light.core.intensity.rgb * dt, 1.0);

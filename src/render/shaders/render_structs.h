@@ -22,7 +22,9 @@ MEDIA_GPU_STRUCT(RenderLight) {
                              // the position: the r clamp of the surface light; params.z: faces
   MEDIA_GPU_VEC4 shadow;     // x: n_x, y: n_y (per face), z: depth bias (forward units), w: 1 = reversed-Z
   MEDIA_GPU_VEC4 info;       // x: surface normal offset, y: 1 = cascaded directional (face f =
-                             // cascade f), 0 otherwise; zw: 0
+                             // cascade f), 0 otherwise; z: spot/omni attenuation kind
+                             // (MEDIA_ATTENUATION_*), w: the lit radius r ≤ w (0: unbounded)
+  MEDIA_GPU_VEC4 attenuation;  // spot/omni: the attenuation's A, B, C, D (media/attenuation.h)
   MEDIA_GPU_VEC4 ambient;    // rgb: ambient radiance factor (times albedo)
   MEDIA_GPU_VEC4 sigma_t;    // rgb: the medium's σ_t (light-path extinction of spot/omni surface light)
   RENDER_MAT4 face_view_proj[6];  // world → light clip per face
@@ -43,7 +45,7 @@ MEDIA_GPU_STRUCT(RaymarchFrame) {
 MEDIA_GPU_END
 
 #ifdef __cplusplus
-static_assert(sizeof(media::gpu::RenderLight) == 80 + 4 * 16 + 6 * 64 + 3 * 16);
+static_assert(sizeof(media::gpu::RenderLight) == 80 + 5 * 16 + 6 * 64 + 3 * 16);
 static_assert(sizeof(media::gpu::RaymarchFrame) == 64 + 32);
 #endif
 

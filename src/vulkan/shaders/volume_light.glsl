@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // L_s(eye → t) for the light of set 1 (media/vulkan/volumetric.h): directional closed form,
 // omni via the medium-only table, spot via exact cone clipping + the table's G / G_sin / G_cos
-// layers.  Lights with an attenuation table (light.core.spot.y = 1: any attenuation model, the
-// light's range): omni and spot without falloff through the point-light table's lookup
-// (kernels/light_table_lookup.h), spot fixed and custom by the custom rule with the factor
-// A(r) r² (kernels/spot_inscatter.h), clipped to the table's range.  Include after
-// volume_common.glsl.
+// layers, the smooth spot split at its inner cone (local_light_inscatter).  Lights with an
+// attenuation table (light.core.spot.y = 1: any attenuation model, the light's range): omni and
+// spot without falloff (and the smooth spot's full-power piece) through the point-light table's
+// lookup (kernels/light_table_lookup.h), spot fixed, custom and smooth's ramps by the custom rule
+// with the factor A(r) r² (kernels/spot_inscatter.h), clipped to the table's range.  Include
+// after volume_common.glsl.
 layout(std140, set = 1, binding = 0) uniform LightUbo { VolumeLightBlock light; };
 // The light's PointLightTable (VolumetricContext::create_light_table), or a dummy when it has
 // none (every binding is written: lavapipe).
@@ -88,10 +89,11 @@ vec2 spot_gl_node(int k) {
 }
 
 // media/spot.h detail::spot_custom_integral: ∫ Σ_i σ_s,i,c p_i(−tanh z) W(z) dz over the clipped
-// segment (δ = t − t0), by Gauss–Legendre in s (kernels/spot_inscatter.h), falloff exponent n.
+// segment (δ = t − t0), by Gauss–Legendre in s (kernels/spot_inscatter.h), falloff exponent n
+// with its ramp's top at cos_full (1; the smooth falloff's cos θ_i).
 // With an attenuation table, each node's weight gains A(r) r² (att_kind, att: the table's model).
-float spot_custom_integral(int c, float av, float aw, float co, float n, float da, float db, float dt, float h,
-                           float u, int att_kind, vec4 att) {
+float spot_custom_integral(int c, float av, float aw, float co, float cos_full, float n, float da, float db,
+                           float dt, float h, float u, int att_kind, vec4 att) {
   float sa, width, e_za;
   int panels = spot_custom_interval(da, db, dt, false, h, u, sa, width, e_za);
   int nodes = light.core.params.w;
@@ -103,7 +105,7 @@ float spot_custom_integral(int c, float av, float aw, float co, float n, float d
       vec2 xw = spot_gl_node(k);
       float mu;
       float sk = mid + half_width * xw.x;
-      float wt = spot_custom_weight(sk, e_za, u, av, aw, co, n, mu);
+      float wt = spot_custom_weight_ramp(sk, e_za, u, av, aw, co, cos_full, n, mu);
       if (wt == 0.0) continue;
       wt *= spot_custom_attenuation_factor(sk, h, att_kind, att.x, att.y, att.z, att.w);
       sum += xw.y * half_width * media_point_sigma_s_phase(c, mu) * wt;
@@ -116,6 +118,8 @@ float spot_custom_integral(int c, float av, float aw, float co, float n, float d
 //  - fixed falloff (N = 1) without a table: the three tails per endpoint, with media's
 //    conditioning test (4·κ_limit); a channel that fails it falls back to the custom rule, N = 1;
 //  - custom falloff N: the custom rule;
+//  - smooth falloff (a ramp piece of local_light_inscatter's split): the custom rule with N = 2
+//    and the ramp's top at cos θ_i (light.core.spot.z);
 //  - either with an attenuation table (media/spot.h inscatter_spot_custom_clipped with an
 //    attenuation): the custom rule on the pieces within the table's range, split at the inverse
 //    polynomial's clamp radius, each with A(r) r² at the nodes (fixed: N = 1, light.core.spot.x).
@@ -130,7 +134,8 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
   spot_frame(v, av, aw);
   float co = light.core.axis.w;
   bool table = light_has_table();
-  bool tails = !table && light.core.params.y != MEDIA_GPU_FALLOFF_CUSTOM;
+  bool tails = !table && light.core.params.y == MEDIA_GPU_FALLOFF_FIXED;
+  bool smooth_spot = light.core.params.y == MEDIA_GPU_FALLOFF_SMOOTH;
   vec3 out_l = vec3(0.0);
   bool rule[3] = bool[3](true, true, true);  // channels left to the custom rule
   if (tails) {
@@ -177,7 +182,8 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
     att_kind = g.config.x;
     att = g.att;
   }
-  float n = tails ? 1.0 : light.core.spot.x;
+  float n = tails ? 1.0 : (smooth_spot ? 2.0 : light.core.spot.x);
+  float cos_full = smooth_spot ? light.core.spot.z : 1.0;
   for (int k = 0; k < np; ++k) {
     float dk = d[k], dk1 = d[k + 1];
     // The segment's own Δt where the piece keeps both of its ends (always without a table).
@@ -188,7 +194,7 @@ vec3 spot_segment(vec3 v, float t_a, float t_b) {
       float st = medium.sigma_t[c];
       float ea = transmittance(st, table ? (t0 + dk) + ra : pa);
       if (ea == 0.0) continue;
-      float q = spot_custom_integral(c, av, aw, co, n, dk, dk1, dt, h, st * h, att_kind, att);
+      float q = spot_custom_integral(c, av, aw, co, cos_full, n, dk, dk1, dt, h, st * h, att_kind, att);
       // (The tails' fallback keeps its own product order, ea·∫ first.)
       out_l[c] += tails ? light.core.intensity[c] * (ea * q) / h : light.core.intensity[c] * ea * q / h;
     }
@@ -210,7 +216,10 @@ vec3 directional_inscatter(vec3 v, float t, bool slice, float ta, float tb) {
 }
 
 // L_s(eye → t) along the unit pixel ray v, omni and spot lights.  One call site per segment rule
-// (the driver inlines every call: two sites of a rule would compile it twice).
+// (the driver inlines every call: two sites of a rule would compile it twice).  The smooth
+// falloff (media/spot.h detail::spot_smooth_inscatter): the outer cone's [c0, c1] split at the
+// inner cone (kernels/spot_inscatter.h spot_smooth_split) into the full-power piece [f0, f1],
+// by the falloff-free path, and the ramp pieces [c0, f0] and [f1, c1], by spot_segment.
 vec3 local_light_inscatter(vec3 v, float t) {
   int type = light.core.params.x;
   float c0 = 0.0, c1 = t;
@@ -219,10 +228,22 @@ vec3 local_light_inscatter(vec3 v, float t) {
                                light.core.intensity.a, c0, c1)) {
     return vec3(0.0);
   }
-  if (type == MEDIA_GPU_LIGHT_OMNI || light.core.params.y == MEDIA_GPU_FALLOFF_NONE) {
-    return light_has_table() ? table_segment(v, c0, c1) : point_segment(v, c0, c1);
+  bool full = type == MEDIA_GPU_LIGHT_OMNI || light.core.params.y == MEDIA_GPU_FALLOFF_NONE;
+  bool smooth_spot = type == MEDIA_GPU_LIGHT_SPOT && light.core.params.y == MEDIA_GPU_FALLOFF_SMOOTH;
+  float f0 = c0, f1 = c1;
+  if (smooth_spot) {
+    spot_smooth_split(vec3(0.0), v, c0, c1, light.core.position.xyz, light.core.axis.xyz, light.core.axis.w,
+                      light.core.spot.z, light.core.spot.w, f0, f1);
   }
-  return spot_segment(v, c0, c1);
+  vec3 out_l = vec3(0.0);
+  if (full || smooth_spot) out_l = light_has_table() ? table_segment(v, f0, f1) : point_segment(v, f0, f1);
+  if (full) return out_l;
+  // Ramp pieces: [c0, c1] whole for fixed and custom; smooth's two on either side of [f0, f1].
+  for (int k = 0; k < (smooth_spot ? 2 : 1); ++k) {
+    float a = k == 0 ? c0 : f1, b = smooth_spot && k == 0 ? f0 : c1;
+    out_l += spot_segment(v, a, b);
+  }
+  return out_l;
 }
 
 // ---- Cascaded directional shadow maps (ShadowMapKind::cascaded, media/vulkan/volumetric.h) ----
