@@ -873,6 +873,16 @@ TEST_F(VulkanVolume, ErrorsNameTheField) {
     ASSERT_TRUE(other_att) << other_att.error().message;
     light.attenuation_table = other_att.value();
     expect_table_error("table of another attenuation", "inverse_polynomial");
+    {  // two range windows differ by their range A alone
+      const Attenuation light_att = light.attenuation;
+      light.attenuation = Attenuation::windowed_inverse_square(10.0);
+      auto other_range = ctx.value()->create_light_table(
+          PointLightTable(small_lut().medium(), Attenuation::windowed_inverse_square(20.0), 20.0, tiny));
+      ASSERT_TRUE(other_range) << other_range.error().message;
+      light.attenuation_table = other_range.value();
+      expect_table_error("window of another range", "windowed_inverse_square(20), the light has windowed_inverse_square(10)");
+      light.attenuation = light_att;
+    }
     const Medium& lm = small_lut().medium();
     std::vector<PhaseTerm> terms = lm.terms();
     for (PhaseTerm& t : terms) t.sigma_s = t.sigma_s * 2.0;

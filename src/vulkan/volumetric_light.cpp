@@ -32,21 +32,36 @@ bool same_medium(const Medium& a, const Medium& b) {
   return true;
 }
 
+// How many of A, B, C, D the kind reads (media/attenuation.h): the window its range A, the
+// polynomial A, B, C, the inverse polynomial all four; none and inverse_square none.
+int coefficient_count(AttenuationKind k) {
+  switch (k) {
+    case AttenuationKind::windowed_inverse_square: return 1;
+    case AttenuationKind::polynomial: return 3;
+    case AttenuationKind::inverse_polynomial: return 4;
+    default: return 0;
+  }
+}
+
 std::string describe(const Attenuation& a) {
   std::string s(to_string(a.kind));
-  if (a.kind == AttenuationKind::polynomial || a.kind == AttenuationKind::inverse_polynomial) {
-    char buf[128];
-    if (a.kind == AttenuationKind::polynomial) std::snprintf(buf, sizeof buf, "(%.9g, %.9g, %.9g)", a.A, a.B, a.C);
-    else std::snprintf(buf, sizeof buf, "(%.9g, %.9g, %.9g, %.9g)", a.A, a.B, a.C, a.D);
+  const double c[4] = {a.A, a.B, a.C, a.D};
+  for (int i = 0; i < coefficient_count(a.kind); ++i) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%s%.9g", i == 0 ? "(" : ", ", c[i]);
     s += buf;
   }
+  if (coefficient_count(a.kind) > 0) s += ")";
   return s;
 }
 
 bool same_attenuation(const Attenuation& a, const Attenuation& b) {
   if (a.kind != b.kind) return false;
-  if (a.kind != AttenuationKind::polynomial && a.kind != AttenuationKind::inverse_polynomial) return true;
-  return a.A == b.A && a.B == b.B && a.C == b.C && (a.kind == AttenuationKind::polynomial || a.D == b.D);
+  const double ca[4] = {a.A, a.B, a.C, a.D}, cb[4] = {b.A, b.B, b.C, b.D};
+  for (int i = 0; i < coefficient_count(a.kind); ++i) {
+    if (ca[i] != cb[i]) return false;
+  }
+  return true;
 }
 
 }  // namespace
