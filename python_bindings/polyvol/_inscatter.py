@@ -128,7 +128,8 @@ def inscatter_point(medium, origin, direction, light_pos, intensity=1.0, t_max=n
 
 
 def inscatter_spot(medium, origin, direction, light_pos, axis, cos_outer, falloff="fixed", power=1.0,
-                   intensity=1.0, t_max=np.inf, *, t_min=0.0, method="lut", nodes=None, min_distance=0.0, lut=None):
+                   intensity=1.0, t_max=np.inf, *, t_min=0.0, method="lut", nodes=None, min_distance=0.0, lut=None,
+                   cos_inner=1.0, range=None):
     """Spotlight single scattering along rays, shape batch + (3,) (docs/design.md §4.4, media/spot.h).
 
     A point light restricted to the cone {cos φ ≥ cos_outer} around ``axis`` (normalised here),
@@ -137,27 +138,36 @@ def inscatter_spot(medium, origin, direction, light_pos, axis, cos_outer, fallof
       "fixed"  f = (cos φ − cos θ_o)/(1 − cos θ_o)  (three table lookups per segment end);
       "custom" f = ((cos φ − cos θ_o)/(1 − cos θ_o))^power, any power ≥ 0, by quadrature over
                the clipped interval; ``nodes`` is its quality knob (media::SpotLight::nodes,
-               Gauss–Legendre nodes; None keeps the C++ default, see spot.h for the error).
+               Gauss–Legendre nodes; None keeps the C++ default, see spot.h for the error);
+      "smooth" glTF KHR_lights_punctual's f = clamp((cos φ − cos θ_o)/(cos_inner − cos θ_o), 0, 1)²,
+               full power inside the inner cone cos_inner ∈ [cos_outer, 1] (cos_inner = cos_outer:
+               a hard cone), by the point-light path there and the custom rule on the ramps.
+    range (None: unbounded) is glTF's `range`: the windowed inverse square
+    A(r) = clamp(1 − (r/range)⁴, 0, 1)/r² (media/attenuation.h windowed_inverse_square) instead of
+    1/r², nothing lit beyond it; with method="lut" it needs a falloff other than "none".
     cos_outer ∈ [1e-4, 1) and power ≥ 0 broadcast over the batch like the other arguments
     (see inscatter_point, also for min_distance and t_min).  method="lut" uses (and caches) a 3-layer table for "fixed";
     method="reference" integrates the clipped segment adaptively in double.
     """
     if not isinstance(falloff, str):
-        raise TypeError("falloff must be 'none', 'fixed' or 'custom'")
+        raise TypeError("falloff must be 'none', 'fixed', 'custom' or 'smooth'")
     table, med = _table_for(medium, lut, method, layers=3 if falloff == "fixed" else 1)
     o, d, p, a = (_vec3(origin, "origin"), _vec3(direction, "direction"), _vec3(light_pos, "light_pos"),
                   _vec3(axis, "axis"))
-    co, pw = _f64(cos_outer, "cos_outer"), _f64(power, "power")
+    co, ci, pw = _f64(cos_outer, "cos_outer"), _f64(cos_inner, "cos_inner"), _f64(power, "power")
     inten, ib = _rgb(intensity, "intensity")
     ta, tb = _segment(t_min, t_max)
-    batch = _broadcast([o.shape[:-1], d.shape[:-1], p.shape[:-1], a.shape[:-1], co.shape, pw.shape, ib, ta.shape,
-                        tb.shape],
-                       ["origin", "direction", "light_pos", "axis", "cos_outer", "power", "intensity", "t_min",
-                        "t_max"])
+    batch = _broadcast([o.shape[:-1], d.shape[:-1], p.shape[:-1], a.shape[:-1], co.shape, ci.shape, pw.shape, ib,
+                        ta.shape, tb.shape],
+                       ["origin", "direction", "light_pos", "axis", "cos_outer", "cos_inner", "power", "intensity",
+                        "t_min", "t_max"])
+    if range is not None and not isinstance(range, (int, float, np.integer, np.floating)):
+        raise TypeError("range must be a number or None")
     if nodes is not None and not isinstance(nodes, (int, np.integer)):
         raise TypeError("nodes must be an integer or None")
     out = _polyvol._spot_batch(None if table is not None else med, table, _flat(o, batch, 3), _flat(d, batch, 3),
-                               _flat(p, batch, 3), _flat(a, batch, 3), _flat(co, batch), falloff, _flat(pw, batch),
-                               -1 if nodes is None else int(nodes), _flat(inten, batch, 3), _flat(ta, batch), _flat(tb, batch),
-                               float(min_distance))
+                               _flat(p, batch, 3), _flat(a, batch, 3), _flat(co, batch), _flat(ci, batch), falloff,
+                               _flat(pw, batch), -1 if nodes is None else int(nodes), _flat(inten, batch, 3),
+                               _flat(ta, batch), _flat(tb, batch), float(min_distance),
+                               np.inf if range is None else float(range))
     return out.reshape(batch + (3,))

@@ -144,15 +144,16 @@ void bind_inscatter(py::module_& m) {
 
   m.def("_spot_batch",
         [](const media::Medium* md, const media::MediumLut* lut, const darray& origin, const darray& dir,
-           const darray& light, const darray& axis, const darray& cos_outer, const std::string& falloff,
-           const darray& power, int quality, const darray& intensity, const darray& t_a, const darray& t_b,
-           double min_distance) {
+           const darray& light, const darray& axis, const darray& cos_outer, const darray& cos_inner,
+           const std::string& falloff, const darray& power, int quality, const darray& intensity, const darray& t_a,
+           const darray& t_b, double min_distance, double range) {
           const py::ssize_t n = t_b.size();
           require_size(origin, n, 3, "origin");
           require_size(dir, n, 3, "direction");
           require_size(light, n, 3, "light_pos");
           require_size(axis, n, 3, "axis");
           require_size(cos_outer, n, 1, "cos_outer");
+          require_size(cos_inner, n, 1, "cos_inner");
           require_size(power, n, 1, "power");
           require_size(intensity, n, 3, "intensity");
           require_size(t_a, n, 1, "t_min");
@@ -160,7 +161,15 @@ void bind_inscatter(py::module_& m) {
           if (falloff == "none") fo = media::SpotFalloff::none;
           else if (falloff == "fixed") fo = media::SpotFalloff::fixed;
           else if (falloff == "custom") fo = media::SpotFalloff::custom;
-          else media::fail("falloff", falloff, "must be \"none\", \"fixed\" or \"custom\"");
+          else if (falloff == "smooth") fo = media::SpotFalloff::smooth;
+          else media::fail("falloff", falloff, "must be \"none\", \"fixed\", \"custom\" or \"smooth\"");
+          // range: glTF's windowed inverse square (the lit region r <= range); +inf: 1/r^2.
+          if (!(range > 0.0)) media::fail("range", range, "must be > 0 (inf: unbounded)");
+          const bool windowed = std::isfinite(range);
+          const media::Attenuation att =
+              windowed ? media::Attenuation::windowed_inverse_square(range) : media::Attenuation::inverse_square();
+          att.validate("range");
+
           const media::Medium& med = pick_medium(md, lut);
           if (lut && fo == media::SpotFalloff::fixed && lut->layers() < 3) {
             media::fail("lut.layers", double(lut->layers()), "the fixed spotlight falloff needs a 3-layer table (spot_layers=True)");
@@ -179,7 +188,10 @@ void bind_inscatter(py::module_& m) {
               check_finite3("light_pos", i, s.position);
               s.axis = unit("axis", i, vec3(axis.data() + 3 * i));
               s.cos_outer = cos_outer.data()[i];
+              s.cos_inner = cos_inner.data()[i];
               s.falloff = fo;
+              s.attenuation = att;
+              s.range = range;
               s.power = power.data()[i];
               set_quality(s, quality);
               s.intensity = rgb_at(intensity.data(), i);
@@ -196,8 +208,8 @@ void bind_inscatter(py::module_& m) {
           return out;
         },
         py::arg("medium"), py::arg("lut"), py::arg("origin"), py::arg("direction"), py::arg("light_pos"), py::arg("axis"),
-        py::arg("cos_outer"), py::arg("falloff"), py::arg("power"), py::arg("quality"), py::arg("intensity"),
-        py::arg("t_min"), py::arg("t_max"), py::arg("min_distance"),
+        py::arg("cos_outer"), py::arg("cos_inner"), py::arg("falloff"), py::arg("power"), py::arg("quality"),
+        py::arg("intensity"), py::arg("t_min"), py::arg("t_max"), py::arg("min_distance"), py::arg("range"),
         "Flat batch of media::inscatter_spot (lut given) or compute_spot_inscatter_reference (lut None).");
 }
 

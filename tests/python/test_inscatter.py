@@ -220,6 +220,49 @@ def test_spot_lut_vs_reference(mix_medium, small_lut, falloff, power, tol):
     np.testing.assert_allclose(lut, ref, rtol=tol)
 
 
+def np_spot_smooth(o, v, p, a, cos_o, cos_i, rng, intensity, tb, panels=20000):
+    """glTF's spot (smooth falloff, range window) directly in t: I Σσ_s p(μ) f(φ) A(r) e^{−σ_t (t + r)}
+    with f = clamp((cos φ − cos θ_o)/(cos θ_i − cos θ_o), 0, 1)², A = clamp(1 − (r/range)⁴, 0, 1)/r²."""
+    def f(t):
+        x = o + t[..., None] * v - p
+        r = np.linalg.norm(x, axis=-1)  # ω = x/r, μ = −v·ω
+        cphi = (x @ a) / r
+        fall = np.clip((cphi - cos_o) / (cos_i - cos_o), 0, 1) ** 2
+        att = np.clip(1 - (r / rng) ** 4, 0, 1) / r**2
+        return np_sp(-(x @ v) / r) * (fall * att)[..., None] * np.exp(-ST * (t + r)[..., None])
+    return intensity * np.array([composite_gl(lambda t: f(t)[..., c], 0.0, tb, panels) for c in range(3)])
+
+
+# glTF's light model through Python: the smooth falloff with a distinct inner cone and a range
+# that cuts the cone, against a numpy quadrature written from the specification's formulas.
+# The ray passes 12 m below the light: range 14 cuts the cone's chord, 40 only weights it.
+@pytest.mark.parametrize("cos_i,rng", [(0.97, 14.0), (0.9, 40.0), (0.9, np.inf)])
+def test_spot_smooth_range_matches_numpy(mix_medium, small_lut, cos_i, rng):
+    o, v = np.zeros(3), np.array([0.0, 0.0, -1.0])
+    p, a = np.array([1.0, 12.0, -30.0]), np.array([0.0, -1.0, -0.05])
+    a = a / np.linalg.norm(a)
+    tb = 80.0
+    kw = dict(intensity=2.5, t_max=tb, cos_inner=cos_i, range=None if np.isinf(rng) else rng)
+    ref = polyvol.inscatter_spot(mix_medium, o, v, p, a, 0.8, "smooth", method="reference", **kw)
+    num = np_spot_smooth(o, v, p, a, 0.8, cos_i, rng, 2.5, tb)
+    assert np.all(ref > 0)
+    # numpy: composite 16-point Gauss–Legendre on 20 000 panels (h = 4 mm) over an integrand smooth
+    # but for ≤ 4 kinks (the inner cone's crossings, the outer cone's, the window's zero at
+    # r = range), each costing O(h²) of one panel; measured 3.7e-10 relative, falling ~16× when h
+    # halves (so it is numpy's error, the reference's adaptive rule runs at 1e-12): 1e-8.
+    np.testing.assert_allclose(ref, num, rtol=1e-8)
+    lut = polyvol.inscatter_spot(mix_medium, o, v, p, a, 0.8, "smooth", lut=small_lut, **kw)
+    # The table path: ramps by the custom rule (≤ 3.3e-7 at 17 nodes, spot.h) and the full-power
+    # piece by the table (LUT_256x64_TOL; measured 1.2e-4 without a range) or, with a range, by the
+    # rule with N = 0 (measured 1e-15 here).
+    np.testing.assert_allclose(lut, ref, rtol=max(1e-5, LUT_256x64_TOL))
+    # cos_inner = cos_outer: the hard-edged cone, the falloff-free spot's integrand exactly.
+    hard = dict(kw, cos_inner=0.8)
+    np.testing.assert_allclose(polyvol.inscatter_spot(mix_medium, o, v, p, a, 0.8, "smooth", method="reference", **hard),
+                               polyvol.inscatter_spot(mix_medium, o, v, p, a, 0.8, "none", method="reference", **hard),
+                               rtol=1e-12)
+
+
 def test_spot_outside_cone_is_zero_and_errors(mix_medium, small_lut):
     # the ray runs away from a cone pointing the other way
     out = polyvol.inscatter_spot(mix_medium, [0, 0, 0], [0, 0, -1], [0, 0, 5], [0, 0, 1], 0.9, t_max=50.0,
@@ -229,8 +272,14 @@ def test_spot_outside_cone_is_zero_and_errors(mix_medium, small_lut):
         polyvol.inscatter_spot(mix_medium, [0, 0, 0], [0, 0, -1], [0, 1, -5], [0, -1, 0], 1.0, t_max=5.0,
                                lut=small_lut)
     with pytest.raises(ValueError, match="falloff"):
-        polyvol.inscatter_spot(mix_medium, [0, 0, 0], [0, 0, -1], [0, 1, -5], [0, -1, 0], 0.5, "smooth",
+        polyvol.inscatter_spot(mix_medium, [0, 0, 0], [0, 0, -1], [0, 1, -5], [0, -1, 0], 0.5, "soft",
                                t_max=5.0, lut=small_lut)
+    with pytest.raises(ValueError, match="cos_inner"):  # the inner cone outside the outer one
+        polyvol.inscatter_spot(mix_medium, [0, 0, 0], [0, 0, -1], [0, 1, -5], [0, -1, 0], 0.5, "smooth",
+                               t_max=5.0, lut=small_lut, cos_inner=0.4)
+    with pytest.raises(ValueError, match="range"):
+        polyvol.inscatter_spot(mix_medium, [0, 0, 0], [0, 0, -1], [0, 1, -5], [0, -1, 0], 0.5, "smooth",
+                               t_max=5.0, lut=small_lut, range=-2.0)
     with pytest.raises(ValueError, match="power"):
         polyvol.inscatter_spot(mix_medium, [0, 0, 0], [0, 0, -1], [0, 1, -5], [0, -1, 0], 0.5, "custom", -1.0,
                                t_max=5.0, lut=small_lut)
