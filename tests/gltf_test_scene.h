@@ -93,8 +93,9 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
 
 // A 10 m floor at y = 0 and a triangle at y = 1 above it; a camera "view" at (0, 2, 8) looking
 // down −z; the three KHR_lights_punctual types: spot "lamp" at (0, 4, 0) looking down (inner 0.3,
-// outer 0.6 rad), point "bulb" at (1, 2.5, −1) with range 12, directional "sun" (through a
-// two-level node hierarchy).
+// outer 0.6 rad, range 4.5: the floor is 4 below it, the outer cone meets it 4.85 away, so the
+// range window cuts the cone's footprint), point "bulb" at (1, 2.5, −1) with range 5 (the floor's
+// far corners are ~8.8 away, the eye ~9.1), directional "sun" (through a two-level node hierarchy).
 inline std::string write_room(const std::filesystem::path& dir) {
   polyvol_test::BinBuilder bin;
   nlohmann::json j;
@@ -108,8 +109,9 @@ inline std::string write_room(const std::filesystem::path& dir) {
   const double s = std::sqrt(0.5);
   j["cameras"] = {{{"type", "perspective"}, {"name", "view"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.05}}}}};
   j["extensions"]["KHR_lights_punctual"]["lights"] = {
-      {{"type", "spot"}, {"name", "lamp"}, {"intensity", 683.0 * 20}, {"spot", {{"innerConeAngle", 0.3}, {"outerConeAngle", 0.6}}}},
-      {{"type", "point"}, {"name", "bulb"}, {"intensity", 683.0 * 10}, {"range", 12.0}},
+      {{"type", "spot"}, {"name", "lamp"}, {"intensity", 683.0 * 20}, {"range", 4.5},
+       {"spot", {{"innerConeAngle", 0.3}, {"outerConeAngle", 0.6}}}},
+      {{"type", "point"}, {"name", "bulb"}, {"intensity", 683.0 * 10}, {"range", 5.0}},
       {{"type", "directional"}, {"name", "sun"}, {"color", {1.0, 0.9, 0.8}}, {"intensity", 683.0 * 3}}};
   j["nodes"] = {{{"mesh", 0}},
                 {{"translation", {0, 2, 8}}, {"camera", 0}},
