@@ -15,8 +15,12 @@
 // range the renderer's table realised (FrameResult::light.range).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <vector>
 
 #include "media/kernels/cone.h"
 #include "render_fixture.h"
@@ -145,6 +149,79 @@ TEST(RenderAttenuation, SpotFixedFalloffNoAttenuation) {
   l.range = 25.0;
   l.intensity = l.intensity * 0.01;
   expect_match("street spot, fixed falloff, no attenuation", scene, l);
+}
+
+// The distances from the light of the surface points that the light reaches in `lit` (the
+// noscatter image differs from `dark`, the same light at intensity 0), and r per pixel.
+std::vector<double> surface_distances(const mr::FrameResult& f, const glm::dvec3& light, std::vector<double>& lit_r,
+                                      const mr::FrameResult* lit, const mr::FrameResult* dark) {
+  const mr::ReferenceView& v = f.view;
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(v.view_proj));
+  std::vector<double> r(std::size_t(v.width) * std::size_t(v.height));
+  for (int y = 0; y < v.height; ++y) {
+    for (int x = 0; x < v.width; ++x) {
+      glm::dvec3 dir;
+      double len;
+      mr::pixel_ray(v, inv, x, y, dir, len);
+      const double d = glm::length(v.eye + len * dir - light);
+      r[std::size_t(y) * std::size_t(v.width) + std::size_t(x)] = d;
+      if (lit && dark && lit->noscatter.at(x, y, 1) != dark->noscatter.at(x, y, 1)) lit_r.push_back(d);
+    }
+  }
+  return r;
+}
+
+mr::FrameResult render_frame(const mr::Scene& scene, const mr::LightSetup& l) {
+  mr::RenderSettings s;
+  s.width = 96;
+  s.height = 54;
+  s.light = l.kind;
+  auto f = fx::renderer().render(scene, l, s);
+  if (!f) throw std::runtime_error(f.error().message);
+  return std::move(f).value();
+}
+
+// glTF's spot: the smooth falloff between a distinct inner cone and the outer one, with a range
+// window that cuts the lit floor (half-way through the lit surfaces' distances).  The in-scatter
+// matches the reference (expect_match), and the surfaces are lit by the same A(r): nothing at all
+// beyond the range (the noscatter image there is the unlit one, bit for bit), the light inside.
+TEST(RenderAttenuation, SpotSmoothFalloffWindowedRange) {
+  const mr::Scene scene = *mr::make_scene("street");
+  mr::LightSetup l = scene.spot;
+  l.falloff = media::SpotFalloff::smooth;
+  l.cos_inner = std::cos(0.5 * std::acos(l.cos_outer));
+  mr::LightSetup dark_light = l;
+  dark_light.intensity = media::Rgb(0.0);
+  const mr::FrameResult plain = render_frame(scene, l), dark = render_frame(scene, dark_light);
+  std::vector<double> lit_r;
+  surface_distances(plain, l.position, lit_r, &plain, &dark);
+  ASSERT_GT(lit_r.size(), 50u);
+  std::sort(lit_r.begin(), lit_r.end());
+  const double range = lit_r[lit_r.size() / 2];
+  l.attenuation = media::Attenuation::windowed_inverse_square(range);
+  l.range = range;
+  expect_match("street spot, smooth falloff, range window", scene, l);
+  const mr::FrameResult windowed = render_frame(scene, l);
+  std::vector<double> unused;
+  const std::vector<double> r = surface_distances(windowed, l.position, unused, nullptr, nullptr);
+  int beyond = 0, inside = 0, lit_beyond = 0, lit_inside = 0;
+  for (int y = 0; y < windowed.view.height; ++y) {
+    for (int x = 0; x < windowed.view.width; ++x) {
+      const double d = r[std::size_t(y) * std::size_t(windowed.view.width) + std::size_t(x)];
+      const bool was_lit = plain.noscatter.at(x, y, 1) != dark.noscatter.at(x, y, 1);
+      const bool is_lit = windowed.noscatter.at(x, y, 1) != dark.noscatter.at(x, y, 1);
+      // 1 % either side of the range: the fp32 depth's reconstruction of the surface point.
+      if (was_lit && d > 1.01 * range) ++beyond, lit_beyond += is_lit;
+      // Inside: where the window is ≥ 0.34 (r ≤ 0.9 R) and the light is more than rounding on the
+      // surface (≥ 1e-3 of its radiance: the smooth falloff goes to 0 at the outer cone).
+      const double gain = double(plain.noscatter.at(x, y, 1)) - double(dark.noscatter.at(x, y, 1));
+      if (d < 0.9 * range && gain > 1e-3 * double(plain.noscatter.at(x, y, 1))) ++inside, lit_inside += is_lit;
+    }
+  }
+  EXPECT_GT(beyond, 20);
+  EXPECT_EQ(lit_beyond, 0) << "surface pixels lit beyond the range " << range << " of " << beyond;
+  EXPECT_GT(inside, 20);
+  EXPECT_EQ(lit_inside, inside) << "surface pixels within the range left dark";
 }
 
 }  // namespace
