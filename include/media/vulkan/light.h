@@ -57,7 +57,9 @@ struct Light {
   //                             the C++ PointLightTable::lookup_segment, kernels/light_table_lookup.h);
   //   spot fixed and custom     the custom rule with A(r) r² at its nodes (fixed: N = 1),
   //                             clipped to the range and split at the attenuation's kink
-  //                             (media/spot.h, inscatter_spot(const PointLightTable&, …)).
+  //                             (media/spot.h, inscatter_spot(const PointLightTable&, …));
+  //   spot smooth               its full-power piece (inside the inner cone) by the lookups, its
+  //                             ramps by the custom rule (N = 2) as above.
   // Errors (ErrorCode::invalid_data): "light.attenuation_table" when it is null for another
   // model, was created by another context, or was built for another attenuation or medium.
   std::shared_ptr<DeviceLightTable> attenuation_table;
