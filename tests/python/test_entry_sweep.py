@@ -70,7 +70,7 @@ def test_medium_coefficients_queries_and_json(x):
 # One ordinary ray and light per call; each argument in turn made hostile.
 POINT_ARGS = dict(origin=[0.2, -0.1, 0.0], direction=[0.0, 0.0, 1.0], light_pos=[0.3, 0.5, 4.0],
                   intensity=2.0, t_max=12.0, t_min=0.5, min_distance=1e-3)
-SPOT_ARGS = dict(POINT_ARGS, axis=[0.0, -0.6, 0.8], cos_outer=0.5, power=2.0)
+SPOT_ARGS = dict(POINT_ARGS, axis=[0.0, -0.6, 0.8], cos_outer=0.5, power=2.0, cos_inner=0.7)
 
 
 def with_slot(args, key, index, x):
@@ -95,7 +95,7 @@ def test_point_and_spot_lights(x, tables):
     m, lut = tables
     field = {"origin": "origin", "direction": "direction", "light_pos": "light_pos", "axis": "axis",
              "intensity": "intensity", "t_max": "t_", "t_min": "t_", "min_distance": "min_distance",
-             "cos_outer": "cos_outer", "power": "power"}
+             "cos_outer": "cos_outer", "power": "power", "cos_inner": "cos_inner"}
     for key in SPOT_ARGS:
         for i in range(3 if isinstance(SPOT_ARGS[key], list) else 1):
             sa = with_slot(SPOT_ARGS, key, i, x)
@@ -104,7 +104,7 @@ def test_point_and_spot_lights(x, tables):
                 if key in POINT_ARGS:
                     pa = with_slot(POINT_ARGS, key, i, x)
                     clean(lambda: polyvol.inscatter_point(None if method == "lut" else m, **pa, **kw), field[key])
-                for falloff in ("none", "fixed", "custom"):
+                for falloff in ("none", "fixed", "custom", "smooth"):
                     clean(lambda: polyvol.inscatter_spot(None if method == "lut" else m, falloff=falloff, **sa, **kw),
                           field[key])
 
