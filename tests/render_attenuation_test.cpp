@@ -224,4 +224,29 @@ TEST(RenderAttenuation, SpotSmoothFalloffWindowedRange) {
   EXPECT_EQ(lit_inside, inside) << "surface pixels within the range left dark";
 }
 
+// θ_i = θ_o is the hard-edged cone: the smooth spot's split leaves the full-power piece whole and
+// the ramps empty, so its image is the falloff-free spot's bit for bit (volume and surfaces).
+TEST(RenderAttenuation, SmoothSpotWithEqualConesIsTheHardCone) {
+  const mr::Scene scene = *mr::make_scene("street");
+  mr::LightSetup hard = scene.spot;
+  hard.falloff = media::SpotFalloff::none;
+  mr::LightSetup smooth = hard;
+  smooth.falloff = media::SpotFalloff::smooth;
+  smooth.cos_inner = smooth.cos_outer;
+  const mr::FrameResult a = render_frame(scene, hard), b = render_frame(scene, smooth);
+  double peak = 0.0;
+  int differ = 0;
+  for (int y = 0; y < a.view.height; ++y) {
+    for (int x = 0; x < a.view.width; ++x) {
+      for (int ch = 0; ch < 3; ++ch) {
+        peak = std::max(peak, double(a.inscatter.at(x, y, ch)));
+        differ += a.inscatter.at(x, y, ch) != b.inscatter.at(x, y, ch);
+        differ += a.noscatter.at(x, y, ch) != b.noscatter.at(x, y, ch);
+      }
+    }
+  }
+  EXPECT_GT(peak, 0.0);
+  EXPECT_EQ(differ, 0);
+}
+
 }  // namespace
