@@ -56,7 +56,7 @@ double froxel_grid_bytes(const FroxelSettings& s) {
   return cols * double(s.slices) * 16.0 * 2.0 + cols * (double(s.slices) + 1.0) * 32.0;
 }
 
-Result<bool> validate_froxels(const FroxelSettings& s, double camera_far) {
+Result<void> validate_froxels(const FroxelSettings& s, double camera_far) {
   for (auto [field, v, lo, hi] : {std::tuple{"x", s.x, 1, kMaxCells}, std::tuple{"y", s.y, 1, kMaxCells},
                                   std::tuple{"slices", s.slices, 2, kMaxSlices}, std::tuple{"taps", s.taps, 1, kMaxTaps}}) {
     if (v < lo || v > hi) {
@@ -73,7 +73,7 @@ Result<bool> validate_froxels(const FroxelSettings& s, double camera_far) {
     return bad("grid", std::to_string(s.x) + "x" + std::to_string(s.y) + "x" + std::to_string(s.slices),
                "needs " + num(std::ceil(mib)) + " MiB, over the " + num(kFroxelMemoryCapMiB) + " MiB cap");
   }
-  return true;
+  return {};
 }
 
 struct FroxelPass::State {
@@ -133,8 +133,8 @@ Result<std::unique_ptr<FroxelPass>> FroxelPass::create(vk::HeadlessDevice& dev) 
   return p;
 }
 
-Result<bool> FroxelPass::prepare(const FroxelSettings& fs, const FroxelInputs& in, bool reset_history) {
-  if (Result<bool> r = validate_froxels(fs, in.camera_far); !r) return r;
+Result<void> FroxelPass::prepare(const FroxelSettings& fs, const FroxelInputs& in, bool reset_history) {
+  if (Result<void> r = validate_froxels(fs, in.camera_far); !r) return r;
   State& s = *st_;
   vk::HeadlessDevice& dev = *s.dev;
   const double far = fs.far > 0.0 ? fs.far : in.camera_far;
@@ -175,12 +175,12 @@ Result<bool> FroxelPass::prepare(const FroxelSettings& fs, const FroxelInputs& i
   s.height = in.height;
   s.view_proj = in.view_proj;
   s.eye = in.eye;
-  for (Result<bool> r : {s.frame_ubo.upload(&fr, sizeof fr), s.medium_ubo.upload(in.medium, sizeof *in.medium)}) {
+  for (Result<void> r : {s.frame_ubo.upload(&fr, sizeof fr), s.medium_ubo.upload(in.medium, sizeof *in.medium)}) {
     if (!r) return r;
   }
   vk::Buffer& now = s.cells[s.cur];
   vk::Buffer& history = s.cells[1 - s.cur];
-  for (Result<bool> r : {s.inject.bind(0, *in.light_block), s.inject.bind(2, s.medium_ubo), s.inject.bind(3, s.frame_ubo),
+  for (Result<void> r : {s.inject.bind(0, *in.light_block), s.inject.bind(2, s.medium_ubo), s.inject.bind(3, s.frame_ubo),
                          s.inject.bind(4, history), s.inject.bind(5, now), s.integrate.bind(0, s.medium_ubo),
                          s.integrate.bind(1, s.frame_ubo), s.integrate.bind(2, now), s.integrate.bind(3, s.sums),
                          s.apply.bind(0, s.frame_ubo), s.apply.bind(2, s.sums), s.apply.bind(3, s.out)}) {
@@ -189,7 +189,7 @@ Result<bool> FroxelPass::prepare(const FroxelSettings& fs, const FroxelInputs& i
   const VkDevice d = dev.device();
   write_sampler(d, s.inject.descriptor_set(), 1, in.sampler, in.shadow_faces);
   write_sampler(d, s.apply.descriptor_set(), 1, in.sampler, in.scene_depth);
-  return true;
+  return {};
 }
 
 void FroxelPass::record(VkCommandBuffer cb) const {
@@ -213,7 +213,7 @@ void FroxelPass::record(VkCommandBuffer cb) const {
                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
-Result<bool> FroxelPass::read(const ImageRgb& noscatter, ImageRgb& inscatter, ImageRgb& composite, double& gpu_ms) {
+Result<void> FroxelPass::read(const ImageRgb& noscatter, ImageRgb& inscatter, ImageRgb& composite, double& gpu_ms) {
   State& s = *st_;
   const std::size_t pixels = std::size_t(s.width) * s.height;
   auto o = s.out.download_vector<float>(pixels * 8);
@@ -241,7 +241,7 @@ Result<bool> FroxelPass::read(const ImageRgb& noscatter, ImageRgb& inscatter, Im
   // The next frame reads this one as its history.
   s.frames = s.temporal ? s.frames + 1 : 0;
   s.cur = 1 - s.cur;
-  return true;
+  return {};
 }
 
 }  // namespace media::render

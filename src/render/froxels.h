@@ -57,7 +57,7 @@ double froxel_grid_bytes(const FroxelSettings& s);
 // One-line invalid_data errors naming the field and the value: x, y ∈ [1, 4096], slices ∈
 // [2, 1024], taps ∈ [1, 64], 0 < near < far (far = 0 takes camera_far), blend ∈ (0, 1], and the
 // memory cap.
-Result<bool> validate_froxels(const FroxelSettings& s, double camera_far);
+Result<void> validate_froxels(const FroxelSettings& s, double camera_far);
 
 // What one frame's froxel passes read: the first light's block and shadow faces (as the
 // ray-march baseline reads them), the medium, the scene depth and the camera.
@@ -82,12 +82,12 @@ class FroxelPass {
 
   // Validates, (re)allocates the grid, uploads the frame's constants and binds.  reset_history:
   // start the temporal sequence over (also implied by a changed grid or temporal off).
-  Result<bool> prepare(const FroxelSettings& s, const FroxelInputs& in, bool reset_history);
+  Result<void> prepare(const FroxelSettings& s, const FroxelInputs& in, bool reset_history);
   // The three dispatches with timestamps around them, then a compute → host barrier.
   void record(VkCommandBuffer cb) const;
   // After the submission has completed: the in-scatter, the composite L_in + noscatter · T and
   // the passes' GPU time (ms; 0 without timestamps).  Advances the temporal sequence.
-  Result<bool> read(const ImageRgb& noscatter, ImageRgb& inscatter, ImageRgb& composite, double& gpu_ms);
+  Result<void> read(const ImageRgb& noscatter, ImageRgb& inscatter, ImageRgb& composite, double& gpu_ms);
 
  private:
   FroxelPass() = default;

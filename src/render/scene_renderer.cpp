@@ -386,7 +386,7 @@ static Result<void> prepare_lights(SceneRenderer::Impl& im, const Scene& scene, 
     return Error{ErrorCode::invalid_data, "render: the froxel baseline takes exactly one light"};
   }
   if (s.froxels.enabled) {
-    if (Result<bool> r = validate_froxels(s.froxels, scene.camera.far_plane); !r) return r;
+    if (Result<void> r = validate_froxels(s.froxels, scene.camera.far_plane); !r) return r;
   }
   lights = lights_in;
   // Spot/omni lights with another attenuation (or a finite range): their tables, and the range
@@ -600,11 +600,11 @@ Result<void> bind_frame(SceneRenderer::Impl& im, const Scene& scene, const Rende
   }
   if (s.froxels.enabled) {
     if (!im.froxels) {
-      if (Result<bool> r = take(FroxelPass::create(dev), im.froxels); !r) return r;
+      if (Result<void> r = take(FroxelPass::create(dev), im.froxels); !r) return r;
     }
     const FroxelInputs in{sampler, shadow_array_view_0, f.depth_view, &f.light_ubo, &im.gpu_medium, f.view_proj,
                           glm::vec3(scene.camera.eye), f.W, f.H, scene.camera.far_plane};
-    if (Result<bool> r = im.froxels->prepare(s.froxels, in, s.reset_history); !r) return r;
+    if (Result<void> r = im.froxels->prepare(s.froxels, in, s.reset_history); !r) return r;
   }
   // Timestamps (when the queue supports them).
   return take(timestamp_pool(dev, f.g, kQueries, &f.ts_bits), f.qpool);
@@ -754,7 +754,7 @@ Result<FrameResult> read_frame(SceneRenderer::Impl& im, const Scene& scene, cons
   read_timestamps(*im.dev, f.qpool, f.ts_bits, f.march, out);
   if (s.froxels.enabled) {
     double ms = 0.0;
-    if (Result<bool> r = im.froxels->read(out.noscatter, out.froxels, out.froxels_final, ms); !r) return r.error();
+    if (Result<void> r = im.froxels->read(out.noscatter, out.froxels, out.froxels_final, ms); !r) return r.error();
     if (!out.gpu_ms.empty()) out.gpu_ms.push_back({"froxels", ms});
   }
   return out;
