@@ -71,9 +71,9 @@ void parallel_for(int items, int threads, F&& work, const Cancel* cancel = nullp
   std::atomic<int> next{0}, done{0};
   std::mutex mutex;
   std::exception_ptr first;
-  auto run = [&](bool caller) {
+  auto run = [&](bool caller, int i) {
     try {
-      for (int i = next++; i < items && !stop.requested(); i = next++) {
+      for (; i < items && !stop.requested(); i = next++) {
         work(i, static_cast<const Cancel&>(stop));
         const int d = ++done;
         if (caller && progress) progress(double(d) / double(items));
@@ -85,16 +85,19 @@ void parallel_for(int items, int threads, F&& work, const Cancel* cancel = nullp
     }
   };
   const int n = worker_count(threads, items);
+  // The calling thread claims its first item before the workers start: it reports the progress,
+  // and workers that outran it (short items) would otherwise leave it none to report after.
+  const int first_item = next++;
   std::vector<std::thread> pool;
   pool.reserve(std::size_t(n - 1));
   try {
-    for (int i = 1; i < n; ++i) pool.emplace_back(run, false);
+    for (int i = 1; i < n; ++i) pool.emplace_back([&] { run(false, next++); });
   } catch (...) {  // no thread for a worker: stop and join those started
     stop.request();
     for (std::thread& t : pool) t.join();
     throw;
   }
-  run(true);
+  run(true, first_item);
   for (std::thread& t : pool) t.join();
   if (first) std::rethrow_exception(first);
   if (done.load() < items) throw Cancelled();
