@@ -13,6 +13,9 @@ set(polyvol_docs_dir ${CMAKE_CURRENT_SOURCE_DIR})
 # old locations (scripts/check-links.py).
 add_test(NAME docs_links
          COMMAND ${POLYVOL_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check-links.py ${PROJECT_SOURCE_DIR})
+# The house rules (docs/style.md): files of at most 800 lines, functions of at most 150 lines in
+# src/vulkan, src/render and src/tools, no #include "../ (scripts/check-structure.py).
+add_test(NAME code_structure COMMAND ${POLYVOL_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check-structure.py ${PROJECT_SOURCE_DIR})
 file(GLOB_RECURSE polyvol_docs_md CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
 list(APPEND polyvol_docs_md ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/python_bindings/README.md)
 
@@ -52,4 +55,4 @@ endif()
 # Shell blocks: syntax only (they install packages and build; the other tests run the tools).
 add_test(NAME docs_snippets_shell COMMAND ${POLYVOL_PYTHON3} ${polyvol_docs_dir}/snippets.py
                                           ${PROJECT_SOURCE_DIR} shell)
-polyvol_label_tests(docs_links docs_snippets_shell)
+polyvol_label_tests(docs_links code_structure docs_snippets_shell)
