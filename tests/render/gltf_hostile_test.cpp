@@ -99,7 +99,7 @@ void expect_outcome(const std::string& path, const std::string& expect) {
 
 TEST(GltfHostile, AssimpTestModels) {
   const fs::path root = POLYVOL_ASSIMP_GLTF2_DIR;
-  if (!fs::is_directory(root)) GTEST_SKIP() << root << " missing: install assimp-testmodels (scripts/install-deps.sh)";
+  if (!fs::is_directory(root)) FAIL() << root << " missing: install assimp-testmodels (scripts/install-deps.sh)";
   std::set<std::string> listed;
   for (const Case& c : kAssimp) {
     listed.insert(c.file);
