@@ -80,6 +80,8 @@ static Result<void> check_frame(const VolumetricContext::Impl& m, VkCommandBuffe
   if (!medium->context) {
     return invalid("medium", "was released: the VolumetricContext that created it has been destroyed");
   }
+  // Its resources live as long as their own context, which may go while this one's frame runs.
+  if (medium->context != &m) return invalid("medium", "was created by another VolumetricContext");
   if (!depth.image || !depth.view) return invalid("scene_depth.view", "is VK_NULL_HANDLE");
   if (!sampleable_layout(depth.layout)) return invalid("scene_depth.layout", "must be a layout the shader can sample");
   if (!(depth.usage & VK_IMAGE_USAGE_SAMPLED_BIT)) {

@@ -172,6 +172,9 @@ Result<void> check_light(const VolumetricContext::Impl& m, VkCommandBuffer cmd, 
 // inverse_square needs none (the medium-only table), anything else one.
 static Result<void> check_attenuation_table(const VolumetricContext::Impl& m, const Light& light) {
   if (const DeviceLightTable* t = light.attenuation_table.get(); t) {
+    if (!t->context) {
+      return invalid("light.attenuation_table", "was released: the VolumetricContext that created it has been destroyed");
+    }
     if (t->context != &m) return invalid("light.attenuation_table", "was created by another VolumetricContext");
     if (!same_attenuation(t->attenuation, light.attenuation)) {
       return invalid("light.attenuation_table", "was built for attenuation " + describe(t->attenuation) +

@@ -259,6 +259,38 @@ TEST(VulkanLifecycle, HandlesReleasedAfterTheirContextAndDevice) {
   SUCCEED();
 }
 
+// A handle belongs to the context that created it: another context's frame refuses it by name
+// (its resources are freed with their own context, which may go while the other's frame runs).
+TEST(VulkanLifecycle, HandlesOfAnotherContextAreRefused) {
+  auto dev_r = vk::HeadlessDevice::create();
+  ASSERT_TRUE(dev_r.ok()) << dev_r.error().message;
+  std::unique_ptr<vk::HeadlessDevice> dev = std::move(dev_r).value();
+  vk::ContextCreateInfo ci;
+  ci.physical_device = dev->physical_device();
+  ci.device = dev->device();
+  ci.queue_family = dev->queue_family();
+  ci.upload_queue = dev->queue();
+  ci.max_extent = VkExtent2D{32, 18};
+  ci.enabled_features = &dev->enabled_features();
+  auto a = vk::VolumetricContext::create(ci);
+  auto b = vk::VolumetricContext::create(ci);
+  ASSERT_TRUE(a.ok() && b.ok());
+  auto dm = (*a)->create_medium(Medium({}, Rgb(0.01)));
+  ASSERT_TRUE(dm.has_value()) << dm.error().message;
+  Result<void> begun;
+  const Result<void> sub = dev->submit_and_wait([&](VkCommandBuffer cmd) {
+    vk::Viewer viewer;
+    viewer.extent = ci.max_extent;
+    begun = (*b)->begin_accumulation(cmd, vk::SceneDepth{}, viewer, *dm);
+  });
+  ASSERT_TRUE(sub.ok()) << sub.error().message;
+  ASSERT_FALSE(begun.ok());
+  EXPECT_EQ(begun.error().code, ErrorCode::invalid_data);
+  EXPECT_EQ(begun.error().message, "medium: was created by another VolumetricContext");
+  const std::vector<std::string> msgs = dev->validation_messages();
+  EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
+}
+
 // A failed Vulkan call keeps its VkResult for the caller (Error::vk_result), besides its name in
 // the message.
 TEST(VulkanLifecycle, VulkanErrorKeepsTheVkResult) {
