@@ -95,7 +95,11 @@ Independent independent_error(const MediumLut& lut, int n, std::uint64_t seed) {
   return worst;
 }
 
-void check_medium(const std::string& name, const Medium& m, double max_bound, std::uint64_t seed, int bound_rays = 80) {
+// The bound from 320 rays (a bake measures 2000): the Catmull–Rom table's worst cells are narrow
+// (its interpolation error peaks at ½ ± √3/6 of a cell, not over it), so 80 rays' maximum moved by
+// 1.8× with the compiler's rounding alone (HG −0.99: 1.2e-4 under clang, 2.2e-4 under gcc; close
+// rays 2.5e-4 in both), which is the sampling noise of the bound, not of the table.
+void check_medium(const std::string& name, const Medium& m, double max_bound, std::uint64_t seed, int bound_rays = 320) {
   LutOptions o;
   o.nx = 256;
   o.nz = 64;
