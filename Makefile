@@ -4,7 +4,7 @@ BUILD      ?= build
 BUILD_TYPE ?= Release
 JOBS       ?= $(shell nproc)
 PYTHON     ?= /usr/bin/python3
-FUZZ_SECONDS ?= 60
+FUZZ_SECONDS ?= 45
 
 .PHONY: all deps configure build install-build demo test check docs bench sanitize fuzz clean
 

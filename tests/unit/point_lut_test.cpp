@@ -312,7 +312,9 @@ TEST(PointLut, ErrorModelAtDefaultSize) {
     const MediumLut& lut = test::table(key);
     ASSERT_EQ(lut.nx(), LutOptions{}.nx);
     ASSERT_EQ(lut.nz(), LutOptions{}.nz);
-    const ErrorStats e32 = measure(lut, 2000, seed);
+    // 2000 rays per medium, the first scaled(2000) of them in the sanitizer tree (test_util.h).
+    const int rays = int(test::scaled(2000));
+    const ErrorStats e32 = measure(lut, rays, seed);
     worst32 = std::max(worst32, e32.worst);
     EXPECT_LE(e32.worst, 1e-4) << key;
     // fp16 holds R to 2^-11 only in its normal range [2^-14, 65504]: the near-delta lobes' R spans
@@ -320,7 +322,7 @@ TEST(PointLut, ErrorModelAtDefaultSize) {
     // measured only where every texel is a normal half (printed otherwise).
     const auto [lo, hi] = std::minmax_element(lut.data().begin(), lut.data().end());
     if (*lo >= 0x1p-14f && *hi <= 65504.0f) {
-      const ErrorStats e16 = measure(to_f16(lut), 2000, seed);
+      const ErrorStats e16 = measure(to_f16(lut), rays, seed);
       worst16 = std::max(worst16, e16.worst);
       EXPECT_LE(e16.worst, 2e-3) << key;
     } else {
@@ -330,7 +332,7 @@ TEST(PointLut, ErrorModelAtDefaultSize) {
     ++seed;
   }
   std::printf("point LUT %dx%d: worst relative error fp32 %.3g, fp16 %.3g over %d rays\n", LutOptions{}.nx,
-              LutOptions{}.nz, worst32, worst16, 2000 * int(std::size(keys)));
+              LutOptions{}.nz, worst32, worst16, int(test::scaled(2000)) * int(std::size(keys)));
 }
 
 TEST(PointLut, RejectsBadInput) {
