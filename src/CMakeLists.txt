@@ -14,7 +14,7 @@ target_include_directories(polyvol_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 
 # polyvol_png — the PNG writer (io/png_write.h) of polyvol-preview and polyvol-render: not
 # installed, so polyvol::io needs no libpng.
-if(POLYVOL_TOOLS OR POLYVOL_TESTS OR POLYVOL_BENCH)
+if(POLYVOL_TOOLS OR POLYVOL_TESTS OR POLYVOL_BENCH OR POLYVOL_FUZZ)  # the fuzz tree: fuzz_cli_values
   find_package(PNG REQUIRED)
   add_library(polyvol_png STATIC io/png_write.cpp)
   target_link_libraries(polyvol_png PUBLIC polyvol::io PRIVATE PNG::PNG polyvol_warnings)
@@ -24,7 +24,7 @@ endif()
 # polyvol_cli — the command-line front end of every polyvol CLI (tools/cli_app.h, cli_parse.h,
 # cli_common.h): CLI11 (header-only
 # in Debian) is compiled once here instead of in each tool's main.
-if(POLYVOL_TOOLS OR POLYVOL_TESTS OR POLYVOL_BENCH)
+if(POLYVOL_TOOLS OR POLYVOL_TESTS OR POLYVOL_BENCH OR POLYVOL_FUZZ)  # the fuzz tree: fuzz_cli_values
   find_package(CLI11 CONFIG REQUIRED)
   add_library(polyvol_cli STATIC tools/cli_app.cpp)
   target_include_directories(polyvol_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
