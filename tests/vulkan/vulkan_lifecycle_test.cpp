@@ -37,6 +37,37 @@
 namespace media {
 namespace {
 
+// A context on `dev` for frames up to `extent`, with the device's enabled features.
+vk::ContextCreateInfo context_info(const vk::HeadlessDevice& dev, VkExtent2D extent) {
+  vk::ContextCreateInfo ci;
+  ci.physical_device = dev.physical_device();
+  ci.device = dev.device();
+  ci.queue_family = dev.queue_family();
+  ci.upload_queue = dev.queue();
+  ci.max_extent = extent;
+  ci.enabled_features = &dev.enabled_features();
+  return ci;
+}
+
+void expect_validation_silent(const vk::HeadlessDevice& dev) {
+  const std::vector<std::string> msgs = dev.validation_messages();
+  EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
+}
+
+// begin_accumulation of `ctx` with `medium` over a whole `extent` frame, in a submitted command
+// buffer; its result (the tests here expect a refusal, so nothing is recorded to end).
+Result<void> begin_with(vk::HeadlessDevice& dev, vk::VolumetricContext& ctx,
+                        const std::shared_ptr<vk::DeviceMedium>& medium, VkExtent2D extent) {
+  Result<void> begun;
+  const Result<void> sub = dev.submit_and_wait([&](VkCommandBuffer cmd) {
+    vk::Viewer viewer;
+    viewer.extent = extent;
+    begun = ctx.begin_accumulation(cmd, vk::SceneDepth{}, viewer, medium);
+  });
+  if (!sub) return sub.error();
+  return begun;
+}
+
 long resident_kib() {
   std::ifstream f("/proc/self/status");
   std::string key;
@@ -62,13 +93,7 @@ TEST(VulkanLifecycle, HundredContextsLeakNothing) {
   const MediumLut lut = MediumLut::build(Medium({{PhaseFunction::henyey_greenstein(0.37), Rgb(0.01, 0.02, 0.03)}},
                                                 Rgb(0.001)),
                                          o);
-  vk::ContextCreateInfo ci;
-  ci.physical_device = dev->physical_device();
-  ci.device = dev->device();
-  ci.queue_family = dev->queue_family();
-  ci.upload_queue = dev->queue();
-  ci.max_extent = VkExtent2D{128, 72};
-  ci.enabled_features = &dev->enabled_features();
+  const vk::ContextCreateInfo ci = context_info(*dev, VkExtent2D{128, 72});
   auto cycle = [&]() {
     auto ctx = vk::VolumetricContext::create(ci);
     ASSERT_TRUE(ctx.ok()) << ctx.error().message;
@@ -94,8 +119,7 @@ TEST(VulkanLifecycle, HundredContextsLeakNothing) {
 #else
   EXPECT_LT(after - before, 8 * 1024);
 #endif
-  const std::vector<std::string> msgs = dev->validation_messages();
-  EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
+  expect_validation_silent(*dev);
 }
 
 // Images created without the usage the library needs: a scene depth and a shadow map that are not
@@ -122,13 +146,7 @@ TEST(VulkanLifecycle, WrongUsageIsAnErrorNotACrash) {
   o.nz = 16;
   o.spot_layers = false;
   const MediumLut lut = MediumLut::build(Medium({{PhaseFunction::isotropic(), Rgb(0.01)}}, Rgb(0.001)), o);
-  vk::ContextCreateInfo ci;
-  ci.physical_device = dev->physical_device();
-  ci.device = d;
-  ci.queue_family = dev->queue_family();
-  ci.upload_queue = dev->queue();
-  ci.max_extent = ext;
-  ci.enabled_features = &dev->enabled_features();
+  const vk::ContextCreateInfo ci = context_info(*dev, ext);
   {
     auto ctx_r = vk::VolumetricContext::create(ci);
     ASSERT_TRUE(ctx_r.ok()) << ctx_r.error().message;
@@ -194,8 +212,7 @@ TEST(VulkanLifecycle, WrongUsageIsAnErrorNotACrash) {
   }
   bad.reset();
   good.reset();
-  const std::vector<std::string> msgs = dev->validation_messages();
-  EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
+  expect_validation_silent(*dev);
 }
 
 // Handles outlive their context and the device: ~VolumetricContext frees the resources of the
@@ -212,13 +229,7 @@ TEST(VulkanLifecycle, HandlesReleasedAfterTheirContextAndDevice) {
   o.spot_layers = false;
   const Medium medium({{PhaseFunction::henyey_greenstein(0.37), Rgb(0.01, 0.02, 0.03)}}, Rgb(0.001));
   const MediumLut lut = MediumLut::build(medium, o);
-  vk::ContextCreateInfo ci;
-  ci.physical_device = dev->physical_device();
-  ci.device = dev->device();
-  ci.queue_family = dev->queue_family();
-  ci.upload_queue = dev->queue();
-  ci.max_extent = VkExtent2D{32, 18};
-  ci.enabled_features = &dev->enabled_features();
+  const vk::ContextCreateInfo ci = context_info(*dev, VkExtent2D{32, 18});
   std::shared_ptr<vk::DeviceMedium> dm, vacuum;
   std::shared_ptr<vk::DeviceLightTable> table;
   {
@@ -239,19 +250,12 @@ TEST(VulkanLifecycle, HandlesReleasedAfterTheirContextAndDevice) {
   {
     auto ctx2 = vk::VolumetricContext::create(ci);
     ASSERT_TRUE(ctx2.ok()) << ctx2.error().message;
-    Result<void> begun;
-    const Result<void> sub = dev->submit_and_wait([&](VkCommandBuffer cmd) {
-      vk::Viewer viewer;
-      viewer.extent = ci.max_extent;
-      begun = (*ctx2)->begin_accumulation(cmd, vk::SceneDepth{}, viewer, dm);
-    });
-    ASSERT_TRUE(sub.ok()) << sub.error().message;
+    const Result<void> begun = begin_with(*dev, **ctx2, dm, ci.max_extent);
     ASSERT_FALSE(begun.ok());
     EXPECT_EQ(begun.error().code, ErrorCode::invalid_data);
     EXPECT_EQ(begun.error().message.rfind("medium: was released", 0), 0u) << begun.error().message;
   }
-  const std::vector<std::string> msgs = dev->validation_messages();
-  EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
+  expect_validation_silent(*dev);
   dev.reset();  // then the device
   dm.reset();   // and only now the handles: nothing left to free, no call on the dead device
   vacuum.reset();
@@ -265,30 +269,17 @@ TEST(VulkanLifecycle, HandlesOfAnotherContextAreRefused) {
   auto dev_r = vk::HeadlessDevice::create();
   ASSERT_TRUE(dev_r.ok()) << dev_r.error().message;
   std::unique_ptr<vk::HeadlessDevice> dev = std::move(dev_r).value();
-  vk::ContextCreateInfo ci;
-  ci.physical_device = dev->physical_device();
-  ci.device = dev->device();
-  ci.queue_family = dev->queue_family();
-  ci.upload_queue = dev->queue();
-  ci.max_extent = VkExtent2D{32, 18};
-  ci.enabled_features = &dev->enabled_features();
+  const vk::ContextCreateInfo ci = context_info(*dev, VkExtent2D{32, 18});
   auto a = vk::VolumetricContext::create(ci);
   auto b = vk::VolumetricContext::create(ci);
   ASSERT_TRUE(a.ok() && b.ok());
   auto dm = (*a)->create_medium(Medium({}, Rgb(0.01)));
   ASSERT_TRUE(dm.has_value()) << dm.error().message;
-  Result<void> begun;
-  const Result<void> sub = dev->submit_and_wait([&](VkCommandBuffer cmd) {
-    vk::Viewer viewer;
-    viewer.extent = ci.max_extent;
-    begun = (*b)->begin_accumulation(cmd, vk::SceneDepth{}, viewer, *dm);
-  });
-  ASSERT_TRUE(sub.ok()) << sub.error().message;
+  const Result<void> begun = begin_with(*dev, **b, *dm, ci.max_extent);
   ASSERT_FALSE(begun.ok());
   EXPECT_EQ(begun.error().code, ErrorCode::invalid_data);
   EXPECT_EQ(begun.error().message, "medium: was created by another VolumetricContext");
-  const std::vector<std::string> msgs = dev->validation_messages();
-  EXPECT_TRUE(msgs.empty()) << msgs.size() << " validation message(s), first: " << (msgs.empty() ? "" : msgs.front());
+  expect_validation_silent(*dev);
 }
 
 // A failed Vulkan call keeps its VkResult for the caller (Error::vk_result), besides its name in
