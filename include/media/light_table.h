@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Point-light in-scatter with any attenuation model: the per-light table ("flexible path",
-// docs/design.md §4.3) and its adaptive-quadrature reference.  The table's lookups and the
-// reference are inline here; its build is compiled in polyvol::lut (lut/light_table.cpp), which a
-// program that constructs a PointLightTable links.
+// docs/design.md §4.3) and its adaptive-quadrature reference.  The table's lookups (and its GPU
+// packing) are inline here; its build and the reference are compiled in polyvol::lut
+// (lut/light_table.cpp), which a program that constructs a PointLightTable links.
 //
 // ---- The integral -------------------------------------------------------------------------------
 // Light of intensity I [power/sr] at P with attenuation A(r) (media/attenuation.h: none, 1/r²,
@@ -114,7 +114,6 @@
 #include <string>
 #include <vector>
 
-#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
 #include "attenuation.h"
@@ -125,7 +124,6 @@
 #include "light_ray.h"
 #include "medium.h"
 #include "memory_limit.h"
-#include "quadrature.h"
 
 namespace media {
 
@@ -369,7 +367,7 @@ class PointLightTable {
   std::vector<std::array<double, 6>> scratch_d_, scratch_d2_;
 };
 
-// ---- Reference ----------------------------------------------------------------------------------
+// ---- Reference (compiled in polyvol::lut, lut/light_table.cpp) ------------------------------------
 // L_c = I_c ∫_0^{t_max} σsp_c(μ) A(r) e^{−σ_t,c (t + r)} dt by adaptive Gauss–Kronrod in double,
 // per channel, in DESIGN's ξ = atan(x/h):  dt = h sec²ξ dξ, r = h sec ξ, μ = −sin ξ, restricted to
 // r ≤ range (+∞: no restriction).  The ξ range is split where the integrand changes character so
@@ -377,97 +375,10 @@ class PointLightTable {
 // sec²ξ there), at the kinks of A (cut-off and clamp radii), and where the optical depth from the
 // segment start reaches 1, 4, 16, … (t + r = c ⟺ x = (K² − h²)/(2K), K = c − t0).  h = 0 (the
 // ray through the light) is integrated in t, split at the light; it diverges for 1/r² (+∞).
-inline Rgb compute_point_inscatter_reference(const Medium& medium, const Attenuation& attenuation,
-                                             const Rgb& intensity, const glm::dvec3& origin,
-                                             const glm::dvec3& dir, const glm::dvec3& light_pos,
-                                             double t_max,
-                                             double range = std::numeric_limits<double>::infinity(),
-                                             double rel_tol = 1e-12) {
-  attenuation.validate();
-  Rgb out(0.0);
-  const glm::dvec3 w = light_pos - origin;
-  const double t0 = glm::dot(w, dir);
-  const double h = glm::length(glm::cross(w, dir));
-  double xa = -t0, xb = t_max - t0;
-  if (std::isfinite(range)) {
-    if (!(h < range)) return out;
-    const double X = std::sqrt((range - h) * (range + h));
-    xa = std::clamp(xa, -X, X);
-    xb = std::clamp(xb, -X, X);
-  }
-  if (!(xb > xa)) return out;
-  const Rgb st = medium.sigma_t();
-  const double kinks[2] = {attenuation.cutoff_radius(), attenuation.clamp_radius()};
-  if (h == 0.0) {
-    if (attenuation.kind == AttenuationKind::inverse_square) {
-      return Rgb(std::numeric_limits<double>::infinity());
-    }
-    for (int c = 0; c < 3; ++c) {
-      std::vector<double> cuts = {xa, xb};
-      if (xa < 0.0 && xb > 0.0) cuts.push_back(0.0);
-      for (double r : kinks) {
-        if (r > 0.0 && std::isfinite(r)) cuts.push_back(r), cuts.push_back(-r);
-      }
-      std::sort(cuts.begin(), cuts.end());
-      double sum = 0.0;
-      for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
-        const double lo = std::max(cuts[k], xa), hi = std::min(cuts[k + 1], xb);
-        if (!(hi > lo)) continue;
-        auto f = [&](double x) {
-          const double r = std::abs(x);
-          return medium.sigma_s_phase(x > 0.0 ? -1.0 : 1.0)[c] * attenuation.evaluate(r) *
-                 std::exp(-st[c] * (t0 + x + r));
-        };
-        sum += quad::gauss_kronrod(f, lo, hi, rel_tol, 1e-300, 20000).value;
-      }
-      out[c] = intensity[c] * sum;
-    }
-    return out;
-  }
-  const double xi_a = std::atan(xa / h), xi_b = std::atan(xb / h);
-  for (int c = 0; c < 3; ++c) {
-    if (!(medium.sigma_s()[c] > 0.0)) continue;
-    std::vector<double> cuts = {xi_a, xi_b, 0.0};
-    const double xmax = std::max(std::abs(xa), std::abs(xb));
-    for (double p = 2.0; h * std::sqrt(p * p - 1.0) < xmax; p *= 2.0) {
-      const double xi = std::atan(std::sqrt(p * p - 1.0));
-      cuts.push_back(xi);
-      cuts.push_back(-xi);
-    }
-    for (double r : kinks) {
-      if (r > h && std::isfinite(r)) {
-        const double xi = std::acos(h / r);
-        cuts.push_back(xi);
-        cuts.push_back(-xi);
-      }
-    }
-    if (st[c] > 0.0) {
-      const double c0 = (t0 + xa) + std::hypot(h, xa);
-      for (double tau = 1.0; tau < 1e4; tau *= 4.0) {
-        const double K = c0 + tau / st[c] - t0;
-        if (!(K > 0.0)) continue;
-        const double x = (K - h) * (K + h) / (2.0 * K);
-        if (x >= xb) break;
-        if (x > xa) cuts.push_back(std::atan(x / h));
-      }
-    }
-    std::sort(cuts.begin(), cuts.end());
-    auto f = [&](double xi) {
-      const double cx = std::cos(xi), sx = std::sin(xi);
-      const double x = h * std::tan(xi), r = h / cx;
-      return medium.sigma_s_phase(-sx)[c] * attenuation.evaluate(r) * (r / cx) *
-             std::exp(-st[c] * ((t0 + x) + r));
-    };
-    double sum = 0.0;
-    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
-      const double lo = std::max(cuts[k], xi_a), hi = std::min(cuts[k + 1], xi_b);
-      if (!(hi > lo)) continue;
-      sum += quad::gauss_kronrod(f, lo, hi, rel_tol, 1e-300, 20000).value;
-    }
-    out[c] = intensity[c] * sum;
-  }
-  return out;
-}
+Rgb compute_point_inscatter_reference(const Medium& medium, const Attenuation& attenuation, const Rgb& intensity,
+                                      const glm::dvec3& origin, const glm::dvec3& dir, const glm::dvec3& light_pos,
+                                      double t_max, double range = std::numeric_limits<double>::infinity(),
+                                      double rel_tol = 1e-12);
 
 }  // namespace media
 

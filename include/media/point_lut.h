@@ -47,6 +47,7 @@
 #include "medium.h"
 #include "memory_limit.h"
 #include "parallel.h"
+#include "point_light.h"  // PointLight
 #include "quadrature.h"
 
 namespace media {
@@ -76,24 +77,6 @@ struct LutOptions {
   std::function<void(double)> progress;
   const Cancel* cancel = nullptr;  // polled once per column; once requested, build throws Cancelled
   LutFilter filter = lut_default_filter;  // how lookup() (and the GPU) filter the table
-};
-
-struct PointLight {
-  glm::dvec3 position{0.0};
-  Rgb intensity{1.0};  // radiant intensity I per channel [W/sr or any radiometric unit], ≥ 0
-  // The absolute floor of the clamp of the ray–light distance h (a ray through the light
-  // diverges): h_eff = max(h, min_distance, 1e-6 |P − o|) — kernels::light_distance_clamp, whose
-  // comment says why.  The default 0 leaves only the unit-free relative clamp (rays within 1 µrad
-  // of the light seen from the ray's origin); set it for a ray that starts at the light.
-  double min_distance = 0.0;
-
-  // Throws ValidationError naming `field`.position / .intensity / .min_distance.
-  void validate(std::string_view field = "light") const {
-    const std::string f(field);
-    require_finite_vec3(f + ".position", position);
-    for (int c = 0; c < 3; ++c) require_nonnegative(f + ".intensity", intensity[c]);
-    require_nonnegative(f + ".min_distance", min_distance);
-  }
 };
 
 class MediumLut {

@@ -17,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include "media/gpu_structs.h"
+#include "media/medium.h"  // Medium (a member: the frame's medium)
 #include "media/vulkan/volume_structs.h"
 #include "media/vulkan/volumetric.h"
 #include "adaptive_mesh_pass.h"

@@ -11,6 +11,7 @@ polyvol_gtest(quadrature_test)
 polyvol_gtest(sampling_test)
 polyvol_gtest(volume_bounds_test)
 polyvol_gtest(light_packing_test)  # the GPU light's rules and packing, without a device
+polyvol_gtest(header_light_test)   # the renderer's light on the core light types, no table builder
 polyvol_gtest(khr_range_test)
 polyvol_gtest(result_test)
 polyvol_gtest(point_lut_test TABLES)

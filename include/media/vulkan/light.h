@@ -20,8 +20,9 @@
 #include "media/color.h"
 #include "media/errors.h"
 #include "media/gpu_structs.h"
-#include "media/point_lut.h"
-#include "media/spot.h"
+#include "media/kernels/prelude.h"
+#include "media/point_light.h"  // PointLight (not the table builders: media/point_lut.h, light_table.h)
+#include "media/spot_light.h"   // SpotFalloff, SpotLight
 
 namespace media::vk {
 

@@ -87,7 +87,6 @@
 #include "media/attenuation.h"       // Attenuation (a Light member)
 #include "media/errors.h"            // Result
 #include "media/shadow_prefilter.h"  // ShadowPrefilter (a VolumeDesc member)
-#include "media/spot.h"              // SpotFalloff (a Light member)
 #include "media/vulkan/light.h"       // Light
 #include "media/vulkan/shadow_faces.h"
 
