@@ -6,11 +6,12 @@
 // in-scatter (media/spot.h).  scripts/check-structure.py checks the same of volumetric.h's closure.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <functional>
-#include <string>
+#include <utility>
 
 #include "media/vulkan/light.h"
+#include "test_util.h"
 
 namespace media::vk {
 namespace {
@@ -37,29 +38,20 @@ TEST(HeaderLight, PullsNoTableBuilder) {
   EXPECT_FALSE(kSpotInscatterPulled) << "media/vulkan/light.h includes media/spot.h (the table-based in-scatter)";
 }
 
-std::string field_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ValidationError& e) {
-    return e.field();
-  }
-  return "";
-}
-
 // The rules come with the types: the renderer's light is checked by SpotLight / PointLight's own
 // validate, naming the field.
 TEST(HeaderLight, CoreRulesWithoutTables) {
   Light spot;
   spot.type = LightType::spot;
   spot.cos_outer = 1.5f;
-  EXPECT_EQ(field_of([&] { core_light(spot); }), "light.cos_outer");
+  EXPECT_EQ(test::thrown_field([&] { core_light(spot); }), "light.cos_outer");
   Light omni;
   omni.type = LightType::omni;
   omni.min_distance = -1.0f;
-  EXPECT_EQ(field_of([&] { core_light(omni); }), "light.min_distance");
+  EXPECT_EQ(test::thrown_field([&] { core_light(omni); }), "light.min_distance");
   PointLight p;
   p.intensity = Rgb(1.0, NAN, 1.0);
-  EXPECT_EQ(field_of([&] { p.validate("point"); }), "point.intensity");
+  EXPECT_EQ(test::thrown_field([&] { p.validate("point"); }), "point.intensity");
 }
 
 // The falloff's ramp parameters (detail::spot_rule_falloff, the C++ face of
