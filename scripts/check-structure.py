@@ -35,6 +35,11 @@ INCLUDE_RULES = {
                              "media/spot_light.h)"),
     "media/media.h": (COMPILED_LIBRARY_HEADERS + ("<vulkan/vulkan.h>", "<ceres/ceres.h>", "<thread>"),
                       "the header-only core (polyvol::media) includes no compiled library's header"),
+    # polyvol::io's readers sit below lut and fit: a CSV phase curve is media/phase_curve.h's.
+    "media/phase_curve_csv.h": (("media/fit.h", "media/mie.h") + TABLE_BUILDERS + ("media/lut_file.h",),
+                                "polyvol::io's CSV reader includes no higher library's header"),
+    "media/medium_json.h": (("media/fit.h", "media/mie.h") + TABLE_BUILDERS + ("media/lut_file.h",),
+                            "polyvol::io's JSON reader includes no higher library's header"),
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
