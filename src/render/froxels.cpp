@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// The froxel fog baseline (see froxels.h): host-visible storage buffers from src/vulkan/compute.h
-// for the grid, the history and the integrated boundaries, three compute pipelines.
+// The froxel fog baseline (see froxels.h): three compute pipelines; the grid, the history, the
+// integrated boundaries and the per-pixel result in device-local storage buffers (only the
+// shaders touch them), the result copied into a host-visible buffer for the read-back, and the
+// frame's constants in host-visible uniform buffers.
 #include "froxels.h"
 
 #include <algorithm>
@@ -34,6 +36,29 @@ double van_der_corput(uint32_t n) {
   double v = 0.0, f = 0.5;
   for (uint32_t i = n + 1; i > 0; i >>= 1, f *= 0.5) v += f * double(i & 1u);
   return v;
+}
+
+// Binding `binding` of `set` as the whole of a (device-local) storage buffer.
+void write_storage(VkDevice d, VkDescriptorSet set, uint32_t binding, VkBuffer buffer) {
+  VkDescriptorBufferInfo bi{buffer, 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSet w{};
+  w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+  w.dstSet = set;
+  w.dstBinding = binding;
+  w.descriptorCount = 1;
+  w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  w.pBufferInfo = &bi;
+  vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
+}
+
+// A device-local storage buffer (also a copy source: the result is copied to the read-back).
+Result<void> device_buffer(vk::HeadlessDevice& dev, VkDeviceSize bytes, const char* what, vk::OwnedBuffer& out) {
+  out.reset();
+  auto b = vk::OwnedBuffer::device_local(dev.physical_device(), dev.device(), bytes,
+                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, what);
+  if (!b) return b.error();
+  out = std::move(b).value();
+  return {};
 }
 
 // The camera's clip-w row f (view depth d(x) = f·(x − eye)).
@@ -79,7 +104,9 @@ Result<void> validate_froxels(const FroxelSettings& s, double camera_far) {
 struct FroxelPass::State {
   vk::HeadlessDevice* dev = nullptr;
   vk::ComputePipeline inject, integrate, apply;
-  vk::Buffer frame_ubo, medium_ubo, cells[2], sums, out;
+  vk::Buffer frame_ubo, medium_ubo;  // host-visible: uploaded every frame
+  vk::OwnedBuffer cells[2], sums, out;  // device-local: written and read by the passes only
+  vk::Buffer readback;                  // host-visible copy of `out` (what read() downloads)
   int cur = 0;                 // cells[cur] is written this frame, cells[1 − cur] is the history
   FroxelSettings grid{};       // the allocated grid (and the distribution of the history)
   double far = 0.0;
@@ -138,23 +165,24 @@ Result<void> FroxelPass::prepare(const FroxelSettings& fs, const FroxelInputs& i
   State& s = *st_;
   vk::HeadlessDevice& dev = *s.dev;
   const double far = fs.far > 0.0 ? fs.far : in.camera_far;
-  const bool same_grid = s.cells[0].size() > 0 && fs.x == s.grid.x && fs.y == s.grid.y && fs.slices == s.grid.slices;
+  const bool same_grid = s.cells[0].size > 0 && fs.x == s.grid.x && fs.y == s.grid.y && fs.slices == s.grid.slices;
   const bool same_slices = same_grid && fs.exponential == s.grid.exponential && fs.near == s.grid.near && far == s.far;
   if (!same_slices || reset_history || !fs.temporal || !s.temporal) s.frames = 0;
   if (!same_grid) {
     const VkDeviceSize cells = VkDeviceSize(fs.x) * fs.y * fs.slices;
-    for (auto [buf, bytes] : {std::pair{&s.cells[0], cells * 16}, std::pair{&s.cells[1], cells * 16},
-                              std::pair{&s.sums, VkDeviceSize(fs.x) * fs.y * (fs.slices + 1) * 32}}) {
-      *buf = vk::Buffer{};
-      auto b = vk::Buffer::create(dev, bytes);
-      if (!b) return b.error();
-      *buf = std::move(b).value();
+    for (auto [buf, bytes, what] : {std::tuple{&s.cells[0], cells * 16, "froxel cells"},
+                                    std::tuple{&s.cells[1], cells * 16, "froxel history"},
+                                    std::tuple{&s.sums, VkDeviceSize(fs.x) * fs.y * (fs.slices + 1) * 32, "froxel sums"}}) {
+      if (Result<void> r = device_buffer(dev, bytes, what, *buf); !r) return r;
     }
   }
-  if (s.out.size() < VkDeviceSize(in.width) * in.height * 32) {
-    auto b = vk::Buffer::create(dev, VkDeviceSize(in.width) * in.height * 32);
+  const VkDeviceSize out_bytes = VkDeviceSize(in.width) * in.height * 32;
+  if (s.out.size < out_bytes) {
+    if (Result<void> r = device_buffer(dev, out_bytes, "froxel result", s.out); !r) return r;
+    s.readback = vk::Buffer{};
+    auto b = vk::Buffer::create(dev, out_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     if (!b) return b.error();
-    s.out = std::move(b).value();
+    s.readback = std::move(b).value();
   }
   gpu::FroxelFrame fr{};
   fr.inv_view_proj = glm::inverse(in.view_proj);
@@ -178,15 +206,19 @@ Result<void> FroxelPass::prepare(const FroxelSettings& fs, const FroxelInputs& i
   for (Result<void> r : {s.frame_ubo.upload(&fr, sizeof fr), s.medium_ubo.upload(in.medium, sizeof *in.medium)}) {
     if (!r) return r;
   }
-  vk::Buffer& now = s.cells[s.cur];
-  vk::Buffer& history = s.cells[1 - s.cur];
   for (Result<void> r : {s.inject.bind(0, *in.light_block), s.inject.bind(2, s.medium_ubo), s.inject.bind(3, s.frame_ubo),
-                         s.inject.bind(4, history), s.inject.bind(5, now), s.integrate.bind(0, s.medium_ubo),
-                         s.integrate.bind(1, s.frame_ubo), s.integrate.bind(2, now), s.integrate.bind(3, s.sums),
-                         s.apply.bind(0, s.frame_ubo), s.apply.bind(2, s.sums), s.apply.bind(3, s.out)}) {
+                         s.integrate.bind(0, s.medium_ubo), s.integrate.bind(1, s.frame_ubo), s.apply.bind(0, s.frame_ubo)}) {
     if (!r) return r;
   }
   const VkDevice d = dev.device();
+  const VkBuffer now = s.cells[s.cur].buffer, history = s.cells[1 - s.cur].buffer;
+  for (auto [set, binding, buffer] : {std::tuple{s.inject.descriptor_set(), 4u, history}, std::tuple{s.inject.descriptor_set(), 5u, now},
+                                      std::tuple{s.integrate.descriptor_set(), 2u, now},
+                                      std::tuple{s.integrate.descriptor_set(), 3u, s.sums.buffer},
+                                      std::tuple{s.apply.descriptor_set(), 2u, s.sums.buffer},
+                                      std::tuple{s.apply.descriptor_set(), 3u, s.out.buffer}}) {
+    write_storage(d, set, binding, buffer);
+  }
   write_sampler(d, s.inject.descriptor_set(), 1, in.sampler, in.shadow_faces);
   write_sampler(d, s.apply.descriptor_set(), 1, in.sampler, in.scene_depth);
   return {};
@@ -209,14 +241,19 @@ void FroxelPass::record(VkCommandBuffer cb) const {
   between();
   s.apply.record(cb, (s.width + 7) / 8, (s.height + 7) / 8, 1);
   if (s.qpool != VK_NULL_HANDLE) vkCmdWriteTimestamp2(cb, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, s.qpool, 1);
+  // The read-back copy (outside the timed span: an engine composites from the device buffer).
   vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,
-                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+  const VkBufferCopy region{0, 0, VkDeviceSize(s.width) * s.height * 32};
+  vkCmdCopyBuffer(cb, s.out.buffer, s.readback.handle(), 1, &region);
+  vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                     VK_ACCESS_2_HOST_READ_BIT);
 }
 
 Result<void> FroxelPass::read(const ImageRgb& noscatter, ImageRgb& inscatter, ImageRgb& composite, double& gpu_ms) {
   State& s = *st_;
   const std::size_t pixels = std::size_t(s.width) * s.height;
-  auto o = s.out.download_vector<float>(pixels * 8);
+  auto o = s.readback.download_vector<float>(pixels * 8);
   if (!o) return o.error();
   const std::vector<float>& v = o.value();
   inscatter = ImageRgb(int(s.width), int(s.height));

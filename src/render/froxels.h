@@ -19,6 +19,9 @@
 // base-2 van der Corput sequence, from 1/2; n counts frames since the history was reset, so
 // runs are repeatable) and blended with weight w = max(blend, 1/(n + 1)): the first 1/blend
 // frames are their plain mean, later frames an exponential average.
+// Memory: the cells, the history, the integrated boundaries and the per-pixel result live in
+// device-local buffers (kFroxelMemoryCapMiB bounds the grid's); the result is copied to a
+// host-visible buffer after the timed passes, for read().
 #ifndef POLYVOL_SRC_RENDER_FROXELS_H
 #define POLYVOL_SRC_RENDER_FROXELS_H
 
@@ -83,7 +86,8 @@ class FroxelPass {
   // Validates, (re)allocates the grid, uploads the frame's constants and binds.  reset_history:
   // start the temporal sequence over (also implied by a changed grid or temporal off).
   Result<void> prepare(const FroxelSettings& s, const FroxelInputs& in, bool reset_history);
-  // The three dispatches with timestamps around them, then a compute → host barrier.
+  // The three dispatches with timestamps around them, then the result's copy into the host-visible
+  // read-back buffer and a transfer → host barrier.
   void record(VkCommandBuffer cb) const;
   // After the submission has completed: the in-scatter, the composite L_in + noscatter · T and
   // the passes' GPU time (ms; 0 without timestamps).  Advances the temporal sequence.
