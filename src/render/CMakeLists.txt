@@ -6,7 +6,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake)
 
 add_library(polyvol_render_lib STATIC
   scenes.cpp reference.cpp metrics.cpp image.cpp scene_renderer.cpp scene_pipelines.cpp scene_stages.cpp froxels.cpp
-  bench.cpp bench_parts.cpp bench_temporal.cpp bench_markdown.cpp)
+  bench.cpp bench_parts.cpp bench_temporal.cpp bench_markdown.cpp bench_baselines.cpp shadow_edges.cpp)
 target_include_directories(polyvol_render_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(polyvol_render_lib
   PUBLIC polyvol::media polyvol::io polyvol::lut polyvol::vk_headless polyvol::vulkan nlohmann_json::nlohmann_json

@@ -270,6 +270,7 @@ json run_bench(const RendererFactory& make_renderer, const Medium& medium, const
   if (o.cascades) out["cascades"] = detail::cascades(run);
   if (o.mesh) out["mesh"] = detail::mesh(run);
   if (o.temporal) out["temporal"] = detail::temporal(run);
+  if (o.baselines) out["baselines"] = detail::baselines(run);
   out["errors"] = run.errors;
   return out;
 }

@@ -15,6 +15,8 @@
 //                preset with the filter off);
 //   mesh         (not in the default --parts) mesh options on dense occluders: shadow-map
 //                pre-filters and coarser meshes vs the exact mesh (see BenchOptions::mesh);
+//   baselines    (not in the default --parts) polygonal volumes against the ray-marching and
+//                froxel baselines, error at equal time and time at equal error (bench_baselines.h);
 //   cascades     (not in the default --parts) the scene's sun with 1, 2, 4 … cascaded shadow maps
 //                of the scene's shadow size each, and one map with the texels of the largest count:
 //                volume time, error against the own reference (the accounting: same maps) and
@@ -32,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_baselines.h"
 #include "media/medium.h"
 #include "scene_renderer.h"
 
@@ -109,6 +112,8 @@ struct BenchOptions {
   int cascade_truth_size = 2048;  // texels per side of the fine reference's one map
   double cascade_near_depth = 10.0;  // the "near" error: in-scatter of view depths below this only
   double cascade_lambda = 0.5;       // RenderSettings::cascade_lambda
+  bool baselines = false;
+  BaselineOptions baseline;  // the baselines part's cases and sweeps
   int repeat = 1;  // timed renders per measurement (min taken)
   std::function<void(const std::string&)> log;  // progress lines (may be empty)
   std::string device;       // the device's name (recorded)

@@ -135,6 +135,7 @@ std::string markdown(const json& r) {
     for (const json& f : off["moving_camera"]["frames"]) m << " " << fmt("%.2e", jd(f["relative_rmse"]));
     m << ".\n\n";
   }
+  if (r.contains("baselines")) m << detail::baselines_markdown(r["baselines"]);
   if (r.contains("errors") && !r["errors"].empty()) {
     m << "### Not measured (errors)\n\n";
     for (const json& e : r["errors"]) m << "- " << e["preset"].get<std::string>() << ": " << e["error"].get<std::string>() << "\n";

@@ -82,6 +82,9 @@ json emitters(Run& run);
 json cascades(Run& run);
 json mesh(Run& run);
 json temporal(Run& run);
+json baselines(Run& run);  // bench_baselines.cpp
+// The Markdown of baselines()'s result.
+std::string baselines_markdown(const json& b);
 
 }  // namespace media::render::bench::detail
 

@@ -10,8 +10,8 @@ add_library(polyvol_gltf STATIC
   ${CMAKE_CURRENT_LIST_DIR}/tinygltf_impl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_loader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_schema.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/shadow_edges.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/gltf_scene.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/gltf_scene.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/bench_baselines_cases.cpp)  # the bench's Sponza cases (bench_baselines.h)
 target_include_directories(polyvol_gltf SYSTEM PRIVATE ${POLYVOL_TINYGLTF_INCLUDE})
 target_include_directories(polyvol_gltf PRIVATE ${PROJECT_SOURCE_DIR}/src/tools)  # cli_parse.h one_line (header only)
 # Every file including tiny_gltf.h sees the same configuration (its inline constructor differs).

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -166,7 +167,9 @@ void refuse_meaningless_options(const media::cli::App& app, const Options& o) {
   for (const char* name : {"--out", "--reference", "--raymarch", "--froxels", "--froxel-temporal", "--reversed-z",
                            "--shadow-size", "--cascades", "--attenuation", "--exposure", "--prefilter", "--adaptive-mesh",
                            "--bias", "--camera", "--sun"}) {
-    if (given(name)) throw Failure{std::string(name) + " means nothing with --bench (it renders its own settings)", 2};
+    if (given(name) && !(std::string(name) == "--out" && o.parts.find("baselines") != std::string::npos)) {
+      throw Failure{std::string(name) + " means nothing with --bench (it renders its own settings)", 2};
+    }
   }
   if (given("--json") && o.bench_json.empty()) throw Failure{"--json needs a FILE with --bench", 2};
 }
@@ -252,7 +255,8 @@ media::render::bench::BenchOptions bench_options(const Options& o, const std::st
     else if (p == "temporal") bo.temporal = true;
     else if (p == "cascades") bo.cascades = true;
     else if (p == "mesh") bo.mesh = true;
-    else throw Failure{"bad --parts entry '" + p + "' (table, equal-error, emitters, temporal, cascades, mesh)", 2};
+    else if (p == "baselines") bo.baselines = true;
+    else throw Failure{"bad --parts entry '" + p + "' (table, equal-error, emitters, temporal, cascades, mesh, baselines)", 2};
   }
   bo.emitter_counts.clear();
   for (const std::string& c : split_list(o.emitters)) {
@@ -310,6 +314,17 @@ int run_bench(const Options& o) {
   bo.device = dev->device_name();
   bo.cpu_device = dev->properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
   bo.log = [](const std::string& s) { std::cerr << "polyvol-render --bench: " << s << "\n"; };
+  std::deque<media::MediumLut> baseline_luts;  // the baselines part's tables (one per medium)
+  if (bo.baselines) {
+    bo.baseline.cases = bench::default_baseline_cases(medium, medium.name().empty() ? o.medium : medium.name(),
+                                                      o.scene_given ? o.scene : "", "scenes/sponza/sponza.glb", bo.log);
+    bo.baseline.make_renderer = [&](const media::Medium& m) {
+      return media::render::SceneRenderer::create(*dev, baseline_luts.emplace_back(media::MediumLut::build(m, lo)), extent);
+    };
+    bo.baseline.sweep_max = o.sweep_max;
+    bo.baseline.froxel_frames = o.frames;
+    bo.baseline.image_dir = o.out;
+  }
   const auto t0 = Clock::now();
   nlohmann::json r = bench::run_bench(factory, medium, bo);
   r["medium"] = medium.name().empty() ? o.medium : medium.name();
@@ -323,7 +338,8 @@ int run_bench(const Options& o) {
                  o.medium + " --lut-size " + o.lut_size + " --parts " + o.parts + " --emitters " + o.emitters +
                  " --sweep-max " + std::to_string(o.sweep_max) + " --frames " + std::to_string(o.frames) +
                  " --repeat " + std::to_string(o.repeat) +
-                 (bo.cascades ? " --cascade-lambda " + std::to_string(o.cascade_lambda) : std::string());
+                 (bo.cascades ? " --cascade-lambda " + std::to_string(o.cascade_lambda) : std::string()) +
+                 (o.out.empty() ? std::string() : " --out " + o.out);
   std::cout << bench::markdown(r);
   if (!o.bench_json.empty()) {
     if (auto w = media::io::write_file_atomic(o.bench_json, r.dump(2) + "\n"); !w) throw Failure{w.error().message, 1};
@@ -594,7 +610,7 @@ int main(int argc, char** argv) {
   app.option("--medium", o.medium, "a preset name (polyvol-media lists them) or a medium JSON file")
       .show_default();
   app.option("--size", o.size, "image size WxH (--bench: default 960x540)").show_default();
-  app.option("--out", o.out, "output directory (created if missing; required unless --bench)");
+  app.option("--out", o.out, "output directory (created if missing; required unless --bench; --bench --parts baselines: its side-by-side images)");
   app.flag("--reference", o.reference, "also render the CPU reference and report PSNR / relative RMSE");
   app.option("--raymarch", o.raymarch, "also run the ray-marching baseline with N samples per pixel")
       .range(1, 65536);
@@ -607,13 +623,13 @@ int main(int argc, char** argv) {
   app.option("--preset", o.preset,
              "quality preset: full (the library's defaults; a render's default), low, medium, high or ultra "
              "(media::vk::quality_preset); --bench: NAME or all (its default)");
-  app.option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal, cascades, mesh")
+  app.option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal, cascades, mesh, baselines")
       .show_default();
   app.option("--emitters", o.emitters, "--bench: narrow-spotlight counts (perfect squares)").show_default();
   app.option("--sweep-max", o.sweep_max, "--bench: largest ray-march N of the equal-error sweep")
       .range(8, 65536)
       .show_default();
-  app.option("--frames", o.frames, "--bench: frames of the temporal sequences").range(2, 256).show_default();
+  app.option("--frames", o.frames, "--bench: frames of the temporal sequences (baselines: temporal froxels' frames)").range(2, 256).show_default();
   app.option("--repeat", o.repeat, "--bench: timed renders per measurement (min)").range(1, 100).show_default();
   // --json: a flag for a render (print report.json), a FILE with --bench (written there).
   app.option("--json", o.bench_json, "print report.json to stdout; with --bench: write the JSON result to FILE")
