@@ -30,14 +30,8 @@ std::string grid_label(int x, int y, int n) {
 
 // Froxels with the shipped knobs (exponential slices, temporal on) on an x × y × n grid.
 BaselineSetting froxel_setting(const BaselineOptions& o, int x, int y, int n) {
-  FroxelSettings f;
-  f.enabled = true;
-  f.x = x;
-  f.y = y;
-  f.slices = n;
-  f.exponential = true;
-  f.temporal = o.froxel_frames > 1;
-  f.taps = o.froxel_taps;
+  const FroxelSettings f{.enabled = true, .x = x, .y = y, .slices = n, .exponential = true,
+                         .taps = o.froxel_taps, .temporal = o.froxel_frames > 1};
   return {grid_label(x, y, n), [f](RenderSettings& s) { s.froxels = f; }, std::max(0, o.froxel_frames - 1)};
 }
 
@@ -52,10 +46,10 @@ std::vector<BaselineCase> builtin_baseline_cases(const Medium& medium, const std
     glm::dvec4 crop;
   };
   // The crops: where each scene's shafts meet their shadows (the side-by-side images).
-  const Pick picks[] = {{"dusty-room", LightKind::directional, "sun", {0.25, 0.2, 0.75, 0.8}},
-                        {"dusty-room", LightKind::spot, "spot", {0.25, 0.2, 0.75, 0.8}},
-                        {"street", LightKind::directional, "moon", {0.25, 0.2, 0.75, 0.8}},
-                        {"forest", LightKind::directional, "sun", {0.25, 0.2, 0.75, 0.8}}};
+  const Pick picks[] = {{"dusty-room", LightKind::directional, "sun", {0.3, 0.15, 0.7, 0.8}},
+                        {"dusty-room", LightKind::spot, "spot", {0.3, 0.15, 0.75, 0.8}},
+                        {"street", LightKind::directional, "moon", {0.25, 0.1, 0.65, 0.9}},
+                        {"forest", LightKind::directional, "sun", {0.3, 0.2, 0.7, 1.0}}};
   std::vector<BaselineCase> out;
   for (const Pick& p : picks) {
     if (!scene.empty() && scene != p.scene) continue;
@@ -90,10 +84,7 @@ std::vector<BaselineMethod> baseline_methods(const BaselineOptions& o, int width
   for (int k = 0; k < o.froxel_steps; ++k) {
     const double scale = std::ldexp(1.0, k - 2);
     const int x = int(std::lround(160 * scale)), y = int(std::ceil(90 * scale)), n = int(std::lround(64 * scale));
-    FroxelSettings f;
-    f.x = x;
-    f.y = y;
-    f.slices = n;
+    const FroxelSettings f{.x = x, .y = y, .slices = n};
     const bool fits = froxel_grid_bytes(f) <= kFroxelMemoryCapMiB * 1024.0 * 1024.0 && n <= 1024;
     if (!fits || (x > 160 && x > width)) break;
     sweep.settings.push_back(froxel_setting(o, x, y, n));
@@ -129,10 +120,14 @@ const ImageRgb& output_of(const FrameResult& f, BaselineOutput o) {
   return o == BaselineOutput::volume ? f.inscatter : (o == BaselineOutput::raymarch ? f.raymarch : f.froxels);
 }
 
-double time_of(const FrameResult& f, BaselineOutput o) {
-  if (o == BaselineOutput::volume) return volume_ms(f);
-  if (o == BaselineOutput::raymarch) return march_ms(f);
-  return f.gpu_ms.empty() ? pass(f.wall_ms, "froxels") : pass(f.gpu_ms, "froxels");
+// The method's pass time: the timestamp span on a GPU; on a CPU device (lavapipe, which runs
+// work past the timestamps written around it) or without timestamps, the submission wall time of
+// its own stage (scene_renderer.cpp run_stages).
+double time_of(const FrameResult& f, BaselineOutput o, bool cpu_device) {
+  static const char* const wall[] = {"volume_accumulation+readback", "raymarch", "froxels"};
+  static const char* const stamp[] = {"volume_accumulation", "raymarch", "froxels"};
+  const int i = int(o);
+  return cpu_device || f.gpu_ms.empty() ? pass(f.wall_ms, wall[i]) : pass(f.gpu_ms, stamp[i]);
 }
 
 // One case's frames: the settings, the reference and its edge mask (from the first frame: every
@@ -160,12 +155,12 @@ struct CaseRun {
     const FrameResult f = render_or_throw(renderer, c.scene_data, {c.light_setup}, s);
     Sample out;
     out.label = st.label;
-    out.ms = time_of(f, m.output);
+    out.ms = time_of(f, m.output, run.o.cpu_device);
     // Further renders for the time only (a temporal history keeps accumulating in them).
     for (int r = 1; r < run.repeat; ++r) {
       RenderSettings again = s;
       again.reset_history = false;
-      out.ms = std::min(out.ms, time_of(render_or_throw(renderer, c.scene_data, {c.light_setup}, again), m.output));
+      out.ms = std::min(out.ms, time_of(render_or_throw(renderer, c.scene_data, {c.light_setup}, again), m.output, run.o.cpu_device));
     }
     if (reference.rgb.empty()) {
       reference = reference_of(c.medium, f, run.o.threads, &reference_s);
@@ -212,6 +207,17 @@ json derived(const std::string& name, const std::vector<Sample>& v, double t0, d
   return d;
 }
 
+// The exposure that maps the reference's 99.5th-percentile channel maximum to 1 (the tonemap's
+// 0.8): the shafts' gradations visible, a few brighter pixels (near a source) clipped.
+double panel_exposure(const ImageRgb& ref) {
+  std::vector<float> peak;
+  for (std::size_t i = 0; i + 2 < ref.rgb.size(); i += 3) peak.push_back(std::max({ref.rgb[i], ref.rgb[i + 1], ref.rgb[i + 2]}));
+  if (peak.empty()) return 1.0;
+  const auto k = peak.begin() + std::ptrdiff_t(0.995 * double(peak.size() - 1));
+  std::nth_element(peak.begin(), k, peak.end());
+  return *k > 0.0f ? 1.0 / double(*k) : 1.0;
+}
+
 // The four panels (reference | polygonal | froxels as shipped | ray march at polygonal's time)
 // cropped to c.crop, side by side with 2-pixel black gaps, at the reference's exposure.
 void write_side_by_side(const std::string& dir, const BaselineCase& c, const std::vector<const ImageRgb*>& panels,
@@ -235,7 +241,7 @@ void write_side_by_side(const std::string& dir, const BaselineCase& c, const std
   std::replace(name.begin(), name.end(), ' ', '-');
   std::filesystem::create_directories(dir);
   const std::string path = (std::filesystem::path(dir) / (name + ".png")).string();
-  if (auto r = write_png(path, out, auto_exposure(ref)); !r) throw std::runtime_error(r.error().message);
+  if (auto r = write_png(path, out, panel_exposure(ref)); !r) throw std::runtime_error(r.error().message);
   run.log("baselines: wrote " + path);
 }
 
@@ -248,10 +254,7 @@ json baseline_case(Run& run, SceneRenderer& r, const BaselineCase& c, const std:
   {
     RenderSettings w = cr.base;
     w.raymarch_samples = 1;
-    w.froxels.enabled = true;
-    w.froxels.x = 8;
-    w.froxels.y = 8;
-    w.froxels.slices = 8;
+    w.froxels = FroxelSettings{.enabled = true, .x = 8, .y = 8, .slices = 8};
     w.reset_history = true;
     (void)render_or_throw(r, c.scene_data, {c.light_setup}, w);
   }
@@ -336,7 +339,8 @@ json baselines(Run& run) {
   }
   json names = json::array();
   for (const BaselineMethod& m : methods) names.push_back(m.name);
-  return {{"cases", out}, {"methods", names}, {"froxel_frames", bo.froxel_frames}, {"froxel_taps", bo.froxel_taps}};
+  return {{"cases", out},           {"methods", names},           {"froxel_frames", bo.froxel_frames},
+          {"froxel_taps", bo.froxel_taps}, {"cpu_device", run.o.cpu_device}, {"repeat", run.repeat}};
 }
 
 
@@ -370,7 +374,11 @@ std::string baselines_markdown(const json& b) {
   std::ostringstream m;
   m << "### Against the baselines: polygonal volumes, ray marching, froxels (each against the CPU reference)\n\n"
     << "Time: the method's pass (polygonal: the volume accumulation; ray march: its compute pass; froxels: inject "
-       "+ integrate + apply), timestamps where the device has them. Froxels: exponential slices, temporal on, "
+       "+ integrate + apply): "
+    << (b.value("cpu_device", false) ? "the submission wall time of the pass (a CPU device: lavapipe runs work past "
+                                       "the timestamps around it)"
+                                     : "the timestamp span")
+    << ", min over " << b.value("repeat", 1) << " render(s). Froxels: exponential slices, temporal on, "
     << b["froxel_frames"].get<int>() << " jittered frames blended (the last measured), " << b["froxel_taps"].get<int>()
     << " tap(s) per cell. *Edge*: the pixels within 2 of a lit/unlit transition of the visible surfaces. Derived: "
        "error at polygonal's time = log error linear in log time between the two consecutive settings of the sweep "

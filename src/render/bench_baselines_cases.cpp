@@ -34,10 +34,10 @@ std::vector<BaselineCase> sponza_baseline_cases(const std::string& glb) {
   std::vector<BaselineCase> out(2);
   out[0].light = "sun";
   out[0].light_setup = choice.scene.directional;
-  out[0].crop = {0.3, 0.25, 0.8, 0.75};
+  out[0].crop = {0.25, 0.15, 0.55, 0.95};  // the shafts between the arches
   out[1].light = "gallery spot";
   out[1].light_setup = spot;
-  out[1].crop = {0.3, 0.25, 0.8, 0.75};
+  out[1].crop = {0.1, 0.1, 0.9, 0.9};
   for (BaselineCase& c : out) {
     c.scene = "sponza";
     c.scene_data = choice.scene;

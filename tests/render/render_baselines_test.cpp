@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "bench.h"
 #include "render_fixture.h"
@@ -27,16 +28,6 @@ namespace fx = media::render::fixture;
 using nlohmann::json;
 
 namespace {
-
-void expect_finite(const json& j, const std::string& path) {
-  if (j.is_number_float()) {
-    EXPECT_TRUE(std::isfinite(j.get<double>())) << path;
-  } else if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) expect_finite(it.value(), path + "." + it.key());
-  } else if (j.is_array()) {
-    for (std::size_t i = 0; i < j.size(); ++i) expect_finite(j[i], path + "[" + std::to_string(i) + "]");
-  }
-}
 
 // The row of `method` with `setting`, or null.
 json row(const json& c, const std::string& method, const std::string& setting) {
@@ -76,21 +67,23 @@ TEST(RenderBaselines, TablesAtATinySizeShowFroxelsConvergingAndPolygonalWinningA
   auto factory = [](const media::vk::RenderSettings& q) {
     return media::render::SceneRenderer::create(fx::device(), fx::test_lut(), fx::kMaxExtent, 1, q);
   };
-  bench::BenchOptions one = o;
-  one.presets = {bench::QualityPreset{}};
-  const json r = bench::run_bench(factory, fx::test_lut().medium(), one);
+  o.presets = {bench::QualityPreset{}};
+  const json r = bench::run_bench(factory, fx::test_lut().medium(), o);
   const std::string md = bench::markdown(r);
   std::printf("%s", md.c_str());
   EXPECT_NE(md.find("| froxels as shipped | 160x90x64 |"), std::string::npos);
   EXPECT_NE(md.find("time at polygonal's rel. RMSE"), std::string::npos);
   ASSERT_TRUE(r.contains("baselines"));
-  expect_finite(r["baselines"], "baselines");
+  // Every measured number finite: the bench writes a non-finite value as null (JSON has no NaN),
+  // and nlohmann dumps a NaN or infinity it holds as null too.  (A derived figure is null by
+  // design where the sweep does not bracket polygonal's time or error.)
   const json& c = r["baselines"]["cases"].at(0);
+  for (const char* k : {"rows", "polygonal", "edge_pixels", "reference_s"}) {
+    EXPECT_EQ(c[k].dump().find("null"), std::string::npos) << k << ": " << c[k].dump(1);
+  }
   EXPECT_GT(c["edge_pixels"].get<int>(), 0) << "the view has no shadow edge";
   for (const json& x : c["rows"]) {
-    for (const char* k : {"ms", "relative_rmse", "edge_relative_rmse"}) {
-      EXPECT_TRUE(x[k].is_number()) << x.dump();
-    }
+    for (const char* k : {"ms", "relative_rmse", "edge_relative_rmse"}) EXPECT_TRUE(x[k].is_number()) << x.dump();
   }
   const json coarse = row(c, "froxels, grid sweep", "40x23x16"), fine = row(c, "froxels, grid sweep", "160x90x64");
   const json poly = row(c, "polygonal", "default table"), shipped = row(c, "froxels as shipped", "160x90x64");
