@@ -245,9 +245,46 @@ void write_side_by_side(const std::string& dir, const BaselineCase& c, const std
   run.log("baselines: wrote " + path);
 }
 
+// The ray march at polygonal's time and the side-by-side image of the case (image_dir set):
+// reference | polygonal | froxels as shipped | that ray march.
+void images(CaseRun& cr, const std::vector<BaselineMethod>& methods, const std::vector<std::vector<Sample>>& per,
+            double t0, json& out) {
+  Run& run = cr.run;
+  const BaselineCase& c = cr.c;
+  const BaselineOptions& bo = run.o.baseline;
+  const auto find = [&](auto pred) {
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+      if (pred(methods[i]) && !per[i].empty()) return int(i);
+    }
+    return -1;
+  };
+  const int march = find([](const BaselineMethod& m) { return m.output == BaselineOutput::raymarch; });
+  const int shipped = find([](const BaselineMethod& m) { return m.output == BaselineOutput::froxels; });
+  if (!bo.image_dir.empty() && !per[0].empty() && march > 0 && shipped > 0) {
+    // The ray march at polygonal's time: N interpolated log-log in the sweep's (time, N).
+    std::vector<double> ms, ns;
+    for (const Sample& s : per[std::size_t(march)]) {
+      ms.push_back(s.ms);
+      ns.push_back(std::stod(s.label.substr(4)));
+    }
+    // Outside the sweep: the time taken linear in N from the nearest setting.
+    double n_eq = kNaN;
+    if (!interpolate_loglog(ms, ns, t0, n_eq)) {
+      const std::size_t near = t0 < ms.front() ? 0 : ms.size() - 1;
+      n_eq = ms[near] > 0.0 ? ns[near] * t0 / ms[near] : ns[near];
+    }
+    const int n = std::clamp(int(std::lround(n_eq)), 1, 1 << 16);
+    BaselineSetting eq{"N = " + std::to_string(n), [n](RenderSettings& s) { s.raymarch_samples = n; }, 0};
+    run.log("baselines: " + c.scene + " / " + c.light + ": ray march at polygonal's time, " + eq.label);
+    const Sample m = cr.measure(methods[std::size_t(march)], eq);
+    out["raymarch_at_time"] = sample_json(m);
+    write_side_by_side(bo.image_dir, c,
+                       {&cr.reference, &per[0].front().image, &per[std::size_t(shipped)].front().image, &m.image}, run);
+  }
+}
+
 // One case: every method's settings, then the derived figures.
 json baseline_case(Run& run, SceneRenderer& r, const BaselineCase& c, const std::vector<BaselineMethod>& methods) {
-  const BaselineOptions& bo = run.o.baseline;
   CaseRun cr{run, r, c, run.base, {}, {}, 0.0, 0};
   cr.base.light = c.light_setup.kind;
   // Warm-up: every pipeline and this scene's buffers once (lavapipe compiles at first use).
@@ -288,30 +325,7 @@ json baseline_case(Run& run, SceneRenderer& r, const BaselineCase& c, const std:
   json out = {{"scene", c.scene},         {"light", c.light},       {"medium", c.medium_name},
               {"edge_pixels", cr.edge_pixels}, {"reference_s", num(cr.reference_s)}, {"rows", rows},
               {"derived", der},           {"polygonal", {{"ms", num(t0)}, {"relative_rmse", num(e0)}, {"edge_relative_rmse", num(edge0)}}}};
-  const auto find = [&](auto pred) {
-    for (std::size_t i = 0; i < methods.size(); ++i) {
-      if (pred(methods[i]) && !per[i].empty()) return int(i);
-    }
-    return -1;
-  };
-  const int march = find([](const BaselineMethod& m) { return m.output == BaselineOutput::raymarch; });
-  const int shipped = find([](const BaselineMethod& m) { return m.output == BaselineOutput::froxels; });
-  if (!bo.image_dir.empty() && !per[0].empty() && march > 0 && shipped > 0) {
-    // The ray march at polygonal's time: N interpolated log-log in the sweep's (time, N).
-    std::vector<double> ms, ns;
-    for (const Sample& s : per[std::size_t(march)]) {
-      ms.push_back(s.ms);
-      ns.push_back(std::stod(s.label.substr(4)));
-    }
-    double n_eq = kNaN;
-    const int n = interpolate_loglog(ms, ns, t0, n_eq) ? std::max(1, int(std::lround(n_eq))) : bo.sweep_min;
-    BaselineSetting eq{"N = " + std::to_string(n), [n](RenderSettings& s) { s.raymarch_samples = n; }, 0};
-    run.log("baselines: " + c.scene + " / " + c.light + ": ray march at polygonal's time, " + eq.label);
-    const Sample m = cr.measure(methods[std::size_t(march)], eq);
-    out["raymarch_at_time"] = sample_json(m);
-    write_side_by_side(bo.image_dir, c,
-                       {&cr.reference, &per[0].front().image, &per[std::size_t(shipped)].front().image, &m.image}, run);
-  }
+  images(cr, methods, per, t0, out);
   return out;
 }
 

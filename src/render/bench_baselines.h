@@ -10,8 +10,9 @@
 //              sweep of grids 160×90×64 · 2^(k − 2) (40×23×16, 80×45×32, …: every axis doubled) with the same knobs: always up
 //              to 160×90×64, finer while the grid's x ≤ the image width and the grid fits
 //              kFroxelMemoryCapMiB, stopping when it reaches polygonal's error.
-// Per setting: the method's pass time (the timestamp span where the device has timestamps, else
-// the submission wall time; min over `repeat` renders), the relative RMSE of its in-scatter, and
+// Per setting: the method's pass time (the timestamp span on a GPU; on a CPU device such as
+// lavapipe, which runs work past the timestamps around it, or without timestamps, the submission
+// wall time of the method's own stage; min over `repeat` renders), the relative RMSE of its in-scatter, and
 // the relative RMSE over the shadow-edge pixels (shadow_edges.h, radius 2).  Then per case and
 // method, the derived figures against polygonal:
 //   error at polygonal's time  log error linear in log time between the two consecutive settings
