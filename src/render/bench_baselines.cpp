@@ -71,8 +71,9 @@ std::vector<BaselineCase> builtin_baseline_cases(const Medium& medium, const std
 std::vector<BaselineMethod> baseline_methods(const BaselineOptions& o, int width, int /*height*/) {
   std::vector<BaselineMethod> m;
   m.push_back({"polygonal", BaselineOutput::volume, {{"default table", [](RenderSettings&) {}, 0}}, false});
-  // Another volume-layer path is one entry here, e.g. {"original table", BaselineOutput::volume,
-  // {{"128x512 per light", [](RenderSettings& s) { /* select it */ }, 0}}, false}.
+  // Another volume-layer path is one entry here, measured against polygonal like the others, e.g.
+  //   m.push_back({"original table", BaselineOutput::volume,
+  //                {{"128x512 per light", [](RenderSettings& s) { s.original_table = true; }, 0}}, false});
   BaselineMethod march{"ray march", BaselineOutput::raymarch, {}, true};
   for (int n = std::max(1, o.sweep_min); n <= std::max(o.sweep_min, o.sweep_max); n *= 2) {
     march.settings.push_back({"N = " + std::to_string(n), [n](RenderSettings& s) { s.raymarch_samples = n; }, 0});
@@ -294,6 +295,12 @@ json baseline_case(Run& run, SceneRenderer& r, const BaselineCase& c, const std:
     w.froxels = FroxelSettings{.enabled = true, .x = 8, .y = 8, .slices = 8};
     w.reset_history = true;
     (void)render_or_throw(r, c.scene_data, {c.light_setup}, w);
+    for (std::size_t i = 1; i < methods.size(); ++i) {  // other volume-layer paths' first use
+      if (methods[i].output != BaselineOutput::volume || methods[i].settings.empty()) continue;
+      RenderSettings v = cr.base;
+      methods[i].settings.front().apply(v);
+      (void)render_or_throw(r, c.scene_data, {c.light_setup}, v);
+    }
   }
   std::map<std::string, Sample> measured;  // by output and label: a setting two methods share
   std::vector<std::vector<Sample>> per(methods.size());
