@@ -69,9 +69,18 @@ glm::vec3 clip_w_row(const glm::mat4& vp) { return {vp[0][3], vp[1][3], vp[2][3]
 Result<FroxelSettings> parse_froxel_grid(const std::string& text) {
   FroxelSettings s;
   s.enabled = true;
+  const std::size_t colon = text.find(':');
+  const std::string grid = text.substr(0, colon);
   int used = 0;
-  if (std::sscanf(text.c_str(), "%dx%dx%d%n", &s.x, &s.y, &s.slices, &used) != 3 || used != int(text.size())) {
-    return bad("grid", "'" + text + "'", "must be XxYxN (e.g. 160x90x64)");
+  if (std::sscanf(grid.c_str(), "%dx%dx%d%n", &s.x, &s.y, &s.slices, &used) != 3 || used != int(grid.size())) {
+    return bad("grid", "'" + text + "'", "must be XxYxN[:exponential|:uniform] (e.g. 160x90x64)");
+  }
+  if (colon != std::string::npos) {
+    const std::string slices = text.substr(colon + 1);
+    if (slices != "exponential" && slices != "uniform") {
+      return bad("slice distribution", "'" + slices + "'", "must be exponential or uniform");
+    }
+    s.exponential = slices == "exponential";
   }
   return s;
 }

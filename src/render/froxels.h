@@ -48,7 +48,8 @@ struct FroxelSettings {
   double blend = 0.05;               // temporal: the new frame's weight floor, in (0, 1]
 };
 
-// "XxYxN" (e.g. "160x90x64") as an enabled FroxelSettings with that grid (the other knobs at
+// "XxYxN[:exponential|:uniform]" (e.g. "160x90x64", "160x90x64:uniform") as an enabled
+// FroxelSettings with that grid and slice distribution (default exponential; the other knobs at
 // their defaults); anything else is an invalid_data error naming the text.  The ranges are
 // validate_froxels'.
 Result<FroxelSettings> parse_froxel_grid(const std::string& text);

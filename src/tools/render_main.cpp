@@ -614,7 +614,7 @@ int main(int argc, char** argv) {
   app.flag("--reference", o.reference, "also render the CPU reference and report PSNR / relative RMSE");
   app.option("--raymarch", o.raymarch, "also run the ray-marching baseline with N samples per pixel")
       .range(1, 65536);
-  app.option("--froxels", o.froxels, "also run the froxel fog baseline on an XxYxN grid (e.g. 160x90x64)");
+  app.option("--froxels", o.froxels, "also run the froxel fog baseline on an XxYxN grid (e.g. 160x90x64; :uniform for linear slices)");
   app.option("--froxel-temporal", o.froxel_temporal, "froxels: N jittered frames blended (temporal on)")
       .range(0, 4096);
   app.flag("--bench", o.bench,

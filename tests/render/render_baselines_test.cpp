@@ -52,6 +52,24 @@ TEST(RenderBaselines, InterpolationIsExactOnAPowerLaw) {
   EXPECT_FALSE(bench::interpolate_loglog(xs, ys, 0.5, y));
 }
 
+// The froxel knobs the tables sweep, as --froxels takes them: the grid and the slice distribution.
+TEST(RenderBaselines, FroxelGridTextCarriesTheSliceDistribution) {
+  auto e = media::render::parse_froxel_grid("160x90x64");
+  ASSERT_TRUE(e) << e.error().message;
+  EXPECT_TRUE(e.value().exponential);
+  auto u = media::render::parse_froxel_grid("80x45x32:uniform");
+  ASSERT_TRUE(u) << u.error().message;
+  EXPECT_EQ(u.value().x, 80);
+  EXPECT_EQ(u.value().slices, 32);
+  EXPECT_FALSE(u.value().exponential);
+  auto x = media::render::parse_froxel_grid("80x45x32:exponential");
+  ASSERT_TRUE(x) << x.error().message;
+  EXPECT_TRUE(x.value().exponential);
+  auto bad = media::render::parse_froxel_grid("80x45x32:cubic");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("cubic"), std::string::npos) << bad.error().message;
+}
+
 TEST(RenderBaselines, TablesAtATinySizeShowFroxelsConvergingAndPolygonalWinningAtEdges) {
   bench::BenchOptions o;
   o.width = 64;
