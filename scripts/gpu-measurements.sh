@@ -11,7 +11,8 @@
 #
 # Budget: well inside 10 minutes on one H100 with 16 cores: the GPU passes take milliseconds; the
 # time goes to the CPU reference (6 cases × ~8 s at 1920x1080 on 16 threads) and to reading back
-# and comparing ~30 images per case.  Builds polyvol-render first when BUILD_DIR lacks it.
+# and comparing ~30 images per case.  Builds polyvol-render first when BUILD_DIR lacks it (that
+# build is not in the budget: carry or build it beforehand).
 # Environment: SIZE (default 1920x1080), TIMEOUT (seconds, default 540: a run past it leaves the
 # previous tables in place).
 set -euo pipefail

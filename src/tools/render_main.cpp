@@ -626,7 +626,7 @@ int main(int argc, char** argv) {
   app.option("--parts", o.parts, "--bench: comma list of table, equal-error, emitters, temporal, cascades, mesh, baselines")
       .show_default();
   app.option("--emitters", o.emitters, "--bench: narrow-spotlight counts (perfect squares)").show_default();
-  app.option("--sweep-max", o.sweep_max, "--bench: largest ray-march N of the equal-error sweep")
+  app.option("--sweep-max", o.sweep_max, "--bench: largest ray-march N of the equal-error and baselines sweeps")
       .range(8, 65536)
       .show_default();
   app.option("--frames", o.frames, "--bench: frames of the temporal sequences (baselines: temporal froxels' frames)").range(2, 256).show_default();
