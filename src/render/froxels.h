@@ -19,6 +19,9 @@
 // base-2 van der Corput sequence, from 1/2; n counts frames since the history was reset, so
 // runs are repeatable) and blended with weight w = max(blend, 1/(n + 1)): the first 1/blend
 // frames are their plain mean, later frames an exponential average.
+// Memory: the cells, the history, the integrated boundaries and the per-pixel result live in
+// device-local buffers (kFroxelMemoryCapMiB bounds the grid's); the result is copied to a
+// host-visible buffer after the timed passes, for read().
 #ifndef POLYVOL_SRC_RENDER_FROXELS_H
 #define POLYVOL_SRC_RENDER_FROXELS_H
 
@@ -45,7 +48,8 @@ struct FroxelSettings {
   double blend = 0.05;               // temporal: the new frame's weight floor, in (0, 1]
 };
 
-// "XxYxN" (e.g. "160x90x64") as an enabled FroxelSettings with that grid (the other knobs at
+// "XxYxN[:exponential|:uniform]" (e.g. "160x90x64", "160x90x64:uniform") as an enabled
+// FroxelSettings with that grid and slice distribution (default exponential; the other knobs at
 // their defaults); anything else is an invalid_data error naming the text.  The ranges are
 // validate_froxels'.
 Result<FroxelSettings> parse_froxel_grid(const std::string& text);
@@ -83,7 +87,8 @@ class FroxelPass {
   // Validates, (re)allocates the grid, uploads the frame's constants and binds.  reset_history:
   // start the temporal sequence over (also implied by a changed grid or temporal off).
   Result<void> prepare(const FroxelSettings& s, const FroxelInputs& in, bool reset_history);
-  // The three dispatches with timestamps around them, then a compute → host barrier.
+  // The three dispatches with timestamps around them, then the result's copy into the host-visible
+  // read-back buffer and a transfer → host barrier.
   void record(VkCommandBuffer cb) const;
   // After the submission has completed: the in-scatter, the composite L_in + noscatter · T and
   // the passes' GPU time (ms; 0 without timestamps).  Advances the temporal sequence.
