@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: Apache-2.0
-# polyvol::lut — the table builds (media/light_table.h: lut/light_table.cpp), the LUT file
+# polyvol::lut — the table builds (media/light_table.h: lut/light_table.cpp; media/point_lut.h:
+# lut/medium_lut.cpp), the LUT file
 # format (OpenEXR; media/lut_file.h), the measured error model
 # (media/error_model.h); polyvol-bake (src/tools/) is its CLI.  OpenEXR stays out of the public headers (they
 # live under include/media/ with the rest of the API); lut/ keeps the private ones.
 find_package(OpenEXR CONFIG REQUIRED)
 
-add_library(polyvol_lut lut_file.cpp error_model.cpp light_table.cpp)
+add_library(polyvol_lut lut_file.cpp error_model.cpp light_table.cpp medium_lut.cpp)
 add_library(polyvol::lut ALIAS polyvol_lut)
 target_include_directories(polyvol_lut PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(polyvol_lut

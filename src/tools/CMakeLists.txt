@@ -5,7 +5,7 @@
 add_executable(polyvol-media media_main.cpp)
 target_link_libraries(polyvol-media PRIVATE polyvol::media polyvol::io polyvol_cli polyvol_warnings)
 add_executable(polyvol-preview preview_main.cpp)
-target_link_libraries(polyvol-preview PRIVATE polyvol::media polyvol::io polyvol_cli polyvol_png polyvol_warnings)
+target_link_libraries(polyvol-preview PRIVATE polyvol::lut polyvol_cli polyvol_png polyvol_warnings)
 
 add_executable(polyvol-bake bake_main.cpp)
 target_link_libraries(polyvol-bake PRIVATE polyvol::lut polyvol_cli polyvol_warnings)

@@ -37,7 +37,7 @@ foreach(entry IN LISTS polyvol_doc_kinds)
   target_include_directories(docs_snippets_${kind} PRIVATE ${polyvol_docs_dir})
   # -O0 keeps the compile to seconds; the harnesses run nothing heavy.
   target_compile_options(docs_snippets_${kind} PRIVATE -O0)
-  target_link_libraries(docs_snippets_${kind} PRIVATE ${lib})
+  target_link_libraries(docs_snippets_${kind} PRIVATE ${lib} polyvol::lut)  # MediumLut::build
   add_test(NAME docs_snippets_${kind} COMMAND docs_snippets_${kind})
   set_tests_properties(docs_snippets_${kind} PROPERTIES TIMEOUT 60)
   polyvol_label_tests(docs_snippets_${kind})
