@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "media/parallel.h"
+#include "media/kernels/point_tail.h"
 #include "media/point_lut.h"
 
 namespace media {
@@ -139,13 +140,11 @@ ColumnRule column_rule(const Medium& m, int layers, double y, double w, double w
   static const quad::GaussLegendreRule gl = quad::gauss_legendre(8);
   const std::vector<PhaseTerm>& terms = m.terms();
   const std::size_t nt = terms.size(), per = std::size_t(layers) * nt;
-  const double big_theta = 2.0 * std::atan2(1.0, y), half = 0.5 * big_theta;
-  const double alpha_y = 2.0 * std::atan(y), s_half = std::sin(half);
-  double phi0 = 0.5 * (alpha_y + 2.0 * w);
-  if (u_max > 0.0) phi0 = std::min(phi0, 1.0 / (u_max * (1.0 + y * y)));
-  phi0 = std::min(phi0, half);
-  double theta0 = wb;
-  if (u_min > 0.0 && u_min < HUGE_VAL) theta0 = std::min(theta0, 0.1 * u_min);
+  double big_theta, alpha_y, s_half;
+  kernels::point_tail_column(y, big_theta, alpha_y, s_half);
+  const double half = 0.5 * big_theta;
+  double phi0, theta0;
+  kernels::point_tail_starts(y, w, wb, u_min < HUGE_VAL ? u_min : 0.0, u_max, alpha_y, half, phi0, theta0);
   theta0 = std::min(std::max(theta0, 1e-300), half);
   // Panels as (lo, hi) in φ from the start and in θ from the end; each end's list ascends.
   std::vector<double> ends_phi = {0.0}, ends_theta = {0.0};
@@ -160,9 +159,10 @@ ColumnRule column_rule(const Medium& m, int layers, double y, double w, double w
   auto node = [&](double phi, double theta, double weight) {
     // ξ' = π/2 − θ: μ = −sin ξ' = −cos θ; sin ξ' = cos θ, cos ξ' = sin θ.  Near the start the
     // forward pole is at α = α_y + φ: μ = cos α there (the same value, formed from the small side).
-    const double mu = phi < half ? std::cos(alpha_y + phi) : -std::cos(theta);
-    r.d.push_back(std::sin(0.5 * phi) / (std::sin(0.5 * theta) * s_half));
-    const double st = -mu, ct = std::sin(theta);
+    double mu, d, ct;
+    kernels::point_tail_node(phi, theta, alpha_y, half, s_half, mu, d, ct);
+    r.d.push_back(d);
+    const double st = -mu;
     for (std::size_t c = 0; c < nt; ++c) {
       const double pv = weight * terms[c].phase.evaluate(mu, mode);
       r.values.push_back(pv);
@@ -285,8 +285,7 @@ MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
     const double xi = 2.0 * std::atan(y) - 0.5 * MEDIA_PI;
     for (int layer = 0; layer < layers; ++layer) {  // u = ∞: Watson's lemma
       for (int c = 0; c < nt; ++c) {
-        store(layer, o.nz - 1, ix, c,
-              phase(c, -std::sin(xi)) * tail_weight(layer, xi) * (1.0 + y) * (wz + y) / (1.0 + y * y));
+        store(layer, o.nz - 1, ix, c, kernels::point_tail_edge_watson(phase(c, -std::sin(xi)), tail_weight(layer, xi), y, wz));
       }
     }
     std::vector<double> us(std::size_t(o.nz - 1));

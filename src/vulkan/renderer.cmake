@@ -5,7 +5,7 @@
 add_library(polyvol_vulkan volumetric.cpp volumetric_setup.cpp volumetric_resources.cpp volumetric_post.cpp
                           volumetric_light.cpp volumetric_presets.cpp
                           volume_pipelines.cpp post_pass.cpp adaptive_mesh_pass.cpp shadow_prefilter_pass.cpp uploads.cpp
-                          volume_mesh.cpp vk_util.cpp)
+                          medium_bake_pass.cpp volume_mesh.cpp vk_util.cpp)
 add_library(polyvol::vulkan ALIAS polyvol_vulkan)
 target_link_libraries(polyvol_vulkan PUBLIC Vulkan::Vulkan polyvol::media polyvol::lut PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_vulkan PROPERTIES EXPORT_NAME vulkan POSITION_INDEPENDENT_CODE ON)
@@ -31,6 +31,7 @@ polyvol_embed_spirv(polyvol_vulkan polyvol_volume_shaders.h
           ${polyvol_volume_shader_dir}/temporal.frag
           ${polyvol_volume_shader_dir}/shadow_prefilter.comp
           ${polyvol_volume_shader_dir}/shadow_prefilter_2d.comp
+          ${polyvol_volume_shader_dir}/medium_bake.comp
   INCLUDE_DIRS ${polyvol_volume_shader_dir})
 
 # kernels/shadow_volume.h must stay valid GLSL: compile a tiny shader that includes it.

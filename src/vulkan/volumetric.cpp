@@ -173,6 +173,7 @@ Result<void> VolumetricContext::begin_accumulation(VkCommandBuffer cmd, const Sc
                                                    const FrameOptions& options) {
   Impl& m = *impl_;
   if (Result<void> r = check_frame(m, cmd, depth, viewer, medium, options); !r) return r;
+  if (Result<void> r = m.swap_ready_medium(*medium); !r) return r;  // update_medium's table, once baked
   const glm::dmat4 vp(viewer.view_proj);
   const bool use_prev = m.settings.temporal && options.previous && !options.reset_history;
 

@@ -22,6 +22,7 @@
 #include "adaptive_mesh_pass.h"
 #include "post_pass.h"
 #include "shadow_prefilter_pass.h"
+#include "medium_bake_pass.h"
 #include "uploads.h"
 #include "vk_util.h"
 #include "volume_pipelines.h"
@@ -82,11 +83,23 @@ class DeviceMedium {
   int table_layers = 1;
   OwnedImage lut;
   OwnedBuffer ubo;
+  // update_medium's table, swapped in by the first begin_accumulation that finds it done().
+  std::unique_ptr<MediumBake> pending;
   void release() {
+    pending.reset();  // waits for a bake in flight
     lut.reset();
     ubo.reset();
     context = nullptr;
   }
+};
+
+// A medium's replaced table and constants (or a superseded bake), freed by the first
+// begin_accumulation of frame ≥ free_at once `bake` (if any) is done.
+struct RetiredMedium {
+  uint64_t free_at = 0;
+  OwnedImage lut;
+  OwnedBuffer ubo;
+  std::unique_ptr<MediumBake> bake;
 };
 
 // A PointLightTable in a device-local storage buffer { GpuLightTable header; float data[]; },
@@ -179,7 +192,9 @@ class VolumetricContext::Impl {
   std::unique_ptr<AdaptiveMeshPass> adaptive;      // RenderSettings::adaptive_mesh_pixels, on first use
   std::unique_ptr<ShadowPrefilterPass> prefilter;  // VolumeDesc::prefilter, on first use
   Uploads uploads;
+  std::unique_ptr<MediumBakePass> bake;           // create_medium / update_medium of a Medium, on first use
   HandleRegistry<DeviceMedium> media;             // create_medium's handles, released by ~Impl
+  std::vector<RetiredMedium> retired;             // update_medium's replaced tables (freed by ~Impl at the latest)
   HandleRegistry<DeviceLightTable> light_tables;  // create_light_table's, likewise
 
   // Frame state.
@@ -202,6 +217,9 @@ class VolumetricContext::Impl {
   Result<VkDescriptorSet> alloc_set(VkDescriptorSetLayout layout);
   Result<VkDescriptorBufferInfo> alloc_vertices(VkDeviceSize size);
   Result<IndexMesh*> mesh(uint32_t nx, uint32_t ny);
+  // begin_accumulation's: frees the retired media whose frames have completed, then swaps in
+  // `dm`'s pending table if its bake is done (volumetric_resources.cpp).
+  Result<void> swap_ready_medium(DeviceMedium& dm);
   void begin_rendering(VkCommandBuffer cmd, bool clear);
   void set_viewport(VkCommandBuffer cmd);
   void resolve_stencil_count(VkCommandBuffer cmd, int face);

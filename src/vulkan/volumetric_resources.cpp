@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-// VolumetricContext's handles (media, light tables: uploaded through uploads.h) and per-frame
+// VolumetricContext's handles (media: uploaded through uploads.h or baked by medium_bake_pass.h,
+// and swapped by update_medium; light tables: uploaded) and per-frame
 // allocation: index meshes, descriptor sets, the vertex arena (see volumetric_impl.h).
 #include "volumetric_impl.h"
 
 #include <cstring>
 
 #include "media/gpu_medium.h"
+#include "media/point_lut.h"
 #include "volume_mesh.h"
 
 namespace media::vk {
@@ -52,41 +54,122 @@ Result<IndexMesh*> VolumetricContext::Impl::mesh(uint32_t nx, uint32_t ny) {
 
 namespace {
 
-// A DeviceMedium's table image (RGBA32F, `layers` 2D-array layers of nx × nz) uploaded through
-// info.upload_queue.
-Result<void> upload_medium_table(VolumetricContext::Impl& m, DeviceMedium& dm, uint32_t nx, uint32_t nz,
-                                 uint32_t layers, const std::vector<float>& texels) {
-  Result<OwnedImage> im = m.uploads.rgba32f_array(nx, nz, layers, texels, "LUT upload");
+// The medium-without-terms form: its constants and one zero texel, ready at once (no bake).
+Result<std::unique_ptr<MediumBake>> absorber_form(VolumetricContext::Impl& m, const Medium& medium) {
+  // The neutral table shape: one zero texel keeps the frame's descriptor set complete
+  // (render_volume draws nothing for this medium, so no shader reads it).
+  const Result<gpu::GpuMedium> gm = gpu_medium_from(medium, GpuTableShape{}, MEDIA_GPU_LUT_MANUAL_BILINEAR, "medium");
+  if (!gm) return gm.error();
+  auto b = std::make_unique<MediumBake>();
+  b->device = m.dev();
+  b->medium = medium;
+  b->constants = gm.value();
+  Result<OwnedBuffer> ub = OwnedBuffer::host(m.info.physical_device, m.dev(), sizeof(gpu::GpuMedium),
+                                             VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  if (!ub) return ub.error();
+  b->ubo = std::move(ub).value();
+  std::memcpy(b->ubo.mapped, &b->constants, sizeof(gpu::GpuMedium));
+  Result<OwnedImage> im = m.uploads.rgba32f_array(1, 1, 1, std::vector<float>(4, 0.0f), "LUT upload");
   if (!im) return im.error();
-  dm.lut = std::move(im).value();
-  return {};
+  b->table = std::move(im).value();
+  return b;
+}
+
+// The medium's device form: absorber_form, or the bake submitted (not waited for).
+Result<std::unique_ptr<MediumBake>> device_form(VolumetricContext::Impl& m, const Medium& medium,
+                                                const LutOptions& options) {
+  if (!m.info.upload_queue) return invalid("info.upload_queue", "is VK_NULL_HANDLE (create_medium needs it)");
+  if (medium.terms().empty()) return absorber_form(m, medium);
+  if (!m.bake) {
+    Result<std::unique_ptr<MediumBakePass>> p =
+        MediumBakePass::create(m.info.physical_device, m.dev(), m.info.queue_family, m.info.upload_queue);
+    if (!p) return p.error();
+    m.bake = std::move(p).value();
+  }
+  return m.bake->submit(medium, options);
+}
+
+// Moves a finished bake's table and constants into `dm` (its old ones, if any, to `old`).
+void adopt(DeviceMedium& dm, MediumBake& b, RetiredMedium* old) {
+  if (old) {
+    old->lut = std::move(dm.lut);
+    old->ubo = std::move(dm.ubo);
+  }
+  dm.medium = b.medium;
+  dm.table_layers = b.table_layers;
+  dm.lut = std::move(b.table);
+  dm.ubo = std::move(b.ubo);
 }
 
 }  // namespace
 
 Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Medium& medium) {
+  return create_medium(medium, LutOptions{});
+}
+
+Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Medium& medium,
+                                                                       const LutOptions& options) {
   Impl& m = *impl_;
-  if (!m.info.upload_queue) return invalid("info.upload_queue", "is VK_NULL_HANDLE (create_medium needs it)");
-  if (!medium.terms().empty()) {
-    return invalid("medium.terms", std::to_string(medium.terms().size()) +
-                                       " phase terms: a scattering medium needs its table (create_medium(MediumLut))");
-  }
-  // The neutral table shape: one zero texel is uploaded below.
-  const Result<gpu::GpuMedium> gm = gpu_medium_from(medium, GpuTableShape{}, MEDIA_GPU_LUT_MANUAL_BILINEAR, "medium");
-  if (!gm) return gm.error();
-  const gpu::GpuMedium& g = gm.value();
+  Result<std::unique_ptr<MediumBake>> b = device_form(m, medium, options);
+  if (!b) return b.error();
+  if (Result<void> w = b.value()->wait(); !w) return w.error();  // a creation path: it may wait
   auto dm = std::make_shared<DeviceMedium>();
   dm->context = &m;
-  dm->medium = medium;
-  Result<OwnedBuffer> ub = OwnedBuffer::host(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-  if (!ub) return ub.error();
-  dm->ubo = std::move(ub).value();
-  std::memcpy(dm->ubo.mapped, &g, sizeof(g));
-  // No table: one zero texel keeps the frame's descriptor set complete (render_volume draws
-  // nothing for this medium, so no shader reads it).
-  if (Result<void> up = upload_medium_table(m, *dm, 1, 1, 1, std::vector<float>(4, 0.0f)); !up) return up.error();
+  adopt(*dm, *b.value(), nullptr);
   m.media.add(dm);
   return dm;
+}
+
+Result<void> VolumetricContext::update_medium(const std::shared_ptr<DeviceMedium>& handle, const Medium& medium) {
+  return update_medium(handle, medium, LutOptions{});
+}
+
+Result<void> VolumetricContext::update_medium(const std::shared_ptr<DeviceMedium>& handle, const Medium& medium,
+                                              const LutOptions& options) {
+  Impl& m = *impl_;
+  if (!handle) return invalid("handle", "is null");
+  if (!handle->context) return invalid("handle", "was released: the VolumetricContext that created it has been destroyed");
+  if (handle->context != &m) return invalid("handle", "was created by another VolumetricContext");
+  Result<std::unique_ptr<MediumBake>> b = device_form(m, medium, options);
+  if (!b) return b.error();
+  if (handle->pending) {  // superseded: freed once its fence signals (no wait here)
+    RetiredMedium r;
+    r.free_at = m.frame_counter;
+    r.bake = std::move(handle->pending);
+    m.retired.push_back(std::move(r));
+  }
+  handle->pending = std::move(b).value();
+  return {};
+}
+
+Result<void> VolumetricContext::Impl::swap_ready_medium(DeviceMedium& dm) {
+  // Frame F = frame_counter is beginning: frame F − frames_in_flight has completed (its slot
+  // comes round now), so every retired entry with free_at ≤ F may go, once its bake is done.
+  for (std::size_t i = 0; i < retired.size();) {
+    bool done = retired[i].free_at <= frame_counter;
+    if (done && retired[i].bake) {
+      Result<bool> d = retired[i].bake->done();
+      if (!d) return d.error();
+      done = d.value();
+    }
+    if (done) {
+      retired.erase(retired.begin() + std::ptrdiff_t(i));
+    } else {
+      ++i;
+    }
+  }
+  if (!dm.pending) return {};
+  Result<bool> d = dm.pending->done();
+  if (!d) return d.error();
+  if (!d.value()) return {};  // still baking: this frame keeps the current table
+  // The frames before this one (the last is F − 1) may read the old table until F − 1 has
+  // completed, which the frame F − 1 + frames_in_flight's begin knows.
+  RetiredMedium old;
+  old.free_at = frame_counter + info.frames_in_flight - 1;
+  adopt(dm, *dm.pending, &old);
+  dm.pending.reset();  // done: nothing to wait for
+  retired.push_back(std::move(old));
+  return {};
 }
 
 Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const MediumLut& lut) {
@@ -108,9 +191,10 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
   std::memcpy(dm->ubo.mapped, &g, sizeof(g));
 
   // The table as RGBA32F array layers (MediumLut::pack_rgba: layer L·groups + i/4, component i%4).
-  const Result<void> up = upload_medium_table(m, *dm, uint32_t(lut.nx()), uint32_t(lut.nz()),
-                                              uint32_t(lut.rgba_array_layers()), lut.pack_rgba());
-  if (!up) return up.error();
+  Result<OwnedImage> im = m.uploads.rgba32f_array(uint32_t(lut.nx()), uint32_t(lut.nz()),
+                                                  uint32_t(lut.rgba_array_layers()), lut.pack_rgba(), "LUT upload");
+  if (!im) return im.error();
+  dm->lut = std::move(im).value();
   m.media.add(dm);
   return dm;
 }

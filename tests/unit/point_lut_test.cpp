@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "media/kernels/point_tail.h"
 #include "media/point_lut.h"
 #include "media/presets.h"
 #include "test_tables.h"
@@ -192,6 +193,67 @@ TEST(PointLut, BakedTexelsMatchIndependentQuadrature) {
       }
     }
     std::printf("medium %zu: worst texel error %.3g\n", mi, worst);
+  }
+}
+
+// The per-texel tail kernel of the GPU bake (kernels/point_tail.h: each texel's own panels) in
+// double and in float, against MediumLut::build's texels (each column's shared panels), on every
+// texel and layer of small tables: 64 columns from the forward pole to y ≈ 1e5 and 24 rows from
+// u = 0 to the u = ∞ edge, both edges included.
+struct KernelBakeMedium {
+  Medium m;
+  double kappa;  // max |d ln p/dμ| over μ ∈ [−1, 1] (for the fp32 bound below)
+};
+
+std::vector<KernelBakeMedium> kernel_bake_media() {
+  // d ln HG/dμ = 3g/(1 + g² − 2gμ) ≤ 3|g|/(1 − |g|)²; Rayleigh 2μ/(1 + μ²) ≤ 1; Mie-Hazy's
+  // 72x⁷/(2(1 + 9x⁸)) ≤ 3.6.
+  return {{Medium({{PhaseFunction::henyey_greenstein(0.9), Rgb(0.02)}, {PhaseFunction::rayleigh(), Rgb(0.01)}},
+                  Rgb(0.001)),
+           3 * 0.9 / (0.1 * 0.1)},
+          {Medium({{PhaseFunction::henyey_greenstein(-0.7), Rgb(0.05)}}, Rgb(0.0)), 3 * 0.7 / (0.3 * 0.3)},
+          {Medium({{PhaseFunction::mie_hazy(), Rgb(0.03)}, {PhaseFunction::isotropic(), Rgb(0.01)}}, Rgb(0.0)), 3.6}};
+}
+
+TEST(PointLut, TailKernelMatchesTheBuild) {
+  for (const KernelBakeMedium& km : kernel_bake_media()) {
+    const Medium& m = km.m;
+    LutOptions o;
+    o.nx = 64;
+    o.nz = 24;
+    o.threads = 1;
+    const MediumLut lut = MediumLut::build(m, o);
+    const double w = lut.peak_width(), wb = lut.back_peak_width();
+    double worst_d = 0.0, worst_f = 0.0;
+    for (int ix = 0; ix < o.nx; ++ix) {
+      const double y = ix + 1 < o.nx ? lut.y_from_x(double(ix) / (o.nx - 1)) : 0.0;
+      for (int iz = 0; iz < o.nz; ++iz) {
+        for (int c = 0; c < lut.channels(); ++c) {
+          const PhaseFunction& p = m.terms()[std::size_t(c)].phase;
+          double rd[3];
+          kernels::point_tail_texel_r([&](double mu) { return p.evaluate(mu, m.mode()); }, ix, iz, o.nx, o.nz, y, w,
+                                      wb, rd[0], rd[1], rd[2]);
+          float rf[3];
+          kernels::point_tail_texel_r([&](float mu) { return float(p.evaluate(double(mu), m.mode())); }, ix, iz, o.nx,
+                                      o.nz, float(y), float(w), float(wb), rf[0], rf[1], rf[2]);
+          const double scale = std::abs(double(lut.texel(0, ix, iz, c)));
+          for (int layer = 0; layer < 3; ++layer) {
+            const double want = lut.texel(layer, ix, iz, c);
+            // Double: both rules are within 1e-8 of the tail (BakedTexelsMatchIndependentQuadrature;
+            // ψ to 1e-13), and the table's fp32 storage adds 2^-24 of the texel.  The sin and cos
+            // layers change sign: held to the layer-0 texel (|w| ≤ 1), as there.
+            const double ed = std::abs(rd[layer] - want) / scale;
+            worst_d = std::max(worst_d, ed);
+            EXPECT_LE(ed, 2e-8 + 0x1p-24) << "ix " << ix << " iz " << iz << " layer " << layer;
+            const double ef = std::abs(double(rf[layer]) - want) / scale;
+            worst_f = std::max(worst_f, ef);
+            EXPECT_LE(ef, kernels::point_tail_fp32_bound(km.kappa)) << "fp32 ix " << ix << " iz " << iz << " layer " << layer;
+          }
+        }
+      }
+    }
+    std::printf("kernel vs build: double %.3g, float %.3g (bound %.3g)\n", worst_d, worst_f,
+                kernels::point_tail_fp32_bound(km.kappa));
   }
 }
 

@@ -28,3 +28,9 @@ if(POLYVOL_SANITIZE MATCHES "address")
   set_tests_properties(vulkan_lifecycle_test_leaks PROPERTIES
                        ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::poison_heap=0:quarantine_size_mb=0")
 endif()
+
+# The device bake of the medium table (create_medium / update_medium of a Medium) against
+# MediumLut::build; reads the DeviceMedium's image (volumetric_impl.h, src/vulkan).
+polyvol_gtest(vulkan_medium_bake_test ONE_PROCESS)
+target_link_libraries(vulkan_medium_bake_test PRIVATE polyvol::vulkan polyvol::vk_headless)
+target_include_directories(vulkan_medium_bake_test PRIVATE ${PROJECT_SOURCE_DIR}/src/vulkan)

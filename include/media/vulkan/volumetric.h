@@ -96,6 +96,7 @@ namespace media {
 // (media/medium.h, media/point_lut.h, media/light_table.h).
 class Medium;
 class MediumLut;
+struct LutOptions;
 class PointLightTable;
 }  // namespace media
 
@@ -337,11 +338,41 @@ class VolumetricContext {
   // Uploads `lut` (and its medium's constants) once; the handle holds its device resources until
   // it is dropped or this context is destroyed, whichever comes first ("Lifetimes" above).
   Result<std::shared_ptr<DeviceMedium>> create_medium(const MediumLut& lut);
+  // A medium WITH phase terms: its table is baked on the device (no CPU table): one compute
+  // dispatch (kernels/point_tail.h, fp32, within kernels::point_tail_fp32_bound of the exact
+  // texel — MediumLut::build's double bake is within 1e-8) into an image of create_medium(lut)'s
+  // format and layout, with the table shape MediumLut::build(medium, options) would have
+  // (options.threads, progress and cancel do not apply; f16 rounds through packHalf2x16).  It is
+  // submitted to info.upload_queue and waited for before this returns.  Errors: what
+  // MediumLut::check_build refuses (invalid_data "lut.nx: …", "lut.size: …"), and unsupported
+  // "medium.terms[i].phase: tabulated has no GPU form" for a phase type the GPU cannot evaluate
+  // (tabulated terms, Lorenz–Mie ones included: bake those with MediumLut::build, then
+  // create_medium(lut)).
   // A medium WITHOUT phase terms (a vacuum, a pure absorber: σ_s = 0) needs no table: its
   // constants only.  render_volume validates each light and draws nothing for it (L_in = 0
   // exactly); apply_lighting applies T = e^{−σ_t s}.  create_medium(lut) of such a medium's table
-  // takes this path too.  A medium with terms: invalid_data naming "medium.terms".
-  Result<std::shared_ptr<DeviceMedium>> create_medium(const Medium& medium);
+  // takes this path too.
+  Result<std::shared_ptr<DeviceMedium>> create_medium(const Medium& medium);  // the default LutOptions
+  Result<std::shared_ptr<DeviceMedium>> create_medium(const Medium& medium, const LutOptions& options);
+  // Replaces `handle`'s medium and table between frames without a stall: the new table is baked
+  // (as create_medium(medium, options) would) into a NEW image on info.upload_queue, and this
+  // returns once it is submitted (nothing waits: no vkQueueWaitIdle, no fence wait).  Every
+  // begin_accumulation with the handle checks the bake's fence (vkGetFenceStatus): the first one
+  // that finds it signalled swaps the new table and constants in for that frame and the ones
+  // after; frames before it (and one begun while the bake still runs) keep the old medium, so a
+  // frame never mixes the two.  The old image and constants are retired then and freed by the
+  // begin_accumulation that reuses the last old frame's slot ("Frames in flight": its work has
+  // completed).  A second update before the first was swapped in supersedes it (the superseded
+  // bake is freed once its fence signals).  To have the very next frame use the new medium, wait
+  // for info.upload_queue's work first (e.g. vkQueueWaitIdle(upload_queue) off the render path).
+  // Errors (the handle unchanged): invalid_data "handle: is null" / "was released …" / "was
+  // created by another VolumetricContext", and create_medium(medium, options)'s.  A medium without
+  // terms is swapped the same way (its constants uploaded at once).  The handle's resources,
+  // pending bake included, go with it or with the context ("Lifetimes" above; a pending bake is
+  // waited for when its handle or the context is destroyed).
+  Result<void> update_medium(const std::shared_ptr<DeviceMedium>& handle, const Medium& medium);
+  Result<void> update_medium(const std::shared_ptr<DeviceMedium>& handle, const Medium& medium,
+                             const LutOptions& options);
 
   // Uploads a point-light table (any attenuation model; media/light_table.h) once into a storage
   // buffer (PointLightTable::pack_gpu: fp32, 1 MB at the default 128 × 160) through
