@@ -13,6 +13,12 @@ foreach(src IN LISTS polyvol_bench_sources)
   target_link_libraries(${name} PRIVATE polyvol::media polyvol::io polyvol::lut benchmark::benchmark polyvol_warnings)
 endforeach()
 
+# point_bench's device bake (BM_TableBakeDevice) where the Vulkan layer is built.
+if(TARGET polyvol::vulkan AND TARGET polyvol::vk_headless)
+  target_link_libraries(point_bench PRIVATE polyvol::vulkan polyvol::vk_headless)
+  target_compile_definitions(point_bench PRIVATE POLYVOL_BENCH_VULKAN=1)
+endif()
+
 if(TARGET fit_bench)
   target_link_libraries(fit_bench PRIVATE polyvol::fit)
 endif()

@@ -5,7 +5,9 @@
 // worst relative error on the rays, bake time on one core and on all, and lookup cost per ray of
 // the old default (2048×512 bilinear), the default (lut_defaults.h, Catmull–Rom), and the
 // original library's per-light rectangle-rule table at equal bytes (512 angles × 128 samples
-// along the ray of cumulative left sums, rebuilt per light).
+// along the ray of cumulative left sums, rebuilt per light).  BM_TableBakeDevice: the same
+// tables baked on the device (VolumetricContext::create_medium of the Medium; lavapipe without a
+// GPU), where the Vulkan layer is built.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -18,6 +20,10 @@
 
 #include "bench_ratio.h"
 #include "media/point_lut.h"
+#ifdef POLYVOL_BENCH_VULKAN
+#include "headless.h"
+#include "media/vulkan/volumetric.h"
+#endif
 
 namespace {
 
@@ -202,6 +208,45 @@ void BM_TableBake(benchmark::State& state) {
 BENCHMARK(BM_TableBake)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({1, 0})->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
+#ifdef POLYVOL_BENCH_VULKAN
+// The device bake of table config Arg 0 (table_options): wall time of create_medium(medium, o),
+// which submits the bake and waits for it (the pipeline is created before the timing).
+void BM_TableBakeDevice(benchmark::State& state) {
+  static auto dev = media::vk::HeadlessDevice::create(media::vk::HeadlessOptions{false, true, {}});
+  if (!dev) {
+    state.SkipWithError(dev.error().message.c_str());
+    return;
+  }
+  media::vk::HeadlessDevice& d = *dev.value();
+  media::vk::ContextCreateInfo ci;
+  ci.physical_device = d.physical_device();
+  ci.device = d.device();
+  ci.queue_family = d.queue_family();
+  ci.upload_queue = d.queue();
+  ci.max_extent = {64, 64};
+  ci.enabled_features = &d.enabled_features();
+  auto ctx = media::vk::VolumetricContext::create(ci);
+  if (!ctx) {
+    state.SkipWithError(ctx.error().message.c_str());
+    return;
+  }
+  media::LutOptions o = table_options(int(state.range(0)));
+  media::LutOptions tiny = o;
+  tiny.nx = tiny.nz = 8;
+  (void)ctx.value()->create_medium(medium(), tiny);
+  for (auto _ : state) {
+    auto dm = ctx.value()->create_medium(medium(), o);
+    if (!dm) state.SkipWithError(dm.error().message.c_str());
+    benchmark::DoNotOptimize(dm);
+  }
+  state.counters["bytes_per_term_layer"] = 4.0 * o.nx * o.nz;
+  state.counters["time_per_term_layer"] = benchmark::Counter(
+      double(medium().terms().size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(d.device_name());
+}
+BENCHMARK(BM_TableBakeDevice)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+#endif
+
 // The per-texel adaptive rule the shared-node builder replaced (compute_point_tails, one texel at
 // a time), timed on a 64 × 16 subgrid of the old 2048 × 512 table and extrapolated to it.
 void BM_TableBakeOldRule(benchmark::State& state) {
@@ -380,6 +425,10 @@ int main(int argc, char** argv) {
                            "bake speed-up, all threads vs one (512x128)");
   polyvol_bench::add_ratio("BM_TableBake/1/1/iterations:1", "BM_TableBake/0/1/iterations:1",
                            "bake speed-up, default vs old default 2048x512, one core");
+#ifdef POLYVOL_BENCH_VULKAN
+  polyvol_bench::add_ratio("BM_TableBakeDevice/1/iterations:1/real_time", "BM_TableBake/1/1/iterations:1",
+                           "bake speed-up of the default table, device vs one core");
+#endif
   polyvol_bench::add_ratio("BM_TableLookup/1", "BM_TableLookup/0",
                            "lookup cost per ray, default (Catmull-Rom) vs 2048x512 bilinear");
   polyvol_bench::add_ratio("BM_SpotTexelsJoint", "BM_SpotTexelsPerLayer",

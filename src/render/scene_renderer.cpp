@@ -433,6 +433,12 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice&
 Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::HeadlessDevice& device, const Medium& medium,
                                                              VkExtent2D max_extent, uint32_t max_lights,
                                                              const vk::RenderSettings& quality) {
+  // The ray-marching baseline's constants carry the table's shape (make_gpu_medium): a scattering
+  // medium comes with its MediumLut (create(lut)), though the context could bake one itself.
+  if (!medium.terms().empty()) {
+    return Error{ErrorCode::invalid_data, "medium.terms: " + std::to_string(medium.terms().size()) +
+                                              " phase terms: a scattering medium needs its table (create(MediumLut))"};
+  }
   auto impl = create_impl(device, medium, nullptr, max_extent, max_lights, quality);
   if (!impl) return impl.error();
   return std::unique_ptr<SceneRenderer>(new SceneRenderer(std::move(impl).value()));

@@ -46,6 +46,11 @@ std::unique_ptr<VolumetricContext> make_context() {
   EXPECT_TRUE(ctx) << ctx.error().message;
   return ctx ? std::move(ctx).value() : nullptr;
 }
+// One context for the cases (a context's creation is ~0.3 s on lavapipe); null if it failed.
+VolumetricContext* shared_context() {
+  static std::unique_ptr<VolumetricContext> ctx = make_context();
+  return ctx.get();
+}
 
 // Every array layer of a DeviceMedium's table (RGBA32F, SHADER_READ_ONLY_OPTIMAL), as
 // [array layer][iz][ix][rgba] (MediumLut::pack_rgba's order).
@@ -65,6 +70,14 @@ std::vector<float> read_table(const DeviceMedium& dm, uint32_t nx, uint32_t nz, 
   std::vector<float> out(std::size_t(nx) * nz * layers * 4);
   std::memcpy(out.data(), buf.mapped, out.size() * sizeof(float));
   return out;
+}
+
+// The texel comparisons' table: 48 × 20, three layers (every edge and the texels between).
+LutOptions small_table() {
+  LutOptions o;
+  o.nx = 48;
+  o.nz = 20;
+  return o;
 }
 
 // Media the GPU bakes within a useful fp32 bound, with κ = max |d ln p/dμ| (3|g|/(1 − |g|)² for
@@ -128,11 +141,9 @@ double compare_tables(const MediumLut& cpu, const std::vector<float>& gpu, doubl
 }
 
 TEST_F(VulkanMediumBake, GpuBakeMatchesTheCpuBakeTexelByTexel) {
-  std::unique_ptr<VolumetricContext> ctx = make_context();
+  VolumetricContext* ctx = shared_context();
   ASSERT_TRUE(ctx);
-  LutOptions o;
-  o.nx = 48;
-  o.nz = 20;
+  const LutOptions o = small_table();
   for (const BakeMedium& bm : bake_media()) {
     auto dm = ctx->create_medium(bm.m, o);
     ASSERT_TRUE(dm) << bm.name << ": " << dm.error().message;
@@ -145,7 +156,7 @@ TEST_F(VulkanMediumBake, GpuBakeMatchesTheCpuBakeTexelByTexel) {
 }
 
 TEST_F(VulkanMediumBake, DefaultSizeBakeMatchesAndIsTimed) {
-  std::unique_ptr<VolumetricContext> ctx = make_context();
+  VolumetricContext* ctx = shared_context();
   ASSERT_TRUE(ctx);
   const BakeMedium bm = bake_media()[0];
   LutOptions tiny;
@@ -230,7 +241,7 @@ double image_difference(const std::vector<float>& a, const std::vector<float>& b
 }
 
 TEST_F(VulkanMediumBake, RenderWithTheGpuBakedMediumMatchesTheCpuBakedOne) {
-  std::unique_ptr<VolumetricContext> ctx = make_context();
+  VolumetricContext* ctx = shared_context();
   ASSERT_TRUE(ctx);
   // Dense enough (optical depths ~ 1 – 10 across the frame) that the two-lookup difference, not
   // the direct path of thin segments (κ > 2), gives most pixels.
@@ -261,11 +272,9 @@ TEST_F(VulkanMediumBake, RenderWithTheGpuBakedMediumMatchesTheCpuBakedOne) {
 }
 
 TEST_F(VulkanMediumBake, UpdateMediumSwapsTheTableForTheNextFrame) {
-  std::unique_ptr<VolumetricContext> ctx = make_context();
+  VolumetricContext* ctx = shared_context();
   ASSERT_TRUE(ctx);
-  LutOptions o;
-  o.nx = 48;
-  o.nz = 20;
+  const LutOptions o = small_table();
   const Medium a = bake_media()[0].m, b = bake_media()[1].m;
   auto dm = ctx->create_medium(a, o);
   ASSERT_TRUE(dm) << dm.error().message;
@@ -282,7 +291,7 @@ TEST_F(VulkanMediumBake, UpdateMediumSwapsTheTableForTheNextFrame) {
   const Result<void> foreign = other->update_medium(*dm, b);
   ASSERT_FALSE(foreign);
   EXPECT_EQ(foreign.error().message, "handle: was created by another VolumetricContext");
-  LutOptions bad = o;
+  LutOptions bad = small_table();
   bad.nx = 4;
   const Result<void> small = ctx->update_medium(*dm, b, bad);
   ASSERT_FALSE(small);
@@ -307,7 +316,7 @@ TEST_F(VulkanMediumBake, UpdateMediumSwapsTheTableForTheNextFrame) {
 }
 
 TEST_F(VulkanMediumBake, RefusesWhatTheDeviceCannotBake) {
-  std::unique_ptr<VolumetricContext> ctx = make_context();
+  VolumetricContext* ctx = shared_context();
   ASSERT_TRUE(ctx);
   auto table = std::make_shared<const TabulatedPhase>(std::vector<double>{-1.0, 1.0},
                                                       std::vector<double>{MEDIA_INV_4PI, MEDIA_INV_4PI});
