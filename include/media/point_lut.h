@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The medium-only point/spot-light table (docs/design.md §4.3, §4.6) and the point-light in-scatter
-// from two lookups per channel.  Math and parameterisation: kernels/point_light.h.
+// from two lookups per channel.  Math and parameterisation: kernels/point_light.h; the build
+// (MediumLut::build and the tail quadrature below, compiled in polyvol::lut: lut/medium_lut.cpp)
+// shares its column geometry, nodes and edges with the device bake through kernels/point_tail.h.
 //
 // Layers (one per tail weight w): 0 — w = 1 (point lights, spotlights without falloff),
 // 1 — w = sin ξ, 2 — w = cos ξ (spotlights with the fixed falloff).  Channels: one per phase

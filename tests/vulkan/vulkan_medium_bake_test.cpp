@@ -28,7 +28,7 @@ using namespace media;
 using namespace media::vk;
 using namespace media::vk::test;
 
-const VkExtent2D kExtent{96, 54};
+const VkExtent2D kExtent{64, 36};
 
 class VulkanMediumBake : public ::testing::Test {
  protected:
@@ -291,6 +291,15 @@ TEST_F(VulkanMediumBake, UpdateMediumSwapsTheTableForTheNextFrame) {
   const Result<void> foreign = other->update_medium(*dm, b);
   ASSERT_FALSE(foreign);
   EXPECT_EQ(foreign.error().message, "handle: was created by another VolumetricContext");
+  // A bake still pending when its context goes: the context waits for it and frees it with the
+  // handle's other resources; the handle, dropped later, is empty (and refused by name).
+  auto held = other->create_medium(a, o);
+  ASSERT_TRUE(held) << held.error().message;
+  ASSERT_TRUE(other->update_medium(*held, b, o));
+  other.reset();
+  const Result<void> gone = ctx->update_medium(*held, b, o);
+  ASSERT_FALSE(gone);
+  EXPECT_EQ(gone.error().message.rfind("handle: was released", 0), 0u) << gone.error().message;
   LutOptions bad = small_table();
   bad.nx = 4;
   const Result<void> small = ctx->update_medium(*dm, b, bad);
@@ -299,9 +308,12 @@ TEST_F(VulkanMediumBake, UpdateMediumSwapsTheTableForTheNextFrame) {
   EXPECT_EQ(small.error().message.rfind("lut.nx", 0), 0u) << small.error().message;
   EXPECT_EQ(render_omni(*ctx, *dm), img_a);
 
-  // The swap: submitted without a wait; once the upload queue's work is done (the test waits,
-  // off the render path), the next frame renders medium b exactly as a fresh handle of b does.
+  // The swap: submitted without a wait.  A frame begun at once shows a or b whole (whichever the
+  // fence says), never a mix; once the upload queue's work is done (the test waits, off the
+  // render path), the next frame renders medium b exactly as a fresh handle of b does.
   ASSERT_TRUE(ctx->update_medium(*dm, b, o));
+  const std::vector<float> at_once = render_omni(*ctx, *dm);
+  EXPECT_TRUE(at_once == img_a || at_once == img_b);
   vkQueueWaitIdle(caller().queue);
   EXPECT_EQ(render_omni(*ctx, *dm), img_b);
   // And back, twice in a row (the first update superseded before any frame saw it).
