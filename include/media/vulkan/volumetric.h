@@ -327,7 +327,8 @@ struct PostDesc {
 };
 // ColorTarget::layout: COLOR_ATTACHMENT_OPTIMAL, ATTACHMENT_OPTIMAL or GENERAL (not changed).
 
-// A medium uploaded to the device: its LUT as a sampled image plus constants.
+// A medium on the device: its table as a sampled image (uploaded from a MediumLut, or baked on the
+// device) plus constants; update_medium may replace both between frames.
 class DeviceMedium;
 
 class VolumetricContext {
