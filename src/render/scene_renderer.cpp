@@ -462,7 +462,7 @@ struct Frame {
   std::vector<LightShadow> ls;
   Image color, depth;
   VkImageView color_view = VK_NULL_HANDLE, depth_view = VK_NULL_HANDLE;
-  vk::Buffer rb_noscatter, rb_final, rb_accum, rb_depth, rb_march, medium_ubo, frame_ubo;
+  vk::Buffer rb_noscatter, rb_final, rb_accum, rb_depth, rb_march, medium_ubo, frame_ubo, rb_table;
   VkDescriptorSet scene_set = VK_NULL_HANDLE;
   VkQueryPool qpool = VK_NULL_HANDLE;
   uint32_t ts_bits = 0;
@@ -556,7 +556,8 @@ Result<void> create_frame_resources(SceneRenderer::Impl& im, const Scene& scene,
   for (Result<void> r : {take(vk::Buffer::create(dev, pixels * 8), f.rb_noscatter),
                          take(vk::Buffer::create(dev, pixels * 8), f.rb_final),
                          take(vk::Buffer::create(dev, pixels * 16), f.rb_accum),
-                         take(vk::Buffer::create(dev, pixels * 4), f.rb_depth)}) {
+                         take(vk::Buffer::create(dev, pixels * 4), f.rb_depth),
+                         take(vk::Buffer::create(dev, s.original_table ? kOriginalTableBytes : 16), f.rb_table)}) {
     if (!r) return r;
   }
   return {};
@@ -623,6 +624,7 @@ Result<void> record_volume(SceneRenderer::Impl& im, VkCommandBuffer cb, const Re
   vd.mesh_resolution = s.mesh_resolution;
   vd.depth_bias = float(s.volume_bias);
   vd.prefilter = s.prefilter;
+  if (s.original_table) vd.inscatter_table = vk::InscatterTable::original_per_light;
   vk::FrameOptions fo;
   fo.previous = im.has_previous ? &im.previous : nullptr;
   fo.reset_history = s.reset_history;
@@ -672,6 +674,8 @@ Result<std::vector<PassTime>> run_stages(SceneRenderer::Impl& im, const Scene& s
                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT);
       const glm::ivec4 ext(int(f.W), int(f.H), 0, 0);
       if (layer_result) im.pipes.readback.record(cb, (f.W + 7) / 8, (f.H + 7) / 8, 1, &ext, 16);
+      const VkImage table = s.original_table ? im.ctx->original_table_image(0) : VK_NULL_HANDLE;
+      if (layer_result && table) record_original_table_readback(cb, table, f.rb_table.handle());
       vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT,
                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT);
       stamp(cb, 5);
@@ -736,6 +740,11 @@ Result<FrameResult> read_frame(SceneRenderer::Impl& im, const Scene& scene, cons
     auto a = f.rb_accum.download_vector<float>(pixels * 4);
     if (!a) return a.error();
     out.inscatter = rgb_from_rgba32f(a.value(), s.width, s.height);
+  }
+  if (s.volume && s.original_table && im.ctx->original_table_image(0)) {
+    auto t = f.rb_table.download_vector<std::uint16_t>(kOriginalTableBytes / 2);
+    if (!t) return t.error();
+    out.original_table = std::move(t).value();
   }
   if (f.march) {
     auto m = f.rb_march.download_vector<float>(pixels * 4);

@@ -14,6 +14,7 @@
 #ifndef POLYVOL_SRC_RENDER_SCENE_RENDERER_H
 #define POLYVOL_SRC_RENDER_SCENE_RENDERER_H
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -42,6 +43,10 @@ struct RenderSettings {
   FroxelSettings froxels{};        // enabled: run the froxel fog baseline (one light; its history
                                    // persists across frames, reset with reset_history)
   int shadow_size = 0;             // > 0: overrides the light's shadow_size
+  // VolumeDesc::inscatter_table = original_per_light for every light (the original library's
+  // per-light, per-frame 128 × 512 table, built inside the volume pass: its cost is in the
+  // frame's volume time); its first light's table is read back into FrameResult::original_table.
+  bool original_table = false;
   bool volume = true;              // false: skip the volume layer (begin/render/end_accumulation,
                                    // apply_lighting); inscatter and final_image stay empty (e.g. a
                                    // ray-march-only run of the equal-error search, bench.h)
@@ -73,6 +78,9 @@ struct FrameResult {
   ImageRgb raymarch;     // the baseline's in-scatter (empty unless raymarch_samples > 0)
   ImageRgb froxels;        // the froxel baseline's in-scatter (empty unless froxels.enabled)
   ImageRgb froxels_final;  // its composite: froxels + noscatter · T_froxel
+  // RenderSettings::original_table: the first light's table as stored (fp16 RGBA halves, layer-
+  // major, then 512 rows of 128 columns; VolumetricContext::original_table_image), else empty.
+  std::vector<std::uint16_t> original_table;
   ReferenceView view;    // camera + read-back scene depth (what the reference needs)
   ShadowSet shadows;     // read-back shadow faces with the matrices used
   LightSetup light;      // the light as rendered (the first one of a multi-light frame)

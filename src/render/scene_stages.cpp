@@ -25,6 +25,15 @@ void copy_image_to_buffer(VkCommandBuffer cb, VkImage image, VkImageAspectFlags 
   vkCmdCopyImageToBuffer(cb, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &r);
 }
 
+void record_original_table_readback(VkCommandBuffer cb, VkImage table, VkBuffer buffer) {
+  vk::image_barrier(cb, table, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT);
+  copy_image_to_buffer(cb, table, VK_IMAGE_ASPECT_COLOR_BIT, 128, 512, 3, buffer);
+  vk::image_barrier(cb, table, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0);
+}
+
 namespace {
 
 constexpr VkDeviceSize zero = 0;

@@ -50,6 +50,11 @@ void record_scene_readback(VkCommandBuffer cb, const FrameRecord& fr);
 void copy_image_to_buffer(VkCommandBuffer cb, VkImage image, VkImageAspectFlags aspect, uint32_t w, uint32_t h,
                           uint32_t layers, VkBuffer buffer);
 
+// The original_per_light table of a volume pass (VolumetricContext::original_table_image, GENERAL,
+// read by that pass's fragments) copied whole into `buffer` (kOriginalTableBytes).
+inline constexpr VkDeviceSize kOriginalTableBytes = VkDeviceSize(128) * 512 * 3 * 8;
+void record_original_table_readback(VkCommandBuffer cb, VkImage table, VkBuffer buffer);
+
 }  // namespace media::render
 
 #endif  // POLYVOL_RENDER_SCENE_STAGES_H

@@ -75,6 +75,7 @@ struct Options {
   std::string attenuation = "inverse_square";
   std::string prefilter = "none";
   bool reference = false, json = false, reversed_z = false, validation = false;
+  bool original_table = false;  // --original-table: VolumeDesc::inscatter_table = original_per_light
   int raymarch = 0, shadow_size = 0, threads = 0, cascades = 1;
   std::string froxels;     // --froxels XxYxN: the froxel fog baseline (src/render/froxels.h)
   int froxel_temporal = 0;  // --froxel-temporal N: N jittered frames blended, the last reported
@@ -165,7 +166,7 @@ void refuse_meaningless_options(const media::cli::App& app, const Options& o) {
   }
   for (const char* name : {"--out", "--reference", "--raymarch", "--froxels", "--froxel-temporal", "--reversed-z",
                            "--shadow-size", "--cascades", "--attenuation", "--exposure", "--prefilter", "--adaptive-mesh",
-                           "--bias", "--camera", "--sun"}) {
+                           "--bias", "--camera", "--sun", "--original-table"}) {
     if (given(name)) throw Failure{std::string(name) + " means nothing with --bench (it renders its own settings)", 2};
   }
   if (given("--json") && o.bench_json.empty()) throw Failure{"--json needs a FILE with --bench", 2};
@@ -423,6 +424,7 @@ Rendered render(const Options& o, const RenderJob& job, media::vk::HeadlessDevic
   rs.shadow_size = o.shadow_size;
   rs.volume_bias = o.bias;
   rs.prefilter = job.prefilter;
+  rs.original_table = o.original_table;
   rs.cascades = o.cascades;
   rs.cascade_lambda = o.cascade_lambda;
   media::render::bench::apply(job.preset, rs);
@@ -473,6 +475,7 @@ nlohmann::json settings_json(const Options& o, const RenderJob& job, const Rende
           {"cascade_splits", splits},
           {"volume_bias", o.bias},
           {"prefilter", media::to_string(job.prefilter)},
+          {"inscatter_table", o.original_table ? "original_per_light" : "medium"},
           {"attenuation", o.attenuation},
           {"light_range", number_or_null(frame.light.range)},
           {"mesh_resolution", r.settings.mesh_resolution},
@@ -645,6 +648,9 @@ int main(int argc, char** argv) {
                  "0 = the per-texel mesh")
       .range(0.0, 1024.0)
       .show_default();
+  app.flag("--original-table", o.original_table,
+           "baseline: the original library's per-light 128x512 fp16 in-scatter table, rebuilt each frame "
+           "(rectangle rule), read by the same volumes (spot falloff none or fixed; omni)");
   app.option("--bias", o.bias, "light-volume depth bias (forward light-depth units)").range(0.0, 1.0);
   app.option("--threads", o.threads, "CPU threads for the table bake and the reference (0: all)")
       .range(0, 1024);

@@ -4,7 +4,7 @@
 # src/vulkan/CMakeLists.txt (which found Vulkan and included cmake/EmbedSpirv.cmake).
 add_library(polyvol_vulkan volumetric.cpp volumetric_setup.cpp volumetric_resources.cpp volumetric_post.cpp
                           volumetric_light.cpp volumetric_presets.cpp
-                          volume_pipelines.cpp post_pass.cpp adaptive_mesh_pass.cpp shadow_prefilter_pass.cpp uploads.cpp
+                          volume_pipelines.cpp original_table_pass.cpp post_pass.cpp adaptive_mesh_pass.cpp shadow_prefilter_pass.cpp uploads.cpp
                           volume_mesh.cpp vk_util.cpp)
 add_library(polyvol::vulkan ALIAS polyvol_vulkan)
 target_link_libraries(polyvol_vulkan PUBLIC Vulkan::Vulkan polyvol::media PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
@@ -22,6 +22,9 @@ polyvol_embed_spirv(polyvol_vulkan polyvol_volume_shaders.h
           ${polyvol_volume_shader_dir}/volume_adaptive_indices.comp
           ${polyvol_volume_shader_dir}/volume_face.frag
           ${polyvol_volume_shader_dir}/volume_resolve.frag
+          ${polyvol_volume_shader_dir}/volume_face_original.frag
+          ${polyvol_volume_shader_dir}/volume_resolve_original.frag
+          ${polyvol_volume_shader_dir}/original_table.comp
           ${polyvol_volume_shader_dir}/accumulation_clamp.frag
           ${polyvol_volume_shader_dir}/apply_lighting.frag
           ${polyvol_volume_shader_dir}/depth_downsample.frag

@@ -81,6 +81,7 @@ Result<VolumePipelines> VolumePipelines::create(VkDevice d, VkFormat ds_format, 
   VolumePipelines p;
   p.dev = d;
   p.ds_format = ds_format;
+  p.samples = samples;
   auto si = vk_struct<VkSamplerCreateInfo>(VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO);
   si.magFilter = si.minFilter = VK_FILTER_NEAREST;
   si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
@@ -99,7 +100,7 @@ Result<VolumePipelines> VolumePipelines::create(VkDevice d, VkFormat ds_format, 
   const VkDescriptorType light_types[] = {ubo_t, img_t, ssbo_t, ssbo_t, ssbo_t};
   const VkDescriptorType apply_types[] = {img_t};
   for (auto [types, stages, out] :
-       {std::tuple{std::span<const VkDescriptorType>(frame_types), vf, &p.frame_layout},
+       {std::tuple{std::span<const VkDescriptorType>(frame_types), vf | VK_SHADER_STAGE_COMPUTE_BIT, &p.frame_layout},
         std::tuple{std::span<const VkDescriptorType>(light_types), vf | VK_SHADER_STAGE_COMPUTE_BIT, &p.light_layout},
         std::tuple{std::span<const VkDescriptorType>(apply_types), vf, &p.apply_layout}}) {
     Result<OwnedSetLayout> l = create_set_layout(d, types, stages);
@@ -142,6 +143,43 @@ Result<VolumePipelines> VolumePipelines::create(VkDevice d, VkFormat ds_format, 
     p.pipes_[std::size_t(name)] = std::move(pipe).value();
   }
   return p;
+}
+
+Result<void> VolumePipelines::create_original() {
+  if (pipes_[std::size_t(VolumePipeline::original_table)]) return {};
+  auto si = vk_struct<VkSamplerCreateInfo>(VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO);
+  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  VkSampler sampler = VK_NULL_HANDLE;
+  POLYVOL_VK_CHECK(vkCreateSampler(dev, &si, nullptr, &sampler));
+  linear = OwnedSampler(dev, sampler);
+  const VkDescriptorType types[] = {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                    VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
+  Result<OwnedSetLayout> l =
+      create_set_layout(dev, types, VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT);
+  if (!l) return l.error();
+  original_layout = std::move(l).value();
+  const VkDescriptorSetLayout sets[3] = {frame_layout.get(), light_layout.get(), original_layout.get()};
+  Result<OwnedPipelineLayout> pl =
+      create_pipeline_layout(dev, sets, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 16);
+  if (!pl) return pl.error();
+  original_pl = std::move(pl).value();
+  for (auto [name, fs, kind] : {std::tuple{VolumePipeline::volume_mesh_original, volume_face_original_frag_spirv,
+                                           PipelineKind::volume_mesh},
+                                std::tuple{VolumePipeline::stencil_resolve_original,
+                                           volume_resolve_original_frag_spirv, PipelineKind::stencil_resolve}}) {
+    const std::span<const uint32_t> vs = kind == PipelineKind::volume_mesh ? std::span<const uint32_t>(volume_mesh_vert_spirv)
+                                                                           : std::span<const uint32_t>(fullscreen_vert_spirv);
+    Result<OwnedPipeline> pipe =
+        owned(dev, make_volume_pipeline(dev, ds_format, vs, fs, original_pl.get(), kind, accum_format, samples));
+    if (!pipe) return pipe.error();
+    pipes_[std::size_t(name)] = std::move(pipe).value();
+  }
+  Result<OwnedPipeline> cs = owned(dev, create_compute_pipeline(dev, original_table_comp_spirv, original_pl.get()));
+  if (!cs) return cs.error();
+  pipes_[std::size_t(VolumePipeline::original_table)] = std::move(cs).value();
+  return {};
 }
 
 Result<VkPipeline> VolumePipelines::apply(VkFormat target_format) {

@@ -44,8 +44,12 @@ enum class VolumePipeline {
   accumulation_clamp,  // dst = max(0, dst)
   vertices,            // compute: the mesh vertices of a 2D shadow map
   vertices_cube,       // compute: of a layered map (cube faces, cascades)
+  // InscatterTable::original_per_light (create_original, on first use; null before):
+  volume_mesh_original,      // the faces reading the per-light table (volume_face_original.frag)
+  stencil_resolve_original,  // its resolve (volume_resolve_original.frag)
+  original_table,            // compute: the table's build (original_table.comp)
 };
-inline constexpr std::size_t volume_pipeline_count = 6;
+inline constexpr std::size_t volume_pipeline_count = 9;
 
 class VolumePipelines {
  public:
@@ -56,9 +60,13 @@ class VolumePipelines {
   VkPipeline operator[](VolumePipeline p) const { return pipes_[std::size_t(p)].get(); }
   // apply_lighting's pipeline for a target format (created on first use of the format).
   Result<VkPipeline> apply(VkFormat target_format);
+  // The original_per_light pipelines and original_layout / original_pl (no-op once created):
+  // created on first use, so contexts that never take that path compile nothing more.
+  Result<void> create_original();
 
   VkDevice dev = VK_NULL_HANDLE;
   VkFormat ds_format = VK_FORMAT_UNDEFINED;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
   OwnedSampler nearest;
   // Frame set: block, medium, scene depth (at the pass's resolution), the caller's full-res
   // depth.  Light set: block, shadow map, the mesh's vertices (written by the compute pass), the
@@ -67,6 +75,12 @@ class VolumePipelines {
   // table (DeviceLightTable, or the context's zero header).  Apply set: the accumulation.
   OwnedSetLayout frame_layout, light_layout, apply_layout;
   OwnedPipelineLayout volume_pl, apply_pl;  // {frame, light} + 16 push bytes; {frame, apply}
+  // The original_per_light set 2 (the table as a storage image, as a linear sampler, its block;
+  // original_table_common.glsl) and {frame, light, original} + volume_pl's push range, so sets 0
+  // and 1 stay bound across volume_pl's pipelines.  The frame set is visible to compute for it.
+  OwnedSetLayout original_layout;
+  OwnedPipelineLayout original_pl;
+  OwnedSampler linear;  // the table's (clamp to edge)
 
  private:
   std::array<OwnedPipeline, volume_pipeline_count> pipes_;

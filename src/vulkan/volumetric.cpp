@@ -270,6 +270,7 @@ struct LightDraw {
   VkDescriptorBufferInfo verts{};
   uint32_t vertex_count = 0, mesh_count = 0;
   AdaptiveMeshPass::Light adaptive;  // with the adaptive mesh
+  VkDescriptorSet original = VK_NULL_HANDLE;  // set 2 of InscatterTable::original_per_light
 };
 
 
@@ -388,6 +389,7 @@ static void record_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const 
                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   VkDescriptorSet sets[2] = {m.frame_set, ls};
+  const VolumePipeline mesh_pipe = d.original ? VolumePipeline::volume_mesh_original : VolumePipeline::volume_mesh;
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
                     m.pipes[layered ? VolumePipeline::vertices_cube : VolumePipeline::vertices]);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, volume_pl, 0, 2, sets, 0, nullptr);
@@ -420,14 +422,20 @@ static void record_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const 
 
   m.begin_rendering(cmd, false);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, volume_pl, 0, 2, sets, 0, nullptr);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.pipes[VolumePipeline::volume_mesh]);
+  if (d.original) {  // sets 0 and 1 stay bound: original_pl is volume_pl plus set 2
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.pipes.original_pl.get(), 2, 1, &d.original, 0,
+                            nullptr);
+  }
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.pipes[mesh_pipe]);
   vkCmdSetDepthCompareOp(cmd, m.viewer.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS);
   // Non-indexed: vertex k of the draw is corner k % 3 of triangle k / 3 (volume_mesh.vert reads
   // the index buffer itself, so each triangle's provoking vertex can carry its exact plane).
   // Cube faces share one stencil count and one resolve (one L_s); cascade f has its own G_f, so
   // each cascade's mesh is followed by its own resolve (which resets the count to 0).
   const bool per_face_resolve = shadow.kind == ShadowMapKind::cascaded;
-  auto resolve = [&](int f) { m.resolve_stencil_count(cmd, f); };
+  auto resolve = [&](int f) {
+    m.resolve_stencil_count(cmd, f, d.original ? VolumePipeline::stencil_resolve_original : VolumePipeline::stencil_resolve);
+  };
   // Scissor (media/vulkan/volume_bounds.h): each face's mesh and its resolve touch only the
   // pixels the face's frustum covers on screen — exact (nothing outside can hold a fragment or a
   // non-zero stencil count), and a small light no longer pays for a full-screen resolve.  Cube
@@ -450,7 +458,7 @@ static void record_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const 
     if (rects[f].empty()) continue;
     if (per_face_resolve) scissor(rects[f]);
     if (!mesh_bound) {  // back from the resolve pipeline (static depth state): re-set
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.pipes[VolumePipeline::volume_mesh]);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.pipes[mesh_pipe]);
       vkCmdSetDepthCompareOp(cmd, m.viewer.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS);
       mesh_bound = true;
     }
@@ -471,6 +479,17 @@ static void record_light(VolumetricContext::Impl& m, VkCommandBuffer cmd, const 
   vkCmdEndRendering(cmd);
 }
 
+// The original_per_light pipelines and pass, on first use.
+static Result<void> prepare_original(VolumetricContext::Impl& m) {
+  if (m.original) return {};
+  if (Result<void> r = m.pipes.create_original(); !r) return r;
+  Result<std::unique_ptr<OriginalTablePass>> pass = OriginalTablePass::create(
+      m.info.physical_device, m.dev(), m.pipes, uint32_t(m.slots.size()), m.info.max_lights_per_frame);
+  if (!pass) return pass.error();
+  m.original = std::move(pass).value();
+  return {};
+}
+
 Result<void> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowMap& shadow, const Light& light,
                                               const VolumeDesc& volume) {
   Impl& m = *impl_;
@@ -484,10 +503,34 @@ Result<void> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
     ++m.lights_this_frame;
     return {};
   }
+  // InscatterTable::original_per_light (omni, spot): checked before anything is recorded.
+  const bool original = volume.inscatter_table == InscatterTable::original_per_light && light.type != LightType::directional;
+  double radius = 0.0;
+  int layers = 0;
+  if (original) {
+    Result<int> l = original_table_layers(light);
+    if (!l) return l.error();
+    layers = l.value();
+    Result<double> rr = original_table_radius(plan.face_proj, plan.faces, glm::dvec3(light.position));
+    if (!rr) return rr.error();
+    radius = rr.value();
+    if (Result<void> r = prepare_original(m); !r) return r;
+  }
   LightDraw draw;
   if (Result<void> r = prepare_light(m, cmd, shadow, light, volume, plan, draw); !r) return r;
+  if (original) {
+    Result<VkDescriptorSet> set = m.original->record(cmd, m.slot, m.frame_counter, m.lights_this_frame - 1, m.frame_set,
+                                                     draw.ls, float(radius), layers);
+    if (!set) return set.error();
+    draw.original = set.value();
+  }
   record_light(m, cmd, shadow, plan, draw);
   return {};
+}
+
+VkImage VolumetricContext::original_table_image(uint32_t light) const {
+  const Impl& m = *impl_;
+  return m.original ? m.original->image(m.last_slot, light) : VK_NULL_HANDLE;
 }
 
 }  // namespace media::vk

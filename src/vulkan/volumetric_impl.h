@@ -20,6 +20,7 @@
 #include "media/vulkan/volume_structs.h"
 #include "media/vulkan/volumetric.h"
 #include "adaptive_mesh_pass.h"
+#include "original_table_pass.h"
 #include "post_pass.h"
 #include "shadow_prefilter_pass.h"
 #include "uploads.h"
@@ -178,6 +179,7 @@ class VolumetricContext::Impl {
   std::unique_ptr<PostPass> post;                  // `internal` only
   std::unique_ptr<AdaptiveMeshPass> adaptive;      // RenderSettings::adaptive_mesh_pixels, on first use
   std::unique_ptr<ShadowPrefilterPass> prefilter;  // VolumeDesc::prefilter, on first use
+  std::unique_ptr<OriginalTablePass> original;     // InscatterTable::original_per_light, on first use
   Uploads uploads;
   HandleRegistry<DeviceMedium> media;             // create_medium's handles, released by ~Impl
   HandleRegistry<DeviceLightTable> light_tables;  // create_light_table's, likewise
@@ -204,7 +206,8 @@ class VolumetricContext::Impl {
   Result<IndexMesh*> mesh(uint32_t nx, uint32_t ny);
   void begin_rendering(VkCommandBuffer cmd, bool clear);
   void set_viewport(VkCommandBuffer cmd);
-  void resolve_stencil_count(VkCommandBuffer cmd, int face);
+  // `pipe`: stencil_resolve, or stencil_resolve_original for InscatterTable::original_per_light.
+  void resolve_stencil_count(VkCommandBuffer cmd, int face, VolumePipeline pipe = VolumePipeline::stencil_resolve);
   void clamp_accumulation(VkCommandBuffer cmd);
 };
 

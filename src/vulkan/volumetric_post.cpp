@@ -57,8 +57,8 @@ void VolumetricContext::Impl::begin_rendering(VkCommandBuffer cmd, bool clear) {
 // draws for counts that no pixel holds cost only their scissored stencil test.
 constexpr int kMaxResolvedCount = 8;
 
-void VolumetricContext::Impl::resolve_stencil_count(VkCommandBuffer cmd, int face) {
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes[VolumePipeline::stencil_resolve]);
+void VolumetricContext::Impl::resolve_stencil_count(VkCommandBuffer cmd, int face, VolumePipeline pipe) {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes[pipe]);
   for (int n = 1; n <= kMaxResolvedCount; ++n) {
     for (int c : {n, -n}) {
       const glm::ivec4 push(face, c, 0, 0);

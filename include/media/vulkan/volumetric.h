@@ -288,6 +288,37 @@ struct ShadowMap {
 
 // The light (Light, LightType, DeviceLightTable) and its rules: media/vulkan/light.h.
 
+// Which in-scatter L_s(eye → t) the volume's faces and its stencil resolve read (VolumeDesc::
+// inscatter_table).
+//   medium              polyvol's: the medium-only table's tails, or the light's attenuation table
+//                       (the accounting above), exact up to the table's interpolation.
+//   original_per_light  the original GameWorks library's path, as a baseline: per light and per
+//                       frame a compute pass (inside render_volume, so inside the frame's GPU time)
+//                       builds a 128 (distance) × 512 (angle) RGBA16F table; row y holds the ray at
+//                       angle θ_y = π (y + 0.5)/512 to the eye→light direction, its span
+//                       [t_a, t_a + Δ] inside the light's range sphere, and column k the cumulative
+//                       LEFT Riemann sum  Σ_{j<k} f(t_j) Δ/N,  t_j = t_a + j Δ/(N − 1), N = 128, of
+//                       the single-scattering integrand f = Σ_i σ_s,i p_i(μ) e^{−σ_t (t + r)} I/r²
+//                       (r the distance to the light, h clamped as kernels::light_distance_clamp).
+//                       Each face reads it once at (θ/π, (t − t_a)/Δ) with bilinear filtering.
+//     range sphere: radius R = the largest distance from the light to a corner of its shadow
+//                   frusta (omni: far·√3; spot: the far corners of its perspective map) — the
+//                   volume cannot reach beyond it; a frustum without finite corners (an infinite
+//                   far plane) is refused (unsupported).
+//     omni: one layer, one read.  spot: the ray is clipped to the cone exactly (as the medium
+//     path), and the table read at both clipped ends (two reads per layer where the eye is
+//     outside the cone); falloff none takes layer 0; the fixed falloff W = (cos φ − cos θ_o)/
+//     (1 − cos θ_o) is linear in cos φ = (a·v) δ/r + (a·ŵ) h/r (δ = t − t0, ŵ the unit vector from
+//     the light to the ray's closest point), so two more layers Σ f δ/r and Σ f h/r carry it
+//     exactly (as the original's extra spot tables did).  The custom and smooth falloffs are not
+//     linear in cos φ and a table angular about the eye–light axis cannot carry them: refused
+//     (unsupported "volume.inscatter_table: …").  Lights with an attenuation table (any model
+//     other than inverse_square) are refused likewise.
+//     directional lights: unchanged (the closed form — the original had no table for them).
+//   Its error is the rectangle rule's O(Δ/N) plus fp16 rounding (tests/render/
+//   render_original_test.cpp derives both bounds).  mesh_triangles and every knob are unchanged.
+enum class InscatterTable { medium, original_per_light };
+
 struct VolumeDesc {
   // Vertices per shadow-map side (x; y in proportion), 2 … the map's width; 0 = the context's
   // RenderSettings::mesh_divisor (default one vertex per texel, the exact mesh).  A coarser grid
@@ -310,6 +341,8 @@ struct VolumeDesc {
   // path bit for bit.  Errors: invalid_data "volume.prefilter.radius: 9 must lie in [1, 8] …"
   // (or ".kind").  docs/renderer.md "Pre-filtered shadow maps" has the measured bias and cost.
   ShadowPrefilter prefilter{};
+  // The in-scatter the faces read (InscatterTable above); the default is polyvol's own.
+  InscatterTable inscatter_table = InscatterTable::medium;
 };
 
 // The caller's colour target: composited in place with C = L_in + C_scene · T.
@@ -384,6 +417,12 @@ class VolumetricContext {
   // GPU's own draw commands, read from host-visible memory: call once that frame's command
   // buffer has completed and before the next frame that reuses its slot is recorded.
   uint64_t mesh_triangles() const;
+  // The original_per_light table that render_volume call `light` (0-based, in call order) of the
+  // most recent frame built: RGBA16F, 128 × 512, 3 layers (layer 0 Σ f, 1 Σ f δ/r, 2 Σ f h/r; the
+  // layers a light does not need are stale), in VK_IMAGE_LAYOUT_GENERAL, readable once that
+  // frame has completed (for read-back in tests and tools); VK_NULL_HANDLE when that light took
+  // InscatterTable::medium or there was no such light.
+  VkImage original_table_image(uint32_t light) const;
 
   class Impl;
 

@@ -249,8 +249,54 @@ float cascade_ray_distance(vec3 v, float d) {
   return fv > 0.0 ? d / fv : uintBitsToFloat(0x7f800000u);  // +∞: the slice starts beyond the ray
 }
 
+#ifdef POLYVOL_ORIGINAL_TABLE
+// ---- The original library's per-light table (InscatterTable::original_per_light) -------------
+// The variant of the faces and the resolve that read the table original_table.comp built this
+// frame instead of the medium table (media/vulkan/volumetric.h has the definition).
+#include "original_table_common.glsl"
+layout(set = 2, binding = 1) uniform sampler2DArray original_table;
+
+// Layer `layer`'s cumulative sum at t on the ray of row coordinate u = θ/π whose span is
+// [ta, ta + delta]: column coordinate (t − ta)/Δ onto the column centres, bilinear (the sampler),
+// clamped to the span's ends (0 before it, the whole span's sum after it).
+vec3 original_fetch(int layer, float u, float ta, float delta, float t) {
+  float x = clamp((t - ta) / delta, 0.0, 1.0);
+  float n = float(ORIGINAL_TABLE_SAMPLES);
+  return textureLod(original_table, vec3((x * (n - 1.0) + 0.5) / n, u, float(layer)), 0.0).rgb;
+}
+
+// L_s(eye → t) of an omni or spot light from the table: omni one read; spot the segment clipped
+// to the cone, read at both ends, falloff none layer 0, fixed (cos φ − cos θ_o)/(1 − cos θ_o)
+// from layers 0–2 (cos φ = (a·v) δ/r + (a·ŵ) h/r).
+vec3 original_local_inscatter(vec3 v, float t) {
+  vec3 P = light.core.position.xyz;
+  float t0, h;
+  point_light_geometry(vec3(0.0), v, P, t0, h);
+  float u = atan(h, t0) / MEDIA_PI;
+  float ta, delta;
+  original_span(t0, light_distance_clamp(h, media_length(P), light.core.position.w), original_block.sphere.x, ta, delta);
+  if (!(delta > 0.0)) return vec3(0.0);
+  if (light.core.params.x == MEDIA_GPU_LIGHT_OMNI) return original_fetch(0, u, ta, delta, t);
+  float co = light.core.axis.w, c0 = 0.0, c1 = t;
+  if (!clip_segment_to_cone_cs(vec3(0.0), v, 0.0, t, P, light.core.axis.xyz, co, light.core.intensity.a, c0, c1)) {
+    return vec3(0.0);
+  }
+  vec3 g[3];
+  int layers = light.core.params.y == MEDIA_GPU_FALLOFF_NONE ? 1 : 3;
+  for (int l = 0; l < layers; ++l) g[l] = original_fetch(l, u, ta, delta, c1) - original_fetch(l, u, ta, delta, c0);
+  if (layers == 1) return g[0];
+  float av, aw;
+  spot_frame(v, av, aw);
+  return (av * g[1] + aw * g[2] - co * g[0]) / (1.0 - co);
+}
+#endif
+
 vec3 volume_inscatter(vec3 v, float t, int cascade) {
+#ifdef POLYVOL_ORIGINAL_TABLE
+  if (light.core.params.x != MEDIA_GPU_LIGHT_DIRECTIONAL) return original_local_inscatter(v, t);
+#else
   if (light.core.params.x != MEDIA_GPU_LIGHT_DIRECTIONAL) return local_light_inscatter(v, t);
+#endif
   bool slice = light.cascade_axis.w > 0.0;
   float ta = 0.0, tb = 0.0;
   if (slice) {
