@@ -107,9 +107,10 @@ Result<std::unique_ptr<OriginalTablePass>> OriginalTablePass::create(VkPhysicalD
   return std::unique_ptr<OriginalTablePass>(new OriginalTablePass(std::move(m)));
 }
 
-VkImage OriginalTablePass::image(uint32_t slot, uint32_t light) const {
+VkImage OriginalTablePass::image(uint32_t slot, uint64_t frame, uint32_t light) const {
   const Impl& m = *impl_;
-  if (slot >= m.slots.size() || light >= m.max_lights || !m.slots[slot].built[light]) return VK_NULL_HANDLE;
+  if (slot >= m.slots.size() || light >= m.max_lights) return VK_NULL_HANDLE;
+  if (m.slots[slot].frame != frame || !m.slots[slot].built[light]) return VK_NULL_HANDLE;
   return m.slots[slot].images[light].image;
 }
 

@@ -57,8 +57,8 @@ class OriginalTablePass {
   // fragment shaders; returns the set 2 to bind for the light's draws.
   Result<VkDescriptorSet> record(VkCommandBuffer cmd, uint32_t slot, uint64_t frame, uint32_t light,
                                  VkDescriptorSet frame_set, VkDescriptorSet light_set, float radius, int layers);
-  // The table light `light` of the slot's last frame built (VK_NULL_HANDLE if it took none).
-  VkImage image(uint32_t slot, uint32_t light) const;
+  // The table light `light` of frame `frame` (in `slot`) built (VK_NULL_HANDLE if it took none).
+  VkImage image(uint32_t slot, uint64_t frame, uint32_t light) const;
 
   struct Impl;
 

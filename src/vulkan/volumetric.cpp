@@ -530,7 +530,7 @@ Result<void> VolumetricContext::render_volume(VkCommandBuffer cmd, const ShadowM
 
 VkImage VolumetricContext::original_table_image(uint32_t light) const {
   const Impl& m = *impl_;
-  return m.original ? m.original->image(m.last_slot, light) : VK_NULL_HANDLE;
+  return m.original ? m.original->image(m.last_slot, m.frame_counter, light) : VK_NULL_HANDLE;
 }
 
 }  // namespace media::vk

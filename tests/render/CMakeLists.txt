@@ -7,7 +7,7 @@ set(polyvol_render_cache ${CMAKE_CURRENT_BINARY_DIR}/render_cache)
 file(MAKE_DIRECTORY ${polyvol_render_cache})
 foreach(name render_adaptive_test render_attenuation_test render_bench_test render_cascades_test render_cases_test
              render_cli_test render_gpu_test render_prefilter_test render_scenes_test render_light_scale_test
-             render_exposure_test render_froxels_test gltf_sponza_reference_test gltf_lights_reference_test)
+             render_exposure_test render_froxels_test render_original_test gltf_sponza_reference_test gltf_lights_reference_test)
   polyvol_gtest(${name} ONE_PROCESS)
   target_link_libraries(${name} PRIVATE polyvol_render_lib)
   target_compile_definitions(${name} PRIVATE POLYVOL_RENDER_TEST_CACHE="${polyvol_render_cache}")
