@@ -6,7 +6,8 @@
 //      and fp32 rounding (derived below);
 //   2. the images: on dusty-room's spot (fixed falloff) and omni at 96 × 54, the original path's
 //      relative RMSE against the CPU reference is LARGER than polygonal volumes' (the medium table)
-//      and within the rectangle rule's O(Δ/N) bound, computed per pixel (derived below);
+//      and within the rectangle rule's O(Δ/N) bound, computed per pixel (derived below), over all
+//      pixels and over those where the rule resolves the light's peak;
 //   3. the falloffs and attenuations it cannot carry are refused by name; directional lights are
 //      unchanged (the closed form, bit for bit).
 // Validation silent throughout.
@@ -20,6 +21,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
 
 #include "media/gpu_medium.h"
@@ -246,6 +248,11 @@ TEST(OriginalTable, EntriesMatchTheLeftSumInDouble) {
 // ‖L_mesh − ref‖ ≤ 2 ‖L_p − ref‖ (L_p polygonal's image: its own table error is part of its
 // total, measured below 1e-3): rel RMSE_o ≤ (‖B‖ + 2 ‖L_p − ref‖)/‖ref‖.  V, max |g| and ∫|g|
 // are sampled in double at 8 points per table interval along the pixel's lit segments.
+// Near the light the variation term is worst case and vacuous: a ray passing at h ≪ Δ/(N − 1)
+// has V ≈ 2 g_max ∝ 1/h², so h V / ∫g ≈ 2Δ/((N − 1) π h) ≫ 1 (the all-pixel bound lands at
+// 4–11, the measured error at 0.008–0.05).  So the bound is also checked on the pixels whose ray
+// stays ≥ 2 node spacings from the light (where the rule resolves the peak; > 50 % of them),
+// where it is 0.4–0.6 against 0.008–0.054 measured.
 namespace {
 
 struct Bound {
@@ -442,5 +449,53 @@ TEST(OriginalTable, RefusesWhatItCannotCarryAndLeavesDirectionalUnchanged) {
   ASSERT_TRUE(o.ok() && p.ok());
   EXPECT_EQ(o.value().inscatter.rgb, p.value().inscatter.rgb);
   EXPECT_TRUE(o.value().original_table.empty());
+  EXPECT_NO_VALIDATION_MESSAGES();
+}
+
+// The measurement behind docs/renderer.md's "The original library's path" (not part of the
+// suite; run with --gtest_also_run_disabled_tests): at 320 × 180 the relative RMSE of both paths
+// against the reference and the volume pass's wall time per frame (median of 4 frames after a
+// warm-up one, which compiles the pipelines); and the table build alone: the same frames with
+// the light's volume moved 1e4 behind the camera (edit_volume: its faces and resolve cover no
+// pixel, the vertices pass and the build still run), original minus medium.
+TEST(OriginalTable, DISABLED_Measure) {
+  POLYVOL_REQUIRE_DEVICE();
+  auto r = fx::make_checked(mr::SceneRenderer::create(fx::device(), fx::test_lut(), VkExtent2D{320, 180}));
+  auto volume_ms = [&](const mr::RenderSettings& s, mr::FrameResult* keep) {
+    std::vector<double> t;
+    for (int i = 0; i < 5; ++i) {
+      auto f = r->render(dusty_room(), s);
+      if (!f) throw std::runtime_error(f.error().message);
+      for (const mr::PassTime& p : f.value().wall_ms) {
+        if (i > 0 && p.pass == "volume_accumulation+readback") t.push_back(p.ms);
+      }
+      if (keep) *keep = std::move(f).value();
+    }
+    std::sort(t.begin(), t.end());
+    return 0.5 * (t[1] + t[2]);
+  };
+  const mr::Camera& cam = dusty_room().camera;
+  const glm::dvec3 back = 1e4 * glm::normalize(cam.target - cam.eye);
+  for (mr::LightKind kind : {mr::LightKind::spot, mr::LightKind::omni}) {
+    double ms[2], off[2], rel[2];
+    for (int orig = 0; orig < 2; ++orig) {
+      mr::RenderSettings s = small(kind, orig == 1);
+      s.width = 320;
+      s.height = 180;
+      mr::FrameResult f;
+      ms[orig] = volume_ms(s, &f);
+      const mr::ImageRgb ref = mr::render_reference(fx::test_lut().medium(), f.light, f.shadows, f.view);
+      rel[orig] = mr::compare_images(f.inscatter, ref).relative_rmse;
+      s.edit_volume = [&](media::vk::ShadowMap& m, media::vk::Light& l) {
+        m.light_view_proj = m.light_view_proj * glm::mat4(glm::translate(glm::dmat4(1.0), back));
+        l.position -= glm::vec3(back);
+      };
+      off[orig] = volume_ms(s, nullptr);
+    }
+    std::printf("[measure] dusty-room %s 320x180: rel RMSE polygonal %.4g, original %.4g; volume pass %.1f / %.1f ms; "
+                "off screen %.1f / %.1f ms: table build %.1f ms (lavapipe)\n",
+                kind == mr::LightKind::spot ? "spot" : "omni", rel[0], rel[1], ms[0], ms[1], off[0], off[1],
+                off[1] - off[0]);
+  }
   EXPECT_NO_VALIDATION_MESSAGES();
 }
