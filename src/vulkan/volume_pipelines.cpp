@@ -77,18 +77,25 @@ Result<VkPipeline> make_volume_pipeline(VkDevice dev, VkFormat ds_format, std::s
   return create_graphics_pipeline(dev, g);
 }
 
+// A clamp-to-edge sampler with `filter` (one mip level).
+static Result<OwnedSampler> clamped_sampler(VkDevice d, VkFilter filter) {
+  auto si = vk_struct<VkSamplerCreateInfo>(VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO);
+  si.magFilter = si.minFilter = filter;
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  VkSampler sampler = VK_NULL_HANDLE;
+  POLYVOL_VK_CHECK(vkCreateSampler(d, &si, nullptr, &sampler));
+  return OwnedSampler(d, sampler);
+}
+
 Result<VolumePipelines> VolumePipelines::create(VkDevice d, VkFormat ds_format, VkSampleCountFlagBits samples) {
   VolumePipelines p;
   p.dev = d;
   p.ds_format = ds_format;
   p.samples = samples;
-  auto si = vk_struct<VkSamplerCreateInfo>(VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO);
-  si.magFilter = si.minFilter = VK_FILTER_NEAREST;
-  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  VkSampler sampler = VK_NULL_HANDLE;
-  POLYVOL_VK_CHECK(vkCreateSampler(d, &si, nullptr, &sampler));
-  p.nearest = OwnedSampler(d, sampler);
+  Result<OwnedSampler> nearest = clamped_sampler(d, VK_FILTER_NEAREST);
+  if (!nearest) return nearest.error();
+  p.nearest = std::move(nearest).value();
 
   const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
   const VkDescriptorType ubo_t = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, img_t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
@@ -147,13 +154,9 @@ Result<VolumePipelines> VolumePipelines::create(VkDevice d, VkFormat ds_format, 
 
 Result<void> VolumePipelines::create_original() {
   if (pipes_[std::size_t(VolumePipeline::original_table)]) return {};
-  auto si = vk_struct<VkSamplerCreateInfo>(VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO);
-  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  VkSampler sampler = VK_NULL_HANDLE;
-  POLYVOL_VK_CHECK(vkCreateSampler(dev, &si, nullptr, &sampler));
-  linear = OwnedSampler(dev, sampler);
+  Result<OwnedSampler> lin = clamped_sampler(dev, VK_FILTER_LINEAR);
+  if (!lin) return lin.error();
+  linear = std::move(lin).value();
   const VkDescriptorType types[] = {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                                     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
   Result<OwnedSetLayout> l =

@@ -132,7 +132,7 @@ struct Row {
   std::array<std::array<Rgb, kN>, kLayers> S{}, A{};
 };
 
-Row table_row(const TableLight& L, int y) {
+Row table_row(const TableLight& L, int y, bool error_model) {
   const double theta = M_PI * (y + 0.5) / kRows;
   const double t0 = L.D * std::cos(theta), h = std::max(L.D * std::sin(theta), 1e-6 * L.D);
   Row row;
@@ -143,7 +143,7 @@ Row table_row(const TableLight& L, int y) {
       row.S[l][k] = sum[l];
       row.A[l][k] = abs_sum[l];
     }
-    const Sample s = integrand(L, t0, h, row.ta + k * row.delta / (kN - 1), true);
+    const Sample s = integrand(L, t0, h, row.ta + k * row.delta / (kN - 1), error_model);
     const double w[kLayers] = {1.0, s.dl / s.r, h / s.r};
     for (int l = 0; l < kLayers; ++l) {
       for (int c = 0; c < 3; ++c) {
@@ -207,7 +207,7 @@ TEST(OriginalTable, EntriesMatchTheLeftSumInDouble) {
     const int layers = kind == mr::LightKind::omni ? 1 : 3;  // falloff none / omni: 1; fixed: 3
     double worst = 0.0, peak = 0.0;
     for (int y = 0; y < kRows; ++y) {
-      const Row row = table_row(L, y);
+      const Row row = table_row(L, y, true);
       for (int l = 0; l < layers; ++l) {
         for (int k = 0; k < kN; ++k) {
           for (int c = 0; c < 3; ++c) {
@@ -410,7 +410,7 @@ TEST(OriginalTable, ErrorAbovePolygonalAndWithinTheRectangleRuleBound) {
     const TableLight L = table_light(fo);
     std::vector<Row> rows;
     rows.reserve(kRows);
-    for (int y = 0; y < kRows; ++y) rows.push_back(table_row(L, y));
+    for (int y = 0; y < kRows; ++y) rows.push_back(table_row(L, y, false));
     const Bounds b = pixel_bounds(fo, L, rows);
     const mr::ImageRgb& pi = p.value().inscatter;
     const double bound = (std::sqrt(b.all) + 2.0 * std::sqrt(norm_sq(pi, &ref))) / std::sqrt(norm_sq(ref, nullptr));
