@@ -282,11 +282,82 @@ struct Bounds {
   std::vector<bool> mask;
 };
 
-Bounds pixel_bounds(const mr::FrameResult& fr, const TableLight& L,
-                    const std::vector<Row>& rows) {
+// One pixel ray's geometry against the light and the table: (t0, h) from the light, its span,
+// the node spacing, the spot frame (ŵ from the light to the closest point), the rows about θ.
+struct PixelRay {
+  double t0 = 0.0, h = 0.0, ta = 0.0, delta = 0.0, step = 0.0, av = 0.0, aw = 0.0;
+  int y0 = 0;
+  bool fixed = false;
+  double co = 0.0;
+};
+
+// |g| = |f W| at t (W = 1 without the fixed falloff).
+Rgb abs_g(const TableLight& L, const PixelRay& p, double t) {
+  const Sample s = integrand(L, p.t0, p.h, t);
+  const double W = p.fixed ? std::abs(((p.av * s.dl + p.aw * p.h) / s.r - p.co) / (1.0 - p.co)) : 1.0;
+  return s.f * W;
+}
+
+// The end terms at t: between columns min(s, 1 − s) h max |g| over the column interval (9
+// points), and fp16's u16 of the four texels' combination.
+Rgb end_bound(const TableLight& L, const PixelRay& p, const std::vector<Row>& rows, double t) {
+  const double k = std::min(std::floor((t - p.ta) / p.step), double(kN - 2));
+  Rgb gm(0.0), q(0.0);
+  for (int i = 0; i <= 8; ++i) {
+    const Rgb g = abs_g(L, p, p.ta + (k + i / 8.0) * p.step);
+    for (int c = 0; c < 3; ++c) gm[c] = std::max(gm[c], g[c]);
+  }
+  const double frac = (t - p.ta) / p.step - k, lerp = std::min(frac, 1.0 - frac);
+  const double u = std::clamp((t - p.ta) / p.delta, 0.0, 1.0) * (kN - 1);
+  const int kk = std::min(int(u), kN - 2);
+  for (int yy : {p.y0, p.y0 + 1}) {
+    for (int j : {kk, kk + 1}) {
+      for (int c = 0; c < 3; ++c) {
+        const Row& rw = rows[std::size_t(yy)];
+        const double v0 = std::abs(rw.S[0][j][c]), v1 = std::abs(rw.S[1][j][c]), v2 = std::abs(rw.S[2][j][c]);
+        q[c] = std::max(q[c], p.fixed ? (std::abs(p.av) * v1 + std::abs(p.aw) * v2 + p.co * v0) / (1.0 - p.co) : v0);
+      }
+    }
+  }
+  Rgb b;
+  for (int c = 0; c < 3; ++c) b[c] = lerp * p.step * gm[c] + kU16 * q[c];
+  return b;
+}
+
+// B of one lit segment [a, e] within the span: nodes and weight from V(g) and ∫|g| (8 points per
+// node interval), between rows from the segment's value D = G(x_e) − G(x_a) in the two rows
+// (both ends share the pixel's row weights, so their interpolation errors are those of D), and
+// the end terms.
+Rgb segment_bound(const TableLight& L, const PixelRay& p, const std::vector<Row>& rows, double a, double e) {
+  const int n = std::max(2, int(std::ceil(8.0 * (e - a) / p.step)) + 1);
+  Rgb prev(0.0), var(0.0), integral(0.0), b(0.0);
+  for (int i = 0; i < n; ++i) {
+    const double t = a + (e - a) * i / (n - 1);
+    const Sample s = integrand(L, p.t0, p.h, t);
+    const double W = p.fixed ? ((p.av * s.dl + p.aw * p.h) / s.r - p.co) / (1.0 - p.co) : 1.0;
+    for (int c = 0; c < 3; ++c) {
+      const double g = s.f[c] * W;
+      if (i > 0) var[c] += std::abs(g - prev[c]);
+      integral[c] += std::abs(g) * (e - a) / (n - 1);
+      prev[c] = g;
+    }
+  }
+  const double xa = (a - p.ta) / p.delta, xe = (e - p.ta) / p.delta;
+  auto D = [&](int y) {
+    const Rgb ge = row_value(rows[std::size_t(y)], xe, p.fixed, p.av, p.aw, p.co);
+    const Rgb ga = row_value(rows[std::size_t(y)], xa, p.fixed, p.av, p.aw, p.co);
+    return ge - ga;
+  };
+  const Rgb d0 = D(p.y0), d1 = D(p.y0 + 1), ea = end_bound(L, p, rows, a), ee = end_bound(L, p, rows, e);
+  for (int c = 0; c < 3; ++c) {
+    b[c] = 2.0 * p.step * var[c] + integral[c] / (kN - 1) + std::abs(d1[c] - d0[c]) + ea[c] + ee[c];
+  }
+  return b;
+}
+
+Bounds pixel_bounds(const mr::FrameResult& fr, const TableLight& L, const std::vector<Row>& rows) {
   const mr::LightSetup& light = fr.light;
-  const bool spot = light.kind == mr::LightKind::spot, fixed = spot && light.falloff == media::SpotFalloff::fixed;
-  const double co = light.cos_outer, kappa = 1.0 / (1.0 - co);
+  const bool spot = light.kind == mr::LightKind::spot;
   const glm::dvec3 axis = glm::normalize(light.direction);
   std::vector<mr::LitFace> faces;
   for (const mr::ShadowFace& f : fr.shadows.faces) faces.emplace_back(f, fr.shadows.reversed_z, fr.shadows.bias);
@@ -300,80 +371,29 @@ Bounds pixel_bounds(const mr::FrameResult& fr, const TableLight& L,
       glm::dvec3 v;
       double len;
       mr::pixel_ray(view, inv, px, py, v, len);
-      const double t0 = glm::dot(L.P, v), h_raw = glm::length(glm::cross(L.P, v));
-      const double h = std::max(h_raw, 1e-6 * L.D);
-      double ta, delta;
-      span(t0, h, L.R, ta, delta);
-      if (!(delta > 0.0)) continue;
-      const double step = delta / (kN - 1);
-      const bool resolved = h_raw >= 2.0 * step;
+      PixelRay p;
+      p.fixed = spot && light.falloff == media::SpotFalloff::fixed;
+      p.co = light.cos_outer;
+      p.t0 = glm::dot(L.P, v);
+      const double h_raw = glm::length(glm::cross(L.P, v));
+      p.h = std::max(h_raw, 1e-6 * L.D);
+      span(p.t0, p.h, L.R, p.ta, p.delta);
+      if (!(p.delta > 0.0)) continue;
+      p.step = p.delta / (kN - 1);
+      const bool resolved = h_raw >= 2.0 * p.step;
       out.mask[std::size_t(py) * view.width + px] = resolved;
-      // The spot frame (ŵ from the light to the closest point) and the pixel's rows.
-      const glm::dvec3 w = t0 * v - L.P;
-      const double av = glm::dot(axis, v), aw = h_raw > 0.0 ? glm::dot(axis, w) / h_raw : 0.0;
-      const double yr = std::atan2(h_raw, t0) / M_PI * kRows - 0.5;
-      const int y0 = std::clamp(int(std::floor(yr)), 0, kRows - 2);
+      p.av = glm::dot(axis, v);
+      p.aw = h_raw > 0.0 ? glm::dot(axis, p.t0 * v - L.P) / h_raw : 0.0;
+      p.y0 = std::clamp(int(std::floor(std::atan2(h_raw, p.t0) / M_PI * kRows - 0.5)), 0, kRows - 2);
       Rgb b(0.0);
       for (auto [a, e] : mr::lit_intervals(faces, eye, v, 0.0, len)) {
-        if (spot && !media::kernels::clip_segment_to_cone_cs(eye, v, a, e, glm::dvec3(light.position), axis, co,
-                                                             std::sqrt(1.0 - co * co), a, e)) {
+        if (spot && !media::kernels::clip_segment_to_cone_cs(eye, v, a, e, glm::dvec3(light.position), axis, p.co,
+                                                             std::sqrt(1.0 - p.co * p.co), a, e)) {
           continue;
         }
-        a = std::max(a, ta);
-        e = std::min(e, ta + delta);
-        if (!(e > a)) continue;
-        const int n = std::max(2, int(std::ceil(8.0 * (e - a) / step)) + 1);
-        Rgb prev(0.0), var(0.0), integral(0.0);
-        for (int i = 0; i < n; ++i) {
-          const double t = a + (e - a) * i / (n - 1);
-          const Sample s = integrand(L, t0, h, t);
-          const double W = fixed ? ((av * s.dl + aw * h) / s.r - co) / (1.0 - co) : 1.0;
-          for (int c = 0; c < 3; ++c) {
-            const double g = s.f[c] * W;
-            if (i > 0) var[c] += std::abs(g - prev[c]);
-            integral[c] += std::abs(g) * (e - a) / (n - 1);
-            prev[c] = g;
-          }
-        }
-        for (int c = 0; c < 3; ++c) b[c] += 2.0 * step * var[c] + integral[c] / (kN - 1);
-        // Between rows: the segment's value D = G(x_e) − G(x_a) (both ends share the pixel's row
-        // weights, so their interpolation errors are those of D).
-        const double xa = (a - ta) / delta, xe = (e - ta) / delta;
-        Rgb dr;
-        for (int c = 0; c < 3; ++c) {
-          dr[c] = row_value(rows[y0 + 1], xe, fixed, av, aw, co)[c] - row_value(rows[y0 + 1], xa, fixed, av, aw, co)[c] -
-                  (row_value(rows[y0], xe, fixed, av, aw, co)[c] - row_value(rows[y0], xa, fixed, av, aw, co)[c]);
-          b[c] += std::abs(dr[c]);
-        }
-        for (double t : {a, e}) {
-          // Between columns: h max |g| over the column interval holding the end (9 points).
-          const double k = std::min(std::floor((t - ta) / step), double(kN - 2));
-          Rgb gm(0.0);
-          for (int i = 0; i <= 8; ++i) {
-            const double ti = ta + (k + i / 8.0) * step;
-            const Sample si = integrand(L, t0, h, ti);
-            const double W = fixed ? std::abs(((av * si.dl + aw * h) / si.r - co) / (1.0 - co)) : 1.0;
-            for (int c = 0; c < 3; ++c) gm[c] = std::max(gm[c], si.f[c] * W);
-          }
-          const double frac = (t - ta) / step - k, lerp = std::min(frac, 1.0 - frac);
-          // fp16: each layer's stored value within u16 of itself, weighted as the combination.
-          const double x = (t - ta) / delta;
-          Rgb q(0.0);
-          for (int yy : {y0, y0 + 1}) {
-            const Row& rw = rows[yy];
-            const double u = std::clamp(x, 0.0, 1.0) * (kN - 1);
-            const int kk = std::min(int(u), kN - 2);
-            for (int c = 0; c < 3; ++c) {
-              double m0 = 0.0;
-              for (int j : {kk, kk + 1}) {
-                const double v0 = std::abs(rw.S[0][j][c]), v1 = std::abs(rw.S[1][j][c]), v2 = std::abs(rw.S[2][j][c]);
-                m0 = std::max(m0, fixed ? (std::abs(av) * v1 + std::abs(aw) * v2 + co * v0) * kappa : v0);
-              }
-              q[c] = std::max(q[c], m0);
-            }
-          }
-          for (int c = 0; c < 3; ++c) b[c] += lerp * step * gm[c] + kU16 * q[c];
-        }
+        a = std::max(a, p.ta);
+        e = std::min(e, p.ta + p.delta);
+        if (e > a) b += segment_bound(L, p, rows, a, e);
       }
       for (int c = 0; c < 3; ++c) {
         out.all += b[c] * b[c];
