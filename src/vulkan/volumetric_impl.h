@@ -21,6 +21,7 @@
 #include "media/vulkan/volume_structs.h"
 #include "media/vulkan/volumetric.h"
 #include "adaptive_mesh_pass.h"
+#include "original_table_pass.h"
 #include "post_pass.h"
 #include "shadow_prefilter_pass.h"
 #include "medium_bake_pass.h"
@@ -192,6 +193,7 @@ class VolumetricContext::Impl {
   std::unique_ptr<PostPass> post;                  // `internal` only
   std::unique_ptr<AdaptiveMeshPass> adaptive;      // RenderSettings::adaptive_mesh_pixels, on first use
   std::unique_ptr<ShadowPrefilterPass> prefilter;  // VolumeDesc::prefilter, on first use
+  std::unique_ptr<OriginalTablePass> original;     // InscatterTable::original_per_light, on first use
   Uploads uploads;
   std::unique_ptr<MediumBakePass> bake;           // create_medium / update_medium of a Medium, on first use
   HandleRegistry<DeviceMedium> media;             // create_medium's handles, released by ~Impl
@@ -223,7 +225,8 @@ class VolumetricContext::Impl {
   Result<void> swap_ready_medium(DeviceMedium& dm);
   void begin_rendering(VkCommandBuffer cmd, bool clear);
   void set_viewport(VkCommandBuffer cmd);
-  void resolve_stencil_count(VkCommandBuffer cmd, int face);
+  // `pipe`: stencil_resolve, or stencil_resolve_original for InscatterTable::original_per_light.
+  void resolve_stencil_count(VkCommandBuffer cmd, int face, VolumePipeline pipe = VolumePipeline::stencil_resolve);
   void clamp_accumulation(VkCommandBuffer cmd);
 };
 
