@@ -71,9 +71,10 @@ std::vector<BaselineCase> builtin_baseline_cases(const Medium& medium, const std
 std::vector<BaselineMethod> baseline_methods(const BaselineOptions& o, int width, int /*height*/) {
   std::vector<BaselineMethod> m;
   m.push_back({"polygonal", BaselineOutput::volume, {{"default table", [](RenderSettings&) {}, 0}}, false});
-  // Another volume-layer path is one entry here, measured against polygonal like the others, e.g.
-  //   m.push_back({"original table", BaselineOutput::volume,
-  //                {{"128x512 per light", [](RenderSettings& s) { s.original_table = true; }, 0}}, false});
+  // The original library's per-light 128 × 512 rectangle-rule table, rebuilt per frame and read by
+  // the same volumes (VolumeDesc::inscatter_table); lights it cannot carry are refused by name.
+  m.push_back({"original table", BaselineOutput::volume,
+               {{"128x512 per light", [](RenderSettings& s) { s.original_table = true; }, 0}}, false});
   BaselineMethod march{"ray march", BaselineOutput::raymarch, {}, true};
   for (int n = std::max(1, o.sweep_min); n <= std::max(o.sweep_min, o.sweep_max); n *= 2) {
     march.settings.push_back({"N = " + std::to_string(n), [n](RenderSettings& s) { s.raymarch_samples = n; }, 0});
@@ -113,6 +114,7 @@ namespace {
 
 struct Sample {
   std::string label;
+  std::string refused;  // non-empty: the method cannot render this light (the renderer's message)
   double ms = kNaN, rmse = kNaN, edge = kNaN;
   ImageRgb image;
 };
@@ -143,17 +145,40 @@ struct CaseRun {
   double reference_s = 0.0;
   int edge_pixels = 0;
 
+  // A render; a method that cannot serve this light (ErrorCode::unsupported) is a Refused, not a
+  // failure of the bench.
+  struct Refused {
+    std::string message;
+  };
+  FrameResult frame(const RenderSettings& s) {
+    auto f = renderer.render(c.scene_data, {c.light_setup}, s);
+    if (!f && f.error().code == ErrorCode::unsupported) throw Refused{f.error().message};
+    if (!f) throw std::runtime_error(f.error().message);
+    return std::move(f).value();
+  }
+
   Sample measure(const BaselineMethod& m, const BaselineSetting& st) {
+    try {
+      return measured(m, st);
+    } catch (const Refused& r) {
+      Sample out;
+      out.label = st.label;
+      out.refused = r.message;
+      return out;
+    }
+  }
+
+  Sample measured(const BaselineMethod& m, const BaselineSetting& st) {
     RenderSettings s = base;
     s.volume = m.output == BaselineOutput::volume;
     st.apply(s);
     for (int k = 0; k < st.history_frames; ++k) {
       RenderSettings h = s;
       h.reset_history = k == 0;
-      (void)render_or_throw(renderer, c.scene_data, {c.light_setup}, h);
+      (void)frame(h);
     }
     s.reset_history = st.history_frames == 0;
-    const FrameResult f = render_or_throw(renderer, c.scene_data, {c.light_setup}, s);
+    const FrameResult f = frame(s);
     Sample out;
     out.label = st.label;
     out.ms = time_of(f, m.output, run.o.cpu_device);
@@ -161,7 +186,7 @@ struct CaseRun {
     for (int r = 1; r < run.repeat; ++r) {
       RenderSettings again = s;
       again.reset_history = false;
-      out.ms = std::min(out.ms, time_of(render_or_throw(renderer, c.scene_data, {c.light_setup}, again), m.output, run.o.cpu_device));
+      out.ms = std::min(out.ms, time_of(frame(again), m.output, run.o.cpu_device));
     }
     if (reference.rgb.empty()) {
       reference = reference_of(c.medium, f, run.o.threads, &reference_s);
@@ -176,13 +201,16 @@ struct CaseRun {
 };
 
 json sample_json(const Sample& s) {
-  return {{"setting", s.label}, {"ms", num(s.ms)}, {"relative_rmse", num(s.rmse)}, {"edge_relative_rmse", num(s.edge)}};
+  json j = {{"setting", s.label}, {"ms", num(s.ms)}, {"relative_rmse", num(s.rmse)}, {"edge_relative_rmse", num(s.edge)}};
+  if (!s.refused.empty()) j["refused"] = s.refused;
+  return j;
 }
 
 // The derived figures of one method against polygonal (time t0, errors e0 / edge e0).
 json derived(const std::string& name, const std::vector<Sample>& v, double t0, double e0, double edge0) {
   std::vector<double> ms, err, edge;
   for (const Sample& s : v) {
+    if (!s.refused.empty()) return {{"method", name}, {"settings", v.size()}, {"refused", s.refused}};
     ms.push_back(s.ms);
     err.push_back(s.rmse);
     edge.push_back(s.edge);
@@ -299,7 +327,7 @@ json baseline_case(Run& run, SceneRenderer& r, const BaselineCase& c, const std:
       if (methods[i].output != BaselineOutput::volume || methods[i].settings.empty()) continue;
       RenderSettings v = cr.base;
       methods[i].settings.front().apply(v);
-      (void)render_or_throw(r, c.scene_data, {c.light_setup}, v);
+      (void)r.render(c.scene_data, {c.light_setup}, v);  // a refusal is measured (and reported) below
     }
   }
   std::map<std::string, Sample> measured;  // by output and label: a setting two methods share
@@ -324,7 +352,7 @@ json baseline_case(Run& run, SceneRenderer& r, const BaselineCase& c, const std:
         e0 = s.rmse;
         edge0 = s.edge;
       }
-      if (m.stop_at_target && s.rmse <= e0) break;
+      if (!s.refused.empty() || (m.stop_at_target && s.rmse <= e0)) break;
     }
   }
   json der = json::array();
@@ -375,6 +403,7 @@ std::string ms_err(const json& s) {
 
 // The cell "error at polygonal's time": the interpolated value, else why there is none.
 std::string at_time(const json& d, const char* key, double t0) {
+  if (d.contains("refused")) return "refused";
   if (d[key].is_number()) return fmt("%.2e", jd(d[key]));
   if (d["settings"].get<int>() == 1) return "one setting";
   if (jd(d["fastest"]["ms"]) > t0) return "slower than polygonal at every setting";
@@ -383,6 +412,7 @@ std::string at_time(const json& d, const char* key, double t0) {
 
 // The cell "time at polygonal's error": the interpolated time (and its ratio to polygonal's), else why none.
 std::string at_error(const json& d, const char* key, const char* best, const char* err_key, double e0, double t0) {
+  if (d.contains("refused")) return "refused";
   if (d[key].is_number()) return fmt("%.1f", jd(d[key])) + " (" + fmt("%.2f×", jd(d[key]) / t0) + ")";
   if (!d.contains(best)) return "–";
   if (jd(d[best][err_key]) > e0) return "not reached up to " + d["last"]["setting"].get<std::string>();
@@ -393,7 +423,7 @@ std::string at_error(const json& d, const char* key, const char* best, const cha
 
 std::string baselines_markdown(const json& b) {
   std::ostringstream m;
-  m << "### Against the baselines: polygonal volumes, ray marching, froxels (each against the CPU reference)\n\n"
+  m << "### Against the baselines: polygonal volumes, the original per-light table, ray marching, froxels (each against the CPU reference)\n\n"
     << "Time: the method's pass (polygonal: the volume accumulation; ray march: its compute pass; froxels: inject "
        "+ integrate + apply): "
     << (b.value("cpu_device", false) ? "the submission wall time of the pass (a CPU device: lavapipe runs work past "
@@ -406,8 +436,9 @@ std::string baselines_markdown(const json& b) {
        "that bracket polygonal's time; time at polygonal's error = log time linear in log error between the two "
        "that bracket its error (× = the ratio to polygonal's time).\n\n"
     << "| scene / light | polygonal (ms) | polygonal rel. RMSE / edge | ray march: time at polygonal's error | "
-       "froxels 160x90x64: rel. RMSE / edge (× polygonal's) | froxel sweep: rel. RMSE at polygonal's time |\n"
-       "|---|---|---|---|---|---|\n";
+       "froxels 160x90x64: rel. RMSE / edge (× polygonal's) | froxel sweep: rel. RMSE at polygonal's time | "
+       "original table: rel. RMSE / edge (× polygonal's) |\n"
+       "|---|---|---|---|---|---|---|\n";
   for (const json& c : b["cases"]) {
     const json& p = c["polygonal"];
     const double t0 = jd(p["ms"]), e0 = jd(p["relative_rmse"]), g0 = jd(p["edge_relative_rmse"]);
@@ -417,18 +448,20 @@ std::string baselines_markdown(const json& b) {
       }
       return json();
     };
-    const json rm = der("ray march"), fs = der("froxels as shipped"), sw = der("froxels, grid sweep");
+    const json rm = der("ray march"), fs = der("froxels as shipped"), sw = der("froxels, grid sweep"),
+               og = der("original table");
+    // One setting's error and its ratio to polygonal's, or why there is none.
+    auto one = [&](const json& d) -> std::string {
+      if (d.is_object() && d.contains("refused")) return "refused (" + d["refused"].get<std::string>() + ")";
+      if (!d.is_object() || !d.contains("last")) return "–";
+      const json& l = d["last"];
+      return fmt("%.2e", jd(l["relative_rmse"])) + " / " + fmt("%.2e", jd(l["edge_relative_rmse"])) + " (" +
+             fmt("%.0f×", jd(l["relative_rmse"]) / e0) + " / " + fmt("%.0f×", jd(l["edge_relative_rmse"]) / g0) + ")";
+    };
     m << "| " << c["scene"].get<std::string>() << " / " << c["light"].get<std::string>() << " | " << fmt("%.1f", t0)
       << " | " << fmt("%.2e", e0) << " / " << fmt("%.2e", g0) << " | "
-      << (rm.is_null() ? "–" : at_error(rm, "ms_at_rmse", "best", "relative_rmse", e0, t0)) << " | ";
-    if (fs.is_object() && fs.contains("last")) {
-      const json& l = fs["last"];
-      m << fmt("%.2e", jd(l["relative_rmse"])) << " / " << fmt("%.2e", jd(l["edge_relative_rmse"])) << " ("
-        << fmt("%.0f×", jd(l["relative_rmse"]) / e0) << " / " << fmt("%.0f×", jd(l["edge_relative_rmse"]) / g0) << ")";
-    } else {
-      m << "–";
-    }
-    m << " | " << (sw.is_null() ? "–" : at_time(sw, "rmse_at_time", t0)) << " |\n";
+      << (rm.is_null() ? "–" : at_error(rm, "ms_at_rmse", "best", "relative_rmse", e0, t0)) << " | " << one(fs)
+      << " | " << (sw.is_null() ? "–" : at_time(sw, "rmse_at_time", t0)) << " | " << one(og) << " |\n";
   }
   m << "\n";
   for (const json& c : b["cases"]) {
@@ -439,6 +472,11 @@ std::string baselines_markdown(const json& b) {
       << fmt("%.1f s", jd(c["reference_s"])) << ")\n\n"
       << "| method | setting | time (ms) | rel. RMSE | edge rel. RMSE |\n|---|---|---|---|---|\n";
     for (const json& r : c["rows"]) {
+      if (r.contains("refused")) {
+        m << "| " << r["method"].get<std::string>() << " | " << r["setting"].get<std::string>() << " | refused: "
+          << r["refused"].get<std::string>() << " | | |\n";
+        continue;
+      }
       m << "| " << r["method"].get<std::string>() << " | " << r["setting"].get<std::string>() << " | "
         << fmt("%.1f", jd(r["ms"])) << " | " << fmt("%.2e", jd(r["relative_rmse"])) << " | "
         << fmt("%.2e", jd(r["edge_relative_rmse"])) << " |\n";
