@@ -12,7 +12,7 @@
 # archive carries no DT_NEEDED, so its consumers link them.  A shared library's are not.
 
 # Every component in dependency order (each needs only ones before it).
-set(polyvol_known_components media io mie lut fit shadergen vulkan)
+set(polyvol_known_components media io mie tables lut fit shadergen vulkan)
 
 # find_package() arguments of each external package a component may need ...
 set(polyvol_find_glm "glm CONFIG")

@@ -7,7 +7,7 @@ add_library(polyvol_vulkan volumetric.cpp volumetric_setup.cpp volumetric_resour
                           volume_pipelines.cpp original_table_pass.cpp post_pass.cpp adaptive_mesh_pass.cpp shadow_prefilter_pass.cpp uploads.cpp
                           medium_bake_pass.cpp volume_mesh.cpp vk_util.cpp)
 add_library(polyvol::vulkan ALIAS polyvol_vulkan)
-target_link_libraries(polyvol_vulkan PUBLIC Vulkan::Vulkan polyvol::media polyvol::lut PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
+target_link_libraries(polyvol_vulkan PUBLIC Vulkan::Vulkan polyvol::media polyvol::tables PRIVATE $<BUILD_INTERFACE:polyvol_warnings>)
 set_target_properties(polyvol_vulkan PROPERTIES EXPORT_NAME vulkan POSITION_INDEPENDENT_CODE ON)
 set(polyvol_volume_shader_dir ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 polyvol_embed_spirv(polyvol_vulkan polyvol_volume_shaders.h

@@ -40,6 +40,7 @@ endfunction()
 polyvol_consumer_test(media "")
 polyvol_consumer_test(io "")
 polyvol_consumer_test(mie "")
+polyvol_consumer_test(tables "")
 polyvol_consumer_test(lut "OpenEXR;Imath")  # OpenEXR: the static library's private dependency
 polyvol_consumer_test(shadergen "")
 if(TARGET polyvol_fit)
