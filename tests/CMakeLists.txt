@@ -63,7 +63,8 @@ function(polyvol_label_tests)
 endfunction()
 
 # A test that runs CLIs: polyvol_test_runs_clis(test KEY exe KEY exe …): each exe that is built
-# becomes POLYVOL_<KEY>_EXE (its path) and a build dependency.
+# becomes POLYVOL_<KEY>_EXE (its path, defined only then) and a build dependency; POLYVOL_<KEY>_PATH
+# is always defined: the path, or nullptr where this build does not make the tool (a test skips it).
 function(polyvol_test_runs_clis test)
   list(LENGTH ARGN n)
   math(EXPR last "${n} - 2")
@@ -73,7 +74,10 @@ function(polyvol_test_runs_clis test)
     list(GET ARGN ${j} exe)
     if(TARGET ${exe})
       target_compile_definitions(${test} PRIVATE POLYVOL_${key}_EXE="$<TARGET_FILE:${exe}>")
+      target_compile_definitions(${test} PRIVATE POLYVOL_${key}_PATH="$<TARGET_FILE:${exe}>")
       add_dependencies(${test} ${exe})
+    else()
+      target_compile_definitions(${test} PRIVATE POLYVOL_${key}_PATH=nullptr)
     endif()
   endforeach()
 endfunction()

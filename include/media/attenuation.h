@@ -139,12 +139,7 @@ struct Attenuation {
 
  private:
   static Attenuation make(AttenuationKind k, double a, double b, double c, double d) {
-    Attenuation x;
-    x.kind = k;
-    x.A = a;
-    x.B = b;
-    x.C = c;
-    x.D = d;
+    const Attenuation x{k, a, b, c, d};
     x.validate();
     return x;
   }

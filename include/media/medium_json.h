@@ -41,6 +41,10 @@ Medium medium_from_json(std::string_view text);
 inline constexpr std::uint64_t medium_file_max_bytes = std::uint64_t(64) << 20;  // 64 MiB of JSON
 Result<Medium> load_medium(const std::string& path);
 Result<void> save_medium(const Medium& m, const std::string& path);
+// What a user names a medium by (the CLIs' --medium, the bindings' medium=): a preset name
+// (presets::by_name), else a medium JSON file (load_medium).  A name that is neither fails with
+// io_open, its message naming the presets and why the file could not be opened.
+Result<Medium> medium_by_name_or_file(const std::string& spec);
 
 }  // namespace media
 

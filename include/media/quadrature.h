@@ -151,6 +151,12 @@ inline void check_bound(const char* field, double v) {
 inline void check_finite_bound(const char* field, double v) {
   if (!std::isfinite(v)) fail(field, v, "must be finite");
 }
+// Orders the limits a <= b and returns the integral's sign: -1 when they were swapped.
+inline double ascending(double& a, double& b) {
+  if (!(a > b)) return 1.0;
+  std::swap(a, b);
+  return -1.0;
+}
 inline void check_tolerances(const char* func, double rel_tol, double abs_tol) {
   const std::string f(func);
   if (!(rel_tol >= 0.0) || !std::isfinite(rel_tol)) fail(f + ".rel_tol", rel_tol, "must be finite and >= 0");
@@ -207,11 +213,7 @@ Result gauss_kronrod(F&& f, double a, double b, double rel_tol = 1e-13, double a
     fail("gauss_kronrod.max_intervals", static_cast<double>(max_intervals), "must be >= 1");
   }
   if (a == b) return {0.0, 0.0, 0, true};
-  double sign = 1.0;
-  if (a > b) {
-    std::swap(a, b);
-    sign = -1.0;
-  }
+  const double sign = detail::ascending(a, b);
 
   bool bad = false;  // a non-finite integrand value was seen
   int evaluations = 0;
@@ -489,11 +491,7 @@ Result tanh_sinh(F&& f, double a, double b, double rel_tol = 1e-13, double abs_t
     fail("tanh_sinh.max_levels", static_cast<double>(max_levels), "must lie in [2, 30]");
   }
   if (a == b) return {0.0, 0.0, 0, true};
-  double sign = 1.0;
-  if (a > b) {
-    std::swap(a, b);
-    sign = -1.0;
-  }
+  const double sign = detail::ascending(a, b);
   const double r = 0.5 * b - 0.5 * a;
   const double width = 2.0 * r;
   constexpr double half_pi = 1.5707963267948966;

@@ -60,6 +60,41 @@ const media::Medium& pick_medium(const media::Medium* m, const media::MediumLut*
   return *m;
 }
 
+// The point and spot batches' per-ray arrays: n origins, directions and light positions.
+void require_rays(py::ssize_t n, const darray& origin, const darray& dir, const darray& light) {
+  require_size(origin, n, 3, "origin");
+  require_size(dir, n, 3, "direction");
+  require_size(light, n, 3, "light_pos");
+}
+
+// The per-ray loop of the point and spot batches (Ctrl-C between rays): checks ray i's origin,
+// direction and light position, builds its light with make_light(i, position), checks its segment
+// [t_min, t_max] and writes in_scatter(light, origin, direction, t_min, t_max) to row i.
+template <class MakeLight, class InScatter>
+py::array_t<double> ray_batch(py::ssize_t n, const darray& origin, const darray& dir, const darray& light,
+                              const darray& t_a, const darray& t_b, const media::Rgb& st, MakeLight&& make_light,
+                              InScatter&& in_scatter) {
+  py::array_t<double> out(std::vector<py::ssize_t>{n, 3});
+  double* o = out.mutable_data();
+  interruptible([&](const media::Cancel& cancel) {
+    for (py::ssize_t i = 0; i < n; ++i) {
+      cancel.check();
+      const glm::dvec3 org = vec3(origin.data() + 3 * i);
+      check_finite3("origin", i, org);
+      const glm::dvec3 v = unit("direction", i, vec3(dir.data() + 3 * i));
+      const glm::dvec3 position = vec3(light.data() + 3 * i);
+      check_finite3("light_pos", i, position);
+      const auto l = make_light(i, position);
+      const double ta = t_a.data()[i], tb = t_b.data()[i];
+      check_segment(i, ta, tb, st);
+      const media::Rgb c = in_scatter(l, org, v, ta, tb);
+      for (int j = 0; j < 3; ++j) o[3 * i + j] = c[j];
+    }
+    return true;
+  });
+  return out;
+}
+
 }  // namespace
 
 void bind_inscatter(py::module_& m) {
@@ -106,37 +141,25 @@ void bind_inscatter(py::module_& m) {
         [](const media::Medium* md, const media::MediumLut* lut, const darray& origin, const darray& dir,
            const darray& light, const darray& intensity, const darray& t_a, const darray& t_b, double min_distance) {
           const py::ssize_t n = t_b.size();
-          require_size(origin, n, 3, "origin");
-          require_size(dir, n, 3, "direction");
-          require_size(light, n, 3, "light_pos");
+          require_rays(n, origin, dir, light);
           require_size(intensity, n, 3, "intensity");
           require_size(t_a, n, 1, "t_min");
           media::require_nonnegative("min_distance", min_distance);
           const media::Medium& med = pick_medium(md, lut);
-          const media::Rgb st = med.sigma_t();
-          py::array_t<double> out(std::vector<py::ssize_t>{n, 3});
-          double* o = out.mutable_data();
-          interruptible([&](const media::Cancel& cancel) {  // Ctrl-C between rays
-            for (py::ssize_t i = 0; i < n; ++i) {
-              cancel.check();
-              const glm::dvec3 org = vec3(origin.data() + 3 * i);
-              check_finite3("origin", i, org);
-              const glm::dvec3 v = unit("direction", i, vec3(dir.data() + 3 * i));
-              media::PointLight pl;
-              pl.position = vec3(light.data() + 3 * i);
-              check_finite3("light_pos", i, pl.position);
-              pl.intensity = rgb_at(intensity.data(), i);
-              check_intensity(i, pl.intensity);
-              pl.min_distance = min_distance;
-              const double ta = t_a.data()[i], tb = t_b.data()[i];
-              check_segment(i, ta, tb, st);
-              const media::Rgb c = lut ? media::inscatter_point(*lut, pl, org, v, ta, tb)
-                                       : media::compute_point_inscatter_reference(med, pl, org, v, ta, tb);
-              for (int j = 0; j < 3; ++j) o[3 * i + j] = c[j];
-            }
-            return true;
-          });
-          return out;
+          return ray_batch(
+              n, origin, dir, light, t_a, t_b, med.sigma_t(),
+              [&](py::ssize_t i, glm::dvec3 position) {
+                media::PointLight pl;
+                pl.position = position;
+                pl.intensity = rgb_at(intensity.data(), i);
+                check_intensity(i, pl.intensity);
+                pl.min_distance = min_distance;
+                return pl;
+              },
+              [&](const media::PointLight& pl, glm::dvec3 org, glm::dvec3 v, double ta, double tb) {
+                return lut ? media::inscatter_point(*lut, pl, org, v, ta, tb)
+                           : media::compute_point_inscatter_reference(med, pl, org, v, ta, tb);
+              });
         },
         py::arg("medium"), py::arg("lut"), py::arg("origin"), py::arg("direction"), py::arg("light_pos"),
         py::arg("intensity"), py::arg("t_min"), py::arg("t_max"), py::arg("min_distance"),
@@ -148,9 +171,7 @@ void bind_inscatter(py::module_& m) {
            const std::string& falloff, const darray& power, int quality, const darray& intensity, const darray& t_a,
            const darray& t_b, double min_distance, double range) {
           const py::ssize_t n = t_b.size();
-          require_size(origin, n, 3, "origin");
-          require_size(dir, n, 3, "direction");
-          require_size(light, n, 3, "light_pos");
+          require_rays(n, origin, dir, light);
           require_size(axis, n, 3, "axis");
           require_size(cos_outer, n, 1, "cos_outer");
           require_size(cos_inner, n, 1, "cos_inner");
@@ -174,38 +195,28 @@ void bind_inscatter(py::module_& m) {
           if (lut && fo == media::SpotFalloff::fixed && lut->layers() < 3) {
             media::fail("lut.layers", double(lut->layers()), "the fixed spotlight falloff needs a 3-layer table (spot_layers=True)");
           }
-          const media::Rgb st = med.sigma_t();
-          py::array_t<double> out(std::vector<py::ssize_t>{n, 3});
-          double* o = out.mutable_data();
-          interruptible([&](const media::Cancel& cancel) {  // Ctrl-C between rays
-            for (py::ssize_t i = 0; i < n; ++i) {
-              cancel.check();
-              const glm::dvec3 org = vec3(origin.data() + 3 * i);
-              check_finite3("origin", i, org);
-              const glm::dvec3 v = unit("direction", i, vec3(dir.data() + 3 * i));
-              media::SpotLight s;
-              s.position = vec3(light.data() + 3 * i);
-              check_finite3("light_pos", i, s.position);
-              s.axis = unit("axis", i, vec3(axis.data() + 3 * i));
-              s.cos_outer = cos_outer.data()[i];
-              s.cos_inner = cos_inner.data()[i];
-              s.falloff = fo;
-              s.attenuation = att;
-              s.range = range;
-              s.power = power.data()[i];
-              set_quality(s, quality);
-              s.intensity = rgb_at(intensity.data(), i);
-              s.min_distance = min_distance;
-              s.validate();
-              const double ta = t_a.data()[i], tb = t_b.data()[i];
-              check_segment(i, ta, tb, st);
-              const media::Rgb c = lut ? media::inscatter_spot(*lut, s, org, v, ta, tb)
-                                       : media::compute_spot_inscatter_reference(med, s, org, v, ta, tb);
-              for (int j = 0; j < 3; ++j) o[3 * i + j] = c[j];
-            }
-            return true;
-          });
-          return out;
+          return ray_batch(
+              n, origin, dir, light, t_a, t_b, med.sigma_t(),
+              [&](py::ssize_t i, glm::dvec3 position) {
+                media::SpotLight s;
+                s.position = position;
+                s.axis = unit("axis", i, vec3(axis.data() + 3 * i));
+                s.cos_outer = cos_outer.data()[i];
+                s.cos_inner = cos_inner.data()[i];
+                s.falloff = fo;
+                s.attenuation = att;
+                s.range = range;
+                s.power = power.data()[i];
+                set_quality(s, quality);
+                s.intensity = rgb_at(intensity.data(), i);
+                s.min_distance = min_distance;
+                s.validate();
+                return s;
+              },
+              [&](const media::SpotLight& s, glm::dvec3 org, glm::dvec3 v, double ta, double tb) {
+                return lut ? media::inscatter_spot(*lut, s, org, v, ta, tb)
+                           : media::compute_spot_inscatter_reference(med, s, org, v, ta, tb);
+              });
         },
         py::arg("medium"), py::arg("lut"), py::arg("origin"), py::arg("direction"), py::arg("light_pos"), py::arg("axis"),
         py::arg("cos_outer"), py::arg("cos_inner"), py::arg("falloff"), py::arg("power"), py::arg("quality"),

@@ -55,31 +55,19 @@ struct Output {
   double lut_bake_s = 0.0, frame_s = 0.0, reference_s = 0.0, total_s = 0.0;
 };
 
-// polyvol-render's --medium: a preset name or a medium JSON file.
+// polyvol-render's --medium: a preset name or a medium JSON file (the CLIs' resolver).
 media::Medium medium_named(const std::string& name) {
-  if (auto p = media::presets::by_name(name)) return *p;
-  if (name.ends_with(".json") || std::filesystem::is_regular_file(name)) {
-    auto r = media::load_medium(name);
-    if (!r) throw std::invalid_argument("medium: " + r.error().message);
-    return r.value();
-  }
-  std::string names;
-  for (const std::string& n : media::presets::names()) names += (names.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown medium '" + name + "' (a preset: " + names + "; or a medium .json file)");
+  auto r = media::medium_by_name_or_file(name);
+  if (!r) throw std::invalid_argument("medium: " + r.error().message);
+  return r.value();
 }
 
 // The eye–surface distance of every pixel from the read-back depth (reference.h pixel_ray).
 std::vector<float> pixel_distances(const mr::ReferenceView& view) {
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(view.view_proj));
   std::vector<float> d(std::size_t(view.width) * std::size_t(view.height));
-  for (int y = 0; y < view.height; ++y) {
-    for (int x = 0; x < view.width; ++x) {
-      glm::dvec3 dir;
-      double len = 0.0;
-      mr::pixel_ray(view, inv, x, y, dir, len);
-      d[std::size_t(y) * std::size_t(view.width) + std::size_t(x)] = float(len);
-    }
-  }
+  mr::for_each_pixel_ray(view, [&](int x, int y, const glm::dvec3&, double len) {
+    d[std::size_t(y) * std::size_t(view.width) + std::size_t(x)] = float(len);
+  });
   return d;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "atomic_write.h"
+#include "media/presets.h"
 #include "printable.h"
 
 namespace media {
@@ -162,6 +163,19 @@ Result<Medium> load_medium(const std::string& path) {
   } catch (const ValidationError& e) {
     return Error{ErrorCode::invalid_data, path + ": " + e.what()};
   }
+}
+
+Result<Medium> medium_by_name_or_file(const std::string& spec) {
+  if (auto p = presets::by_name(spec)) return *p;
+  auto m = load_medium(spec);
+  if (m || m.error().code != ErrorCode::io_open) return m;
+  std::string names;
+  for (const std::string& n : presets::names()) names += (names.empty() ? "" : ", ") + n;
+  std::string q(1, '\'');  // appended, not literal + rvalue: GCC 12's false -Wrestrict (cli_parse.h quote)
+  q += printable(spec);
+  q += '\'';
+  return Error{ErrorCode::io_open,
+               "unknown medium " + q + ": not a preset (" + names + ") and " + m.error().message};
 }
 
 Result<void> save_medium(const Medium& m, const std::string& path) {

@@ -159,24 +159,8 @@ void LitFace::lit_intervals(glm::dvec3 o, glm::dvec3 v, double t0, double t1,
   if (open) out.emplace_back(start, tb);
 }
 
-std::vector<std::pair<double, double>> lit_intervals(const std::vector<LitFace>& faces, glm::dvec3 o,
-                                                     glm::dvec3 v, double t0, double t1) {
-  std::vector<std::pair<double, double>> raw;
-  for (const LitFace& f : faces) f.lit_intervals(o, v, t0, t1, raw);
-  std::sort(raw.begin(), raw.end());
-  std::vector<std::pair<double, double>> merged;
-  for (const auto& iv : raw) {
-    if (!(iv.second > iv.first)) continue;
-    if (!merged.empty() && iv.first <= merged.back().second) {
-      merged.back().second = std::max(merged.back().second, iv.second);
-    } else {
-      merged.push_back(iv);
-    }
-  }
-  return merged;
-}
-
 namespace {
+// Sorts raw and appends its non-empty intervals to merged, joining those that overlap.
 void merge_into(std::vector<std::pair<double, double>>& raw, std::vector<std::pair<double, double>>& merged) {
   std::sort(raw.begin(), raw.end());
   for (const auto& iv : raw) {
@@ -189,6 +173,15 @@ void merge_into(std::vector<std::pair<double, double>>& raw, std::vector<std::pa
   }
 }
 }  // namespace
+
+std::vector<std::pair<double, double>> lit_intervals(const std::vector<LitFace>& faces, glm::dvec3 o,
+                                                     glm::dvec3 v, double t0, double t1) {
+  std::vector<std::pair<double, double>> raw;
+  for (const LitFace& f : faces) f.lit_intervals(o, v, t0, t1, raw);
+  std::vector<std::pair<double, double>> merged;
+  merge_into(raw, merged);
+  return merged;
+}
 
 double cascade_ray_distance(const glm::dmat4& view_proj, glm::dvec3 v, double d) {
   const double fv = view_proj[0][3] * v.x + view_proj[1][3] * v.y + view_proj[2][3] * v.z;

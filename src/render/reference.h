@@ -135,6 +135,19 @@ ImageRgb render_reference(const Medium& m, const LightSetup& light, const Shadow
 // The view ray of pixel (x, y) from the read-back depth: direction and length.
 void pixel_ray(const ReferenceView& view, const glm::dmat4& inv_view_proj, int x, int y, glm::dvec3& dir,
                double& length);
+// f(x, y, dir, length) for every pixel of `view`, row by row: its pixel_ray.
+template <class F>
+void for_each_pixel_ray(const ReferenceView& view, F&& f) {
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(view.view_proj));
+  for (int y = 0; y < view.height; ++y) {
+    for (int x = 0; x < view.width; ++x) {
+      glm::dvec3 dir;
+      double length = 0.0;
+      pixel_ray(view, inv, x, y, dir, length);
+      f(x, y, dir, length);
+    }
+  }
+}
 
 // media::SpotLight / PointLight of a LightSetup.
 SpotLight to_spot(const LightSetup& l);

@@ -12,30 +12,27 @@ namespace media::render {
 
 namespace {
 
-struct GraphicsPipelineDesc {
-  std::span<const uint32_t> vert, frag;  // frag may be empty (depth only)
-  VkPipelineLayout layout = VK_NULL_HANDLE;
-  bool color = false;
-  bool reversed_z = false;
-  bool full_vertex = false;  // position + normal + albedo, else position only
-};
-
-Result<VkPipeline> create_graphics_pipeline(VkDevice d, const GraphicsPipelineDesc& desc) {
+// The scene renderer's raster pipelines over its Vertex: with `frag`, the lit scene (one colour
+// target, position + normal + albedo); without, the depth-only shadow pass (position only).  Depth
+// test and write, no culling (thin, single-sided geometry).
+Result<VkPipeline> create_scene_pipeline(VkDevice d, std::span<const uint32_t> vert, std::span<const uint32_t> frag,
+                                         VkPipelineLayout layout, bool reversed_z) {
+  const bool lit = !frag.empty();
   const VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attrs[3] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
                                                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
                                                       {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 24}};
   vk::GraphicsPipelineDesc pd;
-  pd.vert = desc.vert;
-  pd.frag = desc.frag;
-  pd.layout = desc.layout;
+  pd.vert = vert;
+  pd.frag = frag;
+  pd.layout = layout;
   pd.vertex_bindings = {&vb, 1};
-  pd.vertex_attributes = {attrs, desc.full_vertex ? 3u : 1u};  // thin, single-sided geometry: no culling
+  pd.vertex_attributes = {attrs, lit ? 3u : 1u};
   pd.depth_stencil.depthTestEnable = VK_TRUE;
   pd.depth_stencil.depthWriteEnable = VK_TRUE;
-  pd.depth_stencil.depthCompareOp = desc.reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS;
+  pd.depth_stencil.depthCompareOp = reversed_z ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS;
   pd.blend.colorWriteMask = 0xF;
-  pd.color_count = desc.color ? 1 : 0;
+  pd.color_count = lit ? 1 : 0;
   pd.color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
   pd.depth_format = VK_FORMAT_D32_SFLOAT;
   return vk::create_graphics_pipeline(d, pd);
@@ -44,17 +41,6 @@ Result<VkPipeline> create_graphics_pipeline(VkDevice d, const GraphicsPipelineDe
 
 }  // namespace
 
-void write_sampler(VkDevice d, VkDescriptorSet set, uint32_t binding, VkSampler sampler, VkImageView view) {
-  VkDescriptorImageInfo ii{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkWriteDescriptorSet w{};
-  w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-  w.dstSet = set;
-  w.dstBinding = binding;
-  w.descriptorCount = 1;
-  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  w.pImageInfo = &ii;
-  vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
-}
 
 
 FramePipelines::~FramePipelines() {
@@ -107,23 +93,12 @@ Result<void> FramePipelines::ensure(vk::HeadlessDevice& dev, bool shadow_reverse
     if (Result<void> r = create_layouts(d); !r) return r;
   }
   if (VkPipeline& p = shadow[shadow_reversed_z ? 1 : 0]; p == VK_NULL_HANDLE) {
-    GraphicsPipelineDesc sd;
-    sd.vert = shadow_vert_spirv;
-    sd.layout = shadow_layout;
-    sd.reversed_z = shadow_reversed_z;
-    Result<VkPipeline> made = create_graphics_pipeline(d, sd);
+    Result<VkPipeline> made = create_scene_pipeline(d, shadow_vert_spirv, {}, shadow_layout, shadow_reversed_z);
     if (!made) return made.error();
     p = made.value();
   }
   if (VkPipeline& p = scene[reversed_z ? 1 : 0]; p == VK_NULL_HANDLE) {
-    GraphicsPipelineDesc cd;
-    cd.vert = scene_vert_spirv;
-    cd.frag = scene_frag_spirv;
-    cd.layout = scene_layout;
-    cd.color = true;
-    cd.full_vertex = true;
-    cd.reversed_z = reversed_z;
-    Result<VkPipeline> made = create_graphics_pipeline(d, cd);
+    Result<VkPipeline> made = create_scene_pipeline(d, scene_vert_spirv, scene_frag_spirv, scene_layout, reversed_z);
     if (!made) return made.error();
     p = made.value();
   }

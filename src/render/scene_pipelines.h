@@ -8,6 +8,7 @@
 #include <vulkan/vulkan.h>
 
 #include "compute.h"
+#include "vk_util.h"
 
 namespace media::render {
 
@@ -31,8 +32,7 @@ struct FramePipelines {
   Result<void> create_layouts(VkDevice d);
 };
 
-// Writes a combined image sampler (SHADER_READ_ONLY_OPTIMAL) into binding `binding` of `set`.
-void write_sampler(VkDevice d, VkDescriptorSet set, uint32_t binding, VkSampler sampler, VkImageView view);
+using vk::write_sampler;  // a combined image sampler into one binding (vk_util.h)
 
 }  // namespace media::render
 

@@ -150,6 +150,79 @@ glm::dmat4 orthographic(double l, double r, double b, double t, double n, double
 
 namespace {
 
+// The directional light's view of the whole mesh: a look-at from outside its bounding sphere
+// along the light, and the view-space box [lo, hi] of the mesh's bounding-box corners (the one
+// shadow map's box is this box widened by `pad` on every side).
+struct LightBox {
+  static constexpr double pad = 0.25;
+  glm::dmat4 view;
+  glm::dvec3 lo{HUGE_VAL}, hi{-HUGE_VAL};
+};
+LightBox light_box(const Scene& scene, const LightSetup& light) {
+  glm::dvec3 lo, hi;
+  scene.mesh.bounds(lo, hi);
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const double radius = 0.5 * glm::length(hi - lo) + 1.0;
+  const glm::dvec3 l = glm::normalize(light.direction);
+  const glm::dvec3 up = std::abs(l.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+  LightBox b;
+  b.view = look_at(centre - l * (radius + 1.0), centre, up);
+  for (int i = 0; i < 8; ++i) {
+    const glm::dvec3 corner((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
+    const glm::dvec3 v = glm::dvec3(b.view * glm::dvec4(corner, 1.0));
+    b.lo = glm::min(b.lo, v);
+    b.hi = glm::max(b.hi, v);
+  }
+  return b;
+}
+
+// The scenes' camera (near plane 0.05) and lights: a sun, a fixed-falloff spotlight and a bare
+// bulb, each with its shadow-map size and depth range.
+Camera camera(glm::dvec3 eye, glm::dvec3 target, double fov_y_deg, double far_plane) {
+  Camera c;
+  c.eye = eye;
+  c.target = target;
+  c.fov_y = deg(fov_y_deg);
+  c.near_plane = 0.05;
+  c.far_plane = far_plane;
+  return c;
+}
+
+LightSetup sun(glm::dvec3 travel, Rgb irradiance) {
+  LightSetup l;
+  l.kind = LightKind::directional;
+  l.direction = travel;
+  l.intensity = irradiance;
+  l.shadow_size = 256;
+  return l;
+}
+
+LightSetup fixed_spot(glm::dvec3 position, glm::dvec3 axis, double outer_deg, Rgb intensity, double near_plane,
+                      double far_plane) {
+  LightSetup l;
+  l.kind = LightKind::spot;
+  l.position = position;
+  l.direction = axis;
+  l.cos_outer = std::cos(deg(outer_deg));
+  l.intensity = intensity;
+  l.falloff = SpotFalloff::fixed;
+  l.shadow_size = 256;
+  l.near_plane = near_plane;
+  l.far_plane = far_plane;
+  return l;
+}
+
+LightSetup bulb(glm::dvec3 position, Rgb intensity, double far_plane) {
+  LightSetup l;
+  l.kind = LightKind::omni;
+  l.position = position;
+  l.intensity = intensity;
+  l.shadow_size = 128;
+  l.near_plane = 0.1;
+  l.far_plane = far_plane;
+  return l;
+}
+
 Scene dusty_room() {
   Scene s;
   s.name = "dusty-room";
@@ -182,38 +255,20 @@ Scene dusty_room() {
     for (double lz : {-3.75, -2.9}) m.add_box({lx, 0.0, lz}, {lx + 0.05, 0.75, lz + 0.05}, wood);
   }
 
-  s.camera.eye = {-3.6, 1.6, -0.6};
-  s.camera.target = {0.6, 2.4, -7.0};
-  s.camera.fov_y = deg(68.0);
-  s.camera.near_plane = 0.05;
-  s.camera.far_plane = 40.0;
+  s.camera = camera({-3.6, 1.6, -0.6}, {0.6, 2.4, -7.0}, 68.0, 40.0);
   s.ambient = Rgb(0.035, 0.033, 0.03);
   s.exposure = 2.0;
 
   // Sun above and behind the hole, travelling towards the camera (forward scattering).
-  s.directional.kind = LightKind::directional;
-  s.directional.direction = glm::normalize(glm::dvec3(-0.35, -0.75, 0.6));
-  s.directional.intensity = Rgb(3.2, 3.0, 2.6);
-  s.directional.shadow_size = 256;
+  s.directional = sun(glm::normalize(glm::dvec3(-0.35, -0.75, 0.6)), Rgb(3.2, 3.0, 2.6));
   // Spotlight above the roof aimed through the hole.
-  s.spot.kind = LightKind::spot;
   // Behind the hole as seen from the camera, so the shafts scatter towards it (small angles, the
   // fog's forward peak).
-  s.spot.position = {3.0, 9.5, -11.5};
-  s.spot.direction = glm::normalize(glm::dvec3(0.0, 4.0, -6.0) - s.spot.position);  // through the hole
-  s.spot.cos_outer = std::cos(deg(24.0));
-  s.spot.intensity = Rgb(420.0, 400.0, 360.0);
-  s.spot.falloff = SpotFalloff::fixed;
-  s.spot.shadow_size = 256;
-  s.spot.near_plane = 0.5;
-  s.spot.far_plane = 30.0;
+  const glm::dvec3 pos{3.0, 9.5, -11.5};
+  const glm::dvec3 through_hole = glm::normalize(glm::dvec3(0.0, 4.0, -6.0) - pos);
+  s.spot = fixed_spot(pos, through_hole, 24.0, Rgb(420.0, 400.0, 360.0), 0.5, 30.0);
   // A bare bulb above the hole.
-  s.omni.kind = LightKind::omni;
-  s.omni.position = {0.3, 6.0, -6.4};
-  s.omni.intensity = Rgb(160.0, 140.0, 110.0);
-  s.omni.shadow_size = 128;
-  s.omni.near_plane = 0.1;
-  s.omni.far_plane = 30.0;
+  s.omni = bulb({0.3, 6.0, -6.4}, Rgb(160.0, 140.0, 110.0), 30.0);
   return s;
 }
 
@@ -254,33 +309,14 @@ Scene street() {
   m.add_box({-4.0, 0.0, -26.0}, {-2.2, 1.4, -22.0}, Rgb(0.25, 0.3, 0.4));
   m.add_box({2.0, 0.0, -21.0}, {3.8, 1.3, -17.0}, Rgb(0.4, 0.2, 0.2));
 
-  s.camera.eye = {-2.2, 1.7, 3.0};
-  s.camera.target = {2.6, 4.2, -12.0};
-  s.camera.fov_y = deg(60.0);
-  s.camera.near_plane = 0.05;
-  s.camera.far_plane = 80.0;
+  s.camera = camera({-2.2, 1.7, 3.0}, {2.6, 4.2, -12.0}, 60.0, 80.0);
   s.ambient = Rgb(0.02, 0.022, 0.03);
   s.exposure = 2.0;
 
-  s.directional.kind = LightKind::directional;
-  s.directional.direction = glm::normalize(glm::dvec3(-0.45, -0.8, 0.4));
-  s.directional.intensity = Rgb(1.6, 1.7, 2.0);
-  s.directional.shadow_size = 256;
-  s.spot.kind = LightKind::spot;
-  s.spot.position = {3.9, 10.5, -11.0};
-  s.spot.direction = glm::normalize(glm::dvec3(-0.55, -1.0, 0.25));
-  s.spot.cos_outer = std::cos(deg(32.0));
-  s.spot.intensity = Rgb(500.0, 430.0, 330.0);
-  s.spot.falloff = SpotFalloff::fixed;
-  s.spot.shadow_size = 256;
-  s.spot.near_plane = 0.3;
-  s.spot.far_plane = 40.0;
-  s.omni.kind = LightKind::omni;
-  s.omni.position = {3.5, 8.6, -10.2};
-  s.omni.intensity = Rgb(260.0, 200.0, 130.0);
-  s.omni.shadow_size = 128;
-  s.omni.near_plane = 0.1;
-  s.omni.far_plane = 60.0;
+  s.directional = sun(glm::normalize(glm::dvec3(-0.45, -0.8, 0.4)), Rgb(1.6, 1.7, 2.0));
+  s.spot = fixed_spot({3.9, 10.5, -11.0}, glm::normalize(glm::dvec3(-0.55, -1.0, 0.25)), 32.0,
+                      Rgb(500.0, 430.0, 330.0), 0.3, 40.0);
+  s.omni = bulb({3.5, 8.6, -10.2}, Rgb(260.0, 200.0, 130.0), 60.0);
   return s;
 }
 
@@ -303,34 +339,15 @@ Scene forest() {
     }
     ++placed;
   }
-  s.camera.eye = {0.0, 1.7, 3.0};
-  s.camera.target = {-2.0, 3.2, -30.0};
-  s.camera.fov_y = deg(62.0);
-  s.camera.near_plane = 0.05;
-  s.camera.far_plane = 120.0;
+  s.camera = camera({0.0, 1.7, 3.0}, {-2.0, 3.2, -30.0}, 62.0, 120.0);
   s.ambient = Rgb(0.03, 0.035, 0.04);
   s.exposure = 1.5;
 
   // A low sun (elevation ~11 degrees) ahead of the camera, shining towards it through the trunks.
-  s.directional.kind = LightKind::directional;
-  s.directional.direction = glm::normalize(glm::dvec3(0.15, -0.2, 1.0));
-  s.directional.intensity = Rgb(3.0, 2.6, 2.0);
-  s.directional.shadow_size = 256;
-  s.spot.kind = LightKind::spot;
-  s.spot.position = {-4.0, 14.0, -30.0};
-  s.spot.direction = glm::normalize(glm::dvec3(0.3, -1.0, 0.75));
-  s.spot.cos_outer = std::cos(deg(28.0));
-  s.spot.intensity = Rgb(1500.0, 1500.0, 1600.0);
-  s.spot.falloff = SpotFalloff::fixed;
-  s.spot.shadow_size = 256;
-  s.spot.near_plane = 0.5;
-  s.spot.far_plane = 60.0;
-  s.omni.kind = LightKind::omni;
-  s.omni.position = {-1.5, 1.4, -13.0};
-  s.omni.intensity = Rgb(120.0, 90.0, 50.0);
-  s.omni.shadow_size = 128;
-  s.omni.near_plane = 0.1;
-  s.omni.far_plane = 80.0;
+  s.directional = sun(glm::normalize(glm::dvec3(0.15, -0.2, 1.0)), Rgb(3.0, 2.6, 2.0));
+  s.spot = fixed_spot({-4.0, 14.0, -30.0}, glm::normalize(glm::dvec3(0.3, -1.0, 0.75)), 28.0,
+                      Rgb(1500.0, 1500.0, 1600.0), 0.5, 60.0);
+  s.omni = bulb({-1.5, 1.4, -13.0}, Rgb(120.0, 90.0, 50.0), 80.0);
   return s;
 }
 
@@ -356,21 +373,10 @@ ShadowProjection cascade_projection(const Scene& scene, const LightSetup& light,
     return whole;
   }
   // The one-map box (as in shadow_projection): light view, rectangle, depth range.
-  glm::dvec3 lo, hi;
-  scene.mesh.bounds(lo, hi);
-  const glm::dvec3 centre = 0.5 * (lo + hi);
-  const double radius = 0.5 * glm::length(hi - lo) + 1.0;
-  const glm::dvec3 l = glm::normalize(light.direction);
-  const glm::dvec3 up = std::abs(l.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
-  const glm::dmat4 view = look_at(centre - l * (radius + 1.0), centre, up);
-  glm::dvec3 vlo(HUGE_VAL), vhi(-HUGE_VAL);
-  for (int i = 0; i < 8; ++i) {
-    const glm::dvec3 corner((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
-    const glm::dvec3 v = glm::dvec3(view * glm::dvec4(corner, 1.0));
-    vlo = glm::min(vlo, v);
-    vhi = glm::max(vhi, v);
-  }
-  const double pad = 0.25;
+  const LightBox box = light_box(scene, light);
+  const glm::dmat4& view = box.view;
+  const glm::dvec3 &vlo = box.lo, &vhi = box.hi;
+  const double pad = LightBox::pad;
   const glm::dvec2 rect_lo(vlo.x - pad, vlo.y - pad), rect_hi(vhi.x + pad, vhi.y + pad);
   const double near_l = -vhi.z - pad, far_l = -vlo.z + pad;
   // The camera frame and the depth range the splits cover.
@@ -425,21 +431,10 @@ ShadowProjection shadow_projection(const Scene& scene, const LightSetup& light, 
   ShadowProjection p;
   switch (light.kind) {
     case LightKind::directional: {
-      glm::dvec3 lo, hi;
-      scene.mesh.bounds(lo, hi);
-      const glm::dvec3 centre = 0.5 * (lo + hi);
-      const double radius = 0.5 * glm::length(hi - lo) + 1.0;
-      const glm::dvec3 l = glm::normalize(light.direction);
-      const glm::dvec3 up = std::abs(l.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
-      const glm::dmat4 view = look_at(centre - l * (radius + 1.0), centre, up);
-      glm::dvec3 vlo(HUGE_VAL), vhi(-HUGE_VAL);
-      for (int i = 0; i < 8; ++i) {
-        const glm::dvec3 corner((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
-        const glm::dvec3 v = glm::dvec3(view * glm::dvec4(corner, 1.0));
-        vlo = glm::min(vlo, v);
-        vhi = glm::max(vhi, v);
-      }
-      const double pad = 0.25;
+      const LightBox box = light_box(scene, light);
+      const glm::dmat4& view = box.view;
+      const glm::dvec3 &vlo = box.lo, &vhi = box.hi;
+      const double pad = LightBox::pad;
       p.near_plane = -vhi.z - pad;
       p.far_plane = -vlo.z + pad;
       p.faces.push_back(orthographic(vlo.x - pad, vhi.x + pad, vlo.y - pad, vhi.y + pad, p.near_plane, p.far_plane,

@@ -21,6 +21,7 @@
 #include "media/presets.h"
 #include "atomic_write.h"
 #include "cli_common.h"
+#include "cli_progress.h"
 
 namespace {
 
@@ -40,31 +41,6 @@ std::pair<int, int> parse_size(const std::string& s) {
 void preflight_output(const std::string& path) {
   if (auto w = media::io::check_writable(path); !w) throw Failure{w.error().message};
 }
-
-// Progress on stderr, only when it is a terminal (logs and pipes get the final summary only).
-class Progress {
- public:
-  explicit Progress(bool enabled) : enabled_(enabled && ::isatty(::fileno(stderr))) {}
-  void operator()(const char* what, double fraction) {
-    if (!enabled_) return;
-    const int pct = int(fraction * 100.0);
-    if (pct == last_ && what == what_) return;
-    last_ = pct;
-    what_ = what;
-    std::fprintf(stderr, "\rpolyvol-bake: %s %3d%%", what, pct);
-    std::fflush(stderr);
-  }
-  void done() {
-    if (enabled_ && last_ >= 0) std::fprintf(stderr, "\n");
-    last_ = -1;
-  }
-  bool enabled() const { return enabled_; }
-
- private:
-  bool enabled_;
-  int last_ = -1;
-  const char* what_ = nullptr;
-};
 
 std::string short_number(double v) {
   char buf[32];
@@ -108,11 +84,12 @@ int bake(const BakeArgs& a) {
   if (medium.terms().empty()) throw Failure{"medium '" + a.medium + "' has no phase terms: nothing to tabulate"};
   preflight_output(a.out);
 
-  Progress progress(!a.quiet);
-  o.progress = [&](double f) { progress("baking", f); };
+  media::cli::CliProgress progress("polyvol-bake", !a.quiet);
+  progress.stage("baking");
+  o.progress = [&](double f) { progress.fraction(f); };
   const auto t0 = std::chrono::steady_clock::now();
   const media::MediumLut lut = media::MediumLut::build(medium, o);
-  progress.done();
+  progress.clear();
   const double t_bake = seconds_since(t0);
   if (progress.enabled()) std::fprintf(stderr, "polyvol-bake: measuring the error over %d rays\n", a.samples);
   const auto t1 = std::chrono::steady_clock::now();

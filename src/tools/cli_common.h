@@ -34,15 +34,12 @@ inline std::string preset_list() {
   return s;
 }
 
-// A preset by name, else a medium JSON file; throws Failure naming what was tried.
+// A preset by name, else a medium JSON file (media::medium_by_name_or_file); throws Failure
+// naming what was tried.
 inline Medium resolve_medium(const std::string& spec) {
-  if (auto p = presets::by_name(spec)) return *p;
-  auto m = load_medium(spec);
-  if (m) return m.value();
-  if (m.error().code == ErrorCode::io_open) {
-    throw Failure{"unknown medium " + quote(spec) + ": not a preset (" + preset_list() + ") and " + m.error().message};
-  }
-  throw Failure{m.error().message};
+  auto m = medium_by_name_or_file(spec);
+  if (!m) throw Failure{m.error().message};
+  return m.value();
 }
 
 // Refuses, before any work, an output that would overwrite an input: the same regular file

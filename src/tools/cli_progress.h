@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// polyvol-render's progress on stderr: the current stage and, where it is known, its percent,
-// rewritten in place on one line — only when stderr is a terminal (a log or a pipe gets nothing
-// but the final summary line).  Header-only; used by render_main.cpp.
+// A CLI's progress on stderr ("<tool>: <stage> <percent> %"): the current stage and, where it is
+// known, its percent, rewritten in place on one line — only when stderr is a terminal (a log or a
+// pipe gets nothing but the final summary line).  Header-only; used by polyvol-render and
+// polyvol-bake.
 #ifndef POLYVOL_SRC_TOOLS_CLI_PROGRESS_H
 #define POLYVOL_SRC_TOOLS_CLI_PROGRESS_H
 
@@ -12,13 +13,15 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace media::cli {
 
 class CliProgress {
  public:
-  // enabled: isatty(STDERR_FILENO) by default.
-  explicit CliProgress(bool enabled = ::isatty(STDERR_FILENO) == 1) : enabled_(enabled) {}
+  // enabled: and only when stderr is a terminal.
+  explicit CliProgress(std::string tool, bool enabled = true)
+      : tool_(std::move(tool)), enabled_(enabled && ::isatty(STDERR_FILENO) == 1) {}
   ~CliProgress() { clear(); }
   CliProgress(const CliProgress&) = delete;
   CliProgress& operator=(const CliProgress&) = delete;
@@ -40,6 +43,7 @@ class CliProgress {
     last_ = now;
     draw();
   }
+  bool enabled() const { return enabled_; }
   // Removes the progress line (before a message or the summary).
   void clear() {
     if (!enabled_ || !shown_) return;
@@ -51,12 +55,13 @@ class CliProgress {
  private:
   void draw() {
     if (!enabled_) return;
-    if (percent_ >= 0) std::fprintf(stderr, "\rpolyvol-render: %s %d %%\x1b[K", stage_.c_str(), percent_);
-    else std::fprintf(stderr, "\rpolyvol-render: %s\x1b[K", stage_.c_str());
+    if (percent_ >= 0) std::fprintf(stderr, "\r%s: %s %d %%\x1b[K", tool_.c_str(), stage_.c_str(), percent_);
+    else std::fprintf(stderr, "\r%s: %s\x1b[K", tool_.c_str(), stage_.c_str());
     std::fflush(stderr);
     shown_ = true;
   }
 
+  std::string tool_;
   bool enabled_, shown_ = false;
   std::string stage_;
   int percent_ = -1;

@@ -570,7 +570,7 @@ std::string write_outputs(const Options& o, const Rendered& r, nlohmann::json& r
 int run(const Options& o) {
   const RenderJob job = render_job(o);  // everything validated before any work
   media::io::OutputSet out_set = output_set(o.out);
-  media::cli::CliProgress progress;
+  media::cli::CliProgress progress("polyvol-render");
   const auto t_start = Clock::now();
   auto dev = make_device(o.validation);
   const Rendered r = render(o, job, *dev, progress);

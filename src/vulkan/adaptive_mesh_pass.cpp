@@ -127,35 +127,33 @@ Result<AdaptiveMeshPass::Light> AdaptiveMeshPass::prepare(uint32_t slot, uint32_
 
 void AdaptiveMeshPass::record(VkCommandBuffer cmd, VkDescriptorSet frame_set, VkDescriptorSet light_set,
                               const Light& l, bool layered, float target_pixels) const {
-  auto cb = vk_struct<VkMemoryBarrier2>(VK_STRUCTURE_TYPE_MEMORY_BARRIER_2);
-  cb.srcStageMask = cb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  cb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  cb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  auto cd = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
-  cd.memoryBarrierCount = 1;
-  cd.pMemoryBarriers = &cb;
+  // Each compute step reads and writes what the previous one wrote.
+  const auto compute_to_compute = [cmd] {
+    memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                   VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  };
   struct {
     glm::ivec4 n;
     glm::vec4 f;
   } push{glm::ivec4(int(l.fixed_count), int(l.cap), 0, 0), glm::vec4(target_pixels, 0.0f, 0.0f, 0.0f)};
   const VkDescriptorSet sets[3] = {frame_set, light_set, l.set};
   const uint32_t faces = uint32_t(l.faces);
-  vkCmdPipelineBarrier2(cmd, &cd);
+  compute_to_compute();
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, levels_.get());
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pl_.get(), 0, 3, sets, 0, nullptr);
   vkCmdPushConstants(cmd, pl_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
   vkCmdDispatch(cmd, (faces * l.tiles + 63u) / 64u, 1, 1);
-  vkCmdPipelineBarrier2(cmd, &cd);
+  compute_to_compute();
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layered ? refine_cube_.get() : refine_.get());
   vkCmdDispatch(cmd, (faces * l.mesh_x * l.mesh_y + 63u) / 64u, 1, 1);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, indices_.get());
   vkCmdDispatch(cmd, (faces * (l.tiles + l.fixed_count / 3u) + 63u) / 64u, 1, 1);
   // (and the host: mesh_triangles reads the draw commands once the frame has completed)
-  cb.dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT |
-                    VK_PIPELINE_STAGE_2_HOST_BIT;
-  cb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT |
-                     VK_ACCESS_2_HOST_READ_BIT;
-  vkCmdPipelineBarrier2(cmd, &cd);
+  memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                 VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT |
+                     VK_PIPELINE_STAGE_2_HOST_BIT,
+                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);
 }
 
 void AdaptiveMeshPass::draw(VkCommandBuffer cmd, const Light& l, int face) {

@@ -2,6 +2,8 @@
 // RAII compute helpers (see compute.h).
 #include "compute.h"
 
+#include <algorithm>
+
 #include <cstring>
 #include <utility>
 
@@ -158,99 +160,36 @@ Result<ComputePipeline> ComputePipeline::create(HeadlessDevice& device, std::spa
   p.device_ = &device;
   p.bindings_ = std::move(bindings);
   p.push_bytes_ = push_constant_bytes;
-  VkDevice d = device.device();
-
-  VkShaderModuleCreateInfo mi{};
-  mi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-  mi.codeSize = spirv.size_bytes();
-  mi.pCode = spirv.data();
-  POLYVOL_VK_CHECK(vkCreateShaderModule(d, &mi, nullptr, &p.module_));
-
-  std::vector<VkDescriptorSetLayoutBinding> lb(p.bindings_.size());
-  std::vector<VkDescriptorPoolSize> sizes;
-  for (std::size_t i = 0; i < p.bindings_.size(); ++i) {
-    lb[i].binding = uint32_t(i);
-    lb[i].descriptorType = p.bindings_[i];
-    lb[i].descriptorCount = 1;
-    lb[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
-    bool merged = false;
-    for (VkDescriptorPoolSize& s : sizes) {
-      if (s.type == p.bindings_[i]) {
-        ++s.descriptorCount;
-        merged = true;
-      }
+  const VkDevice d = device.device();
+  std::vector<VkDescriptorPoolSize> sizes;  // one entry per descriptor type
+  for (VkDescriptorType t : p.bindings_) {
+    auto same = std::find_if(sizes.begin(), sizes.end(), [t](const VkDescriptorPoolSize& s) { return s.type == t; });
+    if (same != sizes.end()) {
+      ++same->descriptorCount;
+    } else {
+      sizes.push_back({t, 1});
     }
-    if (!merged) sizes.push_back({p.bindings_[i], 1});
   }
-  VkDescriptorSetLayoutCreateInfo li{};
-  li.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-  li.bindingCount = uint32_t(lb.size());
-  li.pBindings = lb.data();
-  POLYVOL_VK_CHECK(vkCreateDescriptorSetLayout(d, &li, nullptr, &p.set_layout_));
-  VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes};
-  VkPipelineLayoutCreateInfo pli{};
-  pli.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-  pli.setLayoutCount = 1;
-  pli.pSetLayouts = &p.set_layout_;
-  pli.pushConstantRangeCount = push_constant_bytes > 0 ? 1u : 0u;
-  pli.pPushConstantRanges = &range;
-  POLYVOL_VK_CHECK(vkCreatePipelineLayout(d, &pli, nullptr, &p.layout_));
-  VkComputePipelineCreateInfo ci{};
-  ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
-  ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-  ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  ci.stage.module = p.module_;
-  ci.stage.pName = "main";
-  ci.layout = p.layout_;
-  POLYVOL_VK_CHECK(vkCreateComputePipelines(d, VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline_));
+  Result<OwnedSetLayout> set_layout = create_set_layout(d, p.bindings_, VK_SHADER_STAGE_COMPUTE_BIT);
+  if (!set_layout) return set_layout.error();
+  p.set_layout_ = std::move(set_layout).value();
+  const VkDescriptorSetLayout sl = p.set_layout_.get();
+  Result<OwnedPipelineLayout> layout =
+      create_pipeline_layout(d, {&sl, 1}, VK_SHADER_STAGE_COMPUTE_BIT, push_constant_bytes);
+  if (!layout) return layout.error();
+  p.layout_ = std::move(layout).value();
+  Result<OwnedPipeline> pipeline = owned(d, create_compute_pipeline(d, spirv, p.layout_.get()));
+  if (!pipeline) return pipeline.error();
+  p.pipeline_ = std::move(pipeline).value();
   if (!sizes.empty()) {
-    VkDescriptorPoolCreateInfo dpi{};
-    dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-    dpi.maxSets = 1;
-    dpi.poolSizeCount = uint32_t(sizes.size());
-    dpi.pPoolSizes = sizes.data();
-    POLYVOL_VK_CHECK(vkCreateDescriptorPool(d, &dpi, nullptr, &p.pool_));
-    VkDescriptorSetAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-    ai.descriptorPool = p.pool_;
-    ai.descriptorSetCount = 1;
-    ai.pSetLayouts = &p.set_layout_;
-    POLYVOL_VK_CHECK(vkAllocateDescriptorSets(d, &ai, &p.set_));
+    Result<OwnedDescriptorPool> pool = create_descriptor_pool(d, 1, sizes);
+    if (!pool) return pool.error();
+    p.pool_ = std::move(pool).value();
+    Result<VkDescriptorSet> set = allocate_set(d, p.pool_.get(), sl);
+    if (!set) return set.error();
+    p.set_ = set.value();
   }
   return p;
-}
-
-ComputePipeline& ComputePipeline::operator=(ComputePipeline&& o) noexcept {
-  if (this != &o) {
-    reset();
-    device_ = std::exchange(o.device_, nullptr);
-    bindings_ = std::move(o.bindings_);
-    push_bytes_ = o.push_bytes_;
-    module_ = std::exchange(o.module_, VK_NULL_HANDLE);
-    set_layout_ = std::exchange(o.set_layout_, VK_NULL_HANDLE);
-    layout_ = std::exchange(o.layout_, VK_NULL_HANDLE);
-    pipeline_ = std::exchange(o.pipeline_, VK_NULL_HANDLE);
-    pool_ = std::exchange(o.pool_, VK_NULL_HANDLE);
-    set_ = std::exchange(o.set_, VK_NULL_HANDLE);
-  }
-  return *this;
-}
-
-void ComputePipeline::reset() {
-  if (!device_) return;
-  VkDevice d = device_->device();
-  if (pool_ != VK_NULL_HANDLE) vkDestroyDescriptorPool(d, pool_, nullptr);  // frees the set
-  if (pipeline_ != VK_NULL_HANDLE) vkDestroyPipeline(d, pipeline_, nullptr);
-  if (layout_ != VK_NULL_HANDLE) vkDestroyPipelineLayout(d, layout_, nullptr);
-  if (set_layout_ != VK_NULL_HANDLE) vkDestroyDescriptorSetLayout(d, set_layout_, nullptr);
-  if (module_ != VK_NULL_HANDLE) vkDestroyShaderModule(d, module_, nullptr);
-  pool_ = VK_NULL_HANDLE;
-  pipeline_ = VK_NULL_HANDLE;
-  layout_ = VK_NULL_HANDLE;
-  set_layout_ = VK_NULL_HANDLE;
-  module_ = VK_NULL_HANDLE;
-  set_ = VK_NULL_HANDLE;
-  device_ = nullptr;
 }
 
 Result<void> ComputePipeline::bind(uint32_t binding, const Buffer& buffer) {
@@ -276,25 +215,17 @@ Result<void> ComputePipeline::bind(uint32_t binding, const SampledImage& image) 
     return Error{ErrorCode::invalid_data,
                  "ComputePipeline::bind: binding " + std::to_string(binding) + " is not a combined image sampler"};
   }
-  VkDescriptorImageInfo ii{image.sampler(), image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkWriteDescriptorSet w{};
-  w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-  w.dstSet = set_;
-  w.dstBinding = binding;
-  w.descriptorCount = 1;
-  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  w.pImageInfo = &ii;
-  vkUpdateDescriptorSets(device_->device(), 1, &w, 0, nullptr);
+  write_sampler(device_->device(), set_, binding, image.sampler(), image.view());
   return {};
 }
 
 void ComputePipeline::record(VkCommandBuffer cb, uint32_t gx, uint32_t gy, uint32_t gz, const void* push,
                              uint32_t push_bytes) const {
-  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.get());
   if (set_ != VK_NULL_HANDLE) {
-    vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
+    vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.get(), 0, 1, &set_, 0, nullptr);
   }
-  if (push && push_bytes > 0) vkCmdPushConstants(cb, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes, push);
+  if (push && push_bytes > 0) vkCmdPushConstants(cb, layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes, push);
   vkCmdDispatch(cb, gx, gy, gz);
   memory_barrier(cb, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                  VK_ACCESS_2_HOST_READ_BIT);

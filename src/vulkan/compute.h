@@ -115,11 +115,10 @@ class ComputePipeline {
                                         std::vector<VkDescriptorType> bindings, uint32_t push_constant_bytes = 0);
 
   ComputePipeline() = default;
-  ComputePipeline(ComputePipeline&& o) noexcept { *this = std::move(o); }
-  ComputePipeline& operator=(ComputePipeline&& o) noexcept;
+  ComputePipeline(ComputePipeline&&) noexcept = default;
+  ComputePipeline& operator=(ComputePipeline&&) noexcept = default;
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;
-  ~ComputePipeline() { reset(); }
 
   // Write binding `binding` of the set (whole buffer / the image with its sampler).  Not while a
   // dispatch using the set is in flight.
@@ -137,20 +136,19 @@ class ComputePipeline {
     return dispatch(groups_x, groups_y, groups_z, &push, uint32_t(sizeof(P)));
   }
 
-  VkPipeline pipeline() const { return pipeline_; }
-  VkPipelineLayout layout() const { return layout_; }
+  VkPipeline pipeline() const { return pipeline_.get(); }
+  VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorSet descriptor_set() const { return set_; }
 
  private:
-  void reset();
+  // Destroyed in reverse order: the pool (which frees the set), the pipeline, its layouts.
   HeadlessDevice* device_ = nullptr;
   std::vector<VkDescriptorType> bindings_;
   uint32_t push_bytes_ = 0;
-  VkShaderModule module_ = VK_NULL_HANDLE;
-  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
-  VkPipelineLayout layout_ = VK_NULL_HANDLE;
-  VkPipeline pipeline_ = VK_NULL_HANDLE;
-  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  OwnedSetLayout set_layout_;
+  OwnedPipelineLayout layout_;
+  OwnedPipeline pipeline_;
+  OwnedDescriptorPool pool_;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
 };
 

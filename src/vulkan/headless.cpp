@@ -283,13 +283,9 @@ uint32_t HeadlessDevice::find_memory_type(uint32_t type_bits, VkMemoryPropertyFl
 }
 
 Result<void> HeadlessDevice::submit_and_wait_impl(void (*fn)(VkCommandBuffer, void*), void* ctx) {
-  VkCommandBufferAllocateInfo ai{};
-  ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-  ai.commandPool = pool_;
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  VkCommandBuffer cb = VK_NULL_HANDLE;
-  POLYVOL_VK_CHECK(vkAllocateCommandBuffers(device_, &ai, &cb));
+  Result<VkCommandBuffer> allocated = allocate_command_buffer(device_, pool_);
+  if (!allocated) return allocated.error();
+  const VkCommandBuffer cb = allocated.value();
   struct Cleanup {
     VkDevice dev;
     VkCommandPool pool;

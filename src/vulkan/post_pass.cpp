@@ -161,20 +161,8 @@ Result<VkDescriptorSet> PostPass::post_set(VkDescriptorPool pool, VkImageView b0
                                            VkImageView b3) const {
   Result<VkDescriptorSet> set = allocate_set(dev_, pool, layout_.get());
   if (!set) return set.error();
-  VkDescriptorImageInfo ii[4] = {{nearest_, b0, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-                                 {nearest_, b1, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-                                 {nearest_, b2, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-                                 {nearest_, b3, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
-  VkWriteDescriptorSet w[4]{};
-  for (uint32_t i = 0; i < 4; ++i) {
-    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w[i].dstSet = set.value();
-    w[i].dstBinding = i;
-    w[i].descriptorCount = 1;
-    w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    w[i].pImageInfo = &ii[i];
-  }
-  vkUpdateDescriptorSets(dev_, 4, w, 0, nullptr);
+  const VkImageView views[4] = {b0, b1, b2, b3};
+  for (uint32_t i = 0; i < 4; ++i) write_sampler(dev_, set.value(), i, nearest_, views[i]);
   return set.value();
 }
 

@@ -23,12 +23,9 @@ Result<Uploads> Uploads::create(VkPhysicalDevice pd, VkDevice dev, uint32_t queu
 
 template <class Record>
 Result<void> Uploads::submit(const char* what, Record&& record) {
-  auto cai = vk_struct<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
-  cai.commandPool = pool_.get();
-  cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  cai.commandBufferCount = 1;
-  VkCommandBuffer cmd;
-  POLYVOL_VK_CHECK(vkAllocateCommandBuffers(dev_, &cai, &cmd));
+  Result<VkCommandBuffer> allocated = allocate_command_buffer(dev_, pool_.get());
+  if (!allocated) return allocated.error();
+  const VkCommandBuffer cmd = allocated.value();
   auto bi = vk_struct<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   vkBeginCommandBuffer(cmd, &bi);
@@ -99,19 +96,8 @@ Result<OwnedBuffer> Uploads::storage_buffer(const void* head, VkDeviceSize head_
   Result<void> up = submit(what, [&](VkCommandBuffer cmd) {
     VkBufferCopy region{0, 0, bytes};
     vkCmdCopyBuffer(cmd, sb.buffer, buffer.buffer, 1, &region);
-    auto bb = vk_struct<VkBufferMemoryBarrier2>(VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2);
-    bb.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    bb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    bb.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    bb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
-    bb.srcQueueFamilyIndex = bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    bb.buffer = buffer.buffer;
-    bb.offset = 0;
-    bb.size = VK_WHOLE_SIZE;
-    auto di = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
-    di.bufferMemoryBarrierCount = 1;
-    di.pBufferMemoryBarriers = &bb;
-    vkCmdPipelineBarrier2(cmd, &di);
+    buffer_barrier(cmd, buffer.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
   });
   if (!up) return up.error();
   return buffer;

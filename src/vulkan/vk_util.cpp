@@ -2,6 +2,8 @@
 // The shared Vulkan toolkit (see vk_util.h).
 #include "vk_util.h"
 
+#include <type_traits>
+
 #include <utility>
 
 namespace media::vk {
@@ -117,18 +119,6 @@ Result<OwnedBuffer> OwnedBuffer::device_local(VkPhysicalDevice physical, VkDevic
   return make_buffer(physical, device, size, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, what, true);
 }
 
-OwnedBuffer& OwnedBuffer::operator=(OwnedBuffer&& o) noexcept {
-  if (this != &o) {
-    reset();
-    device = std::exchange(o.device, VK_NULL_HANDLE);
-    buffer = std::exchange(o.buffer, VK_NULL_HANDLE);
-    memory = std::exchange(o.memory, VK_NULL_HANDLE);
-    mapped = std::exchange(o.mapped, nullptr);
-    size = std::exchange(o.size, 0);
-  }
-  return *this;
-}
-
 void OwnedBuffer::reset() {
   if (device != VK_NULL_HANDLE) {
     if (buffer != VK_NULL_HANDLE) vkDestroyBuffer(device, buffer, nullptr);
@@ -177,17 +167,6 @@ Result<OwnedImage> OwnedImage::create(VkPhysicalDevice physical, VkDevice device
   return m;
 }
 
-OwnedImage& OwnedImage::operator=(OwnedImage&& o) noexcept {
-  if (this != &o) {
-    reset();
-    device = std::exchange(o.device, VK_NULL_HANDLE);
-    image = std::exchange(o.image, VK_NULL_HANDLE);
-    memory = std::exchange(o.memory, VK_NULL_HANDLE);
-    view = std::exchange(o.view, VK_NULL_HANDLE);
-  }
-  return *this;
-}
-
 void OwnedImage::reset() {
   if (device != VK_NULL_HANDLE) {
     if (view != VK_NULL_HANDLE) vkDestroyImageView(device, view, nullptr);
@@ -214,36 +193,66 @@ Result<VkImageView> create_view(VkDevice device, VkImage image, VkImageViewType 
 
 // ---- barriers -----------------------------------------------------------------------------------
 
-void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
-                   VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
-                   VkAccessFlags2 dst_access, uint32_t layers, uint32_t base_layer) {
-  auto b = vk_struct<VkImageMemoryBarrier2>(VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2);
+namespace {
+
+// A synchronization2 barrier of type `type` with its stage and access masks (memory, buffer and
+// image barriers alike; no queue family transfer where the type has one).
+template <class Barrier>
+Barrier barrier(VkStructureType type, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
+  auto b = vk_struct<Barrier>(type);
   b.srcStageMask = src_stage;
   b.srcAccessMask = src_access;
   b.dstStageMask = dst_stage;
   b.dstAccessMask = dst_access;
+  if constexpr (!std::is_same_v<Barrier, VkMemoryBarrier2>) {
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  }
+  return b;
+}
+
+// Records one dependency holding the given barriers (each null or one barrier).
+void record_barrier(VkCommandBuffer cmd, const VkMemoryBarrier2* m, const VkBufferMemoryBarrier2* b,
+                    const VkImageMemoryBarrier2* i) {
+  auto di = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
+  di.memoryBarrierCount = m ? 1u : 0u;
+  di.pMemoryBarriers = m;
+  di.bufferMemoryBarrierCount = b ? 1u : 0u;
+  di.pBufferMemoryBarriers = b;
+  di.imageMemoryBarrierCount = i ? 1u : 0u;
+  di.pImageMemoryBarriers = i;
+  vkCmdPipelineBarrier2(cmd, &di);
+}
+
+}  // namespace
+
+void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
+                   VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
+                   VkAccessFlags2 dst_access, uint32_t layers, uint32_t base_layer) {
+  auto b = barrier<VkImageMemoryBarrier2>(VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2, src_stage, src_access, dst_stage,
+                                          dst_access);
   b.oldLayout = from;
   b.newLayout = to;
-  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   b.image = image;
   b.subresourceRange = {aspect, 0, 1, base_layer, layers};
-  auto di = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
-  di.imageMemoryBarrierCount = 1;
-  di.pImageMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &di);
+  record_barrier(cmd, nullptr, nullptr, &b);
 }
 
 void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                     VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
-  auto b = vk_struct<VkMemoryBarrier2>(VK_STRUCTURE_TYPE_MEMORY_BARRIER_2);
-  b.srcStageMask = src_stage;
-  b.srcAccessMask = src_access;
-  b.dstStageMask = dst_stage;
-  b.dstAccessMask = dst_access;
-  auto di = vk_struct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
-  di.memoryBarrierCount = 1;
-  di.pMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &di);
+  const auto b =
+      barrier<VkMemoryBarrier2>(VK_STRUCTURE_TYPE_MEMORY_BARRIER_2, src_stage, src_access, dst_stage, dst_access);
+  record_barrier(cmd, &b, nullptr, nullptr);
+}
+
+void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
+  auto b = barrier<VkBufferMemoryBarrier2>(VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2, src_stage, src_access, dst_stage,
+                                           dst_access);
+  b.buffer = buffer;
+  b.offset = 0;
+  b.size = VK_WHOLE_SIZE;
+  record_barrier(cmd, nullptr, &b, nullptr);
 }
 
 // ---- pipelines ----------------------------------------------------------------------------------
@@ -407,6 +416,28 @@ Result<VkDescriptorSet> allocate_set(VkDevice device, VkDescriptorPool pool, VkD
   VkDescriptorSet s = VK_NULL_HANDLE;
   POLYVOL_VK_CHECK(vkAllocateDescriptorSets(device, &ai, &s));
   return s;
+}
+
+void write_sampler(VkDevice device, VkDescriptorSet set, uint32_t binding, VkSampler sampler, VkImageView view) {
+  VkDescriptorImageInfo ii{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkWriteDescriptorSet w{};
+  w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+  w.dstSet = set;
+  w.dstBinding = binding;
+  w.descriptorCount = 1;
+  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  w.pImageInfo = &ii;
+  vkUpdateDescriptorSets(device, 1, &w, 0, nullptr);
+}
+
+Result<VkCommandBuffer> allocate_command_buffer(VkDevice device, VkCommandPool pool) {
+  auto ai = vk_struct<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
+  ai.commandPool = pool;
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VkCommandBuffer cb = VK_NULL_HANDLE;
+  POLYVOL_VK_CHECK(vkAllocateCommandBuffers(device, &ai, &cb));
+  return cb;
 }
 
 void set_viewport(VkCommandBuffer cmd, float w, float h, VkExtent2D scissor) {

@@ -65,8 +65,27 @@ uint32_t find_memory_type(VkPhysicalDevice physical, uint32_t type_bits, VkMemor
 Result<VkDeviceMemory> allocate_memory(VkPhysicalDevice physical, VkDevice device, const VkMemoryRequirements& req,
                                        VkMemoryPropertyFlags flags, const char* what, bool fallback_any = false);
 
+// Move-assignment of an owner whose handles are its base H (a plain struct): frees what `to`
+// holds, takes the handles of `from` and leaves `from` empty.
+template <class H, class Owner>
+Owner& move_handles(Owner& to, Owner& from) noexcept {
+  if (&to != &from) {
+    to.reset();
+    static_cast<H&>(to) = std::exchange(static_cast<H&>(from), H{});
+  }
+  return to;
+}
+
+struct BufferHandles {
+  VkDevice device = VK_NULL_HANDLE;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  void* mapped = nullptr;
+  VkDeviceSize size = 0;
+};
+
 // A buffer with its memory; host buffers are host-visible, host-coherent and persistently mapped.
-class OwnedBuffer {
+class OwnedBuffer : public BufferHandles {
  public:
   // A host-visible, host-coherent, mapped buffer of `size` bytes.
   static Result<OwnedBuffer> host(VkPhysicalDevice physical, VkDevice device, VkDeviceSize size,
@@ -78,17 +97,11 @@ class OwnedBuffer {
 
   OwnedBuffer() = default;
   OwnedBuffer(OwnedBuffer&& o) noexcept { *this = std::move(o); }
-  OwnedBuffer& operator=(OwnedBuffer&& o) noexcept;
+  OwnedBuffer& operator=(OwnedBuffer&& o) noexcept { return move_handles<BufferHandles>(*this, o); }
   OwnedBuffer(const OwnedBuffer&) = delete;
   OwnedBuffer& operator=(const OwnedBuffer&) = delete;
   ~OwnedBuffer() { reset(); }
   void reset();
-
-  VkDevice device = VK_NULL_HANDLE;
-  VkBuffer buffer = VK_NULL_HANDLE;
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-  void* mapped = nullptr;
-  VkDeviceSize size = 0;
 };
 
 struct ImageSpec {
@@ -105,38 +118,33 @@ struct ImageSpec {
   bool with_view = true;
 };
 
-// An optimal-tiling 2D image (one mip level) in device-local memory (any memory type when the
-// device offers no device-local one), initial layout UNDEFINED, with its default view.
-class OwnedImage {
- public:
-  static Result<OwnedImage> create(VkPhysicalDevice physical, VkDevice device, const ImageSpec& spec);
-
-  OwnedImage() = default;
-  OwnedImage(OwnedImage&& o) noexcept { *this = std::move(o); }
-  OwnedImage& operator=(OwnedImage&& o) noexcept;
-  OwnedImage(const OwnedImage&) = delete;
-  OwnedImage& operator=(const OwnedImage&) = delete;
-  ~OwnedImage() { reset(); }
-  void reset();
-
+struct ImageHandles {
   VkDevice device = VK_NULL_HANDLE;
   VkImage image = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
   VkImageView view = VK_NULL_HANDLE;
 };
 
+// An optimal-tiling 2D image (one mip level) in device-local memory (any memory type when the
+// device offers no device-local one), initial layout UNDEFINED, with its default view.
+class OwnedImage : public ImageHandles {
+ public:
+  static Result<OwnedImage> create(VkPhysicalDevice physical, VkDevice device, const ImageSpec& spec);
+
+  OwnedImage() = default;
+  OwnedImage(OwnedImage&& o) noexcept { *this = std::move(o); }
+  OwnedImage& operator=(OwnedImage&& o) noexcept { return move_handles<ImageHandles>(*this, o); }
+  OwnedImage(const OwnedImage&) = delete;
+  OwnedImage& operator=(const OwnedImage&) = delete;
+  ~OwnedImage() { reset(); }
+  void reset();
+};
+
 // OwnedImage::create of a `layers`-layer image with its default view.
 inline Result<OwnedImage> make_image(VkPhysicalDevice pd, VkDevice dev, VkFormat format, VkExtent2D extent,
                                      uint32_t layers, VkImageUsageFlags usage, VkImageAspectFlags aspect,
                                      VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT) {
-  ImageSpec spec;
-  spec.format = format;
-  spec.extent = extent;
-  spec.layers = layers;
-  spec.usage = usage;
-  spec.aspect = aspect;
-  spec.samples = samples;
-  return OwnedImage::create(pd, dev, spec);
+  return OwnedImage::create(pd, dev, ImageSpec{format, extent, layers, usage, aspect, samples});
 }
 
 // An image view of an image someone else owns.
@@ -234,9 +242,16 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect
 // A global memory dependency.
 void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                     VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+// A dependency on the whole of one buffer (no queue family transfer).
+void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
 
 // One set of `layout` from `pool`.
 Result<VkDescriptorSet> allocate_set(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout);
+// Writes a combined image sampler (SHADER_READ_ONLY_OPTIMAL) into binding `binding` of `set`.
+void write_sampler(VkDevice device, VkDescriptorSet set, uint32_t binding, VkSampler sampler, VkImageView view);
+// One primary command buffer from `pool`.
+Result<VkCommandBuffer> allocate_command_buffer(VkDevice device, VkCommandPool pool);
 
 // Viewport (0, 0, w, h, depth 0…1) and scissor {0, 0, scissor}.
 void set_viewport(VkCommandBuffer cmd, float w, float h, VkExtent2D scissor);

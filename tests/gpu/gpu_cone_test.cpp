@@ -57,13 +57,7 @@ TEST(GpuCone, MatchesCppDouble) {
   const std::size_t n = 120000;
   std::mt19937_64 rng(7331);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
-  auto unit = [&] {
-    for (;;) {
-      glm::dvec3 v(2 * uni(rng) - 1, 2 * uni(rng) - 1, 2 * uni(rng) - 1);
-      const double l = glm::length(v);
-      if (l > 0.1 && l <= 1) return v / l;
-    }
-  };
+  auto unit = [&] { return gpu_test::random_unit(rng, uni); };
   std::vector<In> in(n);
   for (std::size_t i = 0; i < n; ++i) {
     const glm::dvec3 apex(10 * uni(rng) - 5, 10 * uni(rng) - 5, 10 * uni(rng) - 5);

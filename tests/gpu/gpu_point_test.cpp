@@ -171,13 +171,7 @@ TEST(GpuPoint, MatchesCppThroughTheSameTable) {
   const std::size_t n = 120000;
   std::mt19937_64 rng(424242);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
-  auto unit = [&] {
-    for (;;) {
-      glm::dvec3 v(2 * uni(rng) - 1, 2 * uni(rng) - 1, 2 * uni(rng) - 1);
-      const double l = glm::length(v);
-      if (l > 0.1 && l <= 1) return v / l;
-    }
-  };
+  auto unit = [&] { return gpu_test::random_unit(rng, uni); };
   const double st_mean = (medium.sigma_t().r + medium.sigma_t().g + medium.sigma_t().b) / 3;
   std::vector<RayIn> rays(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -195,21 +189,11 @@ TEST(GpuPoint, MatchesCppThroughTheSameTable) {
 
   auto img = vk::upload_medium_lut(dev, lut, VK_FILTER_LINEAR);
   POLYVOL_ASSERT_OK(img);
-  auto in = vk::Buffer::create_from(dev, std::span<const RayIn>(rays));
-  POLYVOL_ASSERT_OK(in);
-  auto out = vk::Buffer::create(dev, n * 16);
-  POLYVOL_ASSERT_OK(out);
-  auto ubo = vk::Buffer::create(dev, sizeof(Block), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-  POLYVOL_ASSERT_OK(ubo);
-  auto pipe = vk::ComputePipeline::create(dev, point_comp_spirv,
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                           VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
-                                          4);
-  POLYVOL_ASSERT_OK(pipe);
-  vk::ComputePipeline p = std::move(pipe).value();
-  POLYVOL_ASSERT_OK(p.bind(0, in.value()));
-  POLYVOL_ASSERT_OK(p.bind(1, out.value()));
-  POLYVOL_ASSERT_OK(p.bind(2, ubo.value()));
+  auto kernel = gpu_test::make_ray_kernel(point_comp_spirv, rays, n * 16, sizeof(Block),
+                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}, 4);
+  POLYVOL_ASSERT_OK(kernel);
+  gpu_test::RayKernel k = std::move(kernel).value();
+  vk::ComputePipeline& p = k.pipe;
   POLYVOL_ASSERT_OK(p.bind(3, img.value()));
 
   std::vector<float> gpu[2];
@@ -217,10 +201,9 @@ TEST(GpuPoint, MatchesCppThroughTheSameTable) {
     auto g = vk::make_gpu_medium(medium, &lut, manual ? MEDIA_GPU_LUT_MANUAL_BILINEAR : 0);
     POLYVOL_ASSERT_OK(g);
     Block b{g.value(), vk::pack_gpu_light(vk::core_light(light), glm::dvec3(0.0), 0.0, false)};
-    vk::Buffer& u = const_cast<vk::Buffer&>(ubo.value());
-    POLYVOL_ASSERT_OK(u.upload(&b, sizeof(b)));
+    POLYVOL_ASSERT_OK(k.ubo.upload(&b, sizeof(b)));
     POLYVOL_ASSERT_OK(p.dispatch_with(uint32_t(n), uint32_t((n + 63) / 64)));
-    auto v = out.value().download_vector<float>(n * 4);
+    auto v = k.out.download_vector<float>(n * 4);
     POLYVOL_ASSERT_OK(v);
     gpu[manual] = std::move(v).value();
   }

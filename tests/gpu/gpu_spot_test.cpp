@@ -212,32 +212,21 @@ TEST(GpuSpot, CustomFalloffMatchesCpp) {
   }
   auto gm = vk::make_gpu_medium(m);
   POLYVOL_ASSERT_OK(gm);
-  auto in = vk::Buffer::create_from(dev, std::span<const RayIn>(rays));
-  POLYVOL_ASSERT_OK(in);
-  auto out = vk::Buffer::create(dev, n * 16);
-  POLYVOL_ASSERT_OK(out);
-  auto ubo = vk::Buffer::create(dev, sizeof(gpu::GpuMedium), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-  POLYVOL_ASSERT_OK(ubo);
+  auto kernel = gpu_test::make_ray_kernel(spot_comp_spirv, rays, n * 16, sizeof(gpu::GpuMedium),
+                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                          sizeof(Push));
+  POLYVOL_ASSERT_OK(kernel);
+  gpu_test::RayKernel k = std::move(kernel).value();
   auto lb = vk::Buffer::create_from(dev, std::span<const gpu::GpuLight>(lights));
   POLYVOL_ASSERT_OK(lb);
   auto rb = vk::Buffer::create_from(dev, std::span<const float>(rule_xw));
   POLYVOL_ASSERT_OK(rb);
   const gpu::GpuMedium gmv = gm.value();
-  POLYVOL_ASSERT_OK(const_cast<vk::Buffer&>(ubo.value()).upload(&gmv, sizeof(gmv)));
-  auto pipe = vk::ComputePipeline::create(dev, spot_comp_spirv,
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                           VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                           VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                          sizeof(Push));
-  POLYVOL_ASSERT_OK(pipe);
-  vk::ComputePipeline p = std::move(pipe).value();
-  POLYVOL_ASSERT_OK(p.bind(0, in.value()));
-  POLYVOL_ASSERT_OK(p.bind(1, out.value()));
-  POLYVOL_ASSERT_OK(p.bind(2, ubo.value()));
-  POLYVOL_ASSERT_OK(p.bind(3, lb.value()));
-  POLYVOL_ASSERT_OK(p.bind(4, rb.value()));
-  POLYVOL_ASSERT_OK(p.dispatch_with(Push{uint32_t(n), 17u}, uint32_t((n + 63) / 64)));
-  auto gv = out.value().download_vector<float>(n * 4);
+  POLYVOL_ASSERT_OK(k.ubo.upload(&gmv, sizeof(gmv)));
+  POLYVOL_ASSERT_OK(k.pipe.bind(3, lb.value()));
+  POLYVOL_ASSERT_OK(k.pipe.bind(4, rb.value()));
+  POLYVOL_ASSERT_OK(k.pipe.dispatch_with(Push{uint32_t(n), 17u}, uint32_t((n + 63) / 64)));
+  auto gv = k.out.download_vector<float>(n * 4);
   POLYVOL_ASSERT_OK(gv);
   const std::vector<float> gpu = std::move(gv).value();
 
@@ -385,30 +374,19 @@ TEST(GpuSpot, FixedFalloffTablePathMatchesCpp) {
   POLYVOL_ASSERT_OK(gm);
   auto img = vk::upload_medium_lut(dev, lut);
   POLYVOL_ASSERT_OK(img);
-  auto in = vk::Buffer::create_from(dev, std::span<const RayIn>(rays));
-  POLYVOL_ASSERT_OK(in);
-  auto out = vk::Buffer::create(dev, n * 16);
-  POLYVOL_ASSERT_OK(out);
-  auto ubo = vk::Buffer::create(dev, sizeof(gpu::GpuMedium), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-  POLYVOL_ASSERT_OK(ubo);
+  auto kernel = gpu_test::make_ray_kernel(
+      spot_fixed_comp_spirv, rays, n * 16, sizeof(gpu::GpuMedium),
+      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}, 4);
+  POLYVOL_ASSERT_OK(kernel);
+  gpu_test::RayKernel k = std::move(kernel).value();
   const gpu::GpuMedium gmv = gm.value();
-  POLYVOL_ASSERT_OK(const_cast<vk::Buffer&>(ubo.value()).upload(&gmv, sizeof(gmv)));
+  POLYVOL_ASSERT_OK(k.ubo.upload(&gmv, sizeof(gmv)));
   auto lb = vk::Buffer::create_from(dev, std::span<const gpu::GpuLight>(lights));
   POLYVOL_ASSERT_OK(lb);
-  auto pipe = vk::ComputePipeline::create(dev, spot_fixed_comp_spirv,
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                           VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                           VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
-                                          4);
-  POLYVOL_ASSERT_OK(pipe);
-  vk::ComputePipeline p = std::move(pipe).value();
-  POLYVOL_ASSERT_OK(p.bind(0, in.value()));
-  POLYVOL_ASSERT_OK(p.bind(1, out.value()));
-  POLYVOL_ASSERT_OK(p.bind(2, ubo.value()));
-  POLYVOL_ASSERT_OK(p.bind(3, lb.value()));
-  POLYVOL_ASSERT_OK(p.bind(4, img.value()));
-  POLYVOL_ASSERT_OK(p.dispatch_with(uint32_t(n), uint32_t((n + 63) / 64)));
-  auto gv = out.value().download_vector<float>(n * 4);
+  POLYVOL_ASSERT_OK(k.pipe.bind(3, lb.value()));
+  POLYVOL_ASSERT_OK(k.pipe.bind(4, img.value()));
+  POLYVOL_ASSERT_OK(k.pipe.dispatch_with(uint32_t(n), uint32_t((n + 63) / 64)));
+  auto gv = k.out.download_vector<float>(n * 4);
   POLYVOL_ASSERT_OK(gv);
   const std::vector<float> gpu = std::move(gv).value();
 

@@ -34,6 +34,7 @@
 #include "media/light_table.h"
 #include "media/point_lut.h"
 #include "media/tabulated_phase.h"
+#include "test_tables.h"
 
 namespace media {
 namespace {
@@ -100,12 +101,7 @@ Independent independent_error(const MediumLut& lut, int n, std::uint64_t seed) {
 // 1.8× with the compiler's rounding alone (HG −0.99: 1.2e-4 under clang, 2.2e-4 under gcc; close
 // rays 2.5e-4 in both), which is the sampling noise of the bound, not of the table.
 void check_medium(const std::string& name, const Medium& m, double max_bound, std::uint64_t seed, int bound_rays = 320) {
-  LutOptions o;
-  o.nx = 256;
-  o.nz = 64;
-  o.spot_layers = false;
-  o.threads = 2;
-  const MediumLut lut = MediumLut::build(m, o);
+  const MediumLut lut = test::small_lut(m, LutPrecision::f32, false, 256, 64);
   const double bound = measure_point_lut_error(lut, bound_rays, lut_error_seed, 2);
   const Independent seen = independent_error(lut, 60, seed);
   std::printf("[%s] bound %.3g, independent scene rays %.3g, close rays %.3g\n", name.c_str(), bound, seen.scene,

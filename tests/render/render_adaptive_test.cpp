@@ -129,13 +129,7 @@ TEST(AdaptiveMesh, TileLevelRule) {
 
 constexpr int kWidth = 128, kHeight = 72;
 
-mr::RenderSettings settings(mr::LightKind k) {
-  mr::RenderSettings s;
-  s.width = kWidth;
-  s.height = kHeight;
-  s.light = k;
-  return s;
-}
+mr::RenderSettings settings(mr::LightKind k) { return fx::settings(k, kWidth, kHeight); }
 
 std::unique_ptr<fx::CheckedRenderer> make_renderer(const media::vk::RenderSettings& q) {
   return fx::make_checked(mr::SceneRenderer::create(fx::device(), fx::test_lut(), fx::kMaxExtent, 64, q));

@@ -44,59 +44,50 @@ int over_bound_beyond_cone_edges(const fx::Comparison& c, std::string& worst_pix
   const double co = sp.cos_outer, so = std::sqrt((1.0 - co) * (1.0 + co));
   const media::Medium& m = fx::test_lut().medium();
   const mr::ReferenceView& v = c.frame.view;
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(v.view_proj));
   int n = 0;
   double worst = 0.0;
-  for (int y = 0; y < v.height; ++y) {
-    for (int x = 0; x < v.width; ++x) {
-      glm::dvec3 dir;
-      double len;
-      mr::pixel_ray(v, inv, x, y, dir, len);
-      const media::Rgb full = mr::reference_segment(m, l, v.eye, dir, 0.0, len);
-      double edge[3] = {0.0, 0.0, 0.0};
-      double c0, c1;
-      if (hard_edge && media::kernels::clip_segment_to_cone(v.eye, dir, 0.0, len, sp.position, sp.axis, co, c0, c1)) {
-        for (double te : {c0, c1}) {
-          const double hs = 1e-6 * (1.0 + te);
-          auto g = [&](double t) {
-            return media::kernels::cone_signed_distance_cs(v.eye + t * dir, sp.position, sp.axis, co, so);
-          };
-          const double gp = std::abs(g(te + hs) - g(te - hs)) / (2.0 * hs);
-          const double delta = 32.0 * 5.96e-8 * (glm::length(v.eye - sp.position) + te);
-          const glm::dvec3 w = v.eye + te * dir - sp.position;
-          const double r = glm::length(w);
-          const media::Rgb sps = m.sigma_s_phase(-glm::dot(w, dir) / r);
-          const double a = r <= l.range ? l.attenuation.evaluate(r) : 0.0;
-          for (int ch = 0; ch < 3; ++ch) {
-            edge[ch] += sp.intensity[ch] * sps[ch] * a * std::exp(-m.sigma_t()[ch] * (te + r)) * delta / std::max(gp, 1e-12);
-          }
-        }
-      }
-      for (int ch = 0; ch < 3; ++ch) {
-        const double g = c.frame.inscatter.at(x, y, ch);
-        const double excess = g - (1.01 * full[ch] + 1e-6 * c.error.peak + edge[ch]);
-        if (excess > 0.0) {
-          ++n;
-          if (excess > worst) {
-            worst = excess;
-            char buf[200];
-            std::snprintf(buf, sizeof buf, "pixel (%d, %d) channel %d: gpu %.6g, unshadowed %.6g, cone-edge allowance %.3g", x,
-                          y, ch, g, full[ch], edge[ch]);
-            worst_pixel = buf;
-          }
+  mr::for_each_pixel_ray(v, [&](int x, int y, const glm::dvec3& dir, double len) {
+    const media::Rgb full = mr::reference_segment(m, l, v.eye, dir, 0.0, len);
+    double edge[3] = {0.0, 0.0, 0.0};
+    double c0, c1;
+    if (hard_edge && media::kernels::clip_segment_to_cone(v.eye, dir, 0.0, len, sp.position, sp.axis, co, c0, c1)) {
+      for (double te : {c0, c1}) {
+        const double hs = 1e-6 * (1.0 + te);
+        auto g = [&](double t) {
+          return media::kernels::cone_signed_distance_cs(v.eye + t * dir, sp.position, sp.axis, co, so);
+        };
+        const double gp = std::abs(g(te + hs) - g(te - hs)) / (2.0 * hs);
+        const double delta = 32.0 * 5.96e-8 * (glm::length(v.eye - sp.position) + te);
+        const glm::dvec3 w = v.eye + te * dir - sp.position;
+        const double r = glm::length(w);
+        const media::Rgb sps = m.sigma_s_phase(-glm::dot(w, dir) / r);
+        const double a = r <= l.range ? l.attenuation.evaluate(r) : 0.0;
+        for (int ch = 0; ch < 3; ++ch) {
+          edge[ch] += sp.intensity[ch] * sps[ch] * a * std::exp(-m.sigma_t()[ch] * (te + r)) * delta / std::max(gp, 1e-12);
         }
       }
     }
-  }
+    for (int ch = 0; ch < 3; ++ch) {
+      const double g = c.frame.inscatter.at(x, y, ch);
+      const double excess = g - (1.01 * full[ch] + 1e-6 * c.error.peak + edge[ch]);
+      if (excess > 0.0) {
+        ++n;
+        if (excess > worst) {
+          worst = excess;
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "pixel (%d, %d) channel %d: gpu %.6g, unshadowed %.6g, cone-edge allowance %.3g", x,
+                        y, ch, g, full[ch], edge[ch]);
+          worst_pixel = buf;
+        }
+      }
+    }
+  });
   return n;
 }
 
 void expect_match(const char* what, const mr::Scene& scene, const mr::LightSetup& light) {
   const auto start = std::chrono::steady_clock::now();
-  mr::RenderSettings s;
-  s.width = 128;
-  s.height = 72;
-  s.light = light.kind;
+  const mr::RenderSettings s = fx::settings(light.kind, 128, 72);
   fx::device().clear_validation_messages();
   const fx::Comparison c = fx::render_and_compare(scene, light, s);
   std::printf("%s (range %.4g): %s; %d pixel channels above the unshadowed bound by > 1 %%; %.1f s\n", what,
@@ -156,26 +147,17 @@ TEST(RenderAttenuation, SpotFixedFalloffNoAttenuation) {
 std::vector<double> surface_distances(const mr::FrameResult& f, const glm::dvec3& light, std::vector<double>& lit_r,
                                       const mr::FrameResult* lit, const mr::FrameResult* dark) {
   const mr::ReferenceView& v = f.view;
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(v.view_proj));
   std::vector<double> r(std::size_t(v.width) * std::size_t(v.height));
-  for (int y = 0; y < v.height; ++y) {
-    for (int x = 0; x < v.width; ++x) {
-      glm::dvec3 dir;
-      double len;
-      mr::pixel_ray(v, inv, x, y, dir, len);
-      const double d = glm::length(v.eye + len * dir - light);
-      r[std::size_t(y) * std::size_t(v.width) + std::size_t(x)] = d;
-      if (lit && dark && lit->noscatter.at(x, y, 1) != dark->noscatter.at(x, y, 1)) lit_r.push_back(d);
-    }
-  }
+  mr::for_each_pixel_ray(v, [&](int x, int y, const glm::dvec3& dir, double len) {
+    const double d = glm::length(v.eye + len * dir - light);
+    r[std::size_t(y) * std::size_t(v.width) + std::size_t(x)] = d;
+    if (lit && dark && lit->noscatter.at(x, y, 1) != dark->noscatter.at(x, y, 1)) lit_r.push_back(d);
+  });
   return r;
 }
 
 mr::FrameResult render_frame(const mr::Scene& scene, const mr::LightSetup& l) {
-  mr::RenderSettings s;
-  s.width = 96;
-  s.height = 54;
-  s.light = l.kind;
+  const mr::RenderSettings s = fx::settings(l.kind, 96, 54);
   auto f = fx::renderer().render(scene, l, s);
   if (!f) throw std::runtime_error(f.error().message);
   return std::move(f).value();

@@ -21,10 +21,7 @@ namespace {
 constexpr int kWidth = 128, kHeight = 72;
 
 mr::RenderSettings settings(int cascades) {
-  mr::RenderSettings s;
-  s.width = kWidth;
-  s.height = kHeight;
-  s.light = mr::LightKind::directional;
+  mr::RenderSettings s = fx::settings(mr::LightKind::directional, kWidth, kHeight);
   s.cascades = cascades;
   return s;
 }

@@ -19,13 +19,7 @@ namespace {
 
 constexpr int kWidth = 96, kHeight = 64;
 
-mr::RenderSettings settings(mr::LightKind k) {
-  mr::RenderSettings s;
-  s.width = kWidth;
-  s.height = kHeight;
-  s.light = k;
-  return s;
-}
+mr::RenderSettings settings(mr::LightKind k) { return fx::settings(k, kWidth, kHeight); }
 
 void expect_match(const char* what, const mr::Scene& scene, const mr::LightSetup& light, const mr::RenderSettings& s) {
   fx::device().clear_validation_messages();

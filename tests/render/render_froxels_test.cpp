@@ -24,34 +24,23 @@ constexpr int kW = 128, kH = 72;
 // The reference of the light without shadows: its in-scatter over each pixel's whole view segment.
 mr::ImageRgb unshadowed_reference(const mr::FrameResult& f) {
   const mr::ReferenceView& v = f.view;
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(v.view_proj));
   mr::ImageRgb out(v.width, v.height);
-  for (int y = 0; y < v.height; ++y) {
-    for (int x = 0; x < v.width; ++x) {
-      glm::dvec3 dir;
-      double len;
-      mr::pixel_ray(v, inv, x, y, dir, len);
-      const media::Rgb r = mr::reference_segment(fx::test_lut().medium(), f.light, v.eye, dir, 0.0, len);
-      for (int c = 0; c < 3; ++c) out.at(x, y, c) = float(r[c]);
-    }
-  }
+  mr::for_each_pixel_ray(v, [&](int x, int y, const glm::dvec3& dir, double len) {
+    const media::Rgb r = mr::reference_segment(fx::test_lut().medium(), f.light, v.eye, dir, 0.0, len);
+    for (int c = 0; c < 3; ++c) out.at(x, y, c) = float(r[c]);
+  });
   return out;
 }
 
 // The farthest view depth of the frame's pixels (the grid's far boundary: every scene point inside).
 double max_view_depth(const mr::FrameResult& f) {
   const mr::ReferenceView& v = f.view;
-  const glm::dmat4 vp(v.view_proj), inv = glm::inverse(vp);
+  const glm::dmat4 vp(v.view_proj);
   const glm::dvec3 axis(vp[0][3], vp[1][3], vp[2][3]);
   double z = 0.0;
-  for (int y = 0; y < v.height; ++y) {
-    for (int x = 0; x < v.width; ++x) {
-      glm::dvec3 dir;
-      double len;
-      mr::pixel_ray(v, inv, x, y, dir, len);
-      z = std::max(z, glm::dot(axis, dir) * len);
-    }
-  }
+  mr::for_each_pixel_ray(v, [&](int, int, const glm::dvec3& dir, double len) {
+    z = std::max(z, glm::dot(axis, dir) * len);
+  });
   return z;
 }
 
@@ -64,34 +53,25 @@ double max_view_depth(const mr::FrameResult& f) {
 // and z ≤ 40 m: ≤ 1e-3.  Asserted: |ΔT| ≤ 2e-3.
 void expect_composite_transmittance(const mr::FrameResult& f) {
   const mr::ReferenceView& v = f.view;
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(v.view_proj));
   const media::Rgb st = fx::test_lut().medium().sigma_t();
   double worst = 0.0;
   int checked = 0;
-  for (int y = 0; y < v.height; ++y) {
-    for (int x = 0; x < v.width; ++x) {
-      glm::dvec3 dir;
-      double len;
-      mr::pixel_ray(v, inv, x, y, dir, len);
-      for (int c = 0; c < 3; ++c) {
-        const double scene = f.noscatter.at(x, y, c);
-        if (!(scene > 1e-3)) continue;  // float noise of (final − froxels)/scene ≤ 1e-7 · final / 1e-3
-        const double t = (double(f.froxels_final.at(x, y, c)) - f.froxels.at(x, y, c)) / scene;
-        worst = std::max(worst, std::abs(t - std::exp(-st[c] * len)));
-        ++checked;
-      }
+  mr::for_each_pixel_ray(v, [&](int x, int y, const glm::dvec3& dir, double len) {
+    for (int c = 0; c < 3; ++c) {
+      const double scene = f.noscatter.at(x, y, c);
+      if (!(scene > 1e-3)) continue;  // float noise of (final − froxels)/scene ≤ 1e-7 · final / 1e-3
+      const double t = (double(f.froxels_final.at(x, y, c)) - f.froxels.at(x, y, c)) / scene;
+      worst = std::max(worst, std::abs(t - std::exp(-st[c] * len)));
+      ++checked;
     }
-  }
+  });
   EXPECT_GT(checked, 100);
   EXPECT_LE(worst, 2e-3);
   std::printf("composite: worst |T - exp(-sigma_t t)| %.3g over %d channel values\n", worst, checked);
 }
 
 mr::RenderSettings froxel_settings(mr::LightKind light, int gx, int gy, int slices) {
-  mr::RenderSettings s;
-  s.width = kW;
-  s.height = kH;
-  s.light = light;
+  mr::RenderSettings s = fx::settings(light, kW, kH);
   s.volume = false;  // the froxel baseline alone
   s.froxels.enabled = true;
   s.froxels.x = gx;

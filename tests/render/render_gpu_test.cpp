@@ -29,10 +29,7 @@ class SceneLight : public ::testing::TestWithParam<std::tuple<std::string, mr::L
 TEST_P(SceneLight, VolumeMatchesTheReference) {
   const auto& [name, kind] = GetParam();
   const mr::Scene scene = *mr::make_scene(name);
-  mr::RenderSettings s;
-  s.width = kWidth;
-  s.height = kHeight;
-  s.light = kind;
+  const mr::RenderSettings s = fx::settings(kind, kWidth, kHeight);
   fx::device().clear_validation_messages();
   const fx::Comparison c = fx::render_and_compare(scene, scene.light(kind), s);
   std::printf("%s / %s: %s\n", name.c_str(), std::string(mr::to_string(kind)).c_str(), fx::describe(c).c_str());

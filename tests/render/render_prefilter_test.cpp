@@ -128,10 +128,7 @@ TEST(ShadowPrefilterCpu, ValidationAndParser) {
 constexpr int kWidth = 128, kHeight = 72;
 
 mr::RenderSettings settings(mr::LightKind k, ShadowPrefilter p) {
-  mr::RenderSettings s;
-  s.width = kWidth;
-  s.height = kHeight;
-  s.light = k;
+  mr::RenderSettings s = fx::settings(k, kWidth, kHeight);
   s.prefilter = p;
   return s;
 }

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "compute.h"
 #include "headless.h"
 #include "test_util.h"
@@ -98,6 +100,50 @@ std::vector<float> run_kernel(std::span<const uint32_t> spirv, const std::vector
   Result<std::vector<float>> v = out.value().download_vector<float>(input.size() * out_per_item);
   if (!v) return fail(v.error());
   return std::move(v).value();
+}
+
+// A direction uniform on the sphere: rejection from the cube [-1, 1]³, keeping lengths in
+// (0.1, 1] (away from the origin, so the normalisation is accurate); three uni(rng) per try.
+inline glm::dvec3 random_unit(std::mt19937_64& rng, std::uniform_real_distribution<double>& uni) {
+  for (;;) {
+    glm::dvec3 v(2 * uni(rng) - 1, 2 * uni(rng) - 1, 2 * uni(rng) - 1);
+    const double l = glm::length(v);
+    if (l > 0.1 && l <= 1) return v / l;
+  }
+}
+
+// A kernel over rays (tests/gpu/*.comp): binding 0 = the input storage buffer, 1 = the output
+// storage buffer (out_bytes), 2 = a uniform block (ubo_bytes), then `extra`; 0–2 are bound, the
+// caller binds the rest and fills the uniform block.
+struct RayKernel {
+  vk::Buffer in, out, ubo;
+  vk::ComputePipeline pipe;
+};
+template <class In>
+Result<RayKernel> make_ray_kernel(std::span<const uint32_t> spirv, const std::vector<In>& input, VkDeviceSize out_bytes,
+                                  VkDeviceSize ubo_bytes, const std::vector<VkDescriptorType>& extra,
+                                  uint32_t push_bytes) {
+  vk::HeadlessDevice& dev = device();
+  RayKernel k;
+  Result<vk::Buffer> in = vk::Buffer::create_from(dev, std::span<const In>(input));
+  if (!in) return in.error();
+  Result<vk::Buffer> out = vk::Buffer::create(dev, out_bytes);
+  if (!out) return out.error();
+  Result<vk::Buffer> ubo = vk::Buffer::create(dev, ubo_bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  if (!ubo) return ubo.error();
+  std::vector<VkDescriptorType> bindings = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                            VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
+  bindings.insert(bindings.end(), extra.begin(), extra.end());
+  Result<vk::ComputePipeline> pipe = vk::ComputePipeline::create(dev, spirv, std::move(bindings), push_bytes);
+  if (!pipe) return pipe.error();
+  k.in = std::move(in).value();
+  k.out = std::move(out).value();
+  k.ubo = std::move(ubo).value();
+  k.pipe = std::move(pipe).value();
+  if (auto r = k.pipe.bind(0, k.in); !r) return r.error();
+  if (auto r = k.pipe.bind(1, k.out); !r) return r.error();
+  if (auto r = k.pipe.bind(2, k.ubo); !r) return r.error();
+  return k;
 }
 
 }  // namespace media::gpu_test

@@ -53,6 +53,15 @@ using ::media::gpu_test::device;  // throws when there is none
 
 inline constexpr VkExtent2D kMaxExtent{256, 256};
 
+// A frame of width × height lit by `light`, the other settings at their defaults.
+inline RenderSettings settings(LightKind light, int width, int height) {
+  RenderSettings s;
+  s.width = width;
+  s.height = height;
+  s.light = light;
+  return s;
+}
+
 // Every read-back image of a frame holds radiance (radiance_check.h).
 inline void expect_radiance(const ImageRgb& img, const char* name) {
   ::media::test::expect_radiance(img.rgb.data(), img.rgb.size(), 3, 3, std::size_t(std::max(img.width, 1)), name);
@@ -111,29 +120,23 @@ inline Comparison render_and_compare(const Scene& scene, const LightSetup& light
   c.reference = render_reference(test_lut().medium(), c.frame.light, c.frame.shadows, c.frame.view, 0, &c.stats);
   c.error = compare_images(c.frame.inscatter, c.reference);
   const ReferenceView& v = c.frame.view;
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(v.view_proj));
   double worst = 0.0;
-  for (int y = 0; y < v.height; ++y) {
-    for (int x = 0; x < v.width; ++x) {
-      glm::dvec3 dir;
-      double len;
-      pixel_ray(v, inv, x, y, dir, len);
-      const Rgb full = reference_segment(test_lut().medium(), c.frame.light, v.eye, dir, 0.0, len);
-      for (int ch = 0; ch < 3; ++ch) {
-        const double g = c.frame.inscatter.at(x, y, ch), excess = g - (1.01 * full[ch] + 1e-6 * c.error.peak);
-        if (excess > 0.0) {
-          ++c.over_bound;
-          if (excess > worst) {
-            worst = excess;
-            char buf[200];
-            std::snprintf(buf, sizeof buf, "pixel (%d, %d) channel %d: gpu %.6g, reference %.6g, unshadowed bound %.6g",
-                          x, y, ch, g, double(c.reference.at(x, y, ch)), full[ch]);
-            c.over_bound_first = buf;
-          }
+  for_each_pixel_ray(v, [&](int x, int y, const glm::dvec3& dir, double len) {
+    const Rgb full = reference_segment(test_lut().medium(), c.frame.light, v.eye, dir, 0.0, len);
+    for (int ch = 0; ch < 3; ++ch) {
+      const double g = c.frame.inscatter.at(x, y, ch), excess = g - (1.01 * full[ch] + 1e-6 * c.error.peak);
+      if (excess > 0.0) {
+        ++c.over_bound;
+        if (excess > worst) {
+          worst = excess;
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "pixel (%d, %d) channel %d: gpu %.6g, reference %.6g, unshadowed bound %.6g",
+                        x, y, ch, g, double(c.reference.at(x, y, ch)), full[ch]);
+          c.over_bound_first = buf;
         }
       }
     }
-  }
+  });
   return c;
 }
 

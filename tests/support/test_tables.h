@@ -34,6 +34,18 @@
 
 namespace media::test {
 
+// A small table of `m` (nx × nz; spot_layers: the spot/omni layers too) built in-process on two
+// threads: the tests that build tables under the sanitizers (header comment above).
+inline MediumLut small_lut(const Medium& m, LutPrecision p, bool spot_layers, int nx = 16, int nz = 16) {
+  LutOptions o;
+  o.nx = nx;
+  o.nz = nz;
+  o.precision = p;
+  o.spot_layers = spot_layers;
+  o.threads = 2;
+  return MediumLut::build(m, o);
+}
+
 struct TableSpec {
   std::string key;  // file name stem, [a-z0-9-]
   Medium medium;

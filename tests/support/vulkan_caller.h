@@ -145,25 +145,12 @@ struct Caller {
     std::lock_guard<std::mutex> lock(mutex);
     return std::exchange(messages, {});
   }
-  ContextCreateInfo context_info(VkExtent2D extent) const {
-    ContextCreateInfo ci;
-    ci.physical_device = pd;
-    ci.device = device;
-    ci.queue_family = family;
-    ci.upload_queue = queue;
-    ci.max_extent = extent;
-    ci.enabled_features = &f2;
-    return ci;
-  }
+  ContextCreateInfo context_info(VkExtent2D extent) const;
   template <class F>
   void submit(F&& record) {
-    VkCommandBufferAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-    ai.commandPool = pool;
-    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ai.commandBufferCount = 1;
-    VkCommandBuffer cmd;
-    vkAllocateCommandBuffers(device, &ai, &cmd);
+    Result<VkCommandBuffer> allocated = allocate_command_buffer(device, pool);
+    ASSERT_TRUE(allocated.ok()) << allocated.error().message;
+    const VkCommandBuffer cmd = allocated.value();
     VkCommandBufferBeginInfo bi{};
     bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
     vkBeginCommandBuffer(cmd, &bi);
@@ -194,6 +181,34 @@ inline Caller& caller() {
   return *c;
 }
 
+// The fixture of the tests on the caller's device: fails without one; every validation message
+// a test causes fails it.
+class CallerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!caller().device) GTEST_FAIL() << "no Vulkan device: " << caller().error;
+    caller().take_messages();
+  }
+  void TearDown() override {
+    for (const std::string& m : caller().take_messages()) ADD_FAILURE() << "validation: " << m;
+  }
+};
+
+// The ContextCreateInfo of a device the test holds (the caller's, or polyvol's HeadlessDevice):
+// its handles, the features it enabled and the largest viewport; the rest at the defaults.
+inline ContextCreateInfo device_context_info(VkPhysicalDevice pd, VkDevice device, uint32_t family, VkQueue queue,
+                                             VkExtent2D max_extent, const VkPhysicalDeviceFeatures2* features) {
+  return {.physical_device = pd, .device = device, .queue_family = family, .upload_queue = queue,
+          .max_extent = max_extent, .enabled_features = features};
+}
+inline ContextCreateInfo Caller::context_info(VkExtent2D extent) const {
+  return device_context_info(pd, device, family, queue, extent, &f2);
+}
+inline ContextCreateInfo context_info(const HeadlessDevice& dev, VkExtent2D extent) {
+  return device_context_info(dev.physical_device(), dev.device(), dev.queue_family(), dev.queue(), extent,
+                             &dev.enabled_features());
+}
+
 // Test resources from the shared toolkit (vk_util.h): a mapped host buffer and a D32 depth image
 // (default view: 2D, or 2D array for several layers; with exactly `usage`, or, on the caller's
 // device, `usage` and TRANSFER_DST for the tests' clears); a failure fails the test.
@@ -204,13 +219,7 @@ inline OwnedBuffer host_buffer(Caller& c, VkDeviceSize size, VkBufferUsageFlags 
 }
 inline OwnedImage depth_image(VkPhysicalDevice pd, VkDevice device, VkExtent2D e, uint32_t layers,
                               VkImageUsageFlags usage) {
-  ImageSpec spec;
-  spec.format = VK_FORMAT_D32_SFLOAT;
-  spec.extent = e;
-  spec.layers = layers;
-  spec.usage = usage;
-  spec.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
-  Result<OwnedImage> im = OwnedImage::create(pd, device, spec);
+  Result<OwnedImage> im = make_image(pd, device, VK_FORMAT_D32_SFLOAT, e, layers, usage, VK_IMAGE_ASPECT_DEPTH_BIT);
   EXPECT_TRUE(im.ok()) << (im.ok() ? "" : im.error().message);
   return im.ok() ? std::move(im).value() : OwnedImage{};
 }
@@ -224,6 +233,46 @@ inline void test_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags 
   image_barrier(cmd, image, aspect, from, to, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, rw,
                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, rw);
 }
+
+// A caller-owned D32 depth image left in SHADER_READ_ONLY_OPTIMAL: every texel of every layer
+// cleared to one value, or one layer uploaded texel by texel (row 0 first).
+struct DepthImage {
+  OwnedImage owned;
+  VkImage image = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+  VkExtent2D extent{};
+  DepthImage(Caller& c, VkExtent2D e, uint32_t layers, float value, VkImageUsageFlags usage)
+      : owned(depth_image(c, e, layers, usage)), image(owned.image), view(owned.view), extent(e) {
+    fill(c, [&](VkCommandBuffer cmd) {
+      VkClearDepthStencilValue v{value, 0};
+      VkImageSubresourceRange r{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, layers};
+      vkCmdClearDepthStencilImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &v, 1, &r);
+    });
+  }
+  DepthImage(Caller& c, VkExtent2D e, const std::vector<float>& texels)
+      : owned(depth_image(c, e, 1, VK_IMAGE_USAGE_SAMPLED_BIT)), image(owned.image), view(owned.view), extent(e) {
+    OwnedBuffer staging = host_buffer(c, texels.size() * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+    std::memcpy(staging.mapped, texels.data(), texels.size() * 4);
+    fill(c, [&](VkCommandBuffer cmd) {
+      VkBufferImageCopy r{};
+      r.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+      r.imageExtent = {e.width, e.height, 1};
+      vkCmdCopyBufferToImage(cmd, staging.buffer, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &r);
+    });
+  }
+
+ private:
+  // UNDEFINED → TRANSFER_DST, write(cmd), → SHADER_READ_ONLY, in one submission.
+  template <class Write>
+  void fill(Caller& c, Write&& write) {
+    c.submit([&](VkCommandBuffer cmd) {
+      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+      write(cmd);
+      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    });
+  }
+};
 
 // Reads an RGBA32F image in SHADER_READ_ONLY_OPTIMAL back (and leaves it in that layout).
 inline std::vector<float> read_image(Caller& c, VkImage image, VkExtent2D e) {
@@ -268,14 +317,17 @@ inline Medium test_medium() {
                  {PhaseFunction::rayleigh(), Rgb(0.004, 0.006, 0.011)}},
                 Rgb(0.002, 0.003, 0.0017));
 }
+// test_medium()'s table of nx × nz (spot_layers: the spot/omni layers too), the other options at
+// their defaults.
+inline MediumLut test_lut(int nx, int nz, bool spot_layers) {
+  LutOptions o;
+  o.nx = nx;
+  o.nz = nz;
+  o.spot_layers = spot_layers;
+  return MediumLut::build(test_medium(), o);
+}
 inline const MediumLut& small_lut() {
-  static const MediumLut lut = [] {
-    LutOptions o;
-    o.nx = 64;
-    o.nz = 16;
-    o.spot_layers = false;
-    return MediumLut::build(test_medium(), o);
-  }();
+  static const MediumLut lut = test_lut(64, 16, false);
   return lut;
 }
 

@@ -4,8 +4,8 @@
 // exactly one line on stderr that starts with the tool's name and names the problem, and no
 // output or temporary file left behind.  One TEST per family of cases; each case runs in a fresh
 // working directory (polyvol-preview's default output goes to the current directory), whose
-// contents are compared before and after.  The executables come from tests/cmake/reliability.cmake
-// (POLYVOL_<TOOL>_EXE); a tool that this build does not make is skipped.
+// contents are compared before and after.  The executables come from polyvol_test_runs_clis
+// (tests/CMakeLists.txt: POLYVOL_<TOOL>_PATH); a tool that this build does not make is skipped.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
@@ -32,36 +32,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#ifdef POLYVOL_BAKE_EXE
-constexpr const char* bake = POLYVOL_BAKE_EXE;
-#else
-constexpr const char* bake = nullptr;
-#endif
-#ifdef POLYVOL_FIT_EXE
-constexpr const char* fit = POLYVOL_FIT_EXE;
-#else
-constexpr const char* fit = nullptr;
-#endif
-#ifdef POLYVOL_MEDIA_EXE
-constexpr const char* media_exe = POLYVOL_MEDIA_EXE;
-#else
-constexpr const char* media_exe = nullptr;
-#endif
-#ifdef POLYVOL_PREVIEW_EXE
-constexpr const char* preview = POLYVOL_PREVIEW_EXE;
-#else
-constexpr const char* preview = nullptr;
-#endif
-#ifdef POLYVOL_SHADERGEN_EXE
-constexpr const char* shadergen = POLYVOL_SHADERGEN_EXE;
-#else
-constexpr const char* shadergen = nullptr;
-#endif
-#ifdef POLYVOL_RENDER_EXE
-constexpr const char* render = POLYVOL_RENDER_EXE;
-#else
-constexpr const char* render = nullptr;
-#endif
+// Each tool's path, or nullptr where this build does not make it (polyvol_test_runs_clis).
+constexpr const char* bake = POLYVOL_BAKE_PATH;
+constexpr const char* fit = POLYVOL_FIT_PATH;
+constexpr const char* media_exe = POLYVOL_MEDIA_PATH;
+constexpr const char* preview = POLYVOL_PREVIEW_PATH;
+constexpr const char* shadergen = POLYVOL_SHADERGEN_PATH;
+constexpr const char* render = POLYVOL_RENDER_PATH;
 
 using test::read_bytes;
 using test::shell_quote;

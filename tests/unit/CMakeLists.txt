@@ -49,7 +49,6 @@ endif()
 
 polyvol_gtest(lut_file_test)
 target_link_libraries(lut_file_test PRIVATE polyvol::lut OpenEXR::OpenEXR)
-polyvol_test_runs_clis(lut_file_test BAKE polyvol-bake)
 
 # media/version.h against the project version and CITATION.cff.
 polyvol_gtest(version_test)

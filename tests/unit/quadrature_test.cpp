@@ -454,22 +454,22 @@ TEST(NewtonCotes, BoundsAreSharpForMonomials) {
 // count meets tol on the smooth integrand.
 TEST(NewtonCotes, PanelsForIsMinimal) {
   const double m4 = smooth_dk_bound(4), m6 = smooth_dk_bound(6), exact = smooth_exact();
+  // One rule at one tol: its count n, bound(n) <= tol < bound(n − 1), and the rule with n panels.
+  const auto check = [&](double tol, int n, double (*bound)(double, double, int, double), double m, double value) {
+    ASSERT_GE(n, 1);
+    EXPECT_LE(bound(kA, kB, n, m), tol);
+    if (n > 1) {
+      EXPECT_GT(bound(kA, kB, n - 1, m), tol);
+    }
+    EXPECT_LE(std::abs(value - exact), tol + 1e-14);
+  };
   for (double tol : {1e-2, 3.7e-5, 1e-8, 2.9e-11, 1e-13}) {
-    const int ns = q::simpson_panels_for(kA, kB, m4, tol);
-    ASSERT_GE(ns, 1);
-    EXPECT_LE(q::simpson_error_bound(kA, kB, ns, m4), tol);
-    if (ns > 1) {
-      EXPECT_GT(q::simpson_error_bound(kA, kB, ns - 1, m4), tol);
-    }
-    EXPECT_LE(std::abs(q::simpson(smooth_f, kA, kB, ns) - exact), tol + 1e-14);
-
-    const int nb = q::boole_panels_for(kA, kB, m6, tol);
+    SCOPED_TRACE(tol);
+    const int ns = q::simpson_panels_for(kA, kB, m4, tol), nb = q::boole_panels_for(kA, kB, m6, tol);
+    ASSERT_GE(ns, 1);  // (before the rules run with these counts)
     ASSERT_GE(nb, 1);
-    EXPECT_LE(q::boole_error_bound(kA, kB, nb, m6), tol);
-    if (nb > 1) {
-      EXPECT_GT(q::boole_error_bound(kA, kB, nb - 1, m6), tol);
-    }
-    EXPECT_LE(std::abs(q::boole(smooth_f, kA, kB, nb) - exact), tol + 1e-14);
+    check(tol, ns, q::simpson_error_bound, m4, q::simpson(smooth_f, kA, kB, ns));
+    check(tol, nb, q::boole_error_bound, m6, q::boole(smooth_f, kA, kB, nb));
   }
   EXPECT_EQ(q::simpson_panels_for(kA, kB, 0.0, 1e-9), 1);  // cubic: f⁗ = 0
   EXPECT_EQ(q::boole_panels_for(kA, kA, m6, 1e-9), 1);     // empty interval

@@ -5,7 +5,8 @@
 # One ctest test per file.
 polyvol_gtest(vulkan_volume_test ONE_PROCESS)  # the renderer against ray-marched references
 polyvol_gtest(vulkan_knobs_test ONE_PROCESS)   # its quality knobs
-foreach(t vulkan_volume_test vulkan_knobs_test)
+polyvol_gtest(vulkan_errors_test ONE_PROCESS)  # its refusals: errors naming the field
+foreach(t vulkan_volume_test vulkan_knobs_test vulkan_errors_test)
   target_link_libraries(${t} PRIVATE polyvol::vulkan polyvol::vk_headless)
 endforeach()
 

@@ -22,37 +22,7 @@ namespace {
 
 using namespace media;
 using namespace media::vk;
-
-
-using namespace media;
-using namespace media::vk;
-
 using namespace media::vk::test;
-
-
-// A caller-owned D32 depth image (sampled) with per-texel contents, SHADER_READ_ONLY_OPTIMAL.
-struct DepthImage {
-  OwnedImage owned;
-  VkImage image = VK_NULL_HANDLE;
-  VkImageView view = VK_NULL_HANDLE;
-  VkExtent2D extent{};
-  DepthImage(Caller& c, VkExtent2D e, const std::vector<float>& texels)
-      : owned(depth_image(c, e, 1, VK_IMAGE_USAGE_SAMPLED_BIT)), image(owned.image), view(owned.view), extent(e) {
-    OwnedBuffer staging = host_buffer(c, texels.size() * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
-    std::memcpy(staging.mapped, texels.data(), texels.size() * 4);
-    c.submit([&](VkCommandBuffer cmd) {
-      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-      VkBufferImageCopy r{};
-      r.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
-      r.imageExtent = {e.width, e.height, 1};
-      vkCmdCopyBufferToImage(cmd, staging.buffer, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &r);
-      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    });
-  }
-};
-
-
 
 // The scene: a directional light's box (shadow map: stripes of occluders at forward depth 0.43
 // between lit columns, so the volume has light shafts), seen by a perspective viewer; the scene
@@ -211,16 +181,7 @@ double psnr_floor(const std::vector<float>& ref, VkExtent2D e, int s) {
   return 10.0 * std::log10(peak * peak / (sum / (3.0 * W * H)));
 }
 
-class VulkanKnobs : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!caller().device) GTEST_FAIL() << "no Vulkan device: " << caller().error;
-    caller().take_messages();
-  }
-  void TearDown() override {
-    for (const std::string& m : caller().take_messages()) ADD_FAILURE() << "validation: " << m;
-  }
-};
+class VulkanKnobs : public CallerTest {};
 
 const std::vector<float>& reference() {
   static std::vector<float> ref = [] {

@@ -37,17 +37,7 @@
 namespace media {
 namespace {
 
-// A context on `dev` for frames up to `extent`, with the device's enabled features.
-vk::ContextCreateInfo context_info(const vk::HeadlessDevice& dev, VkExtent2D extent) {
-  vk::ContextCreateInfo ci;
-  ci.physical_device = dev.physical_device();
-  ci.device = dev.device();
-  ci.queue_family = dev.queue_family();
-  ci.upload_queue = dev.queue();
-  ci.max_extent = extent;
-  ci.enabled_features = &dev.enabled_features();
-  return ci;
-}
+using vk::test::context_info;  // a context on a device for frames up to an extent (vulkan_caller.h)
 
 void expect_validation_silent(const vk::HeadlessDevice& dev) {
   const std::vector<std::string> msgs = dev.validation_messages();
@@ -158,13 +148,9 @@ TEST(VulkanLifecycle, WrongUsageIsAnErrorNotACrash) {
     pi.queueFamilyIndex = dev->queue_family();
     VkCommandPool pool = VK_NULL_HANDLE;
     ASSERT_EQ(vkCreateCommandPool(d, &pi, nullptr, &pool), VK_SUCCESS);
-    VkCommandBufferAllocateInfo cai{};
-    cai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-    cai.commandPool = pool;
-    cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    cai.commandBufferCount = 1;
-    VkCommandBuffer cmd = VK_NULL_HANDLE;
-    ASSERT_EQ(vkAllocateCommandBuffers(d, &cai, &cmd), VK_SUCCESS);
+    Result<VkCommandBuffer> allocated = vk::allocate_command_buffer(d, pool);
+    ASSERT_TRUE(allocated.ok()) << allocated.error().message;
+    const VkCommandBuffer cmd = allocated.value();
     VkCommandBufferBeginInfo bi{};
     bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
     ASSERT_EQ(vkBeginCommandBuffer(cmd, &bi), VK_SUCCESS);

@@ -22,24 +22,6 @@ using namespace media::vk;
 
 using namespace media::vk::test;
 
-// A caller-owned depth image filled with one value, left in SHADER_READ_ONLY_OPTIMAL.
-struct DepthImage {
-  OwnedImage owned;
-  VkImage image = VK_NULL_HANDLE;
-  VkImageView view = VK_NULL_HANDLE;
-  DepthImage(Caller& c, VkExtent2D e, uint32_t layers, float value, VkImageUsageFlags usage)
-      : owned(depth_image(c, e, layers, usage)), image(owned.image), view(owned.view) {
-    c.submit([&](VkCommandBuffer cmd) {
-      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-      VkClearDepthStencilValue v{value, 0};
-      VkImageSubresourceRange r{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, layers};
-      vkCmdClearDepthStencilImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &v, 1, &r);
-      test_barrier(cmd, image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    });
-  }
-};
-
 // Reads the accumulation image (SHADER_READ_ONLY_OPTIMAL after end_accumulation) back.
 std::vector<float> read_accumulation(Caller& c, VolumetricContext& ctx, VkExtent2D e) {
   std::vector<float> out = read_image(c, ctx.accumulation_image(), e);
@@ -54,13 +36,7 @@ constexpr double kEps = 5.9604644775390625e-8;  // fp32 unit roundoff 2^-24
 // compared with the CPU through this same table (fp32 bars), and the table's own error against
 // the double-precision reference is measured separately (spot_lut_error below).
 const MediumLut& spot_lut() {
-  static MediumLut lut = [] {
-    LutOptions o;
-    o.nx = 256;
-    o.nz = 64;
-    o.spot_layers = true;
-    return MediumLut::build(test_medium(), o);
-  }();
+  static const MediumLut lut = test_lut(256, 64, true);
   return lut;
 }
 
@@ -490,16 +466,7 @@ std::vector<float> render(VolumetricContext& ctx, const std::shared_ptr<DeviceMe
   return ok ? read_accumulation(c, ctx, kExtent) : std::vector<float>();
 }
 
-class VulkanVolume : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!caller().device) GTEST_FAIL() << "no Vulkan device: " << caller().error;
-    caller().take_messages();
-  }
-  void TearDown() override {
-    for (const std::string& m : caller().take_messages()) ADD_FAILURE() << "validation: " << m;
-  }
-};
+class VulkanVolume : public CallerTest {};
 
 struct Rig {
   std::unique_ptr<VolumetricContext> ctx;
@@ -758,116 +725,6 @@ TEST_F(VulkanVolume, TwoContextsCoexistOnTheCallersDevice) {
   double sum = 0.0;
   for (float v : ia) sum += v;
   EXPECT_GT(sum, 0.0);
-}
-
-TEST_F(VulkanVolume, ErrorsNameTheField) {
-  Caller& c = caller();
-  ContextCreateInfo ci = c.context_info(kExtent);
-  ci.enabled_features = nullptr;
-  auto r = VolumetricContext::create(ci);
-  ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("enabled_features"), std::string::npos);
-  VkPhysicalDeviceFeatures2 f2 = c.f2;
-  f2.features.depthClamp = VK_FALSE;
-  ci.enabled_features = &f2;
-  r = VolumetricContext::create(ci);
-  ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("depthClamp"), std::string::npos);
-  ci = c.context_info({0, 0});
-  EXPECT_NE(VolumetricContext::create(ci).error().message.find("max_extent"), std::string::npos);
-
-  auto ctx = VolumetricContext::create(c.context_info(kExtent));
-  ASSERT_TRUE(ctx);
-  auto dm = ctx.value()->create_medium(small_lut());
-  ASSERT_TRUE(dm);
-  DepthImage depth(c, kExtent, 1, 0.5f, VK_IMAGE_USAGE_SAMPLED_BIT);
-  const Frame f = make_frame(false);
-  Viewer viewer;
-  viewer.view_proj = glm::mat4(f.proj * f.view);
-  viewer.eye = glm::vec3(f.eye);
-  viewer.extent = kExtent;
-  c.submit([&](VkCommandBuffer cmd) {
-    SceneDepth sd{depth.image, depth.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_FORMAT_D32_SFLOAT};
-    ShadowMap sm;
-    sm.image = depth.image;
-    sm.view = depth.view;
-    sm.extent = {1, 64};
-    Light light;
-    EXPECT_NE(ctx.value()->render_volume(cmd, sm, light).error().message.find("render_volume"), std::string::npos);
-    Viewer big = viewer;
-    big.extent = {4096, 4096};
-    EXPECT_NE(ctx.value()->begin_accumulation(cmd, sd, big, dm.value()).error().message.find("viewer.extent"),
-              std::string::npos);
-    SceneDepth bad = sd;
-    bad.layout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    EXPECT_NE(ctx.value()->begin_accumulation(cmd, bad, viewer, dm.value()).error().message.find("scene_depth.layout"),
-              std::string::npos);
-    ASSERT_TRUE(ctx.value()->begin_accumulation(cmd, sd, viewer, dm.value()));
-    EXPECT_NE(ctx.value()->render_volume(cmd, sm, light).error().message.find("shadow_map.extent"), std::string::npos);
-    sm.extent = {64, 64};
-    light.cos_outer = 1.5f;
-    EXPECT_NE(ctx.value()->render_volume(cmd, sm, light).error().message.find("light.cos_outer"), std::string::npos);
-    light.cos_outer = 0.9f;
-    light.falloff = SpotFalloff::custom;
-    light.nodes = 65;
-    EXPECT_NE(ctx.value()->render_volume(cmd, sm, light).error().message.find("light.nodes"), std::string::npos);
-    light.nodes = 17;
-    // Attenuation models other than inverse-square need the light's table: errors, never a crash
-    // (the frame stays usable), for a missing table, one built for another attenuation, for
-    // another medium, or by another context.
-    light.attenuation = Attenuation::polynomial(0.2, 0.1, 0.01);
-    auto expect_table_error = [&](const char* what, const char* detail) {
-      const Result<void> e = ctx.value()->render_volume(cmd, sm, light);
-      ASSERT_FALSE(e) << what;
-      EXPECT_EQ(e.error().code, ErrorCode::invalid_data) << what;
-      EXPECT_NE(e.error().message.find("light.attenuation_table"), std::string::npos) << what << ": " << e.error().message;
-      EXPECT_NE(e.error().message.find(detail), std::string::npos) << what << ": " << e.error().message;
-    };
-    expect_table_error("missing table", "is null");
-    const PointLightTableOptions tiny{16, 16};
-    auto other_att = ctx.value()->create_light_table(
-        PointLightTable(small_lut().medium(), Attenuation::inverse_polynomial(1.0, 0.1, 0.01, 0.0), 20.0, tiny));
-    ASSERT_TRUE(other_att) << other_att.error().message;
-    light.attenuation_table = other_att.value();
-    expect_table_error("table of another attenuation", "inverse_polynomial");
-    {  // two range windows differ by their range A alone
-      const Attenuation light_att = light.attenuation;
-      light.attenuation = Attenuation::windowed_inverse_square(10.0);
-      auto other_range = ctx.value()->create_light_table(
-          PointLightTable(small_lut().medium(), Attenuation::windowed_inverse_square(20.0), 20.0, tiny));
-      ASSERT_TRUE(other_range) << other_range.error().message;
-      light.attenuation_table = other_range.value();
-      expect_table_error("window of another range", "windowed_inverse_square(20), the light has windowed_inverse_square(10)");
-      light.attenuation = light_att;
-    }
-    const Medium& lm = small_lut().medium();
-    std::vector<PhaseTerm> terms = lm.terms();
-    for (PhaseTerm& t : terms) t.sigma_s = t.sigma_s * 2.0;
-    auto other_medium = ctx.value()->create_light_table(
-        PointLightTable(Medium(terms, lm.absorption(), lm.mode()), light.attenuation, 20.0, tiny));
-    ASSERT_TRUE(other_medium) << other_medium.error().message;
-    light.attenuation_table = other_medium.value();
-    expect_table_error("table of another medium", "different medium");
-    auto ctx2 = VolumetricContext::create(c.context_info(kExtent));
-    ASSERT_TRUE(ctx2);
-    auto other_ctx = ctx2.value()->create_light_table(PointLightTable(lm, light.attenuation, 20.0, tiny));
-    ASSERT_TRUE(other_ctx) << other_ctx.error().message;
-    light.attenuation_table = other_ctx.value();
-    expect_table_error("table of another context", "another VolumetricContext");
-    light.attenuation_table.reset();
-    light.attenuation.B = -1.0;  // invalid coefficients: the validation error, not a throw
-    {
-      const Result<void> e = ctx.value()->render_volume(cmd, sm, light);
-      ASSERT_FALSE(e);
-      EXPECT_NE(e.error().message.find("light.attenuation.B"), std::string::npos) << e.error().message;
-    }
-    light.attenuation = Attenuation::inverse_square();
-    light.falloff = SpotFalloff::fixed;  // the small table has 1 layer
-    EXPECT_NE(ctx.value()->render_volume(cmd, sm, light).error().message.find("light.falloff"), std::string::npos);
-    light.type = LightType::omni;
-    EXPECT_NE(ctx.value()->render_volume(cmd, sm, light).error().message.find("shadow_map.kind"), std::string::npos);
-    EXPECT_TRUE(ctx.value()->end_accumulation(cmd));
-  });
 }
 
 }  // namespace

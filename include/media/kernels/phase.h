@@ -59,22 +59,29 @@ MEDIA_KERNEL Real phase_draine(Real mu, Real g, Real alpha) {
          (Real(1) + alpha * (Real(1) + Real(2) * g * g) / Real(3));
 }
 
+// x⁴ and x¹⁶ of x = (1 + μ)/2 by repeated squaring: the Mie-Hazy (x⁸) and Mie-Murky (x³²) lobes,
+// physical and GameWorks forms alike.
+MEDIA_KERNEL Real mie_x4(Real mu) {
+  Real x = Real(0.5) * (Real(1) + mu);
+  Real x2 = x * x;
+  return x2 * x2;
+}
+MEDIA_KERNEL Real mie_x16(Real mu) {
+  Real x4 = mie_x4(mu);
+  Real x8 = x4 * x4;
+  return x8 * x8;
+}
+
 // Mie-Hazy (Nishita et al. 1993 shape, normalised): p = (1 + 9x⁸)/(8π), x = (1 + μ)/2.
 // Mean cosine exactly 2/5.
 MEDIA_KERNEL Real phase_mie_hazy(Real mu) {
-  Real x = Real(0.5) * (Real(1) + mu);
-  Real x2 = x * x;
-  Real x4 = x2 * x2;
+  Real x4 = mie_x4(mu);
   return Real(1.0 / (8.0 * MEDIA_PI)) * (Real(1) + Real(9) * x4 * x4);
 }
 
 // Mie-Murky (normalised): p = (1 + 33x³²)/(8π), x = (1 + μ)/2.  Mean cosine exactly 8/17.
 MEDIA_KERNEL Real phase_mie_murky(Real mu) {
-  Real x = Real(0.5) * (Real(1) + mu);
-  Real x2 = x * x;
-  Real x4 = x2 * x2;
-  Real x8 = x4 * x4;
-  Real x16 = x8 * x8;
+  Real x16 = mie_x16(mu);
   return Real(1.0 / (8.0 * MEDIA_PI)) * (Real(1) + Real(33) * x16 * x16);
 }
 
@@ -143,17 +150,11 @@ MEDIA_KERNEL Real phase_gameworks_hg(Real mu, Real g) {
   return ((Real(1) - g) * (Real(1) + g)) / (b * sqrt(b));
 }
 MEDIA_KERNEL Real phase_gameworks_mie_hazy(Real mu) {
-  Real x = Real(0.5) * (Real(1) + mu);
-  Real x2 = x * x;
-  Real x4 = x2 * x2;
+  Real x4 = mie_x4(mu);
   return Real(1) + Real(9) * x4 * x4;
 }
 MEDIA_KERNEL Real phase_gameworks_mie_murky(Real mu) {
-  Real x = Real(0.5) * (Real(1) + mu);
-  Real x2 = x * x;
-  Real x4 = x2 * x2;
-  Real x8 = x4 * x4;
-  Real x16 = x8 * x8;
+  Real x16 = mie_x16(mu);
   return Real(1) + Real(50) * x16 * x16;
 }
 

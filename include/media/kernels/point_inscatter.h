@@ -118,23 +118,25 @@ MEDIA_KERNEL Real point_y_offset(Real xi_a, Real phi) {
   return sin(Real(0.5) * phi) / c;
 }
 
-// The 8-point Gauss–Legendre rule on a panel of half-width hw: node offset hw·x_k from the panel's
-// centre and weight hw·w_k, k ∈ [0, 8), nodes ascending.
-MEDIA_KERNEL Real gauss_legendre8_node(Real hw, int k) {
+// The 8-point Gauss–Legendre rule on a panel of half-width hw: node k at hw·x_k from the
+// panel's centre (nodes ascending) and its weight hw·w_k, k ∈ [0, 8).
+MEDIA_KERNEL void gauss_legendre8(Real hw, int k, MEDIA_OUT(Real) node, MEDIA_OUT(Real) weight) {
   int j = k < 4 ? 3 - k : k - 4;
-  Real x = Real(0.18343464249564980494);
-  if (j == 1) x = Real(0.52553240991632898582);
-  if (j == 2) x = Real(0.79666647741362673959);
-  if (j == 3) x = Real(0.96028985649753623168);
-  return k < 4 ? -hw * x : hw * x;
-}
-MEDIA_KERNEL Real gauss_legendre8_weight(Real hw, int k) {
-  int j = k < 4 ? 3 - k : k - 4;
-  Real w = Real(0.36268378337836198297);
-  if (j == 1) w = Real(0.31370664587788728734);
-  if (j == 2) w = Real(0.22238103445337447054);
-  if (j == 3) w = Real(0.10122853629037625915);
-  return hw * w;
+  Real x = Real(0.18343464249564980494), w = Real(0.36268378337836198297);
+  if (j == 1) {
+    x = Real(0.52553240991632898582);
+    w = Real(0.31370664587788728734);
+  }
+  if (j == 2) {
+    x = Real(0.79666647741362673959);
+    w = Real(0.22238103445337447054);
+  }
+  if (j == 3) {
+    x = Real(0.96028985649753623168);
+    w = Real(0.10122853629037625915);
+  }
+  node = k < 4 ? -hw * x : hw * x;
+  weight = hw * w;
 }
 
 // E_a ∫_0^{Δξ} Σ_i σ_s,i,c p_i(−sin(ξ_a + φ)) e^{−u (y(ξ_a + φ) − y(ξ_a))} dφ by composite 8-point
@@ -186,8 +188,9 @@ float point_direct_segment(int channel, float u, float xi_a, float width, float 
     for (int j = 0; j < panels; ++j) {
       Real mid = (Real(j) + Real(0.5)) * panel;
       for (int k = 0; k < 8; ++k) {
-        Real s = mid + gauss_legendre8_node(half_width, k);
-        Real weight = gauss_legendre8_weight(half_width, k);
+        Real node, weight;
+        gauss_legendre8(half_width, k, node, weight);
+        Real s = mid + node;
         Real phi = lo + s;
         if (mode != 0) {
           Real d = d0 * exp(s * lr);
