@@ -115,6 +115,14 @@ def test_bad_arguments_raise_value_error_naming_them(kwargs, name):
     assert "\n" not in str(e.value)
 
 
+def test_unknown_medium_is_named_as_the_cli_names_it():
+    """medium= resolves as polyvol-render's --medium does (media::medium_by_name_or_file, the one
+    resolver): a name that is neither a preset nor a file lists the presets, in the CLI's words."""
+    with pytest.raises(ValueError, match=r"unknown medium 'no-such-medium': not a preset \(.*fog.*\) and ") as e:
+        polyvol.render("dusty-room", size=(W, H), medium="no-such-medium")
+    assert "\n" not in str(e.value)
+
+
 def test_bad_scenes():
     with pytest.raises(ValueError, match="scene"):
         polyvol.render("no-such-scene", size=(W, H))

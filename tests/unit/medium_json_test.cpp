@@ -112,5 +112,36 @@ TEST(MediumJson, FilesAreAtomic) {
   fs::remove_all(dir);
 }
 
+// What a user names a medium by (the CLIs' --medium and the bindings' medium=, one resolver): a
+// preset by name before any file of that name, else a medium file; a name that is neither fails
+// with io_open naming the presets; a file that is no medium keeps its reader's error.
+TEST(MediumJson, ByNameOrFile) {
+  namespace fs = std::filesystem;
+  auto fog = medium_by_name_or_file("fog");
+  ASSERT_TRUE(fog.ok()) << fog.error().message;
+  EXPECT_EQ(to_json(fog.value()), to_json(*presets::by_name("fog")));
+  const fs::path dir = fs::temp_directory_path() / ("polyvol_by_name_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "haze.json").string();
+  ASSERT_TRUE(save_medium(presets::haze(), path).ok());
+  auto file = medium_by_name_or_file(path);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(to_json(file.value()), to_json(presets::haze()));
+  auto unknown = medium_by_name_or_file("no-such-medium");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.error().code, ErrorCode::io_open);
+  EXPECT_EQ(unknown.error().message.rfind("unknown medium 'no-such-medium': not a preset (", 0), 0u)
+      << unknown.error().message;
+  for (const std::string& n : presets::names()) {
+    EXPECT_NE(unknown.error().message.find(n), std::string::npos) << n << ": " << unknown.error().message;
+  }
+  EXPECT_EQ(unknown.error().message.find('\n'), std::string::npos);
+  { std::ofstream(dir / "bad.json") << R"({"polyvol_medium": 1, "terms": [)"; }
+  auto corrupt = medium_by_name_or_file((dir / "bad.json").string());
+  ASSERT_FALSE(corrupt.ok());
+  EXPECT_EQ(corrupt.error().code, ErrorCode::invalid_data);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace media
