@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "bench_ratio.h"
-#include "media/fit.h"
+#include "media/fit/fit.h"
 #include "media/kernels/phase.h"
 
 namespace {

@@ -16,7 +16,7 @@
 #include "gpu_kernels_bench_shaders.h"
 #include "media/vulkan/light.h"
 #include "media/kernels/all.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 
 namespace {
 

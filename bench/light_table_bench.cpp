@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Per-light point-light tables (media/light_table.h) against a re-implementation of the original
+// Per-light point-light tables (media/tables/point_light_table.h) against a re-implementation of the original
 // library's table, which lives only here:
 //   RectTable — same layout (the same 160 rows in η and the same 128 columns in s), cumulative LEFT
 //   Riemann sums of the unscaled integrand g(q) e^{−σ_t h e^q} from the chord entry, bilinear
@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "bench_ratio.h"
-#include "media/light_table.h"
+#include "media/tables/point_light_table.h"
 
 namespace {
 
@@ -170,7 +170,7 @@ const Case& the_case(int k) {
 
 // Max errors over rays and channels: plain relative error over all rays and over rays with
 // κ = (L_a + L_b)/(L_a − L_b) ≤ 100 (κ = 2 L_full/L − 1), and the bound's quantity
-// ε_e = |ΔL|/(L_a + L_b) (media/light_table.h), which is what a difference of two lookups controls.
+// ε_e = |ΔL|/(L_a + L_b) (media/tables/point_light_table.h), which is what a difference of two lookups controls.
 struct Errors {
   double all = 0.0, kappa100 = 0.0, eps_e = 0.0;
 };

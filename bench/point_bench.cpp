@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "bench_ratio.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #ifdef POLYVOL_BENCH_VULKAN
 #include "headless.h"
 #include "media/vulkan/volumetric.h"

@@ -5,8 +5,8 @@
 //   lut_at_startup TABLE.exr
 // Prints what the file holds and one lamp's in-scatter through the table next to the reference
 // integral; exits 1 when the file does not load or the two differ by more than the stored bound.
-#include <media/lut_file.h>  // polyvol::lut: load_lut, save_lut
-#include <media/point_lut.h>
+#include <media/lut/lut_file.h>  // polyvol::lut: load_lut, save_lut
+#include <media/tables/medium_lut.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -8,7 +8,7 @@
 // Exit status 0 only when every call succeeds, the validation layer (when installed) reports
 // nothing, and the frame is finite with light scattered into it.
 #include <media/vulkan/volumetric.h>
-#include <media/lut_file.h>  // polyvol::lut: load_lut
+#include <media/lut/lut_file.h>  // polyvol::lut: load_lut
 #include "engine.h"  // the engine side: instance, device, memory, barriers
 #include <png.h>
 #include <glm/gtc/matrix_transform.hpp>

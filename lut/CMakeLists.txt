@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
 # Two libraries, one folder:
-#   polyvol::tables — the table builds: MediumLut (media/point_lut.h: medium_lut.cpp), the
-#     point-light table (media/light_table.h: light_table.cpp) and the measured error model
-#     (media/error_model.h).  It needs nothing but the core, so the Vulkan layer (which bakes and
+#   polyvol::tables — the table builds: MediumLut (media/tables/medium_lut.h: medium_lut.cpp), the
+#     point-light table (media/tables/point_light_table.h: light_table.cpp) and the measured error model
+#     (media/tables/error_model.h).  It needs nothing but the core, so the Vulkan layer (which bakes and
 #     uploads tables) brings no image library with it.
-#   polyvol::lut — the LUT file format (OpenEXR; media/lut_file.h) over those tables;
+#   polyvol::lut — the LUT file format (OpenEXR; media/lut/lut_file.h) over those tables;
 #     polyvol-bake (src/tools/) is its CLI.
 # OpenEXR stays out of the public headers (they live under include/media/ with the rest of the
 # API); lut/ keeps the private ones.

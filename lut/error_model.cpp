@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The measured error model of a point-light table (sampling described in error_model.h).
-#include "media/error_model.h"
+// The measured error model of a point-light table (sampling described in media/tables/error_model.h).
+#include "media/tables/error_model.h"
 
 #include <algorithm>
 #include <atomic>
@@ -23,7 +23,7 @@ struct Sample {
 // bit-for-bit across standard libraries; mt19937_64's output is).
 double unit(std::mt19937_64& g) { return double(g() >> 11) * 0x1.0p-53; }
 
-// A uniform sample: the scene-scale rays of error_model.h.
+// A uniform sample: the scene-scale rays of media/tables/error_model.h.
 Sample uniform_sample(std::mt19937_64& g, double st_max) {
   Sample s;
   const double tau = std::pow(10.0, -4.0 + 6.0 * unit(g));  // σ_t,max · L

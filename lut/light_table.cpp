@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// The build of the per-light point-light table (media/light_table.h: the method, its error bound
+// The build of the per-light point-light table (media/tables/point_light_table.h: the method, its error bound
 // and the lookups, which stay inline there): the rows' geometry, the fitted-Boole cell integrals,
 // the Gauss-2 prefactors and the Hermite coefficients the lookups read; and the adaptive-quadrature
 // reference it is measured against.
-#include "media/light_table.h"
+#include "media/tables/point_light_table.h"
 
 #include <algorithm>
 #include <array>
@@ -525,7 +525,7 @@ void PointLightTable::make_shape() {
   s.kink_offset = int(kink_offset_);
 }
 
-// The reference of media/light_table.h (its comment has the method).
+// The reference of media/tables/point_light_table.h (its comment has the method).
 Rgb compute_point_inscatter_reference(const Medium& medium, const Attenuation& attenuation,
                                              const Rgb& intensity, const glm::dvec3& origin,
                                              const glm::dvec3& dir, const glm::dvec3& light_pos,

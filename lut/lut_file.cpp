@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-// The medium LUT file format on OpenEXR (layout, attributes and error policy in lut_file.h).
+// The medium LUT file format on OpenEXR (layout, attributes and error policy in media/lut/lut_file.h).
 //
 // Files are encoded and decoded through in-memory streams: the write side then goes through
 // media::io::write_file_atomic (temporary + fsync + rename), so OpenEXR's own file handling —
 // whose destructors swallow late write errors — never touches the destination; the read side
 // pre-checks the header's structure and image size before OpenEXR allocates anything sized by
 // it, so a corrupt header cannot make the loader allocate gigabytes.
-#include "media/lut_file.h"
+#include "media/lut/lut_file.h"
 
 #include <Iex.h>
 #include <ImfChannelList.h>
@@ -32,7 +32,7 @@
 #include "atomic_write.h"
 #include "exr_memory_stream.h"
 #include "media/half.h"
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 
 namespace media {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The build of the medium-only point/spot table (media/point_lut.h: the parameterisation, the
+// The build of the medium-only point/spot table (media/tables/medium_lut.h: the parameterisation, the
 // error model and the lookups, which stay inline there): the per-texel and per-column quadrature
 // of the tails T_w(u, y) in double, the table's edges from their limits, and the threaded build.
 #include <algorithm>
@@ -10,7 +10,7 @@
 
 #include "media/parallel.h"
 #include "media/kernels/point_tail.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 
 namespace media {
 

@@ -22,9 +22,9 @@ SOURCE_EXTS = (".h", ".hpp", ".cpp", ".glsl", ".comp", ".vert", ".frag")
 # ("media/...") or system headers ("<...>", named directly by some project header of the closure),
 # and why.  The table builders are polyvol::lut's; a renderer user includes them only if it builds
 # or reads a table.
-TABLE_BUILDERS = ("media/point_lut.h", "media/light_table.h")
-COMPILED_LIBRARY_HEADERS = ("media/medium_json.h", "media/phase_curve_csv.h", "media/fit.h", "media/mie.h",
-                            "media/shadergen.h", "media/lut_file.h", "media/error_model.h") + TABLE_BUILDERS
+TABLE_BUILDERS = ("media/tables/medium_lut.h", "media/tables/point_light_table.h")
+COMPILED_LIBRARY_HEADERS = ("media/io/medium_json.h", "media/io/phase_curve_csv.h", "media/fit/fit.h", "media/mie/mie.h",
+                            "media/shadergen/shadergen.h", "media/lut/lut_file.h", "media/tables/error_model.h") + TABLE_BUILDERS
 INCLUDE_RULES = {
     "media/vulkan/volumetric.h": (TABLE_BUILDERS + ("<thread>",),
                                   "the renderer's API takes a MediumLut / PointLightTable by reference "
@@ -36,9 +36,9 @@ INCLUDE_RULES = {
     "media/media.h": (COMPILED_LIBRARY_HEADERS + ("<vulkan/vulkan.h>", "<ceres/ceres.h>", "<thread>"),
                       "the header-only core (polyvol::media) includes no compiled library's header"),
     # polyvol::io's readers sit below lut and fit: a CSV phase curve is media/phase_curve.h's.
-    "media/phase_curve_csv.h": (("media/fit.h", "media/mie.h") + TABLE_BUILDERS + ("media/lut_file.h",),
+    "media/io/phase_curve_csv.h": (("media/fit/fit.h", "media/mie/mie.h") + TABLE_BUILDERS + ("media/lut/lut_file.h",),
                                 "polyvol::io's CSV reader includes no higher library's header"),
-    "media/medium_json.h": (("media/fit.h", "media/mie.h") + TABLE_BUILDERS + ("media/lut_file.h",),
+    "media/io/medium_json.h": (("media/fit/fit.h", "media/mie/mie.h") + TABLE_BUILDERS + ("media/lut/lut_file.h",),
                             "polyvol::io's JSON reader includes no higher library's header"),
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')

@@ -29,7 +29,7 @@ struct GpuTableShape {
   bool catmull_rom = false;      // the table is read through the Catmull–Rom filter (MediumLut::filter())
 };
 
-// The shape of a MediumLut (media/point_lut.h), or of anything with its accessors.
+// The shape of a MediumLut (media/tables/medium_lut.h), or of anything with its accessors.
 template <class Lut>
 GpuTableShape gpu_table_shape(const Lut& lut) {
   return {lut.peak_width(), lut.back_peak_width(), lut.nx(), lut.nz(), lut.layers(),

@@ -79,7 +79,7 @@
 
 MEDIA_GPU_BEGIN
 
-// A homogeneous medium and the layout of its medium-only table (media/point_lut.h) as a
+// A homogeneous medium and the layout of its medium-only table (media/tables/medium_lut.h) as a
 // sampler2DArray: table layer L (0: w = 1, 1: sin ξ, 2: cos ξ), phase term i lives in array layer
 // L·lut_layout.z + i/4, component i%4 (RGBA32F or RGBA16F texels; unused components 0).
 MEDIA_GPU_STRUCT(GpuMedium) {
@@ -111,7 +111,7 @@ MEDIA_GPU_STRUCT(GpuLight) {
                              // fallback rule)
 };
 
-// A point-light table of any attenuation model (media/light_table.h PointLightTable::pack_gpu):
+// A point-light table of any attenuation model (media/tables/point_light_table.h PointLightTable::pack_gpu):
 // this header at the start of a storage buffer, followed by the table's float data (layout in
 // kernels/light_table_lookup.h, which unpacks the header with light_table_shape_unpack):
 //   layout(std430, binding = B) readonly buffer T { GpuLightTable header; float data[]; };

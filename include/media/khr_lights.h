@@ -38,7 +38,7 @@
 
 #include "attenuation.h"
 #include "errors.h"
-#include "point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "spot.h"
 
 namespace media::khr {

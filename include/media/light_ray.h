@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The ray and light-distance checks shared by the point and spot entry points (media/point_lut.h,
-// media/spot.h, media/light_table.h).
+// The ray and light-distance checks shared by the point and spot entry points (media/tables/medium_lut.h,
+// media/spot.h, media/tables/point_light_table.h).
 #ifndef MEDIA_LIGHT_RAY_H
 #define MEDIA_LIGHT_RAY_H
 

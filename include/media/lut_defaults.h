@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-// The default size of the medium-only point/spot-light table (media/point_lut.h): the one source
+// The default size of the medium-only point/spot-light table (media/tables/medium_lut.h): the one source
 // of truth for LutOptions, media::shadergen::LutInfo, polyvol-bake, polyvol-shadergen,
 // polyvol-render, polyvol-preview and Python's polyvol.lut.DEFAULT_SIZE, so that a shader
 // generated with the defaults matches a table baked with the defaults.  At this size (64 512
 // texels: 252 KB per phase term and layer in fp32) and with the default Catmull–Rom filter the
 // table is within ≤ 1e-4 relative in-scatter error in fp32 and ≤ 2e-3 in fp16 over the error
 // model's media, HG |g| = 0.9999 both ways, Draine α = 250 and Jendersie–d'Eon fog of 2 and 20 µm
-// included (point_lut.h; tests/point_lut_test.cpp asserts it).  The shape follows the error:
+// included (media/tables/medium_lut.h; tests/point_lut_test.cpp asserts it).  The shape follows the error:
 // Catmull–Rom's third-order error along x (the phase's shape: Draine α = 250's μ² factor) and
 // along z (a backward lobe's two optical scales) balance at about 2.3 : 1.
 #ifndef MEDIA_LUT_DEFAULTS_H

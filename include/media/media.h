@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Umbrella header: the header-only polyvol core, polyvol::media (no Vulkan, Ceres or I/O-library
-// includes; the medium JSON reader, media/medium_json.h, is polyvol::io's).  Its include closure
+// includes; the medium JSON reader, media/io/medium_json.h, is polyvol::io's).  Its include closure
 // is checked by scripts/check-structure.py.
 #ifndef MEDIA_MEDIA_H
 #define MEDIA_MEDIA_H

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// A tabulated phase curve p(μ): what polyvol-fit fits (media/fit.h) and what the CSV reader
-// (media/phase_curve_csv.h, compiled in polyvol::io) returns.  Plain data: the fit library's
+// A tabulated phase curve p(μ): what polyvol-fit fits (media/fit/fit.h) and what the CSV reader
+// (media/io/phase_curve_csv.h, compiled in polyvol::io) returns.  Plain data: the fit library's
 // media::validate(const PhaseCurve&) checks one as a whole.
 #ifndef MEDIA_PHASE_CURVE_H
 #define MEDIA_PHASE_CURVE_H

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The point light of the core (its position, intensity and distance clamp, with its rules), apart
-// from the tables that integrate it: media/point_lut.h (MediumLut, inscatter_point) and
-// media/light_table.h (PointLightTable) take it, media/vulkan/light.h turns the renderer's light
+// from the tables that integrate it: media/tables/medium_lut.h (MediumLut, inscatter_point) and
+// media/tables/point_light_table.h (PointLightTable) take it, media/vulkan/light.h turns the renderer's light
 // into it without pulling either table builder.
 #ifndef MEDIA_POINT_LIGHT_H
 #define MEDIA_POINT_LIGHT_H

@@ -67,8 +67,8 @@
 #include "kernels/cone.h"
 #include "kernels/spot_falloff.h"
 #include "kernels/spot_inscatter.h"
-#include "light_table.h"
-#include "point_lut.h"
+#include "media/tables/point_light_table.h"
+#include "media/tables/medium_lut.h"
 #include "quadrature.h"
 #include "spot_light.h"  // SpotFalloff, SpotLight
 

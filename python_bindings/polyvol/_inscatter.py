@@ -111,7 +111,7 @@ def inscatter_point(medium, origin, direction, light_pos, intensity=1.0, t_max=n
     the origin.  For an eye outside the medium, pass the entry point as ``origin`` (and measure t
     from there) rather than t_min = the entry distance.
 
-    method="lut": two lookups per channel in the medium-only table (media/point_lut.h); a table of
+    method="lut": two lookups per channel in the medium-only table (media/tables/medium_lut.h); a table of
     polyvol.lut.DEFAULT_SIZE is built once per medium and cached, or pass a prebuilt ``lut=``.
     method="reference": adaptive Gauss–Kronrod in double (slow, ~1e-12 relative).
     """

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Fitting analytic phase functions to a tabulated curve (include/media/fit.h): K HG lobes
+"""Fitting analytic phase functions to a tabulated curve (include/media/fit/fit.h): K HG lobes
 (1 ≤ K ≤ 4) or HG + Draine (Jendersie & d'Eon 2023), by Ceres in log space with solid-angle
 weights.  ``available`` is False when polyvol was built without Ceres (POLYVOL_FIT=OFF)."""
 

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-"""The medium-only point/spot-light table (media/point_lut.h) and its OpenEXR file format
-(media/lut_file.h).
+"""The medium-only point/spot-light table (media/tables/medium_lut.h) and its OpenEXR file format
+(media/lut/lut_file.h).
 
 A :class:`MediumLut` stores R = T/F of the tail integral of every phase term of one medium on the
 (x, z) ∈ [0, 1]² parameterisation of media/kernels/point_light.h; it serves every point light and

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """Lorenz–Mie scattering by homogeneous spheres, size distributions, polydisperse media and their
-RGB reduction, and the refractive index of water (include/media/mie.h documents conventions,
+RGB reduction, and the refractive index of water (include/media/mie/mie.h documents conventions,
 numerics and validity).
 
 Refractive index ``m``: a :class:`RefractiveIndex`, a complex number (or complex array) in the
@@ -96,7 +96,7 @@ def phase(m, x, mu):
 def compute_polydisperse(distribution, m, wavelength_um, number_density_per_m3, mu, options=None):
     """Size-averaged scattering at one wavelength: dict with c_ext_um2, c_sca_um2, c_abs_um2,
     sigma_s, sigma_a, sigma_t [1/m], g, mu, phase [1/sr], n_nodes.  ``distribution`` is a
-    LogNormal or Gamma; ``options`` a QuadratureOptions (accuracy/cost table in media/mie.h)."""
+    LogNormal or Gamma; ``options`` a QuadratureOptions (accuracy/cost table in media/mie/mie.h)."""
     n, k = _scalar_nk(m)
     return _core.polydisperse(distribution, n, k, float(wavelength_um), float(number_density_per_m3),
                               np.asarray(mu, dtype=np.float64).reshape(-1), options or QuadratureOptions())

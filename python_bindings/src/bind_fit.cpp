@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// polyvol.fit: phase-function fitting (include/media/fit.h), present when polyvol::fit (Ceres) is
+// polyvol.fit: phase-function fitting (include/media/fit/fit.h), present when polyvol::fit (Ceres) is
 // built; otherwise polyvol.fit.available is False and fit_phase raises NotImplementedError.
 #include "common.h"
 #include "interrupt.h"
 
 #ifdef POLYVOL_HAVE_FIT
-#include "media/fit.h"
+#include "media/fit/fit.h"
 #include "media/medium.h"
 #endif
 
@@ -23,7 +23,7 @@ void bind_fit(py::module_& m) {
         return "FitLobe(type='" + std::string(media::to_string(l.type)) + "', weight=" + media::format_value(l.weight) +
                ", g=" + media::format_value(l.g) + ", alpha=" + media::format_value(l.alpha) + ")";
       });
-  py::class_<media::FitResult>(m, "FitResult", "The result of fit_phase (media/fit.h documents every field).")
+  py::class_<media::FitResult>(m, "FitResult", "The result of fit_phase (media/fit/fit.h documents every field).")
       .def_readonly("lobes", &media::FitResult::lobes, "Fitted lobes (HG by decreasing g; HG + Draine: HG first).")
       .def_readonly("rms_log_error", &media::FitResult::rms_log_error, "sqrt(Σ w Δ² / Σ w), Δ = ln p_fit − ln p_data.")
       .def_readonly("mean_cosine_error", &media::FitResult::mean_cosine_error, "g_fit − g_data.")
@@ -65,7 +65,7 @@ void bind_fit(py::module_& m) {
         },
         py::arg("mu"), py::arg("value"), py::arg("lobes") = 2, py::arg("hg_draine") = false, py::arg("starts") = 8,
         py::arg("robust") = false, py::arg("sigma_s_total") = 1.0,
-        "Fits K HG lobes (or HG + Draine) to a curve p(μ) in any normalisation (media/fit.h).");
+        "Fits K HG lobes (or HG + Draine) to a curve p(μ) in any normalisation (media/fit/fit.h).");
   m.def("validate_curve", [](const darray& mu, const darray& value) {
           media::PhaseCurve c;
           c.mu.assign(mu.data(), mu.data() + mu.size());

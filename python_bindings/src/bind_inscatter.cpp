@@ -6,7 +6,7 @@
 #include "common.h"
 #include "interrupt.h"
 #include "media/inscatter.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/spot.h"
 
 namespace pv {

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-// polyvol.lut: media::MediumLut (point_lut.h), its file format (media/lut_file.h) and error model.
+// polyvol.lut: media::MediumLut (media/tables/medium_lut.h), its file format (media/lut/lut_file.h) and error model.
 #include <cstring>
 
 #include "common.h"
 #include "interrupt.h"
-#include "media/error_model.h"
-#include "media/lut_file.h"
-#include "media/medium_json.h"
-#include "media/point_lut.h"
+#include "media/tables/error_model.h"
+#include "media/lut/lut_file.h"
+#include "media/io/medium_json.h"
+#include "media/tables/medium_lut.h"
 
 namespace pv {
 
@@ -34,7 +34,7 @@ void bind_lut(py::module_& m) {
   using media::MediumLut;
   py::class_<MediumLut, std::shared_ptr<MediumLut>>(
       m, "MediumLut",
-      "The medium-only point/spot-light table (media/point_lut.h): R = T/F of the tail integral on the "
+      "The medium-only point/spot-light table (media/tables/medium_lut.h): R = T/F of the tail integral on the "
       "(x, z) ∈ [0, 1]² parameterisation of media/kernels/point_light.h; layers 0 (w = 1), 1 (sin ξ), "
       "2 (cos ξ); one channel per phase term.")
       .def_property_readonly("nx", &MediumLut::nx, "Texels along x (ξ).")
@@ -74,7 +74,7 @@ void bind_lut(py::module_& m) {
              return media::measure_point_lut_error(l, samples, seed, threads);
            },
            py::arg("samples") = 1000, py::arg("seed") = media::lut_error_seed, py::arg("threads") = 0,
-           "Max relative error of inscatter_point vs the reference over random rays (media/error_model.h).")
+           "Max relative error of inscatter_point vs the reference over random rays (media/tables/error_model.h).")
       .def("__repr__", [](const MediumLut& l) {
         return "MediumLut(nx=" + std::to_string(l.nx()) + ", nz=" + std::to_string(l.nz()) + ", layers=" +
                std::to_string(l.layers()) + ", channels=" + std::to_string(l.channels()) + ", precision='" +
@@ -130,7 +130,7 @@ void bind_lut(py::module_& m) {
           return py::make_tuple(std::make_shared<MediumLut>(std::move(l.lut)), info);
         },
         py::arg("path"),
-        "Reads a LUT file (OpenEXR, media/lut_file.h) → (MediumLut, {'error_bound', 'error_samples'}).  OSError for "
+        "Reads a LUT file (OpenEXR, media/lut/lut_file.h) → (MediumLut, {'error_bound', 'error_samples'}).  OSError for "
         "unreadable files, ValueError for invalid ones.");
   m.def("save", [](const MediumLut& l, const std::string& path, double error_bound, int error_samples) {
           media::LutFileInfo info;

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol.PhaseTerm, polyvol.Medium and the presets (media/phase.h, medium.h, presets.h,
-// medium_json.h).
+// media/io/medium_json.h).
 #include <sstream>
 
 #include "common.h"
 #include "media/inscatter.h"
 #include "media/medium.h"
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 #include "media/presets.h"
 
 namespace pv {
@@ -119,7 +119,7 @@ void bind_medium(py::module_& m) {
                   py::arg("name"), "A preset medium by name with its default parameters (metres).")
       .def_static("preset_names", &media::presets::names, "The names Medium.preset accepts.")
       .def_static("from_json", [](const std::string& text) { return std::make_shared<Medium>(media::medium_from_json(text)); },
-                  py::arg("text"), "Parses a medium JSON document (schema in media/medium_json.h); ValidationError names the JSON path.")
+                  py::arg("text"), "Parses a medium JSON document (schema in media/io/medium_json.h); ValidationError names the JSON path.")
       .def_static("load", [](const std::string& path) { return std::make_shared<Medium>(unwrap(media::load_medium(path))); },
                   py::arg("path"), "Reads a medium JSON file (OSError if unreadable, ValueError if invalid).")
       .def("save", [](const Medium& md, const std::string& path) { unwrap(media::save_medium(md, path)); },

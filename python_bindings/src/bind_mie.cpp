@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol.mie: the Lorenz–Mie solver, size distributions, polydisperse and RGB media, water index
-// (include/media/mie.h).  Refractive indices are passed as n, k (m = n − i k, k ≥ 0 absorbing).
+// (include/media/mie/mie.h).  Refractive indices are passed as n, k (m = n − i k, k ≥ 0 absorbing).
 #include <complex>
 
 #include "common.h"
-#include "media/mie.h"
+#include "media/mie/mie.h"
 
 namespace pv {
 
@@ -54,7 +54,7 @@ void bind_mie(py::module_& m) {
       });
 
   m.def("series_terms", py::vectorize([](double x) { return double(mie::series_terms(x)); }), py::arg("x"),
-        "The series term count N = floor(x + 7 x^(1/3) + 5) for size parameter x (media/mie.h).");
+        "The series term count N = floor(x + 7 x^(1/3) + 5) for size parameter x (media/mie/mie.h).");
   m.def("_efficiencies_batch", [](const darray& x, const darray& n, const darray& k) {
           const py::ssize_t N = x.size();
           require_size(n, N, 1, "n");
@@ -121,7 +121,7 @@ void bind_mie(py::module_& m) {
                ", effective_variance=" + media::format_value(d.effective_variance) + ")";
       });
 
-  py::class_<mie::QuadratureOptions>(m, "QuadratureOptions", "Radius quadrature options (see media/mie.h).")
+  py::class_<mie::QuadratureOptions>(m, "QuadratureOptions", "Radius quadrature options (see media/mie/mie.h).")
       .def(py::init([](double tail_mass, double max_dx, double resolve_threshold, std::size_t max_nodes) {
              return mie::QuadratureOptions{tail_mass, max_dx, resolve_threshold, max_nodes};
            }),

@@ -92,9 +92,9 @@ PYBIND11_MODULE(_polyvol, m) {
   pv::bind_inscatter(m);
   py::module_ lut = m.def_submodule("lut", "The medium-only point/spot-light table.");
   pv::bind_lut(lut);
-  py::module_ mie = m.def_submodule("mie", "Lorenz-Mie scattering (include/media/mie.h).");
+  py::module_ mie = m.def_submodule("mie", "Lorenz-Mie scattering (include/media/mie/mie.h).");
   pv::bind_mie(mie);
-  py::module_ fit = m.def_submodule("fit", "Phase-function fitting (include/media/fit.h).");
+  py::module_ fit = m.def_submodule("fit", "Phase-function fitting (include/media/fit/fit.h).");
   pv::bind_fit(fit);
 #ifdef POLYVOL_HAVE_RENDER
   pv::bind_render(m);

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # polyvol::fit — phase-function fitting (HG mixtures, HG + Draine) with Ceres.
-# Ceres stays out of the public header media/fit.h, so it is a PRIVATE dependency.
+# Ceres stays out of the public header media/fit/fit.h, so it is a PRIVATE dependency.
 find_package(Ceres CONFIG REQUIRED)
 
 add_library(polyvol_fit fit.cpp)

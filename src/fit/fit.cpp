@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-// Phase-function fitting with Ceres (media/fit.h).  One cost function carries all N residuals
+// Phase-function fitting with Ceres (media/fit/fit.h).  One cost function carries all N residuals
 //   r_j = sqrt(w_j) (log p_fit(μ_j) − log p_data(μ_j)),
 // with w_j the trapezoid weights in μ scaled to mean 1 (so a residual reads as a log error and the
 // Cauchy scale is in log units).  p_fit is evaluated with media::kernels::phase_hg / phase_draine
 // templated on ceres::Jet, so the derivatives come from the rendering kernels themselves.
-#include "media/fit.h"
+#include "media/fit/fit.h"
 
 #include <ceres/ceres.h>
 

@@ -20,7 +20,7 @@
 // A writer killed mid-write leaves its temporary behind; the next write of the same path removes
 // those of processes that no longer exist (only names of exactly that pattern, only dead pids).
 //
-// Reads.  read_file takes a byte cap (each reader documents its own, e.g. medium_json.h): a
+// Reads.  read_file takes a byte cap (each reader documents its own, e.g. media/io/medium_json.h): a
 // regular file larger than the cap is refused from its size before reading, and a stream without
 // an end (/dev/zero, a FIFO) is refused once it has delivered more than the cap.
 #ifndef POLYVOL_SRC_IO_ATOMIC_WRITE_H

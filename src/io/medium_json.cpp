@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Medium ⇄ JSON with strict validation (schema in include/media/medium_json.h).
-#include "media/medium_json.h"
+// Medium ⇄ JSON with strict validation (schema in include/media/io/medium_json.h).
+#include "media/io/medium_json.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// Phase-curve CSV parser (format in include/media/phase_curve_csv.h).  Moved out of polyvol-fit so
+// Phase-curve CSV parser (format in include/media/io/phase_curve_csv.h).  Moved out of polyvol-fit so
 // that it can be fuzzed (tests/fuzz/fuzz_phase_curve_csv.cpp) and tested without Ceres.
-#include "media/phase_curve_csv.h"
+#include "media/io/phase_curve_csv.h"
 
 #include <cmath>
 #include <cstdlib>

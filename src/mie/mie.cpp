@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Lorenz–Mie series for a homogeneous sphere: coefficients, efficiencies, amplitudes.
-// Derivation, conventions and the numerical choices are documented in include/media/mie.h.
-#include "media/mie.h"
+// Derivation, conventions and the numerical choices are documented in include/media/mie/mie.h.
+#include "media/mie/mie.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,7 +31,7 @@ void validate_index(RefractiveIndex m) {
 // The ratios t_n(ρ) = ψ_n(ρ)/ψ_{n−1}(ρ) at ρ = z = mx (complex) and at x (real), n = 1 … n_keep,
 // and their difference u_n = t_n(z) − t_n(x), all by the downward recurrence
 //   1/t_n = (2n + 1)/ρ − t_{n+1},     u_n = t_n(z) t_n(x) (u_{n+1} − (2n + 1) c),  c = 1/z − 1/x,
-// started from t = u = 0 (ψ = 0) above n_start (see mie.h for why n_start is enough).  u_n carries
+// started from t = u = 0 (ψ = 0) above n_start (see media/mie/mie.h for why n_start is enough).  u_n carries
 // the factor c ∝ m − 1 through every step, so it has full relative precision however close m is
 // to 1, and is exactly 0 at m = 1; t(z) − t(x) would be rounding noise there.
 struct Ratios {
@@ -137,7 +137,7 @@ Coefficients compute_coefficients(RefractiveIndex m, double x, std::size_t n_ter
       for (std::size_t r = n; r <= nt; ++r) c.a[r - 1] = c.b[r - 1] = 0.0;
       break;
     }
-    // Numerators P = Aψ_n − ψ_{n−1} and Bψ_n − ψ_{n−1} (mie.h), rewritten with
+    // Numerators P = Aψ_n − ψ_{n−1} and Bψ_n − ψ_{n−1} (media/mie/mie.h), rewritten with
     // ψ_{n−1} = (2n+1)/x ψ_n − ψ_{n+1} and w = ψ_n u_{n+1} = ψ_n (t_{n+1}(mx) − t_{n+1}(x)) as
     //   P_a = [−(n+1)(m² − 1) ψ_n/(mx) + (m − 1) ψ_{n+1} − w] / m,   P_b = −(m − 1) ψ_{n+1} − m w:
     // every term carries m − 1 (0 exactly at m = 1, full relative precision near it), and the

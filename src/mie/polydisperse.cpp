@@ -4,7 +4,7 @@
 #include <string>
 
 #include "media/errors.h"
-#include "media/mie.h"
+#include "media/mie/mie.h"
 
 namespace media::mie {
 namespace {

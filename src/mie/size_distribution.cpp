@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Number size distributions (log-normal, Hansen & Travis gamma) and the radius quadrature that
-// integrates Mie cross sections over them.  The rules and their error are stated in mie.h.
+// integrates Mie cross sections over them.  The rules and their error are stated in media/mie/mie.h.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <string>
 
 #include "media/errors.h"
-#include "media/mie.h"
+#include "media/mie/mie.h"
 #include "media/quadrature.h"
 
 namespace media::mie {
@@ -228,7 +228,7 @@ std::vector<RadiusNode> radius_quadrature(const SizeDistribution& d, double wave
   const double k = 2.0 * kPi / wavelength_um;  // x = k r
   const double u_x1 = std::log(1.0 / k);       // x = 1
 
-  // Truncation (mie.h): number-weighted lower tail; upper tail of r⁴ n (the forward diffraction
+  // Truncation (media/mie/mie.h): number-weighted lower tail; upper tail of r⁴ n (the forward diffraction
   // peak S11(0)/k² ∝ r⁴ is the most steeply weighted quantity once x > 1), extended to the
   // r⁶-weighted upper tail while that stays in the Rayleigh regime x < 1.
   double lo0 = 0.0, hi0 = 0.0, lo4 = 0.0, hi4 = 0.0, lo6 = 0.0, hi6 = 0.0;

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// Complex refractive index of liquid water in the near UV, visible and near IR (see mie.h).
+// Complex refractive index of liquid water in the near UV, visible and near IR (see media/mie/mie.h).
 #include <array>
 #include <cmath>
 #include <cstddef>
 
 #include "media/errors.h"
-#include "media/mie.h"
+#include "media/mie/mie.h"
 
 namespace media::mie {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "bench_baselines.h"
 #include "gltf_scene.h"
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 
 namespace media::render::bench {
 

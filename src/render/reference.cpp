@@ -11,7 +11,7 @@
 #include "media/inscatter.h"
 #include "media/kernels/shadow_volume.h"
 #include "media/kernels/transmittance.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/spot.h"
 
 namespace media::render {
@@ -235,7 +235,7 @@ Rgb reference_segment(const Medium& m, const LightSetup& light, glm::dvec3 o, gl
     case LightKind::spot: return compute_spot_inscatter_reference(m, to_spot(light), o, v, a, b);
     case LightKind::omni: {
       if (light.plain_attenuation()) return compute_point_inscatter_reference(m, to_point(light), o, v, a, b);
-      // Any attenuation over r ≤ range (media/light_table.h's reference, in ξ with its kinks
+      // Any attenuation over r ≤ range (media/tables/point_light_table.h's reference, in ξ with its kinks
       // split): it integrates from its origin, so start at o + a v and restore e^{−σ_t a}.
       const PointLight p = to_point(light);
       const Rgb l = compute_point_inscatter_reference(m, light.attenuation, p.intensity, o + a * v, v, p.position, b - a,

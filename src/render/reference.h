@@ -27,7 +27,7 @@
 //                    and range, split at its kinks);
 //       omni:        media::compute_point_inscatter_reference (adaptive Gauss–Kronrod in t; with
 //                    an attenuation other than inverse-square or a finite range, the
-//                    media/light_table.h one: A(r) over r ≤ range, in ξ, split at the kinks).
+//                    media/tables/point_light_table.h one: A(r) over r ≤ range, in ξ, split at the kinks).
 //     The Gauss–Kronrod integrals run at 1e-12 relative tolerance, independent of the tables.
 // Threads: rows are handed out dynamically to std::thread workers.
 #ifndef POLYVOL_SRC_RENDER_REFERENCE_H

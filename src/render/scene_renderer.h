@@ -23,7 +23,7 @@
 #include "froxels.h"
 #include "headless.h"
 #include "image.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/vulkan/volumetric.h"
 #include "reference.h"
 #include "scenes.h"

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <string_view>
 
-#include "media/shadergen.h"
+#include "media/shadergen/shadergen.h"
 
 namespace media::shadergen::detail {
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// media::shadergen: the GLSL header of a medium (include/media/shadergen.h describes its parts).
-#include "media/shadergen.h"
+// media::shadergen: the GLSL header of a medium (include/media/shadergen/shadergen.h describes its parts).
+#include "media/shadergen/shadergen.h"
 
 #include <algorithm>
 #include <bit>
@@ -13,8 +13,8 @@
 #include <system_error>
 
 #include "embedded_kernels.h"
-#include "media/medium_json.h"
-#include "media/point_lut.h"
+#include "media/io/medium_json.h"
+#include "media/tables/medium_lut.h"
 
 #ifndef POLYVOL_VERSION_STRING
 #error "POLYVOL_VERSION_STRING must be defined by the build (the CMake project version)"
@@ -345,7 +345,7 @@ void point_hook(std::string& o, const std::string& p) {
 void lut_section(std::string& o, const Medium& m, const std::string& p, const Options& opt, const LutInfo& l) {
   const int nt = int(m.terms().size());
   const int groups = lut_groups(nt);
-  o += "// ---- " + p + ": the medium-only point/spot table (media/point_lut.h; kernels/point_light.h) ----\n";
+  o += "// ---- " + p + ": the medium-only point/spot table (media/tables/medium_lut.h; kernels/point_light.h) ----\n";
   o += "// Term i of table layer L is component i % 4 of array layer L * " + p + "_lut_groups + i / 4;\n";
   o += "// sampler: linear filtering, clamp to edge, one mip level (media::shadergen::pack_lut_rgba).\n";
   o += "layout(set = " + std::to_string(opt.set) + ", binding = " + std::to_string(opt.binding) +

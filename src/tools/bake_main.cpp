@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol-bake: bake a medium's point/spotlight in-scatter table (docs/design.md §4.3, §4.6) to an
-// OpenEXR LUT file (lut_file.h) with its measured error bound (error_model.h), or check a baked
+// OpenEXR LUT file (media/lut/lut_file.h) with its measured error bound (media/tables/error_model.h), or check a baked
 // file against the adaptive-quadrature reference.
 #include <unistd.h>
 
@@ -15,9 +15,9 @@
 #include <utility>
 
 #include "cli_app.h"
-#include "media/error_model.h"
-#include "media/lut_file.h"
-#include "media/medium_json.h"
+#include "media/tables/error_model.h"
+#include "media/lut/lut_file.h"
+#include "media/io/medium_json.h"
 #include "media/presets.h"
 #include "atomic_write.h"
 #include "cli_common.h"
@@ -143,8 +143,8 @@ int main(int argc, char** argv) {
       "  polyvol-bake --medium my_medium.json --out m.exr --size 256x128 --precision f16 --tables point\n"
       "  polyvol-bake --check fog.exr\n"
       "File: width nx, height nz x layers (layers stacked vertically), channels term0.. (FLOAT for f32, HALF\n"
-      "for f16), polyvol.* header attributes (media/lut_file.h).  The error bound is the max relative error\n"
-      "of the point-light in-scatter (layer 0) over random rays and lights with optical depths 1e-4..1e2 (media/error_model.h); --check re-traces\n"
+      "for f16), polyvol.* header attributes (media/lut/lut_file.h).  The error bound is the max relative error\n"
+      "of the point-light in-scatter (layer 0) over random rays and lights with optical depths 1e-4..1e2 (media/tables/error_model.h); --check re-traces\n"
       "the same rays (more with --samples) and fails if the error exceeds the stored bound by more than\n"
       "10% + 1e-7.\n"
       "Exit status: 0 success, 1 failure (I/O, invalid medium or file, check failed), 2 bad usage.");

@@ -10,7 +10,7 @@
 
 #include "atomic_write.h"
 #include "cli_parse.h"
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 #include "media/presets.h"
 
 namespace media::cli {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol-fit: fit a mixture of Henyey–Greenstein lobes (or HG + Draine) to a phase curve and write
 // it as a polyvol medium.  The curve comes from a CSV file (theta_deg,value or mu,value; any
-// normalisation) or from Lorenz–Mie theory for water droplets at 550 nm (media/mie.h).
+// normalisation) or from Lorenz–Mie theory for water droplets at 550 nm (media/mie/mie.h).
 
 #include <cerrno>
 #include <cmath>
@@ -20,15 +20,15 @@
 #include "atomic_write.h"
 #include "cli_parse.h"
 #include "media/artist.h"
-#include "media/fit.h"
-#include "media/medium_json.h"
-#include "media/mie.h"
-#include "media/phase_curve_csv.h"
+#include "media/fit/fit.h"
+#include "media/io/medium_json.h"
+#include "media/mie/mie.h"
+#include "media/io/phase_curve_csv.h"
 
 namespace {
 
 // Reads "theta_deg,value" or "mu,value" (header line first; blank lines and '#' comments skipped;
-// the format, its checks and the file-size cap are media/phase_curve_csv.h's).
+// the format, its checks and the file-size cap are media/io/phase_curve_csv.h's).
 media::PhaseCurve read_csv(const std::string& path) {
   auto curve = media::load_phase_curve_csv(path);
   if (!curve) throw std::runtime_error(curve.error().message);

@@ -9,7 +9,7 @@
 #include "cli_app.h"
 #include "cli_common.h"
 #include "media/media.h"
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 
 namespace {
 

@@ -14,8 +14,8 @@
 #include "cli_app.h"
 #include "cli_common.h"
 #include "media/media.h"
-#include "media/medium_json.h"
-#include "media/point_lut.h"
+#include "media/io/medium_json.h"
+#include "media/tables/medium_lut.h"
 #include "media/spot.h"
 #include "png_write.h"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// polyvol-shadergen: write the self-contained GLSL header of a medium (media/shadergen.h): the
+// polyvol-shadergen: write the self-contained GLSL header of a medium (media/shadergen/shadergen.h): the
 // kernels, the medium's constants, its generated functions and the point/spot table binding.
 
 #include <charconv>
@@ -11,11 +11,11 @@
 #include <utility>
 
 #include "cli_app.h"
-#include "media/medium_json.h"
-#include "media/point_lut.h"
+#include "media/io/medium_json.h"
+#include "media/tables/medium_lut.h"
 #include "media/presets.h"
 #include "cli_common.h"
-#include "media/shadergen.h"
+#include "media/shadergen/shadergen.h"
 #include "atomic_write.h"
 
 namespace {

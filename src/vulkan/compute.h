@@ -29,7 +29,7 @@
 #include "headless.h"
 #include "vk_util.h"
 #include "media/gpu_structs.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 
 namespace media::vk {
 

@@ -20,7 +20,7 @@
 
 #include "media/errors.h"
 #include "media/gpu_structs.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "vk_util.h"
 
 namespace media::vk {

@@ -7,8 +7,8 @@
 #include <cstring>
 
 #include "media/gpu_medium.h"
-#include "media/light_table.h"  // PointLightTable (create_light_table)
-#include "media/point_lut.h"    // MediumLut (create_medium)
+#include "media/tables/point_light_table.h"  // PointLightTable (create_light_table)
+#include "media/tables/medium_lut.h"    // MediumLut (create_medium)
 #include "volume_mesh.h"
 
 namespace media::vk {

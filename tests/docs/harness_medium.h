@@ -12,7 +12,7 @@
 #include <initializer_list>
 
 #include <media/media.h>
-#include <media/point_lut.h>
+#include <media/tables/medium_lut.h>
 
 #define POLYVOL_HARNESS_PARAMS [[maybe_unused]] const media::Medium& fog, [[maybe_unused]] const media::MediumLut& lut
 

@@ -5,9 +5,9 @@
 # of such a tree, so the libraries under test carry coverage instrumentation; the fuzz targets
 # themselves link libFuzzer's main with -fsanitize=fuzzer.
 #
-#   fuzz_lut_file         media::load_lut_from_memory   (media/lut_file.h; OpenEXR)
-#   fuzz_medium_json      media::medium_from_json       (include/media/medium_json.h)
-#   fuzz_phase_curve_csv  media::parse_phase_curve_csv  (include/media/phase_curve_csv.h)
+#   fuzz_lut_file         media::load_lut_from_memory   (media/lut/lut_file.h; OpenEXR)
+#   fuzz_medium_json      media::medium_from_json       (include/media/io/medium_json.h)
+#   fuzz_phase_curve_csv  media::parse_phase_curve_csv  (include/media/io/phase_curve_csv.h)
 #   fuzz_cli_values       media::cli::parse_size / parse_choice (src/tools/cli_parse.h)
 #
 # Seed corpora: corpus/<target without the fuzz_ prefix>/.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// libFuzzer target: the LUT file loader (media/lut_file.h) on arbitrary bytes.
+// libFuzzer target: the LUT file loader (media/lut/lut_file.h) on arbitrary bytes.
 // Contract checked: load_lut_from_memory never crashes, hangs, leaks or throws, and whatever it
 // accepts is a consistent table (sizes within the documented limits, finite texels, one channel
 // per phase term); every rejection carries a one-line message naming the input.
@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "media/lut_file.h"
+#include "media/lut/lut_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);

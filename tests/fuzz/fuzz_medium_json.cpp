@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// libFuzzer target: the medium JSON reader (include/media/medium_json.h) on arbitrary text.
+// libFuzzer target: the medium JSON reader (include/media/io/medium_json.h) on arbitrary text.
 // Contract checked: medium_from_json either returns a Medium or throws media::ValidationError
 // (any other exception escapes and fails the run); an accepted medium writes back to JSON that
 // reads to the same medium (to_json ∘ medium_from_json is the identity on its own output).
@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// libFuzzer target: the phase-curve CSV parser (include/media/phase_curve_csv.h) on arbitrary text.
+// libFuzzer target: the phase-curve CSV parser (include/media/io/phase_curve_csv.h) on arbitrary text.
 // Contract checked: never throws or crashes; an accepted curve has equal-sized columns of ≥ 8
 // finite samples, values ≥ 0, μ in [−1, 1] for theta input and non-decreasing μ; a rejection is a
 // parse error with a one-line message naming the source.
@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "media/phase_curve_csv.h"
+#include "media/io/phase_curve_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// GPU vs C++ for the point-light table of any attenuation model (media/light_table.h,
+// GPU vs C++ for the point-light table of any attenuation model (media/tables/point_light_table.h,
 // kernels/light_table_lookup.h): the table packed as fp32 (PointLightTable::pack_gpu) in a storage
 // buffer, the GLSL light_table_segment (tests/gpu/light_table.comp) against the double
 // PointLightTable::lookup_segment on the SAME table — 1e5 random segments per attenuation model
@@ -51,7 +51,7 @@
 
 #include "gpu_light_table_test_shaders.h"
 #include "gpu_test_util.h"
-#include "media/light_table.h"
+#include "media/tables/point_light_table.h"
 
 namespace media {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// GPU vs C++ for the point-light in-scatter through the medium-only table (media/point_lut.h,
+// GPU vs C++ for the point-light in-scatter through the medium-only table (media/tables/medium_lut.h,
 // kernels/point_inscatter.h): the table uploaded as a sampler2DArray, the GLSL
 // medium_inscatter_point (tests/gpu/medium_lut.glsl) with hardware and with manual bilinear
 // filtering, against the C++ inscatter_point through the SAME table (double), 1.2e5 rays over
@@ -49,7 +49,7 @@
 
 #include "gpu_point_test_shaders.h"
 #include "gpu_test_util.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/vulkan/light.h"
 
 namespace media {

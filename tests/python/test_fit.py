@@ -15,7 +15,7 @@ def test_recovers_hg_mixture():
     data = 0.7 * np_hg(mu, 0.83) + 0.3 * np_hg(mu, -0.27)
     r = polyvol.fit.fit_phase(mu, data * 17.0, lobes=2)  # any normalisation is accepted
     g = sorted(l.g for l in r.lobes)
-    # The model contains the data, but fit.h normalises the data by the trapezoid rule, which for
+    # The model contains the data, but media/fit/fit.h normalises the data by the trapezoid rule, which for
     # 401 samples of the g = 0.83 peak is off by eps = |ln(2π ∫_trap p)|; a normalised fit cannot
     # follow that constant log offset, so the rms log error is ≈ eps and g moves at that order.
     eps = abs(np.log(2 * np.pi * np.trapz(data, mu)))

@@ -14,7 +14,7 @@ def np_bhmie(x, n, k, mu):
     complex conjugate of polyvol's n − ik: efficiencies and |S|² are identical)."""
     m = complex(n, k)
     mx = m * x
-    # The term count mie.h states, so both sides truncate the series alike.
+    # The term count media/mie/mie.h states, so both sides truncate the series alike.
     nstop = int(x + 7 * x ** (1 / 3) + 5)
     nmx = int(max(nstop, abs(mx)) + 8 * abs(mx) ** (1 / 3) + 16)
     d = np.zeros(nmx + 1, complex)
@@ -120,7 +120,7 @@ def test_polydisperse_and_water():
 
 
 def test_index_matched_sphere_is_exactly_invisible():
-    # m = 1: every coefficient is exactly 0 (mie.h), so Q = 0, g = 0 and p = 1/(4π) by the
+    # m = 1: every coefficient is exactly 0 (media/mie/mie.h), so Q = 0, g = 0 and p = 1/(4π) by the
     # documented convention; rounding noise in a_n once gave g = 0.5 at x = 1 and p = 770 at x = 100.
     e = mie.compute_efficiencies(1.0, [1.0, 100.0, 1e4])
     for f in ("q_ext", "q_sca", "q_abs", "q_back", "g"):

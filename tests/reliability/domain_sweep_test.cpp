@@ -31,7 +31,7 @@
 #include "media/kernels/phase_sampling.h"
 #include "media/kernels/transmittance.h"
 #include "media/medium.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/spot.h"
 #include "test_tables.h"
 #include "test_util.h"
@@ -788,7 +788,7 @@ TEST(DomainSweep, SpotLightFinite) {
   std::printf("[spot] %ld channel values, %ld non-finite, %ld negative\n", fc.total, fc.bad, negative);
 }
 
-// Accuracy through the DEFAULT table (2048 × 512, fp32, point layer), where point_lut.h states
+// Accuracy through the DEFAULT table (2048 × 512, fp32, point layer), where media/tables/medium_lut.h states
 // ≤ 1e-4 relative: 1000 random rays and lights in the stated domain (σ_t L log-uniform in
 // [1e-4, 1e2], min_distance 1e-3 L, HG g = 0.83 with absorption), against the adaptive GK
 // reference.

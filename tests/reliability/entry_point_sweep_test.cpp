@@ -19,11 +19,11 @@
 #include "media/artist.h"
 #include "media/attenuation.h"
 #include "media/inscatter.h"
-#include "media/light_table.h"
+#include "media/tables/point_light_table.h"
 #include "media/medium.h"
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 #include "media/phase_sampler.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/spot.h"
 
 namespace media {

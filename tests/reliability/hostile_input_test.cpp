@@ -25,9 +25,9 @@
 #include <vector>
 
 #include "cli_parse.h"
-#include "media/lut_file.h"
-#include "media/medium_json.h"
-#include "media/phase_curve_csv.h"
+#include "media/lut/lut_file.h"
+#include "media/io/medium_json.h"
+#include "media/io/phase_curve_csv.h"
 #include "media/presets.h"
 #include "test_util.h"
 

@@ -10,9 +10,9 @@
 
 #include "media/attenuation.h"
 #include "media/inscatter.h"
-#include "media/light_table.h"
+#include "media/tables/point_light_table.h"
 #include "media/medium.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/quadrature.h"
 #include "media/spot.h"
 #include "test_util.h"
@@ -128,7 +128,7 @@ TEST(InputDomain, DefaultDistanceClampIsUnitFree) {
   const Rgb ref = compute_point_inscatter_reference(fog, pl, {0, 0, 0}, {0, 0, 1}, 0.0, 2.0);
   EXPECT_LT(rel_err(ref.g, want), 1e-9) << ref.g << " vs " << want;
   // The table path shares the clamp (kernels::point_segment_geometry).  Its error at 256×64:
-  // bilinear O(Δ²), the default 2048×512 table's bound 1e-4 (media/point_lut.h) times
+  // bilinear O(Δ²), the default 2048×512 table's bound 1e-4 (media/tables/medium_lut.h) times
   // (2048/256)² = 64 → 6.4e-3; 1e-2 allows for it (the old clamp was off by 97 %).
   const Rgb lut = inscatter_point(small_lut(fog, false), pl, {0, 0, 0}, {0, 0, 1}, 0.0, 2.0);
   EXPECT_LT(rel_err(lut.g, want), 1e-2) << lut.g << " vs " << want;

@@ -6,7 +6,7 @@
 //
 // What is asserted, per medium, for a 256 × 64 table (small, so the test stays fast; the
 // arithmetic is the default size's):
-//  - the bound the bake would store (media/error_model.h: its seed, its uniform and texel-targeted
+//  - the bound the bake would store (media/tables/error_model.h: its seed, its uniform and texel-targeted
 //    rays) is honoured by independent rays of two classes — scene rays like the error model's, and
 //    rays passing close to the light (σ_t h down to 1e-7) over long segments, where a strongly
 //    backward lobe's mass lies beyond both ends (the direct path): max ≤ 1.5 bound + 1e-7.  The
@@ -30,9 +30,9 @@
 #include <string>
 #include <vector>
 
-#include "media/error_model.h"
-#include "media/light_table.h"
-#include "media/point_lut.h"
+#include "media/tables/error_model.h"
+#include "media/tables/point_light_table.h"
+#include "media/tables/medium_lut.h"
 #include "media/tabulated_phase.h"
 #include "test_tables.h"
 
@@ -149,7 +149,7 @@ TEST(LutDomain, FixedShapes) {
                {"Jendersie-d'Eon 10 um", PhaseFunction::jendersie_deon(10.0)}});
 }
 
-// The per-light table (media/light_table.h, any attenuation) at the same extremes: its stated
+// The per-light table (media/tables/point_light_table.h, any attenuation) at the same extremes: its stated
 // bound is on each endpoint term, |L − L_ref| ≤ ε_e (L_a + L_b) with ε_e = 1e-5 for the default
 // table; its columns are uniform in q = asinh(x/h), i.e. logarithmic in the distance to either
 // pole, so a near-delta lobe gets columns without a width parameter.  Rays as light_table_test's

@@ -15,9 +15,9 @@
 #include <string>
 #include <thread>
 
-#include "media/light_table.h"
+#include "media/tables/point_light_table.h"
 #include "media/parallel.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/spot.h"
 
 namespace media {

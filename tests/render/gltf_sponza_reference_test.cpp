@@ -24,7 +24,7 @@
 #include "gltf_loader.h"
 #include "gltf_scene.h"
 #include "headless.h"
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 #include "metrics.h"
 #include "reference.h"
 #include "scene_renderer.h"

@@ -11,7 +11,7 @@
 //   spot, custom falloff N = 2, inverse polynomial (kink at r1 ≈ 3.0 m): the custom rule with
 //        A(r) r² at its nodes, split at the kink, clipped to the table's range (the frustum's);
 //   spot, fixed falloff, no attenuation at all (A = 1) over 25 m: the rule with N = 1.
-// The reference integrates A(r) itself (media/light_table.h, media/spot.h references), over the
+// The reference integrates A(r) itself (media/tables/point_light_table.h, media/spot.h references), over the
 // range the renderer's table realised (FrameResult::light.range).
 #include <gtest/gtest.h>
 

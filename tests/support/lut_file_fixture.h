@@ -14,7 +14,7 @@
 #include <system_error>
 
 #include "media/medium.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "test_tables.h"  // small_lut
 
 namespace media::test {

@@ -17,7 +17,7 @@
 
 #include "gpu_test_util.h"
 #include "headless.h"
-#include "media/lut_file.h"
+#include "media/lut/lut_file.h"
 #include "media/presets.h"
 #include "metrics.h"
 #include "radiance_check.h"

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // Default-size (media/lut_defaults.h) medium tables shared by the precision tests.
 //
-// Baking one costs ~50 ms per phase term and layer on one core (point_lut.h: one shared set of
+// Baking one costs ~50 ms per phase term and layer on one core (media/tables/medium_lut.h: one shared set of
 // quadrature nodes per column), ~5× that under ASan + UBSan, and several tests need the same
 // ones.  So the tables are baked ONCE per ctest run by `bake_test_tables` (the ctest
 // fixture `test_tables`, tests/CMakeLists.txt) into $POLYVOL_TEST_TABLES/<key>.exr with the
-// product's own LUT file format (media/lut_file.h: lossless, so a loaded table is bit-identical to
+// product's own LUT file format (media/lut/lut_file.h: lossless, so a loaded table is bit-identical to
 // the baked one), and the tests load them.  The sanitizer tree points POLYVOL_TEST_TABLES at the
 // plain tree's directory (scripts/test-sanitizers.sh): its tests then run the lookups, the error
 // models and every assertion under the sanitizers on exactly the tables the plain tree checked,
@@ -25,11 +25,11 @@
 #include <string>
 #include <vector>
 
-#include "media/lut_file.h"
+#include "media/lut/lut_file.h"
 #include "media/medium.h"
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 #include "media/phase.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/presets.h"
 
 namespace media::test {

@@ -21,7 +21,7 @@
 #include "vk_util.h"
 #include "radiance_check.h"
 #include "media/medium.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/vulkan/volumetric.h"
 
 namespace media::vk::test {

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "lut_file_fixture.h"
-#include "media/error_model.h"
-#include "media/lut_file.h"
-#include "media/medium_json.h"
+#include "media/tables/error_model.h"
+#include "media/lut/lut_file.h"
+#include "media/io/medium_json.h"
 #include "test_util.h"
 
 namespace media {

@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "media/lut_file.h"
-#include "media/medium_json.h"
+#include "media/lut/lut_file.h"
+#include "media/io/medium_json.h"
 #include "media/presets.h"
 #include "test_util.h"
 

@@ -16,8 +16,8 @@
 #include <string>
 
 #include "media/lut_defaults.h"
-#include "media/point_lut.h"
-#include "media/shadergen.h"
+#include "media/tables/medium_lut.h"
+#include "media/shadergen/shadergen.h"
 
 namespace {
 

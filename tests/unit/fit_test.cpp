@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Phase-function fitting (media/fit.h): recovery of synthetic HG mixtures, Mie fog, error
+// Phase-function fitting (media/fit/fit.h): recovery of synthetic HG mixtures, Mie fog, error
 // measures, validation, the JSON fragment and speed.
 #include <gtest/gtest.h>
 
@@ -11,10 +11,10 @@
 #include <utility>
 #include <vector>
 
-#include "media/fit.h"
+#include "media/fit/fit.h"
 #include "media/kernels/phase.h"
-#include "media/medium_json.h"
-#include "media/mie.h"
+#include "media/io/medium_json.h"
+#include "media/mie/mie.h"
 
 namespace {
 

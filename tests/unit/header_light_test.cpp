@@ -2,7 +2,7 @@
 // The renderer's light (media/vulkan/light.h) stands on the core light types alone
 // (media/point_light.h, media/spot_light.h): a translation unit that includes it gets PointLight,
 // SpotLight with their rules and the falloff's ramp parameters, and neither table builder
-// (media/point_lut.h: MediumLut; media/light_table.h: PointLightTable) nor the table-based spot
+// (media/tables/medium_lut.h: MediumLut; media/tables/point_light_table.h: PointLightTable) nor the table-based spot
 // in-scatter (media/spot.h).  scripts/check-structure.py checks the same of volumetric.h's closure.
 #include <gtest/gtest.h>
 
@@ -33,8 +33,8 @@ constexpr bool kSpotInscatterPulled = false;
 #endif
 
 TEST(HeaderLight, PullsNoTableBuilder) {
-  EXPECT_FALSE(kMediumLutPulled) << "media/vulkan/light.h includes media/point_lut.h (MediumLut and its build)";
-  EXPECT_FALSE(kPointLightTablePulled) << "media/vulkan/light.h includes media/light_table.h (PointLightTable)";
+  EXPECT_FALSE(kMediumLutPulled) << "media/vulkan/light.h includes media/tables/medium_lut.h (MediumLut and its build)";
+  EXPECT_FALSE(kPointLightTablePulled) << "media/vulkan/light.h includes media/tables/point_light_table.h (PointLightTable)";
   EXPECT_FALSE(kSpotInscatterPulled) << "media/vulkan/light.h includes media/spot.h (the table-based in-scatter)";
 }
 

@@ -19,9 +19,9 @@
 #include "atomic_write.h"
 #include "output_set.h"
 #include "png_write.h"
-#include "media/lut_file.h"
-#include "media/medium_json.h"
-#include "media/phase_curve_csv.h"
+#include "media/lut/lut_file.h"
+#include "media/io/medium_json.h"
+#include "media/io/phase_curve_csv.h"
 #include "media/presets.h"
 #include "test_util.h"
 

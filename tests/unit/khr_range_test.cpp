@@ -12,7 +12,7 @@
 #include <glm/trigonometric.hpp>
 
 #include "media/khr_lights.h"
-#include "media/light_table.h"
+#include "media/tables/point_light_table.h"
 #include "media/spot.h"
 #include "test_util.h"
 
@@ -76,7 +76,7 @@ Medium fog() {
 // Point light through a PointLightTable of the window, against compute_point_inscatter_reference
 // (adaptive Gauss–Kronrod of A(r) in ξ, cut at the range).  Rays: h log-uniform in [h_min, 1.5R]
 // (~6 % miss the range sphere: zero), eyes inside and outside the sphere (t0 ∈ [−2R, 2R]), to
-// infinity or to a point of the line.  Bound (media/light_table.h): per endpoint ε_e ≤ 5.2e-6
+// infinity or to a point of the line.  Bound (media/tables/point_light_table.h): per endpoint ε_e ≤ 5.2e-6
 // measured over its generator; a segment is a difference of two endpoint terms, so
 // |ΔL| ≤ ε_e (L_a + L_b), L_a, L_b the in-scatter from t = 0 and from t_max to the exit.  The bar is
 // 1e-5 (L_a + L_b), i.e. 2× the measured ε_e.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The per-light point-light table (media/light_table.h) against adaptive Gauss–Kronrod in double,
+// The per-light point-light table (media/tables/point_light_table.h) against adaptive Gauss–Kronrod in double,
 // the attenuation models (media/attenuation.h), the h clamp, the 1/r² closed form and validation.
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "media/attenuation.h"
-#include "media/light_table.h"
+#include "media/tables/point_light_table.h"
 #include "test_util.h"
 
 namespace media {
@@ -199,7 +199,7 @@ double rectangle_rule(const Config& c, const Ray& r, int ch, int samples = 128) 
 
 // Table vs reference for one attenuation model: 25 random lights/media × 40 rays × 3 channels.
 //
-// The stated bound (media/light_table.h): each of the two endpoint terms — the in-scatter from an
+// The stated bound (media/tables/point_light_table.h): each of the two endpoint terms — the in-scatter from an
 // endpoint to the range boundary as seen from the eye, L_a = L(0, ∞) and L_b = L(t_max, ∞) — is
 // within ε_e of the truth, so |L − L_ref| ≤ ε_e (L_a + L_b) = ε_e κ L_ref, κ = (L_a + L_b)/(L_a − L_b).
 // Asserted with ε_e = 1e-5 for the default table (128 samples along ξ × 160 rows) over the whole

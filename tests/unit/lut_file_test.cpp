@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The LUT file format (media/lut_file.h); the polyvol-bake CLI is tests/tools/bake_cli_test.cpp.
+// The LUT file format (media/lut/lut_file.h); the polyvol-bake CLI is tests/tools/bake_cli_test.cpp.
 //
 // Small tables (16×16, 1–3 terms) keep this fast.  Invariants tested: a save/load round trip is
 // bit-exact in f32 and f16 (data, every attribute, the medium); the file is the documented
@@ -38,10 +38,10 @@
 #include <utility>
 #include <vector>
 
-#include "media/error_model.h"
-#include "media/lut_file.h"
+#include "media/tables/error_model.h"
+#include "media/lut/lut_file.h"
 #include "media/half.h"
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 #include "media/presets.h"
 #include "lut_file_fixture.h"
 #include "test_util.h"

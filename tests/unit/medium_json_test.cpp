@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "media/medium_json.h"
+#include "media/io/medium_json.h"
 #include "media/presets.h"
 
 namespace media {

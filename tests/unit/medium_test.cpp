@@ -11,7 +11,7 @@
 #include "media/artist.h"
 #include "media/gpu_medium.h"
 #include "media/medium.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/presets.h"
 #include "test_util.h"
 

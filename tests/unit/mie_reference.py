@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: Apache-2.0
-"""Arbitrary-precision Lorenz–Mie reference for the C++ series (include/media/mie.h).
+"""Arbitrary-precision Lorenz–Mie reference for the C++ series (include/media/mie/mie.h).
 
 Computes Q_ext, Q_sca, Q_abs, Q_back and g of a homogeneous sphere with mpmath, independently of
 the C++ code: its own Riccati–Bessel functions (ψ_n(x) by the downward ratio ψ_n/ψ_{n-1} from a

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The Lorenz–Mie series (include/media/mie.h) against an arbitrary-precision computation of its
+// The Lorenz–Mie series (include/media/mie/mie.h) against an arbitrary-precision computation of its
 // own (tests/mie_reference.py, mpmath; committed as tests/mie_reference_data.h and re-run live by
 // the ctest test mie_reference_live), and the index-matched limit m → 1 (Rayleigh–Gans).
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "media/errors.h"
-#include "media/mie.h"
+#include "media/mie/mie.h"
 #include "media/quadrature.h"
 #include "mie_reference_data.h"
 #include "test_util.h"
@@ -27,11 +27,11 @@ std::string name(double n, double k, double x) {
 }
 
 // 1e-10 relative in Q_ext, Q_sca, Q_back and g over the documented domain: the series' term
-// count (mie.h) leaves a truncation error ≲ 1e-12, and rounding in double grows with the number
+// count (media/mie/mie.h) leaves a truncation error ≲ 1e-12, and rounding in double grows with the number
 // of terms (measured here: ≤ 3e-14 in Q_ext, Q_sca, Q_abs, 2e-15 in g, and 5e-12 in Q_back at
 // x = 1e4, a sum of ~1e4 alternating terms).  The table rows are converged to 1e-25
 // and printed to 21 digits, so the bar is this code's error alone.  Q_abs likewise where k > 0
-// (computed without cancellation, mie.h), and exactly 0 where k = 0.
+// (computed without cancellation, media/mie/mie.h), and exactly 0 where k = 0.
 TEST(MieSeries, MatchesArbitraryPrecisionTable) {
   constexpr double tol = 1e-10;
   for (const mie_reference::Row& r : mie_reference::kRows) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Lorenz–Mie solver (include/media/mie.h): published values (docs/references.md), an independent
+// Lorenz–Mie solver (include/media/mie/mie.h): published values (docs/references.md), an independent
 // 40-digit evaluation, limits (Rayleigh, geometric optics, anomalous diffraction), energy and
 // optical-theorem identities, size distributions, polydisperse averages, RGB reduction, errors.
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "media/errors.h"
-#include "media/mie.h"
+#include "media/mie/mie.h"
 #include "media/quadrature.h"
 #include "test_util.h"
 
@@ -84,7 +84,7 @@ TEST(MieReference, BohrenHuffmanAngularTable) {
 //
 // Reference values from mpmath (mp.dps = 40) with ψ_n, χ_n, ψ_n(mx) taken directly from
 // mp.besselj / mp.bessely of half-integer order (no recurrences), D_n = ψ_{n−1}/ψ_n − n/z, and the
-// same n − ik, ξ = ψ + iχ convention and sums as mie.h, truncated at N = ⌊x + 4.05 x^{1/3} + 2⌋ + 30.
+// same n − ik, ξ = ψ + iχ convention and sums as media/mie/mie.h, truncated at N = ⌊x + 4.05 x^{1/3} + 2⌋ + 30.
 // Observed agreement is ≤ 3e-14 relative (S11 at backscatter of the 10 − 10i sphere: 7e-15);
 // the 1e-12 bar leaves a 30× margin for other compilers' libm.
 
@@ -254,7 +254,7 @@ std::string name(const Sphere& s) {
 // S11 is a polynomial of degree ≤ 2N in μ (π_n has degree n − 1, τ_n degree n), so Gauss–Legendre
 // with N + 2 points integrates p and μp exactly; what is left is rounding.  Two parts: the sum of
 // positive terms (≲ 1e-14), and the forward peak of width Δμ ~ 1/x², where one ulp of a node
-// (whose 1 − z² also cancels in the weight) moves p by ~x² ε relative (mie.h, "Conditioning in
+// (whose 1 − z² also cancels in the weight) moves p by ~x² ε relative (media/mie/mie.h, "Conditioning in
 // μ"); the peak holds a fraction of the power, measured ~0.01 x² ε in total.  Bar:
 // 1e-12 + 0.1 x² ε.
 TEST(MieIdentities, PhaseIsNormalisedAndItsMeanCosineIsG) {
@@ -307,7 +307,7 @@ TEST(MieIdentities, NonAbsorbingSphereDoesNotAbsorb) {
 
 // N_stop: the neglected terms (checked with 40 more) change the quadratic quantities (Q_sca, g)
 // at rounding level, the linear ones (Q_ext of absorbing spheres, Q_back) within the bounds
-// stated in mie.h (4e-8, 1e-5 worst measured; bars 1e-7, 2e-5).
+// stated in media/mie/mie.h (4e-8, 1e-5 worst measured; bars 1e-7, 2e-5).
 TEST(MieIdentities, WiscombeTermCountIsConverged) {
   for (const Sphere& sp : kSpheres) {
     SCOPED_TRACE(name(sp));
@@ -319,7 +319,7 @@ TEST(MieIdentities, WiscombeTermCountIsConverged) {
     EXPECT_NEAR(e1.g, e2.g, 2e-12);
     EXPECT_LT(rel_err(e1.q_ext, e2.q_ext), 1e-7);
     EXPECT_LT(rel_err(e1.q_back, e2.q_back), 2e-5);
-    // The term count of mie.h is chosen for 1e-10 in Q_ext, Q_sca, Q_back and g (truncation
+    // The term count of media/mie/mie.h is chosen for 1e-10 in Q_ext, Q_sca, Q_back and g (truncation
     // ≲ 1e-12, measured): 40 more terms change none of them by more than that.
     EXPECT_LT(rel_err(e1.q_ext, e2.q_ext), 1e-12);
     EXPECT_LT(rel_err(e1.q_back, e2.q_back), 1e-12);
@@ -328,7 +328,7 @@ TEST(MieIdentities, WiscombeTermCountIsConverged) {
 }
 
 TEST(MieIdentities, TermCountFormula) {
-  // N = ⌊x + 7 x^{1/3} + 5⌋ (mie.h).
+  // N = ⌊x + 7 x^{1/3} + 5⌋ (media/mie/mie.h).
   EXPECT_EQ(series_terms(1e-6), 5u);      // 1e-6 + 7·0.01 + 5 = 5.07
   EXPECT_EQ(series_terms(0.02), 6u);      // 0.02 + 7·0.2714 + 5 = 6.92
   EXPECT_EQ(series_terms(1.0), 13u);      // 1 + 7 + 5
@@ -477,7 +477,7 @@ TEST(Polydisperse, PhaseIsNormalisedAndMeanCosineIsG) {
   }
 }
 
-// Convergence in max_dx (mie.h's table).  Damped: an absorbing aerosol (m = 1.53 − 0.01i) converges
+// Convergence in max_dx (media/mie/mie.h's table).  Damped: an absorbing aerosol (m = 1.53 − 0.01i) converges
 // spectrally; halving the default spacing changes C_sca by ~4e-6, g by ~2e-6, C_abs by 2e-5 (the
 // resonances weigh more in absorption) and the phase by ~1e-4 (measured); bars 2.5–3×: 1e-5,
 // 5e-5, 3e-4.  Undamped (k = 0): the change is ripple-sampling noise (measured 1e-4 in C and g,

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "media/kernels/point_tail.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 #include "media/presets.h"
 #include "test_tables.h"
 #include "test_util.h"

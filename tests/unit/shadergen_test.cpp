@@ -23,10 +23,10 @@
 #include <string>
 #include <vector>
 
-#include "media/medium_json.h"
-#include "media/point_lut.h"
+#include "media/io/medium_json.h"
+#include "media/tables/medium_lut.h"
 #include "media/presets.h"
-#include "media/shadergen.h"
+#include "media/shadergen/shadergen.h"
 
 #ifndef POLYVOL_GLSLC
 #error "POLYVOL_GLSLC must name glslc (tests/cmake/shadergen.cmake)"

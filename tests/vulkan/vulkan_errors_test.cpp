@@ -10,7 +10,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "media/light_table.h"
+#include "media/tables/point_light_table.h"
 #include "media/vulkan/volumetric.h"
 #include "vulkan_caller.h"
 

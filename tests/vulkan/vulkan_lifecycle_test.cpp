@@ -30,8 +30,8 @@
 #ifdef POLYVOL_TEST_ASAN
 #include <sanitizer/lsan_interface.h>
 #endif
-#include "media/light_table.h"
-#include "media/point_lut.h"
+#include "media/tables/point_light_table.h"
+#include "media/tables/medium_lut.h"
 #include "media/vulkan/volumetric.h"
 
 namespace media {

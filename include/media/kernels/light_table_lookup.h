@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The point-light table's lookup (media/light_table.h, the "flexible path" of docs/design.md §4.3):
+// The point-light table's lookup (media/tables/point_light_table.h, the "flexible path" of docs/design.md §4.3):
 // one source for the C++ PointLightTable::lookup_segment (double) and the Vulkan renderer (GLSL,
 // fp32; src/vulkan/shaders/volume_light.glsl).  The table's build (the tails, λ and its
 // derivatives) stays in C++; what a lookup needs is here:
@@ -375,7 +375,7 @@ MEDIA_KERNEL Real light_table_smooth_factor(MEDIA_LT_IN(MEDIA_LT(LightTableShape
 // Π on a piece at a point with p = h e^q, Δp = p_end − p, Δp_exit = p_η − p, for σ = σ_t,c:
 //   Π = Δp (1 − e^{−σΔp})/(σΔp) Σ_k w_k F(p + Δp t_k),
 // the 2-point rule of the weight e^{−σ y} on [0, Δp] for ∫ F e^{−σ y} dy over the rest of the
-// piece (media/light_table.h, "What is tabulated").
+// piece (media/tables/point_light_table.h, "What is tabulated").
 MEDIA_KERNEL Real light_table_prefactor(MEDIA_LT_IN(MEDIA_LT(LightTableShape)) shape, Real h, Real p_exit, bool clamped,
                                         Real p, Real dp, Real dp_exit, Real sigma) {
   Real m0, m1, m2, m3, m4;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Point-light in-scatter from the medium-only tail table: the per-segment combination shared by
-// the C++ inscatter_point (media/point_lut.h) and shaders (docs/design.md §4.3; the table and its
+// the C++ inscatter_point (media/tables/medium_lut.h) and shaders (docs/design.md §4.3; the table and its
 // maps are in kernels/point_light.h).
 //
 // For the ray x(t) = o + t v and a light at P (closest approach t0, distance h from the line,

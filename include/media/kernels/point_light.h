@@ -41,7 +41,7 @@
 // carries T's asymptotics (T → O(1/(1 + y)) as u → 0, T → f(y)/u as u → ∞ with
 // f(Y) = 2p(μ(Y)) w(Y)/(1 + Y²)).  R is smooth and O(p) on the closed square, so cubic
 // (Catmull–Rom, lut_cubic_weights) and bilinear interpolation have a near-uniform relative error
-// (measured by media/error_model.h).
+// (measured by media/tables/error_model.h).
 // Limits on the edges, tail weight w(ξ) ∈ {1, sin ξ, cos ξ}:
 //   z = 1: R = p(μ(y)) w(y) (1 + y)(w_z + y)/(1 + y²)   (Watson's lemma, leading term)
 //   x = 1: R = p(−1) w(π/2) (1 + k) ψ(k),  ψ(k) = ∫_0^∞ e^{−kq}/(1 + q)² dq.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The bake of the medium-only point/spot table (media/point_lut.h; parameterisation and edge
+// The bake of the medium-only point/spot table (media/tables/medium_lut.h; parameterisation and edge
 // limits: kernels/point_light.h), one source for both bakes:
 //   - MediumLut::build (lut/medium_lut.cpp, double) takes the column geometry, the finest panel
 //     scales, the nodes and the edge values from here, and shares each column's nodes across

@@ -21,7 +21,7 @@
 #include "media/errors.h"
 #include "media/gpu_structs.h"
 #include "media/kernels/prelude.h"
-#include "media/point_light.h"  // PointLight (not the table builders: media/point_lut.h, light_table.h)
+#include "media/point_light.h"  // PointLight (not the table builders: media/tables/medium_lut.h, media/tables/point_light_table.h)
 #include "media/spot_light.h"   // SpotFalloff, SpotLight
 
 namespace media::vk {

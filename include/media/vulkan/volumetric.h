@@ -92,7 +92,7 @@
 
 namespace media {
 // Taken by reference only: a caller that builds or reads one includes its header
-// (media/medium.h, media/point_lut.h, media/light_table.h).
+// (media/medium.h, media/tables/medium_lut.h, media/tables/point_light_table.h).
 class Medium;
 class MediumLut;
 struct LutOptions;
@@ -407,7 +407,7 @@ class VolumetricContext {
   Result<void> update_medium(const std::shared_ptr<DeviceMedium>& handle, const Medium& medium,
                              const LutOptions& options);
 
-  // Uploads a point-light table (any attenuation model; media/light_table.h) once into a storage
+  // Uploads a point-light table (any attenuation model; media/tables/point_light_table.h) once into a storage
   // buffer (PointLightTable::pack_gpu: fp32, 1 MB at the default 128 × 160) through
   // info.upload_queue; Light::attenuation_table takes the handle.  It remembers the table's
   // attenuation, range and medium for render_volume's checks, and is kept alive by the frames

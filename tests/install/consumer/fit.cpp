@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol::fit from an installed polyvol: one HG lobe fitted to a sampled HG curve.
-#include <media/fit.h>
+#include <media/fit/fit.h>
 
 #include <cmath>
 #include <cstdio>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol::io from an installed polyvol: a medium to JSON and back.
 #include <media/media.h>
-#include <media/medium_json.h>
+#include <media/io/medium_json.h>
 
 #include <cstdio>
 

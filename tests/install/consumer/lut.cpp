@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol::lut from an installed polyvol: the LUT file loader refuses bytes that are not a LUT.
-#include <media/lut_file.h>
+#include <media/lut/lut_file.h>
 
 #include <cstdio>
 

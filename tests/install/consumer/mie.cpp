@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol::mie from an installed polyvol: a water droplet's efficiencies.
-#include <media/mie.h>
+#include <media/mie/mie.h>
 
 #include <cstdio>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol::shadergen from an installed polyvol: GLSL for a preset medium.
 #include <media/presets.h>
-#include <media/shadergen.h>
+#include <media/shadergen/shadergen.h>
 
 #include <cstdio>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // polyvol::tables from an installed polyvol, with no image library: a small medium table built
 // and read (the in-scatter of an isotropic medium is positive and finite).
-#include <media/point_lut.h>
+#include <media/tables/medium_lut.h>
 #include <media/presets.h>
 
 #include <cmath>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Lorenz–Mie scattering by homogeneous spheres, size-distribution averages, and their reduction to
 // the three colour channels of a polyvol Medium (docs/design.md §3).  Feeds the phase fitter
-// (media/fit.h) and the presets.
+// (media/fit/fit.h) and the presets.
 //
 // ---- Conventions -------------------------------------------------------------------------------
 //

@@ -26,10 +26,10 @@
 #include <string>
 #include <vector>
 
-#include "color.h"
-#include "parallel.h"
-#include "phase.h"
-#include "phase_curve.h"
+#include "media/color.h"
+#include "media/parallel.h"
+#include "media/phase.h"
+#include "media/phase_curve.h"
 
 namespace media {
 

@@ -7,7 +7,7 @@
 // finite; values must be >= 0; x must be strictly increasing; theta_deg must lie in [0, 180].
 // At least 8 samples.  A theta_deg curve is returned in increasing μ = cos θ (reversed), with
 // θ = 0 / 180 mapped to exactly μ = 1 / −1.  The parser checks the syntax and the rules above;
-// media::validate (fit.h, the fit library) checks the curve as a whole (μ range, strict order after cos rounding).
+// media::validate (media/fit/fit.h, the fit library) checks the curve as a whole (μ range, strict order after cos rounding).
 //
 // Errors: Result's Error{ErrorCode::parse, message}; the message starts with
 // "<source>:<line>: " for a bad line, "<source>: " for a file-level problem, and is one line.
@@ -19,8 +19,8 @@
 #include <string>
 #include <string_view>
 
-#include "errors.h"
-#include "phase_curve.h"
+#include "media/errors.h"
+#include "media/phase_curve.h"
 
 namespace media {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The medium LUT file format: a MediumLut (media/point_lut.h) with its medium and its measured
+// The medium LUT file format: a MediumLut (media/tables/medium_lut.h) with its medium and its measured
 // error bound in one OpenEXR file, so a baked table reloads bit-exactly on the CPU and uploads to
 // the GPU without conversion.
 //
@@ -19,12 +19,12 @@
 //                                    stored quantity R = T/F of media/kernels/point_light.h
 //   polyvol.peak_width       double  the map's w, = MediumLut::peak_width_for(medium) (to 1e-12)
 //   polyvol.back_peak_width  double  the map's w_b, = MediumLut::back_peak_width_for(medium) (to 1e-12)
-//   polyvol.medium           string  the medium as JSON (media::to_json; schema in medium_json.h)
+//   polyvol.medium           string  the medium as JSON (media::to_json; schema in media/io/medium_json.h)
 //   polyvol.nx, polyvol.nz   int     table size, = image width and height / layers
 //   polyvol.layers           int     1 (point lights) or 3 (also the spotlight sin ξ, cos ξ layers)
 //   polyvol.precision        string  "f32" | "f16", = every channel's pixel type
 //   polyvol.filter           string  "catmull_rom" | "bilinear": how lookups filter it (LutFilter)
-//   polyvol.error_bound      double  measured max relative in-scatter error (media/error_model.h)
+//   polyvol.error_bound      double  measured max relative in-scatter error (media/tables/error_model.h)
 //   polyvol.error_samples    int     number of random rays behind error_bound (≥ 0)
 // Other attributes (OpenEXR's own, or a tool's) are ignored.
 //
@@ -55,7 +55,7 @@
 #include <string_view>
 
 #include "media/errors.h"
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 
 namespace media {
 
@@ -70,7 +70,7 @@ inline constexpr std::string_view lut_parameterisation =
     "q = y/(1+y); z = t/(1+t), sqrt(k) = t^2/(1+t), k = u(w_z+y), w_z = w+(1-w_b)/sqrt(w_b); "
     "R = T/F, F = 2/((1+y)(1+k))";
 
-inline constexpr int lut_file_max_size = lut_max_size;  // nx, nz upper limit (media/point_lut.h's)
+inline constexpr int lut_file_max_size = lut_max_size;  // nx, nz upper limit (media/tables/medium_lut.h's)
 inline constexpr int lut_file_max_terms = lut_max_terms;
 inline constexpr int lut_file_max_expansion = 4096;  // stored pixel bytes per file byte, at most
 // load_lut reads at most this many bytes: a larger regular file is refused from its size, a

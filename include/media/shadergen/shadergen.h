@@ -30,11 +30,11 @@
 #include <string_view>
 #include <vector>
 
-#include "lut_defaults.h"
-#include "medium.h"
+#include "media/lut_defaults.h"
+#include "media/medium.h"
 
 namespace media {
-class MediumLut;   // media/point_lut.h
+class MediumLut;   // media/tables/medium_lut.h
 struct LutOptions;
 }  // namespace media
 

@@ -25,8 +25,8 @@
 #include <string>
 #include <string_view>
 
-#include "errors.h"
-#include "medium.h"
+#include "media/errors.h"
+#include "media/medium.h"
 
 namespace media {
 

@@ -17,7 +17,7 @@
 // fp16 storage adds ≤ 2^-11 per texel.  Bilinear needs 16× the texels for less (2048×512:
 // ~1e-4 on the milder media only).  Mixtures of two near-delta poles and other sizes err more
 // (tests/lut_domain_test.cpp sweeps them): what a table honours is the bound its bake measured
-// (media/error_model.h), which polyvol-bake stores and --check re-measures.  The
+// (media/tables/error_model.h), which polyvol-bake stores and --check re-measures.  The
 // two-lookup difference E_a T_a − E_b T_b can cancel when the
 // segment carries a small part of the tail from its start (a short segment far from the light);
 // its exact amplification κ = E_a T_a / (E_a T_a − E_b T_b) is known after the lookups, and
@@ -36,19 +36,19 @@
 #include <string>
 #include <vector>
 
-#include "color.h"
-#include "errors.h"
-#include "half.h"
-#include "kernels/point_inscatter.h"
-#include "kernels/point_light.h"
-#include "kernels/transmittance.h"
-#include "light_ray.h"
-#include "lut_defaults.h"
-#include "medium.h"
-#include "memory_limit.h"
-#include "parallel.h"  // Cancel (LutOptions::cancel)
-#include "point_light.h"  // PointLight
-#include "quadrature.h"
+#include "media/color.h"
+#include "media/errors.h"
+#include "media/half.h"
+#include "media/kernels/point_inscatter.h"
+#include "media/kernels/point_light.h"
+#include "media/kernels/transmittance.h"
+#include "media/light_ray.h"
+#include "media/lut_defaults.h"
+#include "media/medium.h"
+#include "media/memory_limit.h"
+#include "media/parallel.h"  // Cancel (LutOptions::cancel)
+#include "media/point_light.h"  // PointLight
+#include "media/quadrature.h"
 
 namespace media {
 
@@ -57,7 +57,7 @@ inline std::string_view to_string(LutPrecision p) { return p == LutPrecision::f1
 
 enum LutLayer : int { lut_layer_one = 0, lut_layer_sin = 1, lut_layer_cos = 2 };
 
-// Limits of a table (the LUT file format, media/lut_file.h, holds the same): nx, nz ∈ [8, lut_max_size],
+// Limits of a table (the LUT file format, media/lut/lut_file.h, holds the same): nx, nz ∈ [8, lut_max_size],
 // 1 … lut_max_terms phase terms.  MediumLut::build also caps the work: nx·nz ≤ lut_max_texels
 // (the build takes ≈ 1 µs per texel per core for one term and three layers, so the cap is
 // ≈ 20 s on one core) and the memory (4 bytes per layer, texel and term) at
@@ -270,7 +270,7 @@ inline double MediumLut::y_from_x(double x) const {
 
 namespace detail {
 
-// The size limits shared by the builder and the adopting constructor (point_lut.h's header).
+// The size limits shared by the builder and the adopting constructor (media/tables/medium_lut.h's header).
 inline void check_lut_shape(int nx, int nz, std::size_t terms) {
   const std::string range = "must lie in [8, " + std::to_string(lut_max_size) + "]";
   if (nx < 8 || nx > lut_max_size) fail("lut.nx", double(nx), range);

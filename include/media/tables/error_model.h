@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // The measured error model of a point-light table: how far inscatter_point (two lookups per
-// channel, media/point_lut.h) strays from the adaptive-quadrature reference
+// channel, media/tables/medium_lut.h) strays from the adaptive-quadrature reference
 // compute_point_inscatter_reference for the table's own medium.  polyvol-bake stores the result
 // as a LUT file's polyvol.error_bound and re-measures it with --check.  It measures the point-light
 // path (layer 0); the spotlight layers share its parameterisation and builder.
@@ -31,7 +31,7 @@
 
 #include <cstdint>
 
-#include "media/point_lut.h"
+#include "media/tables/medium_lut.h"
 
 namespace media {
 

@@ -116,14 +116,14 @@
 
 #include <glm/vec3.hpp>
 
-#include "attenuation.h"
-#include "errors.h"
-#include "gpu_structs.h"
-#include "kernels/light_table_lookup.h"
-#include "kernels/point_light.h"
-#include "light_ray.h"
-#include "medium.h"
-#include "memory_limit.h"
+#include "media/attenuation.h"
+#include "media/errors.h"
+#include "media/gpu_structs.h"
+#include "media/kernels/light_table_lookup.h"
+#include "media/kernels/point_light.h"
+#include "media/light_ray.h"
+#include "media/medium.h"
+#include "media/memory_limit.h"
 
 namespace media {
 
