@@ -40,15 +40,8 @@ double van_der_corput(uint32_t n) {
 
 // Binding `binding` of `set` as the whole of a (device-local) storage buffer.
 void write_storage(VkDevice d, VkDescriptorSet set, uint32_t binding, VkBuffer buffer) {
-  VkDescriptorBufferInfo bi{buffer, 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet w{};
-  w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-  w.dstSet = set;
-  w.dstBinding = binding;
-  w.descriptorCount = 1;
-  w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-  w.pBufferInfo = &bi;
-  vkUpdateDescriptorSets(d, 1, &w, 0, nullptr);
+  const vk::DescriptorWrite w{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, {buffer, 0, VK_WHOLE_SIZE}, {}};
+  vk::write_set(d, set, {&w, 1}, binding);
 }
 
 // A device-local storage buffer (also a copy source: the result is copied to the read-back).

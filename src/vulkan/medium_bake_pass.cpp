@@ -55,13 +55,10 @@ Result<std::unique_ptr<MediumBakePass>> MediumBakePass::create(VkPhysicalDevice 
   m->queue = queue;
   const VkDescriptorType types[3] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                      VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
-  Result<OwnedSetLayout> sl = create_set_layout(dev, types, VK_SHADER_STAGE_COMPUTE_BIT);
-  if (!sl) return sl.error();
-  m->set_layout = std::move(sl).value();
-  const VkDescriptorSetLayout set_layout = m->set_layout.get();
-  Result<OwnedPipelineLayout> pl = create_pipeline_layout(dev, {&set_layout, 1}, VK_SHADER_STAGE_COMPUTE_BIT, 32);
-  if (!pl) return pl.error();
-  m->layout = std::move(pl).value();
+  Result<ComputeLayouts> layouts = create_compute_layouts(dev, types, 32);
+  if (!layouts) return layouts.error();
+  m->set_layout = std::move(layouts.value().set);
+  m->layout = std::move(layouts.value().pipeline);
   Result<OwnedPipeline> p = owned(dev, create_compute_pipeline(dev, medium_bake_comp_spirv, m->layout.get()));
   if (!p) return p.error();
   m->pipe = std::move(p).value();
@@ -171,21 +168,11 @@ Result<std::unique_ptr<MediumBake>> MediumBakePass::submit(const Medium& medium,
   b->pool = std::move(pool).value();
   Result<VkDescriptorSet> set = allocate_set(m.dev, b->pool.get(), m.set_layout.get());
   if (!set) return set.error();
-  const VkDescriptorBufferInfo bu{b->ubo.buffer, 0, sizeof(gpu::GpuMedium)};
-  const VkDescriptorBufferInfo bc{b->columns.buffer, 0, VK_WHOLE_SIZE};
-  const VkDescriptorImageInfo it{VK_NULL_HANDLE, b->table.view, VK_IMAGE_LAYOUT_GENERAL};
-  VkWriteDescriptorSet w[3]{};
-  for (uint32_t i = 0; i < 3; ++i) {
-    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w[i].dstSet = set.value();
-    w[i].dstBinding = i;
-    w[i].descriptorCount = 1;
-    w[i].descriptorType = sizes[i].type;
-  }
-  w[0].pBufferInfo = &bu;
-  w[1].pBufferInfo = &bc;
-  w[2].pImageInfo = &it;
-  vkUpdateDescriptorSets(m.dev, 3, w, 0, nullptr);
+  const DescriptorWrite w[3] = {
+      {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, {b->ubo.buffer, 0, sizeof(gpu::GpuMedium)}, {}},
+      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, {b->columns.buffer, 0, VK_WHOLE_SIZE}, {}},
+      {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, {}, {VK_NULL_HANDLE, b->table.view, VK_IMAGE_LAYOUT_GENERAL}}};
+  write_set(m.dev, set.value(), w);
 
   auto cpi = vk_struct<VkCommandPoolCreateInfo>(VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO);
   cpi.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;

@@ -82,13 +82,10 @@ Result<std::unique_ptr<ShadowPrefilterPass>> ShadowPrefilterPass::create(VkPhysi
     return Error{ErrorCode::unsupported, "volume.prefilter: the device offers no R32_SFLOAT storage image"};
   }
   const VkDescriptorType types[2] = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
-  Result<OwnedSetLayout> sl = create_set_layout(dev, types, VK_SHADER_STAGE_COMPUTE_BIT);
-  if (!sl) return sl.error();
-  m->set_layout = std::move(sl).value();
-  const VkDescriptorSetLayout set_layout = m->set_layout.get();
-  Result<OwnedPipelineLayout> pl = create_pipeline_layout(dev, {&set_layout, 1}, VK_SHADER_STAGE_COMPUTE_BIT, 32);
-  if (!pl) return pl.error();
-  m->layout = std::move(pl).value();
+  Result<ComputeLayouts> layouts = create_compute_layouts(dev, types, 32);
+  if (!layouts) return layouts.error();
+  m->set_layout = std::move(layouts.value().set);
+  m->layout = std::move(layouts.value().pipeline);
   Result<OwnedPipeline> p2 = owned(dev, create_compute_pipeline(dev, shadow_prefilter_2d_comp_spirv, m->layout.get()));
   if (!p2) return p2.error();
   m->pipe_2d = std::move(p2).value();

@@ -392,6 +392,18 @@ Result<OwnedPipelineLayout> create_pipeline_layout(VkDevice device, std::span<co
   return OwnedPipelineLayout(device, l);
 }
 
+Result<ComputeLayouts> create_compute_layouts(VkDevice device, std::span<const VkDescriptorType> types,
+                                              uint32_t push_bytes) {
+  Result<OwnedSetLayout> sl = create_set_layout(device, types, VK_SHADER_STAGE_COMPUTE_BIT);
+  if (!sl) return sl.error();
+  ComputeLayouts out{std::move(sl).value(), {}};
+  const VkDescriptorSetLayout set = out.set.get();
+  Result<OwnedPipelineLayout> pl = create_pipeline_layout(device, {&set, 1}, VK_SHADER_STAGE_COMPUTE_BIT, push_bytes);
+  if (!pl) return pl.error();
+  out.pipeline = std::move(pl).value();
+  return out;
+}
+
 Result<OwnedDescriptorPool> create_descriptor_pool(VkDevice device, uint32_t max_sets,
                                                    std::span<const VkDescriptorPoolSize> sizes) {
   auto pi = vk_struct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
@@ -416,6 +428,23 @@ Result<VkDescriptorSet> allocate_set(VkDevice device, VkDescriptorPool pool, VkD
   VkDescriptorSet s = VK_NULL_HANDLE;
   POLYVOL_VK_CHECK(vkAllocateDescriptorSets(device, &ai, &s));
   return s;
+}
+
+void write_set(VkDevice device, VkDescriptorSet set, std::span<const DescriptorWrite> writes, uint32_t first_binding) {
+  std::vector<VkWriteDescriptorSet> w(writes.size());
+  for (std::size_t i = 0; i < writes.size(); ++i) {
+    const DescriptorWrite& d = writes[i];
+    const bool image = d.type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER || d.type == VK_DESCRIPTOR_TYPE_STORAGE_IMAGE ||
+                       d.type == VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE || d.type == VK_DESCRIPTOR_TYPE_SAMPLER;
+    w[i] = vk_struct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
+    w[i].dstSet = set;
+    w[i].dstBinding = first_binding + uint32_t(i);
+    w[i].descriptorCount = 1;
+    w[i].descriptorType = d.type;
+    w[i].pImageInfo = image ? &d.image : nullptr;
+    w[i].pBufferInfo = image ? nullptr : &d.buffer;
+  }
+  vkUpdateDescriptorSets(device, uint32_t(w.size()), w.data(), 0, nullptr);
 }
 
 void write_sampler(VkDevice device, VkDescriptorSet set, uint32_t binding, VkSampler sampler, VkImageView view) {

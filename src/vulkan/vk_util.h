@@ -225,6 +225,14 @@ Result<OwnedSetLayout> create_set_layout(VkDevice device, std::span<const VkDesc
 // A pipeline layout of `sets` with at most one push-constant range (`push_bytes` = 0: none).
 Result<OwnedPipelineLayout> create_pipeline_layout(VkDevice device, std::span<const VkDescriptorSetLayout> sets,
                                                    VkShaderStageFlags push_stages = 0, uint32_t push_bytes = 0);
+// A compute pass's layouts: one set whose binding i has types[i], and `push_bytes` of push
+// constants (compute stage).
+struct ComputeLayouts {
+  OwnedSetLayout set;
+  OwnedPipelineLayout pipeline;
+};
+Result<ComputeLayouts> create_compute_layouts(VkDevice device, std::span<const VkDescriptorType> types,
+                                              uint32_t push_bytes);
 // A descriptor pool of `max_sets` sets with the given sizes.
 Result<OwnedDescriptorPool> create_descriptor_pool(VkDevice device, uint32_t max_sets,
                                                    std::span<const VkDescriptorPoolSize> sizes);
@@ -250,6 +258,15 @@ void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 
 Result<VkDescriptorSet> allocate_set(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout layout);
 // Writes a combined image sampler (SHADER_READ_ONLY_OPTIMAL) into binding `binding` of `set`.
 void write_sampler(VkDevice device, VkDescriptorSet set, uint32_t binding, VkSampler sampler, VkImageView view);
+// One descriptor of a set: a buffer range (uniform / storage buffers) or an image (samplers,
+// storage images; its sampler null for the latter).
+struct DescriptorWrite {
+  VkDescriptorType type;
+  VkDescriptorBufferInfo buffer{};
+  VkDescriptorImageInfo image{};
+};
+// Writes writes[i] into binding first_binding + i of `set` (one descriptor each), in one call.
+void write_set(VkDevice device, VkDescriptorSet set, std::span<const DescriptorWrite> writes, uint32_t first_binding = 0);
 // One primary command buffer from `pool`.
 Result<VkCommandBuffer> allocate_command_buffer(VkDevice device, VkCommandPool pool);
 

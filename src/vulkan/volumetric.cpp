@@ -115,26 +115,15 @@ static Result<VkDescriptorSet> write_frame_set(VolumetricContext::Impl& m, const
                                               VkImageView depth_view, VkImageLayout depth_layout) {
   Result<VkDescriptorSet> set = m.alloc_set(m.pipes.frame_layout.get());
   if (!set) return set.error();
-  VkDescriptorBufferInfo bfr{m.ubo.buffer, slot.ubo_offset + off, sizeof(gpu::VolumeFrameBlock)};
-  VkDescriptorBufferInfo bmed{medium.ubo.buffer, 0, sizeof(gpu::GpuMedium)};
   const VkSampler nearest = m.pipes.nearest.get();
-  VkDescriptorImageInfo ilut{nearest, medium.lut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkDescriptorImageInfo idep{nearest, depth_view, depth_layout};
-  VkDescriptorImageInfo ifull{nearest, depth.view, depth.layout};
-  VkWriteDescriptorSet w[5]{};
-  for (uint32_t i = 0; i < 5; ++i) {
-    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w[i].dstSet = set.value();
-    w[i].dstBinding = i;
-    w[i].descriptorCount = 1;
-    w[i].descriptorType = i < 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  }
-  w[0].pBufferInfo = &bfr;
-  w[1].pBufferInfo = &bmed;
-  w[2].pImageInfo = &ilut;
-  w[3].pImageInfo = &idep;
-  w[4].pImageInfo = &ifull;
-  vkUpdateDescriptorSets(m.dev(), 5, w, 0, nullptr);
+  constexpr VkDescriptorType ubo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, sampled = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  const DescriptorWrite w[5] = {
+      {ubo, {m.ubo.buffer, slot.ubo_offset + off, sizeof(gpu::VolumeFrameBlock)}, {}},
+      {ubo, {medium.ubo.buffer, 0, sizeof(gpu::GpuMedium)}, {}},
+      {sampled, {}, {nearest, medium.lut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}},
+      {sampled, {}, {nearest, depth_view, depth_layout}},
+      {sampled, {}, {nearest, depth.view, depth.layout}}};
+  write_set(m.dev(), set.value(), w);
   return set.value();
 }
 

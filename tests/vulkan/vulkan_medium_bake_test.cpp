@@ -30,16 +30,8 @@ using namespace media::vk::test;
 
 const VkExtent2D kExtent{64, 36};
 
-class VulkanMediumBake : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!caller().device) GTEST_FAIL() << "no Vulkan device: " << caller().error;
-    caller().take_messages();
-  }
-  void TearDown() override {
-    for (const std::string& m : caller().take_messages()) ADD_FAILURE() << "validation: " << m;
-  }
-};
+// The caller's device, every validation message a failure (tests/support/vulkan_caller.h).
+class VulkanMediumBake : public CallerTest {};
 
 std::unique_ptr<VolumetricContext> make_context() {
   auto ctx = VolumetricContext::create(caller().context_info(kExtent));

@@ -20,7 +20,7 @@
 #ifndef MEDIA_KERNELS_POINT_TAIL_H
 #define MEDIA_KERNELS_POINT_TAIL_H
 
-#include "point_inscatter.h"  // gauss_legendre8_node / _weight
+#include "point_inscatter.h"  // gauss_legendre8
 #include "point_light.h"
 #include "prelude.h"
 
@@ -92,11 +92,14 @@ MEDIA_KERNEL Real point_tail_psi(Real k) {
       Real mid = Real(0.5) * (lo + hi);
       Real hw = Real(0.5) * (hi - lo);
       for (int j = 0; j < 8; ++j) {
-        Real t = mid + gauss_legendre8_node(hw, j);
+        Real node = Real(0);
+        Real weight = Real(0);
+        gauss_legendre8(hw, j, node, weight);
+        Real t = mid + node;
         Real s = e == 0 ? t : Real(1) - t;
         Real sigma = e == 0 ? Real(1) - t : t;
         Real a = k * s / sigma;
-        if (a <= Real(MEDIA_POINT_TAIL_EXP_CUT)) total += gauss_legendre8_weight(hw, j) * exp(-a);
+        if (a <= Real(MEDIA_POINT_TAIL_EXP_CUT)) total += weight * exp(-a);
       }
       if (hi >= Real(0.5)) break;
       lo = hi;
@@ -142,7 +145,10 @@ void point_tail_texel(float u, float y, float w, float wb, out float t0, out flo
       Real p1 = Real(0);
       Real p2 = Real(0);
       for (int j = 0; j < 8; ++j) {
-        Real s = mid + gauss_legendre8_node(hw, j);
+        Real node = Real(0);
+        Real weight = Real(0);
+        gauss_legendre8(hw, j, node, weight);
+        Real s = mid + node;
         Real phi = e == 0 ? s : big_theta - s;
         Real theta = e == 0 ? big_theta - s : s;
         Real mu = Real(0);
@@ -151,7 +157,7 @@ void point_tail_texel(float u, float y, float w, float wb, out float t0, out flo
         point_tail_node(phi, theta, alpha_y, half_theta, s_half, mu, d, cos_xi);
         Real a = u * d;
         if (a <= Real(MEDIA_POINT_TAIL_EXP_CUT)) {
-          Real pv = gauss_legendre8_weight(hw, j) * MEDIA_POINT_TAIL_PHASE(mu) * (u > Real(0) ? exp(-a) : Real(1));
+          Real pv = weight * MEDIA_POINT_TAIL_PHASE(mu) * (u > Real(0) ? exp(-a) : Real(1));
           p0 += pv;
           p1 -= pv * mu;
           p2 += pv * cos_xi;
