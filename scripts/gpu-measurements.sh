@@ -2,15 +2,16 @@
 # SPDX-License-Identifier: Apache-2.0
 # The baselines tables at 1920x1080 on a GPU (docs/measurements/baselines.md has the lavapipe run
 # at 320x180): `polyvol-render --bench --parts baselines` on Sponza (sun, gallery spot) and the
-# built-in scenes — polygonal volumes, the ray-march sweep, froxels as shipped (160x90x64,
-# exponential slices, temporal on) and the froxel grid sweep, each against the CPU reference —
+# built-in scenes — polygonal volumes, the original per-light table, the ray-march sweep, froxels
+# as shipped (160x90x64, exponential slices, temporal on) and the froxel grid sweep, each against
+# the CPU reference —
 # into docs/measurements/baselines-1080p.md (+ .json, and the side-by-side crops in
 # BUILD_DIR/baselines-1080p/, too large for the docs).
 #
 #   scripts/gpu-measurements.sh [BUILD_DIR] [extra polyvol-render --bench options]
 #
 # Budget: well inside 10 minutes on one H100 with 16 cores: the GPU passes take milliseconds; the
-# time goes to the CPU reference (6 cases × ~8 s at 1920x1080 on 16 threads) and to reading back
+# time goes to the CPU reference (7 cases × ~8 s at 1920x1080 on 16 threads) and to reading back
 # and comparing ~30 images per case.  Builds polyvol-render first when BUILD_DIR lacks it (that
 # build is not in the budget: carry or build it beforehand).
 # Environment: SIZE (default 1920x1080), TIMEOUT (seconds, default 540: a run past it leaves the

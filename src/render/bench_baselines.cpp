@@ -49,6 +49,7 @@ std::vector<BaselineCase> builtin_baseline_cases(const Medium& medium, const std
   const Pick picks[] = {{"dusty-room", LightKind::directional, "sun", {0.3, 0.15, 0.7, 0.8}},
                         {"dusty-room", LightKind::spot, "spot", {0.3, 0.15, 0.75, 0.8}},
                         {"street", LightKind::directional, "moon", {0.25, 0.1, 0.65, 0.9}},
+                        {"street", LightKind::omni, "omni", {0.2, 0.1, 0.8, 0.9}},
                         {"forest", LightKind::directional, "sun", {0.3, 0.2, 0.7, 1.0}}};
   std::vector<BaselineCase> out;
   for (const Pick& p : picks) {
@@ -247,7 +248,7 @@ double panel_exposure(const ImageRgb& ref) {
   return *k > 0.0f ? 1.0 / double(*k) : 1.0;
 }
 
-// The four panels (reference | polygonal | froxels as shipped | ray march at polygonal's time)
+// The panels (reference | polygonal | [original table] | froxels as shipped | ray march at polygonal's time)
 // cropped to c.crop, side by side with 2-pixel black gaps, at the reference's exposure.
 void write_side_by_side(const std::string& dir, const BaselineCase& c, const std::vector<const ImageRgb*>& panels,
                         Run& run) {
@@ -307,8 +308,16 @@ void images(CaseRun& cr, const std::vector<BaselineMethod>& methods, const std::
     run.log("baselines: " + c.scene + " / " + c.light + ": ray march at polygonal's time, " + eq.label);
     const Sample m = cr.measure(methods[std::size_t(march)], eq);
     out["raymarch_at_time"] = sample_json(m);
-    write_side_by_side(bo.image_dir, c,
-                       {&cr.reference, &per[0].front().image, &per[std::size_t(shipped)].front().image, &m.image}, run);
+    std::vector<const ImageRgb*> panels{&cr.reference, &per[0].front().image};
+    // The original per-light table beside polygonal where it differs from it (a point or spot
+    // light it can carry; a directional light takes the same closed form in both).
+    const int original = find([](const BaselineMethod& x) { return x.name == "original table"; });
+    if (original > 0 && c.light_setup.kind != LightKind::directional && per[std::size_t(original)].front().refused.empty()) {
+      panels.push_back(&per[std::size_t(original)].front().image);
+    }
+    panels.push_back(&per[std::size_t(shipped)].front().image);
+    panels.push_back(&m.image);
+    write_side_by_side(bo.image_dir, c, panels, run);
   }
 }
 
