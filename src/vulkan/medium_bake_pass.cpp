@@ -77,13 +77,11 @@ Result<void> check_options(const Medium& medium, const LutOptions& o) {
   return {};
 }
 
-// The column map y(x_ix), ix < nx − 1, in double on the host (MediumLut::y_from_x, 80 halvings),
-// rounded to float once.
+// The column map y(x_ix), ix < nx − 1, in double on the host (MediumLut::column_ys, the CPU
+// bake's), rounded to float once.
 std::vector<float> column_map(const Medium& medium, int nx) {
-  const MediumLut shape(medium, 8, 8, 1, LutPrecision::f32, std::vector<float>(8 * 8 * medium.terms().size(), 0.0f));
-  std::vector<float> ys(std::size_t(nx - 1));
-  for (int ix = 0; ix + 1 < nx; ++ix) ys[std::size_t(ix)] = float(shape.y_from_x(double(ix) / (nx - 1)));
-  return ys;
+  const std::vector<double> y = MediumLut::column_ys(medium, nx);
+  return std::vector<float>(y.begin(), y.end() - 1);
 }
 
 }  // namespace
@@ -126,11 +124,16 @@ Result<void> MediumBakePass::Impl::record(MediumBake& b, const LutOptions& o, in
   return {};
 }
 
+Result<OwnedBuffer> medium_ubo(VkPhysicalDevice pd, VkDevice dev, const gpu::GpuMedium& g) {
+  Result<OwnedBuffer> ub = OwnedBuffer::host(pd, dev, sizeof g, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  if (ub) std::memcpy(ub.value().mapped, &g, sizeof g);
+  return ub;
+}
+
 Result<std::unique_ptr<MediumBake>> MediumBakePass::submit(const Medium& medium, const LutOptions& o) {
   Impl& m = *impl_;
   if (Result<void> c = check_options(medium, o); !c) return c.error();
   auto b = std::make_unique<MediumBake>();
-  b->device = m.dev;
   b->medium = medium;
   b->table_layers = o.spot_layers ? 3 : 1;
   // What MediumLut::build(medium, o) would hold (gpu_table_shape of it).
@@ -138,13 +141,11 @@ Result<std::unique_ptr<MediumBake>> MediumBakePass::submit(const Medium& medium,
                          b->table_layers, o.filter == LutFilter::catmull_rom};
   const Result<gpu::GpuMedium> gm = gpu_medium_from(medium, ts, MEDIA_GPU_LUT_MANUAL_BILINEAR, "medium");
   if (!gm) return gm.error();
-  b->constants = gm.value();
   const int groups = std::max(1, (int(medium.terms().size()) + 3) / 4);  // MediumLut::rgba_groups
 
-  Result<OwnedBuffer> ub = OwnedBuffer::host(m.pd, m.dev, sizeof(gpu::GpuMedium), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  Result<OwnedBuffer> ub = medium_ubo(m.pd, m.dev, gm.value());
   if (!ub) return ub.error();
   b->ubo = std::move(ub).value();
-  std::memcpy(b->ubo.mapped, &b->constants, sizeof(gpu::GpuMedium));
   const std::vector<float> ys = column_map(medium, o.nx);
   Result<OwnedBuffer> cb = OwnedBuffer::host(m.pd, m.dev, ys.size() * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   if (!cb) return cb.error();

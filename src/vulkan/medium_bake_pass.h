@@ -46,7 +46,6 @@ class MediumBake {
 
   Medium medium;           // what was baked
   int table_layers = 1;    // 1 or 3
-  gpu::GpuMedium constants{};
   OwnedImage table;        // SHADER_READ_ONLY_OPTIMAL once done()
   OwnedBuffer ubo;         // the GpuMedium of the frames (host-visible)
   // The bake's own inputs and recording state (freed with it).
@@ -54,8 +53,10 @@ class MediumBake {
   OwnedDescriptorPool pool;
   OwnedCommandPool commands;
   OwnedFence fence;        // null: nothing was submitted
-  VkDevice device = VK_NULL_HANDLE;
 };
+
+// A medium's constants as the frames read them: a host-visible uniform buffer holding `g`.
+Result<OwnedBuffer> medium_ubo(VkPhysicalDevice pd, VkDevice dev, const gpu::GpuMedium& g);
 
 class MediumBakePass {
  public:

@@ -24,6 +24,7 @@ struct OtSlot {
   OwnedDescriptorPool pool;
   uint64_t frame = UINT64_MAX;
   std::vector<OwnedImage> images;  // by light index, created on first use
+  std::vector<VkDescriptorSet> sets;  // by light index, written with its image (from `pool`)
   std::vector<bool> built;         // by light index: built in the slot's last frame
 };
 
@@ -102,6 +103,7 @@ Result<std::unique_ptr<OriginalTablePass>> OriginalTablePass::create(VkPhysicalD
     if (!pool) return pool.error();
     s.pool = std::move(pool).value();
     s.images.resize(max_lights);
+    s.sets.assign(max_lights, VK_NULL_HANDLE);
     s.built.assign(max_lights, false);
   }
   return std::unique_ptr<OriginalTablePass>(new OriginalTablePass(std::move(m)));
@@ -122,7 +124,6 @@ Result<VkDescriptorSet> OriginalTablePass::record(VkCommandBuffer cmd, uint32_t 
   if (light >= m.max_lights) return Error{ErrorCode::invalid_data, "original table: more lights than max_lights_per_frame"};
   OtSlot& s = m.slots[slot];
   if (s.frame != frame) {  // the slot's previous frame has completed ("Frames in flight")
-    POLYVOL_VK_CHECK(vkResetDescriptorPool(m.dev, s.pool.get(), 0));
     s.frame = frame;
     s.built.assign(m.max_lights, false);
   }
@@ -140,26 +141,17 @@ Result<VkDescriptorSet> OriginalTablePass::record(VkCommandBuffer cmd, uint32_t 
   }
   const VkDeviceSize off = block_stride * (VkDeviceSize(slot) * m.max_lights + light);
   const glm::vec4 block(radius, float(layers), 0.0f, 0.0f);
-  std::memcpy(static_cast<char*>(m.blocks.mapped) + off, &block, sizeof block);
-  Result<VkDescriptorSet> set = allocate_set(m.dev, s.pool.get(), m.pipes->original_layout.get());
-  if (!set) return set.error();
-  VkDescriptorImageInfo store{VK_NULL_HANDLE, im.view, VK_IMAGE_LAYOUT_GENERAL};
-  VkDescriptorImageInfo sampled{m.pipes->linear.get(), im.view, VK_IMAGE_LAYOUT_GENERAL};
-  VkDescriptorBufferInfo ubo{m.blocks.buffer, off, sizeof block};
-  VkWriteDescriptorSet w[3]{};
-  const VkDescriptorType types[3] = {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                                     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-  for (uint32_t i = 0; i < 3; ++i) {
-    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w[i].dstSet = set.value();
-    w[i].dstBinding = i;
-    w[i].descriptorCount = 1;
-    w[i].descriptorType = types[i];
+  if (!s.sets[light]) {  // everything the set names is fixed per (slot, light): written once
+    Result<VkDescriptorSet> set = allocate_set(m.dev, s.pool.get(), m.pipes->original_layout.get());
+    if (!set) return set.error();
+    const DescriptorWrite w[3] = {
+        {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, {}, {VK_NULL_HANDLE, im.view, VK_IMAGE_LAYOUT_GENERAL}},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, {}, {m.pipes->linear.get(), im.view, VK_IMAGE_LAYOUT_GENERAL}},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, {m.blocks.buffer, off, sizeof block}, {}}};
+    write_set(m.dev, set.value(), w);
+    s.sets[light] = set.value();
   }
-  w[0].pImageInfo = &store;
-  w[1].pImageInfo = &sampled;
-  w[2].pBufferInfo = &ubo;
-  vkUpdateDescriptorSets(m.dev, 3, w, 0, nullptr);
+  std::memcpy(static_cast<char*>(m.blocks.mapped) + off, &block, sizeof block);
 
   // The slot's last frame read this image (fragment) or copied it (a read-back): its contents are
   // discarded; then the build, and its writes before this light's faces and resolve.
@@ -167,7 +159,7 @@ Result<VkDescriptorSet> OriginalTablePass::record(VkCommandBuffer cmd, uint32_t 
                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   const VkPipelineLayout pl = m.pipes->original_pl.get();
-  const VkDescriptorSet sets[3] = {frame_set, light_set, set.value()};
+  const VkDescriptorSet sets[3] = {frame_set, light_set, s.sets[light]};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, (*m.pipes)[VolumePipeline::original_table]);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pl, 0, 3, sets, 0, nullptr);
   vkCmdDispatch(cmd, 1, original_table_rows, 1);
@@ -176,7 +168,7 @@ Result<VkDescriptorSet> OriginalTablePass::record(VkCommandBuffer cmd, uint32_t 
                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
   s.built[light] = true;
-  return set.value();
+  return s.sets[light];
 }
 
 }  // namespace media::vk

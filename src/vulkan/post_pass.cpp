@@ -161,8 +161,12 @@ Result<VkDescriptorSet> PostPass::post_set(VkDescriptorPool pool, VkImageView b0
                                            VkImageView b3) const {
   Result<VkDescriptorSet> set = allocate_set(dev_, pool, layout_.get());
   if (!set) return set.error();
+  DescriptorWrite w[4];
   const VkImageView views[4] = {b0, b1, b2, b3};
-  for (uint32_t i = 0; i < 4; ++i) write_sampler(dev_, set.value(), i, nearest_, views[i]);
+  for (uint32_t i = 0; i < 4; ++i) {
+    w[i] = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, {}, {nearest_, views[i], VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+  }
+  write_set(dev_, set.value(), w);  // one update for the four bindings
   return set.value();
 }
 

@@ -448,15 +448,8 @@ void write_set(VkDevice device, VkDescriptorSet set, std::span<const DescriptorW
 }
 
 void write_sampler(VkDevice device, VkDescriptorSet set, uint32_t binding, VkSampler sampler, VkImageView view) {
-  VkDescriptorImageInfo ii{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkWriteDescriptorSet w{};
-  w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-  w.dstSet = set;
-  w.dstBinding = binding;
-  w.descriptorCount = 1;
-  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  w.pImageInfo = &ii;
-  vkUpdateDescriptorSets(device, 1, &w, 0, nullptr);
+  const DescriptorWrite w{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, {}, {sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+  write_set(device, set, {&w, 1}, binding);
 }
 
 Result<VkCommandBuffer> allocate_command_buffer(VkDevice device, VkCommandPool pool) {

@@ -62,14 +62,10 @@ Result<std::unique_ptr<MediumBake>> absorber_form(VolumetricContext::Impl& m, co
   const Result<gpu::GpuMedium> gm = gpu_medium_from(medium, GpuTableShape{}, MEDIA_GPU_LUT_MANUAL_BILINEAR, "medium");
   if (!gm) return gm.error();
   auto b = std::make_unique<MediumBake>();
-  b->device = m.dev();
   b->medium = medium;
-  b->constants = gm.value();
-  Result<OwnedBuffer> ub = OwnedBuffer::host(m.info.physical_device, m.dev(), sizeof(gpu::GpuMedium),
-                                             VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  Result<OwnedBuffer> ub = medium_ubo(m.info.physical_device, m.dev(), gm.value());
   if (!ub) return ub.error();
   b->ubo = std::move(ub).value();
-  std::memcpy(b->ubo.mapped, &b->constants, sizeof(gpu::GpuMedium));
   Result<OwnedImage> im = m.uploads.rgba32f_array(1, 1, 1, std::vector<float>(4, 0.0f), "LUT upload");
   if (!im) return im.error();
   b->table = std::move(im).value();
@@ -181,15 +177,13 @@ Result<std::shared_ptr<DeviceMedium>> VolumetricContext::create_medium(const Med
   const Result<gpu::GpuMedium> gm =
       gpu_medium_from(med, gpu_table_shape(lut), MEDIA_GPU_LUT_MANUAL_BILINEAR, "lut.medium");
   if (!gm) return gm.error();
-  const gpu::GpuMedium& g = gm.value();
   auto dm = std::make_shared<DeviceMedium>();
   dm->context = &m;
   dm->medium = med;
   dm->table_layers = lut.layers();
-  Result<OwnedBuffer> ub = OwnedBuffer::host(m.info.physical_device, m.dev(), sizeof(g), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  Result<OwnedBuffer> ub = medium_ubo(m.info.physical_device, m.dev(), gm.value());
   if (!ub) return ub.error();
   dm->ubo = std::move(ub).value();
-  std::memcpy(dm->ubo.mapped, &g, sizeof(g));
 
   // The table as RGBA32F array layers (MediumLut::pack_rgba: layer L·groups + i/4, component i%4).
   Result<OwnedImage> im = m.uploads.rgba32f_array(uint32_t(lut.nx()), uint32_t(lut.nz()),

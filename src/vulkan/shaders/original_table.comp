@@ -37,15 +37,18 @@ void main() {
     f[c] = media_point_sigma_s_phase(c, mu) * transmittance(st, t + r) * light.core.intensity[c] / (r * r);
   }
   f *= delta / float(n);
+  // Only the layers stored are scanned (`layers` is uniform: the barriers stay in uniform flow).
   scan_sum[0][j] = f;
-  scan_sum[1][j] = f * (dl / r);
-  scan_sum[2][j] = f * (h / r);
+  if (layers > 1) {
+    scan_sum[1][j] = f * (dl / r);
+    scan_sum[2][j] = f * (h / r);
+  }
   for (int off = 1; off < n; off *= 2) {  // Hillis–Steele inclusive scan
     barrier();
     vec3 a[3];
-    for (int l = 0; l < 3; ++l) a[l] = j >= off ? scan_sum[l][j - off] : vec3(0.0);
+    for (int l = 0; l < layers; ++l) a[l] = j >= off ? scan_sum[l][j - off] : vec3(0.0);
     barrier();
-    for (int l = 0; l < 3; ++l) scan_sum[l][j] += a[l];
+    for (int l = 0; l < layers; ++l) scan_sum[l][j] += a[l];
   }
   barrier();
   for (int l = 0; l < layers; ++l) {

@@ -261,8 +261,7 @@ layout(set = 2, binding = 1) uniform sampler2DArray original_table;
 // clamped to the span's ends (0 before it, the whole span's sum after it).
 vec3 original_fetch(int layer, float u, float ta, float delta, float t) {
   float x = clamp((t - ta) / delta, 0.0, 1.0);
-  float n = float(ORIGINAL_TABLE_SAMPLES);
-  return textureLod(original_table, vec3((x * (n - 1.0) + 0.5) / n, u, float(layer)), 0.0).rgb;
+  return textureLod(original_table, vec3(lut_uv_from_unit(x, float(ORIGINAL_TABLE_SAMPLES)), u, float(layer)), 0.0).rgb;
 }
 
 // L_s(eye → t) of an omni or spot light from the table: omni one read; spot the segment clipped
