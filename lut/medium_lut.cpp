@@ -209,7 +209,7 @@ void compute_point_column_tails(const Medium& m, int layers, double y, double w,
     const double u = us[r];
     for (std::size_t k = 0; k < rule.d.size(); ++k) {
       const double a = u * rule.d[k];
-      if (a > 60.0) break;
+      if (a > MEDIA_POINT_TAIL_EXP_CUT) break;  // the device bake's cut too
       const double e = u > 0.0 ? std::exp(-a) : 1.0;
       const double* v = rule.values.data() + k * per;
       for (std::size_t j = 0; j < per; ++j) acc[j] += e * v[j];
@@ -242,19 +242,23 @@ void MediumLut::check_build(const Medium& medium, const LutOptions& o) {
   require_table_memory("lut.size", size, bytes, what);
 }
 
+std::vector<double> MediumLut::column_ys(const Medium& medium, int nx) {
+  const double w = peak_width_for(medium), wb = back_peak_width_for(medium);
+  std::vector<double> ys(std::size_t(std::max(nx, 0)), HUGE_VAL);
+  for (int ix = 0; ix + 1 < nx; ++ix) ys[std::size_t(ix)] = y_from_x(double(ix) / (nx - 1), w, wb);
+  return ys;
+}
+
 MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
   check_build(medium, o);
   const int layers = o.spot_layers ? 3 : 1;
   const int nt = int(medium.terms().size());
-  MediumLut shape;  // only for its y_from_x map
-  shape.peak_width_ = peak_width_for(medium);
-  shape.back_peak_width_ = back_peak_width_for(medium);
-  const double wz = shape.depth_width();  // the z map's and the envelope's scale
+  const double w = peak_width_for(medium), wb = back_peak_width_for(medium);
+  const double wz = kernels::point_lut_depth_width(w, wb);  // the z map's and the envelope's scale
   std::vector<float> data(std::size_t(layers) * o.nz * o.nx * nt);
   // The column map x → y is the same for every row: solved once per column (an 80-step
   // bisection, ~15 % of the build when it was repeated per texel).
-  std::vector<double> ys(std::size_t(o.nx), HUGE_VAL);
-  for (int ix = 0; ix + 1 < o.nx; ++ix) ys[std::size_t(ix)] = shape.y_from_x(double(ix) / (o.nx - 1));
+  const std::vector<double> ys = column_ys(medium, o.nx);
   // One work item per column of x: compute_point_column_tails gives every row's layers and terms
   // from one set of quadrature nodes (the phase values shared by the column's rows), the table's
   // edges come from their limits.
@@ -291,7 +295,7 @@ MediumLut MediumLut::build(const Medium& medium, const LutOptions& o) {
     std::vector<double> us(std::size_t(o.nz - 1));
     for (int iz = 0; iz + 1 < o.nz; ++iz) us[std::size_t(iz)] = kernels::point_lut_u_from_zy(double(iz) / (o.nz - 1), y, wz);
     std::vector<double> tails(us.size() * std::size_t(layers) * nt);
-    compute_point_column_tails(medium, layers, y, shape.peak_width_, shape.back_peak_width_, us, tails.data());
+    compute_point_column_tails(medium, layers, y, w, wb, us, tails.data());
     for (int iz = 0; iz + 1 < o.nz; ++iz) {
       const double env = kernels::point_lut_envelope(us[std::size_t(iz)], y, wz);
       const double* t = tails.data() + std::size_t(iz) * layers * nt;

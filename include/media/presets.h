@@ -108,6 +108,12 @@ inline std::vector<std::string> names() {
   return {"clear-air", "haze", "haze-mie-hazy", "fog", "fog-mie-murky",
           "gameworks-air", "gameworks-haze", "gameworks-murky"};
 }
+// "clear-air, haze, …": the names for messages.
+inline std::string name_list() {
+  std::string s;
+  for (const std::string& n : names()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
 
 // A preset by name with its default parameters (metres), or nullopt.
 inline std::optional<Medium> by_name(std::string_view name) {

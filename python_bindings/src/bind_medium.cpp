@@ -13,12 +13,6 @@ namespace pv {
 
 namespace {
 
-std::string join_names() {
-  std::string s;
-  for (const std::string& n : media::presets::names()) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 // (..., 3) array of f(mu) for every μ.
 template <class F>
 py::array_t<double> rgb_of(const darray& mu, F&& f) {
@@ -113,7 +107,7 @@ void bind_medium(py::module_& m) {
            py::arg("terms"), py::arg("absorption") = 0.0, py::arg("mode") = "physical", py::arg("name") = "")
       .def_static("preset", [](const std::string& name) {
                     auto p = media::presets::by_name(name);
-                    if (!p) media::fail("preset", name, "unknown preset (known: " + join_names() + ")");
+                    if (!p) media::fail("preset", name, "unknown preset (known: " + media::presets::name_list() + ")");
                     return std::make_shared<Medium>(std::move(*p));
                   },
                   py::arg("name"), "A preset medium by name with its default parameters (metres).")

@@ -169,8 +169,7 @@ Result<Medium> medium_by_name_or_file(const std::string& spec) {
   if (auto p = presets::by_name(spec)) return *p;
   auto m = load_medium(spec);
   if (m || m.error().code != ErrorCode::io_open) return m;
-  std::string names;
-  for (const std::string& n : presets::names()) names += (names.empty() ? "" : ", ") + n;
+  const std::string names = presets::name_list();
   std::string q(1, '\'');  // appended, not literal + rvalue: GCC 12's false -Wrestrict (cli_parse.h quote)
   q += printable(spec);
   q += '\'';

@@ -28,11 +28,7 @@ inline int report(std::string_view tool, const Failure& f) {
 }
 
 // "clear-air, haze, …": the preset names for messages.
-inline std::string preset_list() {
-  std::string s;
-  for (const std::string& n : presets::names()) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
+inline std::string preset_list() { return presets::name_list(); }
 
 // A preset by name, else a medium JSON file (media::medium_by_name_or_file); throws Failure
 // naming what was tried.

@@ -53,14 +53,7 @@ int main(int argc, char** argv) {
   }
   try {
     media::cli::refuse_output_over_medium("--out", out, medium_spec);
-    media::Medium m;
-    if (auto p = media::presets::by_name(medium_spec)) {
-      m = *p;
-    } else {
-      auto r = media::load_medium(medium_spec);
-      if (!r) throw std::runtime_error(r.error().message);
-      m = r.value();
-    }
+    const media::Medium m = media::cli::resolve_medium(medium_spec);
     const auto t_start = std::chrono::steady_clock::now();
     media::LutOptions o;
     o.nx = table_x;

@@ -159,8 +159,13 @@ class MediumLut {
   // the documented domain gets its own texels).
   static double peak_width_for(const Medium& m) { return peak_widths(m, true); }
   static double back_peak_width_for(const Medium& m) { return peak_widths(m, false); }
-  // y at unit-range x (the inverse of kernels::point_lut_x_from_y, by safeguarded Newton).
-  double y_from_x(double x) const;
+  // y at unit-range x (the inverse of kernels::point_lut_x_from_y, by bisection).
+  double y_from_x(double x) const { return y_from_x(x, peak_width_, back_peak_width_); }
+  // The same for peak widths w, w_b.
+  static double y_from_x(double x, double w, double wb);
+  // The column map of an nx-column table of `medium`: y(ix / (nx − 1)), ix < nx − 1, and +∞ for
+  // the last column (what both bakes, CPU and device, integrate per column).
+  static std::vector<double> column_ys(const Medium& medium, int nx);
 
   // κ above which the direct Gauss–Legendre path replaces the two lookups.
   double conditioning_limit() const { return MEDIA_POINT_KAPPA_LIMIT; }
@@ -254,15 +259,15 @@ inline double MediumLut::peak_widths(const Medium& m, bool forward) {
   return std::clamp(w, 1e-5, 1.0);
 }
 
-inline double MediumLut::y_from_x(double x) const {
+inline double MediumLut::y_from_x(double x, double w, double wb) {
   if (x <= 0.0) return 0.0;
   if (x >= 1.0) return HUGE_VAL;
-  // Solve x(q) = x for q ∈ (0, 1) by bisection on the monotone map (60 halvings: full double).
+  // Solve x(q) = x for q ∈ (0, 1) by bisection on the monotone map (80 halvings: full double).
   double lo = 0.0, hi = 1.0;
   for (int i = 0; i < 80; ++i) {
     const double mid = 0.5 * (lo + hi);
     const double y = mid / (1.0 - mid);
-    (kernels::point_lut_x_from_y(y, peak_width_, back_peak_width_) < x ? lo : hi) = mid;
+    (kernels::point_lut_x_from_y(y, w, wb) < x ? lo : hi) = mid;
   }
   const double q = 0.5 * (lo + hi);
   return q / (1.0 - q);
@@ -371,23 +376,6 @@ inline Rgb compute_point_inscatter_reference(const Medium& m, const PointLight& 
   }
   return out;
 }
-
-namespace detail {
-
-// Composite 8-point Gauss–Legendre of f over [a, b] with `panels` equal panels.
-template <class F>
-double composite_gauss_legendre8(F&& f, double a, double b, int panels) {
-  static const quad::GaussLegendreRule gl = quad::gauss_legendre(8);
-  double total = 0.0;
-  const double width = (b - a) / panels, half = 0.5 * width;
-  for (int j = 0; j < panels; ++j) {
-    const double mid = a + (j + 0.5) * width;
-    for (std::size_t k = 0; k < 8; ++k) total += gl.w[k] * half * f(mid + half * gl.x[k]);
-  }
-  return total;
-}
-
-}  // namespace detail
 
 inline Rgb inscatter_point(const MediumLut& lut, const PointLight& light, glm::dvec3 o, glm::dvec3 v,
                            double t_a, double t_b) {
