@@ -160,11 +160,16 @@ media::LutOptions table_options(int config) {
   if (config != 1) o.filter = media::LutFilter::bilinear;
   return o;
 }
+// Each built at its first use (a benchmark of one configuration bakes only that one); the
+// default configuration is table() itself.
 const media::MediumLut& table_config(int config) {
-  static const media::MediumLut luts[3] = {media::MediumLut::build(medium(), table_options(0)),
-                                           media::MediumLut::build(medium(), table_options(1)),
-                                           media::MediumLut::build(medium(), table_options(2))};
-  return luts[config];
+  if (config == 1) return table();
+  if (config == 0) {
+    static const media::MediumLut old_default = media::MediumLut::build(medium(), table_options(0));
+    return old_default;
+  }
+  static const media::MediumLut bilinear = media::MediumLut::build(medium(), table_options(2));
+  return bilinear;
 }
 
 double max_rel(const std::vector<media::Rgb>& got) {

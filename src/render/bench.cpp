@@ -32,14 +32,13 @@ json passes(const std::vector<PassTime>& v) {
   return j;
 }
 
-double volume_ms(const FrameResult& f) {
-  return f.gpu_ms.empty() ? pass(f.wall_ms, "volume_accumulation+readback") : pass(f.gpu_ms, "volume_accumulation");
+double stage_ms(const FrameResult& f, const char* stamp, const char* wall, bool wall_clock) {
+  return wall_clock || f.gpu_ms.empty() ? pass(f.wall_ms, wall) : pass(f.gpu_ms, stamp);
 }
+double volume_ms(const FrameResult& f) { return stage_ms(f, "volume_accumulation", "volume_accumulation+readback"); }
 double volume_wall_ms(const FrameResult& f) { return pass(f.wall_ms, "volume_accumulation+readback"); }
-double march_ms(const FrameResult& f) { return f.gpu_ms.empty() ? pass(f.wall_ms, "raymarch") : pass(f.gpu_ms, "raymarch"); }
-double shadow_maps_ms(const FrameResult& f) {
-  return f.gpu_ms.empty() ? pass(f.wall_ms, "shadow_maps") : pass(f.gpu_ms, "shadow_maps");
-}
+double march_ms(const FrameResult& f) { return stage_ms(f, "raymarch", "raymarch"); }
+double shadow_maps_ms(const FrameResult& f) { return stage_ms(f, "shadow_maps", "shadow_maps"); }
 
 FrameResult render_or_throw(SceneRenderer& r, const Scene& scene, const std::vector<LightSetup>& lights,
                             const RenderSettings& s) {

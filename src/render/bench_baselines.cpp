@@ -69,7 +69,7 @@ std::vector<BaselineCase> builtin_baseline_cases(const Medium& medium, const std
   return out;
 }
 
-std::vector<BaselineMethod> baseline_methods(const BaselineOptions& o, int width, int /*height*/) {
+std::vector<BaselineMethod> baseline_methods(const BaselineOptions& o, int width) {
   std::vector<BaselineMethod> m;
   m.push_back({"polygonal", BaselineOutput::volume, {{"default table", [](RenderSettings&) {}, 0}}, false});
   // The original library's per-light 128 × 512 rectangle-rule table, rebuilt per frame and read by
@@ -130,8 +130,7 @@ const ImageRgb& output_of(const FrameResult& f, BaselineOutput o) {
 double time_of(const FrameResult& f, BaselineOutput o, bool cpu_device) {
   static const char* const wall[] = {"volume_accumulation+readback", "raymarch", "froxels"};
   static const char* const stamp[] = {"volume_accumulation", "raymarch", "froxels"};
-  const int i = int(o);
-  return cpu_device || f.gpu_ms.empty() ? pass(f.wall_ms, wall[i]) : pass(f.gpu_ms, stamp[i]);
+  return stage_ms(f, stamp[int(o)], wall[int(o)], cpu_device);
 }
 
 // One case's frames: the settings, the reference and its edge mask (from the first frame: every
@@ -194,9 +193,10 @@ struct CaseRun {
       mask = shadow_edge_mask(f.light, f.shadows, f.view, 2);
       edge_pixels = int(std::count(mask.begin(), mask.end(), char(1)));
     }
-    out.image = output_of(f, m.output);
-    out.rmse = compare_images(out.image, reference).relative_rmse;
-    out.edge = compare_on_mask(out.image, reference, mask).error.relative_rmse;
+    const ImageRgb& image = output_of(f, m.output);
+    out.rmse = compare_images(image, reference).relative_rmse;
+    out.edge = compare_on_mask(image, reference, mask).error.relative_rmse;
+    if (!run.o.baseline.image_dir.empty()) out.image = image;  // only the side-by-side images read it
     return out;
   }
 };
@@ -379,7 +379,7 @@ json baselines(Run& run) {
   const BaselineOptions& bo = run.o.baseline;
   const std::vector<BaselineCase> cases =
       bo.cases.empty() ? builtin_baseline_cases(run.medium, run.medium.name()) : bo.cases;
-  const std::vector<BaselineMethod> methods = baseline_methods(bo, run.o.width, run.o.height);
+  const std::vector<BaselineMethod> methods = baseline_methods(bo, run.o.width);
   std::map<std::string, std::unique_ptr<SceneRenderer>> renderers;  // by medium name
   json out = json::array();
   for (const BaselineCase& c : cases) {

@@ -98,7 +98,7 @@ std::vector<BaselineCase> default_baseline_cases(const Medium& medium, const std
 
 // The methods at the bench's size: polygonal first (what the others are measured against), then
 // the ray-march sweep, froxels as shipped, the froxel grid sweep.
-std::vector<BaselineMethod> baseline_methods(const BaselineOptions& o, int width, int height);
+std::vector<BaselineMethod> baseline_methods(const BaselineOptions& o, int width);
 
 // Log-log interpolation on a sweep of (x, y) pairs in sweep order: y at x = x0 between the first
 // consecutive pair whose x bracket x0.  Returns false (y untouched) when none does.

@@ -26,6 +26,9 @@ double pass(const std::vector<PassTime>& v, const std::string& name);
 json passes(const std::vector<PassTime>& v);
 // The volume pass (begin_accumulation … end_accumulation) and the ray-march pass: the timestamp
 // span when the device has timestamps, else the pass's submission wall time.
+// A stage's time: its timestamp span `stamp`, or the wall time of its submission `wall` where the
+// frame has no timestamps or `wall_clock` asks for it (a CPU device runs work past its stamps).
+double stage_ms(const FrameResult& f, const char* stamp, const char* wall, bool wall_clock = false);
 double volume_ms(const FrameResult& f);
 double volume_wall_ms(const FrameResult& f);
 double march_ms(const FrameResult& f);

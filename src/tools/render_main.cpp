@@ -319,8 +319,12 @@ int run_bench(const Options& o) {
   if (bo.baselines) {
     bo.baseline.cases = bench::default_baseline_cases(medium, medium.name().empty() ? o.medium : medium.name(),
                                                       o.scene_given ? o.scene : "", "scenes/sponza/sponza.glb", bo.log);
-    bo.baseline.make_renderer = [&](const media::Medium& m) {
-      return media::render::SceneRenderer::create(*dev, baseline_luts.emplace_back(media::MediumLut::build(m, lo)), extent);
+    const std::string bench_medium = media::to_json(medium);
+    bo.baseline.make_renderer = [&, bench_medium](const media::Medium& m) {
+      // The bench's own table serves the cases in its medium; another medium gets its own.
+      const media::MediumLut& table =
+          media::to_json(m) == bench_medium ? lut : baseline_luts.emplace_back(media::MediumLut::build(m, lo));
+      return media::render::SceneRenderer::create(*dev, table, extent);
     };
     bo.baseline.sweep_max = o.sweep_max;
     bo.baseline.froxel_frames = o.frames;

@@ -162,10 +162,7 @@ float half_at(const std::vector<std::uint16_t>& t, int layer, int y, int k, int 
 }
 
 mr::RenderSettings small(mr::LightKind kind, bool original) {
-  mr::RenderSettings s;
-  s.width = 96;
-  s.height = 54;
-  s.light = kind;
+  mr::RenderSettings s = fx::settings(kind, 96, 54);
   s.original_table = original;
   return s;
 }

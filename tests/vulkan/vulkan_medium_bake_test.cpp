@@ -12,7 +12,6 @@
 #include <cstring>
 #include <memory>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -173,20 +172,10 @@ TEST_F(VulkanMediumBake, DefaultSizeBakeMatchesAndIsTimed) {
 std::vector<float> render_omni(VolumetricContext& ctx, const std::shared_ptr<DeviceMedium>& dm) {
   Caller& c = caller();
   const VkExtent2D shadow_extent{16, 16};
-  OwnedImage depth = depth_image(c, kExtent, 1, VK_IMAGE_USAGE_SAMPLED_BIT);
-  OwnedImage shadow = depth_image(c, shadow_extent, 6, VK_IMAGE_USAGE_SAMPLED_BIT);
   const double n = 0.1, f = 40.0;
-  c.submit([&](VkCommandBuffer cmd) {
-    for (auto [im, layers, v] : {std::tuple{depth.image, 1u, float(f * (9.0 - n) / (9.0 * (f - n)))},
-                                 std::tuple{shadow.image, 6u, 1.0f}}) {
-      test_barrier(cmd, im, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-      VkClearDepthStencilValue cv{v, 0};
-      VkImageSubresourceRange r{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, layers};
-      vkCmdClearDepthStencilImage(cmd, im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &cv, 1, &r);
-      test_barrier(cmd, im, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    }
-  });
+  // The scene depth: a flat surface at distance 9; the cube map at its far plane (unshadowed).
+  const DepthImage depth(c, kExtent, 1, float(f * (9.0 - n) / (9.0 * (f - n))), VK_IMAGE_USAGE_SAMPLED_BIT);
+  const DepthImage shadow(c, shadow_extent, 6, 1.0f, VK_IMAGE_USAGE_SAMPLED_BIT);
   const glm::dvec3 eye(0.0, 1.0, 6.0), pos(0.4, 1.5, 0.0);
   Viewer viewer;
   viewer.view_proj = glm::mat4(perspective_vk(glm::radians(60.0), double(kExtent.width) / kExtent.height, n, f) *
